@@ -1,0 +1,57 @@
+"""Small validators shared by every input dataclass; each names the field."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from .errors import InputError
+
+
+def real(name: str, value: Any, *, minimum: float | None = None, strict: bool = True,
+         maximum: float | None = None) -> float:
+    """Return ``value`` as a finite float within bounds, or raise :class:`InputError`.
+
+    ``strict`` makes ``minimum`` exclusive (``value > minimum``); otherwise inclusive.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        try:
+            value = float(value)
+        except (TypeError, ValueError):
+            raise InputError(f"{name}: expected a number, got {value!r}") from None
+    value = float(value)
+    if not math.isfinite(value):
+        raise InputError(f"{name}: must be finite, got {value!r}")
+    if minimum is not None:
+        bad = value <= minimum if strict else value < minimum
+        if bad:
+            op = ">" if strict else ">="
+            raise InputError(f"{name}: must be {op} {minimum:g}, got {value:g}")
+    if maximum is not None and value > maximum:
+        raise InputError(f"{name}: must be <= {maximum:g}, got {value:g}")
+    return value
+
+
+def integer(name: str, value: Any, *, minimum: int = 1, maximum: int | None = None) -> int:
+    """Return ``value`` as an int within ``[minimum, maximum]``, or raise."""
+    if isinstance(value, bool) or not isinstance(value, (int,)) and not (
+        isinstance(value, float) and value.is_integer()
+    ):
+        raise InputError(f"{name}: expected an integer, got {value!r}")
+    value = int(value)
+    if value < minimum or (maximum is not None and value > maximum):
+        hi = "inf" if maximum is None else str(maximum)
+        raise InputError(f"{name}: must be in [{minimum}, {hi}], got {value}")
+    return value
+
+
+def no_unknown_keys(section: str, table: Mapping[str, Any], allowed: Iterable[str]) -> None:
+    """Raise if ``table`` has a key outside ``allowed`` (typos must not pass silently)."""
+    allowed = set(allowed)
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        where = f"{section}." if section else ""
+        raise InputError(
+            f"{where}{unknown[0]}: unknown key (allowed: {', '.join(sorted(allowed))})"
+        )

@@ -1,0 +1,55 @@
+"""The ``rotbeam`` command line: the only place that writes to the terminal.
+
+Subcommands live in their own modules and are imported only when used, so
+``rotbeam --help`` and simple commands stay fast.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+import sys
+
+import click
+
+# command name -> "module:function" under rotbeam.cli
+COMMANDS: dict[str, str] = {
+    "coefficients": "core:coefficients_cmd",
+    "linear": "core:linear_cmd",
+}
+
+
+class _LazyGroup(click.Group):
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted(COMMANDS)
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        target = COMMANDS.get(name)
+        if target is None:
+            return None
+        module, attr = target.split(":")
+        return getattr(importlib.import_module(f"{__name__}.{module}"), attr)
+
+
+@click.group("rotbeam", cls=_LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="rotbeam")
+@click.option("-v", "--verbose", count=True, help="More log output (-v info, -vv debug).")
+def cli(verbose: int) -> None:
+    """rotbeam: nonlinear dynamics of rotating flexible beams on a rigid hub."""
+    level = logging.WARNING - 10 * min(verbose, 2)
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Console entry point: usage errors are one line on stderr and exit status 2."""
+    try:
+        cli.main(args=argv, prog_name="rotbeam", standalone_mode=False)
+    except click.exceptions.UsageError as exc:
+        hint = f" (see 'rotbeam {exc.ctx.info_name} --help')" if exc.ctx else ""
+        click.echo(f"rotbeam: error: {exc.format_message()}{hint}", err=True)
+        sys.exit(2)
+    except click.exceptions.Abort:
+        click.echo("rotbeam: aborted", err=True)
+        sys.exit(130)
+    except click.exceptions.Exit as exc:
+        sys.exit(exc.exit_code)

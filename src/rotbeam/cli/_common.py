@@ -1,0 +1,95 @@
+"""Options and output helpers shared by the subcommands."""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import sys
+from collections.abc import Callable
+from typing import Any
+
+import click
+
+from ..errors import InputError
+from ..models import VARIANTS
+from ..properties import TABLE2, BeamHub, load_beam
+
+
+def fail(message: str) -> None:
+    """Print one error line and exit with status 2 (bad input)."""
+    click.echo(f"rotbeam: error: {message}", err=True)
+    sys.exit(2)
+
+
+def handle_input_errors(func: Callable) -> Callable:
+    """Turn :class:`InputError` into one line on stderr and exit status 2."""
+
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return func(*args, **kwargs)
+        except InputError as exc:
+            fail(str(exc))
+
+    return wrapper
+
+
+def beam_option(func: Callable) -> Callable:
+    """``--beam FILE``: a beam-hub TOML file (default: the paper's Table 2)."""
+    return click.option("--beam", "beam_file", type=click.Path(dir_okay=False), default=None,
+                        help="Beam-hub TOML file (default: the paper's Table 2).")(func)
+
+
+def model_option(func: Callable) -> Callable:
+    return click.option("--model", type=click.Choice(list(VARIANTS), case_sensitive=False),
+                        default="PM", show_default=True,
+                        help="Axial-shortening model.")(func)
+
+
+def mode_option(func: Callable) -> Callable:
+    return click.option("--mode", type=click.IntRange(min=1), default=1, show_default=True,
+                        help="Cantilever mode index.")(func)
+
+
+def json_option(func: Callable) -> Callable:
+    return click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")(func)
+
+
+def resolve_beam(beam_file: str | None) -> BeamHub:
+    return TABLE2 if beam_file is None else load_beam(beam_file)
+
+
+def _clean(value: Any) -> Any:
+    """Make ``value`` strict JSON: non-finite floats become ``null``."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if hasattr(value, "item") and callable(value.item):  # numpy scalar
+        return _clean(value.item())
+    return value
+
+
+def echo_json(payload: dict) -> None:
+    click.echo(json.dumps(_clean(payload), allow_nan=False))
+
+
+def parse_range(text: str, name: str) -> list[float]:
+    """``"start:stop:count"`` (inclusive, like linspace) or a comma list of numbers."""
+    try:
+        if ":" in text:
+            start, stop, count = text.split(":")
+            n = int(count)
+            if n < 1:
+                raise ValueError
+            if n == 1:
+                return [float(start)]
+            a, b = float(start), float(stop)
+            return [a + (b - a) * i / (n - 1) for i in range(n)]
+        return [float(x) for x in text.split(",")]
+    except ValueError:
+        raise InputError(f"{name}: expected START:STOP:COUNT (COUNT >= 1) or a comma "
+                         f"list of numbers, got {text!r}") from None

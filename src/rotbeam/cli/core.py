@@ -1,0 +1,70 @@
+"""``rotbeam coefficients`` and ``rotbeam linear``."""
+
+from __future__ import annotations
+
+import click
+
+from .. import _validate
+from ..coefficients import BETA_NAMES, coefficients
+from ..linear import linear_frequencies
+from ..models import hub_beam_model
+from ._common import (beam_option, echo_json, handle_input_errors, json_option, mode_option,
+                      model_option, resolve_beam)
+
+
+@click.command("coefficients")
+@mode_option
+@beam_option
+@json_option
+@handle_input_errors
+def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
+    """beta_1 ... beta_13, k and omega_n of one mode (corrected definitions)."""
+    c = coefficients(mode, resolve_beam(beam_file))
+    payload = {name: c.beta(i + 1) for i, name in enumerate(BETA_NAMES)}
+    payload.update(k=c.k, omega_n=c.omega_n, mode=c.mode, delta=c.delta,
+                   beta_squared=c.beta_squared)
+    if as_json:
+        echo_json(payload)
+        return
+    click.echo(f"mode {c.mode}: k = {c.k:.10g}, omega_n = {c.omega_n:.8g} rad/s, "
+               f"beta^2 = {c.beta_squared:.8g} s^-2, R_H/l = {c.delta:.6g}")
+    for i, name in enumerate(BETA_NAMES):
+        click.echo(f"  beta_{i + 1:<3d} {c.beta(i + 1): .12g}")
+
+
+@click.command("linear")
+@model_option
+@mode_option
+@click.option("--speed-ratio", "speed_ratio", type=float, multiple=False, default=None,
+              help="(use the positional form: --speed-ratio 0 0.5 1)")
+@click.argument("more_speeds", nargs=-1, type=float)
+@click.option("--hub", type=click.Choice(["held", "free"]), default="held", show_default=True,
+              help="Hub speed held (eq. 37) or hub free after spin-up (coupled eq. 36).")
+@beam_option
+@json_option
+@handle_input_errors
+def linear_cmd(model: str, mode: int, speed_ratio: float | None, more_speeds: tuple[float, ...],
+               hub: str, beam_file: str | None, as_json: bool) -> None:
+    """Linear frequency ratio omega/omega_n versus speed ratio Omega = theta_dot/omega_n.
+
+    Example: rotbeam linear --model PM --mode 1 --speed-ratio 0 0.5 1 1.5 --json
+    """
+    speeds = ([] if speed_ratio is None else [speed_ratio]) + list(more_speeds)
+    if not speeds:
+        speeds = [0.0]
+    speeds = [_validate.real("speed-ratio", s, minimum=0.0, strict=False) for s in speeds]
+    m = hub_beam_model(model, mode, resolve_beam(beam_file))
+    result = linear_frequencies(m, speeds, hub=hub)
+    payload = {"model": result.model, "mode": result.mode, "hub": hub,
+               "critical_speed_ratio": result.critical_speed_ratio,
+               "points": result.points()}
+    if as_json:
+        echo_json(payload)
+        return
+    crit = result.critical_speed_ratio
+    click.echo(f"{result.model} mode {result.mode}, hub {hub}; critical speed ratio: "
+               f"{'none' if crit is None else f'{crit:.6g}'}")
+    for p in result.points():
+        f = p["frequency_ratio"]
+        text = f"{f:.6f}" if f is not None else "statically unstable"
+        click.echo(f"  Omega = {p['speed_ratio']:<8.4g} omega/omega_n = {text}")

@@ -1,0 +1,248 @@
+r"""One generalized hub-beam model; CM, PM, KM and KPM are rows of Table 1.
+
+Every variant's Lagrangian (paper eqs. 8, 23, 29, 33, corrected per errata E1-E6)
+has the same form, in units of ``m_b l^2 / 2``:
+
+.. math::
+    L = a(q)\dot\theta^2 + b(q)\dot\theta\dot q + m(q)\dot q^2 - V(q),
+
+    a = \beta_1 + c_2 q^2 + c_4 q^4,\quad b = \beta_3 + \beta_{12} q^2,\quad
+    m = \beta_4 + \beta_{13} q^2,\quad V = \beta^2(\beta_5 q^2 + \beta_6 q^4),
+
+    c_2 = \beta_2 - \beta_7 - \beta_9,\qquad c_4 = \beta_{10} - \beta_8 - \beta_{11}.
+
+A variant only says which betas vanish (Table 1); :func:`effective` applies that
+once, and everything downstream works on the generalized form. Lagrange's
+equations give eq. (36) with a *symmetric* mass matrix (errata E5):
+
+.. math::
+    \begin{bmatrix} 2a & b \\ b & 2m \end{bmatrix}
+    \begin{Bmatrix}\ddot\theta\\ \ddot q\end{Bmatrix} +
+    \begin{Bmatrix} 2a'\dot\theta\dot q + b'\dot q^2 \\
+                    m'\dot q^2 - a'\dot\theta^2 + V' \end{Bmatrix}
+    = \begin{Bmatrix} 2T/(m_b l^2) \\ 0 \end{Bmatrix}.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .coefficients import Coefficients, coefficients
+from .errors import InputError
+from .properties import TABLE2, BeamHub
+
+__all__ = ["VARIANTS", "Variant", "HubBeamModel", "ConstantSpeedEquation", "effective",
+           "hub_beam_model", "constant_speed_equation"]
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A way to account for axial shortening: the betas it sets to zero (Table 1)."""
+
+    name: str
+    vanishing: frozenset[str]
+    description: str
+
+
+VARIANTS: dict[str, Variant] = {
+    v.name: v
+    for v in (
+        Variant("CM", frozenset(f"beta{i}" for i in range(6, 14)),
+                "consistent model: no axial shortening, linear bending"),
+        Variant("PM", frozenset(f"beta{i}" for i in range(9, 14)),
+                "potential-energy model: shortening times centrifugal force in V"),
+        Variant("KM", frozenset({"beta7", "beta8"}),
+                "kinetic-energy model: shortening in the position vector"),
+        Variant("KPM", frozenset(), "both: shortening in T and in V"),
+    )
+}
+"""Table 1 of the paper, keyed by model name."""
+
+
+def variant(name: str | Variant) -> Variant:
+    """Look up a variant by name (case-insensitive); :class:`InputError` if unknown."""
+    if isinstance(name, Variant):
+        return name
+    try:
+        return VARIANTS[str(name).upper()]
+    except KeyError:
+        raise InputError(f"model: must be one of {', '.join(VARIANTS)}, got {name!r}") from None
+
+
+def effective(coeffs: Coefficients, model: str | Variant) -> Coefficients:
+    """``coeffs`` with the betas that ``model`` drops set to zero (Table 1)."""
+    var = variant(model)
+    return replace(coeffs, **{name: 0.0 for name in var.vanishing})
+
+
+@dataclass(frozen=True)
+class HubBeamModel:
+    """The coupled (theta, q) system of eq. (36) for one variant and one mode.
+
+    Time is in seconds, ``theta`` in rad, ``q`` = tip deflection / l. Forces are
+    those of the Lagrangian in units of ``m_b l^2 / 2``; the torque enters as
+    ``2 T / (m_b l^2)``.
+    """
+
+    variant: Variant
+    coefficients: Coefficients  # effective: the variant's vanishing betas are zero
+    beam: BeamHub
+
+    # --- the generalized Lagrangian's functions of q -----------------------------
+    @property
+    def c2(self) -> float:
+        """``beta_2 - beta_7 - beta_9``: the theta_dot^2 q^2 coefficient of L."""
+        c = self.coefficients
+        return c.beta2 - c.beta7 - c.beta9
+
+    @property
+    def c4(self) -> float:
+        """``beta_10 - beta_8 - beta_11``: the theta_dot^2 q^4 coefficient of L."""
+        c = self.coefficients
+        return c.beta10 - c.beta8 - c.beta11
+
+    def inertia_terms(self, q):
+        """``(a, a', b, b', m, m')`` at ``q`` (arrays broadcast)."""
+        c = self.coefficients
+        q2 = q * q
+        a = c.beta1 + self.c2 * q2 + self.c4 * q2 * q2
+        da = 2.0 * self.c2 * q + 4.0 * self.c4 * q2 * q
+        b = c.beta3 + c.beta12 * q2
+        db = 2.0 * c.beta12 * q
+        m = c.beta4 + c.beta13 * q2
+        dm = 2.0 * c.beta13 * q
+        return a, da, b, db, m, dm
+
+    def potential(self, q):
+        """Elastic potential ``V(q) = beta^2 (beta_5 q^2 + beta_6 q^4)`` (units m_b l^2/2)."""
+        c = self.coefficients
+        q2 = q * q
+        return c.beta_squared * (c.beta5 * q2 + c.beta6 * q2 * q2)
+
+    def potential_gradient(self, q):
+        """``V'(q)``."""
+        c = self.coefficients
+        return c.beta_squared * (2.0 * c.beta5 * q + 4.0 * c.beta6 * q**3)
+
+    # --- eq. (36) ------------------------------------------------------------------
+    def mass_matrix(self, q: float) -> np.ndarray:
+        """The symmetric 2x2 mass matrix of eq. (36) at ``q``."""
+        a, _, b, _, m, _ = self.inertia_terms(q)
+        return np.array([[2.0 * a, b], [b, 2.0 * m]])
+
+    def velocity_forces(self, q: float, q_dot: float, theta_dot: float) -> np.ndarray:
+        """Gyroscopic and centrifugal terms of eq. (36): the vector beside M x''."""
+        _, da, _, db, _, dm = self.inertia_terms(q)
+        return np.array([2.0 * da * theta_dot * q_dot + db * q_dot**2,
+                         dm * q_dot**2 - da * theta_dot**2])
+
+    def elastic_forces(self, q: float) -> np.ndarray:
+        """``(0, V'(q))``: the bending stiffness forces of eq. (36)."""
+        return np.array([0.0, self.potential_gradient(q)])
+
+    def torque_scale(self) -> float:
+        """``2 / (m_b l^2)`` (1/(kg m^2)): multiplies the torque in eq. (36)."""
+        return 2.0 / self.beam.inertia_scale
+
+    def accelerations(self, q: float, q_dot: float, theta_dot: float, torque: float = 0.0
+                      ) -> tuple[float, float]:
+        """``(theta_ddot, q_ddot)`` from eq. (36) (rad/s^2, 1/s^2)."""
+        a, da, b, db, m, dm = self.inertia_terms(q)
+        r1 = self.torque_scale() * torque - (2.0 * da * theta_dot * q_dot + db * q_dot**2)
+        r2 = -(dm * q_dot**2 - da * theta_dot**2 + self.potential_gradient(q))
+        det = 4.0 * a * m - b * b
+        return (2.0 * m * r1 - b * r2) / det, (2.0 * a * r2 - b * r1) / det
+
+    def energy(self, q, q_dot, theta_dot):
+        """Jacobi integral ``sum p x_dot - L`` (J); conserved when the torque is zero."""
+        a, _, b, _, m, _ = self.inertia_terms(q)
+        half = 0.5 * self.beam.inertia_scale
+        return half * (a * theta_dot**2 + b * theta_dot * q_dot + m * q_dot**2
+                       + self.potential(q))
+
+    def angular_momentum(self, q, q_dot, theta_dot):
+        """``p_theta = dL/d theta_dot`` (kg m^2/s); conserved when the torque is zero."""
+        a, _, b, _, _, _ = self.inertia_terms(q)
+        return 0.5 * self.beam.inertia_scale * (2.0 * a * theta_dot + b * q_dot)
+
+    def constant_speed(self, speed_ratio: float = 0.0) -> ConstantSpeedEquation:
+        """The reduced single-DOF equation (38) at ``Omega = theta_dot / omega_n``."""
+        c = self.coefficients
+        return ConstantSpeedEquation(
+            eps1=self.c2 / c.beta4,
+            eps2=2.0 * self.c4 / c.beta4,
+            eps3=c.beta13 / c.beta4,
+            eps4=2.0 * c.beta6 / c.beta5,
+            speed_ratio=float(speed_ratio),
+        )
+
+
+@dataclass(frozen=True)
+class ConstantSpeedEquation:
+    r"""Eq. (38): the beam at a held hub speed, in the time ``t* = omega_n t``.
+
+    .. math:: (1 + \varepsilon_3 q^2) q'' + \varepsilon_3 q q'^2 + k_1 q + k_3 q^3 = f(t^*),
+
+    with :math:`k_1 = 1 - \varepsilon_1\Omega^2`, :math:`k_3 = \varepsilon_4 - \varepsilon_2
+    \Omega^2` (eq. 39). It is conservative with mass :math:`m(q) = 1 + \varepsilon_3 q^2`
+    and potential :math:`V = k_1 q^2/2 + k_3 q^4/4`.
+    """
+
+    eps1: float
+    eps2: float
+    eps3: float
+    eps4: float
+    speed_ratio: float
+
+    @property
+    def k1(self) -> float:
+        """Linear stiffness ``1 - eps_1 Omega^2``; <= 0 means statically unstable."""
+        return 1.0 - self.eps1 * self.speed_ratio**2
+
+    @property
+    def k3(self) -> float:
+        """Cubic stiffness ``eps_4 - eps_2 Omega^2``."""
+        return self.eps4 - self.eps2 * self.speed_ratio**2
+
+    def at_speed(self, speed_ratio: float) -> ConstantSpeedEquation:
+        """The same model at another speed ratio."""
+        return replace(self, speed_ratio=float(speed_ratio))
+
+    def potential(self, q):
+        """``V(q) = k_1 q^2/2 + k_3 q^4/4``."""
+        return 0.5 * self.k1 * q**2 + 0.25 * self.k3 * q**4
+
+    def mass(self, q):
+        """``m(q) = 1 + eps_3 q^2``."""
+        return 1.0 + self.eps3 * q**2
+
+    def energy(self, q, q_dot):
+        """``m(q) q'^2 / 2 + V(q)``: conserved without forcing and damping."""
+        return 0.5 * self.mass(q) * q_dot**2 + self.potential(q)
+
+    def acceleration(self, q, q_dot, force=0.0):
+        """``q''`` of eq. (38)/(40) for external force ``force`` (same time scale)."""
+        return (force - self.eps3 * q * q_dot**2 - self.k1 * q - self.k3 * q**3) / self.mass(q)
+
+
+def hub_beam_model(model: str | Variant = "PM", mode: int = 1, beam: BeamHub = TABLE2
+                   ) -> HubBeamModel:
+    """The coupled model of eq. (36) for ``model`` in CM/PM/KM/KPM and mode ``mode``.
+
+    Examples
+    --------
+    >>> m = hub_beam_model("PM", 1)
+    >>> round(m.constant_speed(1.0).k1, 4)
+    1.3897
+    """
+    var = variant(model)
+    return HubBeamModel(var, effective(coefficients(mode, beam), var), beam)
+
+
+def constant_speed_equation(model: str | Variant = "PM", mode: int = 1,
+                            speed_ratio: float = 0.0, beam: BeamHub = TABLE2
+                            ) -> ConstantSpeedEquation:
+    """Eq. (38) for one variant, mode and speed ratio (shortcut)."""
+    return hub_beam_model(model, mode, beam).constant_speed(speed_ratio)

@@ -1,0 +1,110 @@
+r"""Clamped-free Euler-Bernoulli mode shapes, stable for any mode index.
+
+The textbook form
+
+.. math:: \phi = \cosh k\zeta - \cos k\zeta - \sigma(\sinh k\zeta - \sin k\zeta),
+          \quad \sigma = \frac{\cosh k + \cos k}{\sinh k + \sin k}
+
+cancels two numbers of size :math:`e^{k\zeta}` and loses every digit beyond mode
+~10. We write the hyperbolic part with decaying exponentials only,
+
+.. math:: \cosh x - \sigma\sinh x = A e^{x-k} + (1 - A e^{-k}) e^{-x},
+          \qquad A = \frac{(1-\sigma) e^{k}}{2}
+          = \frac{\sin k - \cos k - e^{-k}}{1 - e^{-2k} + 2 e^{-k}\sin k},
+
+in which every term is O(1), so the shapes keep full precision for any index.
+Shapes are normalised to :math:`\phi(1) = 1`, so the modal coordinate is the
+dimensionless tip deflection (PAPER-NOTES, "single assumed mode").
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.optimize import brentq
+
+from . import _validate as v
+
+__all__ = ["CantileverMode", "cantilever_mode", "eigenvalue"]
+
+
+@lru_cache(maxsize=None)
+def eigenvalue(index: int) -> float:
+    """Root ``k_i`` of the clamped-free frequency equation ``1 + cos k cosh k = 0``.
+
+    Solved as ``cos k + 1/cosh k = 0``, which is well scaled for every index;
+    the root lies within pi/4 of ``(i - 1/2) pi``.
+    """
+    index = v.integer("mode", index, minimum=1)
+    centre = (index - 0.5) * math.pi
+    if index == 1:
+        lo, hi = 1.5, 2.2
+    else:
+        lo, hi = centre - 0.25 * math.pi, centre + 0.25 * math.pi
+
+    def f(k: float) -> float:
+        return math.cos(k) + (1.0 / math.cosh(k) if k < 700 else 0.0)
+
+    return brentq(f, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+
+
+@dataclass(frozen=True)
+class CantileverMode:
+    """Mode ``index`` of a clamped-free beam on ``zeta in [0, 1]``, ``phi(1) = 1``.
+
+    Use :func:`cantilever_mode` to build one. Derivatives are with respect to the
+    dimensionless arc length ``zeta = s / l``.
+    """
+
+    index: int
+    k: float
+    _a: float
+    _sigma: float
+    _scale: float
+
+    def __call__(self, zeta: np.ndarray | float, derivative: int = 0) -> np.ndarray:
+        """``d^n phi / d zeta^n`` at ``zeta`` for ``derivative`` n in 0..3."""
+        x = self.k * np.asarray(zeta, dtype=float)
+        grow = self._a * np.exp(x - self.k)
+        decay = (1.0 - self._a * math.exp(-self.k)) * np.exp(-x)
+        even, odd = grow + decay, grow - decay  # cosh - s sinh, sinh - s cosh
+        s, c = np.sin(x), np.cos(x)
+        sg = self._sigma
+        if derivative == 0:
+            raw = even - c + sg * s
+        elif derivative == 1:
+            raw = odd + s + sg * c
+        elif derivative == 2:
+            raw = even + c - sg * s
+        elif derivative == 3:
+            raw = odd - s - sg * c
+        else:
+            raise ValueError(f"derivative: must be 0..3, got {derivative}")
+        return raw * (self._scale * self.k**derivative)
+
+    @property
+    def omega_over_beta(self) -> float:
+        """``omega_n / beta = k^2`` (-), with ``beta^2 = EI/(rho l^4)``."""
+        return self.k**2
+
+
+@lru_cache(maxsize=256)
+def cantilever_mode(index: int) -> CantileverMode:
+    """The clamped-free mode ``index`` (1-based), normalised to ``phi(1) = 1``.
+
+    Examples
+    --------
+    >>> m = cantilever_mode(1)
+    >>> round(m.k, 5), float(m(1.0)), float(m(0.0))
+    (1.8751, 1.0, 0.0)
+    """
+    k = eigenvalue(index)
+    ek = math.exp(-k)
+    a = (math.sin(k) - math.cos(k) - ek) / (1.0 - ek * ek + 2.0 * ek * math.sin(k))
+    sigma = 1.0 - 2.0 * a * ek
+    raw = CantileverMode(index, k, a, sigma, 1.0)
+    tip = float(raw(1.0))
+    return CantileverMode(index, k, a, sigma, 1.0 / tip)
