@@ -7,6 +7,7 @@ Subcommands live in their own modules and are imported only when used, so
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import logging
 import sys
 
@@ -16,12 +17,27 @@ import click
 COMMANDS: dict[str, str] = {
     "coefficients": "core:coefficients_cmd",
     "linear": "core:linear_cmd",
+    "simulate": "simulation:simulate_cmd",
+    "cascade": "simulation:cascade_cmd",
+    "frequency": "frequency:frequency_cmd",
+    "backbone": "frequency:backbone_cmd",
+    "response": "response:response_cmd",
+    "reference": "reference:reference_cmd",
+    "adjudicate": "reference:adjudicate_cmd",
+    "paper": "paper:paper_cmd",
+    "sweep": "sweep:sweep_cmd",
+    "plot": "sweep:plot_cmd",
 }
 
 
 class _LazyGroup(click.Group):
     def list_commands(self, ctx: click.Context) -> list[str]:
-        return sorted(COMMANDS)
+        return sorted(name for name in COMMANDS if self._exists(name))
+
+    @staticmethod
+    def _exists(name: str) -> bool:
+        module = COMMANDS[name].split(":")[0]
+        return importlib.util.find_spec(f"{__name__}.{module}") is not None
 
     def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
         target = COMMANDS.get(name)
