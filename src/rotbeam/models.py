@@ -142,6 +142,25 @@ class HubBeamModel:
         """``(0, V'(q))``: the bending stiffness forces of eq. (36)."""
         return np.array([0.0, self.potential_gradient(q)])
 
+    def mass_definite_limit(self) -> float | None:
+        """Smallest ``|q|`` at which the mass matrix of eq. (36) stops being positive definite.
+
+        ``det M = 4 a m - b^2`` is a cubic in ``q^2``. For the shortening models the
+        ``theta_dot^2 q^2`` terms enter ``a(q)`` with negative coefficients, so at large
+        amplitude (PM mode 3: ``|q|`` about 0.27) the coupled system loses its kinetic
+        energy's definiteness and eq. (36) is no longer solvable for the accelerations.
+        ``None`` if it never happens.
+        """
+        c = self.coefficients
+        a = np.array([c.beta1, self.c2, self.c4])  # in powers of s = q^2
+        m = np.array([c.beta4, c.beta13])
+        b = np.array([c.beta3, c.beta12])
+        det = 4.0 * np.convolve(a, m)
+        det[: 3] -= np.convolve(b, b)
+        roots = np.roots(det[::-1]) if np.any(det[1:]) else np.array([])
+        real = [r.real for r in roots if abs(r.imag) <= 1e-12 * abs(r) and r.real > 0]
+        return float(np.sqrt(min(real))) if real else None
+
     def torque_scale(self) -> float:
         """``2 / (m_b l^2)`` (1/(kg m^2)): multiplies the torque in eq. (36)."""
         return 2.0 / self.beam.inertia_scale

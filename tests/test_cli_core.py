@@ -1,0 +1,73 @@
+"""`rotbeam coefficients` and `rotbeam linear`: JSON shapes, values, one-line errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "rotbeam", *args], capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_coefficients_json():
+    out = run("coefficients", "--mode", "1", "--json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert {f"beta{i}" for i in range(1, 14)} | {"k", "omega_n"} <= set(data)
+    assert data["omega_n"] == pytest.approx(163.79, abs=0.005)
+    assert data["beta7"] == pytest.approx(0.34742, abs=5e-6)
+
+
+def test_coefficients_table():
+    out = run("coefficients", "--mode", "2")
+    assert out.returncode == 0 and "beta_13" in out.stdout
+
+
+@pytest.mark.parametrize(("model", "ratio"), [("KPM", 1.667), ("PM", 1.179), ("KM", 1.179)])
+def test_linear_json(model, ratio):
+    out = run("linear", "--model", model, "--mode", "1", "--speed-ratio", "1", "--json")
+    data = json.loads(out.stdout)
+    assert data["model"] == model and data["mode"] == 1
+    (point,) = data["points"]
+    assert point["stable"] is True
+    assert round(point["frequency_ratio"], 3) == ratio
+
+
+def test_linear_cm_unstable_and_several_speeds():
+    out = run("linear", "--model", "CM", "--mode", "1", "--speed-ratio", "0", "0.5", "1", "1.5",
+              "--json")
+    data = json.loads(out.stdout)
+    assert [p["speed_ratio"] for p in data["points"]] == [0, 0.5, 1, 1.5]
+    assert [p["stable"] for p in data["points"]] == [True, True, False, False]
+    assert data["points"][2]["frequency_ratio"] is None
+    assert data["critical_speed_ratio"] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (("coefficients", "--mode", "0"), "--mode"),
+        (("linear", "--model", "XX"), "--model"),
+        (("linear", "--speed-ratio", "-1"), "speed-ratio"),
+        (("coefficients", "--beam", "/nonexistent.toml"), "beam file"),
+    ],
+)
+def test_bad_input_one_line_exit_2(args, needle):
+    out = run(*args)
+    assert out.returncode == 2
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and "Traceback" not in out.stderr
+
+
+def test_bad_beam_file(tmp_path):
+    path = tmp_path / "beam.toml"
+    path.write_text("[beam]\nlength = 0.4\nflexural_rigidity = 75\nmass_per_length = 1.35\n"
+                    "[hub]\nradius = 0.05\nmass = -3\n")
+    out = run("linear", "--beam", str(path), "--json")
+    assert out.returncode == 2 and out.stderr.strip() == (
+        "rotbeam: error: hub.mass: must be >= 0, got -3")
