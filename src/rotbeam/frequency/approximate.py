@@ -1,0 +1,95 @@
+r"""Closed-form approximations of the amplitude-frequency relation of eq. (38).
+
+All start from the same substitution as the exact relation
+(:mod:`rotbeam.frequency.exact`): :math:`q = A\cos\tau`, :math:`\tau'^2 = f(\tau)`,
+:math:`\omega/\omega_n = \langle f^{-1/2}\rangle^{-1}`.
+
+* **Time transformation, first order** (``ttm1``): replace :math:`\tau'` by its
+  mean-square value, :math:`\omega^2 = \langle f\rangle`. This is our reading of the
+  paper's method (its ref. 14), which expands the transformed time rate in a Fourier
+  series and keeps its mean term. With :math:`f_0 = \langle f\rangle`:
+* **Time transformation, second order** (``ttm2``): expand
+  :math:`f^{-1/2} = f_0^{-1/2}(1 + g)^{-1/2}`, :math:`g = f/f_0 - 1`, to second order,
+  :math:`\omega = f_0^{1/2} / (1 + \tfrac38\langle g^2\rangle)`.
+* **Single-term harmonic balance** (``hb1``): :math:`q = A\cos\omega t` projected on
+  :math:`\cos\omega t`,
+  :math:`\omega^2 = (k_1 + \tfrac34 k_3 A^2) / (1 + \tfrac12\varepsilon_3 A^2)`.
+
+The means over :math:`\tau` are of rational functions of :math:`\cos^2\tau`; they are
+computed in closed form (``_mean_f``) so no quadrature is involved.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .exact import OK, FrequencyResult, orbit_status
+
+__all__ = ["APPROXIMATIONS", "approximate_frequency"]
+
+
+def _means(k1, k3, eps3, a):
+    """Closed-form <f> and <f^2> with f = (p + r c^2)/(1 + e c^2), c = cos(tau).
+
+    Uses <1/(1 + e c^2)> = (1 + e)^-1/2 and <1/(1 + e c^2)^2> = (1 + e/2)(1 + e)^-3/2.
+    """
+    p = k1 + 0.5 * k3 * a * a
+    r = 0.5 * k3 * a * a
+    e = eps3 * a * a
+    s = np.sqrt(1.0 + e)
+    i1 = 1.0 / s
+    i2 = (1.0 + 0.5 * e) / s**3
+    small = np.abs(e) < 1e-8  # series limits avoid 0/0 as e -> 0
+    e_safe = np.where(small, 1.0, e)
+    # f = r/e + (p - r/e)/(1 + e c^2)
+    mean_f = np.where(small, p + 0.5 * r - e * (0.5 * p + 0.375 * r),
+                      r / e_safe + (p - r / e_safe) * i1)
+    w = p - r / e_safe
+    mean_f2 = np.where(
+        small,
+        p * p + p * r + 0.375 * r * r - e * (p * p + 1.5 * p * r + 0.625 * r * r),
+        (r / e_safe) ** 2 + 2 * (r / e_safe) * w * i1 + w * w * i2,
+    )
+    return mean_f, mean_f2
+
+
+def _ttm1(k1, k3, eps3, a):
+    mean_f, _ = _means(k1, k3, eps3, a)
+    return np.sqrt(mean_f)
+
+
+def _ttm2(k1, k3, eps3, a):
+    mean_f, mean_f2 = _means(k1, k3, eps3, a)
+    var = mean_f2 / mean_f**2 - 1.0  # <g^2>
+    return np.sqrt(mean_f) / (1.0 + 0.375 * var)
+
+
+def _hb1(k1, k3, eps3, a):
+    return np.sqrt((k1 + 0.75 * k3 * a * a) / (1.0 + 0.5 * eps3 * a * a))
+
+
+APPROXIMATIONS = {"ttm1": _ttm1, "ttm2": _ttm2, "hb1": _hb1}
+"""Closed-form approximations by name."""
+
+
+def approximate_frequency(method: str, k1, k3, eps3, amplitude) -> FrequencyResult:
+    """Frequency ratio by ``method`` in :data:`APPROXIMATIONS` (vectorised).
+
+    Points without a periodic orbit get the same statuses as the exact relation.
+    """
+    try:
+        formula = APPROXIMATIONS[method]
+    except KeyError:
+        raise ValueError(f"method: must be one of {', '.join(APPROXIMATIONS)}, got {method!r}"
+                         ) from None
+    k1, k3, eps3, a = np.broadcast_arrays(*(np.asarray(x, dtype=float)
+                                            for x in (k1, k3, eps3, amplitude)))
+    status = orbit_status(k1, k3, eps3, a)
+    good = status == OK
+    freq = np.full(a.shape, np.nan)
+    with np.errstate(invalid="ignore"):
+        freq[good] = formula(k1[good], k3[good], eps3[good], a[good])
+    bad = good & ~np.isfinite(freq)  # e.g. hb1 of a strongly softening orbit
+    status[bad] = 1
+    freq[bad] = np.nan
+    return FrequencyResult(freq, status, method, np.zeros(a.shape))

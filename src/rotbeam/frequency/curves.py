@@ -1,0 +1,158 @@
+"""Backbones (frequency versus amplitude, Figs. 10-12) and frequency versus speed
+(Figs. 7-9) for any model and mode, by any method, as labelled data."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from ..models import ConstantSpeedEquation, hub_beam_model, variant
+from ..properties import TABLE2, BeamHub
+from .approximate import APPROXIMATIONS, approximate_frequency
+from .exact import STATUS, FrequencyResult, exact_frequency
+from .timedomain import time_domain_frequency
+
+__all__ = ["METHODS", "Backbone", "SpeedCurves", "backbone", "frequency_ratio",
+           "frequency_vs_speed", "approximation_errors"]
+
+METHODS = ("exact", *APPROXIMATIONS, "hb", "time_domain")
+"""Every way rotbeam computes a nonlinear natural frequency."""
+
+
+def frequency_ratio(equation: ConstantSpeedEquation, amplitude, *, method: str = "exact",
+                    harmonics: int = 7) -> FrequencyResult:
+    """``omega / omega_n`` of eq. (38) at ``equation``'s speed for amplitude(s) ``A``.
+
+    ``method``: ``"exact"`` (period integral), ``"ttm1"``/``"ttm2"`` (time
+    transformation, first/second order), ``"hb1"`` (one-term harmonic balance),
+    ``"hb"`` (``harmonics``-term harmonic balance, numerical), ``"time_domain"``
+    (integration, scalar amplitude only).
+    """
+    k = (equation.k1, equation.k3, equation.eps3)
+    if method == "exact":
+        return exact_frequency(*k, amplitude)
+    if method in APPROXIMATIONS:
+        return approximate_frequency(method, *k, amplitude)
+    if method == "hb":
+        from ..response import backbone_hb
+
+        return backbone_hb(equation, amplitude, harmonics=harmonics)
+    if method == "time_domain":
+        amps = np.atleast_1d(np.asarray(amplitude, dtype=float))
+        parts = [time_domain_frequency(equation, float(a)) for a in amps]
+        shape = np.shape(amplitude)
+        return FrequencyResult(
+            np.array([p.frequency_ratio for p in parts]).reshape(shape),
+            np.array([p.status for p in parts], dtype=np.int8).reshape(shape),
+            "time_domain", np.array([p.error_estimate for p in parts]).reshape(shape))
+    raise InputError(f"method: must be one of {', '.join(METHODS)}, got {method!r}")
+
+
+@dataclass(frozen=True)
+class Backbone:
+    """Frequency ratio versus amplitude at one held speed, for one model and mode."""
+
+    model: str
+    mode: int
+    speed_ratio: float
+    amplitude: np.ndarray
+    results: dict[str, FrequencyResult] = field(default_factory=dict)
+
+    def rows(self) -> list[list]:
+        """CSV rows: amplitude, then per method frequency ratio and status."""
+        out = []
+        for i, a in enumerate(self.amplitude):
+            row: list = [float(a)]
+            for r in self.results.values():
+                f = r.frequency_ratio[i]
+                row += [float(f) if np.isfinite(f) else "", STATUS[int(r.status[i])]]
+            out.append(row)
+        return out
+
+    def header(self) -> list[str]:
+        h = ["amplitude"]
+        for name in self.results:
+            h += [f"frequency_ratio_{name}", f"status_{name}"]
+        return h
+
+
+def backbone(model: str = "PM", mode: int = 1, speed_ratio: float = 1.0,
+             amplitudes: Sequence[float] | np.ndarray = np.linspace(0, 0.3, 61), *,
+             methods: Sequence[str] = ("exact", "ttm1", "ttm2", "hb1"),
+             beam: BeamHub = TABLE2) -> Backbone:
+    """Frequency versus amplitude (Figs. 10-12) by each of ``methods``."""
+    eq = hub_beam_model(model, mode, beam).constant_speed(speed_ratio)
+    amps = np.asarray(amplitudes, dtype=float)
+    results = {m: frequency_ratio(eq, amps, method=m) for m in methods}
+    return Backbone(variant(model).name, mode, float(speed_ratio), amps, results)
+
+
+@dataclass(frozen=True)
+class SpeedCurves:
+    """Frequency ratio versus speed ratio for several models (Figs. 7-9)."""
+
+    mode: int
+    speed_ratio: np.ndarray
+    amplitude: dict[str, np.ndarray]
+    results: dict[str, FrequencyResult]
+    method: str
+
+
+def frequency_vs_speed(models: Sequence[str] = ("CM", "PM", "KM", "KPM"), mode: int = 1,
+                       speed_ratios: Sequence[float] | np.ndarray = np.linspace(0, 2, 41),
+                       amplitude: float | dict[str, Sequence[float]] = 0.0, *,
+                       method: str = "exact", beam: BeamHub = TABLE2) -> SpeedCurves:
+    """Nonlinear frequency ratio versus ``Omega`` at a given amplitude per model.
+
+    ``amplitude`` is one number for all, or per model an array over ``speed_ratios``
+    (e.g. the tip amplitudes that spin-up simulations produced, as the paper does).
+    CM's curve ends at its critical speed (status ``statically_unstable`` beyond).
+    """
+    omega = np.asarray(speed_ratios, dtype=float)
+    results, amps = {}, {}
+    for name in models:
+        eq = hub_beam_model(name, mode, beam).constant_speed(0.0)
+        a = amplitude[name] if isinstance(amplitude, dict) else amplitude
+        a = np.broadcast_to(np.asarray(a, dtype=float), omega.shape)
+        k1 = 1.0 - eq.eps1 * omega**2
+        k3 = eq.eps4 - eq.eps2 * omega**2
+        if method == "exact":
+            results[name] = exact_frequency(k1, k3, eq.eps3, a)
+        elif method in APPROXIMATIONS:
+            results[name] = approximate_frequency(method, k1, k3, eq.eps3, a)
+        else:
+            raise InputError(f"method: must be exact or one of {', '.join(APPROXIMATIONS)}")
+        amps[variant(name).name] = np.array(a)
+    return SpeedCurves(mode, omega, amps, {variant(n).name: r for n, r in zip(models,
+                                                                             results.values())},
+                       method)
+
+
+def approximation_errors(models: Sequence[str] = ("PM", "KM", "KPM"),
+                         modes: Sequence[int] = (1, 2, 3), speed_ratio: float = 1.0,
+                         amplitudes: np.ndarray = np.linspace(0, 0.3, 61), *,
+                         methods: Sequence[str] = ("ttm1", "ttm2", "hb1"),
+                         beam: BeamHub = TABLE2) -> list[dict]:
+    """Max relative error of each approximation against the exact relation.
+
+    Only amplitudes where the exact orbit exists count; ``n_points`` says how many.
+    """
+    out = []
+    for name in models:
+        for mode in modes:
+            bb = backbone(name, mode, speed_ratio, amplitudes, methods=("exact", *methods),
+                          beam=beam)
+            exact = bb.results["exact"]
+            for m in methods:
+                r = bb.results[m]
+                both = exact.ok & r.ok
+                rel = np.abs(r.frequency_ratio[both] / exact.frequency_ratio[both] - 1.0)
+                out.append({"model": bb.model, "mode": mode, "method": m,
+                            "max_relative_error": float(rel.max()) if rel.size else None,
+                            "at_amplitude": float(amplitudes[both][rel.argmax()])
+                            if rel.size else None,
+                            "n_points": int(both.sum())})
+    return out
