@@ -18,7 +18,9 @@ Systems (``kind``)
 ``T(t) = T0 sin^2(pi t / tau)`` for ``0 <= t < tau`` and zero after;
 drive = ``(T0 [N m], tau [s])``.
 
-``PRESCRIBED``: state ``(q, q_dot)``, the q row of eq. (36) with the hub motion
+``PRESCRIBED``: the same state, ``theta`` and ``theta_dot`` following the given
+motion exactly (their derivatives are the prescribed ``theta_dot``,
+``theta_ddot``), ``q`` from the q row of eq. (36) with the hub motion
 given: ``theta_dot = W/T_s (t - T_s/(2 pi) sin(2 pi t/T_s))`` for ``t < T_s`` and
 ``W`` after (``T_s = 0``: constant speed ``W``); drive = ``(W [rad/s], T_s [s])``.
 """
@@ -28,14 +30,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dop
 
 COUPLED = 0
 PRESCRIBED = 1
 
 # status codes returned by the kernel
-OK, UNSTABLE, STEP_TOO_SMALL, TOO_MANY_STEPS, NOT_FINITE = 0, 1, 2, 3, 4
+OK, UNSTABLE, STEP_TOO_SMALL, TOO_MANY_STEPS, NOT_FINITE, SINGULAR = 0, 1, 2, 3, 4, 5
+MIN_DET_RATIO = 1e-3  # det M(q) / det M(0) below this: the model has broken down
 
 # --- the DOP853 tableau (SciPy's, so the steps are identical) ----------------------
 N_STAGES = _dop.N_STAGES  # 12
@@ -51,6 +54,7 @@ ERROR_EXPONENT = -1.0 / 8.0  # error estimator order 7
 # parameter vector layout (units m_b l^2 / 2; see HubBeamModel)
 P_B1, P_C2, P_C4, P_B3, P_B12, P_B4, P_B13, P_K1, P_K3, P_TS = range(10)
 N_PARAMS = 10
+NY = 4  # state (theta, q, theta_dot, q_dot) for both systems
 
 
 def model_parameters(model) -> np.ndarray:
@@ -66,7 +70,7 @@ def model_parameters(model) -> np.ndarray:
                      model.torque_scale()], dtype=np.float64)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _hub_motion(t, drive):
     """``(theta_dot, theta_ddot)`` of the prescribed hub motion at ``t``."""
     w = drive[0]
@@ -77,16 +81,14 @@ def _hub_motion(t, drive):
     return w, 0.0
 
 
-@njit(cache=True, inline="always")
-def _rhs(kind, t, y, p, drive, out):
-    if kind == COUPLED:
-        q = y[1]
-        th_d = y[2]
-        q_d = y[3]
-    else:
-        q = y[0]
-        q_d = y[1]
-        th_d = 0.0
+@njit(cache=True)
+def _rhs(kind, t, y1, y2, y3, p, drive):
+    """``dy/dt`` of the state ``(theta, q, theta_dot, q_dot)`` as a 4-tuple.
+
+    ``p`` and ``drive`` are tuples (passed by value: no reference counting).
+    """
+    q = y1
+    q_d = y3
     q2 = q * q
     da = 2.0 * p[P_C2] * q + 4.0 * p[P_C4] * q2 * q
     b = p[P_B3] + p[P_B12] * q2
@@ -94,6 +96,7 @@ def _rhs(kind, t, y, p, drive, out):
     dm = 2.0 * p[P_B13] * q
     dv = 2.0 * p[P_K1] * q + 4.0 * p[P_K3] * q2 * q
     if kind == COUPLED:
+        th_d = y2
         a = p[P_B1] + p[P_C2] * q2 + p[P_C4] * q2 * q2
         db = 2.0 * p[P_B12] * q
         torque = 0.0
@@ -103,32 +106,32 @@ def _rhs(kind, t, y, p, drive, out):
         r1 = p[P_TS] * torque - (2.0 * da * th_d * q_d + db * q_d * q_d)
         r2 = -(dm * q_d * q_d - da * th_d * th_d + dv)
         det = 4.0 * a * m - b * b
-        out[0] = th_d
-        out[1] = q_d
-        out[2] = (2.0 * m * r1 - b * r2) / det
-        out[3] = (2.0 * a * r2 - b * r1) / det
-    else:
-        th_d, th_dd = _hub_motion(t, drive)
-        out[0] = q_d
-        out[1] = -(b * th_dd + dm * q_d * q_d - da * th_d * th_d + dv) / (2.0 * m)
+        return th_d, q_d, (2.0 * m * r1 - b * r2) / det, (2.0 * a * r2 - b * r1) / det
+    # prescribed: theta and theta_dot follow the given motion exactly; the q row of eq. 36
+    th_d, th_dd = _hub_motion(t, drive)
+    return th_d, q_d, th_dd, -(b * th_dd + dm * q_d * q_d - da * th_d * th_d + dv) / (2.0 * m)
 
 
 @njit(cache=True, inline="always")
-def _invariants(kind, t, y, p, drive):
+def _rhs_into(kind, t, y, p, drive, K, row):
+    f0, f1, f2, f3 = _rhs(kind, t, y[1], y[2], y[3], p, drive)
+    K[row, 0] = f0
+    K[row, 1] = f1
+    K[row, 2] = f2
+    K[row, 3] = f3
+
+
+@njit(cache=True)
+def _invariants(kind, t, y1, y2, y3, p, drive):
     """``(energy, angular momentum)`` in units of ``m_b l^2 / 2`` (see models.py).
 
     COUPLED: the Jacobi integral ``a th'^2 + b th' q' + m q'^2 + V`` and
     ``p_theta = 2 a th' + b q'``. PRESCRIBED: the Jacobi integral of the q equation
     at constant hub speed, ``m q'^2 + V - a th'^2``; no angular momentum (0).
     """
-    if kind == COUPLED:
-        q = y[1]
-        th_d = y[2]
-        q_d = y[3]
-    else:
-        q = y[0]
-        q_d = y[1]
-        th_d = _hub_motion(t, drive)[0]
+    q = y1
+    th_d = y2 if kind == COUPLED else _hub_motion(t, drive)[0]
+    q_d = y3
     q2 = q * q
     a = p[P_B1] + p[P_C2] * q2 + p[P_C4] * q2 * q2
     b = p[P_B3] + p[P_B12] * q2
@@ -139,7 +142,17 @@ def _invariants(kind, t, y, p, drive):
     return m * q_d * q_d + v - a * th_d * th_d, 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
+def _det_ratio(q, p):
+    """``det M(q) / det M(0)`` of the 2x2 mass matrix of eq. (36), ``4 a m - b^2``."""
+    q2 = q * q
+    a = p[P_B1] + p[P_C2] * q2 + p[P_C4] * q2 * q2
+    b = p[P_B3] + p[P_B12] * q2
+    m = p[P_B4] + p[P_B13] * q2
+    return (4.0 * a * m - b * b) / (4.0 * p[P_B1] * p[P_B4] - p[P_B3] * p[P_B3])
+
+
+@njit(cache=True)
 def _rms(x, scale):
     s = 0.0
     for i in range(x.size):
@@ -151,15 +164,13 @@ def _rms(x, scale):
 @njit(cache=True)
 def _initial_step(kind, t0, y0, f0, t_bound, max_step, rtol, atol, p, drive):
     """SciPy's ``select_initial_step`` (Hairer's algorithm), order 7 estimator."""
-    n = y0.size
     scale = atol + np.abs(y0) * rtol
     d0 = _rms(y0, scale)
     d1 = _rms(f0, scale)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_bound - t0)
     y1 = y0 + h0 * f0
-    f1 = np.empty(n)
-    _rhs(kind, t0 + h0, y1, p, drive, f1)
+    f1 = np.array(_rhs(kind, t0 + h0, y1[1], y1[2], y1[3], p, drive))
     d2 = _rms(f1 - f0, scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
@@ -168,8 +179,8 @@ def _initial_step(kind, t0, y0, f0, t_bound, max_step, rtol, atol, p, drive):
     return min(100.0 * h0, h1, t_bound - t0, max_step)
 
 
-@njit(cache=True)
-def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_dt,
+@njit(cache=True, nogil=True)
+def integrate(kind, y0, t_end, t_break, p_arr, drive_arr, rtol, atol, max_step, sample_dt,
               n_samples, q_limit, max_steps, samples):
     """Integrate from ``t = 0`` to ``t_end``; fill ``samples[k] = y(k sample_dt)``.
 
@@ -181,10 +192,15 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
     -------
     stats : float64[10]
         ``status, t_reached, nfev, steps, rejected, n_filled, energy_drift,
-        momentum_drift, theta_at_break, theta_end``.
+        momentum_drift, theta_at_break, theta_end``. Status: OK; UNSTABLE (``|q| >
+        q_limit``); STEP_TOO_SMALL; TOO_MANY_STEPS; SINGULAR (the mass matrix of
+        eq. 36 is close to singular, ``det M(q) < MIN_DET_RATIO det M(0)``: the
+        truncated model has left its range of validity).
     """
-    n = y0.size
-    qi = 1 if kind == COUPLED else 0
+    n = NY
+    p = (p_arr[0], p_arr[1], p_arr[2], p_arr[3], p_arr[4], p_arr[5], p_arr[6], p_arr[7],
+         p_arr[8], p_arr[9])
+    drive = (drive_arr[0], drive_arr[1])
     K = np.empty((16, n))
     y = y0.copy()
     y_new = np.empty(n)
@@ -195,7 +211,8 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
     scale = np.empty(n)
     F = np.empty((7, n))
     t = 0.0
-    _rhs(kind, t, y, p, drive, f)
+    _rhs_into(kind, t, y, p, drive, K, 0)
+    f[:] = K[0]
     nfev = 1
     h_abs = _initial_step(kind, t, y, f, t_end, max_step, rtol, atol, p, drive)
     nfev += 1
@@ -207,10 +224,10 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
     p0 = 0.0
     have_ref = t_break <= 0.0
     if have_ref:
-        e0, p0 = _invariants(kind, t, y, p, drive)
+        e0, p0 = _invariants(kind, t, y[1], y[2], y[3], p, drive)
     e_drift = 0.0
     p_drift = 0.0
-    theta_break = y[0] if kind == COUPLED else 0.0
+    theta_break = y[0]
     if n_samples > 0:
         samples[0, :] = y
         k_sample = 1
@@ -231,8 +248,7 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
                 status = STEP_TOO_SMALL
                 break
             t_new = t + h_abs
-            if t_new > stop:
-                t_new = stop
+            t_new = min(t_new, stop)
             h = t_new - t
             h_abs = abs(h)
             # the 12 stages of the 8(5,3) pair
@@ -243,13 +259,13 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
                     for j in range(s):
                         acc += A[s, j] * K[j, i]
                     ytmp[i] = y[i] + h * acc
-                _rhs(kind, t + C[s] * h, ytmp, p, drive, K[s])
+                _rhs_into(kind, t + C[s] * h, ytmp, p, drive, K, s)
             for i in range(n):
                 acc = 0.0
                 for j in range(N_STAGES):
                     acc += B[j] * K[j, i]
                 y_new[i] = y[i] + h * acc
-            _rhs(kind, t_new, y_new, p, drive, K[N_STAGES])
+            _rhs_into(kind, t_new, y_new, p, drive, K, N_STAGES)
             nfev += N_STAGES
             finite = True
             for i in range(n):
@@ -289,6 +305,8 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
                 was_rejected = True
                 rejected += 1
         if not accepted:
+            if kind == COUPLED and _det_ratio(y[1], p) < 10.0 * MIN_DET_RATIO:
+                status = SINGULAR
             break
         steps += 1
         # dense output for the samples inside (t, t_new]
@@ -299,7 +317,7 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
                     for j in range(s):
                         acc += A[s, j] * K[j, i]
                     ytmp[i] = y[i] + h * acc
-                _rhs(kind, t + C[s] * h, ytmp, p, drive, K[s])
+                _rhs_into(kind, t + C[s] * h, ytmp, p, drive, K, s)
             nfev += 3
             for i in range(n):
                 dy = y_new[i] - y[i]
@@ -327,15 +345,18 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
         for i in range(n):
             y[i] = y_new[i]
             f[i] = K[N_STAGES, i]
-        if abs(y[qi]) > q_limit:
+        if abs(y[1]) > q_limit:
             status = UNSTABLE
             break
+        if kind == COUPLED and _det_ratio(y[1], p) < MIN_DET_RATIO:
+            status = SINGULAR
+            break
         if t >= t_break:
-            e, pt = _invariants(kind, t, y, p, drive)
+            e, pt = _invariants(kind, t, y[1], y[2], y[3], p, drive)
             if not have_ref:
                 e0, p0 = e, pt
                 have_ref = True
-                theta_break = y[0] if kind == COUPLED else 0.0
+                theta_break = y[0]
             else:
                 de = abs(e - e0) / max(abs(e0), 1e-300)
                 dp = abs(pt - p0) / max(abs(p0), 1e-300)
@@ -351,7 +372,7 @@ def integrate(kind, y0, t_end, t_break, p, drive, rtol, atol, max_step, sample_d
     stats[6] = e_drift
     stats[7] = p_drift
     stats[8] = theta_break
-    stats[9] = y[0] if kind == COUPLED else 0.0
+    stats[9] = y[0]
     return stats
 
 
@@ -361,41 +382,44 @@ def mean_speed(stats, t_end, t_break):
     return (stats[9] - stats[8]) / (t_end - t_break)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def spin_up(p, tau, target_speed, t_end, rtol, atol, max_step, sample_dt, n_samples,
             q_limit, max_steps, speed_rtol, max_iterations, samples):
     """Spin-up with the sin^2 torque amplitude solved for the target mean speed.
 
     The first amplitude comes from the angular impulse: ``p_theta = T0 tau / 2``
     must equal ``m_b l^2 beta_1 W`` (rigid inertia), i.e.
-    ``T0 = 4 beta_1 W / (p9 tau)``; then the ratio update ``T0 W / W_achieved`` and
-    secant steps on ``W_achieved(T0) - W`` until the relative error is below
-    ``speed_rtol`` or ``max_iterations`` runs were made.
+    ``T0 = 4 beta_1 W / (p9 tau)``. The vibration shifts the mean speed only at
+    second order in its amplitude, so this first run usually meets ``speed_rtol``;
+    otherwise the ratio update ``T0 W / W_achieved`` and then secant steps on
+    ``W_achieved(T0) - W`` follow, at most ``max_iterations`` runs in all.
 
     Returns
     -------
     stats : float64[10]
         As :func:`integrate`, for the last run.
-    info : float64[4]
-        ``amplitude T0 (N m), achieved mean speed (rad/s), runs, converged (0/1)``.
+    info : float64[5]
+        ``amplitude T0 (N m), achieved mean speed (rad/s), runs, converged (0/1),
+        total nfev``.
     """
-    y0 = np.zeros(4)
+    # a plain int64 variable (not a literal), so integrate() is compiled only once
+    coupled = np.int64(COUPLED)
+    y0 = np.zeros(NY)
     drive = np.empty(2)
     drive[1] = tau
-    x0 = 4.0 * p[P_B1] * target_speed / (p[P_TS] * tau)
-    x_prev = 0.0
-    f_prev = 0.0
-    x = x0
-    info = np.zeros(4)
+    x = 4.0 * p[P_B1] * target_speed / (p[P_TS] * tau)
+    info = np.zeros(5)
     stats = np.zeros(10)
+    x_prev = x
+    f_prev = 0.0
     for it in range(max_iterations):
         drive[0] = x
-        stats = integrate(COUPLED, y0, t_end, tau, p, drive, rtol, atol, max_step,
+        stats = integrate(coupled, y0, t_end, tau, p, drive, rtol, atol, max_step,
                           sample_dt, n_samples, q_limit, max_steps, samples)
         info[0] = x
         info[2] = it + 1
+        info[4] += stats[2]
         if stats[0] != OK:
-            info[1] = 0.0
             return stats, info
         w = mean_speed(stats, t_end, tau)
         info[1] = w
@@ -403,30 +427,13 @@ def spin_up(p, tau, target_speed, t_end, rtol, atol, max_step, sample_dt, n_samp
         if abs(fx) <= speed_rtol * abs(target_speed):
             info[3] = 1.0
             return stats, info
-        if it == 0 or fx == f_prev:
-            x_next = x * target_speed / w if w != 0.0 else 2.0 * x
+        if it == 0:
+            x_next = x * target_speed / w if w > 0.0 else 2.0 * x
+        elif fx == f_prev:
+            break
         else:
             x_next = x - fx * (x - x_prev) / (fx - f_prev)
         x_prev = x
         f_prev = fx
         x = x_next
-    return stats, info
-
-
-@njit(cache=True, parallel=True)
-def spin_up_batch(params, taus, targets, t_end, rtol, atol, max_step, sample_dt, n_samples,
-                  q_limit, max_steps, speed_rtol, max_iterations, samples):
-    """:func:`spin_up` for many runs in parallel (``params[r]``, ``targets[r]``, ...).
-
-    ``samples`` has shape ``(runs, n_samples, 4)``; returns ``(stats, info)`` stacked.
-    """
-    runs = targets.size
-    stats = np.zeros((runs, 10))
-    info = np.zeros((runs, 4))
-    for r in prange(runs):
-        s, i = spin_up(params[r], taus[r], targets[r], t_end, rtol, atol, max_step,
-                       sample_dt, n_samples, q_limit, max_steps, speed_rtol,
-                       max_iterations, samples[r])
-        stats[r, :] = s
-        info[r, :] = i
     return stats, info

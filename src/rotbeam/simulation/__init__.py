@@ -1,0 +1,27 @@
+"""Time simulation of the hub-beam system (issue 3): spin-up, prescribed motion.
+
+The integration is a Numba-compiled adaptive DOP853 loop (:mod:`._kernel`);
+``import rotbeam.simulation`` compiles nothing until a run (the cache makes later
+sessions start fast).
+"""
+
+from __future__ import annotations
+
+from .options import DEFAULT_PULSE_PERIODS, SimulationOptions
+from .prescribed import prescribed_motion
+from .results import SimulationResult
+from .spinup import expected_frequency, simulate, spin_up, spin_up_many
+from .torque import SineSquaredPulse, default_pulse_duration
+
+__all__ = [
+    "DEFAULT_PULSE_PERIODS",
+    "SimulationOptions",
+    "SimulationResult",
+    "SineSquaredPulse",
+    "default_pulse_duration",
+    "expected_frequency",
+    "prescribed_motion",
+    "simulate",
+    "spin_up",
+    "spin_up_many",
+]

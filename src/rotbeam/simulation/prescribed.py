@@ -1,0 +1,90 @@
+r"""Prescribed hub motion: the beam equation alone (the q row of eq. 36).
+
+With :math:`\dot\theta(t)`, :math:`\ddot\theta(t)` given,
+
+.. math:: 2 m(q) \ddot q + m'(q)\dot q^2 - a'(q)\dot\theta^2 + V'(q) = -b(q)\ddot\theta .
+
+Two motions: constant speed :math:`\dot\theta = \Omega_s`, or the classic smooth
+spin-up
+
+.. math:: \theta = \frac{\Omega_s}{T_s}\Big[\frac{t^2}{2} + \Big(\frac{T_s}{2\pi}\Big)^2
+          \Big(\cos\frac{2\pi t}{T_s} - 1\Big)\Big] \quad (t < T_s),
+
+then constant speed :math:`\Omega_s`. After :math:`T_s` the hub speed is held, the
+Jacobi integral :math:`m\dot q^2 + V - a\dot\theta^2` is invariant, and small
+vibrations have the constant-speed frequency of eq. (37)
+(:func:`rotbeam.linear_frequencies` with ``hub="held"``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import _validate as v
+from ..errors import InputError
+from ..linear import linear_frequencies
+from ..models import HubBeamModel
+from . import _kernel as k
+from .options import SimulationOptions
+from .results import SimulationResult
+from .spinup import _check_model, _n_samples, _result
+
+__all__ = ["prescribed_motion"]
+
+
+def prescribed_motion(model: HubBeamModel, speed_ratio: float, *, duration: float = 10.0,
+                      ramp_time: float = 0.0, initial_deflection: float = 0.0,
+                      initial_velocity: float = 0.0,
+                      options: SimulationOptions = SimulationOptions()) -> SimulationResult:
+    """Beam response to a prescribed hub motion (held speed after ``ramp_time``).
+
+    Parameters
+    ----------
+    model : HubBeamModel
+        From :func:`rotbeam.hub_beam_model`.
+    speed_ratio : float
+        Final hub speed ``Omega_s / omega_n`` (-), in [0, 20].
+    duration : float
+        Simulated time (s).
+    ramp_time : float
+        ``T_s`` of the smooth spin-up (s); 0 for constant speed from ``t = 0``.
+    initial_deflection, initial_velocity : float
+        ``q(0)`` (tip / l) and ``q_dot(0)`` (1/s). With ``ramp_time = 0`` one of them
+        must be nonzero (the straight beam at constant speed does not move).
+    options : SimulationOptions
+        Tolerances and sampling (``speed_rtol`` is unused).
+
+    Returns
+    -------
+    SimulationResult
+        ``hub = "prescribed"``, ``pulse_end = ramp_time``; ``energy_drift`` is that of
+        the Jacobi integral after the ramp; ``angular_momentum_drift`` is None (the
+        hub is driven).
+    """
+    _check_model(model)
+    omega = v.real("speed_ratio", speed_ratio, minimum=0.0, strict=False, maximum=20.0)
+    ramp = v.real("ramp_time", ramp_time, minimum=0.0, strict=False)
+    duration = v.real("duration", duration, minimum=0.0)
+    q0 = v.real("initial_deflection", initial_deflection, minimum=-0.5, strict=False,
+                maximum=0.5)
+    qd0 = v.real("initial_velocity", initial_velocity)
+    if duration <= ramp:
+        raise InputError(f"duration: must exceed ramp_time {ramp:g} s, got {duration:g} s")
+    if ramp == 0.0 and q0 == 0.0 and qd0 == 0.0:
+        raise InputError("initial_deflection: must be nonzero (or initial_velocity) when "
+                         "ramp_time = 0; the straight beam at constant speed does not move")
+    if ramp > 0.0 and omega == 0.0:
+        raise InputError("speed_ratio: must be > 0 with a ramp")
+    wn = model.coefficients.omega_n
+    w = omega * wn
+    r2 = float(linear_frequencies(model, [omega], hub="held").frequency_squared_ratio[0])
+    dt = options.sample_interval(wn * max(abs(r2), 1.0) ** 0.5)
+    ns = _n_samples(duration, dt)
+    y0 = np.array([0.0, q0, w if ramp == 0.0 else 0.0, qd0])
+    samples = np.empty((ns, k.NY))
+    stats = k.integrate(k.PRESCRIBED, y0, duration, ramp, k.model_parameters(model),
+                        np.array([w, ramp]), options.rtol, options.atol, options.max_step,
+                        dt, ns, options.deflection_limit, options.max_steps, samples)
+    return _result(model, stats, samples, dt, duration=duration, pulse_end=ramp,
+                   target=omega, options=options, amplitude=None, runs=1,
+                   nfev=int(stats[2]), hub="prescribed")

@@ -1,0 +1,165 @@
+"""The result of one time simulation: data, status and invariants, never NaN."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from ..spectra import Spectrum, spectrum
+
+__all__ = ["Hub", "SimulationResult", "Status"]
+
+Status = Literal["ok", "statically_unstable", "failed"]
+Hub = Literal["free", "prescribed"]
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """One run of eq. (36) (free hub) or of its q row (prescribed hub motion).
+
+    Attributes
+    ----------
+    model, mode : str, int
+        Variant and mode.
+    hub : {"free", "prescribed"}
+        Hub free after the torque pulse, or hub motion prescribed.
+    status : {"ok", "statically_unstable", "failed"}
+        ``statically_unstable``: ``|q|`` exceeded the deflection limit at
+        :attr:`time_reached`; ``failed``: the integrator stopped (message says why).
+    message : str
+        Human-readable account of how the run ended.
+    time_reached : float
+        Last time integrated (s).
+    nfev, steps, rejected : int
+        Right-hand-side evaluations, accepted and rejected steps (all runs of a
+        spin-up's amplitude search included in ``nfev``; steps of the last run).
+    time : ndarray
+        Sample times (s), uniform from 0, up to :attr:`time_reached`.
+    theta, q, theta_dot, q_dot : ndarray
+        Hub angle (rad), tip deflection / l (-), hub speed (rad/s), dq/dt (1/s).
+    pulse_end : float
+        End of the torque pulse (free hub) or of the prescribed ramp (s); the
+        invariants are referred to this instant and the spectrum uses later samples.
+    omega_n : float
+        The mode's nonrotating natural frequency (rad/s).
+    target_speed_ratio : float
+        Requested ``Omega = theta_dot / omega_n``.
+    final_speed_ratio : float
+        Mean hub speed after the pulse over ``omega_n``: ``(theta(t_end) -
+        theta(tau)) / ((t_end - tau) omega_n)``. 0 if the run did not finish.
+    energy_drift : float
+        Largest ``|E - E(tau)| / |E(tau)|`` over accepted steps after the pulse
+        (free hub: the Jacobi integral of eq. 36; prescribed constant speed: that of
+        the q equation).
+    angular_momentum_drift : float or None
+        Same for ``p_theta`` (free hub only).
+    torque_amplitude : float or None
+        Peak torque of the sin^2 pulse (N m), if one was used.
+    speed_iterations : int
+        Runs made by the amplitude search (1 if none).
+    """
+
+    model: str
+    mode: int
+    hub: Hub
+    status: Status
+    message: str
+    time_reached: float
+    nfev: int
+    steps: int
+    rejected: int
+    time: np.ndarray = field(repr=False)
+    theta: np.ndarray = field(repr=False)
+    q: np.ndarray = field(repr=False)
+    theta_dot: np.ndarray = field(repr=False)
+    q_dot: np.ndarray = field(repr=False)
+    pulse_end: float
+    omega_n: float
+    target_speed_ratio: float
+    final_speed_ratio: float
+    energy_drift: float
+    angular_momentum_drift: float | None
+    torque_amplitude: float | None = None
+    speed_iterations: int = 1
+
+    @property
+    def success(self) -> bool:
+        """True when ``status == "ok"``."""
+        return self.status == "ok"
+
+    @property
+    def sample_interval(self) -> float:
+        """Output sample interval (s)."""
+        return float(self.time[1] - self.time[0]) if self.time.size > 1 else 0.0
+
+    @property
+    def after_pulse(self) -> np.ndarray:
+        """Boolean mask of the samples at or after :attr:`pulse_end`."""
+        return self.time >= self.pulse_end
+
+    @property
+    def speed_error(self) -> float:
+        """``final_speed_ratio / target_speed_ratio - 1`` (0 target: the difference)."""
+        if self.target_speed_ratio == 0.0:
+            return self.final_speed_ratio
+        return self.final_speed_ratio / self.target_speed_ratio - 1.0
+
+    @property
+    def peak_deflection(self) -> float:
+        """``max |q|`` after the pulse (-)."""
+        q = self.q[self.after_pulse]
+        return float(np.max(np.abs(q))) if q.size else 0.0
+
+    def spectrum(self, *, window: str = "hann", zero_padding: int = 4) -> Spectrum | None:
+        """Amplitude spectrum of ``q(t)`` after the pulse; None unless status is ok."""
+        if self.status != "ok":
+            return None
+        return spectrum(self.q[self.after_pulse], self.sample_interval, window=window,
+                        zero_padding=zero_padding, omega_n=self.omega_n)
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready summary (the ``rotbeam simulate --json`` payload)."""
+        spec = self.spectrum()
+        return {
+            "model": self.model,
+            "mode": self.mode,
+            "hub": self.hub,
+            "status": self.status,
+            "message": self.message,
+            "target_speed_ratio": self.target_speed_ratio,
+            "final_speed_ratio": self.final_speed_ratio,
+            "vibration_frequency_ratio": None if spec is None else spec.peak_frequency_ratio,
+            "tip_amplitude": None if spec is None else spec.peak_amplitude,
+            "peak_deflection": self.peak_deflection,
+            "energy_drift": self.energy_drift,
+            "angular_momentum_drift": self.angular_momentum_drift,
+            "time_reached": self.time_reached,
+            "pulse_end": self.pulse_end,
+            "torque_amplitude": self.torque_amplitude,
+            "omega_n": self.omega_n,
+            "nfev": self.nfev,
+            "steps": self.steps,
+            "rejected": self.rejected,
+            "speed_iterations": self.speed_iterations,
+        }
+
+    def to_dataset(self):
+        """The time series as an ``xarray.Dataset`` (units in attrs)."""
+        import xarray as xr
+
+        attrs = {k: ("" if val is None else val) for k, val in self.summary().items()
+                 if not (isinstance(val, float) and not math.isfinite(val))}
+        return xr.Dataset(
+            {
+                "theta": ("time", self.theta, {"units": "rad", "long_name": "hub angle"}),
+                "q": ("time", self.q, {"units": "1", "long_name": "tip deflection / l"}),
+                "theta_dot": ("time", self.theta_dot, {"units": "rad/s",
+                                                       "long_name": "hub speed"}),
+                "q_dot": ("time", self.q_dot, {"units": "1/s"}),
+            },
+            coords={"time": ("time", self.time, {"units": "s"})},
+            attrs=attrs,
+        )

@@ -1,0 +1,332 @@
+r"""Torque-driven spin-up of the coupled (theta, q) system, eq. (36).
+
+The system starts at rest (``q = q_dot = theta_dot = 0``). A torque pulse
+(:mod:`~rotbeam.simulation.torque`) spins the hub up and vanishes at ``tau``; the
+hub is then free, energy (Jacobi integral) and angular momentum are invariants,
+and the beam keeps vibrating at the coupled free-hub frequency (PAPER-NOTES,
+"free hub"; :func:`rotbeam.linear_frequencies` with ``hub="free"``).
+
+:func:`spin_up` finds the pulse amplitude so that the mean hub speed after the
+pulse is ``Omega omega_n``: first from the angular impulse
+(``T_0 tau / 2 = m_b l^2 beta_1 Omega omega_n``), then by a ratio update and secant
+steps on the achieved mean speed (``SimulationOptions.speed_rtol``).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+from scipy.integrate import quad
+
+from .. import _validate as v
+from ..errors import InputError
+from ..linear import linear_frequencies
+from ..models import HubBeamModel
+from . import _kernel as k
+from ._python import integrate_python
+from .options import SimulationOptions
+from .results import SimulationResult
+from .torque import SineSquaredPulse, TorqueFunction, default_pulse_duration
+
+__all__ = ["MAX_SAMPLES", "expected_frequency", "simulate", "spin_up", "spin_up_many"]
+
+log = logging.getLogger(__name__)
+
+MAX_SAMPLES = 20_000_000
+"""Cap on output samples per run (memory: 4 doubles each)."""
+
+Progress = Callable[[int, int], None]
+
+
+def expected_frequency(model: HubBeamModel, speed_ratio: float) -> float:
+    """Highest linear frequency (rad/s) expected at ``speed_ratio``: free hub, >= omega_n."""
+    r2 = float(linear_frequencies(model, [speed_ratio], hub="free").frequency_squared_ratio[0])
+    return model.coefficients.omega_n * math.sqrt(max(abs(r2), 1.0))
+
+
+def _n_samples(duration: float, dt: float) -> int:
+    n = int(math.floor(duration / dt + 1e-9)) + 1
+    if n > MAX_SAMPLES:
+        raise InputError(f"duration: {duration:g} s at a sample interval of {dt:.3g} s gives "
+                         f"{n} samples, more than {MAX_SAMPLES}; shorten it or lower "
+                         f"sample_rate")
+    return n
+
+
+def _check_model(model: HubBeamModel) -> None:
+    if not isinstance(model, HubBeamModel):
+        raise InputError(f"model: expected a HubBeamModel (rotbeam.hub_beam_model), "
+                         f"got {type(model).__name__}")
+
+
+def _message(code: int, t: float, options: SimulationOptions) -> tuple[str, str]:
+    if code == k.OK:
+        return "ok", f"integrated to t = {t:.6g} s"
+    if code == k.UNSTABLE:
+        return ("statically_unstable",
+                f"|q| exceeded the deflection limit {options.deflection_limit:g} at t = "
+                f"{t:.6g} s: the straight beam diverges (static instability)")
+    if code == k.STEP_TOO_SMALL:
+        return "failed", f"step size collapsed at t = {t:.6g} s"
+    if code == k.TOO_MANY_STEPS:
+        return "failed", f"max_steps ({options.max_steps}) reached at t = {t:.6g} s"
+    if code == k.SINGULAR:
+        return "failed", (f"the mass matrix of eq. (36) became singular at t = {t:.6g} s "
+                          f"(the deflection is far outside the model's validity)")
+    return "failed", f"non-finite state at t = {t:.6g} s"
+
+
+def _result(model: HubBeamModel, stats: np.ndarray, samples: np.ndarray, dt: float, *,
+            duration: float, pulse_end: float, target: float, options: SimulationOptions,
+            amplitude: float | None, runs: int, nfev: int, converged: bool = True,
+            hub: str = "free") -> SimulationResult:
+    code = int(stats[0])
+    t_reached = float(stats[1])
+    status, message = _message(code, t_reached, options)
+    n = int(stats[5])
+    data = samples[:n]
+    wn = model.coefficients.omega_n
+    final = 0.0
+    if code == k.OK:
+        if hub == "free":
+            final = k.mean_speed(stats, duration, pulse_end) / wn
+        else:
+            final = target
+    if code == k.OK and not converged:
+        status = "failed"
+        message = (f"target speed ratio {target:g} not reached to {options.speed_rtol:g} "
+                   f"after {runs} runs (mean speed ratio {final:.8g})")
+    return SimulationResult(
+        model=model.variant.name, mode=model.coefficients.mode, hub=hub, status=status,
+        message=message, time_reached=t_reached, nfev=nfev, steps=int(stats[3]),
+        rejected=int(stats[4]), time=np.arange(n) * dt, theta=data[:, 0].copy(),
+        q=data[:, 1].copy(), theta_dot=data[:, 2].copy(), q_dot=data[:, 3].copy(),
+        pulse_end=pulse_end, omega_n=wn, target_speed_ratio=target, final_speed_ratio=final,
+        energy_drift=float(stats[6]),
+        angular_momentum_drift=float(stats[7]) if hub == "free" else None,
+        torque_amplitude=amplitude, speed_iterations=runs)
+
+
+def _validate_run(duration: float, pulse_duration: float) -> tuple[float, float]:
+    pulse_duration = v.real("pulse_duration", pulse_duration, minimum=0.0)
+    duration = v.real("duration", duration, minimum=0.0)
+    if duration <= pulse_duration:
+        raise InputError(f"duration: must exceed the pulse duration {pulse_duration:.6g} s, "
+                         f"got {duration:g} s")
+    return duration, pulse_duration
+
+
+def spin_up(model: HubBeamModel, target_speed_ratio: float, *, duration: float = 10.0,
+            pulse_duration: float | None = None, torque_shape: TorqueFunction | None = None,
+            options: SimulationOptions = SimulationOptions()) -> SimulationResult:
+    """Spin the hub up to ``target_speed_ratio`` with a torque pulse, then let it run free.
+
+    Parameters
+    ----------
+    model : HubBeamModel
+        From :func:`rotbeam.hub_beam_model` (any variant, any mode).
+    target_speed_ratio : float
+        ``Omega = theta_dot / omega_n`` to reach as the mean hub speed after the pulse
+        (-), in (0, 20].
+    duration : float
+        Simulated time (s), pulse included.
+    pulse_duration : float, optional
+        ``tau`` (s); default :data:`~rotbeam.simulation.DEFAULT_PULSE_PERIODS`
+        nonrotating periods ``2 pi / omega_n`` of the mode.
+    torque_shape : callable, optional
+        ``f(t)`` (dimensionless shape, zero from ``pulse_duration`` on); the torque is
+        ``A f(t)`` with ``A`` (N m) found as for the default sin^2 pulse. Runs on the
+        slower SciPy path. Default: ``sin^2(pi t / tau)`` in the compiled kernel.
+    options : SimulationOptions
+        Tolerances, sampling, limits.
+
+    Returns
+    -------
+    SimulationResult
+        ``status`` ``"ok"``, ``"statically_unstable"`` (e.g. CM above its critical
+        speed) or ``"failed"``; never raises for a numerical failure.
+
+    Examples
+    --------
+    >>> import rotbeam
+    >>> r = spin_up(rotbeam.hub_beam_model("PM", 1), 0.5, duration=2.0)
+    >>> r.status, abs(r.speed_error) < 1e-4, r.energy_drift < 1e-8
+    ('ok', True, True)
+    """
+    _check_model(model)
+    target = v.real("target_speed_ratio", target_speed_ratio, minimum=0.0, maximum=20.0)
+    wn = model.coefficients.omega_n
+    tau = default_pulse_duration(wn) if pulse_duration is None else pulse_duration
+    duration, tau = _validate_run(duration, tau)
+    dt = options.sample_interval(expected_frequency(model, target))
+    ns = _n_samples(duration, dt)
+    if torque_shape is not None:
+        return _spin_up_python(model, target, torque_shape, duration=duration, tau=tau,
+                               dt=dt, options=options)
+    p = k.model_parameters(model)
+    samples = np.empty((ns, k.NY))
+    stats, info = k.spin_up(p, tau, target * wn, duration, options.rtol, options.atol,
+                            options.max_step, dt, ns, options.deflection_limit,
+                            options.max_steps, options.speed_rtol,
+                            options.max_speed_iterations, samples)
+    runs = int(info[2])
+    log.debug("spin-up %s mode %d Omega=%g: %d runs, T0=%g N m", model.variant.name,
+              model.coefficients.mode, target, runs, info[0])
+    return _result(model, stats, samples, dt, duration=duration, pulse_end=tau,
+                   target=target, options=options, amplitude=float(info[0]), runs=runs,
+                   nfev=int(info[4]), converged=bool(info[3]) or stats[0] != k.OK)
+
+
+def spin_up_many(models: Sequence[HubBeamModel], target_speed_ratios: Sequence[float], *,
+                 duration: float = 10.0, pulse_duration: float | None = None,
+                 sample_interval: float | None = None,
+                 options: SimulationOptions = SimulationOptions(),
+                 progress: Progress | None = None, workers: int | None = None
+                 ) -> list[SimulationResult]:
+    """Many spin-ups at once: the batch path (compiled runs on ``workers`` threads).
+
+    ``models[i]`` is spun up to ``target_speed_ratios[i]``. All runs share one sample
+    interval (default: the finest any run needs), so equal modes give equal
+    spectral grids. ``progress(done, total)`` is called after each run, in order.
+    ``workers`` defaults to the number of CPUs.
+    """
+    if len(models) != len(target_speed_ratios):
+        raise InputError(f"target_speed_ratios: expected {len(models)} values (one per "
+                         f"model), got {len(target_speed_ratios)}")
+    for m in models:
+        _check_model(m)
+    targets = np.array([v.real("target_speed_ratio", s, minimum=0.0, maximum=20.0)
+                        for s in target_speed_ratios], dtype=float)
+    if targets.size == 0:
+        return []
+    taus = np.array([default_pulse_duration(m.coefficients.omega_n) if pulse_duration is None
+                     else pulse_duration for m in models])
+    for tau in taus:
+        duration, _ = _validate_run(duration, tau)
+    if sample_interval is None:
+        fmax = max(expected_frequency(m, s) for m, s in zip(models, targets))
+        sample_interval = options.sample_interval(fmax)
+    dt = v.real("sample_interval", sample_interval, minimum=0.0)
+    ns = _n_samples(duration, dt)
+    params = [k.model_parameters(m) for m in models]
+    total = targets.size
+
+    def run(r: int) -> SimulationResult:
+        m = models[r]
+        samples = np.empty((ns, k.NY))
+        stats, info = k.spin_up(params[r], float(taus[r]), targets[r] * m.coefficients.omega_n,
+                                duration, options.rtol, options.atol, options.max_step, dt,
+                                ns, options.deflection_limit, options.max_steps,
+                                options.speed_rtol, options.max_speed_iterations, samples)
+        return _result(m, stats, samples, dt, duration=duration, pulse_end=float(taus[r]),
+                       target=float(targets[r]), options=options, amplitude=float(info[0]),
+                       runs=int(info[2]), nfev=int(info[4]),
+                       converged=bool(info[3]) or stats[0] != k.OK)
+
+    workers = max(1, min(workers or os.cpu_count() or 1, total))
+    results: list[SimulationResult] = []
+    with ThreadPoolExecutor(max_workers=workers) as pool:  # the kernel releases the GIL
+        for i, res in enumerate(pool.map(run, range(total)), start=1):
+            results.append(res)
+            if progress is not None:
+                progress(i, total)
+    return results
+
+
+def simulate(model: HubBeamModel, torque: SineSquaredPulse | TorqueFunction, *,
+             duration: float = 10.0, torque_end: float | None = None,
+             options: SimulationOptions = SimulationOptions()) -> SimulationResult:
+    """Run eq. (36) from rest under a given torque (no amplitude search).
+
+    Parameters
+    ----------
+    torque : SineSquaredPulse or callable
+        A :class:`SineSquaredPulse` (compiled kernel) or ``torque(t) -> N m``, zero
+        from ``torque_end`` on (SciPy path).
+    torque_end : float
+        End of the torque (s); required for a callable, the pulse duration otherwise.
+    """
+    _check_model(model)
+    if isinstance(torque, SineSquaredPulse):
+        tau = torque.duration
+    elif callable(torque):
+        if torque_end is None:
+            raise InputError("torque_end: required with a torque callable (the time after "
+                             "which the torque is zero, s)")
+        tau = torque_end
+    else:
+        raise InputError(f"torque: expected a SineSquaredPulse or a callable, got "
+                         f"{type(torque).__name__}")
+    duration, tau = _validate_run(duration, tau)
+    wn = model.coefficients.omega_n
+    # the speed the pulse gives a rigid system: sets the sampling
+    impulse = torque.impulse if isinstance(torque, SineSquaredPulse) else quad(
+        lambda t: float(torque(t)), 0.0, tau, limit=200)[0]
+    rigid = abs(impulse) / (model.beam.inertia_scale * model.coefficients.beta1 * wn)
+    dt = options.sample_interval(expected_frequency(model, rigid))
+    ns = _n_samples(duration, dt)
+    if isinstance(torque, SineSquaredPulse):
+        samples = np.empty((ns, k.NY))
+        stats = k.integrate(k.COUPLED, np.zeros(k.NY), duration, tau, k.model_parameters(model),
+                            np.array([torque.amplitude, tau]), options.rtol, options.atol,
+                            options.max_step, dt, ns, options.deflection_limit,
+                            options.max_steps, samples)
+        return _result(model, stats, samples, dt, duration=duration, pulse_end=tau,
+                       target=rigid, options=options, amplitude=torque.amplitude, runs=1,
+                       nfev=int(stats[2]))
+    out = integrate_python(model, torque, duration=duration, torque_end=tau,
+                           sample_interval=dt, options=options)
+    return _result(model, _stats(out), out["samples"], dt, duration=duration, pulse_end=tau,
+                   target=rigid, options=options, amplitude=None, runs=1, nfev=out["nfev"])
+
+
+def _stats(out: dict) -> np.ndarray:
+    """The kernel's stats vector from :func:`integrate_python`'s dict."""
+    return np.array([out["status"], out["t_reached"], out["nfev"], out["steps"], 0,
+                     out["samples"].shape[0], out["energy_drift"], out["momentum_drift"],
+                     out["theta_break"], out["theta_end"]], dtype=float)
+
+
+def _spin_up_python(model: HubBeamModel, target: float, shape: TorqueFunction, *,
+                    duration: float, tau: float, dt: float, options: SimulationOptions
+                    ) -> SimulationResult:
+    """:func:`spin_up` with a user torque shape on the SciPy path (same secant)."""
+    if not callable(shape):
+        raise InputError(f"torque_shape: expected a callable f(t), got {type(shape).__name__}")
+    wn = model.coefficients.omega_n
+    w_target = target * wn
+    impulse = quad(lambda t: float(shape(t)), 0.0, tau, limit=200)[0]
+    if not (math.isfinite(impulse) and impulse > 0.0):
+        raise InputError(f"torque_shape: its integral over [0, pulse_duration] must be > 0, "
+                         f"got {impulse:g}")
+    x = model.beam.inertia_scale * model.coefficients.beta1 * w_target / impulse
+    x_prev = f_prev = None
+    nfev = 0
+    out: dict = {}
+    converged = False
+    runs = 0
+    for runs in range(1, options.max_speed_iterations + 2):
+        amp = x
+        out = integrate_python(model, lambda t, a=amp: a * shape(t), duration=duration,
+                               torque_end=tau, sample_interval=dt, options=options)
+        nfev += out["nfev"]
+        if out["status"] != k.OK:
+            break
+        w = (out["theta_end"] - out["theta_break"]) / (duration - tau)
+        fx = w - w_target
+        if abs(fx) <= options.speed_rtol * w_target:
+            converged = True
+            break
+        if x_prev is None or fx == f_prev:
+            x_next = x * w_target / w if w > 0 else 2.0 * x
+        else:
+            x_next = x - fx * (x - x_prev) / (fx - f_prev)
+        x_prev, f_prev, x = x, fx, x_next
+    return _result(model, _stats(out), out["samples"], dt, duration=duration, pulse_end=tau,
+                   target=target, options=options, amplitude=None, runs=runs, nfev=nfev,
+                   converged=converged or out["status"] != k.OK)
