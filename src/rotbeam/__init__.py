@@ -18,6 +18,37 @@ from .properties import TABLE2, BeamHub, load_beam
 
 __version__ = "0.1.0"
 
+# Analyses with heavy imports (Numba, SciPy's integrators, Matplotlib) load on first
+# use: ``rotbeam.spin_up`` imports ``rotbeam.simulation`` then. name -> module.
+_LAZY = {
+    # nonlinear natural frequencies (issue 4)
+    "FrequencyResult": "frequency", "exact_frequency": "frequency",
+    "approximate_frequency": "frequency", "time_domain_frequency": "frequency",
+    "backbone": "frequency.curves", "frequency_vs_speed": "frequency.curves",
+    "frequency_ratio": "frequency.curves", "approximation_errors": "frequency.curves",
+    # time simulation (issue 3)
+    "SimulationOptions": "simulation", "SimulationResult": "simulation",
+    "SineSquaredPulse": "simulation", "spin_up": "simulation", "spin_up_many": "simulation",
+    "simulate": "simulation", "prescribed_motion": "simulation",
+    "Spectrum": "spectra", "spectrum": "spectra",
+    "Cascade": "cascade",  # the function is rotbeam.cascade.cascade (module name)
+}
+
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'rotbeam' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 __all__ = [
     "BETA_NAMES",
     "TABLE2",
@@ -38,4 +69,5 @@ __all__ = [
     "hub_beam_model",
     "linear_frequencies",
     "load_beam",
+    *_LAZY,
 ]
