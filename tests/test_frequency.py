@@ -144,3 +144,16 @@ def test_frequency_ratio_dispatch_rejects_unknown():
 
     with pytest.raises(InputError, match="method"):
         frequency_ratio(constant_speed_equation("PM", 1, 1.0), 0.1, method="magic")
+
+
+def test_harmonic_balance_converges_to_exact():
+    """H-term harmonic balance -> exact as H grows (geometric convergence), through the
+    same dispatch the CLI uses; unstable points keep their status."""
+    eq = constant_speed_equation("KM", 2, speed_ratio=1.0)
+    exact = float(frequency_ratio(eq, 0.2).frequency_ratio)
+    errors = [abs(float(frequency_ratio(eq, 0.2, method="hb", harmonics=h).frequency_ratio)
+                  / exact - 1) for h in (5, 9, 13, 17)]
+    assert errors[-1] < 1e-6
+    assert all(b < 0.3 * a for a, b in zip(errors, errors[1:]))
+    cm = constant_speed_equation("CM", 1, speed_ratio=2.0)
+    assert frequency_ratio(cm, [0.1], method="hb").status_names()[0] == "statically_unstable"

@@ -12,7 +12,7 @@ from ..errors import InputError
 from ..models import ConstantSpeedEquation, hub_beam_model, variant
 from ..properties import TABLE2, BeamHub
 from .approximate import APPROXIMATIONS, approximate_frequency
-from .exact import STATUS, FrequencyResult, exact_frequency
+from .exact import STATUS, FrequencyResult, exact_frequency, orbit_status
 from .timedomain import time_domain_frequency
 
 __all__ = ["METHODS", "Backbone", "SpeedCurves", "backbone", "frequency_ratio",
@@ -37,9 +37,7 @@ def frequency_ratio(equation: ConstantSpeedEquation, amplitude, *, method: str =
     if method in APPROXIMATIONS:
         return approximate_frequency(method, *k, amplitude)
     if method == "hb":
-        from ..response import backbone_hb
-
-        return backbone_hb(equation, amplitude, harmonics=harmonics)
+        return _harmonic_balance(equation, amplitude, harmonics)
     if method == "time_domain":
         amps = np.atleast_1d(np.asarray(amplitude, dtype=float))
         parts = [time_domain_frequency(equation, float(a)) for a in amps]
@@ -49,6 +47,27 @@ def frequency_ratio(equation: ConstantSpeedEquation, amplitude, *, method: str =
             np.array([p.status for p in parts], dtype=np.int8).reshape(shape),
             "time_domain", np.array([p.error_estimate for p in parts]).reshape(shape))
     raise InputError(f"method: must be one of {', '.join(METHODS)}, got {method!r}")
+
+
+def _harmonic_balance(equation: ConstantSpeedEquation, amplitude, harmonics: int
+                      ) -> FrequencyResult:
+    """The H-term free-vibration harmonic balance of :mod:`rotbeam.response`, as a
+    :class:`FrequencyResult` (orbit statuses as for the exact relation)."""
+    from ..response import backbone_hb
+
+    shape = np.shape(amplitude)
+    amps = np.atleast_1d(np.asarray(amplitude, dtype=float))
+    status = orbit_status(equation.k1, equation.k3, equation.eps3, amps)
+    freq = np.full(amps.shape, np.nan)
+    good = status == 0
+    if good.any():
+        hb = backbone_hb(equation, amps[good], harmonics=harmonics)
+        ok = np.array([s == "ok" for s in hb.point_status])
+        idx = np.flatnonzero(good)
+        freq[idx[ok]] = hb.frequency[ok]
+        status[idx[~ok]] = STATUS.index("not_converged")
+    return FrequencyResult(freq.reshape(shape), status.reshape(shape), "hb",
+                           np.zeros(shape))
 
 
 @dataclass(frozen=True)

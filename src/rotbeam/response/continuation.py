@@ -23,18 +23,48 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
 from .. import _validate
+from ..errors import InputError
 
-__all__ = ["ContinuationOptions", "Branch", "tangent", "predict", "correct", "correct_fixed",
-           "adapt_step", "continue_branch"]
+__all__ = [
+    "Branch",
+    "ContinuationOptions",
+    "Correction",
+    "NewtonSystem",
+    "System",
+    "adapt_step",
+    "continue_branch",
+    "correct",
+    "correct_fixed",
+    "predict",
+    "tangent",
+]
 
 log = logging.getLogger(__name__)
 
 Fun = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 """``y -> (R, J)`` with ``y = (x, w)``, ``R`` of shape ``(n,)``, ``J = [R_x R_w]`` ``(n, n+1)``."""
+
+
+class System(Protocol):
+    """What :func:`continue_branch` needs: the residual and the two correctors.
+
+    :class:`NewtonSystem` supplies the correctors for any ``fun`` with the plain-Python
+    :func:`correct` and :func:`correct_fixed`; a problem may provide compiled ones with
+    the same contract (the HB problem does, see :mod:`.forced`).
+    """
+
+    def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def correct(self, y_pred: np.ndarray, t: np.ndarray, *, tolerance: float,
+                max_iterations: int) -> Correction: ...
+
+    def correct_fixed(self, y_pred: np.ndarray, *, tolerance: float,
+                      max_iterations: int) -> Correction: ...
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -72,7 +102,7 @@ class ContinuationOptions:
         _validate.integer("max_iterations", self.max_iterations, minimum=1)
         _validate.integer("max_points", self.max_points, minimum=2)
         if not self.min_step <= self.initial_step <= self.max_step:
-            raise _validate.InputError(
+            raise InputError(
                 f"initial_step: must be in [min_step, max_step] = [{self.min_step:g}, "
                 f"{self.max_step:g}], got {self.initial_step:g}")
 
@@ -107,12 +137,21 @@ class Branch:
         return np.flatnonzero(np.sign(dw[:-1]) * np.sign(dw[1:]) < 0)
 
 
+def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    from ._kernels import solve
+
+    x = solve(A, b)
+    if not np.all(np.isfinite(x)):
+        raise np.linalg.LinAlgError("singular bordered system")
+    return x
+
+
 def tangent(J: np.ndarray, previous: np.ndarray) -> np.ndarray:
     """Unit null vector of ``J`` (``n x (n+1)``) with ``t . previous > 0``."""
     A = np.vstack([J, previous[None, :]])
     rhs = np.zeros(A.shape[0])
     rhs[-1] = 1.0
-    t = np.linalg.solve(A, rhs)
+    t = _solve(A, rhs)
     t /= np.linalg.norm(t)
     return t if t @ previous >= 0.0 else -t
 
@@ -142,7 +181,7 @@ def correct(fun: Fun, y_pred: np.ndarray, t: np.ndarray, *, tolerance: float,
         A = np.vstack([J, t[None, :]])
         b = np.concatenate([R, [t @ (y - y_pred)]])
         try:
-            dy = np.linalg.solve(A, -b)
+            dy = _solve(A, -b)
         except np.linalg.LinAlgError:
             break
         y = y + dy
@@ -162,7 +201,7 @@ def correct_fixed(fun: Fun, y_pred: np.ndarray, *, tolerance: float, max_iterati
     R, J = fun(y)
     for it in range(1, max_iterations + 1):
         try:
-            dx = np.linalg.solve(J[:, :-1], -R)
+            dx = _solve(J[:, :-1], -R)
         except np.linalg.LinAlgError:
             break
         y[:-1] += dx
@@ -175,6 +214,24 @@ def correct_fixed(fun: Fun, y_pred: np.ndarray, *, tolerance: float, max_iterati
     return Correction(y, J, float(np.max(np.abs(R))), max_iterations, False)
 
 
+@dataclass(frozen=True)
+class NewtonSystem:
+    """A :class:`System` from a residual function, with the Python correctors."""
+
+    fun: Fun
+
+    def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return self.fun(y)
+
+    def correct(self, y_pred, t, *, tolerance, max_iterations) -> Correction:
+        return correct(self.fun, y_pred, t, tolerance=tolerance,
+                       max_iterations=max_iterations)
+
+    def correct_fixed(self, y_pred, *, tolerance, max_iterations) -> Correction:
+        return correct_fixed(self.fun, y_pred, tolerance=tolerance,
+                             max_iterations=max_iterations)
+
+
 def adapt_step(h: float, iterations: int, options: ContinuationOptions) -> float:
     """Next step after an accepted one: ``h * target/iterations`` clipped to [0.5, 2]."""
     factor = min(2.0, max(0.5, options.target_iterations / max(iterations, 1)))
@@ -185,15 +242,15 @@ def _turn(t0: np.ndarray, t1: np.ndarray) -> float:
     return float(np.arccos(np.clip(t0 @ t1, -1.0, 1.0)))
 
 
-def continue_branch(fun: Fun, y_start: np.ndarray, direction: float, *,
+def continue_branch(system: System, y_start: np.ndarray, direction: float, *,
                     freq_range: tuple[float, float], amplitude: Callable[[np.ndarray], float],
                     options: ContinuationOptions) -> Branch:
     """Continue from an approximate solution ``y_start`` at its frequency.
 
     Parameters
     ----------
-    fun : callable
-        ``y -> (R, [R_x R_w])``.
+    system : System
+        Residual ``y -> (R, [R_x R_w])`` and its correctors (e.g. ``NewtonSystem(fun)``).
     y_start : numpy.ndarray
         Initial guess; its frequency ``y_start[-1]`` is held while it is corrected.
     direction : float
@@ -208,7 +265,7 @@ def continue_branch(fun: Fun, y_start: np.ndarray, direction: float, *,
     lo, hi = freq_range
     opts = options
     calls = 0
-    first = correct_fixed(fun, y_start, tolerance=opts.tolerance,
+    first = system.correct_fixed(y_start, tolerance=opts.tolerance,
                           max_iterations=4 * opts.max_iterations)
     calls += 1
     if not first.converged:
@@ -230,10 +287,10 @@ def continue_branch(fun: Fun, y_start: np.ndarray, direction: float, *,
             frac = (bound - y[-1]) / (y_pred[-1] - y[-1])
             y_pred = y + frac * (y_pred - y)
             y_pred[-1] = bound
-            c = correct_fixed(fun, y_pred, tolerance=opts.tolerance,
+            c = system.correct_fixed(y_pred, tolerance=opts.tolerance,
                               max_iterations=opts.max_iterations)
         else:
-            c = correct(fun, y_pred, t, tolerance=opts.tolerance,
+            c = system.correct(y_pred, t, tolerance=opts.tolerance,
                         max_iterations=opts.max_iterations)
         calls += 1
         t_new = tangent(c.J, t) if c.converged else t

@@ -35,8 +35,14 @@ import numpy as np
 from .. import _validate
 from ..models import ConstantSpeedEquation
 
-__all__ = ["HarmonicBasis", "harmonic_basis", "forced_residual", "free_residual",
-           "amplitude", "evaluate"]
+__all__ = [
+    "HarmonicBasis",
+    "amplitude",
+    "evaluate",
+    "forced_residual",
+    "free_residual",
+    "harmonic_basis",
+]
 
 
 @dataclass(frozen=True)
@@ -198,12 +204,12 @@ def evaluate(basis: HarmonicBasis, coefficients: np.ndarray, tau: np.ndarray,
 def amplitude(basis: HarmonicBasis, coefficients: np.ndarray) -> np.ndarray:
     """``max |q(tau)|`` over a period, to round-off, for one or many coefficient vectors.
 
-    A dense sample locates the maximum; three Newton steps on ``q'(tau) = 0`` refine it.
+    A dense sample locates the maximum; four Newton steps on ``q'(tau) = 0`` refine it.
     """
     X = np.atleast_2d(np.asarray(coefficients, dtype=float))
     m = 32 * (basis.harmonics + 1)
     tau = 2.0 * np.pi * np.arange(m) / m
-    V, D1, D2 = basis.matrices_at(tau)
+    V = basis.matrices_at(tau)[0]
     samples = X @ V.T
     i = np.argmax(np.abs(samples), axis=1)
     t = tau[i]

@@ -1,0 +1,93 @@
+r"""Floquet stability of harmonic-balance solutions from the monodromy matrix.
+
+A perturbation :math:`\delta` of a periodic solution :math:`q(\tau)` of eq. (40) obeys the
+variational (Hill-type) equation, in :math:`\tau = w t^*` with :math:`' = d/d\tau`,
+
+.. math::
+    w^2 m(q)\,\delta'' + \left(2 w^2\varepsilon_3 q q' + 2\zeta w\right)\delta'
+    + \left(w^2\varepsilon_3(2 q q'' + q'^2) + k_1 + 3 k_3 q^2\right)\delta = 0,
+
+with :math:`m = 1 + \varepsilon_3 q^2`. Integrating the 2x2 fundamental matrix over one
+period :math:`\tau \in [0, 2\pi]` gives the monodromy matrix :math:`\Phi`; its eigenvalues
+are the Floquet multipliers, and the solution is stable when all lie in the unit disc.
+
+The integration is classical RK4 with a fixed number of steps (compiled kernel
+:func:`._kernels.monodromy`) for all points of a branch at once. Liouville's formula gives the determinant exactly,
+
+.. math:: \det\Phi = \exp\!\Big(-\int_0^{2\pi}\frac{2\zeta}{w\,m(q)}\,d\tau\Big)
+
+(the :math:`\varepsilon_3` part of the trace is :math:`-d\ln m/d\tau` and integrates to 0),
+evaluated by the spectrally accurate periodic trapezoid rule; :math:`\Phi` is rescaled to
+that determinant, which removes RK4's volume error. In the undamped case this keeps the
+multipliers of a stable (elliptic) solution exactly on the unit circle, so a tight
+stability tolerance can be used.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from ..models import ConstantSpeedEquation
+from ._kernels import monodromy
+from .harmonic import HarmonicBasis, harmonic_basis
+
+__all__ = ["FLOQUET_STEPS", "STABILITY_TOLERANCE", "floquet_multipliers", "is_stable"]
+
+FLOQUET_STEPS = 400
+"""RK4 steps per period for the monodromy matrix."""
+
+STABILITY_TOLERANCE = 1e-7
+"""A solution is unstable when its largest multiplier modulus exceeds ``1 + this``."""
+
+
+def floquet_multipliers(equation: ConstantSpeedEquation, basis: HarmonicBasis,
+                        coefficients: np.ndarray, frequencies: np.ndarray, *,
+                        damping: float = 0.0, steps: int = FLOQUET_STEPS
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """Floquet multipliers and monodromy matrices of many periodic solutions at once.
+
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Eq. (38) coefficients.
+    basis : HarmonicBasis
+        Harmonic set of ``coefficients``.
+    coefficients : numpy.ndarray
+        ``(P, n)`` Fourier coefficients of ``q``.
+    frequencies : numpy.ndarray
+        ``(P,)`` excitation frequencies ``w`` (over omega_n).
+    damping : float
+        Viscous damping ratio ``zeta``.
+    steps : int
+        RK4 steps per period.
+
+    Returns
+    -------
+    multipliers : numpy.ndarray
+        ``(P, 2)`` complex, sorted by decreasing modulus.
+    monodromy : numpy.ndarray
+        ``(P, 2, 2)``.
+    """
+    X = np.atleast_2d(np.asarray(coefficients, dtype=float))
+    w = np.atleast_1d(np.asarray(frequencies, dtype=float))
+    e3, k1, k3 = equation.eps3, equation.k1, equation.k3
+    V, D1, D2 = _rk4_matrices(basis.harmonics, basis.odd_only, basis.cosine_only,
+                              int(steps))
+    y, mu = monodromy(V, D1, D2, np.ascontiguousarray(X), w, e3, k1, k3, float(damping),
+                      int(steps))
+    return mu, y
+
+
+@functools.lru_cache(maxsize=16)
+def _rk4_matrices(harmonics: int, odd_only: bool, cosine_only: bool, steps: int):
+    """Basis matrices at the RK4 nodes and midpoints ``tau = k pi / steps``."""
+    basis = harmonic_basis(harmonics, odd_only=odd_only, cosine_only=cosine_only)
+    tau = np.pi / steps * np.arange(2 * steps + 1)
+    return tuple(np.ascontiguousarray(m) for m in basis.matrices_at(tau))
+
+
+def is_stable(multipliers: np.ndarray, tolerance: float = STABILITY_TOLERANCE) -> np.ndarray:
+    """``max |mu| <= 1 + tolerance`` for each row of ``multipliers``."""
+    return np.max(np.abs(np.atleast_2d(multipliers)), axis=1) <= 1.0 + tolerance

@@ -1,0 +1,109 @@
+r"""Steady forced response by direct time integration: the independent check of HB.
+
+Integrates eq. (40) with damping in the time ``t* = omega_n t`` with SciPy's DOP853 at
+tight tolerances until the transient has decayed (it decays like :math:`e^{-\zeta t^*}`),
+then measures :math:`\max|q|` over the last period from the located extrema
+(events ``q' = 0``). Used by the tests and as the brute-force baseline of the benchmark.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..models import ConstantSpeedEquation
+
+__all__ = ["SteadyState", "steady_state", "sweep"]
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Outcome of one long integration.
+
+    ``amplitude`` is ``max|q|`` over the last period; ``drift`` the change of that
+    maximum between the last two periods (a convergence indicator); ``state`` the final
+    ``(q, q')``, ready to seed the next frequency of a sweep.
+    """
+
+    frequency: float
+    amplitude: float
+    drift: float
+    state: np.ndarray
+    periods: int
+    status: str
+    message: str
+
+
+def _rhs(equation: ConstantSpeedEquation, force: float, damping: float, w: float):
+    e3, k1, k3 = equation.eps3, equation.k1, equation.k3
+
+    def f(t: float, y: np.ndarray) -> list[float]:
+        q, v = y
+        acc = (force * np.sin(w * t) - 2.0 * damping * v - e3 * q * v * v - k1 * q
+               - k3 * q**3) / (1.0 + e3 * q * q)
+        return [v, acc]
+    return f
+
+
+def _period_max(f, t0: float, y0: np.ndarray, period: float, rtol: float, atol: float
+                ) -> tuple[float, np.ndarray]:
+    def ext(t, y):
+        return y[1]
+
+    sol = solve_ivp(f, (t0, t0 + period), y0, method="DOP853", rtol=rtol, atol=atol,
+                    events=ext, dense_output=False)
+    peaks = [abs(y[0]) for y in sol.y_events[0]] + [abs(y0[0]), abs(sol.y[0, -1])]
+    return max(peaks), sol.y[:, -1]
+
+
+def steady_state(equation: ConstantSpeedEquation, frequency: float, *, force: float,
+                 damping: float, initial: tuple[float, float] = (0.0, 0.0),
+                 decay: float = 1e-10, max_periods: int = 20000, rtol: float = 1e-11,
+                 atol: float = 1e-13) -> SteadyState:
+    """Integrate until the transient decays by ``decay``, then measure ``max|q|``.
+
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Reduced equation (38).
+    frequency : float
+        Excitation frequency ratio ``w`` (over omega_n).
+    force, damping : float
+        ``F`` and ``zeta > 0`` of eq. (40) with damping.
+    initial : (float, float)
+        ``(q, q')`` at ``t* = 0``.
+    decay : float
+        Transient reduction factor: integrates ``ln(1/decay)/zeta`` time units (the
+        slowest free decay rate is ``zeta / m_max``, ``m`` close to 1 here), rounded up to
+        whole periods and at most ``max_periods``.
+    """
+    period = 2.0 * np.pi / frequency
+    f = _rhs(equation, force, damping, frequency)
+    span = np.log(1.0 / decay) / max(damping, 1e-12)
+    periods = int(min(max_periods, np.ceil(span / period)))
+    sol = solve_ivp(f, (0.0, periods * period), np.asarray(initial, float), method="DOP853",
+                    rtol=rtol, atol=atol)
+    if not sol.success:
+        return SteadyState(frequency, np.nan, np.nan, np.asarray(initial, float), periods,
+                           "failed", sol.message)
+    y = sol.y[:, -1]
+    t_end = periods * period
+    a1, y = _period_max(f, t_end, y, period, rtol, atol)
+    a2, y = _period_max(f, t_end + period, y, period, rtol, atol)
+    return SteadyState(frequency, a2, abs(a2 - a1), y, periods + 2, "ok",
+                       f"integrated {periods + 2} periods")
+
+
+def sweep(equation: ConstantSpeedEquation, frequencies, *, force: float, damping: float,
+          **kwargs) -> list[SteadyState]:
+    """Brute-force frequency sweep: each steady state seeds the next frequency."""
+    out, state = [], (0.0, 0.0)
+    for w in frequencies:
+        s = steady_state(equation, float(w), force=force, damping=damping, initial=state,
+                         **kwargs)
+        out.append(s)
+        if s.status == "ok":
+            state = tuple(s.state)
+    return out
