@@ -1,0 +1,67 @@
+"""``rotbeam paper``: the whole study, a progress display and the time taken."""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import click
+
+from ._common import beam_option, handle_input_errors, resolve_beam
+
+
+class _Progress:
+    """One status line per stage; sub-steps overwrite the line on a terminal."""
+
+    def __init__(self, stream=None) -> None:
+        self.stream = stream or sys.stderr
+        self.tty = self.stream.isatty()
+        self.start = time.perf_counter()
+        self.stage_start = self.start
+        self.width = 0
+
+    def __call__(self, stage: str, done: int, total: int, message: str) -> None:
+        now = time.perf_counter()
+        if done == 0 and total == 1:
+            self.stage_start = now
+        line = f"[{now - self.start:6.1f} s] {stage:<10} {message}"
+        if total > 1:
+            line += f" ({done}/{total} done)"
+        finished = done == total
+        if self.tty:
+            pad = max(0, self.width - len(line))
+            end = "\n" if finished else ""
+            self.stream.write("\r" + line + " " * pad + end)
+            self.width = 0 if finished else len(line)
+        elif finished or total == 1 and done == 0:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+
+@click.command("paper")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default="paper-output",
+              show_default=True, help="Output folder (figures/, data/, summary.json, "
+                                      "report.html).")
+@click.option("--quick", is_flag=True, help="Coarse grids and short simulations (seconds).")
+@click.option("--force", is_flag=True, help="Overwrite a non-empty output folder.")
+@beam_option
+@handle_input_errors
+def paper_cmd(out_dir: str, quick: bool, force: bool, beam_file: str | None) -> None:
+    """Reproduce the paper: Tables 1-2, Figs. 3-15, additions, summary.json, report.html."""
+    from pathlib import Path
+
+    from ..paper import check_output_folder, run_paper
+
+    check_output_folder(Path(out_dir), force=force)  # fail before any work
+    beam = resolve_beam(beam_file)
+    run = run_paper(out_dir, quick=quick, force=force, beam=beam, progress=_Progress())
+    click.echo(f"{'stage':<11}{'status':<9}{'time':>8}")
+    for s in run.stages:
+        click.echo(f"{s.name:<11}{s.status:<9}{s.seconds:7.2f}s")
+    n_fig = sum(len(s.figures) for s in run.stages)
+    n_files = len(run.summary.get("files", [])) + 1
+    click.echo(f"wrote {n_fig} figures, {n_files} files to {run.out}/ "
+               f"(report: {run.out / 'report.html'})")
+    for m in run.missing:
+        click.echo(f"not included: {m}")
+    click.echo(f"time taken: {run.seconds:.1f} s ({'quick' if quick else 'full'} run)")
