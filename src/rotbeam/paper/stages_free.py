@@ -356,12 +356,9 @@ def forced_response(ctx: Context) -> StageResult:
 
 # --- errata ------------------------------------------------------------------------------
 def _errata_markdown() -> Path | None:
-    here = Path(__file__).resolve()
-    for parent in here.parents[:5]:
-        p = parent / "docs" / "errata.md"
-        if p.is_file():
-            return p
-    return None
+    """The errata table shipped with the package (docs/errata.md includes the same file)."""
+    p = Path(__file__).resolve().parents[1] / "data" / "errata.md"
+    return p if p.is_file() else None
 
 
 def _markdown_table(text: str) -> tuple[tuple[str, ...], tuple[tuple[str, ...], ...]]:
