@@ -71,3 +71,17 @@ def test_bad_beam_file(tmp_path):
     out = run("linear", "--beam", str(path), "--json")
     assert out.returncode == 2 and out.stderr.strip() == (
         "rotbeam: error: hub.mass: must be >= 0, got -3")
+
+
+def test_linear_n_modes():
+    """Mode 2 of the 8-mode PM model at Omega = 1 (exact rotating beam: 2.7173)."""
+    out = run("linear", "--model", "PM", "--mode", "2", "--n-modes", "8", "--speed-ratio", "1",
+              "--json")
+    data = json.loads(out.stdout)
+    assert data["n_modes"] == 8 and data["mode"] == 2
+    assert data["points"][0]["frequency_ratio"] == pytest.approx(2.7173, rel=1e-3)
+    single = json.loads(run("linear", "--model", "PM", "--mode", "2", "--speed-ratio", "1",
+                            "--json").stdout)
+    assert single["points"][0]["frequency_ratio"] > data["points"][0]["frequency_ratio"]
+    bad = run("linear", "--mode", "5", "--n-modes", "4")
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1

@@ -5,6 +5,7 @@ from __future__ import annotations
 import click
 
 from .. import _validate
+from ..errors import InputError
 from ..coefficients import BETA_NAMES, coefficients
 from ..linear import linear_frequencies
 from ..models import hub_beam_model
@@ -40,11 +41,13 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
 @click.argument("more_speeds", nargs=-1, type=float)
 @click.option("--hub", type=click.Choice(["held", "free"]), default="held", show_default=True,
               help="Hub speed held (eq. 37) or hub free after spin-up (coupled eq. 36).")
+@click.option("--n-modes", type=click.IntRange(min=1, max=60), default=1, show_default=True,
+              help="Cantilever modes in the basis (held hub); --mode picks the eigenvalue.")
 @beam_option
 @json_option
 @handle_input_errors
 def linear_cmd(model: str, mode: int, speed_ratio: float | None, more_speeds: tuple[float, ...],
-               hub: str, beam_file: str | None, as_json: bool) -> None:
+               hub: str, n_modes: int, beam_file: str | None, as_json: bool) -> None:
     """Linear frequency ratio omega/omega_n versus speed ratio Omega = theta_dot/omega_n.
 
     Example: rotbeam linear --model PM --mode 1 --speed-ratio 0 0.5 1 1.5 --json
@@ -53,18 +56,31 @@ def linear_cmd(model: str, mode: int, speed_ratio: float | None, more_speeds: tu
     if not speeds:
         speeds = [0.0]
     speeds = [_validate.real("speed-ratio", s, minimum=0.0, strict=False) for s in speeds]
-    m = hub_beam_model(model, mode, resolve_beam(beam_file))
-    result = linear_frequencies(m, speeds, hub=hub)
-    payload = {"model": result.model, "mode": result.mode, "hub": hub,
-               "critical_speed_ratio": result.critical_speed_ratio,
-               "points": result.points()}
+    beam = resolve_beam(beam_file)
+    m = hub_beam_model(model, mode, beam)
+    if n_modes > 1:
+        from ..multimode import multimode_linear_frequencies
+
+        if hub != "held":
+            raise InputError("hub: the N-mode linearisation (--n-modes > 1) is for a held "
+                             "hub speed; use --hub held")
+        if mode > n_modes:
+            raise InputError(f"mode: must be <= --n-modes ({n_modes}), got {mode}")
+        points = multimode_linear_frequencies(model, n_modes, speeds, mode=mode,
+                                              beam=beam).points()
+        crit = None
+    else:
+        result = linear_frequencies(m, speeds, hub=hub)
+        points, crit = result.points(), result.critical_speed_ratio
+    payload = {"model": m.variant.name, "mode": mode, "n_modes": n_modes, "hub": hub,
+               "critical_speed_ratio": crit, "points": points}
     if as_json:
         echo_json(payload)
         return
-    crit = result.critical_speed_ratio
-    click.echo(f"{result.model} mode {result.mode}, hub {hub}; critical speed ratio: "
-               f"{'none' if crit is None else f'{crit:.6g}'}")
-    for p in result.points():
+    crit_text = "n/a" if n_modes > 1 else ("none" if crit is None else f"{crit:.6g}")
+    click.echo(f"{m.variant.name} mode {mode} ({n_modes}-mode basis), hub {hub}; critical "
+               f"speed ratio: {crit_text}")
+    for p in points:
         f = p["frequency_ratio"]
         text = f"{f:.6f}" if f is not None else "statically unstable"
         click.echo(f"  Omega = {p['speed_ratio']:<8.4g} omega/omega_n = {text}")
