@@ -8,10 +8,13 @@ import pytest
 from scipy.special import ellipk
 
 from rotbeam import VARIANTS, constant_speed_equation
-from rotbeam.frequency import (approximate_frequency, exact_frequency,
-                               time_domain_frequency)
-from rotbeam.frequency.curves import (approximation_errors, backbone, frequency_ratio,
-                                      frequency_vs_speed)
+from rotbeam.frequency import approximate_frequency, exact_frequency, time_domain_frequency
+from rotbeam.frequency.curves import (
+    approximation_errors,
+    backbone,
+    frequency_ratio,
+    frequency_vs_speed,
+)
 
 
 @pytest.mark.parametrize("name", ["PM", "KM", "KPM"])

@@ -11,8 +11,15 @@ from __future__ import annotations
 from .coefficients import BETA_NAMES, Coefficients, coefficients
 from .errors import InputError
 from .linear import LinearFrequencies, critical_speed_ratio, linear_frequencies
-from .models import (VARIANTS, ConstantSpeedEquation, HubBeamModel, Variant,
-                     constant_speed_equation, effective, hub_beam_model)
+from .models import (
+    VARIANTS,
+    ConstantSpeedEquation,
+    HubBeamModel,
+    Variant,
+    constant_speed_equation,
+    effective,
+    hub_beam_model,
+)
 from .modes import CantileverMode, cantilever_mode
 from .properties import TABLE2, BeamHub, load_beam
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import numpy as np
 from scipy.optimize import brentq
@@ -31,7 +31,7 @@ from . import _validate as v
 __all__ = ["CantileverMode", "cantilever_mode", "eigenvalue"]
 
 
-@lru_cache(maxsize=None)
+@cache
 def eigenvalue(index: int) -> float:
     """Root ``k_i`` of the clamped-free frequency equation ``1 + cos k cosh k = 0``.
 

@@ -5,12 +5,19 @@ from __future__ import annotations
 import click
 
 from .. import _validate
-from ..errors import InputError
 from ..coefficients import BETA_NAMES, coefficients
+from ..errors import InputError
 from ..linear import linear_frequencies
 from ..models import hub_beam_model
-from ._common import (beam_option, echo_json, handle_input_errors, json_option, mode_option,
-                      model_option, resolve_beam)
+from ._common import (
+    beam_option,
+    echo_json,
+    handle_input_errors,
+    json_option,
+    mode_option,
+    model_option,
+    resolve_beam,
+)
 
 
 @click.command("coefficients")
@@ -21,7 +28,7 @@ from ._common import (beam_option, echo_json, handle_input_errors, json_option, 
 def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
     """beta_1 ... beta_13, k and omega_n of one mode (corrected definitions)."""
     c = coefficients(mode, resolve_beam(beam_file))
-    payload = {name: c.beta(i + 1) for i, name in enumerate(BETA_NAMES)}
+    payload = {name: getattr(c, name) for name in BETA_NAMES}
     payload.update(k=c.k, omega_n=c.omega_n, mode=c.mode, delta=c.delta,
                    beta_squared=c.beta_squared)
     if as_json:
@@ -29,8 +36,8 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
         return
     click.echo(f"mode {c.mode}: k = {c.k:.10g}, omega_n = {c.omega_n:.8g} rad/s, "
                f"beta^2 = {c.beta_squared:.8g} s^-2, R_H/l = {c.delta:.6g}")
-    for i, name in enumerate(BETA_NAMES):
-        click.echo(f"  beta_{i + 1:<3d} {c.beta(i + 1): .12g}")
+    for i in range(1, len(BETA_NAMES) + 1):
+        click.echo(f"  beta_{i:<3d} {c.beta(i): .12g}")
 
 
 @click.command("linear")

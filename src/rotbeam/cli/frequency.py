@@ -10,8 +10,16 @@ from .. import _validate
 from ..frequency.curves import METHODS, backbone, frequency_ratio
 from ..io import save_figure, write_csv, write_json
 from ..models import hub_beam_model
-from ._common import (beam_option, echo_json, handle_input_errors, json_option, mode_option,
-                      model_option, parse_range, resolve_beam)
+from ._common import (
+    beam_option,
+    echo_json,
+    handle_input_errors,
+    json_option,
+    mode_option,
+    model_option,
+    parse_range,
+    resolve_beam,
+)
 
 _CLI_METHODS = ("exact", "ttm", "ttm1", "ttm2", "hb1", "hb", "time_domain")
 

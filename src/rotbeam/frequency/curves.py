@@ -19,6 +19,10 @@ __all__ = ["METHODS", "Backbone", "SpeedCurves", "backbone", "frequency_ratio",
            "frequency_vs_speed", "approximation_errors"]
 
 METHODS = ("exact", *APPROXIMATIONS, "hb", "time_domain")
+DEFAULT_AMPLITUDES = tuple(np.linspace(0.0, 0.3, 61))
+"""Tip amplitudes of Figs. 10-12: 0 to 0.3."""
+DEFAULT_SPEEDS = tuple(np.linspace(0.0, 2.0, 41))
+"""Speed ratios of Figs. 7-9: 0 to 2."""
 """Every way rotbeam computes a nonlinear natural frequency."""
 
 
@@ -99,12 +103,15 @@ class Backbone:
 
 
 def backbone(model: str = "PM", mode: int = 1, speed_ratio: float = 1.0,
-             amplitudes: Sequence[float] | np.ndarray = np.linspace(0, 0.3, 61), *,
+             amplitudes: Sequence[float] | np.ndarray | None = None, *,
              methods: Sequence[str] = ("exact", "ttm1", "ttm2", "hb1"),
              beam: BeamHub = TABLE2) -> Backbone:
-    """Frequency versus amplitude (Figs. 10-12) by each of ``methods``."""
+    """Frequency versus amplitude (Figs. 10-12) by each of ``methods``.
+
+    ``amplitudes`` defaults to 61 points on [0, 0.3], the paper's range.
+    """
     eq = hub_beam_model(model, mode, beam).constant_speed(speed_ratio)
-    amps = np.asarray(amplitudes, dtype=float)
+    amps = np.asarray(DEFAULT_AMPLITUDES if amplitudes is None else amplitudes, dtype=float)
     results = {m: frequency_ratio(eq, amps, method=m) for m in methods}
     return Backbone(variant(model).name, mode, float(speed_ratio), amps, results)
 
@@ -121,7 +128,7 @@ class SpeedCurves:
 
 
 def frequency_vs_speed(models: Sequence[str] = ("CM", "PM", "KM", "KPM"), mode: int = 1,
-                       speed_ratios: Sequence[float] | np.ndarray = np.linspace(0, 2, 41),
+                       speed_ratios: Sequence[float] | np.ndarray | None = None,
                        amplitude: float | dict[str, Sequence[float]] = 0.0, *,
                        method: str = "exact", beam: BeamHub = TABLE2) -> SpeedCurves:
     """Nonlinear frequency ratio versus ``Omega`` at a given amplitude per model.
@@ -129,8 +136,9 @@ def frequency_vs_speed(models: Sequence[str] = ("CM", "PM", "KM", "KPM"), mode: 
     ``amplitude`` is one number for all, or per model an array over ``speed_ratios``
     (e.g. the tip amplitudes that spin-up simulations produced, as the paper does).
     CM's curve ends at its critical speed (status ``statically_unstable`` beyond).
+    ``speed_ratios`` defaults to 41 points on [0, 2].
     """
-    omega = np.asarray(speed_ratios, dtype=float)
+    omega = np.asarray(DEFAULT_SPEEDS if speed_ratios is None else speed_ratios, dtype=float)
     results, amps = {}, {}
     for name in models:
         eq = hub_beam_model(name, mode, beam).constant_speed(0.0)
@@ -152,13 +160,14 @@ def frequency_vs_speed(models: Sequence[str] = ("CM", "PM", "KM", "KPM"), mode: 
 
 def approximation_errors(models: Sequence[str] = ("PM", "KM", "KPM"),
                          modes: Sequence[int] = (1, 2, 3), speed_ratio: float = 1.0,
-                         amplitudes: np.ndarray = np.linspace(0, 0.3, 61), *,
+                         amplitudes: Sequence[float] | np.ndarray | None = None, *,
                          methods: Sequence[str] = ("ttm1", "ttm2", "hb1"),
                          beam: BeamHub = TABLE2) -> list[dict]:
     """Max relative error of each approximation against the exact relation.
 
     Only amplitudes where the exact orbit exists count; ``n_points`` says how many.
     """
+    amplitudes = np.asarray(DEFAULT_AMPLITUDES if amplitudes is None else amplitudes)
     out = []
     for name in models:
         for mode in modes:
