@@ -3,10 +3,17 @@
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Iterable, Mapping
+from pathlib import Path
 from typing import Any
 
 from .errors import InputError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
 
 
 def real(name: str, value: Any, *, minimum: float | None = None, strict: bool = True,
@@ -55,3 +62,17 @@ def no_unknown_keys(section: str, table: Mapping[str, Any], allowed: Iterable[st
         raise InputError(
             f"{where}{unknown[0]}: unknown key (allowed: {', '.join(sorted(allowed))})"
         )
+
+
+def read_toml(path: str | Path, what: str) -> dict[str, Any]:
+    """Parse a TOML file; a missing file or bad syntax is an :class:`InputError` naming
+    ``what`` (e.g. "beam file") and the path."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{what} {path}: {exc.strerror or exc}") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{what} {path}: invalid TOML ({exc})") from None

@@ -9,18 +9,12 @@ the hub rim and bends in the plane of rotation.
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 from . import _validate as v
 from .errors import InputError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = ["BeamHub", "TABLE2", "load_beam"]
 
@@ -169,15 +163,7 @@ def load_beam(path: str | Path) -> BeamHub:
         If the file is missing, is not valid TOML, or any value is missing, unknown,
         non-finite or out of range; the message names the key.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"beam file {path}: {exc.strerror or exc}") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"beam file {path}: invalid TOML ({exc})") from None
+    data = v.read_toml(path, "beam file")
     return BeamHub.from_mapping(data)
 
 

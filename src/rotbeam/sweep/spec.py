@@ -29,7 +29,6 @@ import hashlib
 import inspect
 import json
 import math
-import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -40,11 +39,6 @@ from .. import _validate as v
 from ..errors import InputError
 from ..models import VARIANTS, hub_beam_model
 from ..properties import TABLE2, BeamHub
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "AXES",
@@ -358,13 +352,5 @@ def load_spec(path: str | Path) -> SweepSpec:
         Missing file, invalid TOML, or any unknown, missing or out-of-range key; the
         message names it.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"sweep spec {path}: {exc.strerror or exc}") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"sweep spec {path}: invalid TOML ({exc})") from None
+    data = v.read_toml(path, "sweep spec")
     return SweepSpec.from_mapping(data)
