@@ -98,12 +98,15 @@ def test_validation_errors_name_the_key(data, key):
     assert "\n" not in str(info.value)
 
 
-def test_unavailable_quantity_is_an_input_error():
-    import rotbeam.reference
+def test_missing_optional_extra_is_an_input_error(monkeypatch):
+    """Without Exudyn the reference quantity is refused up front, naming the package."""
+    import importlib.util
 
-    if hasattr(rotbeam.reference, "reference_frequency"):
-        pytest.skip("the reference frequency is available")
-    with pytest.raises(rotbeam.InputError, match="quantities.reference_frequency: needs"):
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "exudyn" else real(name, *a))
+    with pytest.raises(rotbeam.InputError,
+                       match="quantities.reference_frequency: needs the optional package"):
         spec(amplitude=[0.1], quantities={"reference_frequency": {}})
 
 
