@@ -1,7 +1,19 @@
-"""Frequency of a free-vibration record: zero crossings, with an FFT cross-check.
+r"""Frequency of a free-vibration record: zero crossings, or a harmonic fit near the mode.
 
 Shared by the Exudyn reference and the reduced-model time integrations, so both
 are measured the same way.
+
+A nonlinear free vibration released in (nearly) one mode shape also carries
+other modes, driven by the quadratic Coriolis and inertia terms; zero crossings
+of such a record are meaningless. Given the expected frequency, the record is
+fitted (variable projection, :func:`scipy.optimize.least_squares`) by
+
+.. math:: y(t) \approx c_0 + \sum_{h=1}^{3} (a_h\cos h\omega t + b_h\sin h\omega t)
+          + \sum_j (c_j\cos\omega_j t + d_j\sin\omega_j t),
+
+the ``omega_j`` being the other spectral peaks above 3 % of the largest; ``omega``
+is the frequency of the dominant line near the mode. For a clean periodic record
+it equals the zero-crossing value to round-off.
 """
 
 from __future__ import annotations
@@ -32,7 +44,14 @@ class MeasuredFrequency:
     omega_fft : float
         Peak of the Hann-windowed spectrum (parabolic interpolation); coarse.
     status, message : str
-        ``"ok"`` or ``"too-few-crossings"`` / ``"irregular"``.
+        ``"ok"``; ``"mixed"`` (other modes in the record, spread above the limit:
+        ``omega`` from the harmonic fit, usable but flagged); ``"irregular"``
+        (mixed and no expected frequency given: zero-crossing value unreliable);
+        ``"too-few-crossings"``.
+    omega_zero : float
+        Zero-crossing value (cross-check).
+    mixing : float
+        RMS of the fitted other-mode lines over the RMS of the record (-).
     """
 
     omega: float
@@ -42,10 +61,13 @@ class MeasuredFrequency:
     omega_fft: float
     status: str
     message: str
+    omega_zero: float = float("nan")
+    mixing: float = 0.0
 
     @property
     def success(self) -> bool:
-        return self.status == "ok"
+        """A usable value (``"ok"`` or ``"mixed"``)."""
+        return self.status in ("ok", "mixed")
 
 
 def _fft_peak(t: np.ndarray, y: np.ndarray) -> float:
@@ -63,8 +85,56 @@ def _fft_peak(t: np.ndarray, y: np.ndarray) -> float:
     return 2.0 * math.pi * i / (pad * dt)
 
 
-def measure_frequency(t: np.ndarray, y: np.ndarray, *, max_spread: float = 0.25
-                      ) -> MeasuredFrequency:
+def _harmonic_fit(t: np.ndarray, y: np.ndarray, expected: float, harmonics: int = 3
+                  ) -> tuple[float, float]:
+    """``(omega, mixing)`` of the dominant line near ``expected`` (module docstring)."""
+    from scipy.optimize import least_squares
+    from scipy.signal import find_peaks
+
+    n = y.size
+    dt = (t[-1] - t[0]) / (n - 1)
+    tt = t - t[0]
+    yc = y - y.mean()
+    yc = yc / max(float(np.sqrt(np.mean(yc**2))), 1e-300)  # scale-free tolerances
+    pad = 16 * (1 << int(math.ceil(math.log2(n))))
+    spec = np.abs(np.fft.rfft(yc * np.hanning(n), pad))
+    freq = 2.0 * math.pi * np.fft.rfftfreq(pad, dt)
+    band = (freq > 0.75 * expected) & (freq < 1.25 * expected)
+    if not band.any() or spec[band].max() <= 0.0:
+        return float("nan"), float("nan")
+    w0 = float(freq[band][np.argmax(spec[band])])
+    bin_w = 2.0 * math.pi / (tt[-1] + dt)  # one DFT bin (rad per unit t)
+    peaks, _ = find_peaks(spec, height=0.03 * spec[band].max())
+    others = [float(freq[i]) for i in peaks if 0.2 * bin_w < freq[i] < (harmonics + 0.5) * w0
+              and min(abs(freq[i] - h * w0) for h in range(1, harmonics + 1)) > 1.5 * bin_w]
+
+    def basis(p):
+        cols = [np.ones(n)]
+        for w in [p[0] * h for h in range(1, harmonics + 1)] + list(p[1:]):
+            cols += [np.cos(w * tt), np.sin(w * tt)]
+        return np.column_stack(cols)
+
+    def resid(p):
+        b = basis(p)
+        coef = np.linalg.lstsq(b, yc, rcond=None)[0]
+        return b @ coef - yc
+
+    p0 = np.array([w0] + others)
+    try:
+        sol = least_squares(resid, p0, x_scale=bin_w, xtol=1e-14, ftol=1e-14, gtol=1e-14,
+                            max_nfev=200)
+    except (ValueError, np.linalg.LinAlgError):
+        return float("nan"), float("nan")
+    b = basis(sol.x)
+    coef = np.linalg.lstsq(b, yc, rcond=None)[0]
+    k = 1 + 2 * harmonics
+    other = b[:, k:] @ coef[k:]
+    mixing = float(np.sqrt(np.mean(other**2) / max(np.mean(yc**2), 1e-300)))
+    return float(sol.x[0]), mixing
+
+
+def measure_frequency(t: np.ndarray, y: np.ndarray, *, expected: float | None = None,
+                      max_spread: float = 0.25) -> MeasuredFrequency:
     """Fundamental frequency of ``y(t)`` from its zero crossings about the mean.
 
     Crossings are located by cubic interpolation through the four samples around
@@ -75,8 +145,11 @@ def measure_frequency(t: np.ndarray, y: np.ndarray, *, max_spread: float = 0.25
     ----------
     t, y : ndarray
         Uniformly or non-uniformly sampled record.
+    expected : float, optional
+        Expected angular frequency (rad per unit of ``t``, e.g. the linear one):
+        enables the harmonic fit (module docstring), whose value is then ``omega``.
     max_spread : float
-        Half-period spread above which the record is flagged ``"irregular"``.
+        Half-period spread above which the record is flagged ``"mixed"``/``"irregular"``.
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -103,10 +176,24 @@ def measure_frequency(t: np.ndarray, y: np.ndarray, *, max_spread: float = 0.25
                                  f"only {roots.size} zero crossings; record too short")
     halves = np.diff(roots)
     spread = float((halves.max() - halves.min()) / halves.mean())
-    omega = math.pi * (roots.size - 1) / (roots[-1] - roots[0])
+    omega0 = math.pi * (roots.size - 1) / (roots[-1] - roots[0])
+    if expected is not None:
+        omega, mixing = _harmonic_fit(t, y, float(expected))
+        if not math.isfinite(omega):
+            return MeasuredFrequency(float("nan"), int(roots.size), spread, amp, omega_fft,
+                                     "fit-failed", "no spectral line near the expected "
+                                     "frequency", omega0, float("nan"))
+        if spread > max_spread:
+            return MeasuredFrequency(omega, int(roots.size), spread, amp, omega_fft, "mixed",
+                                     f"harmonic fit; half periods spread by {spread:.2f}, "
+                                     f"other lines {100 * mixing:.1f}% RMS", omega0, mixing)
+        return MeasuredFrequency(omega, int(roots.size), spread, amp, omega_fft, "ok",
+                                 f"harmonic fit (other lines {100 * mixing:.1f}% RMS)",
+                                 omega0, mixing)
     if spread > max_spread:
-        return MeasuredFrequency(omega, int(roots.size), spread, amp, omega_fft, "irregular",
+        return MeasuredFrequency(omega0, int(roots.size), spread, amp, omega_fft, "irregular",
                                  f"half periods spread by {spread:.2f} (> {max_spread}):"
-                                 " other modes mixed in; zero-crossing value unreliable")
-    return MeasuredFrequency(omega, int(roots.size), spread, amp, omega_fft, "ok",
-                             "zero crossings")
+                                 " other modes mixed in; zero-crossing value unreliable",
+                                 omega0)
+    return MeasuredFrequency(omega0, int(roots.size), spread, amp, omega_fft, "ok",
+                             "zero crossings", omega0)

@@ -1,0 +1,489 @@
+r"""N assumed modes: tensor coefficients, linear and nonlinear held-speed vibration.
+
+With :math:`v = l\sum_i \phi_i(\zeta) q_i` and the shortening
+:math:`u/l = \tfrac12 q_iq_jG_{ij} + \tfrac18 q_iq_jq_kq_lH_{ijkl}`,
+:math:`G_{ij}(\zeta) = \int_0^\zeta\phi_i'\phi_j'`,
+:math:`H_{ijkl}(\zeta) = \int_0^\zeta\phi_i'\phi_j'\phi_k'\phi_l'`, the single-mode
+Lagrangian of :mod:`rotbeam.models` becomes (units ``m_b l^2/2``, summation)
+
+.. math::
+    L = a(q)\dot\theta^2 + \dot\theta\, b_i(q)\dot q_i + \dot q_i M_{ik}(q)\dot q_k - V(q),
+
+    a = \beta_1 + C^{(2)}_{ij}q_iq_j + C^{(4)}_{ijkl}q_iq_jq_kq_l,\quad
+    C^{(2)} = \beta_2 - \beta_7 - \beta_9,\quad C^{(4)} = \beta_{10} - \beta_8 - \beta_{11},
+
+    b_i = \beta_{3,i} + \beta_{12,ijk}q_jq_k,\quad
+    M_{ik} = \beta_{4,ik} + \beta_{13,ijkl}q_jq_l,\quad
+    V = \beta^2(\beta_{5,ij}q_iq_j + \beta_{6,ijkl}q_iq_jq_kq_l),
+
+each tensor named after the beta it generalises (``TENSOR_INTEGRANDS``), so a
+variant of Table 1 zeroes the same names here as in the single-mode model:
+
+==========  ==============================================
+beta2_ij    int phi_i phi_j
+beta3_i     2 int phi_i (zeta + delta)
+beta4_ij    int phi_i phi_j
+beta5_ij    int phi_i'' phi_j''
+beta6_ijkl  int phi_i' phi_j' phi_k'' phi_l''   (symmetrised)
+beta7_ij    int phi_i' phi_j' F
+beta8_ijkl  1/4 int phi_i' phi_j' phi_k' phi_l' F
+beta9_ij    int (zeta + delta) G_ij
+beta10_ijkl 1/4 int G_ij G_kl                   (symmetrised)
+beta11_ijkl 1/4 int (zeta + delta) H_ijkl
+beta12_ijk  2 int G_ij phi_k - int phi_i G_jk   (symmetrised in j, k)
+beta13_ijkl int G_ij G_kl                       (velocity indices i, k)
+==========  ==============================================
+
+``beta12`` comes from ``2 theta_dot (u_dot v - v_dot u)``; for N = 1 every tensor
+equals its beta (``tests/test_multimode.py``). At held speed
+``theta_dot = lambda beta`` and time ``tau = beta t`` Lagrange's equations are
+
+.. math::
+    2M\ddot q + \lambda(J - J^T)\dot q + (2\partial_jM_{ik} - \partial_iM_{jk})
+    \dot q_j\dot q_k - \lambda^2\nabla a + \nabla V/\beta^2 = 0,\quad
+    J_{ij} = \partial b_i/\partial q_j,
+
+linearised: :math:`\beta_4\ddot q + (\beta_5 - \lambda^2 C^{(2)})q = 0`.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+from numba import njit
+from scipy.integrate import solve_ivp
+from scipy.linalg import eigh
+
+from . import _validate as v
+from .models import Variant, variant
+from .modes import cantilever_mode
+from .properties import TABLE2, BeamHub
+from .quadrature import gauss_rule, nodes_for_wavenumber
+
+__all__ = ["single_mode_free_vibration", "MultiModeCoefficients", "MultiModeModel", "MultiModeLinear", "FreeVibration",
+           "multimode_coefficients", "multimode_model", "multimode_linear_frequencies",
+           "linear_mode_shape", "multimode_free_vibration"]
+
+log = logging.getLogger(__name__)
+
+
+def _sym(t: np.ndarray, axes: tuple[int, ...]) -> np.ndarray:
+    """Average of ``t`` over all permutations of ``axes``."""
+    perms = list(itertools.permutations(axes))
+    out = np.zeros_like(t)
+    for p in perms:
+        order = list(range(t.ndim))
+        for src, dst in zip(axes, p):
+            order[src] = dst
+        out += np.transpose(t, order)
+    return out / len(perms)
+
+
+@dataclass(frozen=True)
+class MultiModeCoefficients:
+    """Tensor coefficients of ``n_modes`` cantilever modes (module docstring).
+
+    Attributes
+    ----------
+    n_modes : int
+    k : ndarray
+        Clamped-free eigenvalues ``k_i`` (-).
+    delta, beta_squared, beta1 : float
+        ``R_H/l`` (-), ``EI/(rho l^4)`` (s^-2), rigid inertia (-).
+    tensors : dict
+        ``"beta2" ... "beta13"`` -> ndarray.
+    """
+
+    n_modes: int
+    k: np.ndarray
+    delta: float
+    beta_squared: float
+    beta1: float
+    tensors: dict[str, np.ndarray] = field(repr=False)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.tensors[name]
+
+
+@lru_cache(maxsize=32)
+def multimode_coefficients(n_modes: int, beam: BeamHub = TABLE2, *, nodes: int | None = None
+                           ) -> MultiModeCoefficients:
+    """Tensor coefficients of modes ``1..n_modes`` by nested Gauss-Legendre quadrature.
+
+    The nested integrals ``G`` and ``H`` use an inner rule on ``[0, zeta_j]``
+    exactly as :func:`rotbeam.coefficients` does, so for ``n_modes = 1`` the
+    tensors reproduce beta_2 ... beta_13 to round-off.
+    """
+    n_modes = v.integer("n_modes", n_modes, minimum=1, maximum=40)
+    shapes = [cantilever_mode(i) for i in range(1, n_modes + 1)]
+    n = nodes if nodes is not None else nodes_for_wavenumber(shapes[-1].k)
+    rule = gauss_rule(n)
+    z, w, d = rule.x, rule.w, beam.delta
+    phi = np.array([s(z) for s in shapes])
+    d1 = np.array([s(z, 1) for s in shapes])
+    d2 = np.array([s(z, 2) for s in shapes])
+    inner = np.multiply.outer(z, z)
+    d1in = np.array([s(inner, 1) for s in shapes])  # (mode, outer node, inner node)
+    pair_in = np.einsum("iab,jab->ijab", d1in, d1in)
+    G = np.einsum("ijab,b->ija", pair_in, w) * z  # G_ij(zeta_a)
+    F = d * (1.0 - z) + 0.5 * (1.0 - z**2)
+    r = z + d
+    # int (zeta + delta) H_ijkl = sum_a w_a r_a z_a sum_b w_b P_ij(a,b) P_kl(a,b)
+    wa = w * r * z
+    y = (pair_in * np.sqrt(wa)[:, None] * np.sqrt(w)[None, :]).reshape(n_modes**2, -1)
+    H_r = (y @ y.T).reshape((n_modes,) * 4)  # one GEMM: weights are positive
+    t: dict[str, np.ndarray] = {}
+    t["beta2"] = np.einsum("ia,ja,a->ij", phi, phi, w)
+    t["beta3"] = 2.0 * np.einsum("ia,a,a->i", phi, r, w)
+    t["beta4"] = t["beta2"].copy()
+    t["beta5"] = np.einsum("ia,ja,a->ij", d2, d2, w)
+    t["beta6"] = _sym(np.einsum("ia,ja,ka,la,a->ijkl", d1, d1, d2, d2, w, optimize=True),
+                      (0, 1, 2, 3))
+    t["beta7"] = np.einsum("ia,ja,a,a->ij", d1, d1, F, w)
+    t["beta8"] = 0.25 * np.einsum("ia,ja,ka,la,a,a->ijkl", d1, d1, d1, d1, F, w,
+                                  optimize=True)
+    t["beta9"] = np.einsum("ija,a,a->ij", G, r, w)
+    t["beta10"] = _sym(0.25 * np.einsum("ija,kla,a->ijkl", G, G, w), (0, 1, 2, 3))
+    t["beta11"] = _sym(0.25 * H_r, (0, 1, 2, 3))
+    b12 = (2.0 * np.einsum("ija,ka,a->ijk", G, phi, w)
+           - np.einsum("ia,jka,a->ijk", phi, G, w))
+    t["beta12"] = 0.5 * (b12 + b12.transpose(0, 2, 1))
+    t["beta13"] = np.einsum("ija,kla,a->ijkl", G, G, w)
+    for arr in t.values():
+        arr.flags.writeable = False
+    beta1 = 1.0 / 3.0 + d + d * d + beam.hub_inertia_value / beam.inertia_scale
+    return MultiModeCoefficients(n_modes, np.array([s.k for s in shapes]), d,
+                                 beam.beta_squared, beta1, t)
+
+
+@dataclass(frozen=True)
+class MultiModeModel:
+    """One variant of Table 1 with ``n_modes`` modes: the tensors it keeps."""
+
+    variant: Variant
+    coefficients: MultiModeCoefficients  # effective: vanishing tensors are zero
+    beam: BeamHub
+
+    @property
+    def n_modes(self) -> int:
+        return self.coefficients.n_modes
+
+    @property
+    def c2(self) -> np.ndarray:
+        """``beta2 - beta7 - beta9``: the theta_dot^2 q q coefficient of L."""
+        c = self.coefficients
+        return c["beta2"] - c["beta7"] - c["beta9"]
+
+    @property
+    def c4(self) -> np.ndarray:
+        """``beta10 - beta8 - beta11`` (fully symmetrised)."""
+        c = self.coefficients
+        return _sym(c["beta10"] - c["beta8"] - c["beta11"], (0, 1, 2, 3))
+
+    def linear_matrices(self, lam: float) -> tuple[np.ndarray, np.ndarray]:
+        """Mass ``beta4`` and stiffness ``beta5 - lambda^2 C2`` about steady spin."""
+        c = self.coefficients
+        return c["beta4"], c["beta5"] - lam**2 * self.c2
+
+    def held_speed_rhs(self, lam: float):
+        """``f(tau, [q, q'])`` of the held-speed equations (module docstring; Numba kernel)."""
+        c = self.coefficients
+        args = tuple(np.ascontiguousarray(a, dtype=float) for a in (
+            c["beta4"], c["beta13"], c["beta12"], c["beta5"], c["beta6"], self.c2, self.c4))
+        lam = float(lam)
+
+        def rhs(_t: float, y: np.ndarray) -> np.ndarray:
+            return _held_speed_kernel(y, lam, *args)
+
+        return rhs
+
+
+@njit(cache=True)
+def _held_speed_kernel(y, lam, m4, m13, b12, k5, k6, c2, c4):  # pragma: no cover - compiled
+    n = m4.shape[0]
+    q = y[:n]
+    p = y[n:]
+    mass = 2.0 * m4.copy()
+    force = np.zeros(n)
+    # M_ik(q) = m4 + m13_ijkl q_j q_l ; dM_ik/dq_j = m13_ijkl q_l + m13_ilkj q_l
+    dm = np.zeros((n, n, n))  # dm[i, k, j]
+    for i in range(n):
+        for j in range(n):
+            for k in range(n):
+                acc = 0.0
+                for l in range(n):
+                    acc += m13[i, j, k, l] * q[l]
+                    dm[i, k, j] += m13[i, l, k, j] * q[l]
+                dm[i, k, j] += acc
+                mass[i, k] += 2.0 * acc * q[j]
+    lam2 = lam * lam
+    for i in range(n):
+        quad = 0.0
+        for j in range(n):
+            for k in range(n):
+                quad += (2.0 * dm[i, k, j] - dm[j, k, i]) * p[j] * p[k]
+        gyro = 0.0
+        for j in range(n):
+            jij = 0.0
+            jji = 0.0
+            for k in range(n):
+                jij += b12[i, j, k] * q[k]
+                jji += b12[j, i, k] * q[k]
+            gyro += 2.0 * (jij - jji) * p[j]
+        cub_a = 0.0
+        cub_v = 0.0
+        lin_a = 0.0
+        lin_v = 0.0
+        for j in range(n):
+            lin_a += c2[i, j] * q[j]
+            lin_v += k5[i, j] * q[j]
+            for k in range(n):
+                qjk = q[j] * q[k]
+                for l in range(n):
+                    cub_a += c4[i, j, k, l] * qjk * q[l]
+                    cub_v += k6[i, j, k, l] * qjk * q[l]
+        force[i] = (-lam * gyro - quad + lam2 * (2.0 * lin_a + 4.0 * cub_a)
+                    - 2.0 * lin_v - 4.0 * cub_v)
+    out = np.empty(2 * n)
+    out[:n] = p
+    out[n:] = np.linalg.solve(mass, force)
+    return out
+
+
+def multimode_model(model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub = TABLE2
+                    ) -> MultiModeModel:
+    """The ``n_modes`` model of variant ``model``, Table 1 applied to the tensors.
+
+    Examples
+    --------
+    >>> m = multimode_model("PM", 1)
+    >>> round(float(m.c2[0, 0]), 5)   # beta_2 - beta_7 = 0.25 - 0.34742
+    -0.09742
+    """
+    var = variant(model)
+    c = multimode_coefficients(n_modes, beam)
+    tensors = {name: (np.zeros_like(t) if name in var.vanishing else t)
+               for name, t in c.tensors.items()}
+    eff = MultiModeCoefficients(c.n_modes, c.k, c.delta, c.beta_squared, c.beta1, tensors)
+    return MultiModeModel(var, eff, beam)
+
+
+@dataclass(frozen=True)
+class MultiModeLinear:
+    """Linear frequencies of an N-mode model about steady spin (held hub speed).
+
+    Attributes
+    ----------
+    model : str
+    n_modes, mode : int
+        Modes in the basis; the mode whose ``omega_n`` measures the speed.
+    speed_ratio : ndarray
+        ``Omega = theta_dot / omega_{n,mode}`` (-), shape ``(n_speeds,)``.
+    frequency_squared_ratio : ndarray
+        ``(omega_j / omega_{n,j})^2``, shape ``(n_speeds, n_modes)``: eigenvalue
+        ``j`` (ascending) over the *j-th* nonrotating frequency squared;
+        ``<= 0`` where that eigenvalue is statically unstable.
+    """
+
+    model: str
+    n_modes: int
+    mode: int
+    speed_ratio: np.ndarray
+    frequency_squared_ratio: np.ndarray
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Boolean ``(n_speeds, n_modes)``: eigenvalue positive."""
+        return self.frequency_squared_ratio > 0.0
+
+    @property
+    def frequency_ratio(self) -> np.ndarray:
+        """``omega_j / omega_{n,j}``; 0 where unstable (check :attr:`stable`)."""
+        return np.sqrt(np.maximum(self.frequency_squared_ratio, 0.0))
+
+    def points(self, mode: int | None = None) -> list[dict]:
+        """JSON-ready per-speed records for ``mode`` (default: :attr:`mode`)."""
+        j = (self.mode if mode is None else mode) - 1
+        return [{"speed_ratio": float(s), "frequency_ratio": (float(math.sqrt(r))
+                 if r > 0 else None), "stable": bool(r > 0)}
+                for s, r in zip(self.speed_ratio, self.frequency_squared_ratio[:, j])]
+
+
+def _lam(mode: int, speed_ratio: float) -> float:
+    return float(speed_ratio) * cantilever_mode(mode).k ** 2
+
+
+def multimode_linear_frequencies(model: str | Variant, n_modes: int, speed_ratios, *,
+                                 mode: int = 1, beam: BeamHub = TABLE2) -> MultiModeLinear:
+    r"""Eigenfrequencies of the linearised N-mode held-speed system.
+
+    Solves :math:`(\beta_5 - \lambda^2 C^{(2)})x = \mu^2\beta_4 x`,
+    ``lambda = Omega k_mode^2``, and returns ``mu_j^2 / k_j^4``.
+
+    Parameters
+    ----------
+    model : {"CM", "PM", "KM", "KPM"}
+    n_modes : int
+        Cantilever modes in the basis.
+    speed_ratios : array_like
+        ``Omega = theta_dot / omega_{n,mode}`` (-).
+    mode : int, keyword-only
+        Mode whose nonrotating frequency measures the speed (the CLI's ``--mode``).
+
+    Examples
+    --------
+    >>> r = multimode_linear_frequencies("PM", 8, [1.0], mode=2)
+    >>> r.points()[0]["stable"], round(r.points()[0]["frequency_ratio"], 3)
+    (True, 1.445)
+    """
+    mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
+    m = multimode_model(model, n_modes, beam)
+    speeds = np.atleast_1d(np.asarray(speed_ratios, dtype=float))
+    k4 = m.coefficients.k ** 4
+    out = np.empty((speeds.size, m.n_modes))
+    for s, om in enumerate(speeds):
+        mass, stiff = m.linear_matrices(_lam(mode, om))
+        out[s] = eigh(stiff, mass, eigvals_only=True) / k4
+    return MultiModeLinear(m.variant.name, m.n_modes, mode, speeds, out)
+
+
+def linear_mode_shape(model: str | Variant, n_modes: int, mode: int, speed_ratio: float,
+                      beam: BeamHub = TABLE2) -> np.ndarray:
+    """Modal coordinates of linear mode ``mode`` about steady spin, tip value 1.
+
+    Since every ``phi_i(1) = 1``, the tip deflection is ``sum(x)``; the vector is
+    scaled so that it is 1. ``Omega`` is measured in ``omega_{n,mode}``.
+    """
+    m = multimode_model(model, n_modes, beam)
+    mass, stiff = m.linear_matrices(_lam(mode, speed_ratio))
+    _, vec = eigh(stiff, mass)
+    x = vec[:, mode - 1]
+    return x / x.sum()
+
+
+@dataclass(frozen=True)
+class FreeVibration:
+    """Free vibration of a reduced model at held hub speed.
+
+    Attributes
+    ----------
+    model : str
+    n_modes, mode : int
+    speed_ratio, amplitude : float
+        ``Omega`` (-) and initial tip deflection / l (-).
+    frequency_ratio : float
+        Measured ``omega / omega_{n,mode}`` (NaN unless ``status == "ok"``).
+    linear_frequency_ratio : float
+        Linear value of the same model (0 if unstable).
+    tip_amplitude : float
+        Measured ``max |tip| / l``.
+    status, message : str
+    """
+
+    model: str
+    n_modes: int
+    mode: int
+    speed_ratio: float
+    amplitude: float
+    frequency_ratio: float
+    linear_frequency_ratio: float
+    tip_amplitude: float
+    status: str
+    message: str
+
+    @property
+    def success(self) -> bool:
+        return self.status == "ok"
+
+
+def multimode_free_vibration(model: str | Variant = "PM", n_modes: int = 1, *, mode: int = 1,
+                             speed_ratio: float = 1.0, amplitude: float = 0.1,
+                             periods: float = 8.0, samples_per_period: int = 100,
+                             shape: str = "rotating", rtol: float = 1e-8,
+                             beam: BeamHub = TABLE2) -> FreeVibration:
+    """Release the held-speed N-mode model from rest with tip ``amplitude`` and time it.
+
+    Parameters
+    ----------
+    shape : {"rotating", "cantilever"}, keyword-only
+        Initial shape: linear mode ``mode`` of this basis about steady spin
+        (PM's, which equals KM's) or cantilever mode ``mode`` alone. For one
+        mode they coincide.
+    periods : float
+        Record length in linear periods.
+    rtol : float
+        DOP853 relative tolerance (the frequency changes by < 1e-7 from 1e-8 to 1e-10).
+
+    The frequency is measured like the reference's (harmonic fit near the linear
+    frequency, :func:`rotbeam.reference.signal.measure_frequency`).
+
+    Returns
+    -------
+    FreeVibration
+        Status ``"unstable"`` when the straight beam is statically unstable,
+        ``"integration-failed"`` / frequency-measurement statuses otherwise.
+    """
+    from .reference.signal import measure_frequency
+
+    mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
+    amplitude = v.real("amplitude", amplitude, minimum=0.0)
+    m = multimode_model(model, n_modes, beam)
+    lin = multimode_linear_frequencies(m.variant, n_modes, [speed_ratio], mode=mode, beam=beam)
+    r2 = float(lin.frequency_squared_ratio[0, mode - 1])
+    args = (m.variant.name, n_modes, mode, float(speed_ratio), amplitude)
+    if not lin.stable[0].all() or r2 < 1e-4:  # any divergent (or ~critical) mode
+        return FreeVibration(*args, float("nan"), 0.0, float("nan"), "unstable",
+                             "straight configuration statically unstable at this speed")
+    if shape == "rotating":
+        x0 = linear_mode_shape("PM", n_modes, mode, speed_ratio, beam)
+    elif shape == "cantilever":
+        x0 = np.eye(n_modes)[mode - 1]
+    else:
+        raise ValueError(f"shape: must be 'rotating' or 'cantilever', got {shape!r}")
+    k2 = cantilever_mode(mode).k ** 2
+    mu = math.sqrt(r2) * m.coefficients.k[mode - 1] ** 2  # omega / beta
+    t_end = periods * 2.0 * math.pi / mu
+    t_eval = np.linspace(0.0, t_end, int(periods * samples_per_period) + 1)
+    sol = solve_ivp(m.held_speed_rhs(_lam(mode, speed_ratio)), (0.0, t_end),
+                    np.concatenate([amplitude * x0, np.zeros(n_modes)]), method="DOP853",
+                    t_eval=t_eval, rtol=rtol, atol=1e-12 * max(amplitude, 1e-6))
+    if sol.status != 0:
+        return FreeVibration(*args, float("nan"), math.sqrt(r2), float("nan"),
+                             "integration-failed", sol.message)
+    tip = sol.y[:n_modes].sum(axis=0)
+    meas = measure_frequency(sol.t, tip, expected=mu)
+    log.debug("%s N=%d mode %d Omega=%g A=%g: %s", *args, meas.message)
+    return FreeVibration(*args, meas.omega / k2 if meas.success else float("nan"),
+                         math.sqrt(r2), meas.amplitude, meas.status, meas.message)
+
+
+def single_mode_free_vibration(model: str | Variant = "PM", *, mode: int = 1,
+                               speed_ratio: float = 1.0, amplitude: float = 0.1,
+                               beam: BeamHub = TABLE2) -> FreeVibration:
+    """The paper's single-mode model (basis ``{phi_mode}``), eq. (38), exactly.
+
+    Eq. (38) at held speed is a conservative one-degree-of-freedom oscillator, so
+    its frequency for the orbit released from ``q = amplitude``, ``q' = 0`` (``A =
+    max|q|`` = tip deflection / l, the reference's initial tip deflection) is the
+    energy-integral value :func:`rotbeam.frequency.exact_frequency`; no
+    integration, no measurement error.
+    """
+    from .frequency.exact import exact_frequency
+    from .models import hub_beam_model
+
+    eq = hub_beam_model(model, mode, beam).constant_speed(speed_ratio)
+    args = (variant(model).name, 1, int(mode), float(speed_ratio), float(amplitude))
+    if eq.k1 <= 0:
+        return FreeVibration(*args, float("nan"), 0.0, float("nan"), "unstable",
+                             "straight configuration statically unstable at this speed")
+    value, status = exact_frequency(eq.k1, eq.k3, eq.eps3, float(amplitude)).scalar()
+    if value is None:
+        return FreeVibration(*args, float("nan"), math.sqrt(eq.k1), float("nan"), status,
+                             f"eq. (38) has no orbit of this amplitude ({status})")
+    return FreeVibration(*args, value, math.sqrt(eq.k1), float(amplitude), "ok",
+                         "energy integral of eq. (38)")

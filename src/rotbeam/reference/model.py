@@ -1,0 +1,205 @@
+"""The Exudyn model: 2D ANCF cables clamped to a rigid hub (Exudyn imported here only).
+
+Inertial frame, hub centre fixed at the origin. The hub is a ``NodeRigidBody2D``
++ ``ObjectRigidBody2D`` (mass ``M_H``, inertia ``I_H``) whose ``x, y`` are
+constrained to ground; its angle is either held at constant speed by a
+velocity-level ``ObjectConnectorCoordinate`` (``theta_dot = Omega``, the
+situation of eq. 38) or left free (optionally driven by a constant torque).
+The beam is ``elements`` ``ObjectANCFCable2D`` on ``NodePoint2DSlope1`` nodes
+(cubic Hermite positions, exact axial strain ``|r'| - 1`` and curvature: a
+geometrically exact planar Euler-Bernoulli beam). The clamp is an
+``ObjectJointGeneric`` between a rigid marker on the hub rim ``(R_H, 0)`` and the
+root node's rigid marker, locking ``x, y`` and the rotation about ``z`` (not the
+slope length, so the root can stretch). Time integration: generalized-alpha
+(``spectral_radius = 1``: trapezoidal, no numerical damping), fixed step.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..properties import BeamHub
+from .initial import InitialState
+
+__all__ = ["Run", "simulate"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One Exudyn time integration: hub-frame tip record and bookkeeping."""
+
+    t: np.ndarray
+    tip_y: np.ndarray          # hub-frame tip deflection (m)
+    hub_speed: np.ndarray      # theta_dot (rad/s)
+    steps: int
+    wall_time: float
+    status: str
+    message: str
+
+
+def simulate(beam: BeamHub, state: InitialState, *, hub_speed: float, axial_stiffness: float,
+             end_time: float, steps: int, free_hub: bool = False, hub_torque: float = 0.0,
+             spectral_radius: float = 1.0, newton_tolerance: float = 1e-6) -> Run:
+    """Integrate the reference beam from ``state`` for ``end_time`` s in ``steps`` steps.
+
+    Parameters
+    ----------
+    beam : BeamHub
+        Length, ``EI``, ``rho``, hub radius/mass/inertia.
+    state : InitialState
+        Nodal coordinates and velocities at ``t = 0`` (inertial = hub frame).
+    hub_speed : float
+        ``Omega`` (rad/s): held, or the initial speed of a free hub.
+    axial_stiffness : float
+        ``EA`` (N).
+    free_hub : bool
+        False: hub speed held by a constraint; True: hub free (torque ``hub_torque``, N m).
+    newton_tolerance : float
+        Newton relative tolerance; 1e-8 (Exudyn's default) stalls on round-off
+        when ``EA l^2/EI`` is large, 1e-6 changes frequencies by < 1e-8.
+    """
+    import exudyn as exu
+    from exudyn.itemInterface import (MarkerBodyRigid, MarkerNodeCoordinate,
+                                      NodePoint2DSlope1, NodePointGround, NodeRigidBody2D,
+                                      ObjectANCFCable2D, ObjectConnectorCoordinate,
+                                      ObjectGround, ObjectConnectorCoordinateVector,
+                                      ObjectRigidBody2D, MarkerNodeCoordinates,
+                                      SensorNode, LoadTorqueVector)
+
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    mbs.AddObject(ObjectGround())
+    hub_node = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0],
+                                           initialVelocities=[0.0, 0.0, hub_speed]))
+    hub = mbs.AddObject(ObjectRigidBody2D(mass=max(beam.hub_mass, 1e-9),
+                                          inertia=max(beam.hub_inertia_value, 1e-12),
+                                          nodeNumber=hub_node))
+    m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()),
+                                                  coordinate=0))
+    for c in (0, 1):
+        m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=c))
+        mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[m_ground, m]))
+    m_rot = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=2))
+    if not free_hub:
+        mbs.AddObject(ObjectConnectorCoordinate(
+            markerNumbers=[m_ground, m_rot],
+            offsetUserFunction=lambda mbs_, t, item, offset: hub_speed * t))
+    n_el = state.s.size - 1
+    h = beam.length / n_el
+    nodes = []
+    for s, x0, v0 in zip(state.s, state.coordinates, state.velocities):
+        ref = np.array([beam.hub_radius + s, 0.0, 1.0, 0.0])
+        nodes.append(mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=list(ref),
+                                                   initialCoordinates=list(x0 - ref),
+                                                   initialVelocities=list(v0))))
+    for j in range(n_el):
+        mbs.AddObject(ObjectANCFCable2D(length=h, massPerLength=beam.mass_per_length,
+                                        bendingStiffness=beam.flexural_rigidity,
+                                        axialStiffness=axial_stiffness,
+                                        nodeNumbers=[nodes[j], nodes[j + 1]]))
+    m_hub = mbs.AddMarker(MarkerBodyRigid(bodyNumber=hub, localPosition=[beam.hub_radius, 0, 0]))
+    m_hub_q = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=hub_node))
+    m_root_q = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=nodes[0]))
+    clamp, clamp_jac = _clamp_functions(beam.hub_radius, None if free_hub else hub_speed)
+    mbs.AddObject(ObjectConnectorCoordinateVector(
+        markerNumbers=[m_hub_q, m_root_q], scalingMarker0=np.zeros((3, 1)),
+        constraintUserFunction=clamp, jacobianUserFunction=clamp_jac))
+    if free_hub and hub_torque != 0.0:
+        mbs.AddLoad(LoadTorqueVector(markerNumber=m_hub, loadVector=[0, 0, hub_torque]))
+    out = exu.OutputVariableType
+    s_tip = mbs.AddSensor(SensorNode(nodeNumber=nodes[-1], storeInternal=True,
+                                     outputVariableType=out.Position))
+    s_rot = mbs.AddSensor(SensorNode(nodeNumber=hub_node, storeInternal=True,
+                                     outputVariableType=out.Coordinates))
+    s_vel = mbs.AddSensor(SensorNode(nodeNumber=hub_node, storeInternal=True,
+                                     outputVariableType=out.Coordinates_t))
+    mbs.Assemble()
+
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.endTime = end_time
+    ti.numberOfSteps = int(steps)
+    ti.verboseMode = int(__import__("os").environ.get("ROTBEAM_EXUDYN_VERBOSE", "0"))
+    ti.adaptiveStep = False  # a failed Newton step is a failure, not an endless retry
+    ti.generalizedAlpha.spectralRadius = spectral_radius
+    ti.newton.relativeTolerance = newton_tolerance
+    ti.newton.maxIterations = 25
+    ti.newton.useModifiedNewton = False  # the Jacobian turns with the hub: update it
+    ss.solution.sensors.writePeriod = end_time / steps
+    ss.solution.file.write = False
+    start = time.perf_counter()
+    status, message = "solver-failed", ""
+    for attempt in range(2):  # Newton may stall on round-off: one retry, looser tolerance
+        try:
+            ok = mbs.SolveDynamic(ss, showHints=False)
+            status, message = ("ok", "completed") if ok is not False else ("solver-failed", "")
+        except Exception as exc:  # Exudyn raises its own SolverError/InternalError types
+            status, message = "solver-failed", f"{type(exc).__name__}: {exc}"
+        if status == "ok":
+            break
+        log.info("Exudyn Newton failed (attempt %d); retrying with 10x tolerance", attempt + 1)
+        ti.newton.relativeTolerance *= 10.0
+        ti.newton.absoluteTolerance *= 100.0
+    wall = time.perf_counter() - start
+    if status != "ok":
+        log.warning("Exudyn run failed: %s", message)
+        empty = np.zeros(0)
+        return Run(empty, empty, empty, int(steps), wall, status, message)
+    tip = mbs.GetSensorStoredData(s_tip)
+    rot = mbs.GetSensorStoredData(s_rot)
+    vel = mbs.GetSensorStoredData(s_vel)
+    n = min(len(tip), len(rot), len(vel))
+    t, x, y, th = tip[:n, 0], tip[:n, 1], tip[:n, 2], rot[:n, 3]
+    tip_y = -np.sin(th) * x + np.cos(th) * y
+    return Run(t, tip_y, vel[:n, 3], int(steps), wall, "ok",
+               f"{steps} steps, {n_el} elements, {wall:.2f} s")
+
+
+def _clamp_functions(r_h: float, held_speed: float | None):
+    r"""Clamp of the root node to the hub rim, as a user constraint with exact Jacobian.
+
+    Exudyn passes the marker coordinates *including* reference values: hub
+    ``(x_H, y_H, theta)`` and root node ``(x, y, x', y')``:
+
+    .. math:: x - R\cos\theta = 0,\quad y - R\sin\theta = 0,\quad
+              -x'\sin\theta + y'\cos\theta = 0,
+
+    i.e. position on the rim and slope along the rotating radius; the slope
+    *length* (root axial strain) stays free. With the hub speed held,
+    ``theta = Omega t`` is inserted explicitly, so the constraint is linear in
+    the coordinates (Exudyn's Newton gets no geometric stiffness from a user
+    constraint, and a ``theta``-dependent one converges slowly under the
+    large root reaction).
+    """
+
+    def angle(t, q):
+        return held_speed * t if held_speed is not None else q[2]
+
+    def jac(t, q):
+        th = angle(t, q)
+        c, s = math.cos(th), math.sin(th)
+        xp, yp = q[5], q[6]
+        free = 0.0 if held_speed is not None else 1.0
+        return np.array([[0.0, 0.0, free * r_h * s, 1.0, 0.0, 0.0, 0.0],
+                         [0.0, 0.0, -free * r_h * c, 0.0, 1.0, 0.0, 0.0],
+                         [0.0, 0.0, free * (-c * xp - s * yp), 0.0, 0.0, -s, c]])
+
+    def constraint(mbs, t, item, q, q_t, velocity_level):
+        q = np.asarray(q)
+        if velocity_level:
+            raise NotImplementedError("index-3 solver expected")
+        th = angle(t, q)
+        c, s = math.cos(th), math.sin(th)
+        return np.array([q[3] - r_h * c, q[4] - r_h * s, -q[5] * s + q[6] * c])
+
+    def jacobian(mbs, t, item, q, q_t, velocity_level):
+        return jac(t, np.asarray(q))
+
+    return constraint, jacobian
