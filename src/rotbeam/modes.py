@@ -24,7 +24,6 @@ from dataclasses import dataclass
 from functools import cache, lru_cache
 
 import numpy as np
-from scipy.optimize import brentq
 
 from . import _validate as v
 
@@ -40,15 +39,29 @@ def eigenvalue(index: int) -> float:
     """
     index = v.integer("mode", index, minimum=1)
     centre = (index - 0.5) * math.pi
-    if index == 1:
-        lo, hi = 1.5, 2.2
-    else:
-        lo, hi = centre - 0.25 * math.pi, centre + 0.25 * math.pi
+    lo, hi = (1.5, 2.2) if index == 1 else (centre - 0.25 * math.pi, centre + 0.25 * math.pi)
 
-    def f(k: float) -> float:
-        return math.cos(k) + (1.0 / math.cosh(k) if k < 700 else 0.0)
+    def f(k: float) -> tuple[float, float]:
+        sech = 1.0 / math.cosh(k) if k < 700 else 0.0
+        return math.cos(k) + sech, -math.sin(k) - sech * math.tanh(k)
 
-    return brentq(f, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+    # Safeguarded Newton on the bracket (f changes sign on it); SciPy's brentq would do,
+    # but importing scipy.optimize costs most of a CLI call's start-up.
+    k = 0.5 * (lo + hi)
+    for _ in range(100):
+        value, slope = f(k)
+        if value == 0.0:
+            return k
+        if (value > 0) == (f(lo)[0] > 0):
+            lo = k
+        else:
+            hi = k
+        step = k - value / slope if slope != 0.0 else 0.5 * (lo + hi)
+        new = step if lo < step < hi else 0.5 * (lo + hi)
+        if abs(new - k) <= 4 * np.finfo(float).eps * new:
+            return new
+        k = new
+    raise RuntimeError(f"eigenvalue: no convergence for mode {index}")  # pragma: no cover
 
 
 @dataclass(frozen=True)

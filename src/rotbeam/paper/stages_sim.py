@@ -7,9 +7,11 @@ by Figs. 7-15 (PAPER-NOTES, "free hub"). Their tip amplitudes feed Figs. 7-9.
 
 from __future__ import annotations
 
+import csv
 import importlib.util
 import logging
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -17,6 +19,7 @@ from ..io import write_csv, write_netcdf
 from .captions import PAPER_CAPTIONS
 from .compare import fmt
 from .study import Context, Figure, StageResult
+from .tables import Table
 
 __all__ = ["cascades", "reference"]
 
@@ -139,20 +142,111 @@ def cascades(ctx: Context) -> StageResult:
                                 "speed_ratios": list(cfg.cascade_speeds)})
 
 
+_ADJUDICATION = Path(__file__).resolve().parents[1] / "data" / "adjudication_table2.csv"
+"""The full ``rotbeam adjudicate`` grid for Table 2 (16 elements; see docs/reference.md)."""
+
+
+def _adjudication_rows() -> list[dict]:
+    with open(_ADJUDICATION, newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    out = []
+    for r in rows:
+        d: dict = {k: (float(x) if k not in ("reference_status",) else x) for k, x in r.items()}
+        d["mode"] = int(d["mode"])
+        out.append(d)
+    return out
+
+
+def _live_check(ctx: Context, rows: list[dict]) -> tuple[str, dict]:
+    """One reference point recomputed in this installation, against the shipped table."""
+    from ..reference import ReferenceOptions, reference_frequency
+
+    row = next(r for r in rows if r["mode"] == 1 and r["speed_ratio"] == 1.0
+               and r["mode1_amplitude"] == 0.1)
+    res = reference_frequency(1, 1.0, 0.1, options=ReferenceOptions(), beam=ctx.config.beam)
+    if res.status not in ("ok", "mixed"):
+        return (f"A live check of one point (mode 1, Omega = 1, A = 0.1) did not finish: "
+                f"{res.status} ({res.message}).", {"live_status": res.status})
+    diff = res.frequency_ratio / row["reference"] - 1.0
+    return (f"Recomputed here for mode 1, Omega = 1, A = 0.1: {res.frequency_ratio:.6f} "
+            f"against {row['reference']:.6f} in the table ({100 * diff:+.3f} %).",
+            {"live_frequency_ratio": res.frequency_ratio, "live_relative_difference": diff})
+
+
 def reference(ctx: Context) -> StageResult:
-    """Adjudication against the geometrically exact reference (extra ``rotbeam[reference]``)."""
+    """Adjudication against the geometrically exact reference (extra ``rotbeam[reference]``).
+
+    The full grid takes minutes (``rotbeam adjudicate``), more than this run's budget;
+    its result for Table 2 ships with rotbeam and is reported here, labelled as such.
+    With Exudyn installed and a full (not ``--quick``) run, one point is recomputed live.
+    """
+    from types import SimpleNamespace
+
+    from ..plots.adjudicate import error_figure
+    from ..properties import TABLE2
+
     title = "Geometrically exact reference (adjudication)"
-    has_exudyn = importlib.util.find_spec("exudyn") is not None
-    has_module = importlib.util.find_spec("rotbeam.adjudicate") is not None
-    if not has_module:
+    if ctx.config.beam != TABLE2:
         return StageResult("reference", title, "missing",
-                           "the adjudication module (rotbeam.adjudicate) is not part of this "
-                           "version of rotbeam; when it is, run `rotbeam adjudicate --out DIR` "
-                           "(needs `pip install 'rotbeam[reference]'`)")
-    if not has_exudyn:
-        return StageResult("reference", title, "missing",
-                           "Exudyn is not installed: install `pip install 'rotbeam[reference]'` "
-                           "and run `rotbeam adjudicate --out DIR` for the reference check")
-    return StageResult("reference", title, "missing",
-                       "the reference computation is too slow for `rotbeam paper`; run "
-                       "`rotbeam adjudicate --out DIR`")
+                           "the shipped adjudication is for Table 2; for this beam run "
+                           "`rotbeam adjudicate --beam FILE --out DIR` (needs "
+                           "`pip install 'rotbeam[reference]'`)")
+    rows = _adjudication_rows()
+    models = ("CM", "PM", "KM", "KPM")
+    n = 6
+    header = ("mode", "speed_ratio", "tip_amplitude", "reference", "reference_status",
+              *(f"{m}_{k}_error_percent" for m in models for k in (1, n)))
+    table_rows = tuple(
+        (r["mode"], r["speed_ratio"], r["tip_amplitude"], r["reference"], r["reference_status"],
+         *(("" if not math.isfinite(r[f"{m}_{k}_error"]) else round(100 * r[f"{m}_{k}_error"], 3))
+           for m in models for k in (1, n)))
+        for r in rows)
+    table = Table("adjudication", "Frequency error (%) against the exact ANCF beam, held hub "
+                  "speed (shipped result of `rotbeam adjudicate`, 16 elements)", header,
+                  table_rows)
+    write_csv(ctx.path("data", "adjudication.csv"), table.header, table.rows)
+    # Mean |error| where the model has a value, per model and basis size.
+    means = {}
+    for m in models:
+        for k in (1, n):
+            vals = [abs(r[f"{m}_{k}_error"]) for r in rows if math.isfinite(r[f"{m}_{k}_error"])
+                    and r["speed_ratio"] > 0]
+            means[f"{m}_{k}"] = (100 * float(np.mean(vals))) if vals else None
+    ranked = sorted((v, key) for key, v in means.items() if v is not None)
+    best = ranked[0][1].replace("_", " with ") + " modes"
+    soft = all(r["reference"] <= p["reference"] + 1e-9 for r, p in zip(rows[1:], rows)
+               if r["mode"] == p["mode"] and r["speed_ratio"] == p["speed_ratio"]
+               and r["speed_ratio"] > 0)
+    text = (f"At speed ratios 1 and 2 the exact beam {'softens' if soft else 'does not soften'} "
+            f"with amplitude in every mode; the closest model is {best} "
+            f"(mean |error| {ranked[0][0]:.2f} %), PM with {n} modes {means[f'PM_{n}']:.2f} %, "
+            f"single-mode PM {means['PM_1']:.2f} %, single-mode KM {means['KM_1']:.2f} %, KPM "
+            f"{means['KPM_1']:.0f} %; CM is statically unstable there while the exact beam is "
+            "not. This contradicts the paper's conclusion that PM is right and KM's softening "
+            "unphysical: the inextensibility constraint in the kinetic energy (KM) is what the "
+            "exact beam obeys.")
+    numbers = {"mean_abs_error_percent": means, "reference_softens": soft, "source":
+               "shipped adjudication table (rotbeam adjudicate, 16 elements)"}
+    notes = ["Shipped result: `rotbeam adjudicate --out DIR` recomputes the whole grid "
+             "(about 2 minutes on two cores)."]
+    if importlib.util.find_spec("exudyn") is not None and not ctx.config.quick:
+        live, nums = _live_check(ctx, rows)
+        notes.append(live)
+        numbers.update(nums)
+    else:
+        notes.append("Exudyn not installed or quick run: no point recomputed live "
+                     "(`pip install 'rotbeam[reference]'`).")
+    if ctx.config.quick:  # the 3 x 3 panel figure costs seconds of rendering
+        notes.insert(0, text)
+        return StageResult("reference", title, "ok", tables=(table,), numbers=numbers,
+                           notes=tuple(notes))
+    opts = SimpleNamespace(modes=(1, 2, 3), speed_ratios=(0.0, 1.0, 2.0), n_modes=n,
+                           models=models)
+    plot_rows = [{**r, **{f"{m}_N": r[f"{m}_{n}"] for m in models}} for r in rows]
+    stem = ctx.save_figure(error_figure(SimpleNamespace(options=opts, rows=plot_rows)),
+                           "adjudication_error")
+    fig = Figure("extra_adjudication", None, "rotbeam addition: frequency error of each "
+                 "shortening model against the geometrically exact beam", stem,
+                 "held hub speed (eq. 38)", text, ("data/adjudication.csv",))
+    return StageResult("reference", title, "ok", figures=(fig,), tables=(table,),
+                       numbers=numbers, notes=tuple(notes))
