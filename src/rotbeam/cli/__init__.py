@@ -7,7 +7,6 @@ Subcommands live in their own modules and are imported only when used, so
 from __future__ import annotations
 
 import importlib
-import importlib.util
 import logging
 import sys
 
@@ -32,12 +31,7 @@ COMMANDS: dict[str, str] = {
 
 class _LazyGroup(click.Group):
     def list_commands(self, ctx: click.Context) -> list[str]:
-        return sorted(name for name in COMMANDS if self._exists(name))
-
-    @staticmethod
-    def _exists(name: str) -> bool:
-        module = COMMANDS[name].split(":")[0]
-        return importlib.util.find_spec(f"{__name__}.{module}") is not None
+        return sorted(COMMANDS)
 
     def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
         target = COMMANDS.get(name)
