@@ -72,7 +72,8 @@ def main() -> None:
         folder = Path(tmp)
         spec = exact_spec(args.exact_points)
         n = spec.n_points()
-        print(f"exact frequency sweep: {n} points, {math.ceil(n / spec.quantity('exact_frequency').chunk_size)} chunks")
+        chunks = math.ceil(n / spec.quantity("exact_frequency").chunk_size)
+        print(f"exact frequency sweep: {n} points, {chunks} chunks")
         with ProcessBackend(args.workers) as backend:
             timed(exact_spec(8000), backend, folder, "warm")
             t_proc = timed(spec, backend, folder, "exact_proc")

@@ -6,8 +6,7 @@ import math
 
 import pytest
 
-from rotbeam.adjudicate import (MODE1_SLOPE, AdjudicationOptions, adjudicate,
-                                amplitude_for_slope)
+from rotbeam.adjudicate import MODE1_SLOPE, AdjudicationOptions, adjudicate, amplitude_for_slope
 
 
 def test_equal_slope_amplitudes():

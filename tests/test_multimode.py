@@ -6,9 +6,14 @@ import numpy as np
 import pytest
 
 import rotbeam
-from rotbeam.multimode import (linear_mode_shape, multimode_coefficients, multimode_free_vibration,
-                               multimode_linear_frequencies, multimode_model,
-                               single_mode_free_vibration)
+from rotbeam.multimode import (
+    linear_mode_shape,
+    multimode_coefficients,
+    multimode_free_vibration,
+    multimode_linear_frequencies,
+    multimode_model,
+    single_mode_free_vibration,
+)
 from rotbeam.rotating_beam_exact import exact_inplane_frequency_ratios
 
 

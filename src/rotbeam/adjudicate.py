@@ -8,7 +8,8 @@ started from rest with the same tip deflection. The single-mode models are
 eq. (38) exactly, so their frequency is the energy integral
 (:func:`rotbeam.frequency.exact_frequency`, ``A = max|q|`` = initial tip
 deflection / l); the N-mode models (default N = 6) are integrated (Numba RHS,
-DOP853) and timed by the same harmonic fit as the reference. Reported per point: ``error = f_model / f_reference - 1``
+DOP853) and timed by the same harmonic fit as the reference. Reported per point:
+``error = f_model / f_reference - 1``
 and the amplitude-dependence error, ``(f_model(A)/f_model(0)) - (f_ref(A)/f_ref(0))``,
 which isolates the nonlinear terms from the linear discretisation error.
 
@@ -25,7 +26,7 @@ import logging
 import math
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 

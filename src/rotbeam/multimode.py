@@ -65,9 +65,9 @@ from .modes import cantilever_mode
 from .properties import TABLE2, BeamHub
 from .quadrature import gauss_rule, nodes_for_wavenumber
 
-__all__ = ["single_mode_free_vibration", "MultiModeCoefficients", "MultiModeModel", "MultiModeLinear", "FreeVibration",
-           "multimode_coefficients", "multimode_model", "multimode_linear_frequencies",
-           "linear_mode_shape", "multimode_free_vibration"]
+__all__ = ["FreeVibration", "MultiModeCoefficients", "MultiModeLinear", "MultiModeModel",
+           "linear_mode_shape", "multimode_coefficients", "multimode_free_vibration",
+           "multimode_linear_frequencies", "multimode_model", "single_mode_free_vibration"]
 
 log = logging.getLogger(__name__)
 

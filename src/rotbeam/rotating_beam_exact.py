@@ -146,7 +146,8 @@ def rotating_cantilever_eigenvalues(lam: float, delta: float = TABLE2.delta, *,
 def exact_inplane_frequency_ratios(mode: int, speed_ratio, beam: BeamHub = TABLE2, *,
                                    count: int | None = None, points: int | None = None
                                    ) -> np.ndarray:
-    r"""In-plane frequency ratios ``(omega_j / omega_{n,j})^2`` at ``Omega = speed_ratio omega_{n,mode}``.
+    r"""In-plane frequency ratios ``(omega_j / omega_{n,j})^2`` at
+    ``Omega = speed_ratio omega_{n,mode}``.
 
     The hub speed is measured in the nonrotating frequency of ``mode``
     (``lambda = speed_ratio k_mode^2``); each frequency ``j`` is divided by its

@@ -6,8 +6,15 @@ from pathlib import Path
 
 import click
 
-from ._common import (beam_option, echo_json, fail, handle_input_errors, json_option,
-                      mode_option, resolve_beam)
+from ._common import (
+    beam_option,
+    echo_json,
+    fail,
+    handle_input_errors,
+    json_option,
+    mode_option,
+    resolve_beam,
+)
 
 
 def _need_exudyn() -> None:

@@ -66,12 +66,21 @@ def simulate(beam: BeamHub, state: InitialState, *, hub_speed: float, axial_stif
         when ``EA l^2/EI`` is large, 1e-6 changes frequencies by < 1e-8.
     """
     import exudyn as exu
-    from exudyn.itemInterface import (MarkerBodyRigid, MarkerNodeCoordinate,
-                                      NodePoint2DSlope1, NodePointGround, NodeRigidBody2D,
-                                      ObjectANCFCable2D, ObjectConnectorCoordinate,
-                                      ObjectGround, ObjectConnectorCoordinateVector,
-                                      ObjectRigidBody2D, MarkerNodeCoordinates,
-                                      SensorNode, LoadTorqueVector)
+    from exudyn.itemInterface import (
+        LoadTorqueVector,
+        MarkerBodyRigid,
+        MarkerNodeCoordinate,
+        MarkerNodeCoordinates,
+        NodePoint2DSlope1,
+        NodePointGround,
+        NodeRigidBody2D,
+        ObjectANCFCable2D,
+        ObjectConnectorCoordinate,
+        ObjectConnectorCoordinateVector,
+        ObjectGround,
+        ObjectRigidBody2D,
+        SensorNode,
+    )
 
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()

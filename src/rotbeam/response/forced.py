@@ -213,7 +213,8 @@ def frequency_response(equation: ConstantSpeedEquation, *, force: float, damping
                      floquet_steps, stability_tolerance)
 
 
-def _ends_at(branch: Branch, fun: _HBSystem, y_guess: np.ndarray, options: ContinuationOptions) -> bool:
+def _ends_at(branch: Branch, fun: _HBSystem, y_guess: np.ndarray,
+             options: ContinuationOptions) -> bool:
     """Did ``branch`` end at the solution Newton finds from ``y_guess`` (same frequency)?"""
     if branch.reason != "range" or abs(branch.points[-1, -1] - y_guess[-1]) > 1e-12:
         return False

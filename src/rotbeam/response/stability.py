@@ -12,7 +12,8 @@ period :math:`\tau \in [0, 2\pi]` gives the monodromy matrix :math:`\Phi`; its e
 are the Floquet multipliers, and the solution is stable when all lie in the unit disc.
 
 The integration is classical RK4 with a fixed number of steps (compiled kernel
-:func:`._kernels.monodromy`) for all points of a branch at once. Liouville's formula gives the determinant exactly,
+:func:`._kernels.monodromy`) for all points of a branch at once. Liouville's formula
+gives the determinant exactly,
 
 .. math:: \det\Phi = \exp\!\Big(-\int_0^{2\pi}\frac{2\zeta}{w\,m(q)}\,d\tau\Big)
 

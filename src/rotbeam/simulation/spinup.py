@@ -310,7 +310,7 @@ def _spin_up_python(model: HubBeamModel, target: float, shape: TorqueFunction, *
     out: dict = {}
     converged = False
     runs = 0
-    for runs in range(1, options.max_speed_iterations + 2):
+    for runs in range(1, options.max_speed_iterations + 2):  # noqa: B007 (used after)
         amp = x
         out = integrate_python(model, lambda t, a=amp: a * shape(t), duration=duration,
                                torque_end=tau, sample_interval=dt, options=options)
