@@ -338,8 +338,8 @@ def multimode_linear_frequencies(model: str | Variant, n_modes: int, speed_ratio
     Examples
     --------
     >>> r = multimode_linear_frequencies("PM", 8, [1.0], mode=2)
-    >>> r.points()[0]["stable"], round(r.points()[0]["frequency_ratio"], 3)
-    (True, 1.445)
+    >>> r.points()[0]["stable"], round(r.points()[0]["frequency_ratio"], 4)
+    (True, 2.7189)
     """
     mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
     m = multimode_model(model, n_modes, beam)

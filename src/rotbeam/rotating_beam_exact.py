@@ -106,20 +106,21 @@ def rotating_cantilever_eigenvalues(lam: float, delta: float = TABLE2.delta, *,
         Number of eigenvalues returned.
     points : int, optional
         Chebyshev points. Convergence is spectral but ``D^4`` amplifies round-off
-        (~1e-9 relative at 24 points, ~1e-8 at 32); the default
-        ``max(32, 24 + 0.35 lambda + 4 count)`` (capped at 96) resolves the
-        boundary layer of the tension term at high speed to ~1e-8.
+        in the fundamental (relative error 1e-9 at 24 points, 1e-8 at 32, 3e-7 at
+        48 for the nonrotating beam); the default ``max(24, 16 + 0.35 lambda +
+        2 count)`` (capped at 96) keeps the first modes near 1e-8 and adds points
+        for the boundary layer of the tension term at high speed.
 
     Examples
     --------
     >>> r = rotating_cantilever_eigenvalues(0.0, 0.0)
-    >>> round(float(r.mu[0]), 5)   # k_1^2 = 3.51602
-    3.51602
+    >>> round(float(r.mu[0]), 6)   # k_1^2 = 3.516015
+    3.516015
     """
     lam = v.real("lam", lam, minimum=0.0, strict=False)
     delta = v.real("delta", delta, minimum=0.0, strict=False)
     if points is None:
-        points = min(96, max(32, int(24 + 0.35 * lam + 4 * count)))
+        points = min(96, max(24, int(16 + 0.35 * lam + 2 * count)))
     n = v.integer("points", points, minimum=12) - 1
     z, d1 = _cheb(n)
     eye = np.eye(n + 1)
