@@ -62,17 +62,24 @@ def write_csv(target: str | Path, header: Sequence[str], rows: Iterable[Sequence
 
 def save_figure(fig: Any, stem: str | Path, formats: Sequence[str] = ("png", "svg"),
                 *, dpi: int = 150) -> list[Path]:
-    """Save a Matplotlib figure as ``stem.png`` and ``stem.svg`` (atomically) and close it."""
+    """Save a Matplotlib figure as ``stem.png`` and ``stem.svg`` (atomically) and close it.
+
+    The tight bounding box is computed once for all formats: ``bbox_inches="tight"``
+    would cost a full extra draw per format.
+    """
     import matplotlib.pyplot as plt
 
     paths = []
-    for fmt in formats:
-        target = Path(f"{stem}.{fmt}")
-        with atomic_path(target) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight",
-                        metadata={"Date": None} if fmt == "svg" else None)
-        paths.append(target)
-    plt.close(fig)
+    try:
+        box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(0.1)
+        for fmt in formats:
+            target = Path(f"{stem}.{fmt}")
+            with atomic_path(target) as tmp:
+                fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=box,
+                            metadata={"Date": None} if fmt == "svg" else None)
+            paths.append(target)
+    finally:
+        plt.close(fig)
     return paths
 
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from ..io import atomic_path
+from ..io import save_figure
 from .config import PaperConfig
 from .tables import Table
 
@@ -86,28 +86,9 @@ class StageResult:
     seconds: float = 0.0
 
 
-def _save_both(fig: Any, stem: str | Path, dpi: int) -> None:
-    """PNG + SVG, each atomically, with one tight bounding box computed for both.
-
-    The same result as :func:`rotbeam.io.save_figure` at about two thirds of the cost
-    (the tight box of ``bbox_inches="tight"`` needs a full extra draw per format).
-    """
-    from ..plots import pyplot
-
-    plt = pyplot()
-    try:
-        box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(0.1)
-        for fmt in ("png", "svg"):
-            with atomic_path(Path(f"{stem}.{fmt}")) as tmp:
-                fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=box,
-                            metadata={"Date": None} if fmt == "svg" else None)
-    finally:
-        plt.close(fig)
-
-
 def _save_pickled(data: bytes, stem: str, dpi: int) -> str:
     """Worker side of :class:`FigureWriter`: unpickle a figure and save PNG + SVG."""
-    _save_both(pickle.loads(data), stem, dpi)
+    save_figure(pickle.loads(data), stem, dpi=dpi)
     return stem
 
 
@@ -130,7 +111,7 @@ class FigureWriter:
 
     def save(self, stage: str, fig: Any, stem: Path) -> None:
         if self.pool is None:
-            _save_both(fig, stem, self.dpi)
+            save_figure(fig, stem, dpi=self.dpi)
             return
         from ..plots import pyplot
 
@@ -181,7 +162,7 @@ class Context:
         """Save ``fig`` as ``figures/name.png`` and ``.svg``; return the relative stem."""
         stem = self.path("figures", name)
         if self.writer is None:
-            _save_both(fig, stem, self.config.dpi)
+            save_figure(fig, stem, dpi=self.config.dpi)
         else:
             self.writer.save(self.stage, fig, stem)
         return self.rel(stem)
