@@ -213,7 +213,5 @@ def test_reference_frequency_quantity():
     value = ds["reference_frequency_ratio"]
     assert value.dims == ("mode", "hub_radius", "speed_ratio", "amplitude")  # no model
     status = ds["reference_status"].attrs["flag_meanings"].split()[ds["reference_status"].item()]
-    if status in ("ok", "irregular"):  # PM's linear value at Omega = 1 is 1.1789
-        assert value.item() == pytest.approx(1.18, rel=0.05)
-    else:  # a failed reference run is data: a status and no value
-        assert np.isnan(value.item())
+    assert status in ("ok", "mixed")  # "mixed" carries a value too
+    assert value.item() == pytest.approx(1.1721, rel=0.01)  # docs/reference.md, A = 0.1

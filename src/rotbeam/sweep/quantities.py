@@ -46,20 +46,9 @@ class Variable:
 
 
 def _resolve(target: str) -> Any:
-    """``"module:attr"`` -> the object; ``None`` if the module or attribute is missing."""
+    """``"module:attr"`` -> the object (imported on use)."""
     module, attr = target.split(":")
-    try:
-        return getattr(importlib.import_module(module), attr, None)
-    except ImportError:
-        return None
-
-
-def _first(*targets: str) -> Any:
-    for t in targets:
-        obj = _resolve(t)
-        if obj is not None:
-            return obj
-    return None
+    return getattr(importlib.import_module(module), attr)
 
 
 @dataclass(frozen=True)
@@ -107,7 +96,7 @@ class Quantity:
     statuses: tuple[str, ...]
     valued: frozenset[str]
     kernel: str
-    function: tuple[str, ...]
+    function: str
     option_names: tuple[str, ...] = ()
     nested: tuple[tuple[str, str], ...] = ()
     chunk_size: int = 1024
@@ -119,9 +108,6 @@ class Quantity:
         return self.dims_option(options) if self.dims_option else self.dims
 
     def check_available(self, where: str) -> None:
-        if _first(*self.function) is None:
-            raise InputError(f"{where}: needs {' or '.join(self.function)}, which this "
-                             "installation of rotbeam does not provide")
         if self.extra is not None and importlib.util.find_spec(self.extra) is None:
             raise InputError(f"{where}: needs the optional package {self.extra!r}, which "
                              "is not installed")
@@ -137,7 +123,7 @@ class Quantity:
         """Validate ``table`` and return every option resolved (defaults filled in)."""
         allowed = set(self.option_names) | {n for n, _ in self.nested}
         v.no_unknown_keys(where, table, allowed | {"chunk_size"})
-        params = inspect.signature(_first(*self.function)).parameters
+        params = inspect.signature(_resolve(self.function)).parameters
         out: dict[str, Any] = {}
         for name in self.option_names:
             default = params[name].default
@@ -222,26 +208,23 @@ _SPIN_VARS = ("frequency_ratio", "tip_amplitude", "peak_deflection", "final_spee
 
 def spin_up_kernel(model, points, options):
     """Torque spin-up of eq. (36) to each target speed ratio; free hub afterwards."""
-    spin_up = _first("rotbeam.simulation:spin_up", "rotbeam.simulation.spinup:spin_up")
-    opt_cls = _first("rotbeam.simulation:SimulationOptions",
-                     "rotbeam.simulation.options:SimulationOptions")
+    from ..simulation import SimulationOptions, spin_up
+
     opts = dict(options)
-    sim_options = opt_cls(**_from_json(opts.pop("options", {})))
+    sim_options = SimulationOptions(**_from_json(opts.pop("options", {})))
     speeds = points["speed_ratio"]
     out = {f"spin_up_{n}": np.full(speeds.shape, np.nan) for n in _SPIN_VARS}
     status = np.zeros(speeds.shape, np.int8)
     for i, s in enumerate(speeds):
         r = spin_up(model, float(s), options=sim_options, **opts)
         summary = r.summary()
-        status[i] = SPIN_UP_STATUS.index(r.status) if r.status in SPIN_UP_STATUS else 2
-        if r.status == "ok" and summary["vibration_frequency_ratio"] is not None:
+        status[i] = SPIN_UP_STATUS.index(r.status)
+        if r.status == "ok":
             out["spin_up_frequency_ratio"][i] = summary["vibration_frequency_ratio"]
             out["spin_up_tip_amplitude"][i] = summary["tip_amplitude"]
             out["spin_up_peak_deflection"][i] = summary["peak_deflection"]
             out["spin_up_final_speed_ratio"][i] = summary["final_speed_ratio"]
             out["spin_up_energy_drift"][i] = summary["energy_drift"]
-        elif r.status == "ok":
-            status[i] = 2
     out["spin_up_status"] = status
     return out
 
@@ -251,10 +234,10 @@ FORCED_STATUS = ("ok", "unbounded", "max_points", "failed")
 
 def forced_kernel(model, points, options):
     """Peak of the forced response of eq. (40) (harmonic balance + continuation)."""
-    frequency_response = _first("rotbeam.response:frequency_response")
-    opt_cls = _first("rotbeam.response:ContinuationOptions")
+    from ..response import ContinuationOptions, frequency_response
+
     opts = dict(options)
-    cont = opt_cls(**_from_json(opts.pop("options", {})))
+    cont = ContinuationOptions(**_from_json(opts.pop("options", {})))
     opts["freq_range"] = tuple(opts["freq_range"])
     n = points["speed_ratio"].size
     amp, freq, stable = (np.full(n, np.nan) for _ in range(3))
@@ -273,7 +256,8 @@ def forced_kernel(model, points, options):
             "forced_peak_stable": stable, "forced_status": status}
 
 
-REFERENCE_STATUS = ("ok", "irregular", "solver-failed", "too-few-crossings")
+REFERENCE_STATUS = ("ok", "mixed", "solver-failed", "too-few-crossings", "fit-failed")
+"""The statuses of :class:`rotbeam.reference.ReferenceResult` (``mixed`` has a value)."""
 
 
 def reference_kernel(model, points, options):
@@ -282,9 +266,9 @@ def reference_kernel(model, points, options):
     Model-independent: only the mode and the beam of ``model`` are used. The wall
     time is not stored (results must not depend on the machine).
     """
-    reference_frequency = _first("rotbeam.reference:reference_frequency")
-    opt_cls = _first("rotbeam.reference:ReferenceOptions")
-    ref_options = opt_cls(**_from_json(options.get("options", {})))
+    from ..reference import ReferenceOptions, reference_frequency
+
+    ref_options = ReferenceOptions(**_from_json(options.get("options", {})))
     n = points["speed_ratio"].size
     freq, tip, spread = (np.full(n, np.nan) for _ in range(3))
     status = np.full(n, REFERENCE_STATUS.index("solver-failed"), np.int8)
@@ -292,8 +276,8 @@ def reference_kernel(model, points, options):
         r = reference_frequency(model.coefficients.mode, float(points["speed_ratio"][i]),
                                 float(points["amplitude"][i]), options=ref_options,
                                 beam=model.beam)
-        status[i] = REFERENCE_STATUS.index(r.status) if r.status in REFERENCE_STATUS else 2
-        if r.status in ("ok", "irregular"):
+        status[i] = REFERENCE_STATUS.index(r.status)
+        if r.success:
             freq[i], tip[i], spread[i] = r.frequency_ratio, r.tip_amplitude, r.spread
     return {"reference_frequency_ratio": freq, "reference_tip_amplitude": tip,
             "reference_spread": spread, "reference_status": status}
@@ -317,14 +301,14 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
          Variable("linear_frequency_squared_ratio", "1", "(omega/omega_n)^2, held hub; "
                   "<= 0 where statically unstable")),
         "linear_status", ("ok", "statically_unstable"), frozenset({"ok"}),
-        _M + "linear_kernel", ("rotbeam.linear:linear_frequencies",), chunk_size=1 << 18),
+        _M + "linear_kernel", "rotbeam.linear:linear_frequencies", chunk_size=1 << 18),
     Quantity(
         "free_linear_frequency", "linear frequency with the hub free after spin-up (eq. 36)",
         ("model", "mode", "hub_radius", "hub_mass", "speed_ratio"),
         (Variable("free_linear_frequency_ratio", _FR, "linear frequency ratio, free hub"),
          Variable("free_linear_frequency_squared_ratio", "1", "(omega/omega_n)^2, free hub")),
         "free_linear_status", ("ok", "statically_unstable"), frozenset({"ok"}),
-        _M + "free_linear_kernel", ("rotbeam.linear:linear_frequencies",),
+        _M + "free_linear_kernel", "rotbeam.linear:linear_frequencies",
         chunk_size=1 << 18),
     Quantity(
         "exact_frequency", "exact nonlinear frequency of eq. (38), held hub speed",
@@ -332,7 +316,7 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
         (Variable("frequency_ratio", _FR, "exact nonlinear frequency ratio, held hub speed"),),
         "frequency_status", ("ok", "no_periodic_orbit", "statically_unstable",
                              "not_converged"), frozenset({"ok"}),
-        _M + "exact_kernel", ("rotbeam.frequency.exact:exact_frequency",),
+        _M + "exact_kernel", "rotbeam.frequency.exact:exact_frequency",
         option_names=("tol", "max_nodes"), chunk_size=1 << 16),
     Quantity(
         "spin_up", "torque spin-up simulation of eq. (36), free hub after the pulse",
@@ -344,9 +328,9 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
          Variable("spin_up_final_speed_ratio", "1", "mean hub speed after the pulse / omega_n"),
          Variable("spin_up_energy_drift", "1", "max relative drift of the Jacobi integral")),
         "spin_up_status", SPIN_UP_STATUS, frozenset({"ok"}), _M + "spin_up_kernel",
-        ("rotbeam.simulation:spin_up", "rotbeam.simulation.spinup:spin_up"),
+        "rotbeam.simulation:spin_up",
         option_names=("duration", "pulse_duration"),
-        nested=(("options", "rotbeam.simulation.options:SimulationOptions"),),
+        nested=(("options", "rotbeam.simulation:SimulationOptions"),),
         chunk_size=64, bounds={"speed_ratio": (0.0, True, 20.0)}),
     Quantity(
         "forced_response", "peak of the forced response of eq. (40), held hub speed",
@@ -356,10 +340,10 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
                   "excitation frequency of the peak"),
          Variable("forced_peak_stable", "1", "1 if the peak point is Floquet-stable")),
         "forced_status", FORCED_STATUS, frozenset({"ok", "unbounded", "max_points"}),
-        _M + "forced_kernel", ("rotbeam.response:frequency_response",),
+        _M + "forced_kernel", "rotbeam.response:frequency_response",
         option_names=("harmonics", "odd_only", "freq_range", "stability", "floquet_steps",
                       "stability_tolerance"),
-        nested=(("options", "rotbeam.response.continuation:ContinuationOptions"),),
+        nested=(("options", "rotbeam.response:ContinuationOptions"),),
         chunk_size=8),
     Quantity(
         "reference_frequency", "geometrically exact reference (Exudyn ANCF beam), "
@@ -369,8 +353,8 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
                   "(geometrically exact beam)"),
          Variable("reference_tip_amplitude", "1", "measured max |tip deflection| / l"),
          Variable("reference_spread", "1", "half-period spread (mode-mixing indicator)")),
-        "reference_status", REFERENCE_STATUS, frozenset({"ok", "irregular"}),
-        _M + "reference_kernel", ("rotbeam.reference:reference_frequency",),
+        "reference_status", REFERENCE_STATUS, frozenset({"ok", "mixed"}),
+        _M + "reference_kernel", "rotbeam.reference:reference_frequency",
         nested=(("options", "rotbeam.reference:ReferenceOptions"),), chunk_size=1,
         bounds={"amplitude": (0.0, True, 1.0)}, dims_option=_reference_dims,
         extra="exudyn"),
