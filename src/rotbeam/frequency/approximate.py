@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .exact import OK, FrequencyResult, orbit_status
+from .exact import NO_ORBIT, OK, FrequencyResult, orbit_status
 
-__all__ = ["APPROXIMATIONS", "approximate_frequency"]
+__all__ = ["APPROXIMATIONS", "approximate_frequency", "hb1_frequency"]
 
 
 def _means(k1, k3, eps3, a):
@@ -64,11 +64,12 @@ def _ttm2(k1, k3, eps3, a):
     return np.sqrt(mean_f) / (1.0 + 0.375 * var)
 
 
-def _hb1(k1, k3, eps3, a):
+def hb1_frequency(k1, k3, eps3, a):
+    """Single-term harmonic balance: ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))``."""
     return np.sqrt((k1 + 0.75 * k3 * a * a) / (1.0 + 0.5 * eps3 * a * a))
 
 
-APPROXIMATIONS = {"ttm1": _ttm1, "ttm2": _ttm2, "hb1": _hb1}
+APPROXIMATIONS = {"ttm1": _ttm1, "ttm2": _ttm2, "hb1": hb1_frequency}
 """Closed-form approximations by name."""
 
 
@@ -90,6 +91,6 @@ def approximate_frequency(method: str, k1, k3, eps3, amplitude) -> FrequencyResu
     with np.errstate(invalid="ignore"):
         freq[good] = formula(k1[good], k3[good], eps3[good], a[good])
     bad = good & ~np.isfinite(freq)  # e.g. hb1 of a strongly softening orbit
-    status[bad] = 1
+    status[bad] = NO_ORBIT
     freq[bad] = np.nan
     return FrequencyResult(freq, status, method, np.zeros(a.shape))

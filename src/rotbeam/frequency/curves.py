@@ -12,11 +12,11 @@ from ..errors import InputError
 from ..models import ConstantSpeedEquation, hub_beam_model, variant
 from ..properties import TABLE2, BeamHub
 from .approximate import APPROXIMATIONS, approximate_frequency
-from .exact import STATUS, FrequencyResult, exact_frequency, orbit_status
+from .exact import NOT_CONVERGED, OK, STATUS, FrequencyResult, exact_frequency, orbit_status
 from .timedomain import time_domain_frequency
 
-__all__ = ["METHODS", "Backbone", "SpeedCurves", "backbone", "frequency_ratio",
-           "frequency_vs_speed", "approximation_errors"]
+__all__ = ["METHODS", "Backbone", "SpeedCurves", "approximation_errors", "backbone",
+           "backbone_errors", "frequency_ratio", "frequency_vs_speed"]
 
 METHODS = ("exact", *APPROXIMATIONS, "hb", "time_domain")
 DEFAULT_AMPLITUDES = tuple(np.linspace(0.0, 0.3, 61))
@@ -63,13 +63,13 @@ def _harmonic_balance(equation: ConstantSpeedEquation, amplitude, harmonics: int
     amps = np.atleast_1d(np.asarray(amplitude, dtype=float))
     status = orbit_status(equation.k1, equation.k3, equation.eps3, amps)
     freq = np.full(amps.shape, np.nan)
-    good = status == 0
+    good = status == OK
     if good.any():
         hb = backbone_hb(equation, amps[good], harmonics=harmonics)
         ok = np.array([s == "ok" for s in hb.point_status])
         idx = np.flatnonzero(good)
         freq[idx[ok]] = hb.frequency[ok]
-        status[idx[~ok]] = STATUS.index("not_converged")
+        status[idx[~ok]] = NOT_CONVERGED
     return FrequencyResult(freq.reshape(shape), status.reshape(shape), "hb",
                            np.zeros(shape))
 
@@ -173,14 +173,21 @@ def approximation_errors(models: Sequence[str] = ("PM", "KM", "KPM"),
         for mode in modes:
             bb = backbone(name, mode, speed_ratio, amplitudes, methods=("exact", *methods),
                           beam=beam)
-            exact = bb.results["exact"]
-            for m in methods:
-                r = bb.results[m]
-                both = exact.ok & r.ok
-                rel = np.abs(r.frequency_ratio[both] / exact.frequency_ratio[both] - 1.0)
-                out.append({"model": bb.model, "mode": mode, "method": m,
-                            "max_relative_error": float(rel.max()) if rel.size else None,
-                            "at_amplitude": float(amplitudes[both][rel.argmax()])
-                            if rel.size else None,
-                            "n_points": int(both.sum())})
+            out += backbone_errors(bb, methods)
+    return out
+
+
+def backbone_errors(bb: Backbone, methods: Sequence[str]) -> list[dict]:
+    """Max relative error of ``methods`` in ``bb`` against its ``"exact"`` result."""
+    exact = bb.results["exact"]
+    out = []
+    for m in methods:
+        r = bb.results[m]
+        both = exact.ok & r.ok
+        rel = np.abs(r.frequency_ratio[both] / exact.frequency_ratio[both] - 1.0)
+        out.append({"model": bb.model, "mode": bb.mode, "method": m,
+                    "max_relative_error": float(rel.max()) if rel.size else None,
+                    "at_amplitude": float(bb.amplitude[both][rel.argmax()])
+                    if rel.size else None,
+                    "n_points": int(both.sum())})
     return out

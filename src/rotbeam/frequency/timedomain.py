@@ -42,8 +42,9 @@ def time_domain_frequency(equation: ConstantSpeedEquation, amplitude: float, *,
         return FrequencyResult(np.asarray(np.nan), np.asarray(3), "time_domain", np.zeros(()))
     n = min(times.size, 2 * periods)
     idx = np.arange(n)
-    half_period, _ = np.polyfit(idx, times[:n], 1)
-    resid = times[:n] - np.polyval(np.polyfit(idx, times[:n], 1), idx)
+    coef = np.polyfit(idx, times[:n], 1)
+    half_period = coef[0]
+    resid = times[:n] - np.polyval(coef, idx)
     freq = math.pi / half_period
     return FrequencyResult(np.asarray(freq), np.asarray(OK), "time_domain",
                            np.asarray(float(np.max(np.abs(resid))) / half_period))

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..frequency.curves import approximation_errors, backbone, frequency_vs_speed
+from ..frequency.curves import backbone, backbone_errors, frequency_vs_speed
 from ..frequency.exact import STATUS
 from ..io import write_csv
 from ..linear import critical_speed_ratio, linear_frequencies
@@ -42,10 +42,6 @@ def _write_table(ctx: Context, table: Table) -> str:
     path = ctx.path("data", f"{table.name}.csv")
     write_csv(path, table.header, table.rows)
     return ctx.rel(path)
-
-
-def _save(ctx: Context, fig, name: str) -> str:
-    return ctx.save_figure(fig, name)
 
 
 def _speed_grid(ctx: Context) -> np.ndarray:
@@ -80,7 +76,8 @@ def tables(ctx: Context) -> StageResult:
     rows = [[float(s)] + [float(curves[k][i]) for k in curves] for i, s in enumerate(speed)]
     header = ["speed_ratio"] + [f"freq_sq_ratio_{n}_mode{m}_{h}" for n, m, h in curves]
     write_csv(ctx.path("data", "linear_vs_speed.csv"), header, rows)
-    stem = _save(ctx, plot_linear_held_free(speed, curves, cfg.modes), "extra_linear_held_free")
+    stem = ctx.save_figure(plot_linear_held_free(speed, curves, cfg.modes),
+                           "extra_linear_held_free")
     m1 = str(cfg.modes[0])
     kpm1 = linear["KPM"][m1]["held"]
     free_factor = (linear["PM"][m1]["free"] or math.nan) / (linear["PM"][m1]["held"] or math.nan)
@@ -149,7 +146,7 @@ def speed_curves(ctx: Context) -> StageResult:
         data = ctx.rel(write_csv(ctx.path("data", f"fig{6 + mode:02d}_speed_mode{mode}.csv"),
                                  header, rows))
         source = "spin-up amplitudes" if simulated else "A = 0 (no simulations)"
-        stem = _save(ctx, plot_frequency_vs_speed(curves, title=(
+        stem = ctx.save_figure(plot_frequency_vs_speed(curves, title=(
             f"Mode {mode}: nonlinear frequency vs speed, held speed, amplitude from "
             f"{source}")), f"fig{6 + mode:02d}_speed_mode{mode}")
         end = {n: float(r.frequency_ratio[-1]) for n, r in curves.results.items()}
@@ -207,16 +204,16 @@ def backbones(ctx: Context) -> StageResult:
     cfg = ctx.config
     amps = np.linspace(0.0, cfg.amplitude_max, cfg.amplitude_points)
     methods = ("exact", *cfg.approximations)
-    figures, trends, errors, kept = [], {}, {}, {}
-    errs = approximation_errors(cfg.nonlinear_models, cfg.modes, cfg.speed_ratio, amps,
-                                methods=cfg.approximations, beam=cfg.beam)
+    figures, trends, errors = [], {}, {}
+    computed = {(n, mode): backbone(n, mode, cfg.speed_ratio, amps, methods=methods,
+                                    beam=cfg.beam)
+                for n in cfg.nonlinear_models for mode in cfg.modes}
+    errs = [e for bb in computed.values() for e in backbone_errors(bb, cfg.approximations)]
     for i, mode in enumerate(cfg.modes):
         ctx.step("backbones", i, len(cfg.modes), f"mode {mode}")
-        bbs = [backbone(n, mode, cfg.speed_ratio, amps, methods=methods, beam=cfg.beam)
-               for n in cfg.nonlinear_models]
+        bbs = [computed[(n, mode)] for n in cfg.nonlinear_models]
         data = []
         for bb in bbs:
-            kept[(bb.model, mode)] = bb
             path = ctx.path("data", f"fig{9 + mode:02d}_backbone_mode{mode}_{bb.model}.csv")
             data.append(ctx.rel(write_csv(path, bb.header(), bb.rows())))
             ex = bb.results["exact"]
@@ -224,7 +221,7 @@ def backbones(ctx: Context) -> StageResult:
             trends.setdefault(bb.model, {})[str(mode)] = t.as_dict()
             for m in cfg.approximations:
                 errors[(bb.model, mode, m)] = bb.results[m].frequency_ratio / ex.frequency_ratio - 1
-        stem = _save(ctx, plot_backbones(bbs), f"fig{9 + mode:02d}_backbone_mode{mode}")
+        stem = ctx.save_figure(plot_backbones(bbs), f"fig{9 + mode:02d}_backbone_mode{mode}")
         parts = []
         for bb in bbs:
             t = trends[bb.model][str(mode)]
@@ -252,7 +249,6 @@ def backbones(ctx: Context) -> StageResult:
                      f"{fmt(w['at_amplitude'], 3)}); the trends do not depend on it.")
         figures.append(Figure(f"fig{9 + mode:02d}", 9 + mode, PAPER_CAPTIONS[9 + mode], stem,
                               HELD, text, tuple(data)))
-    ctx.shared["backbones"] = kept
     err_path = ctx.rel(write_csv(
         ctx.path("data", "approximation_errors.csv"),
         ["model", "mode", "method", "max_relative_error", "at_amplitude", "n_points"],
@@ -260,8 +256,8 @@ def backbones(ctx: Context) -> StageResult:
           "" if e["max_relative_error"] is None else e["max_relative_error"],
           "" if e["at_amplitude"] is None else e["at_amplitude"], e["n_points"]]
          for e in errs]))
-    stem = _save(ctx, plot_approximation_errors(amps, errors, cfg.modes),
-                 "extra_approximation_errors")
+    stem = ctx.save_figure(plot_approximation_errors(amps, errors, cfg.modes),
+                           "extra_approximation_errors")
     best = {m: max((e["max_relative_error"] or 0.0) for e in errs if e["method"] == m)
             for m in cfg.approximations}
     text = ("Largest relative error over models and modes for A <= "
@@ -337,7 +333,8 @@ def forced_response(ctx: Context) -> StageResult:
                          f"{fmt(None if hb_err is None else 100 * hb_err, 2)}% of the exact one"
                          + (f"; status {c.status}: {c.message}" if c.status != "ok" else "")
                          + ")")
-        stem = _save(ctx, plot_paper_figure(fig_data), f"fig{12 + mode:02d}_response_mode{mode}")
+        stem = ctx.save_figure(plot_paper_figure(fig_data),
+                               f"fig{12 + mode:02d}_response_mode{mode}")
         kpm = fig_data.curves.get("KPM")
         text = "; ".join(parts) + "."
         if mode == 1 and kpm is not None and kpm.equation.k1 > 0:

@@ -30,6 +30,7 @@ import numpy as np
 
 from .. import _validate
 from ..errors import InputError
+from ..frequency.approximate import hb1_frequency
 from ..models import ConstantSpeedEquation
 from .harmonic import HarmonicBasis, harmonic_basis
 from .results import BackboneResult
@@ -44,10 +45,13 @@ _TOLERANCE = 1e-12
 
 
 def single_term_frequency(equation: ConstantSpeedEquation, amplitude) -> np.ndarray:
-    """One-harmonic backbone ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))`` (over omega_n)."""
-    A2 = np.asarray(amplitude, dtype=float) ** 2
-    num = equation.k1 + 0.75 * equation.k3 * A2
-    return np.sqrt(np.where(num > 0, num, np.nan) / (1.0 + 0.5 * equation.eps3 * A2))
+    """One-harmonic backbone ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))`` (over omega_n),
+    NaN where the numerator is not positive (the closed form of :mod:`rotbeam.frequency`)."""
+    a = np.asarray(amplitude, dtype=float)
+    num = equation.k1 + 0.75 * equation.k3 * a * a
+    with np.errstate(invalid="ignore"):
+        return np.where(num > 0, hb1_frequency(equation.k1, equation.k3, equation.eps3, a),
+                        np.nan)
 
 
 def _newton(basis: HarmonicBasis, consts: tuple, x: np.ndarray, w: float, A: float
@@ -173,8 +177,8 @@ def _predict(hist: list[tuple[float, np.ndarray]], a: float, i1: int,
     if len(hist) < 2 or hist[-1][0] == 0.0:
         y = np.zeros_like(hist[-1][1])
         y[i1] = a
-        y[-1] = float(single_term_frequency(equation, a)) if np.isfinite(
-            single_term_frequency(equation, a)) else hist[-1][1][-1]
+        f = float(single_term_frequency(equation, a))
+        y[-1] = f if np.isfinite(f) else hist[-1][1][-1]
         return y
     (a0, y0), (a1, y1) = hist
     return y1 + (a - a1) / (a1 - a0) * (y1 - y0)

@@ -34,28 +34,22 @@ __all__ = [
     "Branch",
     "ContinuationOptions",
     "Correction",
-    "NewtonSystem",
     "System",
     "adapt_step",
     "continue_branch",
-    "correct",
-    "correct_fixed",
     "predict",
     "tangent",
 ]
 
 log = logging.getLogger(__name__)
 
-Fun = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
-"""``y -> (R, J)`` with ``y = (x, w)``, ``R`` of shape ``(n,)``, ``J = [R_x R_w]`` ``(n, n+1)``."""
 
 
 class System(Protocol):
     """What :func:`continue_branch` needs: the residual and the two correctors.
 
-    :class:`NewtonSystem` supplies the correctors for any ``fun`` with the plain-Python
-    :func:`correct` and :func:`correct_fixed`; a problem may provide compiled ones with
-    the same contract (the HB problem does, see :mod:`.forced`).
+    The correctors are Newton iterations returning a :class:`Correction`; the HB problem
+    supplies compiled ones (:mod:`.forced`, :func:`._kernels.hb_newton`).
     """
 
     def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
@@ -172,66 +166,6 @@ class Correction:
     converged: bool
 
 
-def correct(fun: Fun, y_pred: np.ndarray, t: np.ndarray, *, tolerance: float,
-            max_iterations: int) -> Correction:
-    """Newton on ``R(y) = 0, t.(y - y_pred) = 0`` (the pseudo-arclength hyperplane)."""
-    y = y_pred.copy()
-    R, J = fun(y)
-    for it in range(1, max_iterations + 1):
-        A = np.vstack([J, t[None, :]])
-        b = np.concatenate([R, [t @ (y - y_pred)]])
-        try:
-            dy = _solve(A, -b)
-        except np.linalg.LinAlgError:
-            break
-        y = y + dy
-        R, J = fun(y)
-        res = float(np.max(np.abs(R)))
-        if not np.isfinite(res):
-            break
-        if res < tolerance and float(np.max(np.abs(dy))) < max(tolerance, 1e-9):
-            return Correction(y, J, res, it, True)
-    return Correction(y, J, float(np.max(np.abs(R))), max_iterations, False)
-
-
-def correct_fixed(fun: Fun, y_pred: np.ndarray, *, tolerance: float, max_iterations: int
-                  ) -> Correction:
-    """Newton on ``R(x, w) = 0`` with ``w = y_pred[-1]`` held (start and end points)."""
-    y = y_pred.copy()
-    R, J = fun(y)
-    for it in range(1, max_iterations + 1):
-        try:
-            dx = _solve(J[:, :-1], -R)
-        except np.linalg.LinAlgError:
-            break
-        y[:-1] += dx
-        R, J = fun(y)
-        res = float(np.max(np.abs(R)))
-        if not np.isfinite(res):
-            break
-        if res < tolerance and float(np.max(np.abs(dx))) < max(tolerance, 1e-9):
-            return Correction(y, J, res, it, True)
-    return Correction(y, J, float(np.max(np.abs(R))), max_iterations, False)
-
-
-@dataclass(frozen=True)
-class NewtonSystem:
-    """A :class:`System` from a residual function, with the Python correctors."""
-
-    fun: Fun
-
-    def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return self.fun(y)
-
-    def correct(self, y_pred, t, *, tolerance, max_iterations) -> Correction:
-        return correct(self.fun, y_pred, t, tolerance=tolerance,
-                       max_iterations=max_iterations)
-
-    def correct_fixed(self, y_pred, *, tolerance, max_iterations) -> Correction:
-        return correct_fixed(self.fun, y_pred, tolerance=tolerance,
-                             max_iterations=max_iterations)
-
-
 def adapt_step(h: float, iterations: int, options: ContinuationOptions) -> float:
     """Next step after an accepted one: ``h * target/iterations`` clipped to [0.5, 2]."""
     factor = min(2.0, max(0.5, options.target_iterations / max(iterations, 1)))
@@ -250,7 +184,7 @@ def continue_branch(system: System, y_start: np.ndarray, direction: float, *,
     Parameters
     ----------
     system : System
-        Residual ``y -> (R, [R_x R_w])`` and its correctors (e.g. ``NewtonSystem(fun)``).
+        Residual ``y -> (R, [R_x R_w])`` and its correctors (e.g. :class:`.forced._HBSystem`).
     y_start : numpy.ndarray
         Initial guess; its frequency ``y_start[-1]`` is held while it is corrected.
     direction : float
