@@ -178,12 +178,9 @@ def cascade(models: Sequence[str] | str, mode: int, speed_ratios: Sequence[float
     shape = (M, S)
     status = np.array([r.status for r in results], dtype=object).reshape(shape)
     ok = np.array([r.status == "ok" for r in results])
-    n_after = int(np.count_nonzero(results[0].time >= tau)) if ok.any() else 0
     peak_f = np.zeros(M * S)
     peak_a = np.zeros(M * S)
     if ok.any():
-        first_ok = next(r for r in results if r.status == "ok")
-        n_after = int(np.count_nonzero(first_ok.after_pulse))
         signals = np.stack([r.q[r.after_pulse] for r, good in zip(results, ok) if good])
         freq, amp_ok, res = amplitude_spectrum(signals, dt, window=window,
                                                zero_padding=zero_padding)
@@ -193,7 +190,7 @@ def cascade(models: Sequence[str] | str, mode: int, speed_ratios: Sequence[float
         peak_f[ok] = 2 * math.pi * f / wn
         peak_a[ok] = a
     else:
-        freq = np.fft.rfftfreq(max(2 * n_after, 16), dt)
+        freq = np.fft.rfftfreq(16, dt)  # no run to analyse: a placeholder axis
         amp_ok = np.zeros((0, freq.size))
     ratio = 2 * math.pi * freq / wn
     fmax = (max_frequency_ratio if max_frequency_ratio is not None

@@ -22,12 +22,11 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import InputError
-from ..linear import linear_frequencies
 from ..models import HubBeamModel
 from . import _kernel as k
 from .options import SimulationOptions
 from .results import SimulationResult
-from .spinup import _check_model, _n_samples, _result
+from .spinup import _check_model, _n_samples, _result, expected_frequency
 
 __all__ = ["prescribed_motion"]
 
@@ -77,8 +76,7 @@ def prescribed_motion(model: HubBeamModel, speed_ratio: float, *, duration: floa
         raise InputError("speed_ratio: must be > 0 with a ramp")
     wn = model.coefficients.omega_n
     w = omega * wn
-    r2 = float(linear_frequencies(model, [omega], hub="held").frequency_squared_ratio[0])
-    dt = options.sample_interval(wn * max(abs(r2), 1.0) ** 0.5)
+    dt = options.sample_interval(expected_frequency(model, omega, hub="held"))
     ns = _n_samples(duration, dt)
     y0 = np.array([0.0, q0, w if ramp == 0.0 else 0.0, qd0])
     samples = np.empty((ns, k.NY))

@@ -43,9 +43,11 @@ MAX_SAMPLES = 20_000_000
 Progress = Callable[[int, int], None]
 
 
-def expected_frequency(model: HubBeamModel, speed_ratio: float) -> float:
-    """Highest linear frequency (rad/s) expected at ``speed_ratio``: free hub, >= omega_n."""
-    r2 = float(linear_frequencies(model, [speed_ratio], hub="free").frequency_squared_ratio[0])
+def expected_frequency(model: HubBeamModel, speed_ratio: float, *, hub: str = "free"
+                       ) -> float:
+    """Highest linear frequency (rad/s) expected at ``speed_ratio`` (``hub`` free or
+    held, see :func:`rotbeam.linear_frequencies`), at least omega_n."""
+    r2 = float(linear_frequencies(model, [speed_ratio], hub=hub).frequency_squared_ratio[0])
     return model.coefficients.omega_n * math.sqrt(max(abs(r2), 1.0))
 
 
@@ -179,7 +181,7 @@ def spin_up(model: HubBeamModel, target_speed_ratio: float, *, duration: float =
               model.coefficients.mode, target, runs, info[0])
     return _result(model, stats, samples, dt, duration=duration, pulse_end=tau,
                    target=target, options=options, amplitude=float(info[0]), runs=runs,
-                   nfev=int(info[4]), converged=bool(info[3]) or stats[0] != k.OK)
+                   nfev=int(info[4]), converged=bool(info[3]))
 
 
 def spin_up_many(models: Sequence[HubBeamModel], target_speed_ratios: Sequence[float], *,
@@ -226,7 +228,7 @@ def spin_up_many(models: Sequence[HubBeamModel], target_speed_ratios: Sequence[f
         return _result(m, stats, samples, dt, duration=duration, pulse_end=float(taus[r]),
                        target=float(targets[r]), options=options, amplitude=float(info[0]),
                        runs=int(info[2]), nfev=int(info[4]),
-                       converged=bool(info[3]) or stats[0] != k.OK)
+                       converged=bool(info[3]))
 
     workers = max(1, min(workers or os.cpu_count() or 1, total))
     results: list[SimulationResult] = []
@@ -310,7 +312,9 @@ def _spin_up_python(model: HubBeamModel, target: float, shape: TorqueFunction, *
     out: dict = {}
     converged = False
     runs = 0
-    for runs in range(1, options.max_speed_iterations + 2):  # noqa: B007 (used after)
+    # The same iteration as the compiled kernel (_kernel.spin_up): at most
+    # max_speed_iterations runs, a ratio update first, then secant steps.
+    for runs in range(1, options.max_speed_iterations + 1):  # noqa: B007 (used after)
         amp = x
         out = integrate_python(model, lambda t, a=amp: a * shape(t), duration=duration,
                                torque_end=tau, sample_interval=dt, options=options)
@@ -322,11 +326,13 @@ def _spin_up_python(model: HubBeamModel, target: float, shape: TorqueFunction, *
         if abs(fx) <= options.speed_rtol * w_target:
             converged = True
             break
-        if x_prev is None or fx == f_prev:
+        if x_prev is None:
             x_next = x * w_target / w if w > 0 else 2.0 * x
+        elif fx == f_prev:
+            break
         else:
             x_next = x - fx * (x - x_prev) / (fx - f_prev)
         x_prev, f_prev, x = x, fx, x_next
     return _result(model, _stats(out), out["samples"], dt, duration=duration, pulse_end=tau,
                    target=target, options=options, amplitude=None, runs=runs, nfev=nfev,
-                   converged=converged or out["status"] != k.OK)
+                   converged=converged)
