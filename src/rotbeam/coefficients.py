@@ -109,6 +109,17 @@ class Coefficients:
         return asdict(self)
 
 
+def beta1_of(beam: BeamHub) -> float:
+    """``beta_1 = 1/3 + delta + delta^2 + I_H/(m_b l^2)``: rigid inertia over ``m_b l^2`` (E1)."""
+    d = beam.delta
+    return 1.0 / 3.0 + d + d * d + beam.hub_inertia_value / beam.inertia_scale
+
+
+def axial_force(zeta: np.ndarray, delta: float) -> np.ndarray:
+    """Dimensionless centrifugal axial force ``F = delta (1 - zeta) + (1 - zeta^2)/2`` (eq. 17)."""
+    return delta * (1.0 - zeta) + 0.5 * (1.0 - zeta**2)
+
+
 def mode_samples(mode: CantileverMode, delta: float, n: int) -> tuple[SimpleNamespace, Any]:
     """The mode and its nested integrals at the nodes of an ``n``-point rule.
 
@@ -122,7 +133,7 @@ def mode_samples(mode: CantileverMode, delta: float, n: int) -> tuple[SimpleName
         phi=mode(z),
         d1=mode(z, 1),
         d2=mode(z, 2),
-        F=delta * (1.0 - z) + 0.5 * (1.0 - z**2),
+        F=axial_force(z, delta),
         G=rule.running(lambda x: mode(x, 1) ** 2),
         H=rule.running(lambda x: mode(x, 1) ** 4),
     )
@@ -153,12 +164,11 @@ def coefficients(mode: int = 1, beam: BeamHub = TABLE2, *, nodes: int | None = N
     n = nodes if nodes is not None else nodes_for_wavenumber(shape.k)
     s, rule = mode_samples(shape, beam.delta, n)
     values = {name: float(rule.integrate(f(s))) for name, f in _INTEGRANDS.items()}
-    d = beam.delta
-    values["beta1"] = 1.0 / 3.0 + d + d * d + beam.hub_inertia_value / beam.inertia_scale
+    values["beta1"] = beta1_of(beam)
     return Coefficients(
         mode=shape.index,
         k=shape.k,
-        delta=d,
+        delta=beam.delta,
         beta_squared=beam.beta_squared,
         omega_n=shape.k**2 * beam.beta_squared**0.5,
         **values,

@@ -60,6 +60,7 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import eigh
 
 from . import _validate as v
+from .coefficients import axial_force, beta1_of
 from .models import Variant, variant
 from .modes import cantilever_mode
 from .properties import TABLE2, BeamHub
@@ -131,7 +132,7 @@ def multimode_coefficients(n_modes: int, beam: BeamHub = TABLE2, *, nodes: int |
     d1in = np.array([s(inner, 1) for s in shapes])  # (mode, outer node, inner node)
     pair_in = np.einsum("iab,jab->ijab", d1in, d1in)
     G = np.einsum("ijab,b->ija", pair_in, w) * z  # G_ij(zeta_a)
-    F = d * (1.0 - z) + 0.5 * (1.0 - z**2)
+    F = axial_force(z, d)
     r = z + d
     # int (zeta + delta) H_ijkl = sum_a w_a r_a z_a sum_b w_b P_ij(a,b) P_kl(a,b)
     wa = w * r * z
@@ -156,9 +157,8 @@ def multimode_coefficients(n_modes: int, beam: BeamHub = TABLE2, *, nodes: int |
     t["beta13"] = np.einsum("ija,kla,a->ijkl", G, G, w)
     for arr in t.values():
         arr.flags.writeable = False
-    beta1 = 1.0 / 3.0 + d + d * d + beam.hub_inertia_value / beam.inertia_scale
     return MultiModeCoefficients(n_modes, np.array([s.k for s in shapes]), d,
-                                 beam.beta_squared, beta1, t)
+                                 beam.beta_squared, beta1_of(beam), t)
 
 
 @dataclass(frozen=True)
@@ -359,6 +359,7 @@ def linear_mode_shape(model: str | Variant, n_modes: int, mode: int, speed_ratio
     Since every ``phi_i(1) = 1``, the tip deflection is ``sum(x)``; the vector is
     scaled so that it is 1. ``Omega`` is measured in ``omega_{n,mode}``.
     """
+    mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
     m = multimode_model(model, n_modes, beam)
     mass, stiff = m.linear_matrices(_lam(mode, speed_ratio))
     _, vec = eigh(stiff, mass)

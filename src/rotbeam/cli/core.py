@@ -48,7 +48,7 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
 @click.argument("more_speeds", nargs=-1, type=float)
 @click.option("--hub", type=click.Choice(["held", "free"]), default="held", show_default=True,
               help="Hub speed held (eq. 37) or hub free after spin-up (coupled eq. 36).")
-@click.option("--n-modes", type=click.IntRange(min=1, max=60), default=1, show_default=True,
+@click.option("--n-modes", type=click.IntRange(min=1, max=40), default=1, show_default=True,
               help="Cantilever modes in the basis (held hub); --mode picks the eigenvalue.")
 @beam_option
 @json_option
@@ -71,8 +71,6 @@ def linear_cmd(model: str, mode: int, speed_ratio: float | None, more_speeds: tu
         if hub != "held":
             raise InputError("hub: the N-mode linearisation (--n-modes > 1) is for a held "
                              "hub speed; use --hub held")
-        if mode > n_modes:
-            raise InputError(f"mode: must be <= --n-modes ({n_modes}), got {mode}")
         points = multimode_linear_frequencies(model, n_modes, speeds, mode=mode,
                                               beam=beam).points()
         crit = None
