@@ -30,6 +30,7 @@ import inspect
 import json
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -205,10 +206,14 @@ class SweepSpec:
 
     def canonical(self) -> str:
         """Canonical JSON (sorted keys, no spaces, exact float ``repr``)."""
+        return self._canonical
+
+    @cached_property
+    def _canonical(self) -> str:  # a frozen spec: serialise its (large) axes once
         return json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"),
                           allow_nan=False)
 
-    @property
+    @cached_property
     def hash(self) -> str:
         """First 16 hex digits of the SHA-256 of :meth:`canonical`."""
         return hashlib.sha256(self.canonical().encode()).hexdigest()[:16]
