@@ -170,11 +170,18 @@ def spin_up(model: HubBeamModel, target_speed_ratio: float, *, duration: float =
     if torque_shape is not None:
         return _spin_up_python(model, target, torque_shape, duration=duration, tau=tau,
                                dt=dt, options=options)
-    p = k.model_parameters(model)
+    return _compiled_spin_up(model, k.model_parameters(model), tau, target, duration, dt,
+                             ns, options)
+
+
+def _compiled_spin_up(model: HubBeamModel, params: np.ndarray, tau: float, target: float,
+                      duration: float, dt: float, ns: int, options: SimulationOptions
+                      ) -> SimulationResult:
+    """One run of the compiled spin-up (pulse amplitude solved in the kernel)."""
     samples = np.empty((ns, k.NY))
-    stats, info = k.spin_up(p, tau, target * wn, duration, options.rtol, options.atol,
-                            options.max_step, dt, ns, options.deflection_limit,
-                            options.max_steps, options.speed_rtol,
+    stats, info = k.spin_up(params, tau, target * model.coefficients.omega_n, duration,
+                            options.rtol, options.atol, options.max_step, dt, ns,
+                            options.deflection_limit, options.max_steps, options.speed_rtol,
                             options.max_speed_iterations, samples)
     runs = int(info[2])
     log.debug("spin-up %s mode %d Omega=%g: %d runs, T0=%g N m", model.variant.name,
@@ -219,16 +226,8 @@ def spin_up_many(models: Sequence[HubBeamModel], target_speed_ratios: Sequence[f
     total = targets.size
 
     def run(r: int) -> SimulationResult:
-        m = models[r]
-        samples = np.empty((ns, k.NY))
-        stats, info = k.spin_up(params[r], float(taus[r]), targets[r] * m.coefficients.omega_n,
-                                duration, options.rtol, options.atol, options.max_step, dt,
-                                ns, options.deflection_limit, options.max_steps,
-                                options.speed_rtol, options.max_speed_iterations, samples)
-        return _result(m, stats, samples, dt, duration=duration, pulse_end=float(taus[r]),
-                       target=float(targets[r]), options=options, amplitude=float(info[0]),
-                       runs=int(info[2]), nfev=int(info[4]),
-                       converged=bool(info[3]))
+        return _compiled_spin_up(models[r], params[r], float(taus[r]), float(targets[r]),
+                                 duration, dt, ns, options)
 
     workers = max(1, min(workers or os.cpu_count() or 1, total))
     results: list[SimulationResult] = []
