@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -117,6 +118,15 @@ class SimulationResult:
         """Amplitude spectrum of ``q(t)`` after the pulse; None unless status is ok."""
         if self.status != "ok":
             return None
+        if (window, zero_padding) == ("hann", 4):  # summary, dataset and plot share it
+            return self._default_spectrum
+        return self._spectrum(window, zero_padding)
+
+    @cached_property
+    def _default_spectrum(self) -> Spectrum:
+        return self._spectrum("hann", 4)
+
+    def _spectrum(self, window: str, zero_padding: int) -> Spectrum:
         return spectrum(self.q[self.after_pulse], self.sample_interval, window=window,
                         zero_padding=zero_padding, omega_n=self.omega_n)
 
