@@ -44,8 +44,11 @@ def main() -> None:
 
     def period(i: int) -> float:
         a2 = amp[i] ** 2
-        f = lambda t: math.sqrt((1 + eq.eps3 * a2 * math.cos(t) ** 2)  # noqa: E731
-                                / (k1[i] + k3[i] * a2 * (1 + math.cos(t) ** 2) / 2))
+
+        def f(t: float) -> float:
+            c2 = math.cos(t) ** 2
+            return math.sqrt((1 + eq.eps3 * a2 * c2) / (k1[i] + k3[i] * a2 * (1 + c2) / 2))
+
         return quad(f, 0.0, math.pi, epsabs=0.0, epsrel=1e-12, limit=200)[0] / math.pi
 
     t0 = time.perf_counter()
@@ -55,11 +58,15 @@ def main() -> None:
 
     err = np.max(np.abs(res.frequency_ratio[:n_quad] / ref - 1.0))
     print(f"points: {args.points}, statuses ok: {int(res.ok.sum())}")
-    print(f"vectorised exact: {vec:.4f} s median of {args.repeat} "
-          f"({vec / args.points * 1e6:.3f} us/point); target < 0.5 s")
-    print(f"scalar quad loop: {quad_time:.3f} s for {n_quad} points "
-          f"({quad_per_point * 1e6:.1f} us/point; {quad_per_point * args.points:.1f} s "
-          f"for all {args.points})")
+    print(
+        f"vectorised exact: {vec:.4f} s median of {args.repeat} "
+        f"({vec / args.points * 1e6:.3f} us/point); target < 0.5 s"
+    )
+    print(
+        f"scalar quad loop: {quad_time:.3f} s for {n_quad} points "
+        f"({quad_per_point * 1e6:.1f} us/point; {quad_per_point * args.points:.1f} s "
+        f"for all {args.points})"
+    )
     print(f"ratio quad/vectorised per point: {quad_per_point / (vec / args.points):.0f}x")
     print(f"max relative difference: {err:.2e}")
 

@@ -45,25 +45,46 @@ def pyharm_run(eq, nti=64):
     from pyHarm.Maestro import Maestro
 
     data = {
-        "analysis": {"frf": {"study": "frf", "puls_inf": RANGE[0], "puls_sup": RANGE[1],
-                             "ds0": 1e-2, "ds_min": 1e-8, "ds_max": 5e-2, "sign_ds": 1,
-                             "verbose": False, "stepsizer": "acceptance",
-                             "predictor": "tangent", "corrector": "arc_length",
-                             "stopper": "bounds"}},
-        "system": {"type": "Base", "nh": H, "nti": nti,
-                   "adim": {"status": False, "lc": 1.0, "wc": 1.0}},
-        "substructures": {"beam": {"matrix": {"M": np.array([1.0]),
-                                              "C": np.array([2.0 * DAMPING]),
-                                              "K": np.array([eq.k1]),
-                                              "G": np.array([0.0])}, "ndofs": 1}},
+        "analysis": {
+            "frf": {
+                "study": "frf",
+                "puls_inf": RANGE[0],
+                "puls_sup": RANGE[1],
+                "ds0": 1e-2,
+                "ds_min": 1e-8,
+                "ds_max": 5e-2,
+                "sign_ds": 1,
+                "verbose": False,
+                "stepsizer": "acceptance",
+                "predictor": "tangent",
+                "corrector": "arc_length",
+                "stopper": "bounds",
+            }
+        },
+        "system": {
+            "type": "Base",
+            "nh": H,
+            "nti": nti,
+            "adim": {"status": False, "lc": 1.0, "wc": 1.0},
+        },
+        "substructures": {
+            "beam": {
+                "matrix": {
+                    "M": np.array([1.0]),
+                    "C": np.array([2.0 * DAMPING]),
+                    "K": np.array([eq.k1]),
+                    "G": np.array([0.0]),
+                },
+                "ndofs": 1,
+            }
+        },
         "connectors": {
-            "load": {"type": "SinusForcing", "connect": {"beam": [0]}, "dirs": [0],
-                     "amp": FORCE},
-            "cubic": {"type": "CubicSpring", "connect": {"beam": [0]}, "dirs": [0],
-                      "k": eq.k3}},
+            "load": {"type": "SinusForcing", "connect": {"beam": [0]}, "dirs": [0], "amp": FORCE},
+            "cubic": {"type": "CubicSpring", "connect": {"beam": [0]}, "dirs": [0], "k": eq.k3},
+        },
     }
     cwd = os.getcwd()
-    with tempfile.TemporaryDirectory() as tmp:      # pyHarm writes .pyHarm/ into the cwd
+    with tempfile.TemporaryDirectory() as tmp:  # pyHarm writes .pyHarm/ into the cwd
         os.chdir(tmp)
         try:
             m = Maestro(data)
@@ -71,61 +92,81 @@ def pyharm_run(eq, nti=64):
         finally:
             os.chdir(cwd)
     sols = [s for s in m.nls["frf"].SolList if s.flag_accepted]
-    return np.array([s.x for s in sols])          # [a0, a1, b1, ..., aH, bH, w]
+    return np.array([s.x for s in sols])  # [a0, a1, b1, ..., aH, bH, w]
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=10)
-    ap.add_argument("--sweep-points", type=int, default=None,
-                    help="frequencies of the brute-force sweep (default: rotbeam's count)")
+    ap.add_argument(
+        "--sweep-points",
+        type=int,
+        default=None,
+        help="frequencies of the brute-force sweep (default: rotbeam's count)",
+    )
     args = ap.parse_args()
     logging.disable(logging.WARNING)
     eq = rotbeam.constant_speed_equation("PM", 1, 1.0)
-    print(f"equation: PM mode 1, Omega = 1, k1 = {eq.k1:.6f}, k3 = {eq.k3:.6f}, "
-          f"eps3 = {eq.eps3:g}; F = {FORCE}, zeta = {DAMPING}, H = {H}, range = {RANGE}")
+    print(
+        f"equation: PM mode 1, Omega = 1, k1 = {eq.k1:.6f}, k3 = {eq.k3:.6f}, "
+        f"eps3 = {eq.eps3:g}; F = {FORCE}, zeta = {DAMPING}, H = {H}, range = {RANGE}"
+    )
 
     def ours(stability):
-        return frequency_response(eq, force=FORCE, damping=DAMPING, harmonics=H,
-                                  freq_range=RANGE, stability=stability)
+        return frequency_response(
+            eq, force=FORCE, damping=DAMPING, harmonics=H, freq_range=RANGE, stability=stability
+        )
 
-    ours(True)                                              # JIT compile / load cache
+    ours(True)  # JIT compile / load cache
     curve, t_ours = best(lambda: ours(True), args.repeat)
     _, t_ours_nostab = best(lambda: ours(False), args.repeat)
-    print(f"rotbeam : {len(curve)} points, {len(curve.folds)} folds, status {curve.status}; "
-          f"{t_ours * 1e3:.1f} ms with Floquet stability, {t_ours_nostab * 1e3:.1f} ms "
-          f"without")
+    print(
+        f"rotbeam : {len(curve)} points, {len(curve.folds)} folds, status {curve.status}; "
+        f"{t_ours * 1e3:.1f} ms with Floquet stability, {t_ours_nostab * 1e3:.1f} ms "
+        f"without"
+    )
 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            pyharm_run(eq)                                  # numba compile inside pyHarm
+            pyharm_run(eq)  # numba compile inside pyHarm
             ph, t_ph = best(lambda: pyharm_run(eq), args.repeat)
-    except Exception as exc:                                # pragma: no cover - optional
-        print(f"pyHarm  : unavailable ({type(exc).__name__}: {exc}); "
-              f"install with pip install pyHarm-os")
+    except Exception as exc:  # pragma: no cover - optional
+        print(
+            f"pyHarm  : unavailable ({type(exc).__name__}: {exc}); "
+            f"install with pip install pyHarm-os"
+        )
         ph = None
     if ph is not None:
         basis = harmonic_basis(H)
         a_ph = amplitude(basis, ph[:, :-1])
         rel = []
         for x, w, a in zip(ph[:, :-1], ph[:, -1], a_ph):
-            y, res, ok = solve_at_frequency(eq, float(w), force=FORCE, damping=DAMPING,
-                                            harmonics=H, guess=x,
-                                            options=ContinuationOptions())
+            y, res, ok = solve_at_frequency(
+                eq,
+                float(w),
+                force=FORCE,
+                damping=DAMPING,
+                harmonics=H,
+                guess=x,
+                options=ContinuationOptions(),
+            )
             rel.append(abs(amplitude(basis, y) / a - 1.0) if ok else np.inf)
         rel = np.array(rel)
         print(f"pyHarm  : {len(ph)} points, {t_ph * 1e3:.1f} ms (no stability computed)")
-        print(f"ratio pyHarm / rotbeam: {t_ph / t_ours:.1f}x (rotbeam with stability), "
-              f"{t_ph / t_ours_nostab:.1f}x (without)")
-        print(f"amplitude agreement at pyHarm's {len(ph)} frequencies: max relative "
-              f"difference {rel.max():.2e} (target 1e-6)")
+        print(
+            f"ratio pyHarm / rotbeam: {t_ph / t_ours:.1f}x (rotbeam with stability), "
+            f"{t_ph / t_ours_nostab:.1f}x (without)"
+        )
+        print(
+            f"amplitude agreement at pyHarm's {len(ph)} frequencies: max relative "
+            f"difference {rel.max():.2e} (target 1e-6)"
+        )
 
     n_sweep = args.sweep_points or len(curve)
     freqs = np.linspace(*RANGE, n_sweep)
     t = time.perf_counter()
-    states = sweep(eq, freqs, force=FORCE, damping=DAMPING, decay=1e-6, rtol=1e-9,
-                   atol=1e-12)
+    states = sweep(eq, freqs, force=FORCE, damping=DAMPING, decay=1e-6, rtol=1e-9, atol=1e-12)
     t_sweep = time.perf_counter() - t
     ok = [s for s in states if s.status == "ok"]
     # compare the swept amplitudes with HB solutions at the same frequencies
@@ -133,12 +174,15 @@ def main() -> None:
     for s in ok:
         stable = np.flatnonzero(curve.stable)
         j = stable[np.argmin(np.abs(curve.frequency[stable] - s.frequency))]
-        y, _, conv = solve_at_frequency(eq, s.frequency, force=FORCE, damping=DAMPING,
-                                        harmonics=H, guess=curve.coefficients[j])
+        y, _, conv = solve_at_frequency(
+            eq, s.frequency, force=FORCE, damping=DAMPING, harmonics=H, guess=curve.coefficients[j]
+        )
         if conv:
             rel.append(abs(s.amplitude / amplitude(harmonic_basis(H), y) - 1.0))
-    print(f"sweep   : {n_sweep} frequencies by DOP853 (transient decayed by 1e-6, rtol 1e-9), "
-          f"{t_sweep:.2f} s; max relative difference to HB {max(rel):.1e}")
+    print(
+        f"sweep   : {n_sweep} frequencies by DOP853 (transient decayed by 1e-6, rtol 1e-9), "
+        f"{t_sweep:.2f} s; max relative difference to HB {max(rel):.1e}"
+    )
     print(f"ratio time-integration sweep / rotbeam: {t_sweep / t_ours:.0f}x")
 
 

@@ -42,16 +42,28 @@ def main() -> None:
     pulse = SineSquaredPulse(ref.torque_amplitude, ref.pulse_end)
 
     t_fast, fast = best(lambda: simulate(model, pulse, duration=10.0, options=options), 7)
-    t_slow, slow = best(lambda: simulate(model, lambda t: pulse(t), duration=10.0,
-                                         torque_end=pulse.duration, options=options), 1)
-    print(f"single 10 s mode-1 run (PM, Omega=0.5, rtol={options.rtol:g}, "
-          f"atol={options.atol:g}, {fast.q.size} samples):")
-    print(f"  compiled DOP853 kernel : {t_fast * 1e3:8.2f} ms  nfev={fast.nfev:7d}  "
-          f"energy drift={fast.energy_drift:.2e}")
-    print(f"  solve_ivp DOP853 (py)  : {t_slow * 1e3:8.2f} ms  nfev={slow.nfev:7d}  "
-          f"energy drift={slow.energy_drift:.2e}")
-    print(f"  speed-up               : {t_slow / t_fast:8.1f} x   "
-          f"(max |q| difference {np.max(np.abs(fast.q - slow.q[:fast.q.size])):.1e})")
+    t_slow, slow = best(
+        lambda: simulate(
+            model, lambda t: pulse(t), duration=10.0, torque_end=pulse.duration, options=options
+        ),
+        1,
+    )
+    print(
+        f"single 10 s mode-1 run (PM, Omega=0.5, rtol={options.rtol:g}, "
+        f"atol={options.atol:g}, {fast.q.size} samples):"
+    )
+    print(
+        f"  compiled DOP853 kernel : {t_fast * 1e3:8.2f} ms  nfev={fast.nfev:7d}  "
+        f"energy drift={fast.energy_drift:.2e}"
+    )
+    print(
+        f"  solve_ivp DOP853 (py)  : {t_slow * 1e3:8.2f} ms  nfev={slow.nfev:7d}  "
+        f"energy drift={slow.energy_drift:.2e}"
+    )
+    print(
+        f"  speed-up               : {t_slow / t_fast:8.1f} x   "
+        f"(max |q| difference {np.max(np.abs(fast.q - slow.q[: fast.q.size])):.1e})"
+    )
 
     speeds = np.linspace(0.1, 1.5, 20)
     cascade(rotbeam.VARIANTS, 1, speeds[:2], duration=0.5)  # warm
@@ -59,11 +71,15 @@ def main() -> None:
     t_c, c = best(lambda: cascade(list(rotbeam.VARIANTS), 1, speeds, duration=10.0), 3)
     cpu = (time.process_time() - cpu0) / 3
     ok = int(np.count_nonzero(c.status == "ok"))
-    print(f"cascade 4 models x 20 speeds x 10 s (FFTs included), {os.cpu_count()} CPUs: "
-          f"{t_c:.2f} s wall  ({ok} ok, {c.status.size - ok} statically unstable/failed; "
-          f"max energy drift {c.energy_drift.max():.1e})")
-    print(f"  CPU time per cascade (all threads): {cpu:.2f} s, i.e. >= {cpu / 2:.2f} s wall "
-          f"on two idle cores")
+    print(
+        f"cascade 4 models x 20 speeds x 10 s (FFTs included), {os.cpu_count()} CPUs: "
+        f"{t_c:.2f} s wall  ({ok} ok, {c.status.size - ok} statically unstable/failed; "
+        f"max energy drift {c.energy_drift.max():.1e})"
+    )
+    print(
+        f"  CPU time per cascade (all threads): {cpu:.2f} s, i.e. >= {cpu / 2:.2f} s wall "
+        f"on two idle cores"
+    )
     try:
         load = os.getloadavg()[0]
         print(f"load average at the end: {load:.2f}")

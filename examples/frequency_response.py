@@ -17,15 +17,18 @@ from rotbeam.response import frequency_response
 EQUATION = rotbeam.constant_speed_equation("PM", 1, 1.0)
 DAMPING = 0.01
 FORCES = (0.001, 0.003, 0.006)
-CURVES = {F: frequency_response(EQUATION, force=F, damping=DAMPING, harmonics=3,
-                                freq_range=(0.9, 1.6)) for F in FORCES}
+CURVES = {
+    F: frequency_response(EQUATION, force=F, damping=DAMPING, harmonics=3, freq_range=(0.9, 1.6))
+    for F in FORCES
+}
 _top = CURVES[FORCES[-1]]
 _i = int(np.argmax(_top.amplitude))
 PEAK_FREQUENCY = float(_top.frequency[_i])
 """Excitation frequency (over omega_n) of the largest response, strongest forcing."""
 PEAK_AMPLITUDE = float(_top.amplitude[_i])
-BACKBONE_AT_PEAK = float(exact_frequency(EQUATION.k1, EQUATION.k3, EQUATION.eps3,
-                                         PEAK_AMPLITUDE).frequency_ratio)
+BACKBONE_AT_PEAK = float(
+    exact_frequency(EQUATION.k1, EQUATION.k3, EQUATION.eps3, PEAK_AMPLITUDE).frequency_ratio
+)
 """The exact free-vibration frequency at the peak amplitude: a damped peak sits near it."""
 
 
@@ -33,9 +36,11 @@ def main() -> None:
     print(f"linear frequency sqrt(k1) = {np.sqrt(EQUATION.k1):.4f}")
     for F, c in CURVES.items():
         j = int(np.argmax(c.amplitude))
-        print(f"F = {F:g}: {c.status}, {len(c)} points, {len(c.folds)} folds, "
-              f"{int((~c.stable).sum())} unstable, peak A = {c.amplitude[j]:.4f} at "
-              f"w = {c.frequency[j]:.4f}")
+        print(
+            f"F = {F:g}: {c.status}, {len(c)} points, {len(c.folds)} folds, "
+            f"{int((~c.stable).sum())} unstable, peak A = {c.amplitude[j]:.4f} at "
+            f"w = {c.frequency[j]:.4f}"
+        )
     print(f"exact backbone at the strongest peak amplitude: {BACKBONE_AT_PEAK:.4f}")
     try:
         from rotbeam.io import save_figure

@@ -22,8 +22,10 @@ def main(out: str | Path | None = None) -> dict:
     summary = json.loads((run.out / "summary.json").read_text())
     h = summary["headline"]
     print(f"report: {run.out / 'report.html'} ({run.seconds:.1f} s)")
-    print(f"KPM / nonrotating at Omega = 1, mode 1: {h['kpm_over_nonrotating_linear']['1']:.4f}"
-          " (the paper: about 1.65)")
+    print(
+        f"KPM / nonrotating at Omega = 1, mode 1: {h['kpm_over_nonrotating_linear']['1']:.4f}"
+        " (the paper: about 1.65)"
+    )
     for model, per in h["amplitude_trend"].items():
         print(f"{model}: " + ", ".join(f"mode {m} {kind}" for m, kind in per.items()))
     for line in run.missing:

@@ -19,9 +19,18 @@ def test_one_point_table_and_markdown():
     pytest.importorskip("exudyn")
     from rotbeam.cli.reference import markdown_table
 
-    res = adjudicate(AdjudicationOptions(modes=(1,), speed_ratios=(0.0,), amplitudes=(0.01,),
-                                         n_modes=2, models=("PM", "KM"), elements=4,
-                                         steps_per_period=100, workers=1))
+    res = adjudicate(
+        AdjudicationOptions(
+            modes=(1,),
+            speed_ratios=(0.0,),
+            amplitudes=(0.01,),
+            n_modes=2,
+            models=("PM", "KM"),
+            elements=4,
+            steps_per_period=100,
+            workers=1,
+        )
+    )
     head, rows = res.table()
     assert len(rows) == 1 and len(head) == len(rows[0])
     row = dict(zip(head, rows[0]))

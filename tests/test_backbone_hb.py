@@ -17,8 +17,11 @@ def exact_frequency(eq, A, nodes=512):
     tau = 2 * np.pi * np.arange(nodes) / nodes
     c2 = np.cos(tau) ** 2
     A2 = np.asarray(A, float)[:, None] ** 2
-    T = np.mean(np.sqrt((1 + eq.eps3 * A2 * c2) / (eq.k1 + eq.k3 * A2 * (1 + c2) / 2)),
-                axis=1) * 2 * np.pi
+    T = (
+        np.mean(np.sqrt((1 + eq.eps3 * A2 * c2) / (eq.k1 + eq.k3 * A2 * (1 + c2) / 2)), axis=1)
+        * 2
+        * np.pi
+    )
     return 2 * np.pi / T
 
 
@@ -39,7 +42,7 @@ def test_converges_to_the_exact_backbone(model):
         err.append(np.max(np.abs(r.frequency / ref - 1)))
     err = np.array(err)
     assert np.all(np.diff(err) < 0)
-    assert np.polyfit(Hs, np.log(err), 1)[0] < -1.5     # geometric convergence
+    assert np.polyfit(Hs, np.log(err), 1)[0] < -1.5  # geometric convergence
     assert err[-1] < 1e-8
 
 
@@ -47,10 +50,9 @@ def test_mode2_km_softens_and_converges():
     eq = rotbeam.constant_speed_equation("KM", 2, 1.0)
     A = np.linspace(0.0, 0.1, 6)
     ref = exact_frequency(eq, A)
-    errs = [np.max(np.abs(backbone_hb(eq, A, harmonics=H).frequency / ref - 1))
-            for H in (3, 7, 11)]
+    errs = [np.max(np.abs(backbone_hb(eq, A, harmonics=H).frequency / ref - 1)) for H in (3, 7, 11)]
     assert errs[0] > errs[1] > errs[2] and errs[2] < 1e-6
-    assert np.all(np.diff(ref) < 0)                  # softening (the paper's Fig. 11)
+    assert np.all(np.diff(ref) < 0)  # softening (the paper's Fig. 11)
 
 
 def test_single_harmonic_is_the_closed_form():
@@ -66,7 +68,7 @@ def test_amplitude_is_the_turning_point_and_order_is_kept():
     r = backbone_hb(eq, A, harmonics=7)
     assert np.array_equal(r.amplitude, A)
     assert r.frequency[1] == pytest.approx(np.sqrt(eq.k1), rel=1e-15)
-    assert np.allclose(r.coefficients.sum(axis=1), A, atol=1e-13)     # q(0) = A
+    assert np.allclose(r.coefficients.sum(axis=1), A, atol=1e-13)  # q(0) = A
     tau = np.linspace(0, 2 * np.pi, 4001)
     ks = np.arange(r.coefficients.shape[1])
     q = r.coefficients @ np.cos(np.outer(ks, tau))
@@ -76,7 +78,7 @@ def test_amplitude_is_the_turning_point_and_order_is_kept():
 
 
 def test_failure_and_bad_input():
-    cm = rotbeam.constant_speed_equation("CM", 1, 1.2)          # k1 < 0: statically unstable
+    cm = rotbeam.constant_speed_equation("CM", 1, 1.2)  # k1 < 0: statically unstable
     r = backbone_hb(cm, [0.1, 0.2])
     assert r.status == "failed" and "statically unstable" in r.message
     assert r.point_status == ("failed", "failed") and np.all(np.isnan(r.frequency))

@@ -56,13 +56,30 @@ def test_progress_and_bad_input():
 
 
 def test_cli_simulate_json():
-    res = CliRunner().invoke(cli, ["simulate", "--model", "PM", "--mode", "1",
-                                   "--target-speed-ratio", "0.5", "--duration", "10",
-                                   "--json"])
+    res = CliRunner().invoke(
+        cli,
+        [
+            "simulate",
+            "--model",
+            "PM",
+            "--mode",
+            "1",
+            "--target-speed-ratio",
+            "0.5",
+            "--duration",
+            "10",
+            "--json",
+        ],
+    )
     assert res.exit_code == 0, res.output
     payload = json.loads(res.output)
-    for key in ("final_speed_ratio", "vibration_frequency_ratio", "tip_amplitude",
-                "energy_drift", "status"):
+    for key in (
+        "final_speed_ratio",
+        "vibration_frequency_ratio",
+        "tip_amplitude",
+        "energy_drift",
+        "status",
+    ):
         assert key in payload
     assert payload["status"] == "ok"
     assert payload["vibration_frequency_ratio"] == pytest.approx(2.7496, abs=2e-4)
@@ -70,13 +87,31 @@ def test_cli_simulate_json():
 
 
 def test_cli_cascade_writes_data_and_figure(tmp_path):
-    res = CliRunner().invoke(cli, ["cascade", "--model", "PM", "--mode", "1",
-                                   "--speed-ratios", "0.1:1.5:3", "--duration", "2",
-                                   "--out", str(tmp_path), "--json"])
+    res = CliRunner().invoke(
+        cli,
+        [
+            "cascade",
+            "--model",
+            "PM",
+            "--mode",
+            "1",
+            "--speed-ratios",
+            "0.1:1.5:3",
+            "--duration",
+            "2",
+            "--out",
+            str(tmp_path),
+            "--json",
+        ],
+    )
     assert res.exit_code == 0, res.output
     names = {p.name for p in tmp_path.iterdir()}
-    assert {"cascade_mode1.nc", "cascade_mode1_peaks.csv", "cascade_mode1_PM.png",
-            "cascade_mode1_PM.svg"} <= names
+    assert {
+        "cascade_mode1.nc",
+        "cascade_mode1_peaks.csv",
+        "cascade_mode1_PM.png",
+        "cascade_mode1_PM.svg",
+    } <= names
 
 
 def test_cli_bad_input_is_one_line_exit_2():

@@ -10,8 +10,9 @@ import pytest
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "rotbeam", *args], capture_output=True,
-                          text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "rotbeam", *args], capture_output=True, text=True, timeout=120
+    )
 
 
 def test_coefficients_json():
@@ -39,8 +40,9 @@ def test_linear_json(model, ratio):
 
 
 def test_linear_cm_unstable_and_several_speeds():
-    out = run("linear", "--model", "CM", "--mode", "1", "--speed-ratio", "0", "0.5", "1", "1.5",
-              "--json")
+    out = run(
+        "linear", "--model", "CM", "--mode", "1", "--speed-ratio", "0", "0.5", "1", "1.5", "--json"
+    )
     data = json.loads(out.stdout)
     assert [p["speed_ratio"] for p in data["points"]] == [0, 0.5, 1, 1.5]
     assert [p["stable"] for p in data["points"]] == [True, True, False, False]
@@ -66,22 +68,27 @@ def test_bad_input_one_line_exit_2(args, needle):
 
 def test_bad_beam_file(tmp_path):
     path = tmp_path / "beam.toml"
-    path.write_text("[beam]\nlength = 0.4\nflexural_rigidity = 75\nmass_per_length = 1.35\n"
-                    "[hub]\nradius = 0.05\nmass = -3\n")
+    path.write_text(
+        "[beam]\nlength = 0.4\nflexural_rigidity = 75\nmass_per_length = 1.35\n"
+        "[hub]\nradius = 0.05\nmass = -3\n"
+    )
     out = run("linear", "--beam", str(path), "--json")
     assert out.returncode == 2 and out.stderr.strip() == (
-        "rotbeam: error: hub.mass: must be >= 0, got -3")
+        "rotbeam: error: hub.mass: must be >= 0, got -3"
+    )
 
 
 def test_linear_n_modes():
     """Mode 2 of the 8-mode PM model at Omega = 1 (exact rotating beam: 2.7173)."""
-    out = run("linear", "--model", "PM", "--mode", "2", "--n-modes", "8", "--speed-ratio", "1",
-              "--json")
+    out = run(
+        "linear", "--model", "PM", "--mode", "2", "--n-modes", "8", "--speed-ratio", "1", "--json"
+    )
     data = json.loads(out.stdout)
     assert data["n_modes"] == 8 and data["mode"] == 2
     assert data["points"][0]["frequency_ratio"] == pytest.approx(2.7173, rel=1e-3)
-    single = json.loads(run("linear", "--model", "PM", "--mode", "2", "--speed-ratio", "1",
-                            "--json").stdout)
+    single = json.loads(
+        run("linear", "--model", "PM", "--mode", "2", "--speed-ratio", "1", "--json").stdout
+    )
     assert single["points"][0]["frequency_ratio"] > data["points"][0]["frequency_ratio"]
     bad = run("linear", "--mode", "5", "--n-modes", "4")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1

@@ -17,16 +17,27 @@ def invoke(*args):
 
 @pytest.mark.parametrize("method", ["exact", "ttm", "hb1"])
 def test_frequency_json(method):
-    out = invoke("frequency", "--model", "PM", "--mode", "1", "--speed-ratio", "1",
-                 "--amplitude", "0.1", "--method", method, "--json")
+    out = invoke(
+        "frequency",
+        "--model",
+        "PM",
+        "--mode",
+        "1",
+        "--speed-ratio",
+        "1",
+        "--amplitude",
+        "0.1",
+        "--method",
+        method,
+        "--json",
+    )
     data = json.loads(out.output)
     assert data["status"] == "ok" and data["method"] == method
     assert data["frequency_ratio"] == pytest.approx(1.18441, abs=5e-5)
 
 
 def test_frequency_statuses():
-    data = json.loads(invoke("frequency", "--model", "CM", "--speed-ratio", "1.2",
-                             "--json").output)
+    data = json.loads(invoke("frequency", "--model", "CM", "--speed-ratio", "1.2", "--json").output)
     assert data == {**data, "status": "statically_unstable", "frequency_ratio": None}
 
 
@@ -36,8 +47,19 @@ def test_frequency_bad_amplitude():
 
 
 def test_backbone_writes_data_and_figure(tmp_path):
-    out = invoke("backbone", "--model", "PM", "--mode", "1", "--speed-ratio", "1",
-                 "--amplitudes", "0:0.3:61", "--out", str(tmp_path))
+    out = invoke(
+        "backbone",
+        "--model",
+        "PM",
+        "--mode",
+        "1",
+        "--speed-ratio",
+        "1",
+        "--amplitudes",
+        "0:0.3:61",
+        "--out",
+        str(tmp_path),
+    )
     assert out.exit_code == 0
     for ext in ("csv", "png", "svg"):
         assert (tmp_path / f"backbone_PM_mode1.{ext}").stat().st_size > 0

@@ -12,12 +12,35 @@ from rotbeam import TABLE2, BeamHub, cantilever_mode, coefficients
 # is printed there as 0.11660; two independent quadratures here give 0.116558 (see
 # test_beta8_mode1_independent and docs/errata.md, N1), so it is checked separately.
 NOTES = {
-    1: dict(k=1.87510, beta2=0.25, beta5=3.0906, beta6=1.2638, beta7=0.34742,
-            beta10=0.0718, beta13=0.28730),
-    2: dict(k=4.69409, beta2=0.25, beta5=121.38, beta6=419.32, beta7=1.8898, beta8=5.0626,
-            beta10=2.2613, beta13=9.0453),
-    3: dict(k=7.85476, beta2=0.25, beta5=951.64, beta6=8261.4, beta7=5.2446, beta8=31.231,
-            beta10=15.622, beta13=62.489),
+    1: dict(
+        k=1.87510,
+        beta2=0.25,
+        beta5=3.0906,
+        beta6=1.2638,
+        beta7=0.34742,
+        beta10=0.0718,
+        beta13=0.28730,
+    ),
+    2: dict(
+        k=4.69409,
+        beta2=0.25,
+        beta5=121.38,
+        beta6=419.32,
+        beta7=1.8898,
+        beta8=5.0626,
+        beta10=2.2613,
+        beta13=9.0453,
+    ),
+    3: dict(
+        k=7.85476,
+        beta2=0.25,
+        beta5=951.64,
+        beta6=8261.4,
+        beta7=5.2446,
+        beta8=31.231,
+        beta10=15.622,
+        beta13=62.489,
+    ),
 }
 
 
@@ -95,8 +118,9 @@ def test_beta8_mode1_independent():
 
 def test_beta1_rigid_inertia():
     """beta_1 m_b l^2 is the rigid inertia about the axis: beam + hub (errata E1)."""
-    beam = BeamHub(length=0.7, flexural_rigidity=10, mass_per_length=2.0, hub_radius=0.2,
-                   hub_mass=5.0)
+    beam = BeamHub(
+        length=0.7, flexural_rigidity=10, mass_per_length=2.0, hub_radius=0.2, hub_mass=5.0
+    )
     c = coefficients(1, beam)
     rho, l, r = 2.0, 0.7, 0.2
     beam_inertia = rho * ((r + l) ** 3 - r**3) / 3

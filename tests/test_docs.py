@@ -17,15 +17,35 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_docs_build_strict(tmp_path):
     pytest.importorskip("mkdocs", reason="docs extra not installed (pip install '.[docs]')")
-    pytest.importorskip("mkdocstrings", reason="docs extra not installed "
-                        "(pip install '.[docs]')")
+    pytest.importorskip("mkdocstrings", reason="docs extra not installed (pip install '.[docs]')")
     site = tmp_path / "site"
-    proc = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "-q",
-                           "-f", str(ROOT / "mkdocs.yml"), "-d", str(site)],
-                          cwd=ROOT, capture_output=True, text=True, timeout=300, check=False)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mkdocs",
+            "build",
+            "--strict",
+            "-q",
+            "-f",
+            str(ROOT / "mkdocs.yml"),
+            "-d",
+            str(site),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    for page in ("index.html", "theory/index.html", "errata/index.html",
-                 "api/index.html", "examples/index.html"):
+    for page in (
+        "index.html",
+        "theory/index.html",
+        "errata/index.html",
+        "api/index.html",
+        "examples/index.html",
+    ):
         assert (site / page).is_file(), page
     api = (site / "api" / "index.html").read_text(encoding="utf-8")
     for name in ("hub_beam_model", "run_paper", "exact_frequency", "frequency_response"):

@@ -11,7 +11,8 @@ import pytest
 import rotbeam
 
 MODULES = sorted(
-    m.name for m in pkgutil.walk_packages(rotbeam.__path__, prefix="rotbeam.")
+    m.name
+    for m in pkgutil.walk_packages(rotbeam.__path__, prefix="rotbeam.")
     if ".cli" not in m.name and m.name != "rotbeam.__main__"
 )
 

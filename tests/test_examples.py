@@ -13,8 +13,9 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
 def _load(name: str):
-    spec = importlib.util.spec_from_file_location(f"rotbeam_example_{name}",
-                                                  EXAMPLES / f"{name}.py")
+    spec = importlib.util.spec_from_file_location(
+        f"rotbeam_example_{name}", EXAMPLES / f"{name}.py"
+    )
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module
     spec.loader.exec_module(module)
@@ -25,7 +26,8 @@ def test_paper_reproduction(tmp_path, capsys):
     summary = _load("paper_reproduction").main(tmp_path / "out")
     # PAPER-NOTES: KPM = 1.6672 omega_1 at Omega = 1 (the paper: "about 65% higher")
     assert summary["headline"]["kpm_over_nonrotating_linear"]["1"] == pytest.approx(
-        1.6672, abs=1e-4)
+        1.6672, abs=1e-4
+    )
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["inputs"]["quick"]
     assert "report:" in capsys.readouterr().out
 
@@ -35,8 +37,9 @@ def test_custom_beam():
     # delta = 0.25: PM's linear stiffening eps_1 = (beta_2 - beta_7)/beta_4 gives
     # (omega/omega_n)^2 = 1 - eps_1 at Omega = 1
     c = ex.COEFFS
-    assert ex.PM_LINEAR_RATIO == pytest.approx((1 - (c.beta2 - c.beta7) / c.beta4) ** 0.5,
-                                               rel=1e-12)
+    assert ex.PM_LINEAR_RATIO == pytest.approx(
+        (1 - (c.beta2 - c.beta7) / c.beta4) ** 0.5, rel=1e-12
+    )
     assert ex.PM_LINEAR_RATIO == pytest.approx(1.2594, abs=1e-4)
     assert ex.CM_CRITICAL == pytest.approx(1.0)
     ex.main()

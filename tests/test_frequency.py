@@ -154,8 +154,10 @@ def test_harmonic_balance_converges_to_exact():
     same dispatch the CLI uses; unstable points keep their status."""
     eq = constant_speed_equation("KM", 2, speed_ratio=1.0)
     exact = float(frequency_ratio(eq, 0.2).frequency_ratio)
-    errors = [abs(float(frequency_ratio(eq, 0.2, method="hb", harmonics=h).frequency_ratio)
-                  / exact - 1) for h in (7, 11, 15, 19)]
+    errors = [
+        abs(float(frequency_ratio(eq, 0.2, method="hb", harmonics=h).frequency_ratio) / exact - 1)
+        for h in (7, 11, 15, 19)
+    ]
     assert errors[-1] < 1e-7
     assert all(b < 0.2 * a for a, b in zip(errors, errors[1:]))
     cm = constant_speed_equation("CM", 1, speed_ratio=2.0)

@@ -49,10 +49,12 @@ def test_free_hub_linearisation():
     """PAPER-NOTES: PM at Omega = 0.5 vibrates at 2.750 omega_1 with the hub free and
     1.048 omega_1 with the speed held."""
     m = hub_beam_model("PM", 1)
-    assert linear_frequencies(m, [0.5], hub="free").frequency_ratio[0] == pytest.approx(2.750,
-                                                                                       abs=5e-4)
-    assert linear_frequencies(m, [0.5], hub="held").frequency_ratio[0] == pytest.approx(1.048,
-                                                                                       abs=5e-4)
+    assert linear_frequencies(m, [0.5], hub="free").frequency_ratio[0] == pytest.approx(
+        2.750, abs=5e-4
+    )
+    assert linear_frequencies(m, [0.5], hub="held").frequency_ratio[0] == pytest.approx(
+        1.048, abs=5e-4
+    )
 
 
 def test_free_hub_from_eigenvalues_of_linearised_eq36():

@@ -30,8 +30,11 @@ states = st.tuples(st.floats(-0.3, 0.3), st.floats(-50, 50), st.floats(-400, 400
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.floats(0, 2).filter(lambda f: abs(f - 1) > 1e-6), st.sampled_from(list(VARIANTS)),
-       st.integers(1, 3))
+@given(
+    st.floats(0, 2).filter(lambda f: abs(f - 1) > 1e-6),
+    st.sampled_from(list(VARIANTS)),
+    st.integers(1, 3),
+)
 def test_mass_matrix_symmetric_and_definiteness_limit(fraction, name, mode):
     """Symmetric always (errata E5); positive definite exactly below mass_definite_limit."""
     model = hub_beam_model(name, mode)

@@ -65,7 +65,7 @@ def test_rayleigh_quotient_to_mode_50():
     rule = gauss_rule(400)
     for i in range(1, 51):
         m = cantilever_mode(i)
-        ratio = (rule.integrate(m(rule.x, 2) ** 2) / rule.integrate(m(rule.x) ** 2))
+        ratio = rule.integrate(m(rule.x, 2) ** 2) / rule.integrate(m(rule.x) ** 2)
         assert ratio == pytest.approx(m.k**4, rel=1e-10), i
 
 

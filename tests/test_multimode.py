@@ -21,8 +21,7 @@ def test_one_mode_reproduces_betas():
     c1 = multimode_coefficients(1)
     c = rotbeam.coefficients(1)
     for i in range(2, 14):
-        assert float(np.ravel(c1[f"beta{i}"])[0]) == pytest.approx(c.beta(i), rel=1e-12,
-                                                                   abs=1e-14)
+        assert float(np.ravel(c1[f"beta{i}"])[0]) == pytest.approx(c.beta(i), rel=1e-12, abs=1e-14)
     assert c1.beta1 == pytest.approx(c.beta1, rel=1e-15)
 
 
@@ -34,8 +33,9 @@ def test_one_mode_model_matches_single_mode_model(name):
     assert float(m1.c4[0, 0, 0, 0]) == pytest.approx(single.c4, abs=1e-13)
     lin = multimode_linear_frequencies(name, 1, [0.0, 0.5, 1.0, 2.0])
     ref = rotbeam.linear_frequencies(single, [0.0, 0.5, 1.0, 2.0])
-    np.testing.assert_allclose(lin.frequency_squared_ratio[:, 0], ref.frequency_squared_ratio,
-                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(
+        lin.frequency_squared_ratio[:, 0], ref.frequency_squared_ratio, rtol=1e-12, atol=1e-12
+    )
 
 
 def test_one_mode_nonlinear_matches_eq38():
@@ -88,8 +88,13 @@ def test_linear_frequencies_converge_to_exact(mode, speed):
     """Galerkin with cantilever modes converges algebraically; fit the log-log slope."""
     exact = np.sqrt(exact_inplane_frequency_ratios(mode, [speed])[0, mode - 1])
     ns = [4, 6, 8, 10]
-    err = np.array([multimode_linear_frequencies("PM", n, [speed], mode=mode)
-                    .frequency_ratio[0, mode - 1] - exact for n in ns])
+    err = np.array(
+        [
+            multimode_linear_frequencies("PM", n, [speed], mode=mode).frequency_ratio[0, mode - 1]
+            - exact
+            for n in ns
+        ]
+    )
     assert np.all(err > 0)  # Rayleigh-Ritz: upper bounds
     slope = np.polyfit(np.log(ns), np.log(err), 1)[0]
     assert slope < -2.5  # measured: -4.7 (mode 1), -3.2 (mode 2)
@@ -100,8 +105,7 @@ def test_km_equals_pm_linear_and_kpm_stiffer():
     pm = multimode_linear_frequencies("PM", 6, [1.0])
     km = multimode_linear_frequencies("KM", 6, [1.0])
     kpm = multimode_linear_frequencies("KPM", 6, [1.0])
-    np.testing.assert_allclose(pm.frequency_squared_ratio, km.frequency_squared_ratio,
-                               rtol=1e-9)
+    np.testing.assert_allclose(pm.frequency_squared_ratio, km.frequency_squared_ratio, rtol=1e-9)
     assert np.all(kpm.frequency_squared_ratio > pm.frequency_squared_ratio)
 
 

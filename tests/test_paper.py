@@ -40,8 +40,15 @@ def test_summary_is_stamped_with_inputs_and_version(run):
     assert s["inputs"]["beam"]["length"] == 0.4
     assert s["inputs_digest"] == PaperConfig.preset(quick=True).digest(rotbeam.__version__)
     assert s["wall_time_s"] > 0
-    assert {st["name"] for st in s["stages"]} >= {"tables", "cascades", "speed", "backbones",
-                                                  "response", "reference", "errata"}
+    assert {st["name"] for st in s["stages"]} >= {
+        "tables",
+        "cascades",
+        "speed",
+        "backbones",
+        "response",
+        "reference",
+        "errata",
+    }
 
 
 def test_headline_numbers_reproduce_the_paper(run):
@@ -93,7 +100,8 @@ def test_report_is_self_contained(run):
     for n in range(7, 16):
         assert f'id="fig{n:02d}"' in text
     assert text.count("data:image/png;base64,") == len(
-        json.loads((run.out / "summary.json").read_text())["figures"])
+        json.loads((run.out / "summary.json").read_text())["figures"]
+    )
 
 
 def test_tables_are_the_papers():
@@ -122,6 +130,7 @@ def _stub_study(marker: str, *, fail: BaseException | None = None):
         if fail is not None:
             raise fail
         return [StageResult("stub", "stub stage", "ok")]
+
     return run_study
 
 
@@ -167,8 +176,7 @@ def test_interrupted_run_leaves_the_previous_output_intact(tmp_path, monkeypatch
     monkeypatch.setattr(paper_output, "run_study", _stub_study("first"))
     run_paper(out)
     before = (out / "summary.json").read_bytes()
-    monkeypatch.setattr(paper_output, "run_study",
-                        _stub_study("second", fail=KeyboardInterrupt()))
+    monkeypatch.setattr(paper_output, "run_study", _stub_study("second", fail=KeyboardInterrupt()))
     with pytest.raises(KeyboardInterrupt):
         run_paper(out, force=True)
     assert (out / "summary.json").read_bytes() == before

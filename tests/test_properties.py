@@ -18,8 +18,14 @@ def test_table2_scales():
 
 
 def test_toml_round_trip(tmp_path):
-    beam = BeamHub(length=1.2, flexural_rigidity=3e4, mass_per_length=10.0, hub_radius=0.0,
-                   hub_mass=0.0, hub_inertia=2.5)
+    beam = BeamHub(
+        length=1.2,
+        flexural_rigidity=3e4,
+        mass_per_length=10.0,
+        hub_radius=0.0,
+        hub_mass=0.0,
+        hub_inertia=2.5,
+    )
     path = tmp_path / "b.toml"
     path.write_text(beam.to_toml())
     assert load_beam(path) == beam
@@ -27,8 +33,9 @@ def test_toml_round_trip(tmp_path):
 
 def test_zero_hub_allowed(tmp_path):
     path = tmp_path / "b.toml"
-    path.write_text("[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n"
-                    "[hub]\nradius=0\nmass=0\n")
+    path.write_text(
+        "[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0\n"
+    )
     beam = load_beam(path)
     assert beam.hub_radius == 0 and beam.hub_inertia_value == 0
 
@@ -36,23 +43,42 @@ def test_zero_hub_allowed(tmp_path):
 @pytest.mark.parametrize(
     ("text", "key"),
     [
-        ("[beam]\nlength=-1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0",
-         "beam.length"),
-        ("[beam]\nlength=1\nflexural_rigidity=0\nmass_per_length=1\n[hub]\nradius=0\nmass=0",
-         "beam.flexural_rigidity"),
-        ("[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=nan\n[hub]\nradius=0\nmass=0",
-         "beam.mass_per_length"),
+        (
+            "[beam]\nlength=-1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0",
+            "beam.length",
+        ),
+        (
+            "[beam]\nlength=1\nflexural_rigidity=0\nmass_per_length=1\n[hub]\nradius=0\nmass=0",
+            "beam.flexural_rigidity",
+        ),
+        (
+            "[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=nan\n[hub]\nradius=0\nmass=0",
+            "beam.mass_per_length",
+        ),
         ("[beam]\nlength=1\nflexural_rigidity=1\n[hub]\nradius=0\nmass=0", "beam.mass_per_length"),
-        ("[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\nlenght=2\n"
-         "[hub]\nradius=0\nmass=0", "beam.lenght"),
-        ("[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=-0.1\nmass=0",
-         "hub.radius"),
-        ("[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0\n"
-         "inertia=-1", "hub.inertia"),
-        ("[beam]\nlength='a'\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0",
-         "beam.length"),
-        ("[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0\n"
-         "[extra]\nx=1", "extra"),
+        (
+            "[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\nlenght=2\n"
+            "[hub]\nradius=0\nmass=0",
+            "beam.lenght",
+        ),
+        (
+            "[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=-0.1\nmass=0",
+            "hub.radius",
+        ),
+        (
+            "[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0\n"
+            "inertia=-1",
+            "hub.inertia",
+        ),
+        (
+            "[beam]\nlength='a'\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0",
+            "beam.length",
+        ),
+        (
+            "[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n[hub]\nradius=0\nmass=0\n"
+            "[extra]\nx=1",
+            "extra",
+        ),
         ("[beam]\nlength=1\nflexural_rigidity=1\nmass_per_length=1\n", "hub"),
     ],
 )

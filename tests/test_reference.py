@@ -81,9 +81,15 @@ def test_rotating_linear_matches_exact_inplane():
 def test_time_step_convergence_second_order():
     """Without extrapolation the period error falls ~4x per halving of the step."""
     pytest.importorskip("exudyn")
-    f = [reference_frequency(1, 0.0, 1e-3, options=ReferenceOptions(
-        elements=6, periods=3.0, steps_per_period=s, richardson=False)).frequency_ratio
-        for s in (100, 200, 400)]  # 50 steps/period is pre-asymptotic
+    f = [
+        reference_frequency(
+            1,
+            0.0,
+            1e-3,
+            options=ReferenceOptions(elements=6, periods=3.0, steps_per_period=s, richardson=False),
+        ).frequency_ratio
+        for s in (100, 200, 400)
+    ]  # 50 steps/period is pre-asymptotic
     e = [abs(x - 1.0) for x in f]
     assert e[0] > e[1] > e[2]
     assert math.log2(e[0] / e[1]) > 1.6
@@ -91,8 +97,12 @@ def test_time_step_convergence_second_order():
 
 def test_element_convergence():
     pytest.importorskip("exudyn")
-    f = [reference_frequency(2, 0.0, 1e-3, options=ReferenceOptions(elements=n, **SHORT))
-         .frequency_ratio for n in (2, 4, 8)]
+    f = [
+        reference_frequency(
+            2, 0.0, 1e-3, options=ReferenceOptions(elements=n, **SHORT)
+        ).frequency_ratio
+        for n in (2, 4, 8)
+    ]
     e = [abs(x - 1.0) for x in f]
     assert e[0] > e[1] > e[2]
 
@@ -103,9 +113,23 @@ def test_cli_reference_json():
 
     from rotbeam.cli import cli
 
-    res = CliRunner().invoke(cli, ["reference", "--mode", "1", "--speed-ratio", "0",
-                                   "--amplitude", "0.001", "--elements", "4",
-                                   "--steps-per-period", "100", "--json"])
+    res = CliRunner().invoke(
+        cli,
+        [
+            "reference",
+            "--mode",
+            "1",
+            "--speed-ratio",
+            "0",
+            "--amplitude",
+            "0.001",
+            "--elements",
+            "4",
+            "--steps-per-period",
+            "100",
+            "--json",
+        ],
+    )
     assert res.exit_code == 0, res.output
     out = json.loads(res.output)
     assert set(out) >= {"frequency_ratio", "tip_amplitude", "elements", "status"}
@@ -118,8 +142,9 @@ def test_free_hub_small_amplitude_matches_coupled_linearisation():
     pytest.importorskip("exudyn")
     import rotbeam
 
-    r = reference_frequency(1, 0.5, 1e-3, options=ReferenceOptions(
-        elements=8, free_hub=True, **SHORT))
+    r = reference_frequency(
+        1, 0.5, 1e-3, options=ReferenceOptions(elements=8, free_hub=True, **SHORT)
+    )
     assert r.success, r.message
     m = rotbeam.hub_beam_model("PM", 1)
     held = rotbeam.linear_frequencies(m, [0.5]).frequency_squared_ratio[0]
@@ -137,7 +162,9 @@ def test_reference_mode1_amplitude_dependence_matches_km_nmode():
     from rotbeam.multimode import multimode_free_vibration
 
     f = [reference_frequency(1, 1.0, a).frequency_ratio for a in (0.01, 0.2)]
-    km = [multimode_free_vibration("KM", 6, mode=1, speed_ratio=1.0, amplitude=a)
-          .frequency_ratio for a in (0.01, 0.2)]
+    km = [
+        multimode_free_vibration("KM", 6, mode=1, speed_ratio=1.0, amplitude=a).frequency_ratio
+        for a in (0.01, 0.2)
+    ]
     assert f[1] < f[0]
     assert f[1] / f[0] - 1 == pytest.approx(km[1] / km[0] - 1, abs=3e-4)

@@ -15,23 +15,32 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 DRIVER = shutil.which("chromedriver")
 
 pytestmark = [
-    pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed "
-                       "(apt-get install chromium chromium-driver)"),
-    pytest.mark.skipif(DRIVER is None, reason="chromedriver not installed "
-                       "(apt-get install chromium-driver)"),
+    pytest.mark.skipif(
+        CHROMIUM is None, reason="chromium not installed (apt-get install chromium chromium-driver)"
+    ),
+    pytest.mark.skipif(
+        DRIVER is None, reason="chromedriver not installed (apt-get install chromium-driver)"
+    ),
 ]
 
 
 @pytest.fixture(scope="module")
 def browser():
-    webdriver = pytest.importorskip("selenium.webdriver", reason="selenium not installed "
-                                    "(pip install selenium)")
+    webdriver = pytest.importorskip(
+        "selenium.webdriver", reason="selenium not installed (pip install selenium)"
+    )
     from selenium.webdriver.chrome.service import Service
 
     opts = webdriver.ChromeOptions()
     opts.binary_location = CHROMIUM
-    for arg in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                "--allow-file-access-from-files", "--window-size=1280,1024"):
+    for arg in (
+        "--headless=new",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-dev-shm-usage",
+        "--allow-file-access-from-files",
+        "--window-size=1280,1024",
+    ):
         opts.add_argument(arg)
     opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
     driver = webdriver.Chrome(service=Service(DRIVER), options=opts)
@@ -48,7 +57,8 @@ def test_report_images_load_without_console_errors(browser):
     browser.get(report.as_uri())
     browser.implicitly_wait(2)
     images = browser.execute_script(
-        "return Array.from(document.images).map(i => [i.complete, i.naturalWidth, i.alt]);")
+        "return Array.from(document.images).map(i => [i.complete, i.naturalWidth, i.alt]);"
+    )
     n_figures = sum(len(s.figures) for s in run.stages)
     assert len(images) == n_figures > 0
     broken = [alt for complete, width, alt in images if not (complete and width > 0)]
@@ -58,7 +68,8 @@ def test_report_images_load_without_console_errors(browser):
     assert "rotbeam" in browser.title
     # every relative link (SVG, PNG, data) points at a file beside the report
     hrefs = browser.execute_script(
-        "return Array.from(document.links).map(a => a.getAttribute('href'));")
+        "return Array.from(document.links).map(a => a.getAttribute('href'));"
+    )
     local = [h for h in hrefs if not h.startswith("#")]
     assert local
     for h in local:

@@ -20,8 +20,13 @@ def _galerkin(eq, basis, x, w, force, damping, n=2048):
     """Residual projected with a very fine grid: the continuous Galerkin projection."""
     tau = 2 * np.pi * np.arange(n) / n
     q, q1, q2 = (evaluate(basis, x, tau, d) for d in range(3))
-    r = (w * w * ((1 + eq.eps3 * q * q) * q2 + eq.eps3 * q * q1 * q1) + 2 * damping * w * q1
-         + eq.k1 * q + eq.k3 * q**3 - force * np.sin(tau))
+    r = (
+        w * w * ((1 + eq.eps3 * q * q) * q2 + eq.eps3 * q * q1 * q1)
+        + 2 * damping * w * q1
+        + eq.k1 * q
+        + eq.k3 * q**3
+        - force * np.sin(tau)
+    )
     V, _, _ = basis.matrices_at(tau)
     weight = np.where(basis.kinds == 0, 1.0, 2.0) / n
     return weight * (V.T @ r)
@@ -52,13 +57,20 @@ def test_jacobian_matches_finite_differences():
     x, w = 0.3 * rng.standard_normal(basis.size), 1.1
     R, Rx, Rw = forced_residual(KM1, basis, x, w, force=0.01, damping=0.03)
     h = 1e-6
-    fd = np.column_stack([(forced_residual(KM1, basis, x + h * e, w, force=0.01,
-                                           damping=0.03)[0]
-                           - forced_residual(KM1, basis, x - h * e, w, force=0.01,
-                                             damping=0.03)[0]) / (2 * h)
-                          for e in np.eye(basis.size)])
-    fdw = (forced_residual(KM1, basis, x, w + h, force=0.01, damping=0.03)[0]
-           - forced_residual(KM1, basis, x, w - h, force=0.01, damping=0.03)[0]) / (2 * h)
+    fd = np.column_stack(
+        [
+            (
+                forced_residual(KM1, basis, x + h * e, w, force=0.01, damping=0.03)[0]
+                - forced_residual(KM1, basis, x - h * e, w, force=0.01, damping=0.03)[0]
+            )
+            / (2 * h)
+            for e in np.eye(basis.size)
+        ]
+    )
+    fdw = (
+        forced_residual(KM1, basis, x, w + h, force=0.01, damping=0.03)[0]
+        - forced_residual(KM1, basis, x, w - h, force=0.01, damping=0.03)[0]
+    ) / (2 * h)
     assert np.max(np.abs(Rx - fd)) < 1e-8
     assert np.max(np.abs(Rw - fdw)) < 1e-8
 
@@ -68,15 +80,27 @@ def test_compiled_kernel_equals_numpy_reference():
     basis = harmonic_basis(5)
     x, w = 0.2 * rng.standard_normal(basis.size), 1.4
     R, Rx, Rw = forced_residual(KM1, basis, x, w, force=0.02, damping=0.01)
-    Rk, Jk = hb_system(basis.value, basis.d1, basis.d2, basis.project, x, w, KM1.eps3,
-                       KM1.k1, KM1.k3, 0.01, 0.02, basis.index(1, "sin"))
+    Rk, Jk = hb_system(
+        basis.value,
+        basis.d1,
+        basis.d2,
+        basis.project,
+        x,
+        w,
+        KM1.eps3,
+        KM1.k1,
+        KM1.k3,
+        0.01,
+        0.02,
+        basis.index(1, "sin"),
+    )
     assert np.allclose(Rk, R, atol=1e-15, rtol=1e-13)
     assert np.allclose(Jk, np.column_stack([Rx, Rw]), atol=1e-15, rtol=1e-13)
 
 
 def test_harmonic_sets():
-    assert harmonic_basis(3).size == 7                       # a0, (a_k, b_k) k = 1..3
-    assert harmonic_basis(5, odd_only=True).size == 6        # k = 1, 3, 5
+    assert harmonic_basis(3).size == 7  # a0, (a_k, b_k) k = 1..3
+    assert harmonic_basis(5, odd_only=True).size == 6  # k = 1, 3, 5
     assert harmonic_basis(4, cosine_only=True).size == 5
     with pytest.raises(rotbeam.InputError, match="harmonics"):
         harmonic_basis(0)
@@ -88,8 +112,7 @@ def test_amplitude_is_the_true_maximum():
     x[basis.index(1, "sin")] = 1.0
     x[basis.index(3, "sin")] = -0.2
     tau = np.linspace(0, 2 * np.pi, 200001)
-    assert amplitude(basis, x) == pytest.approx(np.max(np.abs(evaluate(basis, x, tau))),
-                                                abs=1e-10)
+    assert amplitude(basis, x) == pytest.approx(np.max(np.abs(evaluate(basis, x, tau))), abs=1e-10)
 
 
 @pytest.mark.parametrize("damping", [0.0, 0.02])
@@ -104,17 +127,26 @@ def test_single_harmonic_duffing_closed_form(damping):
 
 
 def test_odd_only_agrees_with_all_harmonics():
-    a = frequency_response(KM1, force=0.01, damping=0.02, harmonics=5, freq_range=(1.0, 1.4),
-                           stability=False)
-    x, _, ok = rotbeam.response.solve_at_frequency(KM1, 1.2, force=0.01, damping=0.02,
-                                                  harmonics=5, odd_only=True)
+    a = frequency_response(
+        KM1, force=0.01, damping=0.02, harmonics=5, freq_range=(1.0, 1.4), stability=False
+    )
+    x, _, ok = rotbeam.response.solve_at_frequency(
+        KM1, 1.2, force=0.01, damping=0.02, harmonics=5, odd_only=True
+    )
     i = np.argmin(np.abs(a.frequency - 1.2))
-    y, _, ok2 = rotbeam.response.solve_at_frequency(KM1, float(a.frequency[i]), force=0.01,
-                                                   damping=0.02, harmonics=5, odd_only=True,
-                                                   guess=a.coefficients[i][[1, 2, 5, 6, 9, 10]])
+    y, _, ok2 = rotbeam.response.solve_at_frequency(
+        KM1,
+        float(a.frequency[i]),
+        force=0.01,
+        damping=0.02,
+        harmonics=5,
+        odd_only=True,
+        guess=a.coefficients[i][[1, 2, 5, 6, 9, 10]],
+    )
     assert ok and ok2
-    assert amplitude(harmonic_basis(5, odd_only=True), y) == pytest.approx(a.amplitude[i],
-                                                                           rel=1e-12)
+    assert amplitude(harmonic_basis(5, odd_only=True), y) == pytest.approx(
+        a.amplitude[i], rel=1e-12
+    )
     # the even harmonics of the all-harmonic solution vanish (symmetric response)
     even = [0, 3, 4, 7, 8]
     assert np.max(np.abs(a.coefficients[:, even])) < 1e-12

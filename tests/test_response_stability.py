@@ -37,24 +37,31 @@ def _state0(c, i):
 def _rhs(eq, w):
     def f(t, y):
         q, v = y
-        return [v, (F * np.sin(w * t) - 2 * ZETA * v - eq.eps3 * q * v * v - eq.k1 * q
-                    - eq.k3 * q**3) / (1 + eq.eps3 * q * q)]
+        return [
+            v,
+            (F * np.sin(w * t) - 2 * ZETA * v - eq.eps3 * q * v * v - eq.k1 * q - eq.k3 * q**3)
+            / (1 + eq.eps3 * q * q),
+        ]
+
     return f
 
 
 def test_determinant_obeys_liouville(km_curve):
     curve, KM = km_curve, KM1
     basis = harmonic_basis(H)
-    _, phi = floquet_multipliers(KM, basis, curve.coefficients, curve.frequency,
-                                  damping=ZETA, steps=2000)
-    _, phi_coarse = floquet_multipliers(KM, basis, curve.coefficients, curve.frequency,
-                                        damping=ZETA, steps=400)
-    assert np.allclose(phi, phi_coarse, atol=1e-7)         # RK4 converged at 400 steps
+    _, phi = floquet_multipliers(
+        KM, basis, curve.coefficients, curve.frequency, damping=ZETA, steps=2000
+    )
+    _, phi_coarse = floquet_multipliers(
+        KM, basis, curve.coefficients, curve.frequency, damping=ZETA, steps=400
+    )
+    assert np.allclose(phi, phi_coarse, atol=1e-7)  # RK4 converged at 400 steps
     tau = 2 * np.pi * np.arange(4096) / 4096
     V, _, _ = basis.matrices_at(tau)
     q = curve.coefficients @ V.T
-    det = np.exp(-2 * ZETA / curve.frequency * np.mean(1 / (1 + KM1.eps3 * q * q), axis=1)
-                 * 2 * np.pi)
+    det = np.exp(
+        -2 * ZETA / curve.frequency * np.mean(1 / (1 + KM1.eps3 * q * q), axis=1) * 2 * np.pi
+    )
     assert np.allclose(np.linalg.det(phi), det, rtol=1e-12)
 
 
@@ -69,14 +76,17 @@ def test_monodromy_matches_the_flow_of_the_full_equation(curve, km_curve, which)
         y0, T, d = _state0(curve, i), 2 * np.pi / w, 1e-5
         cols = []
         for e in np.eye(2):
-            end = [solve_ivp(_rhs(eq, w), (0, T), y0 + s * d * e, method="DOP853", rtol=1e-12,
-                             atol=1e-14).y[:, -1] for s in (1, -1)]
+            end = [
+                solve_ivp(
+                    _rhs(eq, w), (0, T), y0 + s * d * e, method="DOP853", rtol=1e-12, atol=1e-14
+                ).y[:, -1]
+                for s in (1, -1)
+            ]
             cols.append((end[0] - end[1]) / (2 * d))
         direct = np.column_stack(cols)
         # the HB monodromy is in tau: rescale the velocity row/column by w
         S = np.diag([1.0, w])
-        _, phi = floquet_multipliers(eq, basis, curve.coefficients[i:i + 1], [w],
-                                     damping=ZETA)
+        _, phi = floquet_multipliers(eq, basis, curve.coefficients[i : i + 1], [w], damping=ZETA)
         assert np.allclose(S @ phi[0] @ np.linalg.inv(S), direct, atol=2e-6)
 
 
@@ -90,7 +100,7 @@ def test_unstable_middle_point_leaves_for_another_branch(curve):
         y0 = _state0(c, i) * (1 + sign * 1e-3)
         s = steady_state(PM1, w, force=F, damping=ZETA, initial=tuple(y0), decay=1e-8)
         ends.append(s.amplitude)
-        assert abs(s.amplitude / c.amplitude[i] - 1) > 0.05     # it did not stay
+        assert abs(s.amplitude / c.amplitude[i] - 1) > 0.05  # it did not stay
     # it settles on the stable amplitudes the curve has at this frequency
     stable_here = []
     for b in (np.flatnonzero(c.stable),):
@@ -99,14 +109,15 @@ def test_unstable_middle_point_leaves_for_another_branch(curve):
         stable_here = a_s[near]
     for a in ends:
         assert np.min(np.abs(stable_here / a - 1)) < 0.05
-    assert max(ends) > c.amplitude[i] > min(ends)                 # one up, one down
+    assert max(ends) > c.amplitude[i] > min(ends)  # one up, one down
 
 
 def test_stable_point_returns_after_a_kick(curve):
     i = int(np.argmax(np.where(curve.stable, curve.amplitude, 0)))
     y0 = _state0(curve, i) * 1.02
-    s = steady_state(PM1, float(curve.frequency[i]), force=F, damping=ZETA,
-                     initial=tuple(y0), decay=1e-8)
+    s = steady_state(
+        PM1, float(curve.frequency[i]), force=F, damping=ZETA, initial=tuple(y0), decay=1e-8
+    )
     assert abs(s.amplitude / curve.amplitude[i] - 1) < 1e-5
 
 

@@ -43,7 +43,8 @@ def test_inplane_is_flapwise_minus_lambda_squared(lam):
 
 def test_spectral_convergence_in_points():
     lam = 44.0
-    vals = [rotating_cantilever_eigenvalues(lam, 0.125, points=p, count=3).mu[:3]
-            for p in (24, 40, 64)]
+    vals = [
+        rotating_cantilever_eigenvalues(lam, 0.125, points=p, count=3).mu[:3] for p in (24, 40, 64)
+    ]
     assert np.max(np.abs(vals[1] - vals[2]) / vals[2]) < 1e-7
     assert np.max(np.abs(vals[0] - vals[2])) > np.max(np.abs(vals[1] - vals[2]))

@@ -108,8 +108,9 @@ def test_cm_above_critical_speed_is_detected_as_static_instability():
 
 
 def test_failure_is_data_and_names_the_time():
-    r = spin_up(rotbeam.hub_beam_model("PM", 1), 0.5, duration=1.0,
-                options=SimulationOptions(max_steps=50))
+    r = spin_up(
+        rotbeam.hub_beam_model("PM", 1), 0.5, duration=1.0, options=SimulationOptions(max_steps=50)
+    )
     assert r.status == "failed"
     assert "max_steps" in r.message and f"{r.time_reached:.6g}" in r.message
     assert r.time_reached < 1.0
@@ -145,12 +146,15 @@ def test_results_hold_no_nan(pm_run):
     assert pm_run.nfev > 12 * pm_run.steps
 
 
-@pytest.mark.parametrize("kwargs, field", [
-    (dict(target_speed_ratio=-0.1), "target_speed_ratio"),
-    (dict(target_speed_ratio=0.5, duration=0.01), "duration"),
-    (dict(target_speed_ratio=0.5, pulse_duration=0.0), "pulse_duration"),
-    (dict(target_speed_ratio="fast"), "target_speed_ratio"),
-])
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        (dict(target_speed_ratio=-0.1), "target_speed_ratio"),
+        (dict(target_speed_ratio=0.5, duration=0.01), "duration"),
+        (dict(target_speed_ratio=0.5, pulse_duration=0.0), "pulse_duration"),
+        (dict(target_speed_ratio="fast"), "target_speed_ratio"),
+    ],
+)
 def test_bad_spin_up_input(pm1, kwargs, field):
     with pytest.raises(rotbeam.InputError, match=field):
         spin_up(pm1, **kwargs)

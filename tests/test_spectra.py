@@ -31,10 +31,13 @@ def test_frequency_ratio_and_batch():
     assert s.peak_frequency_ratio == pytest.approx(2.0, rel=1e-6)
 
 
-@pytest.mark.parametrize("kwargs, field", [
-    (dict(window="kaiser"), "window"),
-    (dict(zero_padding=0), "zero_padding"),
-])
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        (dict(window="kaiser"), "window"),
+        (dict(zero_padding=0), "zero_padding"),
+    ],
+)
 def test_bad_input(kwargs, field):
     with pytest.raises(InputError, match=field):
         spectrum(np.ones(100), 1e-3, **kwargs)

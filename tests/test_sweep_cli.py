@@ -57,9 +57,22 @@ def big(tmp_path_factory):
 
 
 def _start(spec_file: Path, out: Path, *args: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "rotbeam", "sweep", str(spec_file),
-                             "--out", str(out), "--no-progress", *args],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "rotbeam",
+            "sweep",
+            str(spec_file),
+            "--out",
+            str(out),
+            "--no-progress",
+            *args,
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def _wait_for_parts(proc: subprocess.Popen, out: Path, n: int, timeout: float = 120.0) -> None:
@@ -131,22 +144,49 @@ def test_cli_sweep_and_plot(tmp_path):
     r = runner.invoke(cli, ["sweep", str(spec_file), "--out", str(out), "--workers", "1"])
     assert r.exit_code == 0, r.output
     assert "wrote" in r.output and out.exists()
-    r = runner.invoke(cli, ["plot", str(out), "--x", "speed_ratio", "--y", "frequency_ratio",
-                            "--hue", "model", "--sel", "amplitude=0.1"])
+    r = runner.invoke(
+        cli,
+        [
+            "plot",
+            str(out),
+            "--x",
+            "speed_ratio",
+            "--y",
+            "frequency_ratio",
+            "--hue",
+            "model",
+            "--sel",
+            "amplitude=0.1",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert (tmp_path / "small_frequency_ratio.png").stat().st_size > 1000
-    r = runner.invoke(cli, ["plot", str(out), "--x", "speed_ratio", "--y",
-                            "linear_frequency_ratio", "--out", str(tmp_path / "f.svg")])
+    r = runner.invoke(
+        cli,
+        [
+            "plot",
+            str(out),
+            "--x",
+            "speed_ratio",
+            "--y",
+            "linear_frequency_ratio",
+            "--out",
+            str(tmp_path / "f.svg"),
+        ],
+    )
     assert r.exit_code == 0 and (tmp_path / "f.svg").exists()
     assert "model: 3 values, showing the first" in r.output
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--x", "speed", "--y", "frequency_ratio"], "x: 'speed' is not a dimension"),
-    (["--x", "speed_ratio", "--y", "nope"], "y: 'nope' is not a variable"),
-    (["--x", "speed_ratio", "--y", "frequency_ratio", "--sel", "mode"], "sel: expected DIM="),
-    (["--x", "speed_ratio", "--y", "frequency_ratio", "--sel", "model=XM"], "sel: model="),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--x", "speed", "--y", "frequency_ratio"], "x: 'speed' is not a dimension"),
+        (["--x", "speed_ratio", "--y", "nope"], "y: 'nope' is not a variable"),
+        (["--x", "speed_ratio", "--y", "frequency_ratio", "--sel", "mode"], "sel: expected DIM="),
+        (["--x", "speed_ratio", "--y", "frequency_ratio", "--sel", "model=XM"], "sel: model="),
+    ],
+)
 def test_cli_plot_errors_are_one_line(small, args, message):
     r = CliRunner().invoke(cli, ["plot", str(small), *args])
     assert r.exit_code == 2 and message in r.stderr and r.stderr.count("\n") == 1
@@ -157,6 +197,7 @@ def test_cli_sweep_bad_spec_exits_2(tmp_path):
     bad.write_text("[axes]\nspeed = [1.0]\n[quantities.linear_frequency]\n")
     r = CliRunner().invoke(cli, ["sweep", str(bad), "--out", str(tmp_path / "x.nc")])
     assert r.exit_code == 2 and "axes.speed: unknown key" in r.output
-    r = CliRunner().invoke(cli, ["sweep", str(bad), "--out", str(tmp_path / "x.nc"),
-                                 "--resume", "--force"])
+    r = CliRunner().invoke(
+        cli, ["sweep", str(bad), "--out", str(tmp_path / "x.nc"), "--resume", "--force"]
+    )
     assert r.exit_code == 2

@@ -25,12 +25,18 @@ from rotbeam.sweep import (
 from rotbeam.sweep.store import PartStore
 
 GRID = {
-    "axes": {"model": ["PM", "KM", "KPM", "CM"], "mode": [1, 2],
-             "hub_radius_ratio": [0.0, 0.125],
-             "speed_ratio": {"start": 0.0, "stop": 2.0, "num": 9},
-             "amplitude": {"start": 0.0, "stop": 0.3, "num": 5}},
-    "quantities": {"exact_frequency": {"chunk_size": 37}, "linear_frequency": {"chunk_size": 10},
-                   "free_linear_frequency": {"chunk_size": 50}},
+    "axes": {
+        "model": ["PM", "KM", "KPM", "CM"],
+        "mode": [1, 2],
+        "hub_radius_ratio": [0.0, 0.125],
+        "speed_ratio": {"start": 0.0, "stop": 2.0, "num": 9},
+        "amplitude": {"start": 0.0, "stop": 0.3, "num": 5},
+    },
+    "quantities": {
+        "exact_frequency": {"chunk_size": 37},
+        "linear_frequency": {"chunk_size": 10},
+        "free_linear_frequency": {"chunk_size": 50},
+    },
 }
 
 
@@ -52,10 +58,14 @@ def assert_bitwise_equal(a: xr.Dataset, b: xr.Dataset) -> None:
 
 def test_dataset_layout(serial, grid_spec):
     ds = serial
-    assert ds["frequency_ratio"].dims == ("model", "mode", "hub_radius_ratio", "speed_ratio",
-                                          "amplitude")
-    assert ds["linear_frequency_ratio"].dims == ("model", "mode", "hub_radius_ratio",
-                                                 "speed_ratio")
+    assert ds["frequency_ratio"].dims == (
+        "model",
+        "mode",
+        "hub_radius_ratio",
+        "speed_ratio",
+        "amplitude",
+    )
+    assert ds["linear_frequency_ratio"].dims == ("model", "mode", "hub_radius_ratio", "speed_ratio")
     assert ds["hub_radius_ratio"].attrs["units"] == "1" and "units" in ds["speed_ratio"].attrs
     assert ds.attrs["sweep_spec_hash"] == grid_spec.hash
     assert ds.attrs["sweep_spec"] == grid_spec.canonical()
@@ -69,20 +79,27 @@ def test_values_equal_direct_calls(serial):
     beam = rotbeam.BeamHub(hub_radius=0.125 * rotbeam.TABLE2.length)
     for model, mode in (("PM", 1), ("KM", 2), ("KPM", 1)):
         eq = rotbeam.hub_beam_model(model, mode, beam).constant_speed(1.5)
-        got = ds["frequency_ratio"].sel(model=model, mode=mode, hub_radius_ratio=0.125,
-                                        speed_ratio=1.5)
+        got = ds["frequency_ratio"].sel(
+            model=model, mode=mode, hub_radius_ratio=0.125, speed_ratio=1.5
+        )
         want = exact_frequency(eq.k1, eq.k3, eq.eps3, got["amplitude"].values).frequency_ratio
         np.testing.assert_allclose(got.values, want, rtol=1e-14)
-        lin = rotbeam.linear_frequencies(rotbeam.hub_beam_model(model, mode, beam),
-                                         ds["speed_ratio"].values, hub="free")
-        np.testing.assert_allclose(ds["free_linear_frequency_squared_ratio"].sel(
-            model=model, mode=mode, hub_radius_ratio=0.125).squeeze().values,
-            lin.frequency_squared_ratio, rtol=1e-14)
+        lin = rotbeam.linear_frequencies(
+            rotbeam.hub_beam_model(model, mode, beam), ds["speed_ratio"].values, hub="free"
+        )
+        np.testing.assert_allclose(
+            ds["free_linear_frequency_squared_ratio"]
+            .sel(model=model, mode=mode, hub_radius_ratio=0.125)
+            .squeeze()
+            .values,
+            lin.frequency_squared_ratio,
+            rtol=1e-14,
+        )
     # the paper's headline number (PAPER-NOTES): PM mode 1, Omega = 1, small amplitude
     pm = rotbeam.hub_beam_model("PM", 1, rotbeam.TABLE2).constant_speed(1.0)
-    assert ds["linear_frequency_ratio"].sel(model="PM", mode=1, hub_radius_ratio=0.125,
-                                            speed_ratio=1.0).item() == pytest.approx(
-        np.sqrt(pm.k1), rel=1e-12)
+    assert ds["linear_frequency_ratio"].sel(
+        model="PM", mode=1, hub_radius_ratio=0.125, speed_ratio=1.0
+    ).item() == pytest.approx(np.sqrt(pm.k1), rel=1e-12)
 
 
 def test_nan_exactly_where_status_has_no_value(serial):
@@ -104,9 +121,12 @@ def test_process_backend_equals_serial_bit_for_bit(grid_spec, serial):
 
 def test_dask_local_cluster_equals_serial_bit_for_bit(grid_spec, serial):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         ds = compute_sweep(grid_spec, backend=DaskBackend(client=client))
     assert_bitwise_equal(ds, serial)
 
@@ -170,8 +190,13 @@ def test_interrupted_run_resumes_without_recomputing(tmp_path, grid_spec):
 def test_process_backend_drains_on_stop(tmp_path, grid_spec):
     stop = StopRequest()
     with ProcessBackend(2) as backend:
-        first = run_sweep(grid_spec, tmp_path / "r.nc", backend=backend, stop=stop,
-                          progress=lambda n: stop.set("SIGINT"))
+        first = run_sweep(
+            grid_spec,
+            tmp_path / "r.nc",
+            backend=backend,
+            stop=stop,
+            progress=lambda n: stop.set("SIGINT"),
+        )
         assert first.interrupted == "SIGINT"
         assert 1 <= len(first.computed) <= 2 * 2 + 1  # only the chunks in flight finished
         second = run_sweep(grid_spec, tmp_path / "r.nc", backend=backend, resume=True)
@@ -179,11 +204,18 @@ def test_process_backend_drains_on_stop(tmp_path, grid_spec):
 
 
 def test_spin_up_and_forced_response_quantities():
-    spec = SweepSpec.from_mapping({
-        "axes": {"model": ["PM"], "hub_mass": [3.18, 10.0], "speed_ratio": [0.5],
-                 "damping": [0.01], "force": [0.005]},
-        "quantities": {"spin_up": {"duration": 0.5}, "forced_response": {"harmonics": 3}},
-    })
+    spec = SweepSpec.from_mapping(
+        {
+            "axes": {
+                "model": ["PM"],
+                "hub_mass": [3.18, 10.0],
+                "speed_ratio": [0.5],
+                "damping": [0.01],
+                "force": [0.005],
+            },
+            "quantities": {"spin_up": {"duration": 0.5}, "forced_response": {"harmonics": 3}},
+        }
+    )
     ds = compute_sweep(spec)
     from rotbeam.response import frequency_response
     from rotbeam.simulation import spin_up
@@ -196,8 +228,9 @@ def test_spin_up_and_forced_response_quantities():
     assert got["spin_up_final_speed_ratio"].item() == direct["final_speed_ratio"]
     heavy = ds["spin_up_frequency_ratio"].sel(hub_mass=10.0).item()
     assert heavy < ds["spin_up_frequency_ratio"].sel(hub_mass=3.18).item()  # heavier hub
-    curve = frequency_response(rotbeam.constant_speed_equation("PM", 1, 0.5), force=0.005,
-                               damping=0.01, harmonics=3)
+    curve = frequency_response(
+        rotbeam.constant_speed_equation("PM", 1, 0.5), force=0.005, damping=0.01, harmonics=3
+    )
     assert got["forced_peak_amplitude"].item() == curve.amplitude.max()
     assert got["forced_status"].item() == 0
 
@@ -205,10 +238,12 @@ def test_spin_up_and_forced_response_quantities():
 @pytest.mark.slow
 def test_reference_frequency_quantity():
     pytest.importorskip("exudyn")
-    spec = SweepSpec.from_mapping({
-        "axes": {"speed_ratio": [1.0], "amplitude": [0.05]},
-        "quantities": {"reference_frequency": {"options": {"periods": 2,
-                                                           "richardson": False}}}})
+    spec = SweepSpec.from_mapping(
+        {
+            "axes": {"speed_ratio": [1.0], "amplitude": [0.05]},
+            "quantities": {"reference_frequency": {"options": {"periods": 2, "richardson": False}}},
+        }
+    )
     ds = compute_sweep(spec)
     value = ds["reference_frequency_ratio"]
     assert value.dims == ("mode", "hub_radius", "speed_ratio", "amplitude")  # no model

@@ -21,8 +21,13 @@ def spec(**axes) -> SweepSpec:
 
 def test_example_specs_load():
     s = load_spec(EXAMPLES / "sweep_design.toml")
-    assert s.dims("exact_frequency") == ("model", "mode", "hub_radius_ratio", "speed_ratio",
-                                         "amplitude")
+    assert s.dims("exact_frequency") == (
+        "model",
+        "mode",
+        "hub_radius_ratio",
+        "speed_ratio",
+        "amplitude",
+    )
     assert s.dims("free_linear_frequency")[3] == "hub_mass"  # free hub depends on M_H
     assert s.shape("exact_frequency") == (3, 3, 4, 41, 31)
     sim = load_spec(EXAMPLES / "sweep_simulation.toml")
@@ -31,8 +36,7 @@ def test_example_specs_load():
 
 def test_defaults_fill_missing_axes_and_options():
     s = spec(amplitude=[0.1])
-    assert [a.name for a in s.axes] == ["model", "mode", "hub_radius", "speed_ratio",
-                                        "amplitude"]
+    assert [a.name for a in s.axes] == ["model", "mode", "hub_radius", "speed_ratio", "amplitude"]
     assert s.axis("model").values == ("PM",) and s.axis("mode").values == (1,)
     assert s.axis("hub_radius").values == (rotbeam.TABLE2.hub_radius,)
     opts = s.quantity("exact_frequency").option_dict()
@@ -55,39 +59,66 @@ def test_hub_radius_ratio_axis_builds_the_beam():
     assert s.beam_for(0.5).delta == pytest.approx(0.5)
 
 
-@pytest.mark.parametrize("data, key", [
-    ({"axes": {"speed": [1.0]}}, "axes.speed: unknown key"),
-    ({"axes": {"amplitude": {"start": 0, "stop": 1}}}, "axes.amplitude.num: missing"),
-    ({"axes": {"amplitude": {"start": 0, "stop": 1, "num": 0}}}, "axes.amplitude.num"),
-    ({"axes": {"amplitude": [0.1], "model": ["PM", "XM"]}}, "axes.model[1]"),
-    ({"axes": {"amplitude": [0.1, 1.5]}}, "axes.amplitude[1]: must be <= 1"),
-    ({"axes": {"amplitude": [0.1, 0.1]}}, "axes.amplitude: value 0.1 is repeated"),
-    ({"axes": {"amplitude": [0.1], "mode": [1.5]}}, "axes.mode[0]: expected an integer"),
-    ({"axes": {"amplitude": [0.1], "speed_ratio": [-1.0]}}, "axes.speed_ratio[0]"),
-    ({"axes": {"amplitude": [0.1], "hub_mass": [1.0]}}, "axes.hub_mass: not used"),
-    ({"axes": {}}, "axes.amplitude: missing (required by exact_frequency)"),
-    ({"axes": {"amplitude": [0.1], "hub_radius": [0.1], "hub_radius_ratio": [0.1]}},
-     "axes.hub_radius_ratio: give either"),
-    ({"axes": {"amplitude": [0.1]}, "beam": {"length": -1.0, "flexural_rigidity": 75.0,
-      "mass_per_length": 1.35}, "hub": {"radius": 0.05, "mass": 3.18}}, "beam.length"),
-    ({"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"tols": 1}}},
-     "quantities.exact_frequency.tols: unknown key"),
-    ({"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"tol": "x"}}},
-     "quantities.exact_frequency.tol: expected a number"),
-    ({"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"chunk_size": 0}}},
-     "quantities.exact_frequency.chunk_size"),
-    ({"axes": {"amplitude": [0.1]}, "quantities": {"nonsense": {}}},
-     "quantities.nonsense: unknown key"),
-    ({"axes": {}, "quantities": {"spin_up": {"options": {"rtol": 1.0}}}},
-     "quantities.spin_up.options.rtol"),
-    ({"axes": {"speed_ratio": [0.0, 1.0]}, "quantities": {"spin_up": {}}},
-     "axes.speed_ratio[0] (for spin_up)"),
-    ({"axes": {"force": [0.01]}, "quantities": {"forced_response": {"freq_range": [2, 1]}}},
-     "quantities.forced_response.freq_range: must be increasing"),
-    ({"axes": {"amplitude": [0.1]}}, "quantities: missing"),
-    ({"axes": {"amplitude": [0.1]}, "quantities": ["exact_frequency"], "extra": 1},
-     "extra: unknown key"),
-])
+@pytest.mark.parametrize(
+    "data, key",
+    [
+        ({"axes": {"speed": [1.0]}}, "axes.speed: unknown key"),
+        ({"axes": {"amplitude": {"start": 0, "stop": 1}}}, "axes.amplitude.num: missing"),
+        ({"axes": {"amplitude": {"start": 0, "stop": 1, "num": 0}}}, "axes.amplitude.num"),
+        ({"axes": {"amplitude": [0.1], "model": ["PM", "XM"]}}, "axes.model[1]"),
+        ({"axes": {"amplitude": [0.1, 1.5]}}, "axes.amplitude[1]: must be <= 1"),
+        ({"axes": {"amplitude": [0.1, 0.1]}}, "axes.amplitude: value 0.1 is repeated"),
+        ({"axes": {"amplitude": [0.1], "mode": [1.5]}}, "axes.mode[0]: expected an integer"),
+        ({"axes": {"amplitude": [0.1], "speed_ratio": [-1.0]}}, "axes.speed_ratio[0]"),
+        ({"axes": {"amplitude": [0.1], "hub_mass": [1.0]}}, "axes.hub_mass: not used"),
+        ({"axes": {}}, "axes.amplitude: missing (required by exact_frequency)"),
+        (
+            {"axes": {"amplitude": [0.1], "hub_radius": [0.1], "hub_radius_ratio": [0.1]}},
+            "axes.hub_radius_ratio: give either",
+        ),
+        (
+            {
+                "axes": {"amplitude": [0.1]},
+                "beam": {"length": -1.0, "flexural_rigidity": 75.0, "mass_per_length": 1.35},
+                "hub": {"radius": 0.05, "mass": 3.18},
+            },
+            "beam.length",
+        ),
+        (
+            {"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"tols": 1}}},
+            "quantities.exact_frequency.tols: unknown key",
+        ),
+        (
+            {"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"tol": "x"}}},
+            "quantities.exact_frequency.tol: expected a number",
+        ),
+        (
+            {"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"chunk_size": 0}}},
+            "quantities.exact_frequency.chunk_size",
+        ),
+        (
+            {"axes": {"amplitude": [0.1]}, "quantities": {"nonsense": {}}},
+            "quantities.nonsense: unknown key",
+        ),
+        (
+            {"axes": {}, "quantities": {"spin_up": {"options": {"rtol": 1.0}}}},
+            "quantities.spin_up.options.rtol",
+        ),
+        (
+            {"axes": {"speed_ratio": [0.0, 1.0]}, "quantities": {"spin_up": {}}},
+            "axes.speed_ratio[0] (for spin_up)",
+        ),
+        (
+            {"axes": {"force": [0.01]}, "quantities": {"forced_response": {"freq_range": [2, 1]}}},
+            "quantities.forced_response.freq_range: must be increasing",
+        ),
+        ({"axes": {"amplitude": [0.1]}}, "quantities: missing"),
+        (
+            {"axes": {"amplitude": [0.1]}, "quantities": ["exact_frequency"], "extra": 1},
+            "extra: unknown key",
+        ),
+    ],
+)
 def test_validation_errors_name_the_key(data, key):
     data = dict(data)
     if "quantities" not in data and key != "quantities: missing":
@@ -103,10 +134,12 @@ def test_missing_optional_extra_is_an_input_error(monkeypatch):
     import importlib.util
 
     real = importlib.util.find_spec
-    monkeypatch.setattr(importlib.util, "find_spec",
-                        lambda name, *a: None if name == "exudyn" else real(name, *a))
-    with pytest.raises(rotbeam.InputError,
-                       match="quantities.reference_frequency: needs the optional package"):
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "exudyn" else real(name, *a)
+    )
+    with pytest.raises(
+        rotbeam.InputError, match="quantities.reference_frequency: needs the optional package"
+    ):
         spec(amplitude=[0.1], quantities={"reference_frequency": {}})
 
 
@@ -121,10 +154,15 @@ def test_load_spec_file_errors(tmp_path):
 
 def test_plan_covers_every_point_once_whatever_the_chunk_size():
     for chunk in (1, 7, 64, 10**6):
-        s = spec(amplitude={"start": 0, "stop": 0.3, "num": 13}, model=["PM", "KM", "CM"],
-                 speed_ratio=[0.0, 1.0, 2.0],
-                 quantities={"exact_frequency": {"chunk_size": chunk},
-                             "linear_frequency": {"chunk_size": chunk}})
+        s = spec(
+            amplitude={"start": 0, "stop": 0.3, "num": 13},
+            model=["PM", "KM", "CM"],
+            speed_ratio=[0.0, 1.0, 2.0],
+            quantities={
+                "exact_frequency": {"chunk_size": chunk},
+                "linear_frequency": {"chunk_size": chunk},
+            },
+        )
         chunks = plan(s)
         for name in ("exact_frequency", "linear_frequency"):
             mine = [c for c in chunks if c.quantity == name]

@@ -9,8 +9,17 @@ import sympy as sp
 from rotbeam import VARIANTS, BeamHub, hub_beam_model
 from rotbeam.symbolic import derive, shortening_series
 
-BEAMS = [BeamHub(), BeamHub(length=0.9, flexural_rigidity=40.0, mass_per_length=3.0,
-                            hub_radius=0.3, hub_mass=1.0, hub_inertia=0.2)]
+BEAMS = [
+    BeamHub(),
+    BeamHub(
+        length=0.9,
+        flexural_rigidity=40.0,
+        mass_per_length=3.0,
+        hub_radius=0.3,
+        hub_mass=1.0,
+        hub_inertia=0.2,
+    ),
+]
 
 
 def test_inextensibility_series():
@@ -29,9 +38,15 @@ def test_lagrangian_monomials(name, mode):
     q, qd, thd, _ = sym.states
     scale = 0.5 * beam.inertia_scale
     expected = {
-        thd**2: c.beta1, thd**2 * q**2: model.c2, thd**2 * q**4: model.c4,
-        thd * qd: c.beta3, thd * qd * q**2: c.beta12, qd**2: c.beta4, q**2 * qd**2: c.beta13,
-        q**2: -c.beta_squared * c.beta5, q**4: -c.beta_squared * c.beta6,
+        thd**2: c.beta1,
+        thd**2 * q**2: model.c2,
+        thd**2 * q**4: model.c4,
+        thd * qd: c.beta3,
+        thd * qd * q**2: c.beta12,
+        qd**2: c.beta4,
+        q**2 * qd**2: c.beta13,
+        q**2: -c.beta_squared * c.beta5,
+        q**4: -c.beta_squared * c.beta6,
     }
     derived = dict(sym.lagrangian_terms)
     for monomial, value in expected.items():
@@ -52,9 +67,12 @@ def test_equations_of_motion(name):
     scale = 0.5 * model.beam.inertia_scale
     rng = np.random.default_rng(1)
     for qv, qdv, thdv, tv in rng.uniform([-0.3, -40, -300, -3], [0.3, 40, 300, 3], (5, 4)):
-        np.testing.assert_allclose(np.array(mass(qv)), scale * model.mass_matrix(qv),
-                                   rtol=1e-11, atol=1e-14)
+        np.testing.assert_allclose(
+            np.array(mass(qv)), scale * model.mass_matrix(qv), rtol=1e-11, atol=1e-14
+        )
         ours = tv * np.array([1.0, 0.0]) - scale * (
-            model.velocity_forces(qv, qdv, thdv) + model.elastic_forces(qv))
-        np.testing.assert_allclose(np.array(forcing(qv, qdv, thdv, tv), dtype=float).ravel(),
-                                   ours, rtol=1e-10, atol=1e-9)
+            model.velocity_forces(qv, qdv, thdv) + model.elastic_forces(qv)
+        )
+        np.testing.assert_allclose(
+            np.array(forcing(qv, qdv, thdv, tv), dtype=float).ravel(), ours, rtol=1e-10, atol=1e-9
+        )

@@ -29,15 +29,24 @@ __version__ = "0.1.0"
 # use: ``rotbeam.spin_up`` imports ``rotbeam.simulation`` then. name -> module.
 _LAZY = {
     # nonlinear natural frequencies (issue 4)
-    "FrequencyResult": "frequency", "exact_frequency": "frequency",
-    "approximate_frequency": "frequency", "time_domain_frequency": "frequency",
-    "backbone": "frequency.curves", "frequency_vs_speed": "frequency.curves",
-    "frequency_ratio": "frequency.curves", "approximation_errors": "frequency.curves",
+    "FrequencyResult": "frequency",
+    "exact_frequency": "frequency",
+    "approximate_frequency": "frequency",
+    "time_domain_frequency": "frequency",
+    "backbone": "frequency.curves",
+    "frequency_vs_speed": "frequency.curves",
+    "frequency_ratio": "frequency.curves",
+    "approximation_errors": "frequency.curves",
     # time simulation (issue 3)
-    "SimulationOptions": "simulation", "SimulationResult": "simulation",
-    "SineSquaredPulse": "simulation", "spin_up": "simulation", "spin_up_many": "simulation",
-    "simulate": "simulation", "prescribed_motion": "simulation",
-    "Spectrum": "spectra", "spectrum": "spectra",
+    "SimulationOptions": "simulation",
+    "SimulationResult": "simulation",
+    "SineSquaredPulse": "simulation",
+    "spin_up": "simulation",
+    "spin_up_many": "simulation",
+    "simulate": "simulation",
+    "prescribed_motion": "simulation",
+    "Spectrum": "spectra",
+    "spectrum": "spectra",
     "Cascade": "cascade",  # the function is rotbeam.cascade.cascade (module name)
 }
 
@@ -55,6 +64,7 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "BETA_NAMES",

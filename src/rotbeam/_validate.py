@@ -16,8 +16,14 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 
-def real(name: str, value: Any, *, minimum: float | None = None, strict: bool = True,
-         maximum: float | None = None) -> float:
+def real(
+    name: str,
+    value: Any,
+    *,
+    minimum: float | None = None,
+    strict: bool = True,
+    maximum: float | None = None,
+) -> float:
     """Return ``value`` as a finite float within bounds, or raise :class:`InputError`.
 
     ``strict`` makes ``minimum`` exclusive (``value > minimum``); otherwise inclusive.
@@ -42,8 +48,10 @@ def real(name: str, value: Any, *, minimum: float | None = None, strict: bool = 
 
 def integer(name: str, value: Any, *, minimum: int = 1, maximum: int | None = None) -> int:
     """Return ``value`` as an int within ``[minimum, maximum]``, or raise."""
-    if isinstance(value, bool) or not isinstance(value, (int,)) and not (
-        isinstance(value, float) and value.is_integer()
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int,))
+        and not (isinstance(value, float) and value.is_integer())
     ):
         raise InputError(f"{name}: expected an integer, got {value!r}")
     value = int(value)

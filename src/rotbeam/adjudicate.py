@@ -36,8 +36,13 @@ from .multimode import multimode_free_vibration, single_mode_free_vibration
 from .properties import TABLE2, BeamHub
 from .rotating_beam_exact import exact_inplane_frequency_ratios
 
-__all__ = ["AdjudicationOptions", "Adjudication", "adjudicate", "amplitude_for_slope",
-           "MODE1_SLOPE"]
+__all__ = [
+    "AdjudicationOptions",
+    "Adjudication",
+    "adjudicate",
+    "amplitude_for_slope",
+    "MODE1_SLOPE",
+]
 
 log = logging.getLogger(__name__)
 
@@ -71,8 +76,12 @@ class AdjudicationOptions:
 
     def grid(self) -> list[tuple[int, float, float, float]]:
         """``(mode, speed_ratio, mode-1 amplitude, tip amplitude of this mode)`` per point."""
-        return [(m, float(s), a, a if m == 1 else amplitude_for_slope(m, a * MODE1_SLOPE))
-                for m in self.modes for s in self.speed_ratios for a in self.amplitudes]
+        return [
+            (m, float(s), a, a if m == 1 else amplitude_for_slope(m, a * MODE1_SLOPE))
+            for m in self.modes
+            for s in self.speed_ratios
+            for a in self.amplitudes
+        ]
 
 
 @dataclass(frozen=True)
@@ -90,16 +99,37 @@ class Adjudication:
         false critical speed) or a failed reference.
         """
         n = self.options.n_modes
-        head = ["mode", "speed_ratio", "mode1_amplitude", "tip_amplitude", "max_slope",
-                "reference", "reference_status", "reference_mixing", "axial_ratio",
-                "exact_linear"]
+        head = [
+            "mode",
+            "speed_ratio",
+            "mode1_amplitude",
+            "tip_amplitude",
+            "max_slope",
+            "reference",
+            "reference_status",
+            "reference_mixing",
+            "axial_ratio",
+            "exact_linear",
+        ]
         for m in self.options.models:
             head += [f"{m}_1", f"{m}_1_error", f"{m}_{n}", f"{m}_{n}_error"]
         out = []
         for r in self.rows:
-            line = [r[k] for k in ("mode", "speed_ratio", "mode1_amplitude", "tip_amplitude",
-                                   "max_slope", "reference", "reference_status",
-                                   "reference_mixing", "axial_ratio", "exact_linear")]
+            line = [
+                r[k]
+                for k in (
+                    "mode",
+                    "speed_ratio",
+                    "mode1_amplitude",
+                    "tip_amplitude",
+                    "max_slope",
+                    "reference",
+                    "reference_status",
+                    "reference_mixing",
+                    "axial_ratio",
+                    "exact_linear",
+                )
+            ]
             for m in self.options.models:
                 for key in (f"{m}_1", f"{m}_N"):
                     f = r[key]
@@ -115,33 +145,57 @@ def _point(args) -> dict:
 
     (mode, speed, a1, amp), options, beam = args
     start = time.perf_counter()
-    ref = reference_frequency(mode, speed, amp, beam=beam, options=ReferenceOptions(
-        elements=options.elements, steps_per_period=options.steps_per_period))
+    ref = reference_frequency(
+        mode,
+        speed,
+        amp,
+        beam=beam,
+        options=ReferenceOptions(
+            elements=options.elements, steps_per_period=options.steps_per_period
+        ),
+    )
     r2 = exact_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]
     z = np.linspace(0.0, 1.0, 4001)
-    row = {"mode": mode, "speed_ratio": speed, "mode1_amplitude": a1, "tip_amplitude": amp,
-           "max_slope": float(amp * np.abs(cantilever_mode(mode)(z, 1)).max()),
-           "reference": ref.frequency_ratio if ref.success else float("nan"),
-           "reference_status": ref.status, "reference_mixing": ref.mixing,
-           "reference_message": ref.message, "axial_ratio": ref.axial_stiffness_ratio,
-           "reference_measured_amplitude": ref.tip_amplitude,
-           "exact_linear": math.sqrt(r2) if r2 > 0 else float("nan")}
+    row = {
+        "mode": mode,
+        "speed_ratio": speed,
+        "mode1_amplitude": a1,
+        "tip_amplitude": amp,
+        "max_slope": float(amp * np.abs(cantilever_mode(mode)(z, 1)).max()),
+        "reference": ref.frequency_ratio if ref.success else float("nan"),
+        "reference_status": ref.status,
+        "reference_mixing": ref.mixing,
+        "reference_message": ref.message,
+        "axial_ratio": ref.axial_stiffness_ratio,
+        "reference_measured_amplitude": ref.tip_amplitude,
+        "exact_linear": math.sqrt(r2) if r2 > 0 else float("nan"),
+    }
     for name in options.models:
-        one = single_mode_free_vibration(name, mode=mode, speed_ratio=speed, amplitude=amp,
-                                         beam=beam)
-        many = multimode_free_vibration(name, options.n_modes, mode=mode, speed_ratio=speed,
-                                        amplitude=amp, beam=beam)
+        one = single_mode_free_vibration(
+            name, mode=mode, speed_ratio=speed, amplitude=amp, beam=beam
+        )
+        many = multimode_free_vibration(
+            name, options.n_modes, mode=mode, speed_ratio=speed, amplitude=amp, beam=beam
+        )
         row[f"{name}_1"] = one.frequency_ratio
         row[f"{name}_N"] = many.frequency_ratio
         row[f"{name}_N_status"] = many.status
     row["wall_time"] = time.perf_counter() - start
-    log.info("adjudicate mode %d Omega %g A %.4g: ref %.6g (%s, %.1f s)", mode, speed, amp,
-             row["reference"], ref.status, row["wall_time"])
+    log.info(
+        "adjudicate mode %d Omega %g A %.4g: ref %.6g (%s, %.1f s)",
+        mode,
+        speed,
+        amp,
+        row["reference"],
+        ref.status,
+        row["wall_time"],
+    )
     return row
 
 
-def adjudicate(options: AdjudicationOptions = AdjudicationOptions(), *,
-               beam: BeamHub = TABLE2) -> Adjudication:
+def adjudicate(
+    options: AdjudicationOptions = AdjudicationOptions(), *, beam: BeamHub = TABLE2
+) -> Adjudication:
     """Run the whole comparison, grid points in ``options.workers`` processes."""
     start = time.perf_counter()
     jobs = [(g, options, beam) for g in options.grid()]

@@ -98,42 +98,78 @@ class Cascade:
         one = {"units": "1"}
         return xr.Dataset(
             {
-                "amplitude": (ms + ("frequency",), self.amplitude,
-                              {"units": "1", "long_name": "amplitude spectrum of q = tip/l"}),
+                "amplitude": (
+                    ms + ("frequency",),
+                    self.amplitude,
+                    {"units": "1", "long_name": "amplitude spectrum of q = tip/l"},
+                ),
                 "status": (ms, self.status.astype(str)),
-                "peak_frequency_ratio": (ms, self.peak_frequency_ratio,
-                                         {"units": "1", "long_name": "omega_peak / omega_n"}),
+                "peak_frequency_ratio": (
+                    ms,
+                    self.peak_frequency_ratio,
+                    {"units": "1", "long_name": "omega_peak / omega_n"},
+                ),
                 "peak_amplitude": (ms, self.peak_amplitude, one),
                 "final_speed_ratio": (ms, self.final_speed_ratio, one),
                 "energy_drift": (ms, self.energy_drift, one),
                 "angular_momentum_drift": (ms, self.angular_momentum_drift, one),
                 "time_reached": (ms, self.time_reached, {"units": "s"}),
-                "free_frequency_squared_ratio": (ms, self.free_frequency_squared_ratio,
-                                                 {"units": "1", "hub": "free (coupled eq. 36)"}),
-                "held_frequency_squared_ratio": (ms, self.held_frequency_squared_ratio,
-                                                 {"units": "1", "hub": "held (eq. 37)"}),
+                "free_frequency_squared_ratio": (
+                    ms,
+                    self.free_frequency_squared_ratio,
+                    {"units": "1", "hub": "free (coupled eq. 36)"},
+                ),
+                "held_frequency_squared_ratio": (
+                    ms,
+                    self.held_frequency_squared_ratio,
+                    {"units": "1", "hub": "held (eq. 37)"},
+                ),
             },
             coords={
                 "model": ("model", list(self.models)),
-                "speed_ratio": ("speed_ratio", self.speed_ratio,
-                                {"units": "1", "long_name": "theta_dot / omega_n"}),
-                "frequency": ("frequency", self.frequency_ratio,
-                              {"units": "1", "long_name": "omega / omega_n"}),
-                "frequency_hz": ("frequency", self.frequency_ratio * self.omega_n / (2 * math.pi),
-                                 {"units": "Hz"}),
+                "speed_ratio": (
+                    "speed_ratio",
+                    self.speed_ratio,
+                    {"units": "1", "long_name": "theta_dot / omega_n"},
+                ),
+                "frequency": (
+                    "frequency",
+                    self.frequency_ratio,
+                    {"units": "1", "long_name": "omega / omega_n"},
+                ),
+                "frequency_hz": (
+                    "frequency",
+                    self.frequency_ratio * self.omega_n / (2 * math.pi),
+                    {"units": "Hz"},
+                ),
             },
-            attrs={"mode": self.mode, "omega_n": self.omega_n, "omega_n_units": "rad/s",
-                   "duration_s": self.duration, "pulse_duration_s": self.pulse_duration,
-                   "sample_interval_s": self.sample_interval, "hub": "free after the pulse",
-                   "title": "rotbeam spin-up cascade (paper Figs. 3-6)"},
+            attrs={
+                "mode": self.mode,
+                "omega_n": self.omega_n,
+                "omega_n_units": "rad/s",
+                "duration_s": self.duration,
+                "pulse_duration_s": self.pulse_duration,
+                "sample_interval_s": self.sample_interval,
+                "hub": "free after the pulse",
+                "title": "rotbeam spin-up cascade (paper Figs. 3-6)",
+            },
         )
 
 
-def cascade(models: Sequence[str] | str, mode: int, speed_ratios: Sequence[float], *,
-            beam: BeamHub = TABLE2, duration: float = 10.0, pulse_duration: float | None = None,
-            options: SimulationOptions = SimulationOptions(), window: str = "hann",
-            zero_padding: int = 2, max_frequency_ratio: float | None = None,
-            progress: Callable[[int, int], None] | None = None) -> Cascade:
+def cascade(
+    models: Sequence[str] | str,
+    mode: int,
+    speed_ratios: Sequence[float],
+    *,
+    beam: BeamHub = TABLE2,
+    duration: float = 10.0,
+    pulse_duration: float | None = None,
+    options: SimulationOptions = SimulationOptions(),
+    window: str = "hann",
+    zero_padding: int = 2,
+    max_frequency_ratio: float | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> Cascade:
     """Spin-up spectra for every model and preset speed (Figs. 3-6).
 
     Parameters
@@ -162,15 +198,22 @@ def cascade(models: Sequence[str] | str, mode: int, speed_ratios: Sequence[float
     if not names:
         raise InputError("models: give at least one of CM, PM, KM, KPM")
     names = [variant(n).name for n in names]
-    speeds = np.array([v.real("speed_ratios", s, minimum=0.0, maximum=20.0)
-                       for s in speed_ratios], dtype=float)
+    speeds = np.array(
+        [v.real("speed_ratios", s, minimum=0.0, maximum=20.0) for s in speed_ratios], dtype=float
+    )
     if speeds.size == 0:
         raise InputError("speed_ratios: give at least one speed ratio")
     hbm = [hub_beam_model(n, mode, beam) for n in names]
     runs_models = [m for m in hbm for _ in speeds]
     runs_speeds = [float(s) for _ in hbm for s in speeds]
-    results = spin_up_many(runs_models, runs_speeds, duration=duration,
-                           pulse_duration=pulse_duration, options=options, progress=progress)
+    results = spin_up_many(
+        runs_models,
+        runs_speeds,
+        duration=duration,
+        pulse_duration=pulse_duration,
+        options=options,
+        progress=progress,
+    )
     M, S = len(names), speeds.size
     wn = hbm[0].coefficients.omega_n
     dt = results[0].sample_interval
@@ -182,8 +225,9 @@ def cascade(models: Sequence[str] | str, mode: int, speed_ratios: Sequence[float
     peak_a = np.zeros(M * S)
     if ok.any():
         signals = np.stack([r.q[r.after_pulse] for r, good in zip(results, ok) if good])
-        freq, amp_ok, res = amplitude_spectrum(signals, dt, window=window,
-                                               zero_padding=zero_padding)
+        freq, amp_ok, res = amplitude_spectrum(
+            signals, dt, window=window, zero_padding=zero_padding
+        )
         df = freq[1] - freq[0]
         min_bin = max(int(math.ceil(2.0 * res / df)), 1)
         f, a = refine_peaks(amp_ok, df, min_bin=min_bin)
@@ -193,26 +237,43 @@ def cascade(models: Sequence[str] | str, mode: int, speed_ratios: Sequence[float
         freq = np.fft.rfftfreq(16, dt)  # no run to analyse: a placeholder axis
         amp_ok = np.zeros((0, freq.size))
     ratio = 2 * math.pi * freq / wn
-    fmax = (max_frequency_ratio if max_frequency_ratio is not None
-            else max(2.0, 1.5 * float(peak_f.max(initial=0.0))))
+    fmax = (
+        max_frequency_ratio
+        if max_frequency_ratio is not None
+        else max(2.0, 1.5 * float(peak_f.max(initial=0.0)))
+    )
     fmax = v.real("max_frequency_ratio", fmax, minimum=0.0)
     keep = ratio <= fmax
     amp = np.zeros((M * S, int(keep.sum())))
     amp[ok] = amp_ok[:, keep]
-    free = np.stack([linear_frequencies(m, speeds, hub="free").frequency_squared_ratio
-                     for m in hbm])
-    held = np.stack([linear_frequencies(m, speeds, hub="held").frequency_squared_ratio
-                     for m in hbm])
+    free = np.stack(
+        [linear_frequencies(m, speeds, hub="free").frequency_squared_ratio for m in hbm]
+    )
+    held = np.stack(
+        [linear_frequencies(m, speeds, hub="held").frequency_squared_ratio for m in hbm]
+    )
 
     def grid(attr: str) -> np.ndarray:
         return np.array([float(getattr(r, attr) or 0.0) for r in results]).reshape(shape)
 
     return Cascade(
-        models=tuple(names), mode=hbm[0].coefficients.mode, speed_ratio=speeds,
-        frequency_ratio=ratio[keep], amplitude=amp.reshape(M, S, -1), status=status,
-        peak_frequency_ratio=peak_f.reshape(shape), peak_amplitude=peak_a.reshape(shape),
-        final_speed_ratio=grid("final_speed_ratio"), energy_drift=grid("energy_drift"),
+        models=tuple(names),
+        mode=hbm[0].coefficients.mode,
+        speed_ratio=speeds,
+        frequency_ratio=ratio[keep],
+        amplitude=amp.reshape(M, S, -1),
+        status=status,
+        peak_frequency_ratio=peak_f.reshape(shape),
+        peak_amplitude=peak_a.reshape(shape),
+        final_speed_ratio=grid("final_speed_ratio"),
+        energy_drift=grid("energy_drift"),
         angular_momentum_drift=grid("angular_momentum_drift"),
-        time_reached=grid("time_reached"), free_frequency_squared_ratio=free,
-        held_frequency_squared_ratio=held, omega_n=wn, duration=float(duration),
-        pulse_duration=tau, sample_interval=dt, messages=tuple(r.message for r in results))
+        time_reached=grid("time_reached"),
+        free_frequency_squared_ratio=free,
+        held_frequency_squared_ratio=held,
+        omega_n=wn,
+        duration=float(duration),
+        pulse_duration=tau,
+        sample_interval=dt,
+        messages=tuple(r.message for r in results),
+    )

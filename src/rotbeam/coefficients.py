@@ -141,8 +141,9 @@ def mode_samples(mode: CantileverMode, delta: float, n: int) -> tuple[SimpleName
 
 
 @lru_cache(maxsize=512)
-def coefficients(mode: int = 1, beam: BeamHub = TABLE2, *, nodes: int | None = None
-                 ) -> Coefficients:
+def coefficients(
+    mode: int = 1, beam: BeamHub = TABLE2, *, nodes: int | None = None
+) -> Coefficients:
     """beta_1 ... beta_13 for mode ``mode`` of ``beam`` (errata E1-E4 applied).
 
     Parameters

@@ -15,8 +15,7 @@ from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["atomic_path", "write_text", "write_json", "write_csv", "save_figure",
-           "write_netcdf"]
+__all__ = ["atomic_path", "write_text", "write_json", "write_csv", "save_figure", "write_netcdf"]
 
 
 @contextlib.contextmanager
@@ -60,8 +59,9 @@ def write_csv(target: str | Path, header: Sequence[str], rows: Iterable[Sequence
     return Path(target)
 
 
-def save_figure(fig: Any, stem: str | Path, formats: Sequence[str] = ("png", "svg"),
-                *, dpi: int = 150) -> list[Path]:
+def save_figure(
+    fig: Any, stem: str | Path, formats: Sequence[str] = ("png", "svg"), *, dpi: int = 150
+) -> list[Path]:
     """Save a Matplotlib figure as ``stem.png`` and ``stem.svg`` (atomically) and close it.
 
     The tight bounding box is computed once for all formats: ``bbox_inches="tight"``
@@ -75,8 +75,13 @@ def save_figure(fig: Any, stem: str | Path, formats: Sequence[str] = ("png", "sv
         for fmt in formats:
             target = Path(f"{stem}.{fmt}")
             with atomic_path(target) as tmp:
-                fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=box,
-                            metadata={"Date": None} if fmt == "svg" else None)
+                fig.savefig(
+                    tmp,
+                    format=fmt,
+                    dpi=dpi,
+                    bbox_inches=box,
+                    metadata={"Date": None} if fmt == "svg" else None,
+                )
             paths.append(target)
     finally:
         plt.close(fig)

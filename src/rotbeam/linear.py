@@ -65,8 +65,10 @@ class LinearFrequencies:
 
     def points(self) -> list[dict]:
         """JSON-ready ``[{"speed_ratio", "frequency_ratio", "stable"}, ...]``."""
-        return [{"speed_ratio": float(s), "frequency_ratio": f, "stable": bool(st)}
-                for s, f, st in zip(self.speed_ratio, self.frequency_ratio, self.stable)]
+        return [
+            {"speed_ratio": float(s), "frequency_ratio": f, "stable": bool(st)}
+            for s, f, st in zip(self.speed_ratio, self.frequency_ratio, self.stable)
+        ]
 
 
 def critical_speed_ratio(model: HubBeamModel) -> float | None:
@@ -75,8 +77,7 @@ def critical_speed_ratio(model: HubBeamModel) -> float | None:
     return 1.0 / math.sqrt(eps1) if eps1 > 0 else None
 
 
-def linear_frequencies(model: HubBeamModel, speed_ratio, *, hub: Hub = "held"
-                       ) -> LinearFrequencies:
+def linear_frequencies(model: HubBeamModel, speed_ratio, *, hub: Hub = "held") -> LinearFrequencies:
     """Linear frequency ratio ``omega/omega_n`` of ``model`` at each speed ratio.
 
     Parameters
@@ -99,5 +100,6 @@ def linear_frequencies(model: HubBeamModel, speed_ratio, *, hub: Hub = "held"
         ratio2 = k1 * (2.0 * c.beta4 / reduced_mass)
     else:
         raise ValueError(f"hub: must be 'held' or 'free', got {hub!r}")
-    return LinearFrequencies(model.variant.name, model.coefficients.mode, hub, omega,
-                             ratio2, critical_speed_ratio(model))
+    return LinearFrequencies(
+        model.variant.name, model.coefficients.mode, hub, omega, ratio2, critical_speed_ratio(model)
+    )

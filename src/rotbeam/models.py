@@ -33,8 +33,15 @@ from .coefficients import Coefficients, coefficients
 from .errors import InputError
 from .properties import TABLE2, BeamHub
 
-__all__ = ["VARIANTS", "Variant", "HubBeamModel", "ConstantSpeedEquation", "effective",
-           "hub_beam_model", "constant_speed_equation"]
+__all__ = [
+    "VARIANTS",
+    "Variant",
+    "HubBeamModel",
+    "ConstantSpeedEquation",
+    "effective",
+    "hub_beam_model",
+    "constant_speed_equation",
+]
 
 
 @dataclass(frozen=True)
@@ -49,12 +56,21 @@ class Variant:
 VARIANTS: dict[str, Variant] = {
     v.name: v
     for v in (
-        Variant("CM", frozenset(f"beta{i}" for i in range(6, 14)),
-                "consistent model: no axial shortening, linear bending"),
-        Variant("PM", frozenset(f"beta{i}" for i in range(9, 14)),
-                "potential-energy model: shortening times centrifugal force in V"),
-        Variant("KM", frozenset({"beta7", "beta8"}),
-                "kinetic-energy model: shortening in the position vector"),
+        Variant(
+            "CM",
+            frozenset(f"beta{i}" for i in range(6, 14)),
+            "consistent model: no axial shortening, linear bending",
+        ),
+        Variant(
+            "PM",
+            frozenset(f"beta{i}" for i in range(9, 14)),
+            "potential-energy model: shortening times centrifugal force in V",
+        ),
+        Variant(
+            "KM",
+            frozenset({"beta7", "beta8"}),
+            "kinetic-energy model: shortening in the position vector",
+        ),
         Variant("KPM", frozenset(), "both: shortening in T and in V"),
     )
 }
@@ -135,8 +151,9 @@ class HubBeamModel:
     def velocity_forces(self, q: float, q_dot: float, theta_dot: float) -> np.ndarray:
         """Gyroscopic and centrifugal terms of eq. (36): the vector beside M x''."""
         _, da, _, db, _, dm = self.inertia_terms(q)
-        return np.array([2.0 * da * theta_dot * q_dot + db * q_dot**2,
-                         dm * q_dot**2 - da * theta_dot**2])
+        return np.array(
+            [2.0 * da * theta_dot * q_dot + db * q_dot**2, dm * q_dot**2 - da * theta_dot**2]
+        )
 
     def elastic_forces(self, q: float) -> np.ndarray:
         """``(0, V'(q))``: the bending stiffness forces of eq. (36)."""
@@ -156,7 +173,7 @@ class HubBeamModel:
         m = np.array([c.beta4, c.beta13])
         b = np.array([c.beta3, c.beta12])
         det = 4.0 * np.convolve(a, m)
-        det[: 3] -= np.convolve(b, b)
+        det[:3] -= np.convolve(b, b)
         roots = np.roots(det[::-1]) if np.any(det[1:]) else np.array([])
         real = [r.real for r in roots if abs(r.imag) <= 1e-12 * abs(r) and r.real > 0]
         return float(np.sqrt(min(real))) if real else None
@@ -165,8 +182,9 @@ class HubBeamModel:
         """``2 / (m_b l^2)`` (1/(kg m^2)): multiplies the torque in eq. (36)."""
         return 2.0 / self.beam.inertia_scale
 
-    def accelerations(self, q: float, q_dot: float, theta_dot: float, torque: float = 0.0
-                      ) -> tuple[float, float]:
+    def accelerations(
+        self, q: float, q_dot: float, theta_dot: float, torque: float = 0.0
+    ) -> tuple[float, float]:
         """``(theta_ddot, q_ddot)`` from eq. (36) (rad/s^2, 1/s^2)."""
         a, da, b, db, m, dm = self.inertia_terms(q)
         r1 = self.torque_scale() * torque - (2.0 * da * theta_dot * q_dot + db * q_dot**2)
@@ -178,8 +196,7 @@ class HubBeamModel:
         """Jacobi integral ``sum p x_dot - L`` (J); conserved when the torque is zero."""
         a, _, b, _, m, _ = self.inertia_terms(q)
         half = 0.5 * self.beam.inertia_scale
-        return half * (a * theta_dot**2 + b * theta_dot * q_dot + m * q_dot**2
-                       + self.potential(q))
+        return half * (a * theta_dot**2 + b * theta_dot * q_dot + m * q_dot**2 + self.potential(q))
 
     def angular_momentum(self, q, q_dot, theta_dot):
         """``p_theta = dL/d theta_dot`` (kg m^2/s); conserved when the torque is zero."""
@@ -246,8 +263,9 @@ class ConstantSpeedEquation:
         return (force - self.eps3 * q * q_dot**2 - self.k1 * q - self.k3 * q**3) / self.mass(q)
 
 
-def hub_beam_model(model: str | Variant = "PM", mode: int = 1, beam: BeamHub = TABLE2
-                   ) -> HubBeamModel:
+def hub_beam_model(
+    model: str | Variant = "PM", mode: int = 1, beam: BeamHub = TABLE2
+) -> HubBeamModel:
     """The coupled model of eq. (36) for ``model`` in CM/PM/KM/KPM and mode ``mode``.
 
     Examples
@@ -260,8 +278,8 @@ def hub_beam_model(model: str | Variant = "PM", mode: int = 1, beam: BeamHub = T
     return HubBeamModel(var, effective(coefficients(mode, beam), var), beam)
 
 
-def constant_speed_equation(model: str | Variant = "PM", mode: int = 1,
-                            speed_ratio: float = 0.0, beam: BeamHub = TABLE2
-                            ) -> ConstantSpeedEquation:
+def constant_speed_equation(
+    model: str | Variant = "PM", mode: int = 1, speed_ratio: float = 0.0, beam: BeamHub = TABLE2
+) -> ConstantSpeedEquation:
     """Eq. (38) for one variant, mode and speed ratio (shortcut)."""
     return hub_beam_model(model, mode, beam).constant_speed(speed_ratio)

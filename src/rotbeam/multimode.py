@@ -66,9 +66,18 @@ from .modes import cantilever_mode
 from .properties import TABLE2, BeamHub
 from .quadrature import gauss_rule, nodes_for_wavenumber
 
-__all__ = ["FreeVibration", "MultiModeCoefficients", "MultiModeLinear", "MultiModeModel",
-           "linear_mode_shape", "multimode_coefficients", "multimode_free_vibration",
-           "multimode_linear_frequencies", "multimode_model", "single_mode_free_vibration"]
+__all__ = [
+    "FreeVibration",
+    "MultiModeCoefficients",
+    "MultiModeLinear",
+    "MultiModeModel",
+    "linear_mode_shape",
+    "multimode_coefficients",
+    "multimode_free_vibration",
+    "multimode_linear_frequencies",
+    "multimode_model",
+    "single_mode_free_vibration",
+]
 
 log = logging.getLogger(__name__)
 
@@ -112,8 +121,9 @@ class MultiModeCoefficients:
 
 
 @lru_cache(maxsize=32)
-def multimode_coefficients(n_modes: int, beam: BeamHub = TABLE2, *, nodes: int | None = None
-                           ) -> MultiModeCoefficients:
+def multimode_coefficients(
+    n_modes: int, beam: BeamHub = TABLE2, *, nodes: int | None = None
+) -> MultiModeCoefficients:
     """Tensor coefficients of modes ``1..n_modes`` by nested Gauss-Legendre quadrature.
 
     The nested integrals ``G`` and ``H`` use an inner rule on ``[0, zeta_j]``
@@ -143,22 +153,22 @@ def multimode_coefficients(n_modes: int, beam: BeamHub = TABLE2, *, nodes: int |
     t["beta3"] = 2.0 * np.einsum("ia,a,a->i", phi, r, w)
     t["beta4"] = t["beta2"].copy()
     t["beta5"] = np.einsum("ia,ja,a->ij", d2, d2, w)
-    t["beta6"] = _sym(np.einsum("ia,ja,ka,la,a->ijkl", d1, d1, d2, d2, w, optimize=True),
-                      (0, 1, 2, 3))
+    t["beta6"] = _sym(
+        np.einsum("ia,ja,ka,la,a->ijkl", d1, d1, d2, d2, w, optimize=True), (0, 1, 2, 3)
+    )
     t["beta7"] = np.einsum("ia,ja,a,a->ij", d1, d1, F, w)
-    t["beta8"] = 0.25 * np.einsum("ia,ja,ka,la,a,a->ijkl", d1, d1, d1, d1, F, w,
-                                  optimize=True)
+    t["beta8"] = 0.25 * np.einsum("ia,ja,ka,la,a,a->ijkl", d1, d1, d1, d1, F, w, optimize=True)
     t["beta9"] = np.einsum("ija,a,a->ij", G, r, w)
     t["beta10"] = _sym(0.25 * np.einsum("ija,kla,a->ijkl", G, G, w), (0, 1, 2, 3))
     t["beta11"] = _sym(0.25 * H_r, (0, 1, 2, 3))
-    b12 = (2.0 * np.einsum("ija,ka,a->ijk", G, phi, w)
-           - np.einsum("ia,jka,a->ijk", phi, G, w))
+    b12 = 2.0 * np.einsum("ija,ka,a->ijk", G, phi, w) - np.einsum("ia,jka,a->ijk", phi, G, w)
     t["beta12"] = 0.5 * (b12 + b12.transpose(0, 2, 1))
     t["beta13"] = np.einsum("ija,kla,a->ijkl", G, G, w)
     for arr in t.values():
         arr.flags.writeable = False
-    return MultiModeCoefficients(n_modes, np.array([s.k for s in shapes]), d,
-                                 beam.beta_squared, beta1_of(beam), t)
+    return MultiModeCoefficients(
+        n_modes, np.array([s.k for s in shapes]), d, beam.beta_squared, beta1_of(beam), t
+    )
 
 
 @dataclass(frozen=True)
@@ -193,8 +203,18 @@ class MultiModeModel:
     def held_speed_rhs(self, lam: float):
         """``f(tau, [q, q'])`` of the held-speed equations (module docstring; Numba kernel)."""
         c = self.coefficients
-        args = tuple(np.ascontiguousarray(a, dtype=float) for a in (
-            c["beta4"], c["beta13"], c["beta12"], c["beta5"], c["beta6"], self.c2, self.c4))
+        args = tuple(
+            np.ascontiguousarray(a, dtype=float)
+            for a in (
+                c["beta4"],
+                c["beta13"],
+                c["beta12"],
+                c["beta5"],
+                c["beta6"],
+                self.c2,
+                self.c4,
+            )
+        )
         lam = float(lam)
 
         def rhs(_t: float, y: np.ndarray) -> np.ndarray:
@@ -247,16 +267,18 @@ def _held_speed_kernel(y, lam, m4, m13, b12, k5, k6, c2, c4):  # pragma: no cove
                 for l in range(n):
                     cub_a += c4[i, j, k, l] * qjk * q[l]
                     cub_v += k6[i, j, k, l] * qjk * q[l]
-        force[i] = (-lam * gyro - quad + lam2 * (2.0 * lin_a + 4.0 * cub_a)
-                    - 2.0 * lin_v - 4.0 * cub_v)
+        force[i] = (
+            -lam * gyro - quad + lam2 * (2.0 * lin_a + 4.0 * cub_a) - 2.0 * lin_v - 4.0 * cub_v
+        )
     out = np.empty(2 * n)
     out[:n] = p
     out[n:] = np.linalg.solve(mass, force)
     return out
 
 
-def multimode_model(model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub = TABLE2
-                    ) -> MultiModeModel:
+def multimode_model(
+    model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub = TABLE2
+) -> MultiModeModel:
     """The ``n_modes`` model of variant ``model``, Table 1 applied to the tensors.
 
     Examples
@@ -267,8 +289,9 @@ def multimode_model(model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub
     """
     var = variant(model)
     c = multimode_coefficients(n_modes, beam)
-    tensors = {name: (np.zeros_like(t) if name in var.vanishing else t)
-               for name, t in c.tensors.items()}
+    tensors = {
+        name: (np.zeros_like(t) if name in var.vanishing else t) for name, t in c.tensors.items()
+    }
     eff = MultiModeCoefficients(c.n_modes, c.k, c.delta, c.beta_squared, c.beta1, tensors)
     return MultiModeModel(var, eff, beam)
 
@@ -309,17 +332,23 @@ class MultiModeLinear:
     def points(self, mode: int | None = None) -> list[dict]:
         """JSON-ready per-speed records for ``mode`` (default: :attr:`mode`)."""
         j = (self.mode if mode is None else mode) - 1
-        return [{"speed_ratio": float(s), "frequency_ratio": (float(math.sqrt(r))
-                 if r > 0 else None), "stable": bool(r > 0)}
-                for s, r in zip(self.speed_ratio, self.frequency_squared_ratio[:, j])]
+        return [
+            {
+                "speed_ratio": float(s),
+                "frequency_ratio": (float(math.sqrt(r)) if r > 0 else None),
+                "stable": bool(r > 0),
+            }
+            for s, r in zip(self.speed_ratio, self.frequency_squared_ratio[:, j])
+        ]
 
 
 def _lam(mode: int, speed_ratio: float) -> float:
     return float(speed_ratio) * cantilever_mode(mode).k ** 2
 
 
-def multimode_linear_frequencies(model: str | Variant, n_modes: int, speed_ratios, *,
-                                 mode: int = 1, beam: BeamHub = TABLE2) -> MultiModeLinear:
+def multimode_linear_frequencies(
+    model: str | Variant, n_modes: int, speed_ratios, *, mode: int = 1, beam: BeamHub = TABLE2
+) -> MultiModeLinear:
     r"""Eigenfrequencies of the linearised N-mode held-speed system.
 
     Solves :math:`(\beta_5 - \lambda^2 C^{(2)})x = \mu^2\beta_4 x`,
@@ -344,7 +373,7 @@ def multimode_linear_frequencies(model: str | Variant, n_modes: int, speed_ratio
     mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
     m = multimode_model(model, n_modes, beam)
     speeds = np.atleast_1d(np.asarray(speed_ratios, dtype=float))
-    k4 = m.coefficients.k ** 4
+    k4 = m.coefficients.k**4
     out = np.empty((speeds.size, m.n_modes))
     for s, om in enumerate(speeds):
         mass, stiff = m.linear_matrices(_lam(mode, om))
@@ -352,8 +381,9 @@ def multimode_linear_frequencies(model: str | Variant, n_modes: int, speed_ratio
     return MultiModeLinear(m.variant.name, m.n_modes, mode, speeds, out)
 
 
-def linear_mode_shape(model: str | Variant, n_modes: int, mode: int, speed_ratio: float,
-                      beam: BeamHub = TABLE2) -> np.ndarray:
+def linear_mode_shape(
+    model: str | Variant, n_modes: int, mode: int, speed_ratio: float, beam: BeamHub = TABLE2
+) -> np.ndarray:
     """Modal coordinates of linear mode ``mode`` about steady spin, tip value 1.
 
     Since every ``phi_i(1) = 1``, the tip deflection is ``sum(x)``; the vector is
@@ -402,11 +432,19 @@ class FreeVibration:
         return self.status == "ok"
 
 
-def multimode_free_vibration(model: str | Variant = "PM", n_modes: int = 1, *, mode: int = 1,
-                             speed_ratio: float = 1.0, amplitude: float = 0.1,
-                             periods: float = 8.0, samples_per_period: int = 100,
-                             shape: str = "rotating", rtol: float = 1e-8,
-                             beam: BeamHub = TABLE2) -> FreeVibration:
+def multimode_free_vibration(
+    model: str | Variant = "PM",
+    n_modes: int = 1,
+    *,
+    mode: int = 1,
+    speed_ratio: float = 1.0,
+    amplitude: float = 0.1,
+    periods: float = 8.0,
+    samples_per_period: int = 100,
+    shape: str = "rotating",
+    rtol: float = 1e-8,
+    beam: BeamHub = TABLE2,
+) -> FreeVibration:
     """Release the held-speed N-mode model from rest with tip ``amplitude`` and time it.
 
     Parameters
@@ -438,8 +476,14 @@ def multimode_free_vibration(model: str | Variant = "PM", n_modes: int = 1, *, m
     r2 = float(lin.frequency_squared_ratio[0, mode - 1])
     args = (m.variant.name, n_modes, mode, float(speed_ratio), amplitude)
     if not lin.stable[0].all() or r2 < 1e-4:  # any divergent (or ~critical) mode
-        return FreeVibration(*args, float("nan"), 0.0, float("nan"), "unstable",
-                             "straight configuration statically unstable at this speed")
+        return FreeVibration(
+            *args,
+            float("nan"),
+            0.0,
+            float("nan"),
+            "unstable",
+            "straight configuration statically unstable at this speed",
+        )
     if shape == "rotating":
         x0 = linear_mode_shape("PM", n_modes, mode, speed_ratio, beam)
     elif shape == "cantilever":
@@ -450,22 +494,40 @@ def multimode_free_vibration(model: str | Variant = "PM", n_modes: int = 1, *, m
     mu = math.sqrt(r2) * m.coefficients.k[mode - 1] ** 2  # omega / beta
     t_end = periods * 2.0 * math.pi / mu
     t_eval = np.linspace(0.0, t_end, int(periods * samples_per_period) + 1)
-    sol = solve_ivp(m.held_speed_rhs(_lam(mode, speed_ratio)), (0.0, t_end),
-                    np.concatenate([amplitude * x0, np.zeros(n_modes)]), method="DOP853",
-                    t_eval=t_eval, rtol=rtol, atol=1e-12 * max(amplitude, 1e-6))
+    sol = solve_ivp(
+        m.held_speed_rhs(_lam(mode, speed_ratio)),
+        (0.0, t_end),
+        np.concatenate([amplitude * x0, np.zeros(n_modes)]),
+        method="DOP853",
+        t_eval=t_eval,
+        rtol=rtol,
+        atol=1e-12 * max(amplitude, 1e-6),
+    )
     if sol.status != 0:
-        return FreeVibration(*args, float("nan"), math.sqrt(r2), float("nan"),
-                             "integration-failed", sol.message)
+        return FreeVibration(
+            *args, float("nan"), math.sqrt(r2), float("nan"), "integration-failed", sol.message
+        )
     tip = sol.y[:n_modes].sum(axis=0)
     meas = measure_frequency(sol.t, tip, expected=mu)
     log.debug("%s N=%d mode %d Omega=%g A=%g: %s", *args, meas.message)
-    return FreeVibration(*args, meas.omega / k2 if meas.success else float("nan"),
-                         math.sqrt(r2), meas.amplitude, meas.status, meas.message)
+    return FreeVibration(
+        *args,
+        meas.omega / k2 if meas.success else float("nan"),
+        math.sqrt(r2),
+        meas.amplitude,
+        meas.status,
+        meas.message,
+    )
 
 
-def single_mode_free_vibration(model: str | Variant = "PM", *, mode: int = 1,
-                               speed_ratio: float = 1.0, amplitude: float = 0.1,
-                               beam: BeamHub = TABLE2) -> FreeVibration:
+def single_mode_free_vibration(
+    model: str | Variant = "PM",
+    *,
+    mode: int = 1,
+    speed_ratio: float = 1.0,
+    amplitude: float = 0.1,
+    beam: BeamHub = TABLE2,
+) -> FreeVibration:
     """The paper's single-mode model (basis ``{phi_mode}``), eq. (38), exactly.
 
     Eq. (38) at held speed is a conservative one-degree-of-freedom oscillator, so
@@ -480,11 +542,24 @@ def single_mode_free_vibration(model: str | Variant = "PM", *, mode: int = 1,
     eq = hub_beam_model(model, mode, beam).constant_speed(speed_ratio)
     args = (variant(model).name, 1, int(mode), float(speed_ratio), float(amplitude))
     if eq.k1 <= 0:
-        return FreeVibration(*args, float("nan"), 0.0, float("nan"), "unstable",
-                             "straight configuration statically unstable at this speed")
+        return FreeVibration(
+            *args,
+            float("nan"),
+            0.0,
+            float("nan"),
+            "unstable",
+            "straight configuration statically unstable at this speed",
+        )
     value, status = exact_frequency(eq.k1, eq.k3, eq.eps3, float(amplitude)).scalar()
     if value is None:
-        return FreeVibration(*args, float("nan"), math.sqrt(eq.k1), float("nan"), status,
-                             f"eq. (38) has no orbit of this amplitude ({status})")
-    return FreeVibration(*args, value, math.sqrt(eq.k1), float(amplitude), "ok",
-                         "energy integral of eq. (38)")
+        return FreeVibration(
+            *args,
+            float("nan"),
+            math.sqrt(eq.k1),
+            float("nan"),
+            status,
+            f"eq. (38) has no orbit of this amplitude ({status})",
+        )
+    return FreeVibration(
+        *args, value, math.sqrt(eq.k1), float(amplitude), "ok", "energy integral of eq. (38)"
+    )

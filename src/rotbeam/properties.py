@@ -18,8 +18,11 @@ from .errors import InputError
 
 __all__ = ["BeamHub", "TABLE2", "load_beam"]
 
-_BEAM_KEYS = {"length": "length", "flexural_rigidity": "flexural_rigidity",
-              "mass_per_length": "mass_per_length"}
+_BEAM_KEYS = {
+    "length": "length",
+    "flexural_rigidity": "flexural_rigidity",
+    "mass_per_length": "mass_per_length",
+}
 _HUB_KEYS = {"radius": "hub_radius", "mass": "hub_mass", "inertia": "hub_inertia"}
 
 
@@ -60,12 +63,15 @@ class BeamHub:
         for name in ("length", "flexural_rigidity", "mass_per_length"):
             object.__setattr__(self, name, v.real(name, getattr(self, name), minimum=0.0))
         for name in ("hub_radius", "hub_mass"):
-            object.__setattr__(self, name,
-                               v.real(name, getattr(self, name), minimum=0.0, strict=False))
+            object.__setattr__(
+                self, name, v.real(name, getattr(self, name), minimum=0.0, strict=False)
+            )
         if self.hub_inertia is not None:
-            object.__setattr__(self, "hub_inertia",
-                               v.real("hub_inertia", self.hub_inertia, minimum=0.0,
-                                      strict=False))
+            object.__setattr__(
+                self,
+                "hub_inertia",
+                v.real("hub_inertia", self.hub_inertia, minimum=0.0, strict=False),
+            )
 
     # Derived quantities (never stored, so they cannot disagree with the inputs).
     @property

@@ -37,8 +37,7 @@ from . import _validate as v
 from .modes import eigenvalue
 from .properties import TABLE2, BeamHub
 
-__all__ = ["ExactFrequencies", "rotating_cantilever_eigenvalues",
-           "exact_inplane_frequency_ratios"]
+__all__ = ["ExactFrequencies", "rotating_cantilever_eigenvalues", "exact_inplane_frequency_ratios"]
 
 
 @dataclass(frozen=True)
@@ -89,9 +88,14 @@ def _cheb(n: int) -> tuple[np.ndarray, np.ndarray]:
     return (1.0 - x) / 2.0, -2.0 * d
 
 
-def rotating_cantilever_eigenvalues(lam: float, delta: float = TABLE2.delta, *,
-                                    inplane: bool = True, count: int = 6,
-                                    points: int | None = None) -> ExactFrequencies:
+def rotating_cantilever_eigenvalues(
+    lam: float,
+    delta: float = TABLE2.delta,
+    *,
+    inplane: bool = True,
+    count: int = 6,
+    points: int | None = None,
+) -> ExactFrequencies:
     r"""Lowest ``count`` eigenvalues ``mu^2 = (omega/beta)^2`` of the rotating cantilever.
 
     Parameters
@@ -144,9 +148,14 @@ def rotating_cantilever_eigenvalues(lam: float, delta: float = TABLE2.delta, *,
     return ExactFrequencies(lam, delta, bool(inplane), w, n + 1)
 
 
-def exact_inplane_frequency_ratios(mode: int, speed_ratio, beam: BeamHub = TABLE2, *,
-                                   count: int | None = None, points: int | None = None
-                                   ) -> np.ndarray:
+def exact_inplane_frequency_ratios(
+    mode: int,
+    speed_ratio,
+    beam: BeamHub = TABLE2,
+    *,
+    count: int | None = None,
+    points: int | None = None,
+) -> np.ndarray:
     r"""In-plane frequency ratios ``(omega_j / omega_{n,j})^2`` at
     ``Omega = speed_ratio omega_{n,mode}``.
 
@@ -162,8 +171,10 @@ def exact_inplane_frequency_ratios(mode: int, speed_ratio, beam: BeamHub = TABLE
     out = np.empty((speeds.size, count))
     for s, om in enumerate(speeds):
         lam = om * eigenvalue(mode) ** 2
-        out[s] = rotating_cantilever_eigenvalues(lam, beam.delta, count=count,
-                                                 points=points).mu_squared / k4
+        out[s] = (
+            rotating_cantilever_eigenvalues(lam, beam.delta, count=count, points=points).mu_squared
+            / k4
+        )
     return out
 
 

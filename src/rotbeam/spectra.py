@@ -93,8 +93,9 @@ def _check(signal: np.ndarray, sample_interval: float, window: str, zero_padding
         raise InputError(f"zero_padding: must be an integer >= 1, got {zero_padding!r}")
 
 
-def amplitude_spectrum(signal, sample_interval: float, *, window: str = "hann",
-                       zero_padding: int = 4) -> tuple[np.ndarray, np.ndarray, float]:
+def amplitude_spectrum(
+    signal, sample_interval: float, *, window: str = "hann", zero_padding: int = 4
+) -> tuple[np.ndarray, np.ndarray, float]:
     """Windowed, zero-padded one-sided amplitude spectrum of ``signal`` (last axis).
 
     Parameters
@@ -123,8 +124,9 @@ def amplitude_spectrum(signal, sample_interval: float, *, window: str = "hann",
     return freq, amp, 1.0 / (n * sample_interval)
 
 
-def refine_peaks(amplitude: np.ndarray, df: float, *, min_bin: int = 1
-                 ) -> tuple[np.ndarray, np.ndarray]:
+def refine_peaks(
+    amplitude: np.ndarray, df: float, *, min_bin: int = 1
+) -> tuple[np.ndarray, np.ndarray]:
     """Refined ``(frequency, amplitude)`` of the largest bin of each row.
 
     ``df`` is the bin spacing (Hz); bins below ``min_bin`` (near DC) are ignored.
@@ -152,8 +154,15 @@ def refine_peaks(amplitude: np.ndarray, df: float, *, min_bin: int = 1
     return freq, peak
 
 
-def spectrum(signal, sample_interval: float, *, window: str = "hann", zero_padding: int = 4,
-             omega_n: float | None = None, min_frequency: float = 0.0) -> Spectrum:
+def spectrum(
+    signal,
+    sample_interval: float,
+    *,
+    window: str = "hann",
+    zero_padding: int = 4,
+    omega_n: float | None = None,
+    min_frequency: float = 0.0,
+) -> Spectrum:
     """Amplitude spectrum of one signal and its refined dominant peak.
 
     Parameters
@@ -181,8 +190,9 @@ def spectrum(signal, sample_interval: float, *, window: str = "hann", zero_paddi
     x = np.asarray(signal, dtype=float)
     if x.ndim != 1:
         raise InputError(f"signal: expected a 1-D array, got shape {x.shape}")
-    freq, amp, res = amplitude_spectrum(x, sample_interval, window=window,
-                                        zero_padding=zero_padding)
+    freq, amp, res = amplitude_spectrum(
+        x, sample_interval, window=window, zero_padding=zero_padding
+    )
     df = freq[1] - freq[0]
     min_bin = max(int(math.ceil(2.0 * res / df)), int(math.ceil(min_frequency / df)), 1)
     f, a = refine_peaks(amp, df, min_bin=min(min_bin, amp.size - 2))

@@ -82,8 +82,10 @@ def shortening_series() -> sp.Expr:
 def _spanwise_lagrangian(name: str, beam: BeamHub) -> sp.Expr:
     """Integrand over ``zeta`` of L (SI units per unit zeta), in plain symbols."""
     flags = _PHYSICS[name]
-    l, rho, EI, R = (sp.nsimplify(x) for x in (beam.length, beam.mass_per_length,
-                                               beam.flexural_rigidity, beam.hub_radius))
+    l, rho, EI, R = (
+        sp.nsimplify(x)
+        for x in (beam.length, beam.mass_per_length, beam.flexural_rigidity, beam.hub_radius)
+    )
     w = sp.Symbol("v_s")
     us_of = sp.Lambda(w, shortening_series())
     d1 = sp.diff(_phi, _z)
@@ -147,8 +149,10 @@ def derive(name: str, mode: int = 1, beam: BeamHub = TABLE2) -> SymbolicModel:
     theta, q = dynamicsymbols("theta q")
     theta_d, q_d = dynamicsymbols("theta q", 1)
     torque = sp.Symbol("T")
-    lag = sum(sp.Float(c) * m.subs({_thd: theta_d, _q: q, _qd: q_d}, simultaneous=True)
-              for m, c in terms.items())
+    lag = sum(
+        sp.Float(c) * m.subs({_thd: theta_d, _q: q, _qd: q_d}, simultaneous=True)
+        for m, c in terms.items()
+    )
     frame_free = LagrangesMethod(lag, [theta, q], forcelist=None)
     frame_free.form_lagranges_equations()
     mass = frame_free.mass_matrix

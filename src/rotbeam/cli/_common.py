@@ -37,19 +37,33 @@ def handle_input_errors(func: Callable) -> Callable:
 
 def beam_option(func: Callable) -> Callable:
     """``--beam FILE``: a beam-hub TOML file (default: the paper's Table 2)."""
-    return click.option("--beam", "beam_file", type=click.Path(dir_okay=False), default=None,
-                        help="Beam-hub TOML file (default: the paper's Table 2).")(func)
+    return click.option(
+        "--beam",
+        "beam_file",
+        type=click.Path(dir_okay=False),
+        default=None,
+        help="Beam-hub TOML file (default: the paper's Table 2).",
+    )(func)
 
 
 def model_option(func: Callable) -> Callable:
-    return click.option("--model", type=click.Choice(list(VARIANTS), case_sensitive=False),
-                        default="PM", show_default=True,
-                        help="Axial-shortening model.")(func)
+    return click.option(
+        "--model",
+        type=click.Choice(list(VARIANTS), case_sensitive=False),
+        default="PM",
+        show_default=True,
+        help="Axial-shortening model.",
+    )(func)
 
 
 def mode_option(func: Callable) -> Callable:
-    return click.option("--mode", type=click.IntRange(min=1), default=1, show_default=True,
-                        help="Cantilever mode index.")(func)
+    return click.option(
+        "--mode",
+        type=click.IntRange(min=1),
+        default=1,
+        show_default=True,
+        help="Cantilever mode index.",
+    )(func)
 
 
 def json_option(func: Callable) -> Callable:
@@ -91,5 +105,7 @@ def parse_range(text: str, name: str) -> list[float]:
             return [a + (b - a) * i / (n - 1) for i in range(n)]
         return [float(x) for x in text.split(",")]
     except ValueError:
-        raise InputError(f"{name}: expected START:STOP:COUNT (COUNT >= 1) or a comma "
-                         f"list of numbers, got {text!r}") from None
+        raise InputError(
+            f"{name}: expected START:STOP:COUNT (COUNT >= 1) or a comma "
+            f"list of numbers, got {text!r}"
+        ) from None

@@ -29,13 +29,16 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
     """beta_1 ... beta_13, k and omega_n of one mode (corrected definitions)."""
     c = coefficients(mode, resolve_beam(beam_file))
     payload = {name: getattr(c, name) for name in BETA_NAMES}
-    payload.update(k=c.k, omega_n=c.omega_n, mode=c.mode, delta=c.delta,
-                   beta_squared=c.beta_squared)
+    payload.update(
+        k=c.k, omega_n=c.omega_n, mode=c.mode, delta=c.delta, beta_squared=c.beta_squared
+    )
     if as_json:
         echo_json(payload)
         return
-    click.echo(f"mode {c.mode}: k = {c.k:.10g}, omega_n = {c.omega_n:.8g} rad/s, "
-               f"beta^2 = {c.beta_squared:.8g} s^-2, R_H/l = {c.delta:.6g}")
+    click.echo(
+        f"mode {c.mode}: k = {c.k:.10g}, omega_n = {c.omega_n:.8g} rad/s, "
+        f"beta^2 = {c.beta_squared:.8g} s^-2, R_H/l = {c.delta:.6g}"
+    )
     for i in range(1, len(BETA_NAMES) + 1):
         click.echo(f"  beta_{i:<3d} {c.beta(i): .12g}")
 
@@ -43,18 +46,42 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
 @click.command("linear")
 @model_option
 @mode_option
-@click.option("--speed-ratio", "speed_ratio", type=float, multiple=False, default=None,
-              help="(use the positional form: --speed-ratio 0 0.5 1)")
+@click.option(
+    "--speed-ratio",
+    "speed_ratio",
+    type=float,
+    multiple=False,
+    default=None,
+    help="(use the positional form: --speed-ratio 0 0.5 1)",
+)
 @click.argument("more_speeds", nargs=-1, type=float)
-@click.option("--hub", type=click.Choice(["held", "free"]), default="held", show_default=True,
-              help="Hub speed held (eq. 37) or hub free after spin-up (coupled eq. 36).")
-@click.option("--n-modes", type=click.IntRange(min=1, max=40), default=1, show_default=True,
-              help="Cantilever modes in the basis (held hub); --mode picks the eigenvalue.")
+@click.option(
+    "--hub",
+    type=click.Choice(["held", "free"]),
+    default="held",
+    show_default=True,
+    help="Hub speed held (eq. 37) or hub free after spin-up (coupled eq. 36).",
+)
+@click.option(
+    "--n-modes",
+    type=click.IntRange(min=1, max=40),
+    default=1,
+    show_default=True,
+    help="Cantilever modes in the basis (held hub); --mode picks the eigenvalue.",
+)
 @beam_option
 @json_option
 @handle_input_errors
-def linear_cmd(model: str, mode: int, speed_ratio: float | None, more_speeds: tuple[float, ...],
-               hub: str, n_modes: int, beam_file: str | None, as_json: bool) -> None:
+def linear_cmd(
+    model: str,
+    mode: int,
+    speed_ratio: float | None,
+    more_speeds: tuple[float, ...],
+    hub: str,
+    n_modes: int,
+    beam_file: str | None,
+    as_json: bool,
+) -> None:
     """Linear frequency ratio omega/omega_n versus speed ratio Omega = theta_dot/omega_n.
 
     Example: rotbeam linear --model PM --mode 1 --speed-ratio 0 0.5 1 1.5 --json
@@ -69,22 +96,31 @@ def linear_cmd(model: str, mode: int, speed_ratio: float | None, more_speeds: tu
         from ..multimode import multimode_linear_frequencies
 
         if hub != "held":
-            raise InputError("hub: the N-mode linearisation (--n-modes > 1) is for a held "
-                             "hub speed; use --hub held")
-        points = multimode_linear_frequencies(model, n_modes, speeds, mode=mode,
-                                              beam=beam).points()
+            raise InputError(
+                "hub: the N-mode linearisation (--n-modes > 1) is for a held "
+                "hub speed; use --hub held"
+            )
+        points = multimode_linear_frequencies(model, n_modes, speeds, mode=mode, beam=beam).points()
         crit = None
     else:
         result = linear_frequencies(m, speeds, hub=hub)
         points, crit = result.points(), result.critical_speed_ratio
-    payload = {"model": m.variant.name, "mode": mode, "n_modes": n_modes, "hub": hub,
-               "critical_speed_ratio": crit, "points": points}
+    payload = {
+        "model": m.variant.name,
+        "mode": mode,
+        "n_modes": n_modes,
+        "hub": hub,
+        "critical_speed_ratio": crit,
+        "points": points,
+    }
     if as_json:
         echo_json(payload)
         return
     crit_text = "n/a" if n_modes > 1 else ("none" if crit is None else f"{crit:.6g}")
-    click.echo(f"{m.variant.name} mode {mode} ({n_modes}-mode basis), hub {hub}; critical "
-               f"speed ratio: {crit_text}")
+    click.echo(
+        f"{m.variant.name} mode {mode} ({n_modes}-mode basis), hub {hub}; critical "
+        f"speed ratio: {crit_text}"
+    )
     for p in points:
         f = p["frequency_ratio"]
         text = f"{f:.6f}" if f is not None else "statically unstable"

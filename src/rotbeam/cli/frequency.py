@@ -31,15 +31,35 @@ def _method(name: str) -> str:
 @click.command("frequency")
 @model_option
 @mode_option
-@click.option("--speed-ratio", type=float, default=1.0, show_default=True,
-              help="Held hub speed Omega = theta_dot / omega_n (>= 0).")
-@click.option("--amplitude", type=float, default=0.1, show_default=True,
-              help="Tip amplitude A = max|q| = tip deflection / l (>= 0).")
-@click.option("--method", type=click.Choice(_CLI_METHODS), default="exact", show_default=True,
-              help="exact period integral; ttm (= ttm1) / ttm2 time transformation; hb1 "
-                   "one-term harmonic balance; hb multi-term harmonic balance; time_domain.")
-@click.option("--harmonics", type=click.IntRange(1, 99), default=7, show_default=True,
-              help="Harmonics for --method hb.")
+@click.option(
+    "--speed-ratio",
+    type=float,
+    default=1.0,
+    show_default=True,
+    help="Held hub speed Omega = theta_dot / omega_n (>= 0).",
+)
+@click.option(
+    "--amplitude",
+    type=float,
+    default=0.1,
+    show_default=True,
+    help="Tip amplitude A = max|q| = tip deflection / l (>= 0).",
+)
+@click.option(
+    "--method",
+    type=click.Choice(_CLI_METHODS),
+    default="exact",
+    show_default=True,
+    help="exact period integral; ttm (= ttm1) / ttm2 time transformation; hb1 "
+    "one-term harmonic balance; hb multi-term harmonic balance; time_domain.",
+)
+@click.option(
+    "--harmonics",
+    type=click.IntRange(1, 99),
+    default=7,
+    show_default=True,
+    help="Harmonics for --method hb.",
+)
 @beam_option
 @json_option
 @handle_input_errors
@@ -50,28 +70,53 @@ def frequency_cmd(model, mode, speed_ratio, amplitude, method, harmonics, beam_f
     eq = hub_beam_model(model, mode, resolve_beam(beam_file)).constant_speed(speed_ratio)
     result = frequency_ratio(eq, amplitude, method=_method(method), harmonics=harmonics)
     value, status = result.scalar()
-    payload = {"frequency_ratio": value, "method": method, "status": status,
-               "model": model.upper(), "mode": mode, "speed_ratio": speed_ratio,
-               "amplitude": amplitude, "k1": eq.k1, "k3": eq.k3, "eps3": eq.eps3}
+    payload = {
+        "frequency_ratio": value,
+        "method": method,
+        "status": status,
+        "model": model.upper(),
+        "mode": mode,
+        "speed_ratio": speed_ratio,
+        "amplitude": amplitude,
+        "k1": eq.k1,
+        "k3": eq.k3,
+        "eps3": eq.eps3,
+    }
     if as_json:
         echo_json(payload)
     else:
         text = f"{value:.10g}" if value is not None else status.replace("_", " ")
-        click.echo(f"{model.upper()} mode {mode}, Omega = {speed_ratio:g}, A = {amplitude:g}: "
-                   f"omega/omega_n = {text} ({method})")
+        click.echo(
+            f"{model.upper()} mode {mode}, Omega = {speed_ratio:g}, A = {amplitude:g}: "
+            f"omega/omega_n = {text} ({method})"
+        )
 
 
 @click.command("backbone")
 @model_option
 @mode_option
-@click.option("--speed-ratio", type=float, default=1.0, show_default=True,
-              help="Held hub speed ratio.")
-@click.option("--amplitudes", default="0:0.3:61", show_default=True,
-              help="START:STOP:COUNT or a comma list of tip amplitudes.")
-@click.option("--methods", default="exact,ttm1,ttm2,hb1", show_default=True,
-              help=f"Comma list from {', '.join(METHODS)}.")
-@click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True,
-              help="Output folder for backbone_<model>_mode<mode>.csv/.png/.svg.")
+@click.option(
+    "--speed-ratio", type=float, default=1.0, show_default=True, help="Held hub speed ratio."
+)
+@click.option(
+    "--amplitudes",
+    default="0:0.3:61",
+    show_default=True,
+    help="START:STOP:COUNT or a comma list of tip amplitudes.",
+)
+@click.option(
+    "--methods",
+    default="exact,ttm1,ttm2,hb1",
+    show_default=True,
+    help=f"Comma list from {', '.join(METHODS)}.",
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    required=True,
+    help="Output folder for backbone_<model>_mode<mode>.csv/.png/.svg.",
+)
 @beam_option
 @handle_input_errors
 def backbone_cmd(model, mode, speed_ratio, amplitudes, methods, out_dir, beam_file):
@@ -93,6 +138,14 @@ def backbone_cmd(model, mode, speed_ratio, amplitudes, methods, out_dir, beam_fi
     stem = out / f"backbone_{bb.model}_mode{mode}"
     write_csv(f"{stem}.csv", bb.header(), bb.rows())
     figs = save_figure(plot_backbones([bb]), stem)
-    write_json(f"{stem}.json", {"model": bb.model, "mode": mode, "speed_ratio": speed_ratio,
-                                "methods": names, "points": len(amps)})
+    write_json(
+        f"{stem}.json",
+        {
+            "model": bb.model,
+            "mode": mode,
+            "speed_ratio": speed_ratio,
+            "methods": names,
+            "points": len(amps),
+        },
+    )
     click.echo(f"wrote {stem}.csv, " + ", ".join(str(p) for p in figs))

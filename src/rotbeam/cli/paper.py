@@ -39,9 +39,14 @@ class _Progress:
 
 
 @click.command("paper")
-@click.option("--out", "out_dir", type=click.Path(file_okay=False), default="paper-output",
-              show_default=True, help="Output folder (figures/, data/, summary.json, "
-                                      "report.html).")
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default="paper-output",
+    show_default=True,
+    help="Output folder (figures/, data/, summary.json, report.html).",
+)
 @click.option("--quick", is_flag=True, help="Coarse grids and short simulations (seconds).")
 @click.option("--force", is_flag=True, help="Overwrite a non-empty output folder.")
 @beam_option
@@ -60,8 +65,9 @@ def paper_cmd(out_dir: str, quick: bool, force: bool, beam_file: str | None) -> 
         click.echo(f"{s.name:<11}{s.status:<9}{s.seconds:7.2f}s")
     n_fig = sum(len(s.figures) for s in run.stages)
     n_files = len(run.summary.get("files", [])) + 1
-    click.echo(f"wrote {n_fig} figures, {n_files} files to {run.out}/ "
-               f"(report: {run.out / 'report.html'})")
+    click.echo(
+        f"wrote {n_fig} figures, {n_files} files to {run.out}/ (report: {run.out / 'report.html'})"
+    )
     for m in run.missing:
         click.echo(f"not included: {m}")
     click.echo(f"time taken: {run.seconds:.1f} s ({'quick' if quick else 'full'} run)")

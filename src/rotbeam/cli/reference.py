@@ -26,53 +26,95 @@ def _need_exudyn() -> None:
 
 @click.command("reference")
 @mode_option
-@click.option("--speed-ratio", type=click.FloatRange(min=0.0), default=1.0, show_default=True,
-              help="Omega = theta_dot / omega_n of the mode.")
-@click.option("--amplitude", type=click.FloatRange(min=0.0, min_open=True), default=0.1,
-              show_default=True, help="Initial tip deflection / l.")
+@click.option(
+    "--speed-ratio",
+    type=click.FloatRange(min=0.0),
+    default=1.0,
+    show_default=True,
+    help="Omega = theta_dot / omega_n of the mode.",
+)
+@click.option(
+    "--amplitude",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=0.1,
+    show_default=True,
+    help="Initial tip deflection / l.",
+)
 @click.option("--elements", type=click.IntRange(min=1), default=16, show_default=True)
 @click.option("--steps-per-period", type=click.IntRange(min=8), default=400, show_default=True)
-@click.option("--axial-stiffness-ratio", type=click.FloatRange(min=0.0, min_open=True),
-              default=None, help="EA l^2 / EI [default: nearly inextensible at this speed, "
-              "root strain <= 1e-3, at least 1e6].")
+@click.option(
+    "--axial-stiffness-ratio",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    help="EA l^2 / EI [default: nearly inextensible at this speed, "
+    "root strain <= 1e-3, at least 1e6].",
+)
 @click.option("--free-hub", is_flag=True, help="Hub free (coupled case) instead of held speed.")
 @beam_option
 @json_option
 @handle_input_errors
-def reference_cmd(mode: int, speed_ratio: float, amplitude: float, elements: int,
-                  steps_per_period: int, axial_stiffness_ratio: float | None, free_hub: bool,
-                  beam_file: str | None, as_json: bool) -> None:
+def reference_cmd(
+    mode: int,
+    speed_ratio: float,
+    amplitude: float,
+    elements: int,
+    steps_per_period: int,
+    axial_stiffness_ratio: float | None,
+    free_hub: bool,
+    beam_file: str | None,
+    as_json: bool,
+) -> None:
     """Free-vibration frequency of the geometrically exact (Exudyn ANCF) beam."""
     _need_exudyn()
     from ..reference import ReferenceOptions, reference_frequency
 
-    opts = ReferenceOptions(elements=elements, steps_per_period=steps_per_period,
-                            axial_stiffness_ratio=axial_stiffness_ratio, free_hub=free_hub)
-    r = reference_frequency(mode, speed_ratio, amplitude, options=opts,
-                            beam=resolve_beam(beam_file))
-    payload = {"frequency_ratio": r.frequency_ratio, "tip_amplitude": r.tip_amplitude,
-               "elements": r.elements, "status": r.status, "mode": r.mode,
-               "speed_ratio": r.speed_ratio, "hub": r.hub, "steps": r.steps,
-               "axial_stiffness_ratio": r.axial_stiffness_ratio, "mixing": r.mixing,
-               "wall_time": r.wall_time, "message": r.message}
+    opts = ReferenceOptions(
+        elements=elements,
+        steps_per_period=steps_per_period,
+        axial_stiffness_ratio=axial_stiffness_ratio,
+        free_hub=free_hub,
+    )
+    r = reference_frequency(
+        mode, speed_ratio, amplitude, options=opts, beam=resolve_beam(beam_file)
+    )
+    payload = {
+        "frequency_ratio": r.frequency_ratio,
+        "tip_amplitude": r.tip_amplitude,
+        "elements": r.elements,
+        "status": r.status,
+        "mode": r.mode,
+        "speed_ratio": r.speed_ratio,
+        "hub": r.hub,
+        "steps": r.steps,
+        "axial_stiffness_ratio": r.axial_stiffness_ratio,
+        "mixing": r.mixing,
+        "wall_time": r.wall_time,
+        "message": r.message,
+    }
     if as_json:
         echo_json(payload)
         return
-    click.echo(f"mode {r.mode}, Omega = {r.speed_ratio:g}, hub {r.hub}: omega/omega_n = "
-               f"{r.frequency_ratio:.6f} (tip amplitude {r.tip_amplitude:.4g} l, {r.status}: "
-               f"{r.message})")
+    click.echo(
+        f"mode {r.mode}, Omega = {r.speed_ratio:g}, hub {r.hub}: omega/omega_n = "
+        f"{r.frequency_ratio:.6f} (tip amplitude {r.tip_amplitude:.4g} l, {r.status}: "
+        f"{r.message})"
+    )
 
 
 @click.command("adjudicate")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
-@click.option("--quick", is_flag=True, help="Modes 1 and 2, speeds 0 and 1, amplitudes 0.01 "
-              "and 0.2 (mode-1 slopes), 8 elements.")
+@click.option(
+    "--quick",
+    is_flag=True,
+    help="Modes 1 and 2, speeds 0 and 1, amplitudes 0.01 and 0.2 (mode-1 slopes), 8 elements.",
+)
 @click.option("--n-modes", type=click.IntRange(min=1, max=20), default=6, show_default=True)
 @click.option("--workers", type=click.IntRange(min=1), default=2, show_default=True)
 @beam_option
 @handle_input_errors
-def adjudicate_cmd(out_dir: str, quick: bool, n_modes: int, workers: int,
-                   beam_file: str | None) -> None:
+def adjudicate_cmd(
+    out_dir: str, quick: bool, n_modes: int, workers: int, beam_file: str | None
+) -> None:
     """Error of CM/PM/KM/KPM (1 and N modes) against the reference: table and figure."""
     _need_exudyn()
     from .. import io
@@ -86,19 +128,24 @@ def adjudicate_cmd(out_dir: str, quick: bool, n_modes: int, workers: int,
     out = Path(out_dir)
     head, rows = result.table()
     io.write_csv(out / "adjudication.csv", head, rows)
-    note = (f"Held hub speed. Reference: Exudyn ANCF, {result.options.elements} elements, "
-            f"{result.options.steps_per_period} steps/period + Richardson; N = "
-            f"{result.options.n_modes}. Modes 2-3: tip amplitude with the maximum slope of "
-            "mode 1 at mode1_amplitude. Errors = f_model/f_reference - 1; '-' = no value "
-            f"(unstable). Wall time {result.wall_time:.0f} s.\n\n")
+    note = (
+        f"Held hub speed. Reference: Exudyn ANCF, {result.options.elements} elements, "
+        f"{result.options.steps_per_period} steps/period + Richardson; N = "
+        f"{result.options.n_modes}. Modes 2-3: tip amplitude with the maximum slope of "
+        "mode 1 at mode1_amplitude. Errors = f_model/f_reference - 1; '-' = no value "
+        f"(unstable). Wall time {result.wall_time:.0f} s.\n\n"
+    )
     io.write_text(out / "adjudication.md", note + markdown_table(head, rows))
     io.save_figure(error_figure(result), out / "adjudication_error")
-    click.echo(f"wrote {out / 'adjudication.csv'}, adjudication.md, adjudication_error.png/svg "
-               f"({result.wall_time:.0f} s)")
+    click.echo(
+        f"wrote {out / 'adjudication.csv'}, adjudication.md, adjudication_error.png/svg "
+        f"({result.wall_time:.0f} s)"
+    )
 
 
 def markdown_table(head: list[str], rows: list[list]) -> str:
     """Markdown table of the adjudication (frequencies 5 decimals, errors in %)."""
+
     def cell(name: str, x) -> str:
         if isinstance(x, float):
             if x != x:

@@ -16,25 +16,45 @@ _EXIT = {"SIGINT": 130, "SIGTERM": 143}
 
 @click.command("sweep")
 @click.argument("spec_file", type=click.Path(dir_okay=False))
-@click.option("--out", required=True, type=click.Path(),
-              help="Results file: .nc (NetCDF-4) or .zarr (needs zarr). Parts are "
-                   "committed to OUT.parts/ while running.")
-@click.option("--scheduler", default=None, metavar="ADDRESS",
-              help="Dask scheduler, e.g. tcp://host:8786.")
-@click.option("--dask-local", type=int, default=None, metavar="N",
-              help="Start a Dask LocalCluster with N worker processes.")
-@click.option("--workers", type=int, default=None, metavar="N",
-              help="Local worker processes (default: all cores; 1 = serial, in-process).")
-@click.option("--resume", is_flag=True,
-              help="Continue an interrupted run of the same spec (or start it).")
+@click.option(
+    "--out",
+    required=True,
+    type=click.Path(),
+    help="Results file: .nc (NetCDF-4) or .zarr (needs zarr). Parts are "
+    "committed to OUT.parts/ while running.",
+)
+@click.option(
+    "--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786."
+)
+@click.option(
+    "--dask-local",
+    type=int,
+    default=None,
+    metavar="N",
+    help="Start a Dask LocalCluster with N worker processes.",
+)
+@click.option(
+    "--workers",
+    type=int,
+    default=None,
+    metavar="N",
+    help="Local worker processes (default: all cores; 1 = serial, in-process).",
+)
+@click.option(
+    "--resume", is_flag=True, help="Continue an interrupted run of the same spec (or start it)."
+)
 @click.option("--force", is_flag=True, help="Discard earlier parts and overwrite OUT.")
-@click.option("--keep-parts", is_flag=True,
-              help="Keep OUT.parts/ (per-chunk run records) after writing OUT.")
-@click.option("--progress/--no-progress", default=True, show_default=True,
-              help="Progress bar with ETA on stderr.")
+@click.option(
+    "--keep-parts", is_flag=True, help="Keep OUT.parts/ (per-chunk run records) after writing OUT."
+)
+@click.option(
+    "--progress/--no-progress",
+    default=True,
+    show_default=True,
+    help="Progress bar with ETA on stderr.",
+)
 @handle_input_errors
-def sweep_cmd(spec_file, out, scheduler, dask_local, workers, resume, force, keep_parts,
-              progress):
+def sweep_cmd(spec_file, out, scheduler, dask_local, workers, resume, force, keep_parts, progress):
     """Run the parameter sweep SPEC_FILE (TOML) and write labelled results to OUT.
 
     Killing it (Ctrl-C, SIGTERM, even SIGKILL) loses at most the chunks in flight;
@@ -52,27 +72,50 @@ def sweep_cmd(spec_file, out, scheduler, dask_local, workers, resume, force, kee
 
         def on_plan(todo: int, done: int) -> None:
             total = todo + done
-            click.echo(f"sweep {spec.hash}: {total} points, "
-                       + (f"{done} already committed, " if done else "")
-                       + f"{todo} to compute ({backend.name}, {backend.workers} worker(s))",
-                       err=True)
+            click.echo(
+                f"sweep {spec.hash}: {total} points, "
+                + (f"{done} already committed, " if done else "")
+                + f"{todo} to compute ({backend.name}, {backend.workers} worker(s))",
+                err=True,
+            )
             if progress and todo:
-                bar.append(stack.enter_context(click.progressbar(
-                    length=todo, label="points", show_eta=True, show_percent=True,
-                    file=sys.stderr)))
+                bar.append(
+                    stack.enter_context(
+                        click.progressbar(
+                            length=todo,
+                            label="points",
+                            show_eta=True,
+                            show_percent=True,
+                            file=sys.stderr,
+                        )
+                    )
+                )
 
         stop = stack.enter_context(graceful_stop())
-        outcome = run_sweep(spec, out, backend=backend, resume=resume, force=force,
-                            keep_parts=keep_parts, stop=stop, on_plan=on_plan,
-                            progress=(lambda n: bar[0].update(n)) if progress else None)
+        outcome = run_sweep(
+            spec,
+            out,
+            backend=backend,
+            resume=resume,
+            force=force,
+            keep_parts=keep_parts,
+            stop=stop,
+            on_plan=on_plan,
+            progress=(lambda n: bar[0].update(n)) if progress else None,
+        )
     if outcome.interrupted:
-        click.echo(f"rotbeam: interrupted by {outcome.interrupted}: "
-                   f"{outcome.committed_chunks} of {outcome.total_chunks} chunks committed "
-                   f"in {Path(out).name}.parts; rerun with --resume to continue", err=True)
+        click.echo(
+            f"rotbeam: interrupted by {outcome.interrupted}: "
+            f"{outcome.committed_chunks} of {outcome.total_chunks} chunks committed "
+            f"in {Path(out).name}.parts; rerun with --resume to continue",
+            err=True,
+        )
         sys.exit(_EXIT.get(outcome.interrupted, 1))
-    click.echo(f"wrote {outcome.path} ({outcome.total_points} points, "
-               f"{outcome.total_chunks} chunks: {len(outcome.computed)} computed, "
-               f"{outcome.skipped_chunks} resumed) in {outcome.elapsed:.1f} s")
+    click.echo(
+        f"wrote {outcome.path} ({outcome.total_points} points, "
+        f"{outcome.total_chunks} chunks: {len(outcome.computed)} computed, "
+        f"{outcome.skipped_chunks} resumed) in {outcome.elapsed:.1f} s"
+    )
 
 
 def _selection(items: tuple[str, ...]) -> dict[str, str]:
@@ -90,11 +133,20 @@ def _selection(items: tuple[str, ...]) -> dict[str, str]:
 @click.option("--x", "x", required=True, help="Axis on the horizontal axis.")
 @click.option("--y", "y", required=True, help="Variable to plot.")
 @click.option("--hue", default=None, help="Axis with one line per value.")
-@click.option("--sel", "sel", multiple=True, metavar="DIM=VALUE",
-              help="Fix another axis (nearest value); repeatable. Unselected axes with "
-                   "several values are shown at their first value.")
-@click.option("--out", default=None, type=click.Path(dir_okay=False),
-              help="Figure file (.png, .svg or .pdf); default RESULTS_<y>.png.")
+@click.option(
+    "--sel",
+    "sel",
+    multiple=True,
+    metavar="DIM=VALUE",
+    help="Fix another axis (nearest value); repeatable. Unselected axes with "
+    "several values are shown at their first value.",
+)
+@click.option(
+    "--out",
+    default=None,
+    type=click.Path(dir_okay=False),
+    help="Figure file (.png, .svg or .pdf); default RESULTS_<y>.png.",
+)
 @handle_input_errors
 def plot_cmd(results, x, y, hue, sel, out):
     """Quick look at a sweep's results: variable Y versus axis X, per HUE."""

@@ -16,5 +16,11 @@ from .approximate import APPROXIMATIONS, approximate_frequency
 from .exact import STATUS, FrequencyResult, exact_frequency
 from .timedomain import time_domain_frequency
 
-__all__ = ["APPROXIMATIONS", "STATUS", "FrequencyResult", "approximate_frequency",
-           "exact_frequency", "time_domain_frequency"]
+__all__ = [
+    "APPROXIMATIONS",
+    "STATUS",
+    "FrequencyResult",
+    "approximate_frequency",
+    "exact_frequency",
+    "time_domain_frequency",
+]

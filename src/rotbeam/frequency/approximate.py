@@ -42,8 +42,9 @@ def _means(k1, k3, eps3, a):
     small = np.abs(e) < 1e-8  # series limits avoid 0/0 as e -> 0
     e_safe = np.where(small, 1.0, e)
     # f = r/e + (p - r/e)/(1 + e c^2)
-    mean_f = np.where(small, p + 0.5 * r - e * (0.5 * p + 0.375 * r),
-                      r / e_safe + (p - r / e_safe) * i1)
+    mean_f = np.where(
+        small, p + 0.5 * r - e * (0.5 * p + 0.375 * r), r / e_safe + (p - r / e_safe) * i1
+    )
     w = p - r / e_safe
     mean_f2 = np.where(
         small,
@@ -81,10 +82,12 @@ def approximate_frequency(method: str, k1, k3, eps3, amplitude) -> FrequencyResu
     try:
         formula = APPROXIMATIONS[method]
     except KeyError:
-        raise ValueError(f"method: must be one of {', '.join(APPROXIMATIONS)}, got {method!r}"
-                         ) from None
-    k1, k3, eps3, a = np.broadcast_arrays(*(np.asarray(x, dtype=float)
-                                            for x in (k1, k3, eps3, amplitude)))
+        raise ValueError(
+            f"method: must be one of {', '.join(APPROXIMATIONS)}, got {method!r}"
+        ) from None
+    k1, k3, eps3, a = np.broadcast_arrays(
+        *(np.asarray(x, dtype=float) for x in (k1, k3, eps3, amplitude))
+    )
     status = orbit_status(k1, k3, eps3, a)
     good = status == OK
     freq = np.full(a.shape, np.nan)

@@ -15,8 +15,16 @@ from .approximate import APPROXIMATIONS, approximate_frequency
 from .exact import NOT_CONVERGED, OK, STATUS, FrequencyResult, exact_frequency, orbit_status
 from .timedomain import time_domain_frequency
 
-__all__ = ["METHODS", "Backbone", "SpeedCurves", "approximation_errors", "backbone",
-           "backbone_errors", "frequency_ratio", "frequency_vs_speed"]
+__all__ = [
+    "METHODS",
+    "Backbone",
+    "SpeedCurves",
+    "approximation_errors",
+    "backbone",
+    "backbone_errors",
+    "frequency_ratio",
+    "frequency_vs_speed",
+]
 
 METHODS = ("exact", *APPROXIMATIONS, "hb", "time_domain")
 DEFAULT_AMPLITUDES = tuple(np.linspace(0.0, 0.3, 61))
@@ -26,8 +34,9 @@ DEFAULT_SPEEDS = tuple(np.linspace(0.0, 2.0, 41))
 """Every way rotbeam computes a nonlinear natural frequency."""
 
 
-def frequency_ratio(equation: ConstantSpeedEquation, amplitude, *, method: str = "exact",
-                    harmonics: int = 7) -> FrequencyResult:
+def frequency_ratio(
+    equation: ConstantSpeedEquation, amplitude, *, method: str = "exact", harmonics: int = 7
+) -> FrequencyResult:
     """``omega / omega_n`` of eq. (38) at ``equation``'s speed for amplitude(s) ``A``.
 
     ``method``: ``"exact"`` (period integral), ``"ttm1"``/``"ttm2"`` (time
@@ -49,12 +58,15 @@ def frequency_ratio(equation: ConstantSpeedEquation, amplitude, *, method: str =
         return FrequencyResult(
             np.array([p.frequency_ratio for p in parts]).reshape(shape),
             np.array([p.status for p in parts], dtype=np.int8).reshape(shape),
-            "time_domain", np.array([p.error_estimate for p in parts]).reshape(shape))
+            "time_domain",
+            np.array([p.error_estimate for p in parts]).reshape(shape),
+        )
     raise InputError(f"method: must be one of {', '.join(METHODS)}, got {method!r}")
 
 
-def _harmonic_balance(equation: ConstantSpeedEquation, amplitude, harmonics: int
-                      ) -> FrequencyResult:
+def _harmonic_balance(
+    equation: ConstantSpeedEquation, amplitude, harmonics: int
+) -> FrequencyResult:
     """The H-term free-vibration harmonic balance of :mod:`rotbeam.response`, as a
     :class:`FrequencyResult` (orbit statuses as for the exact relation)."""
     from ..response import backbone_hb
@@ -70,8 +82,7 @@ def _harmonic_balance(equation: ConstantSpeedEquation, amplitude, harmonics: int
         idx = np.flatnonzero(good)
         freq[idx[ok]] = hb.frequency[ok]
         status[idx[~ok]] = NOT_CONVERGED
-    return FrequencyResult(freq.reshape(shape), status.reshape(shape), "hb",
-                           np.zeros(shape))
+    return FrequencyResult(freq.reshape(shape), status.reshape(shape), "hb", np.zeros(shape))
 
 
 @dataclass(frozen=True)
@@ -102,10 +113,15 @@ class Backbone:
         return h
 
 
-def backbone(model: str = "PM", mode: int = 1, speed_ratio: float = 1.0,
-             amplitudes: Sequence[float] | np.ndarray | None = None, *,
-             methods: Sequence[str] = ("exact", "ttm1", "ttm2", "hb1"),
-             beam: BeamHub = TABLE2) -> Backbone:
+def backbone(
+    model: str = "PM",
+    mode: int = 1,
+    speed_ratio: float = 1.0,
+    amplitudes: Sequence[float] | np.ndarray | None = None,
+    *,
+    methods: Sequence[str] = ("exact", "ttm1", "ttm2", "hb1"),
+    beam: BeamHub = TABLE2,
+) -> Backbone:
     """Frequency versus amplitude (Figs. 10-12) by each of ``methods``.
 
     ``amplitudes`` defaults to 61 points on [0, 0.3], the paper's range.
@@ -127,10 +143,15 @@ class SpeedCurves:
     method: str
 
 
-def frequency_vs_speed(models: Sequence[str] = ("CM", "PM", "KM", "KPM"), mode: int = 1,
-                       speed_ratios: Sequence[float] | np.ndarray | None = None,
-                       amplitude: float | dict[str, Sequence[float]] = 0.0, *,
-                       method: str = "exact", beam: BeamHub = TABLE2) -> SpeedCurves:
+def frequency_vs_speed(
+    models: Sequence[str] = ("CM", "PM", "KM", "KPM"),
+    mode: int = 1,
+    speed_ratios: Sequence[float] | np.ndarray | None = None,
+    amplitude: float | dict[str, Sequence[float]] = 0.0,
+    *,
+    method: str = "exact",
+    beam: BeamHub = TABLE2,
+) -> SpeedCurves:
     """Nonlinear frequency ratio versus ``Omega`` at a given amplitude per model.
 
     ``amplitude`` is one number for all, or per model an array over ``speed_ratios``
@@ -153,16 +174,20 @@ def frequency_vs_speed(models: Sequence[str] = ("CM", "PM", "KM", "KPM"), mode: 
         else:
             raise InputError(f"method: must be exact or one of {', '.join(APPROXIMATIONS)}")
         amps[variant(name).name] = np.array(a)
-    return SpeedCurves(mode, omega, amps, {variant(n).name: r for n, r in zip(models,
-                                                                             results.values())},
-                       method)
+    return SpeedCurves(
+        mode, omega, amps, {variant(n).name: r for n, r in zip(models, results.values())}, method
+    )
 
 
-def approximation_errors(models: Sequence[str] = ("PM", "KM", "KPM"),
-                         modes: Sequence[int] = (1, 2, 3), speed_ratio: float = 1.0,
-                         amplitudes: Sequence[float] | np.ndarray | None = None, *,
-                         methods: Sequence[str] = ("ttm1", "ttm2", "hb1"),
-                         beam: BeamHub = TABLE2) -> list[dict]:
+def approximation_errors(
+    models: Sequence[str] = ("PM", "KM", "KPM"),
+    modes: Sequence[int] = (1, 2, 3),
+    speed_ratio: float = 1.0,
+    amplitudes: Sequence[float] | np.ndarray | None = None,
+    *,
+    methods: Sequence[str] = ("ttm1", "ttm2", "hb1"),
+    beam: BeamHub = TABLE2,
+) -> list[dict]:
     """Max relative error of each approximation against the exact relation.
 
     Only amplitudes where the exact orbit exists count; ``n_points`` says how many.
@@ -171,8 +196,9 @@ def approximation_errors(models: Sequence[str] = ("PM", "KM", "KPM"),
     out = []
     for name in models:
         for mode in modes:
-            bb = backbone(name, mode, speed_ratio, amplitudes, methods=("exact", *methods),
-                          beam=beam)
+            bb = backbone(
+                name, mode, speed_ratio, amplitudes, methods=("exact", *methods), beam=beam
+            )
             out += backbone_errors(bb, methods)
     return out
 
@@ -185,9 +211,14 @@ def backbone_errors(bb: Backbone, methods: Sequence[str]) -> list[dict]:
         r = bb.results[m]
         both = exact.ok & r.ok
         rel = np.abs(r.frequency_ratio[both] / exact.frequency_ratio[both] - 1.0)
-        out.append({"model": bb.model, "mode": bb.mode, "method": m,
-                    "max_relative_error": float(rel.max()) if rel.size else None,
-                    "at_amplitude": float(bb.amplitude[both][rel.argmax()])
-                    if rel.size else None,
-                    "n_points": int(both.sum())})
+        out.append(
+            {
+                "model": bb.model,
+                "mode": bb.mode,
+                "method": m,
+                "max_relative_error": float(rel.max()) if rel.size else None,
+                "at_amplitude": float(bb.amplitude[both][rel.argmax()]) if rel.size else None,
+                "n_points": int(both.sum()),
+            }
+        )
     return out

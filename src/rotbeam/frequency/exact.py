@@ -77,8 +77,9 @@ class FrequencyResult:
 
 def orbit_status(k1, k3, eps3, amplitude) -> np.ndarray:
     """Status index per point: statically unstable, no orbit through ``A``, or ok."""
-    k1, k3, eps3, a = np.broadcast_arrays(*(np.asarray(x, dtype=float)
-                                            for x in (k1, k3, eps3, amplitude)))
+    k1, k3, eps3, a = np.broadcast_arrays(
+        *(np.asarray(x, dtype=float) for x in (k1, k3, eps3, amplitude))
+    )
     a2 = a * a
     status = np.full(a.shape, OK, dtype=np.int8)
     no_orbit = (k1 + k3 * a2 <= 0.0) | (1.0 + np.minimum(eps3, 0.0) * a2 <= 0.0)
@@ -95,8 +96,9 @@ def _mean_inverse_sqrt(k1, k3e, eps3e, nodes: int) -> np.ndarray:
     return np.sqrt(num / den).mean(axis=-1)
 
 
-def exact_frequency(k1, k3, eps3, amplitude, *, tol: float = 1e-13, max_nodes: int = 1 << 16
-                    ) -> FrequencyResult:
+def exact_frequency(
+    k1, k3, eps3, amplitude, *, tol: float = 1e-13, max_nodes: int = 1 << 16
+) -> FrequencyResult:
     """Exact frequency ratio of eq. (38) for orbits of amplitude ``A`` (vectorised).
 
     Parameters
@@ -120,8 +122,9 @@ def exact_frequency(k1, k3, eps3, amplitude, *, tol: float = 1e-13, max_nodes: i
     >>> round(float(r.frequency_ratio[()]), 4)
     1.1789
     """
-    k1, k3, eps3, a = np.broadcast_arrays(*(np.asarray(x, dtype=float)
-                                            for x in (k1, k3, eps3, amplitude)))
+    k1, k3, eps3, a = np.broadcast_arrays(
+        *(np.asarray(x, dtype=float) for x in (k1, k3, eps3, amplitude))
+    )
     if np.any(a < 0) or not np.all(np.isfinite(a)):
         raise ValueError("amplitude: must be finite and >= 0")
     status = orbit_status(k1, k3, eps3, a)
@@ -144,8 +147,11 @@ def exact_frequency(k1, k3, eps3, amplitude, *, tol: float = 1e-13, max_nodes: i
         pending = pending[change > tol]
     good_idx = np.flatnonzero(good.ravel())
     if pending.size:
-        log.warning("exact_frequency: %d point(s) not converged at %d nodes (near a "
-                    "separatrix)", pending.size, nodes)
+        log.warning(
+            "exact_frequency: %d point(s) not converged at %d nodes (near a separatrix)",
+            pending.size,
+            nodes,
+        )
         status.ravel()[good_idx[pending]] = NOT_CONVERGED
     freq.ravel()[good_idx] = 1.0 / values
     err.ravel()[good_idx] = errors

@@ -13,8 +13,9 @@ from .exact import OK, FrequencyResult, orbit_status
 __all__ = ["time_domain_frequency"]
 
 
-def time_domain_frequency(equation: ConstantSpeedEquation, amplitude: float, *,
-                          periods: int = 6, rtol: float = 1e-13) -> FrequencyResult:
+def time_domain_frequency(
+    equation: ConstantSpeedEquation, amplitude: float, *, periods: int = 6, rtol: float = 1e-13
+) -> FrequencyResult:
     """Frequency ratio from the zero crossings of a DOP853 solution of eq. (38).
 
     Starts at ``q = A``, ``q' = 0``; the crossing times are located by the solver's
@@ -24,8 +25,7 @@ def time_domain_frequency(equation: ConstantSpeedEquation, amplitude: float, *,
     status = orbit_status(equation.k1, equation.k3, equation.eps3, amplitude)
     if int(status) != OK or amplitude == 0.0:
         freq = np.sqrt(equation.k1) if (int(status) == OK) else np.nan
-        return FrequencyResult(np.asarray(freq), np.asarray(status), "time_domain",
-                               np.zeros(()))
+        return FrequencyResult(np.asarray(freq), np.asarray(status), "time_domain", np.zeros(()))
 
     def rhs(t, y):
         return (y[1], equation.acceleration(y[0], y[1]))
@@ -33,10 +33,21 @@ def time_domain_frequency(equation: ConstantSpeedEquation, amplitude: float, *,
     def crossing(t, y):
         return y[0]
 
-    guess = 2 * math.pi / math.sqrt(max(equation.k1 + 0.75 * equation.k3 * amplitude**2,
-                                        1e-3 * equation.k1))
-    sol = solve_ivp(rhs, (0.0, (periods + 1) * guess * 3), (amplitude, 0.0), method="DOP853",
-                    rtol=rtol, atol=rtol * amplitude, events=crossing, dense_output=False)
+    guess = (
+        2
+        * math.pi
+        / math.sqrt(max(equation.k1 + 0.75 * equation.k3 * amplitude**2, 1e-3 * equation.k1))
+    )
+    sol = solve_ivp(
+        rhs,
+        (0.0, (periods + 1) * guess * 3),
+        (amplitude, 0.0),
+        method="DOP853",
+        rtol=rtol,
+        atol=rtol * amplitude,
+        events=crossing,
+        dense_output=False,
+    )
     times = sol.t_events[0]
     if times.size < 3:
         return FrequencyResult(np.asarray(np.nan), np.asarray(3), "time_domain", np.zeros(()))
@@ -46,5 +57,9 @@ def time_domain_frequency(equation: ConstantSpeedEquation, amplitude: float, *,
     half_period = coef[0]
     resid = times[:n] - np.polyval(coef, idx)
     freq = math.pi / half_period
-    return FrequencyResult(np.asarray(freq), np.asarray(OK), "time_domain",
-                           np.asarray(float(np.max(np.abs(resid))) / half_period))
+    return FrequencyResult(
+        np.asarray(freq),
+        np.asarray(OK),
+        "time_domain",
+        np.asarray(float(np.max(np.abs(resid))) / half_period),
+    )

@@ -20,6 +20,19 @@ from .output import PaperRun, check_output_folder, run_paper
 from .study import Context, Figure, StageResult, run_study, stage_names
 from .tables import Table, coefficient_table, linear_table, table1, table2
 
-__all__ = ["Context", "Figure", "PaperConfig", "PaperRun", "StageResult", "Table",
-           "check_output_folder", "coefficient_table", "linear_table", "run_paper",
-           "run_study", "stage_names", "table1", "table2"]
+__all__ = [
+    "Context",
+    "Figure",
+    "PaperConfig",
+    "PaperRun",
+    "StageResult",
+    "Table",
+    "check_output_folder",
+    "coefficient_table",
+    "linear_table",
+    "run_paper",
+    "run_study",
+    "stage_names",
+    "table1",
+    "table2",
+]

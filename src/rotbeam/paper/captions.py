@@ -9,11 +9,11 @@ assumes them.
 from __future__ import annotations
 
 __all__ = [
-           "PAPER_CAPTIONS",
-           "PAPER_KPM_RATIO",
-           "PAPER_PM_KM_CROSSING",
-           "PAPER_RESPONSE_TRENDS",
-           "PAPER_TRENDS",
+    "PAPER_CAPTIONS",
+    "PAPER_KPM_RATIO",
+    "PAPER_PM_KM_CROSSING",
+    "PAPER_RESPONSE_TRENDS",
+    "PAPER_TRENDS",
 ]
 
 PAPER_CAPTIONS: dict[int, str] = {
@@ -24,41 +24,53 @@ PAPER_CAPTIONS: dict[int, str] = {
     5: "Cascaded frequency spectrum for the (KM).",
     6: "Cascaded frequency spectrum for the KPM.",
     7: "Nonlinear natural frequency versus rotational speed of the first mode. "
-       "\u2014, CM; ----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7, KM; -\u00b7-\u00b7-\u00b7-\u00b7, KPM.",
+    "\u2014, CM; ----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7, KM; -\u00b7-\u00b7-\u00b7-\u00b7, KPM.",
     8: "Nonlinear natural frequency versus rotational speed of the second mode "
-       "\u2014\u2014\u2014, CM; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
-       "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
+    "\u2014\u2014\u2014, CM; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
+    "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
     9: "Nonlinear natural frequency versus rotational speed of the third mode "
-       "\u2014\u2014\u2014, CM; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
-       "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
+    "\u2014\u2014\u2014, CM; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
+    "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
     10: "Dimensionless nonlinear natural frequency versus the amplitude of the first mode, "
-        "\u03a9 = 1; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
-        "\u2014 \u00b7 \u2014 \u00b7 \u2014 \u00b7, KPM.",
+    "\u03a9 = 1; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
+    "\u2014 \u00b7 \u2014 \u00b7 \u2014 \u00b7, KPM.",
     11: "Dimensionless nonlinear natural frequency versus the amplitude of the second mode, "
-        "\u03a9 = 1; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
-        "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
+    "\u03a9 = 1; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
+    "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
     12: "Dimensionless nonlinear natural frequency versus the amplitude of the third mode, "
-        "\u03a9 = 1; -----, PM; , KM; \u2014 \u00b7 \u2014 \u00b7 \u2014 \u00b7 , KPM.",
+    "\u03a9 = 1; -----, PM; , KM; \u2014 \u00b7 \u2014 \u00b7 \u2014 \u00b7 , KPM.",
     13: "Frequency response versus the excitation frequency for the first mode, \u03a9 = 1; "
-        "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
+    "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
     14: "Frequency response versus the excitation frequency for the second mode, \u03a9 = 1; "
-        "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u00b7\u2014\u00b7\u2014\u00b7\u2014, KPM.",
+    "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u00b7\u2014\u00b7\u2014\u00b7\u2014, KPM.",
     15: "Frequency response versus the excitation frequency for the third mode, \u03a9 = 1; "
-        "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u2014\u2014\u2014, KPM.",
+    "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u2014\u2014\u2014, KPM.",
 }
 """Figure number -> caption as printed in the paper."""
 
 PAPER_TRENDS: dict[tuple[str, int], str] = {
-    ("PM", 1): "hardening", ("KM", 1): "hardening", ("KPM", 1): "hardening",
-    ("PM", 2): "hardening", ("KM", 2): "softening", ("KPM", 2): "hardening",
-    ("PM", 3): "hardening", ("KM", 3): "softening", ("KPM", 3): "softening",
+    ("PM", 1): "hardening",
+    ("KM", 1): "hardening",
+    ("KPM", 1): "hardening",
+    ("PM", 2): "hardening",
+    ("KM", 2): "softening",
+    ("KPM", 2): "hardening",
+    ("PM", 3): "hardening",
+    ("KM", 3): "softening",
+    ("KPM", 3): "softening",
 }
 """(model, mode) -> the amplitude trend the paper's text reports for Figs. 10-12."""
 
 PAPER_RESPONSE_TRENDS: dict[tuple[str, int], str] = {
-    ("PM", 1): "hardening", ("KM", 1): "hardening", ("KPM", 1): "hardening",
-    ("PM", 2): "hardening", ("KM", 2): "softening", ("KPM", 2): "softening",
-    ("PM", 3): "hardening", ("KM", 3): "softening", ("KPM", 3): "softening",
+    ("PM", 1): "hardening",
+    ("KM", 1): "hardening",
+    ("KPM", 1): "hardening",
+    ("PM", 2): "hardening",
+    ("KM", 2): "softening",
+    ("KPM", 2): "softening",
+    ("PM", 3): "hardening",
+    ("KM", 3): "softening",
+    ("KPM", 3): "softening",
 }
 """(model, mode) -> the bending of the response curves the paper reports (Figs. 13-15)."""
 

@@ -42,15 +42,15 @@ class Trend:
         return asdict(self)
 
 
-def amplitude_trend(amplitude: np.ndarray, frequency: np.ndarray,
-                    tolerance: float = TREND_TOLERANCE) -> Trend:
+def amplitude_trend(
+    amplitude: np.ndarray, frequency: np.ndarray, tolerance: float = TREND_TOLERANCE
+) -> Trend:
     """Hardening/softening of ``frequency(amplitude)`` from its finite values."""
     a = np.asarray(amplitude, dtype=float)
     f = np.asarray(frequency, dtype=float)
     ok = np.isfinite(f)
     if ok.sum() < 2:
-        return Trend("undetermined", float("nan"), float("nan"), float("nan"),
-                     float("nan"), False)
+        return Trend("undetermined", float("nan"), float("nan"), float("nan"), float("nan"), False)
     a, f = a[ok], f[ok]
     rel = float(f[-1] / f[0] - 1.0)
     d = np.diff(f)

@@ -86,10 +86,17 @@ class PaperConfig:
         full = cls(beam=beam)
         if not quick:
             return full
-        return replace(full, cascade_speeds=(0.375, 0.75, 1.125, 1.5),
-                       cascade_duration=0.3, speed_grid=31, amplitude_points=21,
-                       response_harmonics=3, netcdf=False, dpi=72,
-                       quick=True)
+        return replace(
+            full,
+            cascade_speeds=(0.375, 0.75, 1.125, 1.5),
+            cascade_duration=0.3,
+            speed_grid=31,
+            amplitude_points=21,
+            response_harmonics=3,
+            netcdf=False,
+            dpi=72,
+            quick=True,
+        )
 
     def as_dict(self) -> dict:
         """JSON-ready inputs (the beam as its parameters)."""

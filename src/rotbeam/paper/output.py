@@ -108,9 +108,15 @@ def _install(staging: Path, out: Path) -> None:
     shutil.rmtree(staging, ignore_errors=True)
 
 
-def run_paper(out: str | Path = "paper-output", *, quick: bool = False, force: bool = False,
-              beam: BeamHub = TABLE2, config: PaperConfig | None = None,
-              progress: Progress | None = None) -> PaperRun:
+def run_paper(
+    out: str | Path = "paper-output",
+    *,
+    quick: bool = False,
+    force: bool = False,
+    beam: BeamHub = TABLE2,
+    config: PaperConfig | None = None,
+    progress: Progress | None = None,
+) -> PaperRun:
     """Reproduce the paper's study into ``out``: figures, data, summary.json, report.html.
 
     Parameters

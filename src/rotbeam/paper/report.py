@@ -48,24 +48,28 @@ def _cell(x: Any) -> str:
 
 def _table(t: Table) -> str:
     head = "".join(f"<th>{_esc(h)}</th>" for h in t.header)
-    body = "".join("<tr>" + "".join(f"<td>{_cell(c)}</td>" for c in row) + "</tr>"
-                   for row in t.rows)
-    return (f'<table id="{_esc(t.name)}"><caption>{_esc(t.title)}</caption>'
-            f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
+    body = "".join(
+        "<tr>" + "".join(f"<td>{_cell(c)}</td>" for c in row) + "</tr>" for row in t.rows
+    )
+    return (
+        f'<table id="{_esc(t.name)}"><caption>{_esc(t.title)}</caption>'
+        f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+    )
 
 
 def _figure(out: Path, f: Figure) -> str:
     png = out / f"{f.stem}.png"
     src = "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode("ascii")
-    label = (f"Paper Fig. {f.paper_figure}." if f.paper_figure is not None
-             else "rotbeam addition.")
+    label = f"Paper Fig. {f.paper_figure}." if f.paper_figure is not None else "rotbeam addition."
     links = [f'<a href="{_esc(f.stem)}.svg">SVG</a>', f'<a href="{_esc(f.stem)}.png">PNG</a>']
     links += [f'<a href="{_esc(d)}">{_esc(Path(d).name)}</a>' for d in f.data]
-    return (f'<figure id="{_esc(f.key)}"><img src="{src}" alt="{_esc(label)} '
-            f'{_esc(f.caption)}"><figcaption><span class="paper">{_esc(label)}</span> '
-            f"{_esc(f.caption)}<br><span class=\"hub\">Shows: {_esc(f.hub)}.</span>"
-            f'<p class="cmp">{_esc(f.comparison)}</p><small>Files: {" | ".join(links)}'
-            "</small></figcaption></figure>")
+    return (
+        f'<figure id="{_esc(f.key)}"><img src="{src}" alt="{_esc(label)} '
+        f'{_esc(f.caption)}"><figcaption><span class="paper">{_esc(label)}</span> '
+        f'{_esc(f.caption)}<br><span class="hub">Shows: {_esc(f.hub)}.</span>'
+        f'<p class="cmp">{_esc(f.comparison)}</p><small>Files: {" | ".join(links)}'
+        "</small></figcaption></figure>"
+    )
 
 
 def _trend_table(summary: dict) -> str:
@@ -80,14 +84,18 @@ def _trend_table(summary: dict) -> str:
             p = paper.get(model, {}).get(mode)
             r = resp.get(model, {}).get(mode, {}).get("bending", "n/a")
             cls = "agree" if kind == p else "differ"
-            rows.append(f"<tr><td>{_esc(model)}</td><td>{_esc(mode)}</td>"
-                        f'<td class="{cls}">{_esc(kind)}</td><td>{_esc(p)}</td>'
-                        f"<td>{_esc(r)}</td></tr>")
-    return ("<table><caption>Amplitude dependence at the held speed: rotbeam's exact "
-            "backbones, the paper's text (Figs. 10-12) and the bending of rotbeam's response "
-            "curves (Figs. 13-15)</caption><thead><tr><th>model</th><th>mode</th>"
-            "<th>rotbeam (exact backbone)</th><th>paper</th><th>rotbeam response curve</th>"
-            "</tr></thead><tbody>" + "".join(rows) + "</tbody></table>")
+            rows.append(
+                f"<tr><td>{_esc(model)}</td><td>{_esc(mode)}</td>"
+                f'<td class="{cls}">{_esc(kind)}</td><td>{_esc(p)}</td>'
+                f"<td>{_esc(r)}</td></tr>"
+            )
+    return (
+        "<table><caption>Amplitude dependence at the held speed: rotbeam's exact "
+        "backbones, the paper's text (Figs. 10-12) and the bending of rotbeam's response "
+        "curves (Figs. 13-15)</caption><thead><tr><th>model</th><th>mode</th>"
+        "<th>rotbeam (exact backbone)</th><th>paper</th><th>rotbeam response curve</th>"
+        "</tr></thead><tbody>" + "".join(rows) + "</tbody></table>"
+    )
 
 
 def _stage(out: Path, s: StageResult) -> str:
@@ -102,39 +110,50 @@ def _stage(out: Path, s: StageResult) -> str:
     if s.notes:
         parts.append("<ul>" + "".join(f"<li>{_esc(n)}</li>" for n in s.notes) + "</ul>")
     parts += [_figure(out, f) for f in s.figures]
-    parts.append(f"<p><small>Stage time {s.seconds:.2f} s, status {_esc(s.status)}.</small>"
-                 "</p></section>")
+    parts.append(
+        f"<p><small>Stage time {s.seconds:.2f} s, status {_esc(s.status)}.</small></p></section>"
+    )
     return "".join(parts)
 
 
 def render_report(out: Path, stages: Sequence[StageResult], summary: dict) -> str:
     """The HTML text of ``report.html`` for the stages written into ``out``."""
     missing = [s for s in stages if s.status != "ok"]
-    nav = "".join(f'<li><a href="#stage-{_esc(s.name)}">{_esc(s.title)}</a>'
-                  f"{'' if s.status == 'ok' else ' (' + _esc(s.status) + ')'}</li>"
-                  for s in stages)
+    nav = "".join(
+        f'<li><a href="#stage-{_esc(s.name)}">{_esc(s.title)}</a>'
+        f"{'' if s.status == 'ok' else ' (' + _esc(s.status) + ')'}</li>"
+        for s in stages
+    )
     inputs = summary.get("inputs", {})
-    head = (f"<p>rotbeam {_esc(summary.get('rotbeam_version'))}, "
-            f"{'quick (coarse) run' if inputs.get('quick') else 'full run'}, "
-            f"{_esc(summary.get('created_utc'))}, wall time "
-            f"{summary.get('wall_time_s', 0):.1f} s. Inputs digest "
-            f"<code>{_esc(str(summary.get('inputs_digest'))[:16])}</code> (all inputs in "
-            '<a href="summary.json">summary.json</a>).</p>')
-    intro = ("<p>Al-Qaisia &amp; Al-Bedoor, <i>Evaluation of different methods for the "
-             "consideration of the effect of rotation on the stiffening of rotating beams</i>, "
-             "redone from Table 2 with the corrected equations (see the errata section). "
-             "Figs. 3-6 come from spin-up simulations with the hub free after the torque "
-             "pulse (coupled frequency); Figs. 7-15 use the held-speed reduction (eqs. 37-40)."
-             "</p>")
+    head = (
+        f"<p>rotbeam {_esc(summary.get('rotbeam_version'))}, "
+        f"{'quick (coarse) run' if inputs.get('quick') else 'full run'}, "
+        f"{_esc(summary.get('created_utc'))}, wall time "
+        f"{summary.get('wall_time_s', 0):.1f} s. Inputs digest "
+        f"<code>{_esc(str(summary.get('inputs_digest'))[:16])}</code> (all inputs in "
+        '<a href="summary.json">summary.json</a>).</p>'
+    )
+    intro = (
+        "<p>Al-Qaisia &amp; Al-Bedoor, <i>Evaluation of different methods for the "
+        "consideration of the effect of rotation on the stiffening of rotating beams</i>, "
+        "redone from Table 2 with the corrected equations (see the errata section). "
+        "Figs. 3-6 come from spin-up simulations with the hub free after the torque "
+        "pulse (coupled frequency); Figs. 7-15 use the held-speed reduction (eqs. 37-40)."
+        "</p>"
+    )
     warn = ""
     if missing:
-        warn = ('<p class="note"><b>Parts not included in this run:</b></p><ul>'
-                + "".join(f"<li>{_esc(s.title)}: {_esc(s.message)}</li>" for s in missing)
-                + "</ul>")
+        warn = (
+            '<p class="note"><b>Parts not included in this run:</b></p><ul>'
+            + "".join(f"<li>{_esc(s.title)}: {_esc(s.message)}</li>" for s in missing)
+            + "</ul>"
+        )
     body = "".join(_stage(out, s) for s in stages)
-    return ("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
-            '<meta name="viewport" content="width=device-width, initial-scale=1">'
-            '<link rel="icon" href="data:,">'
-            f"<title>rotbeam: paper reproduction</title><style>{_CSS}</style></head><body>"
-            f"<h1>rotbeam: the paper's study redone, checked and extended</h1>{head}{intro}"
-            f"{warn}<nav><ul>{nav}</ul></nav>{_trend_table(summary)}{body}</body></html>\n")
+    return (
+        '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">'
+        '<link rel="icon" href="data:,">'
+        f"<title>rotbeam: paper reproduction</title><style>{_CSS}</style></head><body>"
+        f"<h1>rotbeam: the paper's study redone, checked and extended</h1>{head}{intro}"
+        f"{warn}<nav><ul>{nav}</ul></nav>{_trend_table(summary)}{body}</body></html>\n"
+    )

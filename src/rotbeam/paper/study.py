@@ -105,8 +105,7 @@ class FigureWriter:
         self.pending: list[tuple[str, str, Future]] = []
         self.pool: ProcessPoolExecutor | None = None
         if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
-            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(
-                "fork"))
+            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"))
             self.pool.submit(int).result()  # fork now, before any compiled-kernel threads
 
     def save(self, stage: str, fig: Any, stem: Path) -> None:
@@ -117,8 +116,9 @@ class FigureWriter:
 
         data = pickle.dumps(fig)
         pyplot().close(fig)
-        self.pending.append((stage, str(stem), self.pool.submit(_save_pickled, data,
-                                                                 str(stem), self.dpi)))
+        self.pending.append(
+            (stage, str(stem), self.pool.submit(_save_pickled, data, str(stem), self.dpi))
+        )
 
     def finish(self) -> dict[str, list[str]]:
         """Wait for every figure; ``{stage: [error, ...]}`` for those that failed."""
@@ -187,12 +187,11 @@ def _stages() -> tuple[Stage, ...]:
         Stage("tables", "Tables 1-2, coefficients, linear frequencies", stages_free.tables),
         Stage("cascades", "Spin-up simulations and cascades (Figs. 3-6)", stages_sim.cascades),
         Stage("speed", "Nonlinear frequency versus speed (Figs. 7-9)", stages_free.speed_curves),
-        Stage("backbones", "Backbones, exact and approximate (Figs. 10-12)",
-              stages_free.backbones),
-        Stage("response", "Forced response and stability (Figs. 13-15)",
-              stages_free.forced_response),
-        Stage("reference", "Geometrically exact reference (adjudication)",
-              stages_sim.reference),
+        Stage("backbones", "Backbones, exact and approximate (Figs. 10-12)", stages_free.backbones),
+        Stage(
+            "response", "Forced response and stability (Figs. 13-15)", stages_free.forced_response
+        ),
+        Stage("reference", "Geometrically exact reference (adjudication)", stages_sim.reference),
         Stage("errata", "Errata and model limits", stages_free.errata),
     )
 
@@ -202,8 +201,13 @@ def stage_names() -> tuple[str, ...]:
     return tuple(s.name for s in _stages())
 
 
-def run_study(out: Path, config: PaperConfig, *, progress: Progress | None = None,
-              only: Sequence[str] | None = None) -> list[StageResult]:
+def run_study(
+    out: Path,
+    config: PaperConfig,
+    *,
+    progress: Progress | None = None,
+    only: Sequence[str] | None = None,
+) -> list[StageResult]:
     """Run every stage (or those named in ``only``) into ``out``; never raises for a stage.
 
     Parameters
@@ -239,8 +243,7 @@ def run_study(out: Path, config: PaperConfig, *, progress: Progress | None = Non
             except Exception as exc:  # noqa: BLE001 - a broken analysis must not lose the report
                 log.error("stage %s failed: %s", stage.name, exc)
                 log.debug("%s", traceback.format_exc())
-                res = StageResult(stage.name, stage.title, "failed",
-                                  f"{type(exc).__name__}: {exc}")
+                res = StageResult(stage.name, stage.title, "failed", f"{type(exc).__name__}: {exc}")
             res = replace(res, seconds=time.perf_counter() - t0)
             ctx.results[stage.name] = res
             results.append(res)
@@ -252,6 +255,10 @@ def run_study(out: Path, config: PaperConfig, *, progress: Progress | None = Non
         writer.close()
     for i, res in enumerate(results):
         if res.name in errors:
-            results[i] = replace(res, status="failed", figures=(), message=(
-                "figure rendering failed: " + "; ".join(errors[res.name])))
+            results[i] = replace(
+                res,
+                status="failed",
+                figures=(),
+                message=("figure rendering failed: " + "; ".join(errors[res.name])),
+            )
     return results

@@ -49,8 +49,13 @@ def manifest(root: Path) -> list[dict[str, Any]]:
     out = []
     for p in sorted(root.rglob("*")):
         if p.is_file() and not p.name.startswith("."):
-            out.append({"path": p.relative_to(root).as_posix(), "bytes": p.stat().st_size,
-                        "sha256": hashlib.sha256(p.read_bytes()).hexdigest()})
+            out.append(
+                {
+                    "path": p.relative_to(root).as_posix(),
+                    "bytes": p.stat().st_size,
+                    "sha256": hashlib.sha256(p.read_bytes()).hexdigest(),
+                }
+            )
     return out
 
 
@@ -77,28 +82,38 @@ def _headline(stages: dict[str, StageResult]) -> dict[str, Any]:
         n = t.numbers
         h["linear_frequency_ratio"] = n["linear_frequency_ratio"]
         h["kpm_over_pm_linear"] = n["kpm_over_pm"]
-        h["kpm_over_nonrotating_linear"] = {m: v["held"] for m, v in
-                                            n["linear_frequency_ratio"]["KPM"].items()}
+        h["kpm_over_nonrotating_linear"] = {
+            m: v["held"] for m, v in n["linear_frequency_ratio"]["KPM"].items()
+        }
         h["critical_speed_ratio"] = n["critical_speed_ratio"]
         h["mass_definite_limit"] = n["mass_definite_limit"]
     b = stages.get("backbones")
     if b is not None and b.status == "ok":
         trends = b.numbers["amplitude_trend"]
-        h["amplitude_trend"] = {model: {mode: d["kind"] for mode, d in per.items()}
-                                for model, per in trends.items()}
+        h["amplitude_trend"] = {
+            model: {mode: d["kind"] for mode, d in per.items()} for model, per in trends.items()
+        }
         h["amplitude_trend_detail"] = trends
-        h["amplitude_trend_paper"] = {m: {str(k): v for (mm, k), v in PAPER_TRENDS.items()
-                                          if mm == m} for m in trends}
+        h["amplitude_trend_paper"] = {
+            m: {str(k): v for (mm, k), v in PAPER_TRENDS.items() if mm == m} for m in trends
+        }
         h["amplitude_trend_agrees_with_paper"] = {
-            model: {mode: d["kind"] == PAPER_TRENDS.get((model, int(mode)))
-                    for mode, d in per.items()} for model, per in trends.items()}
+            model: {
+                mode: d["kind"] == PAPER_TRENDS.get((model, int(mode))) for mode, d in per.items()
+            }
+            for model, per in trends.items()
+        }
         h["approximation_errors"] = b.numbers["approximation_errors"]
     r = stages.get("response")
     if r is not None and r.status == "ok":
         h["forced_response"] = r.numbers
         h["forced_response_agrees_with_paper"] = {
-            model: {mode: d["bending"] == PAPER_RESPONSE_TRENDS.get((model, int(mode)))
-                    for mode, d in per.items()} for model, per in r.numbers.items()}
+            model: {
+                mode: d["bending"] == PAPER_RESPONSE_TRENDS.get((model, int(mode)))
+                for mode, d in per.items()
+            }
+            for model, per in r.numbers.items()
+        }
     s = stages.get("speed")
     if s is not None and s.status == "ok":
         h["frequency_vs_speed"] = s.numbers
@@ -109,33 +124,54 @@ def _headline(stages: dict[str, StageResult]) -> dict[str, Any]:
             h["cascade"] = c.numbers["cascade"]
     e = stages.get("errata")
     if e is not None and e.status == "ok":
-        h["errata_consequences"] = {k: v for k, v in e.numbers.items()
-                                    if k != "mass_definite_limit"}
+        h["errata_consequences"] = {
+            k: v for k, v in e.numbers.items() if k != "mass_definite_limit"
+        }
     ref = stages.get("reference")
     if ref is not None:
         h["reference"] = {"status": ref.status, "message": ref.message, **ref.numbers}
     return h
 
 
-def build_summary(config: PaperConfig, version: str, stages: Sequence[StageResult], *,
-                  seconds: float) -> dict[str, Any]:
+def build_summary(
+    config: PaperConfig, version: str, stages: Sequence[StageResult], *, seconds: float
+) -> dict[str, Any]:
     """The ``summary.json`` payload (without the manifest, which is added last)."""
     by = {s.name: s for s in stages}
-    return jsonable({
-        "generator": GENERATOR,
-        "rotbeam_version": version,
-        "inputs": config.as_dict(),
-        "inputs_digest": config.digest(version),
-        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        "wall_time_s": seconds,
-        "environment": _environment(),
-        "stages": [{"name": s.name, "title": s.title, "status": s.status,
-                    "message": s.message, "seconds": s.seconds, "notes": list(s.notes)}
-                   for s in stages],
-        "missing": [f"{s.title}: {s.message}" for s in stages if s.status != "ok"],
-        "headline": _headline(by),
-        "figures": [{"key": f.key, "paper_figure": f.paper_figure, "caption": f.caption,
-                     "hub": f.hub, "files": [f"{f.stem}.png", f"{f.stem}.svg"],
-                     "data": list(f.data), "comparison": f.comparison}
-                    for s in stages for f in s.figures],
-    })
+    return jsonable(
+        {
+            "generator": GENERATOR,
+            "rotbeam_version": version,
+            "inputs": config.as_dict(),
+            "inputs_digest": config.digest(version),
+            "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "wall_time_s": seconds,
+            "environment": _environment(),
+            "stages": [
+                {
+                    "name": s.name,
+                    "title": s.title,
+                    "status": s.status,
+                    "message": s.message,
+                    "seconds": s.seconds,
+                    "notes": list(s.notes),
+                }
+                for s in stages
+            ],
+            "missing": [f"{s.title}: {s.message}" for s in stages if s.status != "ok"],
+            "headline": _headline(by),
+            "figures": [
+                {
+                    "key": f.key,
+                    "paper_figure": f.paper_figure,
+                    "caption": f.caption,
+                    "hub": f.hub,
+                    "files": [f"{f.stem}.png", f"{f.stem}.svg"],
+                    "data": list(f.data),
+                    "comparison": f.comparison,
+                }
+                for s in stages
+                for f in s.figures
+            ],
+        }
+    )

@@ -32,10 +32,16 @@ class Table:
 def table1() -> Table:
     """Table 1: which of beta_6 ... beta_13 each model keeps (1) or drops (0)."""
     kept = BETA_NAMES[5:]
-    rows = tuple((v.name, v.description, *(0 if b in v.vanishing else 1 for b in kept))
-                 for v in VARIANTS.values())
-    return Table("table1", "Table 1. The four models: nonlinear coefficients kept (1) "
-                 "or dropped (0)", ("model", "description", *kept), rows)
+    rows = tuple(
+        (v.name, v.description, *(0 if b in v.vanishing else 1 for b in kept))
+        for v in VARIANTS.values()
+    )
+    return Table(
+        "table1",
+        "Table 1. The four models: nonlinear coefficients kept (1) or dropped (0)",
+        ("model", "description", *kept),
+        rows,
+    )
 
 
 def table2(beam: BeamHub) -> Table:
@@ -50,8 +56,7 @@ def table2(beam: BeamHub) -> Table:
         ("beta^2 = EI/(rho l^4)", beam.beta_squared, "s^-2"),
         ("delta = R_H/l", beam.delta, "-"),
     )
-    return Table("table2", "Table 2. Beam and hub properties", ("quantity", "value", "unit"),
-                 rows)
+    return Table("table2", "Table 2. Beam and hub properties", ("quantity", "value", "unit"), rows)
 
 
 def coefficient_table(beam: BeamHub, modes: Sequence[int]) -> Table:
@@ -60,12 +65,17 @@ def coefficient_table(beam: BeamHub, modes: Sequence[int]) -> Table:
     for mode in modes:
         c = coefficients(mode, beam)
         rows.append((mode, c.k, c.omega_n, *(c.beta(i) for i in range(1, 14))))
-    return Table("coefficients", "Coefficients beta_1 ... beta_13 per mode (corrected)",
-                 ("mode", "k", "omega_n_rad_s", *BETA_NAMES), tuple(rows))
+    return Table(
+        "coefficients",
+        "Coefficients beta_1 ... beta_13 per mode (corrected)",
+        ("mode", "k", "omega_n_rad_s", *BETA_NAMES),
+        tuple(rows),
+    )
 
 
-def linear_table(beam: BeamHub, models: Sequence[str], modes: Sequence[int],
-                 speed_ratio: float) -> Table:
+def linear_table(
+    beam: BeamHub, models: Sequence[str], modes: Sequence[int], speed_ratio: float
+) -> Table:
     """Linear frequency ratios at ``speed_ratio``, held and free hub, and critical speeds."""
     rows = []
     for mode in modes:
@@ -76,11 +86,14 @@ def linear_table(beam: BeamHub, models: Sequence[str], modes: Sequence[int],
             crit = critical_speed_ratio(m)
             limit = m.mass_definite_limit()
             rows.append((name, mode, _num(held), _num(free), _num(crit), _num(limit)))
-    return Table("linear", f"Linear frequency ratio omega/omega_n at Omega = {speed_ratio:g}; "
-                 "critical speed ratio; amplitude where the eq. (36) mass matrix stops "
-                 "being positive definite",
-                 ("model", "mode", "held_hub", "free_hub", "critical_speed_ratio",
-                  "mass_definite_limit"), tuple(rows))
+    return Table(
+        "linear",
+        f"Linear frequency ratio omega/omega_n at Omega = {speed_ratio:g}; "
+        "critical speed ratio; amplitude where the eq. (36) mass matrix stops "
+        "being positive definite",
+        ("model", "mode", "held_hub", "free_hub", "critical_speed_ratio", "mass_definite_limit"),
+        tuple(rows),
+    )
 
 
 def _num(x: float | None) -> float | str:

@@ -17,8 +17,13 @@ def error_figure(result):
     """
     plt = pyplot()
     modes, speeds = result.options.modes, result.options.speed_ratios
-    fig, axes = plt.subplots(len(modes), len(speeds), figsize=(3.6 * len(speeds),
-                             2.8 * len(modes)), squeeze=False, sharex=True)
+    fig, axes = plt.subplots(
+        len(modes),
+        len(speeds),
+        figsize=(3.6 * len(speeds), 2.8 * len(modes)),
+        squeeze=False,
+        sharex=True,
+    )
     n = result.options.n_modes
     for i, mode in enumerate(modes):
         for j, speed in enumerate(speeds):
@@ -26,13 +31,22 @@ def error_figure(result):
             rows = [r for r in result.rows if r["mode"] == mode and r["speed_ratio"] == speed]
             for name in result.options.models:
                 for key, style, tag in ((f"{name}_1", "--", "1"), (f"{name}_N", "-", str(n))):
-                    pts = [(r["mode1_amplitude"], 100 * (r[key] / r["reference"] - 1.0))
-                           for r in rows if math.isfinite(r[key])
-                           and math.isfinite(r["reference"])]
+                    pts = [
+                        (r["mode1_amplitude"], 100 * (r[key] / r["reference"] - 1.0))
+                        for r in rows
+                        if math.isfinite(r[key]) and math.isfinite(r["reference"])
+                    ]
                     if pts:
                         x, y = zip(*pts)
-                        ax.plot(x, y, style, color=_COLORS.get(name), marker="o", ms=3,
-                                label=f"{name} {tag}-mode")
+                        ax.plot(
+                            x,
+                            y,
+                            style,
+                            color=_COLORS.get(name),
+                            marker="o",
+                            ms=3,
+                            label=f"{name} {tag}-mode",
+                        )
             ax.axhline(0.0, color="k", lw=0.6)
             ax.set_yscale("symlog", linthresh=0.1)
             ax.set_title(f"mode {mode}, Ω = {speed:g}", fontsize=9)

@@ -35,18 +35,28 @@ def waterfall(cascade, model: str, *, log_amplitude: bool = False):
         else:
             ax.scatter([0.0], [s], [0.0], marker="x", color="red")
     floor = float(amp.min()) if log_amplitude else 0.0
-    for sq, style, label in ((cascade.free_frequency_squared_ratio[i], "--", "free hub, linear"),
-                             (cascade.held_frequency_squared_ratio[i], ":", "held hub, eq. 37")):
+    for sq, style, label in (
+        (cascade.free_frequency_squared_ratio[i], "--", "free hub, linear"),
+        (cascade.held_frequency_squared_ratio[i], ":", "held hub, eq. 37"),
+    ):
         stable = sq > 0
-        ax.plot(np.sqrt(sq[stable]), speeds[stable], np.full(stable.sum(), floor), style,
-                color="k", lw=1.0, label=label)
+        ax.plot(
+            np.sqrt(sq[stable]),
+            speeds[stable],
+            np.full(stable.sum(), floor),
+            style,
+            color="k",
+            lw=1.0,
+            label=label,
+        )
     ax.set_xlim(0.0, float(x[-1]) if x.size else 1.0)
     ax.set_xlabel(r"$\omega/\omega_n$")
     ax.set_ylabel(r"$\Omega = \dot\theta/\omega_n$")
     ax.set_zlabel("log10 amplitude of q" if log_amplitude else "amplitude of q = tip/l")
     fn_hz = cascade.omega_n / (2 * math.pi)
-    ax.set_title(f"{cascade.models[i]}, mode {cascade.mode}: spin-up cascade "
-                 f"($\\omega_n$ = {fn_hz:.4g} Hz)")
+    ax.set_title(
+        f"{cascade.models[i]}, mode {cascade.mode}: spin-up cascade ($\\omega_n$ = {fn_hz:.4g} Hz)"
+    )
     ax.view_init(elev=28, azim=-62)
     ax.legend(loc="upper left", fontsize=8)
     return fig

@@ -8,11 +8,19 @@ import numpy as np
 
 from . import pyplot
 
-MODEL_STYLE = {"CM": ("k", "-"), "PM": ("tab:blue", "--"), "KM": ("tab:green", ":"),
-               "KPM": ("tab:red", "-.")}
+MODEL_STYLE = {
+    "CM": ("k", "-"),
+    "PM": ("tab:blue", "--"),
+    "KM": ("tab:green", ":"),
+    "KPM": ("tab:red", "-."),
+}
 """The paper's line styles per model (Figs. 7-15): CM solid, PM dashed, KM dotted, KPM dash-dot."""
-APPROX_STYLE = {"ttm1": (0, (5, 2)), "ttm2": (0, (1, 1.5)), "hb1": (0, (3, 1, 1, 1)),
-                "hb": (0, (6, 2, 1, 2))}
+APPROX_STYLE = {
+    "ttm1": (0, (5, 2)),
+    "ttm2": (0, (1, 1.5)),
+    "hb1": (0, (3, 1, 1, 1)),
+    "hb": (0, (6, 2, 1, 2)),
+}
 
 
 def plot_frequency_vs_speed(curves, *, title: str | None = None):
@@ -28,8 +36,12 @@ def plot_frequency_vs_speed(curves, *, title: str | None = None):
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend()
-    ax.set_title(title or f"Nonlinear natural frequency versus speed, mode {curves.mode} "
-                 f"({curves.method}, held speed)", fontsize=9)
+    ax.set_title(
+        title
+        or f"Nonlinear natural frequency versus speed, mode {curves.mode} "
+        f"({curves.method}, held speed)",
+        fontsize=9,
+    )
     return fig
 
 
@@ -41,18 +53,31 @@ def plot_backbones(backbones: Sequence, *, title: str | None = None):
         color, _ = MODEL_STYLE.get(bb.model, ("gray", "-"))
         for method, res in bb.results.items():
             if method == "exact":
-                ax.plot(bb.amplitude, res.frequency_ratio, color=color, lw=2.0,
-                        label=f"{bb.model} exact")
+                ax.plot(
+                    bb.amplitude,
+                    res.frequency_ratio,
+                    color=color,
+                    lw=2.0,
+                    label=f"{bb.model} exact",
+                )
             else:
-                ax.plot(bb.amplitude, res.frequency_ratio, color=color, lw=1.0,
-                        ls=APPROX_STYLE.get(method, "--"), label=f"{bb.model} {method}")
+                ax.plot(
+                    bb.amplitude,
+                    res.frequency_ratio,
+                    color=color,
+                    lw=1.0,
+                    ls=APPROX_STYLE.get(method, "--"),
+                    label=f"{bb.model} {method}",
+                )
     first = backbones[0]
     ax.set_xlabel("tip amplitude $A$ (tip deflection / $l$)")
     ax.set_ylabel(r"frequency ratio $\omega/\omega_n$")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    ax.set_title(title or f"Backbone, mode {first.mode}, $\\Omega$ = {first.speed_ratio:g} "
-                 "(held speed)", fontsize=9)
-    if np.all([np.isfinite(b.results['exact'].frequency_ratio).any() for b in backbones]):
+    ax.set_title(
+        title or f"Backbone, mode {first.mode}, $\\Omega$ = {first.speed_ratio:g} (held speed)",
+        fontsize=9,
+    )
+    if np.all([np.isfinite(b.results["exact"].frequency_ratio).any() for b in backbones]):
         ax.set_xlim(first.amplitude.min(), first.amplitude.max())
     return fig

@@ -23,8 +23,15 @@ def _runs(mask: np.ndarray) -> list[slice]:
     return [slice(max(s - 1, 0) if i else s, e) for i, (s, e) in enumerate(zip(starts, ends))]
 
 
-def plot_response(curve, backbone=None, *, ax: Any = None, color: str = "C0",
-                  label: str | None = None, linestyle: str = "-") -> Any:
+def plot_response(
+    curve,
+    backbone=None,
+    *,
+    ax: Any = None,
+    color: str = "C0",
+    label: str | None = None,
+    linestyle: str = "-",
+) -> Any:
     """Draw one :class:`~rotbeam.response.ResponseCurve` (and optionally its backbone).
 
     Stable parts use ``linestyle``, unstable parts are dashed; folds are marked with
@@ -41,17 +48,28 @@ def plot_response(curve, backbone=None, *, ax: Any = None, color: str = "C0",
         w, a, st = curve.frequency[idx], curve.amplitude[idx], curve.stable[idx]
         for sl in _runs(st):
             stable = bool(st[sl.stop - 1]) if sl.stop - sl.start > 1 else bool(st[sl.start])
-            ax.plot(w[sl], a[sl], color=color, linestyle=linestyle if stable else "--",
-                    lw=1.4 if stable else 1.0, label=label if first and stable else None)
+            ax.plot(
+                w[sl],
+                a[sl],
+                color=color,
+                linestyle=linestyle if stable else "--",
+                lw=1.4 if stable else 1.0,
+                label=label if first and stable else None,
+            )
             if stable:
                 first = False
     if curve.folds:
-        ax.plot([f.frequency for f in curve.folds], [f.amplitude for f in curve.folds], "o",
-                mfc="none", color=color, ms=5)
+        ax.plot(
+            [f.frequency for f in curve.folds],
+            [f.amplitude for f in curve.folds],
+            "o",
+            mfc="none",
+            color=color,
+            ms=5,
+        )
     if backbone is not None:
         ok = np.isfinite(backbone.frequency)
-        ax.plot(backbone.frequency[ok], backbone.amplitude[ok], color="0.45", lw=0.9,
-                zorder=0)
+        ax.plot(backbone.frequency[ok], backbone.amplitude[ok], color="0.45", lw=0.9, zorder=0)
     ax.set_xlabel(r"excitation frequency $w/\omega_n$")
     ax.set_ylabel(r"amplitude $\max|q|$ (tip deflection / $l$)")
     lo, hi = curve.freq_range
@@ -66,14 +84,16 @@ def plot_paper_figure(data) -> Any:
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     for model, curve in data.curves.items():
         ls, color = _STYLES.get(model, ("-", None))
-        plot_response(curve, data.backbones.get(model), ax=ax, color=color, label=model,
-                      linestyle=ls)
-    top = max((float(np.max(c.amplitude)) for c in data.curves.values() if len(c)),
-              default=1.0)
+        plot_response(
+            curve, data.backbones.get(model), ax=ax, color=color, label=model, linestyle=ls
+        )
+    top = max((float(np.max(c.amplitude)) for c in data.curves.values() if len(c)), default=1.0)
     ax.set_ylim(0.0, 1.05 * top)
-    ax.set_title(f"Fig. {data.figure_number}: mode {data.mode}, "
-                 rf"$\Omega$ = {data.speed_ratio:g}, F = {data.force:.3g}, "
-                 rf"$\zeta$ = {data.damping:g} (dashed: unstable, o: folds, grey: backbones)",
-                 fontsize=8)
+    ax.set_title(
+        f"Fig. {data.figure_number}: mode {data.mode}, "
+        rf"$\Omega$ = {data.speed_ratio:g}, F = {data.force:.3g}, "
+        rf"$\zeta$ = {data.damping:g} (dashed: unstable, o: folds, grey: backbones)",
+        fontsize=8,
+    )
     ax.legend()
     return fig

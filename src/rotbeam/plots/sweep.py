@@ -19,8 +19,9 @@ def _label(var: Any, name: str) -> str:
     return f"{name} [{units}]" if units and units != "1" else name
 
 
-def select_line_data(ds, *, x: str, y: str, hue: str | None = None,
-                     select: Mapping[str, Any] | None = None):
+def select_line_data(
+    ds, *, x: str, y: str, hue: str | None = None, select: Mapping[str, Any] | None = None
+):
     """``ds[y]`` reduced to dims ``(hue, x)`` or ``(x,)``, and notes on what was chosen.
 
     Every other dimension is fixed: by ``select`` (nearest value for numbers), or --
@@ -28,13 +29,16 @@ def select_line_data(ds, *, x: str, y: str, hue: str | None = None,
     the notes say.
     """
     if y not in ds.data_vars:
-        raise InputError(f"y: {y!r} is not a variable of the results (variables: "
-                         f"{', '.join(sorted(ds.data_vars))})")
+        raise InputError(
+            f"y: {y!r} is not a variable of the results (variables: "
+            f"{', '.join(sorted(ds.data_vars))})"
+        )
     da = ds[y]
     for name, what in ((x, "x"), (hue, "hue")):
         if name is not None and name not in da.dims:
-            raise InputError(f"{what}: {name!r} is not a dimension of {y} (dimensions: "
-                             f"{', '.join(da.dims)})")
+            raise InputError(
+                f"{what}: {name!r} is not a dimension of {y} (dimensions: {', '.join(da.dims)})"
+            )
     if hue is not None and hue == x:
         raise InputError("hue: must differ from x")
     select = dict(select or {})
@@ -54,24 +58,30 @@ def select_line_data(ds, *, x: str, y: str, hue: str | None = None,
                 da = da.sel({dim: value}, method="nearest")
             else:
                 if value not in coord.values:
-                    raise InputError(f"sel: {dim}={value!r} not in "
-                                     f"{', '.join(map(str, coord.values))}")
+                    raise InputError(
+                        f"sel: {dim}={value!r} not in {', '.join(map(str, coord.values))}"
+                    )
                 da = da.sel({dim: value})
         elif da.sizes[dim] == 1:
             da = da.isel({dim: 0})
         else:
-            notes.append(f"{dim}: {da.sizes[dim]} values, showing the first, {dim} = "
-                         f"{da[dim].values[0]} (choose with --sel {dim}=VALUE)")
+            notes.append(
+                f"{dim}: {da.sizes[dim]} values, showing the first, {dim} = "
+                f"{da[dim].values[0]} (choose with --sel {dim}=VALUE)"
+            )
             da = da.isel({dim: 0})
     if select:
-        raise InputError(f"sel: {next(iter(select))!r} is not a dimension of {y} "
-                         f"(dimensions: {', '.join(ds[y].dims)})")
+        raise InputError(
+            f"sel: {next(iter(select))!r} is not a dimension of {y} "
+            f"(dimensions: {', '.join(ds[y].dims)})"
+        )
     fixed = {d: da[d].values.item() for d in da.coords if d not in da.dims and d in ds.dims}
     return da, notes, fixed
 
 
-def plot_sweep(ds, *, x: str, y: str, hue: str | None = None,
-               select: Mapping[str, Any] | None = None):
+def plot_sweep(
+    ds, *, x: str, y: str, hue: str | None = None, select: Mapping[str, Any] | None = None
+):
     """Line plot of variable ``y`` versus axis ``x``, one line per ``hue`` value.
 
     Returns ``(figure, notes)``; points without a value (status not ok) are gaps.
@@ -84,8 +94,7 @@ def plot_sweep(ds, *, x: str, y: str, hue: str | None = None,
     else:
         da = da.transpose(hue, x)
         for value, row in zip(da[hue].values, da.values):
-            color, ls = MODEL_STYLE.get(str(value), (None, "-")) if hue == "model" \
-                else (None, "-")
+            color, ls = MODEL_STYLE.get(str(value), (None, "-")) if hue == "model" else (None, "-")
             ax.plot(da[x].values, row, color=color, ls=ls, lw=1.6, label=f"{hue} = {value}")
         ax.legend(fontsize=8)
     ax.set_xlabel(_label(ds[x], x))
@@ -93,8 +102,9 @@ def plot_sweep(ds, *, x: str, y: str, hue: str | None = None,
     ax.grid(alpha=0.3)
     if np.all(np.isnan(da.values)):
         notes.append(f"{y}: no point of the selection has a value")
-    title = ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
-                      for k, v in fixed.items())
+    title = ", ".join(
+        f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}" for k, v in fixed.items()
+    )
     long = ds[y].attrs.get("long_name", y)
     ax.set_title(f"{long}\n{title}" if title else long, fontsize=9)
     return fig, notes

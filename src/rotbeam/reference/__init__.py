@@ -32,8 +32,13 @@ from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
 from .signal import MeasuredFrequency, measure_frequency
 
-__all__ = ["ReferenceOptions", "ReferenceResult", "reference_frequency", "exudyn_available",
-           "axial_stiffness_ratio"]
+__all__ = [
+    "ReferenceOptions",
+    "ReferenceResult",
+    "reference_frequency",
+    "exudyn_available",
+    "axial_stiffness_ratio",
+]
 
 log = logging.getLogger(__name__)
 
@@ -176,8 +181,9 @@ class ReferenceResult:
         return asdict(self)
 
 
-def axial_stiffness_ratio(mode: int, speed_ratio: float, options: ReferenceOptions,
-                          beam: BeamHub = TABLE2) -> float:
+def axial_stiffness_ratio(
+    mode: int, speed_ratio: float, options: ReferenceOptions, beam: BeamHub = TABLE2
+) -> float:
     """``EA l^2/EI`` of a run: the option, or the nearly-inextensible default (see options)."""
     if options.axial_stiffness_ratio is not None:
         return float(options.axial_stiffness_ratio)
@@ -185,8 +191,9 @@ def axial_stiffness_ratio(mode: int, speed_ratio: float, options: ReferenceOptio
     return max(1e6, lam**2 * (beam.delta + 0.5) / options.root_strain)
 
 
-def _shape_coeffs(mode: int, speed_ratio: float, opts: ReferenceOptions, beam: BeamHub
-                  ) -> np.ndarray:
+def _shape_coeffs(
+    mode: int, speed_ratio: float, opts: ReferenceOptions, beam: BeamHub
+) -> np.ndarray:
     if opts.shape == "cantilever" or speed_ratio == 0.0:
         return np.eye(max(mode, 1))[mode - 1]
     from ..multimode import linear_mode_shape
@@ -194,9 +201,14 @@ def _shape_coeffs(mode: int, speed_ratio: float, opts: ReferenceOptions, beam: B
     return linear_mode_shape("PM", max(opts.shape_modes, mode), mode, speed_ratio, beam)
 
 
-def reference_frequency(mode: int = 1, speed_ratio: float = 1.0, amplitude: float = 0.1, *,
-                        options: ReferenceOptions = ReferenceOptions(),
-                        beam: BeamHub = TABLE2) -> ReferenceResult:
+def reference_frequency(
+    mode: int = 1,
+    speed_ratio: float = 1.0,
+    amplitude: float = 0.1,
+    *,
+    options: ReferenceOptions = ReferenceOptions(),
+    beam: BeamHub = TABLE2,
+) -> ReferenceResult:
     """Free-vibration frequency of the geometrically exact beam (module docstring).
 
     Parameters
@@ -242,10 +254,15 @@ def reference_frequency(mode: int = 1, speed_ratio: float = 1.0, amplitude: floa
         held = linear_frequencies(m, [speed_ratio]).frequency_squared_ratio[0]
         free = linear_frequencies(m, [speed_ratio], hub="free").frequency_squared_ratio[0]
         expect = lin * math.sqrt(max(free / held, 1.0))
-    state = initial_state(beam, elements=options.elements, amplitude=amplitude,
-                          shape_coeffs=_shape_coeffs(mode, speed_ratio, options, beam),
-                          hub_speed=hub_speed, axial_stiffness=ea,
-                          prestretch=options.prestretch)
+    state = initial_state(
+        beam,
+        elements=options.elements,
+        amplitude=amplitude,
+        shape_coeffs=_shape_coeffs(mode, speed_ratio, options, beam),
+        hub_speed=hub_speed,
+        axial_stiffness=ea,
+        prestretch=options.prestretch,
+    )
     period = 2.0 * math.pi / (expect * omega_n)
     t_end = options.periods * period
     base = int(math.ceil(options.periods * options.steps_per_period))
@@ -254,10 +271,18 @@ def reference_frequency(mode: int = 1, speed_ratio: float = 1.0, amplitude: floa
     meas: MeasuredFrequency | None = None
     status, message = "ok", ""
     for steps in runs:
-        run = simulate(beam, state, hub_speed=hub_speed, axial_stiffness=ea, end_time=t_end,
-                       steps=steps, free_hub=options.free_hub, hub_torque=options.hub_torque,
-                       spectral_radius=options.spectral_radius,
-                       newton_tolerance=options.newton_tolerance)
+        run = simulate(
+            beam,
+            state,
+            hub_speed=hub_speed,
+            axial_stiffness=ea,
+            end_time=t_end,
+            steps=steps,
+            free_hub=options.free_hub,
+            hub_torque=options.hub_torque,
+            spectral_radius=options.spectral_radius,
+            newton_tolerance=options.newton_tolerance,
+        )
         if run.status != "ok":
             status, message = run.status, run.message
             break
@@ -272,19 +297,32 @@ def reference_frequency(mode: int = 1, speed_ratio: float = 1.0, amplitude: floa
     if status in ("ok", "mixed") and freqs:
         coarse = freqs[0]
         best = freqs[-1] + (freqs[-1] - freqs[0]) / 3.0 if len(freqs) == 2 else freqs[0]
-        message = message or (f"{options.elements} elements, {runs[-1]} steps"
-                              f"{' + Richardson' if len(freqs) == 2 else ''}")
+        message = message or (
+            f"{options.elements} elements, {runs[-1]} steps"
+            f"{' + Richardson' if len(freqs) == 2 else ''}"
+        )
     else:
         coarse = best = float("nan")
-    log.info("reference mode %d Omega=%g A=%g: %s (%.1f s)", mode, speed_ratio, amplitude,
-             message, wall)
+    log.info(
+        "reference mode %d Omega=%g A=%g: %s (%.1f s)", mode, speed_ratio, amplitude, message, wall
+    )
     return ReferenceResult(
-        mode=mode, speed_ratio=speed_ratio, amplitude=amplitude, frequency_ratio=best,
+        mode=mode,
+        speed_ratio=speed_ratio,
+        amplitude=amplitude,
+        frequency_ratio=best,
         frequency_ratio_coarse=coarse,
         tip_amplitude=(meas.amplitude / beam.length) if meas is not None else float("nan"),
-        linear_estimate=lin, elements=options.elements, steps=runs[-1],
-        time_step=t_end / runs[-1], axial_stiffness_ratio=ea_ratio,
-        hub="free" if options.free_hub else "held", wall_time=wall,
-        spread=meas.spread if meas is not None else float("nan"), status=status,
-        message=message, mixing=meas.mixing if meas is not None else float("nan"),
-        options=asdict(options))
+        linear_estimate=lin,
+        elements=options.elements,
+        steps=runs[-1],
+        time_step=t_end / runs[-1],
+        axial_stiffness_ratio=ea_ratio,
+        hub="free" if options.free_hub else "held",
+        wall_time=wall,
+        spread=meas.spread if meas is not None else float("nan"),
+        status=status,
+        message=message,
+        mixing=meas.mixing if meas is not None else float("nan"),
+        options=asdict(options),
+    )

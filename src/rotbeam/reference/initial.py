@@ -56,9 +56,17 @@ def shape_function(coeffs: np.ndarray):
     return psi
 
 
-def initial_state(beam: BeamHub, *, elements: int, amplitude: float, shape_coeffs: np.ndarray,
-                  hub_speed: float, axial_stiffness: float, prestretch: bool = True,
-                  gauss: int = 8) -> InitialState:
+def initial_state(
+    beam: BeamHub,
+    *,
+    elements: int,
+    amplitude: float,
+    shape_coeffs: np.ndarray,
+    hub_speed: float,
+    axial_stiffness: float,
+    prestretch: bool = True,
+    gauss: int = 8,
+) -> InitialState:
     """Nodal coordinates and velocities of the initial state (module docstring).
 
     Parameters
@@ -94,8 +102,9 @@ def initial_state(beam: BeamHub, *, elements: int, amplitude: float, shape_coeff
     return InitialState(nodes, coords, vel, float(strain(0.0)))
 
 
-def _steady_strain(l: float, rho: float, r_h: float, speed: float, ea: float,
-                   prestretch: bool) -> Polynomial:
+def _steady_strain(
+    l: float, rho: float, r_h: float, speed: float, ea: float, prestretch: bool
+) -> Polynomial:
     """``epsilon(s) = T(s)/EA`` of the straight spinning beam, as a polynomial in ``s``.
 
     ``T(s) = rho Omega^2 int_s^l (R + sigma + U(sigma)) d sigma``,

@@ -36,17 +36,27 @@ class Run:
     """One Exudyn time integration: hub-frame tip record and bookkeeping."""
 
     t: np.ndarray
-    tip_y: np.ndarray          # hub-frame tip deflection (m)
-    hub_speed: np.ndarray      # theta_dot (rad/s)
+    tip_y: np.ndarray  # hub-frame tip deflection (m)
+    hub_speed: np.ndarray  # theta_dot (rad/s)
     steps: int
     wall_time: float
     status: str
     message: str
 
 
-def simulate(beam: BeamHub, state: InitialState, *, hub_speed: float, axial_stiffness: float,
-             end_time: float, steps: int, free_hub: bool = False, hub_torque: float = 0.0,
-             spectral_radius: float = 1.0, newton_tolerance: float = 1e-6) -> Run:
+def simulate(
+    beam: BeamHub,
+    state: InitialState,
+    *,
+    hub_speed: float,
+    axial_stiffness: float,
+    end_time: float,
+    steps: int,
+    free_hub: bool = False,
+    hub_torque: float = 0.0,
+    spectral_radius: float = 1.0,
+    newton_tolerance: float = 1e-6,
+) -> Run:
     """Integrate the reference beam from ``state`` for ``end_time`` s in ``steps`` steps.
 
     Parameters
@@ -85,50 +95,80 @@ def simulate(beam: BeamHub, state: InitialState, *, hub_speed: float, axial_stif
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     mbs.AddObject(ObjectGround())
-    hub_node = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0],
-                                           initialVelocities=[0.0, 0.0, hub_speed]))
-    hub = mbs.AddObject(ObjectRigidBody2D(mass=max(beam.hub_mass, 1e-9),
-                                          inertia=max(beam.hub_inertia_value, 1e-12),
-                                          nodeNumber=hub_node))
-    m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()),
-                                                  coordinate=0))
+    hub_node = mbs.AddNode(
+        NodeRigidBody2D(
+            referenceCoordinates=[0.0, 0.0, 0.0], initialVelocities=[0.0, 0.0, hub_speed]
+        )
+    )
+    hub = mbs.AddObject(
+        ObjectRigidBody2D(
+            mass=max(beam.hub_mass, 1e-9),
+            inertia=max(beam.hub_inertia_value, 1e-12),
+            nodeNumber=hub_node,
+        )
+    )
+    m_ground = mbs.AddMarker(
+        MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0)
+    )
     for c in (0, 1):
         m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=c))
         mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[m_ground, m]))
     m_rot = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=2))
     if not free_hub:
-        mbs.AddObject(ObjectConnectorCoordinate(
-            markerNumbers=[m_ground, m_rot],
-            offsetUserFunction=lambda mbs_, t, item, offset: hub_speed * t))
+        mbs.AddObject(
+            ObjectConnectorCoordinate(
+                markerNumbers=[m_ground, m_rot],
+                offsetUserFunction=lambda mbs_, t, item, offset: hub_speed * t,
+            )
+        )
     n_el = state.s.size - 1
     h = beam.length / n_el
     nodes = []
     for s, x0, v0 in zip(state.s, state.coordinates, state.velocities):
         ref = np.array([beam.hub_radius + s, 0.0, 1.0, 0.0])
-        nodes.append(mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=list(ref),
-                                                   initialCoordinates=list(x0 - ref),
-                                                   initialVelocities=list(v0))))
+        nodes.append(
+            mbs.AddNode(
+                NodePoint2DSlope1(
+                    referenceCoordinates=list(ref),
+                    initialCoordinates=list(x0 - ref),
+                    initialVelocities=list(v0),
+                )
+            )
+        )
     for j in range(n_el):
-        mbs.AddObject(ObjectANCFCable2D(length=h, massPerLength=beam.mass_per_length,
-                                        bendingStiffness=beam.flexural_rigidity,
-                                        axialStiffness=axial_stiffness,
-                                        nodeNumbers=[nodes[j], nodes[j + 1]]))
+        mbs.AddObject(
+            ObjectANCFCable2D(
+                length=h,
+                massPerLength=beam.mass_per_length,
+                bendingStiffness=beam.flexural_rigidity,
+                axialStiffness=axial_stiffness,
+                nodeNumbers=[nodes[j], nodes[j + 1]],
+            )
+        )
     m_hub = mbs.AddMarker(MarkerBodyRigid(bodyNumber=hub, localPosition=[beam.hub_radius, 0, 0]))
     m_hub_q = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=hub_node))
     m_root_q = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=nodes[0]))
     clamp, clamp_jac = _clamp_functions(beam.hub_radius, None if free_hub else hub_speed)
-    mbs.AddObject(ObjectConnectorCoordinateVector(
-        markerNumbers=[m_hub_q, m_root_q], scalingMarker0=np.zeros((3, 1)),
-        constraintUserFunction=clamp, jacobianUserFunction=clamp_jac))
+    mbs.AddObject(
+        ObjectConnectorCoordinateVector(
+            markerNumbers=[m_hub_q, m_root_q],
+            scalingMarker0=np.zeros((3, 1)),
+            constraintUserFunction=clamp,
+            jacobianUserFunction=clamp_jac,
+        )
+    )
     if free_hub and hub_torque != 0.0:
         mbs.AddLoad(LoadTorqueVector(markerNumber=m_hub, loadVector=[0, 0, hub_torque]))
     out = exu.OutputVariableType
-    s_tip = mbs.AddSensor(SensorNode(nodeNumber=nodes[-1], storeInternal=True,
-                                     outputVariableType=out.Position))
-    s_rot = mbs.AddSensor(SensorNode(nodeNumber=hub_node, storeInternal=True,
-                                     outputVariableType=out.Coordinates))
-    s_vel = mbs.AddSensor(SensorNode(nodeNumber=hub_node, storeInternal=True,
-                                     outputVariableType=out.Coordinates_t))
+    s_tip = mbs.AddSensor(
+        SensorNode(nodeNumber=nodes[-1], storeInternal=True, outputVariableType=out.Position)
+    )
+    s_rot = mbs.AddSensor(
+        SensorNode(nodeNumber=hub_node, storeInternal=True, outputVariableType=out.Coordinates)
+    )
+    s_vel = mbs.AddSensor(
+        SensorNode(nodeNumber=hub_node, storeInternal=True, outputVariableType=out.Coordinates_t)
+    )
     mbs.Assemble()
 
     ss = exu.SimulationSettings()
@@ -167,8 +207,15 @@ def simulate(beam: BeamHub, state: InitialState, *, hub_speed: float, axial_stif
     n = min(len(tip), len(rot), len(vel))
     t, x, y, th = tip[:n, 0], tip[:n, 1], tip[:n, 2], rot[:n, 3]
     tip_y = -np.sin(th) * x + np.cos(th) * y
-    return Run(t, tip_y, vel[:n, 3], int(steps), wall, "ok",
-               f"{steps} steps, {n_el} elements, {wall:.2f} s")
+    return Run(
+        t,
+        tip_y,
+        vel[:n, 3],
+        int(steps),
+        wall,
+        "ok",
+        f"{steps} steps, {n_el} elements, {wall:.2f} s",
+    )
 
 
 def _clamp_functions(r_h: float, held_speed: float | None):
@@ -196,9 +243,13 @@ def _clamp_functions(r_h: float, held_speed: float | None):
         c, s = math.cos(th), math.sin(th)
         xp, yp = q[5], q[6]
         free = 0.0 if held_speed is not None else 1.0
-        return np.array([[0.0, 0.0, free * r_h * s, 1.0, 0.0, 0.0, 0.0],
-                         [0.0, 0.0, -free * r_h * c, 0.0, 1.0, 0.0, 0.0],
-                         [0.0, 0.0, free * (-c * xp - s * yp), 0.0, 0.0, -s, c]])
+        return np.array(
+            [
+                [0.0, 0.0, free * r_h * s, 1.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, -free * r_h * c, 0.0, 1.0, 0.0, 0.0],
+                [0.0, 0.0, free * (-c * xp - s * yp), 0.0, 0.0, -s, c],
+            ]
+        )
 
     def constraint(mbs, t, item, q, q_t, velocity_level):
         q = np.asarray(q)

@@ -85,8 +85,9 @@ def _fft_peak(t: np.ndarray, y: np.ndarray) -> float:
     return 2.0 * math.pi * i / (pad * dt)
 
 
-def _harmonic_fit(t: np.ndarray, y: np.ndarray, expected: float, harmonics: int = 3
-                  ) -> tuple[float, float]:
+def _harmonic_fit(
+    t: np.ndarray, y: np.ndarray, expected: float, harmonics: int = 3
+) -> tuple[float, float]:
     """``(omega, mixing)`` of the dominant line near ``expected`` (module docstring)."""
     from scipy.optimize import least_squares
     from scipy.signal import find_peaks
@@ -105,8 +106,12 @@ def _harmonic_fit(t: np.ndarray, y: np.ndarray, expected: float, harmonics: int 
     w0 = float(freq[band][np.argmax(spec[band])])
     bin_w = 2.0 * math.pi / (tt[-1] + dt)  # one DFT bin (rad per unit t)
     peaks, _ = find_peaks(spec, height=0.03 * spec[band].max())
-    others = [float(freq[i]) for i in peaks if 0.2 * bin_w < freq[i] < (harmonics + 0.5) * w0
-              and min(abs(freq[i] - h * w0) for h in range(1, harmonics + 1)) > 1.5 * bin_w]
+    others = [
+        float(freq[i])
+        for i in peaks
+        if 0.2 * bin_w < freq[i] < (harmonics + 0.5) * w0
+        and min(abs(freq[i] - h * w0) for h in range(1, harmonics + 1)) > 1.5 * bin_w
+    ]
 
     def basis(p):
         cols = [np.ones(n)]
@@ -121,8 +126,9 @@ def _harmonic_fit(t: np.ndarray, y: np.ndarray, expected: float, harmonics: int 
 
     p0 = np.array([w0] + others)
     try:
-        sol = least_squares(resid, p0, x_scale=bin_w, xtol=1e-14, ftol=1e-14, gtol=1e-14,
-                            max_nfev=200)
+        sol = least_squares(
+            resid, p0, x_scale=bin_w, xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=200
+        )
     except (ValueError, np.linalg.LinAlgError):
         return float("nan"), float("nan")
     b = basis(sol.x)
@@ -133,8 +139,9 @@ def _harmonic_fit(t: np.ndarray, y: np.ndarray, expected: float, harmonics: int 
     return float(sol.x[0]), mixing
 
 
-def measure_frequency(t: np.ndarray, y: np.ndarray, *, expected: float | None = None,
-                      max_spread: float = 0.25) -> MeasuredFrequency:
+def measure_frequency(
+    t: np.ndarray, y: np.ndarray, *, expected: float | None = None, max_spread: float = 0.25
+) -> MeasuredFrequency:
     """Fundamental frequency of ``y(t)`` from its zero crossings about the mean.
 
     Crossings are located by cubic interpolation through the four samples around
@@ -163,37 +170,79 @@ def measure_frequency(t: np.ndarray, y: np.ndarray, *, expected: float | None = 
         tt, yy = t[lo:hi], y0[lo:hi]
         if tt.size >= 4:
             poly = np.polynomial.Polynomial.fit(tt, yy, 3)
-            cand = [r.real for r in poly.roots() if abs(r.imag) < 1e-12 * (1 + abs(r))
-                    and t[i] <= r.real <= t[i + 1]]
+            cand = [
+                r.real
+                for r in poly.roots()
+                if abs(r.imag) < 1e-12 * (1 + abs(r)) and t[i] <= r.real <= t[i + 1]
+            ]
             if cand:
                 roots.append(cand[0])
                 continue
         roots.append(t[i] - y0[i] * (t[i + 1] - t[i]) / (y0[i + 1] - y0[i]))
     roots = np.asarray(roots)
     if roots.size < 3:
-        return MeasuredFrequency(float("nan"), int(roots.size), float("nan"), amp, omega_fft,
-                                 "too-few-crossings",
-                                 f"only {roots.size} zero crossings; record too short")
+        return MeasuredFrequency(
+            float("nan"),
+            int(roots.size),
+            float("nan"),
+            amp,
+            omega_fft,
+            "too-few-crossings",
+            f"only {roots.size} zero crossings; record too short",
+        )
     halves = np.diff(roots)
     spread = float((halves.max() - halves.min()) / halves.mean())
     omega0 = math.pi * (roots.size - 1) / (roots[-1] - roots[0])
     if expected is not None:
         omega, mixing = _harmonic_fit(t, y, float(expected))
         if not math.isfinite(omega):
-            return MeasuredFrequency(float("nan"), int(roots.size), spread, amp, omega_fft,
-                                     "fit-failed", "no spectral line near the expected "
-                                     "frequency", omega0, float("nan"))
+            return MeasuredFrequency(
+                float("nan"),
+                int(roots.size),
+                spread,
+                amp,
+                omega_fft,
+                "fit-failed",
+                "no spectral line near the expected frequency",
+                omega0,
+                float("nan"),
+            )
         if spread > max_spread:
-            return MeasuredFrequency(omega, int(roots.size), spread, amp, omega_fft, "mixed",
-                                     f"harmonic fit; half periods spread by {spread:.2f}, "
-                                     f"other lines {100 * mixing:.1f}% RMS", omega0, mixing)
-        return MeasuredFrequency(omega, int(roots.size), spread, amp, omega_fft, "ok",
-                                 f"harmonic fit (other lines {100 * mixing:.1f}% RMS)",
-                                 omega0, mixing)
+            return MeasuredFrequency(
+                omega,
+                int(roots.size),
+                spread,
+                amp,
+                omega_fft,
+                "mixed",
+                f"harmonic fit; half periods spread by {spread:.2f}, "
+                f"other lines {100 * mixing:.1f}% RMS",
+                omega0,
+                mixing,
+            )
+        return MeasuredFrequency(
+            omega,
+            int(roots.size),
+            spread,
+            amp,
+            omega_fft,
+            "ok",
+            f"harmonic fit (other lines {100 * mixing:.1f}% RMS)",
+            omega0,
+            mixing,
+        )
     if spread > max_spread:
-        return MeasuredFrequency(omega0, int(roots.size), spread, amp, omega_fft, "irregular",
-                                 f"half periods spread by {spread:.2f} (> {max_spread}):"
-                                 " other modes mixed in; zero-crossing value unreliable",
-                                 omega0)
-    return MeasuredFrequency(omega0, int(roots.size), spread, amp, omega_fft, "ok",
-                             "zero crossings", omega0)
+        return MeasuredFrequency(
+            omega0,
+            int(roots.size),
+            spread,
+            amp,
+            omega_fft,
+            "irregular",
+            f"half periods spread by {spread:.2f} (> {max_spread}):"
+            " other modes mixed in; zero-crossing value unreliable",
+            omega0,
+        )
+    return MeasuredFrequency(
+        omega0, int(roots.size), spread, amp, omega_fft, "ok", "zero crossings", omega0
+    )

@@ -16,8 +16,21 @@ from .stability import floquet_multipliers
 from .timeint import SteadyState, steady_state, sweep
 
 __all__ = [
-    "PAPER_MODELS", "BackboneResult", "ContinuationOptions", "Fold", "HarmonicBasis",
-    "PaperFigure", "ResponseCurve", "SteadyState", "backbone_hb", "floquet_multipliers",
-    "frequency_response", "harmonic_basis", "paper_figure", "single_term_frequency",
-    "solve_at_frequency", "steady_state", "sweep",
+    "PAPER_MODELS",
+    "BackboneResult",
+    "ContinuationOptions",
+    "Fold",
+    "HarmonicBasis",
+    "PaperFigure",
+    "ResponseCurve",
+    "SteadyState",
+    "backbone_hb",
+    "floquet_multipliers",
+    "frequency_response",
+    "harmonic_basis",
+    "paper_figure",
+    "single_term_frequency",
+    "solve_at_frequency",
+    "steady_state",
+    "sweep",
 ]

@@ -42,8 +42,7 @@ def hb_system(value, d1, d2, project, x, w, e3, k1, k3, zeta, force, i_sin):  # 
         for i in range(n):
             s = 0.0
             for j in range(N):
-                s += project[i, j] * (g0[j] * value[j, c] + g1[j] * d1[j, c]
-                                      + g2[j] * d2[j, c])
+                s += project[i, j] * (g0[j] * value[j, c] + g1[j] * d1[j, c] + g2[j] * d2[j, c])
             J[i, c] = s
     J[:, n] = project @ rw
     return R, J
@@ -74,8 +73,9 @@ def monodromy(value, d1, d2, X, w, e3, k1, k3, zeta, steps):  # pragma: no cover
             m = 1.0 + e3 * q[j] * q[j]
             if j % 2 == 0 and j < M - 1:
                 inv_mass += 1.0 / m
-            a[j] = -(ww * e3 * (2.0 * q[j] * q2[j] + q1[j] * q1[j]) + k1
-                     + 3.0 * k3 * q[j] * q[j]) / (ww * m)
+            a[j] = -(
+                ww * e3 * (2.0 * q[j] * q2[j] + q1[j] * q1[j]) + k1 + 3.0 * k3 * q[j] * q[j]
+            ) / (ww * m)
             b[j] = -(2.0 * ww * e3 * q[j] * q1[j] + 2.0 * zeta * w[p]) / (ww * m)
         for col in range(2):
             y0 = 1.0 if col == 0 else 0.0
@@ -113,8 +113,23 @@ def solve(A, b):  # pragma: no cover
 
 
 @njit(cache=True)
-def hb_newton(value, d1, d2, project, e3, k1, k3, zeta, force, i_sin, y_pred, t, fixed,
-              tolerance, max_iterations):  # pragma: no cover
+def hb_newton(
+    value,
+    d1,
+    d2,
+    project,
+    e3,
+    k1,
+    k3,
+    zeta,
+    force,
+    i_sin,
+    y_pred,
+    t,
+    fixed,
+    tolerance,
+    max_iterations,
+):  # pragma: no cover
     """Newton corrector of :mod:`.continuation` for the HB system, compiled.
 
     ``fixed``: hold the frequency (``R = 0`` in x only); otherwise the pseudo-arclength
@@ -122,8 +137,7 @@ def hb_newton(value, d1, d2, project, e3, k1, k3, zeta, force, i_sin, y_pred, t,
     """
     n = y_pred.size - 1
     y = y_pred.copy()
-    R, J = hb_system(value, d1, d2, project, y[:n].copy(), y[n], e3, k1, k3, zeta, force,
-                     i_sin)
+    R, J = hb_system(value, d1, d2, project, y[:n].copy(), y[n], e3, k1, k3, zeta, force, i_sin)
     floor = max(tolerance, 1e-9)
     for it in range(1, max_iterations + 1):
         if fixed:
@@ -141,8 +155,7 @@ def hb_newton(value, d1, d2, project, e3, k1, k3, zeta, force, i_sin, y_pred, t,
             dy = np.linalg.solve(A, b)
             step = np.max(np.abs(dy))
             y += dy
-        R, J = hb_system(value, d1, d2, project, y[:n].copy(), y[n], e3, k1, k3, zeta,
-                         force, i_sin)
+        R, J = hb_system(value, d1, d2, project, y[:n].copy(), y[n], e3, k1, k3, zeta, force, i_sin)
         res = np.max(np.abs(R))
         if not np.isfinite(res) or not np.isfinite(step):
             return y, J, res, it, False

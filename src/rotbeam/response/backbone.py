@@ -50,12 +50,12 @@ def single_term_frequency(equation: ConstantSpeedEquation, amplitude) -> np.ndar
     a = np.asarray(amplitude, dtype=float)
     num = equation.k1 + 0.75 * equation.k3 * a * a
     with np.errstate(invalid="ignore"):
-        return np.where(num > 0, hb1_frequency(equation.k1, equation.k3, equation.eps3, a),
-                        np.nan)
+        return np.where(num > 0, hb1_frequency(equation.k1, equation.k3, equation.eps3, a), np.nan)
 
 
-def _newton(basis: HarmonicBasis, consts: tuple, x: np.ndarray, w: float, A: float
-            ) -> tuple[np.ndarray, float, float, bool]:
+def _newton(
+    basis: HarmonicBasis, consts: tuple, x: np.ndarray, w: float, A: float
+) -> tuple[np.ndarray, float, float, bool]:
     """Solve ``R(x, w) = 0, sum(x) = A`` from ``(x, w)``."""
     from ._kernels import hb_system
 
@@ -66,8 +66,9 @@ def _newton(basis: HarmonicBasis, consts: tuple, x: np.ndarray, w: float, A: flo
     M[n, n] = 0.0
     res = np.inf
     for _ in range(_MAX_ITERATIONS):
-        R, J = hb_system(basis.value, basis.d1, basis.d2, basis.project, y[:n].copy(),
-                         float(y[n]), *consts)
+        R, J = hb_system(
+            basis.value, basis.d1, basis.d2, basis.project, y[:n].copy(), float(y[n]), *consts
+        )
         b = np.append(R, y[:n].sum() - A)
         res = float(np.max(np.abs(b)))
         M[:n, :] = J
@@ -80,14 +81,16 @@ def _newton(basis: HarmonicBasis, consts: tuple, x: np.ndarray, w: float, A: flo
             return y[:n], float(y[n]), np.inf, False
         step = float(np.max(np.abs(dy)))
         if step < 1e-12 * max(1.0, A) and res < _TOLERANCE:
-            R, _ = hb_system(basis.value, basis.d1, basis.d2, basis.project, y[:n].copy(),
-                             float(y[n]), *consts)
+            R, _ = hb_system(
+                basis.value, basis.d1, basis.d2, basis.project, y[:n].copy(), float(y[n]), *consts
+            )
             return y[:n], float(y[n]), float(np.max(np.abs(R))), True
     return y[:n], float(y[n]), res, res < 1e-10 * max(1.0, A)
 
 
-def backbone_hb(equation: ConstantSpeedEquation, amplitudes, *, harmonics: int = 7,
-                odd_only: bool = False) -> BackboneResult:
+def backbone_hb(
+    equation: ConstantSpeedEquation, amplitudes, *, harmonics: int = 7, odd_only: bool = False
+) -> BackboneResult:
     """Nonlinear free-vibration frequency ratio versus amplitude by harmonic balance.
 
     Parameters
@@ -117,12 +120,14 @@ def backbone_hb(equation: ConstantSpeedEquation, amplitudes, *, harmonics: int =
     """
     A = np.atleast_1d(np.asarray(amplitudes, dtype=float))
     if A.ndim != 1 or A.size == 0 or not np.all(np.isfinite(A)):
-        raise InputError(f"amplitudes: expected a non-empty 1-D array of finite numbers, "
-                         f"got {amplitudes!r}")
+        raise InputError(
+            f"amplitudes: expected a non-empty 1-D array of finite numbers, got {amplitudes!r}"
+        )
     if np.any(A < 0):
         raise InputError(f"amplitudes: must be >= 0, got {A.min():g}")
-    basis = harmonic_basis(_validate.integer("harmonics", harmonics, minimum=1),
-                           odd_only=odd_only, cosine_only=True)
+    basis = harmonic_basis(
+        _validate.integer("harmonics", harmonics, minimum=1), odd_only=odd_only, cosine_only=True
+    )
     n = basis.size
     freq = np.full(A.size, np.nan)
     coef = np.full((A.size, n), np.nan)
@@ -131,8 +136,18 @@ def backbone_hb(equation: ConstantSpeedEquation, amplitudes, *, harmonics: int =
     k1 = equation.k1
     if not k1 > 0.0:
         msg = f"statically unstable: k1 = {k1:.6g} <= 0, no oscillation about q = 0"
-        return BackboneResult(equation, basis.harmonics, basis.odd_only, A, freq,
-                              ("failed",) * A.size, coef, resid, "failed", msg)
+        return BackboneResult(
+            equation,
+            basis.harmonics,
+            basis.odd_only,
+            A,
+            freq,
+            ("failed",) * A.size,
+            coef,
+            resid,
+            "failed",
+            msg,
+        )
     consts = (float(equation.eps3), float(k1), float(equation.k3), 0.0, 0.0, -1)
     i1 = basis.index(1, "cos")
     order = np.argsort(A, kind="stable")
@@ -161,18 +176,31 @@ def backbone_hb(equation: ConstantSpeedEquation, amplitudes, *, harmonics: int =
             a_try = 0.5 * (a_done + a_try)
         if not ok:
             status[j] = "failed"
-            message = (f"Newton failed near A = {a_try:.6g} (last converged A = "
-                       f"{a_done:.6g}); larger amplitudes skipped")
+            message = (
+                f"Newton failed near A = {a_try:.6g} (last converged A = "
+                f"{a_done:.6g}); larger amplitudes skipped"
+            )
             log.info("backbone_hb: %s", message)
             break
         freq[j], coef[j], resid[j], status[j] = w, x, res, "ok"
     overall = "ok" if all(s == "ok" for s in status) else "failed"
-    return BackboneResult(equation, basis.harmonics, basis.odd_only, A, freq, tuple(status),
-                          coef, resid, overall, message)
+    return BackboneResult(
+        equation,
+        basis.harmonics,
+        basis.odd_only,
+        A,
+        freq,
+        tuple(status),
+        coef,
+        resid,
+        overall,
+        message,
+    )
 
 
-def _predict(hist: list[tuple[float, np.ndarray]], a: float, i1: int,
-             equation: ConstantSpeedEquation) -> np.ndarray:
+def _predict(
+    hist: list[tuple[float, np.ndarray]], a: float, i1: int, equation: ConstantSpeedEquation
+) -> np.ndarray:
     """Secant extrapolation in ``A`` from the last two solutions (single-term at start)."""
     if len(hist) < 2 or hist[-1][0] == 0.0:
         y = np.zeros_like(hist[-1][1])

@@ -44,7 +44,6 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 
-
 class System(Protocol):
     """What :func:`continue_branch` needs: the residual and the two correctors.
 
@@ -54,11 +53,13 @@ class System(Protocol):
 
     def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
 
-    def correct(self, y_pred: np.ndarray, t: np.ndarray, *, tolerance: float,
-                max_iterations: int) -> Correction: ...
+    def correct(
+        self, y_pred: np.ndarray, t: np.ndarray, *, tolerance: float, max_iterations: int
+    ) -> Correction: ...
 
-    def correct_fixed(self, y_pred: np.ndarray, *, tolerance: float,
-                      max_iterations: int) -> Correction: ...
+    def correct_fixed(
+        self, y_pred: np.ndarray, *, tolerance: float, max_iterations: int
+    ) -> Correction: ...
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -89,8 +90,14 @@ class ContinuationOptions:
     """Stop a branch when the amplitude max|q| exceeds this (tip deflection / l)."""
 
     def __post_init__(self) -> None:
-        for name in ("initial_step", "min_step", "max_step", "max_turn", "tolerance",
-                     "max_amplitude"):
+        for name in (
+            "initial_step",
+            "min_step",
+            "max_step",
+            "max_turn",
+            "tolerance",
+            "max_amplitude",
+        ):
             _validate.real(name, getattr(self, name), minimum=0.0)
         _validate.integer("target_iterations", self.target_iterations, minimum=1)
         _validate.integer("max_iterations", self.max_iterations, minimum=1)
@@ -98,7 +105,8 @@ class ContinuationOptions:
         if not self.min_step <= self.initial_step <= self.max_step:
             raise InputError(
                 f"initial_step: must be in [min_step, max_step] = [{self.min_step:g}, "
-                f"{self.max_step:g}], got {self.initial_step:g}")
+                f"{self.max_step:g}], got {self.initial_step:g}"
+            )
 
 
 @dataclass(frozen=True)
@@ -110,10 +118,10 @@ class Branch:
     ``"ok"`` for the first two, else ``"failed"`` (``"max_points"`` is its own status).
     """
 
-    points: np.ndarray       # (P, n+1): coefficients then frequency
-    tangents: np.ndarray     # (P, n+1)
-    residuals: np.ndarray    # (P,): max-norm of R at each point
-    iterations: np.ndarray   # (P,): Newton iterations used
+    points: np.ndarray  # (P, n+1): coefficients then frequency
+    tangents: np.ndarray  # (P, n+1)
+    residuals: np.ndarray  # (P,): max-norm of R at each point
+    iterations: np.ndarray  # (P,): Newton iterations used
     reason: str
     message: str
     newton_calls: int
@@ -176,9 +184,15 @@ def _turn(t0: np.ndarray, t1: np.ndarray) -> float:
     return float(np.arccos(np.clip(t0 @ t1, -1.0, 1.0)))
 
 
-def continue_branch(system: System, y_start: np.ndarray, direction: float, *,
-                    freq_range: tuple[float, float], amplitude: Callable[[np.ndarray], float],
-                    options: ContinuationOptions) -> Branch:
+def continue_branch(
+    system: System,
+    y_start: np.ndarray,
+    direction: float,
+    *,
+    freq_range: tuple[float, float],
+    amplitude: Callable[[np.ndarray], float],
+    options: ContinuationOptions,
+) -> Branch:
     """Continue from an approximate solution ``y_start`` at its frequency.
 
     Parameters
@@ -199,8 +213,9 @@ def continue_branch(system: System, y_start: np.ndarray, direction: float, *,
     lo, hi = freq_range
     opts = options
     calls = 0
-    first = system.correct_fixed(y_start, tolerance=opts.tolerance,
-                          max_iterations=4 * opts.max_iterations)
+    first = system.correct_fixed(
+        y_start, tolerance=opts.tolerance, max_iterations=4 * opts.max_iterations
+    )
     calls += 1
     if not first.converged:
         msg = f"Newton did not converge at the start frequency {y_start[-1]:.6g}"
@@ -221,19 +236,23 @@ def continue_branch(system: System, y_start: np.ndarray, direction: float, *,
             frac = (bound - y[-1]) / (y_pred[-1] - y[-1])
             y_pred = y + frac * (y_pred - y)
             y_pred[-1] = bound
-            c = system.correct_fixed(y_pred, tolerance=opts.tolerance,
-                              max_iterations=opts.max_iterations)
+            c = system.correct_fixed(
+                y_pred, tolerance=opts.tolerance, max_iterations=opts.max_iterations
+            )
         else:
-            c = system.correct(y_pred, t, tolerance=opts.tolerance,
-                        max_iterations=opts.max_iterations)
+            c = system.correct(
+                y_pred, t, tolerance=opts.tolerance, max_iterations=opts.max_iterations
+            )
         calls += 1
         t_new = tangent(c.J, t) if c.converged else t
         if not c.converged or _turn(t, t_new) > opts.max_turn:
             if h <= opts.min_step * (1.0 + 1e-12):
                 reason = "step_too_small"
-                message = (f"corrector failed at w = {y[-1]:.8g} with the minimum step "
-                           f"{opts.min_step:g} (residual {c.residual:.3g}); "
-                           f"{len(pts)} converged points kept")
+                message = (
+                    f"corrector failed at w = {y[-1]:.8g} with the minimum step "
+                    f"{opts.min_step:g} (residual {c.residual:.3g}); "
+                    f"{len(pts)} converged points kept"
+                )
                 break
             h = max(opts.min_step, 0.5 * h)
             continue
@@ -247,10 +266,19 @@ def continue_branch(system: System, y_start: np.ndarray, direction: float, *,
         amp = amplitude(c.y)
         if amp > opts.max_amplitude:
             reason = "amplitude"
-            message = (f"amplitude {amp:.4g} exceeded max_amplitude = {opts.max_amplitude:g} "
-                       f"at w = {c.y[-1]:.6g}")
+            message = (
+                f"amplitude {amp:.4g} exceeded max_amplitude = {opts.max_amplitude:g} "
+                f"at w = {c.y[-1]:.6g}"
+            )
             break
         h = adapt_step(h, c.iterations, opts)
     log.debug("branch from w=%.6g: %d points, %s", y_start[-1], len(pts), message)
-    return Branch(np.array(pts), np.array(tans), np.array(res), np.array(its, dtype=int),
-                  reason, message, calls)
+    return Branch(
+        np.array(pts),
+        np.array(tans),
+        np.array(res),
+        np.array(its, dtype=int),
+        reason,
+        message,
+        calls,
+    )

@@ -39,8 +39,9 @@ __all__ = ["frequency_response", "linear_guess", "solve_at_frequency"]
 log = logging.getLogger(__name__)
 
 
-def linear_guess(equation: ConstantSpeedEquation, basis: HarmonicBasis, w: float, *,
-                 force: float, damping: float) -> np.ndarray:
+def linear_guess(
+    equation: ConstantSpeedEquation, basis: HarmonicBasis, w: float, *, force: float, damping: float
+) -> np.ndarray:
     """First-harmonic solution of the linearised eq. (40): a starting guess."""
     x = np.zeros(basis.size)
     k = equation.k1 - w * w
@@ -53,21 +54,31 @@ def linear_guess(equation: ConstantSpeedEquation, basis: HarmonicBasis, w: float
     return x
 
 
-def solve_at_frequency(equation: ConstantSpeedEquation, w: float, *, force: float,
-                       damping: float = 0.0, harmonics: int = 5, odd_only: bool = False,
-                       guess: np.ndarray | None = None,
-                       options: ContinuationOptions = ContinuationOptions()
-                       ) -> tuple[np.ndarray, float, bool]:
+def solve_at_frequency(
+    equation: ConstantSpeedEquation,
+    w: float,
+    *,
+    force: float,
+    damping: float = 0.0,
+    harmonics: int = 5,
+    odd_only: bool = False,
+    guess: np.ndarray | None = None,
+    options: ContinuationOptions = ContinuationOptions(),
+) -> tuple[np.ndarray, float, bool]:
     """HB solution at one frequency by Newton from ``guess`` (default: linear solution).
 
     Returns ``(coefficients, residual max-norm, converged)``.
     """
     basis = harmonic_basis(harmonics, odd_only=odd_only)
-    x0 = linear_guess(equation, basis, w, force=force, damping=damping) if guess is None \
+    x0 = (
+        linear_guess(equation, basis, w, force=force, damping=damping)
+        if guess is None
         else np.asarray(guess, dtype=float)
+    )
     system = _system(equation, basis, force, damping)
-    c = system.correct_fixed(np.append(x0, w), tolerance=options.tolerance,
-                             max_iterations=4 * options.max_iterations)
+    c = system.correct_fixed(
+        np.append(x0, w), tolerance=options.tolerance, max_iterations=4 * options.max_iterations
+    )
     return c.y[:-1], c.residual, c.converged
 
 
@@ -86,16 +97,24 @@ class _HBSystem:
         from ._kernels import hb_system
 
         b = self.basis
-        return hb_system(b.value, b.d1, b.d2, b.project, y[:-1].copy(), float(y[-1]),
-                         *self.consts)
+        return hb_system(b.value, b.d1, b.d2, b.project, y[:-1].copy(), float(y[-1]), *self.consts)
 
     def _newton(self, y_pred, t, fixed, tolerance, max_iterations) -> Correction:
         from ._kernels import hb_newton
 
         b = self.basis
-        y, J, res, it, ok = hb_newton(b.value, b.d1, b.d2, b.project, *self.consts,
-                                      np.asarray(y_pred, dtype=float), t, fixed,
-                                      float(tolerance), int(max_iterations))
+        y, J, res, it, ok = hb_newton(
+            b.value,
+            b.d1,
+            b.d2,
+            b.project,
+            *self.consts,
+            np.asarray(y_pred, dtype=float),
+            t,
+            fixed,
+            float(tolerance),
+            int(max_iterations),
+        )
         return Correction(y, J, float(res), int(it), bool(ok))
 
     def correct(self, y_pred, t, *, tolerance, max_iterations) -> Correction:
@@ -106,19 +125,28 @@ class _HBSystem:
 
     def correct_fixed(self, y_pred, *, tolerance, max_iterations) -> Correction:
         try:
-            return self._newton(y_pred, np.zeros(y_pred.size), True, tolerance,
-                                max_iterations)
+            return self._newton(y_pred, np.zeros(y_pred.size), True, tolerance, max_iterations)
         except np.linalg.LinAlgError:
             return Correction(y_pred, self(y_pred)[1], np.inf, max_iterations, False)
 
 
-def _system(equation: ConstantSpeedEquation, basis: HarmonicBasis, force: float,
-            damping: float) -> _HBSystem:
+def _system(
+    equation: ConstantSpeedEquation, basis: HarmonicBasis, force: float, damping: float
+) -> _HBSystem:
     i_sin = basis.index(1, "sin")
     if i_sin is None:
         raise InputError("harmonics: the harmonic set must contain sin(tau)")
-    return _HBSystem(basis, (float(equation.eps3), float(equation.k1), float(equation.k3),
-                             float(damping), float(force), int(i_sin)))
+    return _HBSystem(
+        basis,
+        (
+            float(equation.eps3),
+            float(equation.k1),
+            float(equation.k3),
+            float(damping),
+            float(force),
+            int(i_sin),
+        ),
+    )
 
 
 def _locate_fold(s: np.ndarray, w: np.ndarray, a: np.ndarray) -> tuple[float, float]:
@@ -142,12 +170,19 @@ def _folds(branch: Branch, amp: np.ndarray, number: int) -> list[Fold]:
     return out
 
 
-def frequency_response(equation: ConstantSpeedEquation, *, force: float, damping: float = 0.0,
-                       harmonics: int = 5, odd_only: bool = False,
-                       freq_range: tuple[float, float] = (0.8, 2.5),
-                       options: ContinuationOptions = ContinuationOptions(),
-                       stability: bool = True, floquet_steps: int = FLOQUET_STEPS,
-                       stability_tolerance: float = STABILITY_TOLERANCE) -> ResponseCurve:
+def frequency_response(
+    equation: ConstantSpeedEquation,
+    *,
+    force: float,
+    damping: float = 0.0,
+    harmonics: int = 5,
+    odd_only: bool = False,
+    freq_range: tuple[float, float] = (0.8, 2.5),
+    options: ContinuationOptions = ContinuationOptions(),
+    stability: bool = True,
+    floquet_steps: int = FLOQUET_STEPS,
+    stability_tolerance: float = STABILITY_TOLERANCE,
+) -> ResponseCurve:
     """Frequency-response curve of eq. (40) by harmonic balance and arc-length continuation.
 
     Parameters
@@ -204,27 +239,35 @@ def frequency_response(equation: ConstantSpeedEquation, *, force: float, damping
     def start(w: float) -> np.ndarray:
         return np.append(linear_guess(equation, basis, w, force=F, damping=zeta), w)
 
-    branches = [continue_branch(fun, start(lo), +1.0, freq_range=(lo, hi), amplitude=amp,
-                                options=options)]
+    branches = [
+        continue_branch(fun, start(lo), +1.0, freq_range=(lo, hi), amplitude=amp, options=options)
+    ]
     if not _ends_at(branches[0], fun, start(hi), options):
-        branches.append(continue_branch(fun, start(hi), -1.0, freq_range=(lo, hi),
-                                        amplitude=amp, options=options))
-    return _assemble(equation, basis, branches, F, zeta, (lo, hi), stability,
-                     floquet_steps, stability_tolerance)
+        branches.append(
+            continue_branch(
+                fun, start(hi), -1.0, freq_range=(lo, hi), amplitude=amp, options=options
+            )
+        )
+    return _assemble(
+        equation, basis, branches, F, zeta, (lo, hi), stability, floquet_steps, stability_tolerance
+    )
 
 
-def _ends_at(branch: Branch, fun: _HBSystem, y_guess: np.ndarray,
-             options: ContinuationOptions) -> bool:
+def _ends_at(
+    branch: Branch, fun: _HBSystem, y_guess: np.ndarray, options: ContinuationOptions
+) -> bool:
     """Did ``branch`` end at the solution Newton finds from ``y_guess`` (same frequency)?"""
     if branch.reason != "range" or abs(branch.points[-1, -1] - y_guess[-1]) > 1e-12:
         return False
-    c = fun.correct_fixed(y_guess, tolerance=options.tolerance,
-                      max_iterations=4 * options.max_iterations)
+    c = fun.correct_fixed(
+        y_guess, tolerance=options.tolerance, max_iterations=4 * options.max_iterations
+    )
     return c.converged and float(np.max(np.abs(c.y - branch.points[-1]))) < 1e-7
 
 
-def _assemble(equation, basis, branches, F, zeta, freq_range, stability, steps, tol
-              ) -> ResponseCurve:
+def _assemble(
+    equation, basis, branches, F, zeta, freq_range, stability, steps, tol
+) -> ResponseCurve:
     kept = [b for b in branches if b.points.shape[0]]
     if kept:
         pts = np.vstack([b.points for b in kept])
@@ -238,21 +281,45 @@ def _assemble(equation, basis, branches, F, zeta, freq_range, stability, steps, 
     else:
         mu = np.full((len(w), 2), np.nan + 0j)
         stable = np.ones(len(w), dtype=bool)
-    number = np.concatenate([np.full(b.points.shape[0], i) for i, b in enumerate(kept)]) \
-        if kept else np.empty(0, int)
+    number = (
+        np.concatenate([np.full(b.points.shape[0], i) for i, b in enumerate(kept)])
+        if kept
+        else np.empty(0, int)
+    )
     folds, offset = [], 0
     for i, b in enumerate(kept):
         n = b.points.shape[0]
-        folds += [Fold(f.frequency, f.amplitude, f.branch, f.index + offset)
-                  for f in _folds(b, amp[offset:offset + n], i)]
+        folds += [
+            Fold(f.frequency, f.amplitude, f.branch, f.index + offset)
+            for f in _folds(b, amp[offset : offset + n], i)
+        ]
         offset += n
     res = np.concatenate([b.residuals for b in kept]) if kept else np.empty(0)
     statuses = [b.status for b in branches]
-    status = "ok" if all(s == "ok" for s in statuses) else (
-        "failed" if "failed" in statuses else "max_points")
+    status = (
+        "ok"
+        if all(s == "ok" for s in statuses)
+        else ("failed" if "failed" in statuses else "max_points")
+    )
     message = "; ".join(f"branch {i}: {b.message}" for i, b in enumerate(branches))
     calls = sum(b.newton_calls for b in branches)
     log.info("frequency response: %d points, %d folds, %s", len(w), len(folds), status)
-    return ResponseCurve(equation, F, zeta, basis.harmonics, basis.odd_only, w, amp, stable,
-                         mu, X, res, number.astype(int), tuple(folds), status, message,
-                         calls, tuple(freq_range))
+    return ResponseCurve(
+        equation,
+        F,
+        zeta,
+        basis.harmonics,
+        basis.odd_only,
+        w,
+        amp,
+        stable,
+        mu,
+        X,
+        res,
+        number.astype(int),
+        tuple(folds),
+        status,
+        message,
+        calls,
+        tuple(freq_range),
+    )

@@ -69,9 +69,9 @@ class HarmonicBasis:
     orders: np.ndarray = field(repr=False)
     kinds: np.ndarray = field(repr=False)
     samples: int
-    value: np.ndarray = field(repr=False)   # (N, n): q at the samples
-    d1: np.ndarray = field(repr=False)      # (N, n): dq/dtau
-    d2: np.ndarray = field(repr=False)      # (N, n): d2q/dtau2
+    value: np.ndarray = field(repr=False)  # (N, n): q at the samples
+    d1: np.ndarray = field(repr=False)  # (N, n): dq/dtau
+    d2: np.ndarray = field(repr=False)  # (N, n): d2q/dtau2
     project: np.ndarray = field(repr=False)  # (n, N): samples -> coefficients
 
     @property
@@ -101,8 +101,9 @@ def _matrices(tau: np.ndarray, orders: np.ndarray, kinds: np.ndarray):
     return value, d1, d2
 
 
-def harmonic_basis(harmonics: int, *, odd_only: bool = False,
-                   cosine_only: bool = False) -> HarmonicBasis:
+def harmonic_basis(
+    harmonics: int, *, odd_only: bool = False, cosine_only: bool = False
+) -> HarmonicBasis:
     """Build the retained harmonic set and its exact AFT matrices.
 
     Parameters
@@ -136,13 +137,20 @@ def harmonic_basis(harmonics: int, *, odd_only: bool = False,
     value, d1, d2 = _matrices(tau, o, kd)
     weight = np.where(kd == 0, 1.0, 2.0) / n_samples
     project = weight[:, None] * value.T
-    return HarmonicBasis(H, bool(odd_only), bool(cosine_only), o, kd, n_samples,
-                         value, d1, d2, project)
+    return HarmonicBasis(
+        H, bool(odd_only), bool(cosine_only), o, kd, n_samples, value, d1, d2, project
+    )
 
 
-def forced_residual(equation: ConstantSpeedEquation, basis: HarmonicBasis, x: np.ndarray,
-                    w: float, *, force: float, damping: float
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def forced_residual(
+    equation: ConstantSpeedEquation,
+    basis: HarmonicBasis,
+    x: np.ndarray,
+    w: float,
+    *,
+    force: float,
+    damping: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     r"""HB residual of eq. (40) with damping, and its exact derivatives.
 
     Parameters
@@ -184,14 +192,16 @@ def forced_residual(equation: ConstantSpeedEquation, basis: HarmonicBasis, x: np
     return R, R_x, R_w
 
 
-def free_residual(equation: ConstantSpeedEquation, basis: HarmonicBasis, x: np.ndarray,
-                  w: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def free_residual(
+    equation: ConstantSpeedEquation, basis: HarmonicBasis, x: np.ndarray, w: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """HB residual of the free, undamped eq. (38) and its exact derivatives (see above)."""
     return forced_residual(equation, basis, x, w, force=0.0, damping=0.0)
 
 
-def evaluate(basis: HarmonicBasis, coefficients: np.ndarray, tau: np.ndarray,
-             derivative: int = 0) -> np.ndarray:
+def evaluate(
+    basis: HarmonicBasis, coefficients: np.ndarray, tau: np.ndarray, derivative: int = 0
+) -> np.ndarray:
     """``q`` (or its ``derivative``-th tau-derivative) at phases ``tau``.
 
     ``coefficients`` is ``(n,)`` or ``(P, n)``; the result is ``(len(tau),)`` or

@@ -46,7 +46,8 @@ class PaperFigure:
     @property
     def status(self) -> str:
         ok = all(c.status == "ok" for c in self.curves.values()) and all(
-            b.status == "ok" for b in self.backbones.values())
+            b.status == "ok" for b in self.backbones.values()
+        )
         return "ok" if ok else "failed"
 
     @property
@@ -54,11 +55,19 @@ class PaperFigure:
         return 12 + self.mode
 
 
-def paper_figure(mode: int, *, models: tuple[str, ...] = PAPER_MODELS,
-                 speed_ratio: float = 1.0, force: float | None = None, damping: float = 0.0,
-                 harmonics: int = 5, freq_range: tuple[float, float] | None = None,
-                 max_amplitude: float = 0.5, backbone_points: int = 60,
-                 beam: BeamHub = TABLE2) -> PaperFigure:
+def paper_figure(
+    mode: int,
+    *,
+    models: tuple[str, ...] = PAPER_MODELS,
+    speed_ratio: float = 1.0,
+    force: float | None = None,
+    damping: float = 0.0,
+    harmonics: int = 5,
+    freq_range: tuple[float, float] | None = None,
+    max_amplitude: float = 0.5,
+    backbone_points: int = 60,
+    beam: BeamHub = TABLE2,
+) -> PaperFigure:
     """Compute the curves of Fig. 12 + ``mode`` (forced response and backbones).
 
     Parameters
@@ -91,10 +100,25 @@ def paper_figure(mode: int, *, models: tuple[str, ...] = PAPER_MODELS,
         roots = [np.sqrt(e.k1) for e in eqs.values() if e.k1 > 0]
         freq_range = (0.6 * min(roots), 1.6 * max(roots)) if roots else (0.5, 2.5)
     opts = replace(ContinuationOptions(), max_amplitude=max_amplitude)
-    curves = {m: frequency_response(e, force=force, damping=damping, harmonics=harmonics,
-                                    freq_range=freq_range, options=opts)
-              for m, e in eqs.items()}
+    curves = {
+        m: frequency_response(
+            e,
+            force=force,
+            damping=damping,
+            harmonics=harmonics,
+            freq_range=freq_range,
+            options=opts,
+        )
+        for m, e in eqs.items()
+    }
     amps = np.linspace(0.0, max_amplitude, backbone_points)
     backbones = {m: backbone_hb(e, amps, harmonics=harmonics) for m, e in eqs.items()}
-    return PaperFigure(int(mode), float(speed_ratio), float(force), float(damping),
-                       (float(freq_range[0]), float(freq_range[1])), curves, backbones)
+    return PaperFigure(
+        int(mode),
+        float(speed_ratio),
+        float(force),
+        float(damping),
+        (float(freq_range[0]), float(freq_range[1])),
+        curves,
+        backbones,
+    )

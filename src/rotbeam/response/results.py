@@ -98,10 +98,10 @@ class ResponseCurve:
 
     def points(self) -> list[dict]:
         """One dict per point: frequency, amplitude, stable, branch."""
-        return [{"frequency": float(f), "amplitude": float(a), "stable": bool(s),
-                 "branch": int(b)}
-                for f, a, s, b in zip(self.frequency, self.amplitude, self.stable,
-                                      self.branch)]
+        return [
+            {"frequency": float(f), "amplitude": float(a), "stable": bool(s), "branch": int(b)}
+            for f, a, s, b in zip(self.frequency, self.amplitude, self.stable, self.branch)
+        ]
 
     # --- persistence ------------------------------------------------------------------
     def to_dataset(self):
@@ -124,12 +124,17 @@ class ResponseCurve:
                 "fold_branch": ("fold", np.array([f.branch for f in self.folds], np.int32)),
                 "fold_index": ("fold", np.array([f.index for f in self.folds], np.int32)),
             },
-            attrs={"force": self.force, "damping": self.damping,
-                   "harmonics": self.harmonics, "odd_only": int(self.odd_only),
-                   "status": self.status, "message": self.message,
-                   "newton_calls": self.newton_calls,
-                   "freq_range": list(self.freq_range),
-                   **{f"eq_{k}": v for k, v in asdict(self.equation).items()}},
+            attrs={
+                "force": self.force,
+                "damping": self.damping,
+                "harmonics": self.harmonics,
+                "odd_only": int(self.odd_only),
+                "status": self.status,
+                "message": self.message,
+                "newton_calls": self.newton_calls,
+                "freq_range": list(self.freq_range),
+                **{f"eq_{k}": v for k, v in asdict(self.equation).items()},
+            },
         )
         return ds
 
@@ -145,26 +150,48 @@ class ResponseCurve:
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             ds = ds.load()
         a = ds.attrs
-        eq = ConstantSpeedEquation(**{k[3:]: float(v) for k, v in a.items()
-                                      if k.startswith("eq_")})
-        folds = tuple(Fold(float(f), float(am), int(b), int(i)) for f, am, b, i in zip(
-            ds.fold_frequency.values, ds.fold_amplitude.values, ds.fold_branch.values,
-            ds.fold_index.values))
+        eq = ConstantSpeedEquation(**{k[3:]: float(v) for k, v in a.items() if k.startswith("eq_")})
+        folds = tuple(
+            Fold(float(f), float(am), int(b), int(i))
+            for f, am, b, i in zip(
+                ds.fold_frequency.values,
+                ds.fold_amplitude.values,
+                ds.fold_branch.values,
+                ds.fold_index.values,
+            )
+        )
         fr = np.atleast_1d(a["freq_range"])
-        return cls(eq, float(a["force"]), float(a["damping"]), int(a["harmonics"]),
-                   bool(a["odd_only"]), ds.frequency.values, ds.amplitude.values,
-                   ds.stable.values.astype(bool),
-                   ds.multiplier_real.values + 1j * ds.multiplier_imag.values,
-                   ds.coefficients.values, ds.residual.values, ds.branch.values.astype(int),
-                   folds, str(a["status"]), str(a["message"]), int(a["newton_calls"]),
-                   (float(fr[0]), float(fr[1])))
+        return cls(
+            eq,
+            float(a["force"]),
+            float(a["damping"]),
+            int(a["harmonics"]),
+            bool(a["odd_only"]),
+            ds.frequency.values,
+            ds.amplitude.values,
+            ds.stable.values.astype(bool),
+            ds.multiplier_real.values + 1j * ds.multiplier_imag.values,
+            ds.coefficients.values,
+            ds.residual.values,
+            ds.branch.values.astype(int),
+            folds,
+            str(a["status"]),
+            str(a["message"]),
+            int(a["newton_calls"]),
+            (float(fr[0]), float(fr[1])),
+        )
 
     def to_csv(self, path: str | Path) -> Path:
         """Write one row per point: frequency, amplitude, stable, branch, residual."""
-        rows = [(float(f), float(a), int(s), int(b), float(r)) for f, a, s, b, r in zip(
-            self.frequency, self.amplitude, self.stable, self.branch, self.residual)]
-        return write_csv(path, ["frequency_ratio", "amplitude", "stable", "branch",
-                                "residual"], rows)
+        rows = [
+            (float(f), float(a), int(s), int(b), float(r))
+            for f, a, s, b, r in zip(
+                self.frequency, self.amplitude, self.stable, self.branch, self.residual
+            )
+        ]
+        return write_csv(
+            path, ["frequency_ratio", "amplitude", "stable", "branch", "residual"], rows
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,6 +235,8 @@ class BackboneResult:
         return self.status == "ok"
 
     def to_csv(self, path: str | Path) -> Path:
-        rows = [(float(a), float(f), s, float(r)) for a, f, s, r in zip(
-            self.amplitude, self.frequency, self.point_status, self.residual)]
+        rows = [
+            (float(a), float(f), s, float(r))
+            for a, f, s, r in zip(self.amplitude, self.frequency, self.point_status, self.residual)
+        ]
         return write_csv(path, ["amplitude", "frequency_ratio", "status", "residual"], rows)

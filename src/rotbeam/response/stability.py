@@ -43,10 +43,15 @@ STABILITY_TOLERANCE = 1e-7
 """A solution is unstable when its largest multiplier modulus exceeds ``1 + this``."""
 
 
-def floquet_multipliers(equation: ConstantSpeedEquation, basis: HarmonicBasis,
-                        coefficients: np.ndarray, frequencies: np.ndarray, *,
-                        damping: float = 0.0, steps: int = FLOQUET_STEPS
-                        ) -> tuple[np.ndarray, np.ndarray]:
+def floquet_multipliers(
+    equation: ConstantSpeedEquation,
+    basis: HarmonicBasis,
+    coefficients: np.ndarray,
+    frequencies: np.ndarray,
+    *,
+    damping: float = 0.0,
+    steps: int = FLOQUET_STEPS,
+) -> tuple[np.ndarray, np.ndarray]:
     """Floquet multipliers and monodromy matrices of many periodic solutions at once.
 
     Parameters
@@ -74,10 +79,8 @@ def floquet_multipliers(equation: ConstantSpeedEquation, basis: HarmonicBasis,
     X = np.atleast_2d(np.asarray(coefficients, dtype=float))
     w = np.atleast_1d(np.asarray(frequencies, dtype=float))
     e3, k1, k3 = equation.eps3, equation.k1, equation.k3
-    V, D1, D2 = _rk4_matrices(basis.harmonics, basis.odd_only, basis.cosine_only,
-                              int(steps))
-    y, mu = monodromy(V, D1, D2, np.ascontiguousarray(X), w, e3, k1, k3, float(damping),
-                      int(steps))
+    V, D1, D2 = _rk4_matrices(basis.harmonics, basis.odd_only, basis.cosine_only, int(steps))
+    y, mu = monodromy(V, D1, D2, np.ascontiguousarray(X), w, e3, k1, k3, float(damping), int(steps))
     return mu, y
 
 

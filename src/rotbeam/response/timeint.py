@@ -41,27 +41,46 @@ def _rhs(equation: ConstantSpeedEquation, force: float, damping: float, w: float
 
     def f(t: float, y: np.ndarray) -> list[float]:
         q, v = y
-        acc = (force * np.sin(w * t) - 2.0 * damping * v - e3 * q * v * v - k1 * q
-               - k3 * q**3) / (1.0 + e3 * q * q)
+        acc = (force * np.sin(w * t) - 2.0 * damping * v - e3 * q * v * v - k1 * q - k3 * q**3) / (
+            1.0 + e3 * q * q
+        )
         return [v, acc]
+
     return f
 
 
-def _period_max(f, t0: float, y0: np.ndarray, period: float, rtol: float, atol: float
-                ) -> tuple[float, np.ndarray]:
+def _period_max(
+    f, t0: float, y0: np.ndarray, period: float, rtol: float, atol: float
+) -> tuple[float, np.ndarray]:
     def ext(t, y):
         return y[1]
 
-    sol = solve_ivp(f, (t0, t0 + period), y0, method="DOP853", rtol=rtol, atol=atol,
-                    events=ext, dense_output=False)
+    sol = solve_ivp(
+        f,
+        (t0, t0 + period),
+        y0,
+        method="DOP853",
+        rtol=rtol,
+        atol=atol,
+        events=ext,
+        dense_output=False,
+    )
     peaks = [abs(y[0]) for y in sol.y_events[0]] + [abs(y0[0]), abs(sol.y[0, -1])]
     return max(peaks), sol.y[:, -1]
 
 
-def steady_state(equation: ConstantSpeedEquation, frequency: float, *, force: float,
-                 damping: float, initial: tuple[float, float] = (0.0, 0.0),
-                 decay: float = 1e-10, max_periods: int = 20000, rtol: float = 1e-11,
-                 atol: float = 1e-13) -> SteadyState:
+def steady_state(
+    equation: ConstantSpeedEquation,
+    frequency: float,
+    *,
+    force: float,
+    damping: float,
+    initial: tuple[float, float] = (0.0, 0.0),
+    decay: float = 1e-10,
+    max_periods: int = 20000,
+    rtol: float = 1e-11,
+    atol: float = 1e-13,
+) -> SteadyState:
     """Integrate until the transient decays by ``decay``, then measure ``max|q|``.
 
     Parameters
@@ -83,26 +102,34 @@ def steady_state(equation: ConstantSpeedEquation, frequency: float, *, force: fl
     f = _rhs(equation, force, damping, frequency)
     span = np.log(1.0 / decay) / max(damping, 1e-12)
     periods = int(min(max_periods, np.ceil(span / period)))
-    sol = solve_ivp(f, (0.0, periods * period), np.asarray(initial, float), method="DOP853",
-                    rtol=rtol, atol=atol)
+    sol = solve_ivp(
+        f,
+        (0.0, periods * period),
+        np.asarray(initial, float),
+        method="DOP853",
+        rtol=rtol,
+        atol=atol,
+    )
     if not sol.success:
-        return SteadyState(frequency, np.nan, np.nan, np.asarray(initial, float), periods,
-                           "failed", sol.message)
+        return SteadyState(
+            frequency, np.nan, np.nan, np.asarray(initial, float), periods, "failed", sol.message
+        )
     y = sol.y[:, -1]
     t_end = periods * period
     a1, y = _period_max(f, t_end, y, period, rtol, atol)
     a2, y = _period_max(f, t_end + period, y, period, rtol, atol)
-    return SteadyState(frequency, a2, abs(a2 - a1), y, periods + 2, "ok",
-                       f"integrated {periods + 2} periods")
+    return SteadyState(
+        frequency, a2, abs(a2 - a1), y, periods + 2, "ok", f"integrated {periods + 2} periods"
+    )
 
 
-def sweep(equation: ConstantSpeedEquation, frequencies, *, force: float, damping: float,
-          **kwargs) -> list[SteadyState]:
+def sweep(
+    equation: ConstantSpeedEquation, frequencies, *, force: float, damping: float, **kwargs
+) -> list[SteadyState]:
     """Brute-force frequency sweep: each steady state seeds the next frequency."""
     out, state = [], (0.0, 0.0)
     for w in frequencies:
-        s = steady_state(equation, float(w), force=force, damping=damping, initial=state,
-                         **kwargs)
+        s = steady_state(equation, float(w), force=force, damping=damping, initial=state, **kwargs)
         out.append(s)
         if s.status == "ok":
             state = tuple(s.state)

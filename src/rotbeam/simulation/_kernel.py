@@ -65,9 +65,21 @@ def model_parameters(model) -> np.ndarray:
     ``m = p5 + p6 q^2``, ``V = p7 q^2 + p8 q^4``; ``p9`` scales the torque (1/(kg m^2)).
     """
     c = model.coefficients
-    return np.array([c.beta1, model.c2, model.c4, c.beta3, c.beta12, c.beta4, c.beta13,
-                     c.beta_squared * c.beta5, c.beta_squared * c.beta6,
-                     model.torque_scale()], dtype=np.float64)
+    return np.array(
+        [
+            c.beta1,
+            model.c2,
+            model.c4,
+            c.beta3,
+            c.beta12,
+            c.beta4,
+            c.beta13,
+            c.beta_squared * c.beta5,
+            c.beta_squared * c.beta6,
+            model.torque_scale(),
+        ],
+        dtype=np.float64,
+    )
 
 
 @njit(cache=True)
@@ -180,8 +192,22 @@ def _initial_step(kind, t0, y0, f0, t_bound, max_step, rtol, atol, p, drive):
 
 
 @njit(cache=True, nogil=True)
-def integrate(kind, y0, t_end, t_break, p_arr, drive_arr, rtol, atol, max_step, sample_dt,
-              n_samples, q_limit, max_steps, samples):
+def integrate(
+    kind,
+    y0,
+    t_end,
+    t_break,
+    p_arr,
+    drive_arr,
+    rtol,
+    atol,
+    max_step,
+    sample_dt,
+    n_samples,
+    q_limit,
+    max_steps,
+    samples,
+):
     """Integrate from ``t = 0`` to ``t_end``; fill ``samples[k] = y(k sample_dt)``.
 
     A step always ends exactly at ``t_break`` (end of the torque pulse or of the
@@ -198,8 +224,18 @@ def integrate(kind, y0, t_end, t_break, p_arr, drive_arr, rtol, atol, max_step, 
         truncated model has left its range of validity).
     """
     n = NY
-    p = (p_arr[0], p_arr[1], p_arr[2], p_arr[3], p_arr[4], p_arr[5], p_arr[6], p_arr[7],
-         p_arr[8], p_arr[9])
+    p = (
+        p_arr[0],
+        p_arr[1],
+        p_arr[2],
+        p_arr[3],
+        p_arr[4],
+        p_arr[5],
+        p_arr[6],
+        p_arr[7],
+        p_arr[8],
+        p_arr[9],
+    )
     drive = (drive_arr[0], drive_arr[1])
     K = np.empty((16, n))
     y = y0.copy()
@@ -295,13 +331,13 @@ def integrate(kind, y0, t_end, t_break, p_arr, drive_arr, rtol, atol, max_step, 
                 if error_norm == 0.0:
                     factor = MAX_FACTOR
                 else:
-                    factor = min(MAX_FACTOR, SAFETY * error_norm ** ERROR_EXPONENT)
+                    factor = min(MAX_FACTOR, SAFETY * error_norm**ERROR_EXPONENT)
                 if was_rejected:
                     factor = min(1.0, factor)
                 h_abs *= factor
                 accepted = True
             else:
-                h_abs *= max(MIN_FACTOR, SAFETY * error_norm ** ERROR_EXPONENT)
+                h_abs *= max(MIN_FACTOR, SAFETY * error_norm**ERROR_EXPONENT)
                 was_rejected = True
                 rejected += 1
         if not accepted:
@@ -383,8 +419,22 @@ def mean_speed(stats, t_end, t_break):
 
 
 @njit(cache=True, nogil=True)
-def spin_up(p, tau, target_speed, t_end, rtol, atol, max_step, sample_dt, n_samples,
-            q_limit, max_steps, speed_rtol, max_iterations, samples):
+def spin_up(
+    p,
+    tau,
+    target_speed,
+    t_end,
+    rtol,
+    atol,
+    max_step,
+    sample_dt,
+    n_samples,
+    q_limit,
+    max_steps,
+    speed_rtol,
+    max_iterations,
+    samples,
+):
     """Spin-up with the sin^2 torque amplitude solved for the target mean speed.
 
     The first amplitude comes from the angular impulse: ``p_theta = T0 tau / 2``
@@ -414,8 +464,22 @@ def spin_up(p, tau, target_speed, t_end, rtol, atol, max_step, sample_dt, n_samp
     f_prev = 0.0
     for it in range(max_iterations):
         drive[0] = x
-        stats = integrate(coupled, y0, t_end, tau, p, drive, rtol, atol, max_step,
-                          sample_dt, n_samples, q_limit, max_steps, samples)
+        stats = integrate(
+            coupled,
+            y0,
+            t_end,
+            tau,
+            p,
+            drive,
+            rtol,
+            atol,
+            max_step,
+            sample_dt,
+            n_samples,
+            q_limit,
+            max_steps,
+            samples,
+        )
         info[0] = x
         info[2] = it + 1
         info[4] += stats[2]

@@ -30,9 +30,15 @@ def python_rhs(model: HubBeamModel, torque: Callable[[float], float]) -> Callabl
     return rhs
 
 
-def integrate_python(model: HubBeamModel, torque: Callable[[float], float], *, duration: float,
-                     torque_end: float, sample_interval: float,
-                     options: SimulationOptions = SimulationOptions()) -> dict:
+def integrate_python(
+    model: HubBeamModel,
+    torque: Callable[[float], float],
+    *,
+    duration: float,
+    torque_end: float,
+    sample_interval: float,
+    options: SimulationOptions = SimulationOptions(),
+) -> dict:
     """Integrate eq. (36) with SciPy; same outputs as the kernel's ``integrate``.
 
     Returns a dict with ``status`` (kernel code), ``t_reached``, ``nfev``, ``steps``,
@@ -50,8 +56,13 @@ def integrate_python(model: HubBeamModel, torque: Callable[[float], float], *, d
     diverged.terminal = True
     n = int(np.floor(duration / sample_interval + 1e-9)) + 1
     t_samples = np.arange(n) * sample_interval
-    kw = dict(method="DOP853", rtol=options.rtol, atol=options.atol,
-              max_step=options.max_step, events=diverged)
+    kw = dict(
+        method="DOP853",
+        rtol=options.rtol,
+        atol=options.atol,
+        max_step=options.max_step,
+        events=diverged,
+    )
     y = np.zeros(4)
     out = []
     nfev = steps = 0
@@ -87,6 +98,14 @@ def integrate_python(model: HubBeamModel, torque: Callable[[float], float], *, d
             theta_break = float(sol.y[0, 0])
         y = sol.y[:, -1]
     samples = np.concatenate(out) if out else np.zeros((0, 4))
-    return dict(status=status, t_reached=t_reached, nfev=nfev, steps=steps, samples=samples,
-                energy_drift=e_drift, momentum_drift=p_drift, theta_break=theta_break,
-                theta_end=float(y[0]) if status == k.OK else 0.0)
+    return dict(
+        status=status,
+        t_reached=t_reached,
+        nfev=nfev,
+        steps=steps,
+        samples=samples,
+        energy_drift=e_drift,
+        momentum_drift=p_drift,
+        theta_break=theta_break,
+        theta_end=float(y[0]) if status == k.OK else 0.0,
+    )

@@ -67,23 +67,31 @@ class SimulationOptions:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        set_(self, "rtol", v.real("rtol", self.rtol, minimum=1e-15, strict=False,
-                                  maximum=1e-2))
+        set_(self, "rtol", v.real("rtol", self.rtol, minimum=1e-15, strict=False, maximum=1e-2))
         set_(self, "atol", v.real("atol", self.atol, minimum=0.0))
         if not (isinstance(self.max_step, (int, float)) and self.max_step == math.inf):
             set_(self, "max_step", v.real("max_step", self.max_step, minimum=0.0))
-        set_(self, "samples_per_period", v.integer("samples_per_period",
-                                                   self.samples_per_period, minimum=4))
+        set_(
+            self,
+            "samples_per_period",
+            v.integer("samples_per_period", self.samples_per_period, minimum=4),
+        )
         if self.sample_rate is not None:
             set_(self, "sample_rate", v.real("sample_rate", self.sample_rate, minimum=0.0))
-        set_(self, "deflection_limit", v.real("deflection_limit", self.deflection_limit,
-                                              minimum=0.0))
+        set_(
+            self, "deflection_limit", v.real("deflection_limit", self.deflection_limit, minimum=0.0)
+        )
         set_(self, "max_steps", v.integer("max_steps", self.max_steps, minimum=10))
-        set_(self, "speed_rtol", v.real("speed_rtol", self.speed_rtol, minimum=1e-13,
-                                        strict=False, maximum=1e-2))
-        set_(self, "max_speed_iterations", v.integer("max_speed_iterations",
-                                                     self.max_speed_iterations, minimum=1,
-                                                     maximum=100))
+        set_(
+            self,
+            "speed_rtol",
+            v.real("speed_rtol", self.speed_rtol, minimum=1e-13, strict=False, maximum=1e-2),
+        )
+        set_(
+            self,
+            "max_speed_iterations",
+            v.integer("max_speed_iterations", self.max_speed_iterations, minimum=1, maximum=100),
+        )
 
     @classmethod
     def from_mapping(cls, data: dict) -> SimulationOptions:

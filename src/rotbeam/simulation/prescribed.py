@@ -31,10 +31,16 @@ from .spinup import _check_model, _n_samples, _result, expected_frequency
 __all__ = ["prescribed_motion"]
 
 
-def prescribed_motion(model: HubBeamModel, speed_ratio: float, *, duration: float = 10.0,
-                      ramp_time: float = 0.0, initial_deflection: float = 0.0,
-                      initial_velocity: float = 0.0,
-                      options: SimulationOptions = SimulationOptions()) -> SimulationResult:
+def prescribed_motion(
+    model: HubBeamModel,
+    speed_ratio: float,
+    *,
+    duration: float = 10.0,
+    ramp_time: float = 0.0,
+    initial_deflection: float = 0.0,
+    initial_velocity: float = 0.0,
+    options: SimulationOptions = SimulationOptions(),
+) -> SimulationResult:
     """Beam response to a prescribed hub motion (held speed after ``ramp_time``).
 
     Parameters
@@ -64,14 +70,15 @@ def prescribed_motion(model: HubBeamModel, speed_ratio: float, *, duration: floa
     omega = v.real("speed_ratio", speed_ratio, minimum=0.0, strict=False, maximum=20.0)
     ramp = v.real("ramp_time", ramp_time, minimum=0.0, strict=False)
     duration = v.real("duration", duration, minimum=0.0)
-    q0 = v.real("initial_deflection", initial_deflection, minimum=-0.5, strict=False,
-                maximum=0.5)
+    q0 = v.real("initial_deflection", initial_deflection, minimum=-0.5, strict=False, maximum=0.5)
     qd0 = v.real("initial_velocity", initial_velocity)
     if duration <= ramp:
         raise InputError(f"duration: must exceed ramp_time {ramp:g} s, got {duration:g} s")
     if ramp == 0.0 and q0 == 0.0 and qd0 == 0.0:
-        raise InputError("initial_deflection: must be nonzero (or initial_velocity) when "
-                         "ramp_time = 0; the straight beam at constant speed does not move")
+        raise InputError(
+            "initial_deflection: must be nonzero (or initial_velocity) when "
+            "ramp_time = 0; the straight beam at constant speed does not move"
+        )
     if ramp > 0.0 and omega == 0.0:
         raise InputError("speed_ratio: must be > 0 with a ramp")
     wn = model.coefficients.omega_n
@@ -80,9 +87,33 @@ def prescribed_motion(model: HubBeamModel, speed_ratio: float, *, duration: floa
     ns = _n_samples(duration, dt)
     y0 = np.array([0.0, q0, w if ramp == 0.0 else 0.0, qd0])
     samples = np.empty((ns, k.NY))
-    stats = k.integrate(k.PRESCRIBED, y0, duration, ramp, k.model_parameters(model),
-                        np.array([w, ramp]), options.rtol, options.atol, options.max_step,
-                        dt, ns, options.deflection_limit, options.max_steps, samples)
-    return _result(model, stats, samples, dt, duration=duration, pulse_end=ramp,
-                   target=omega, options=options, amplitude=None, runs=1,
-                   nfev=int(stats[2]), hub="prescribed")
+    stats = k.integrate(
+        k.PRESCRIBED,
+        y0,
+        duration,
+        ramp,
+        k.model_parameters(model),
+        np.array([w, ramp]),
+        options.rtol,
+        options.atol,
+        options.max_step,
+        dt,
+        ns,
+        options.deflection_limit,
+        options.max_steps,
+        samples,
+    )
+    return _result(
+        model,
+        stats,
+        samples,
+        dt,
+        duration=duration,
+        pulse_end=ramp,
+        target=omega,
+        options=options,
+        amplitude=None,
+        runs=1,
+        nfev=int(stats[2]),
+        hub="prescribed",
+    )

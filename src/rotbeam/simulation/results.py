@@ -127,8 +127,13 @@ class SimulationResult:
         return self._spectrum("hann", 4)
 
     def _spectrum(self, window: str, zero_padding: int) -> Spectrum:
-        return spectrum(self.q[self.after_pulse], self.sample_interval, window=window,
-                        zero_padding=zero_padding, omega_n=self.omega_n)
+        return spectrum(
+            self.q[self.after_pulse],
+            self.sample_interval,
+            window=window,
+            zero_padding=zero_padding,
+            omega_n=self.omega_n,
+        )
 
     def summary(self) -> dict[str, Any]:
         """JSON-ready summary (the ``rotbeam simulate --json`` payload)."""
@@ -160,14 +165,16 @@ class SimulationResult:
         """The time series as an ``xarray.Dataset`` (units in attrs)."""
         import xarray as xr
 
-        attrs = {k: ("" if val is None else val) for k, val in self.summary().items()
-                 if not (isinstance(val, float) and not math.isfinite(val))}
+        attrs = {
+            k: ("" if val is None else val)
+            for k, val in self.summary().items()
+            if not (isinstance(val, float) and not math.isfinite(val))
+        }
         return xr.Dataset(
             {
                 "theta": ("time", self.theta, {"units": "rad", "long_name": "hub angle"}),
                 "q": ("time", self.q, {"units": "1", "long_name": "tip deflection / l"}),
-                "theta_dot": ("time", self.theta_dot, {"units": "rad/s",
-                                                       "long_name": "hub speed"}),
+                "theta_dot": ("time", self.theta_dot, {"units": "rad/s", "long_name": "hub speed"}),
                 "q_dot": ("time", self.q_dot, {"units": "1/s"}),
             },
             coords={"time": ("time", self.time, {"units": "s"})},

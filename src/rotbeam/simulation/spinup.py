@@ -43,8 +43,7 @@ MAX_SAMPLES = 20_000_000
 Progress = Callable[[int, int], None]
 
 
-def expected_frequency(model: HubBeamModel, speed_ratio: float, *, hub: str = "free"
-                       ) -> float:
+def expected_frequency(model: HubBeamModel, speed_ratio: float, *, hub: str = "free") -> float:
     """Highest linear frequency (rad/s) expected at ``speed_ratio`` (``hub`` free or
     held, see :func:`rotbeam.linear_frequencies`), at least omega_n."""
     r2 = float(linear_frequencies(model, [speed_ratio], hub=hub).frequency_squared_ratio[0])
@@ -54,39 +53,58 @@ def expected_frequency(model: HubBeamModel, speed_ratio: float, *, hub: str = "f
 def _n_samples(duration: float, dt: float) -> int:
     n = int(math.floor(duration / dt + 1e-9)) + 1
     if n > MAX_SAMPLES:
-        raise InputError(f"duration: {duration:g} s at a sample interval of {dt:.3g} s gives "
-                         f"{n} samples, more than {MAX_SAMPLES}; shorten it or lower "
-                         f"sample_rate")
+        raise InputError(
+            f"duration: {duration:g} s at a sample interval of {dt:.3g} s gives "
+            f"{n} samples, more than {MAX_SAMPLES}; shorten it or lower "
+            f"sample_rate"
+        )
     return n
 
 
 def _check_model(model: HubBeamModel) -> None:
     if not isinstance(model, HubBeamModel):
-        raise InputError(f"model: expected a HubBeamModel (rotbeam.hub_beam_model), "
-                         f"got {type(model).__name__}")
+        raise InputError(
+            f"model: expected a HubBeamModel (rotbeam.hub_beam_model), got {type(model).__name__}"
+        )
 
 
 def _message(code: int, t: float, options: SimulationOptions) -> tuple[str, str]:
     if code == k.OK:
         return "ok", f"integrated to t = {t:.6g} s"
     if code == k.UNSTABLE:
-        return ("statically_unstable",
-                f"|q| exceeded the deflection limit {options.deflection_limit:g} at t = "
-                f"{t:.6g} s: the straight beam diverges (static instability)")
+        return (
+            "statically_unstable",
+            f"|q| exceeded the deflection limit {options.deflection_limit:g} at t = "
+            f"{t:.6g} s: the straight beam diverges (static instability)",
+        )
     if code == k.STEP_TOO_SMALL:
         return "failed", f"step size collapsed at t = {t:.6g} s"
     if code == k.TOO_MANY_STEPS:
         return "failed", f"max_steps ({options.max_steps}) reached at t = {t:.6g} s"
     if code == k.SINGULAR:
-        return "failed", (f"the mass matrix of eq. (36) became singular at t = {t:.6g} s "
-                          f"(the deflection is far outside the model's validity)")
+        return "failed", (
+            f"the mass matrix of eq. (36) became singular at t = {t:.6g} s "
+            f"(the deflection is far outside the model's validity)"
+        )
     return "failed", f"non-finite state at t = {t:.6g} s"
 
 
-def _result(model: HubBeamModel, stats: np.ndarray, samples: np.ndarray, dt: float, *,
-            duration: float, pulse_end: float, target: float, options: SimulationOptions,
-            amplitude: float | None, runs: int, nfev: int, converged: bool = True,
-            hub: str = "free") -> SimulationResult:
+def _result(
+    model: HubBeamModel,
+    stats: np.ndarray,
+    samples: np.ndarray,
+    dt: float,
+    *,
+    duration: float,
+    pulse_end: float,
+    target: float,
+    options: SimulationOptions,
+    amplitude: float | None,
+    runs: int,
+    nfev: int,
+    converged: bool = True,
+    hub: str = "free",
+) -> SimulationResult:
     code = int(stats[0])
     t_reached = float(stats[1])
     status, message = _message(code, t_reached, options)
@@ -101,31 +119,55 @@ def _result(model: HubBeamModel, stats: np.ndarray, samples: np.ndarray, dt: flo
             final = target
     if code == k.OK and not converged:
         status = "failed"
-        message = (f"target speed ratio {target:g} not reached to {options.speed_rtol:g} "
-                   f"after {runs} runs (mean speed ratio {final:.8g})")
+        message = (
+            f"target speed ratio {target:g} not reached to {options.speed_rtol:g} "
+            f"after {runs} runs (mean speed ratio {final:.8g})"
+        )
     return SimulationResult(
-        model=model.variant.name, mode=model.coefficients.mode, hub=hub, status=status,
-        message=message, time_reached=t_reached, nfev=nfev, steps=int(stats[3]),
-        rejected=int(stats[4]), time=np.arange(n) * dt, theta=data[:, 0].copy(),
-        q=data[:, 1].copy(), theta_dot=data[:, 2].copy(), q_dot=data[:, 3].copy(),
-        pulse_end=pulse_end, omega_n=wn, target_speed_ratio=target, final_speed_ratio=final,
+        model=model.variant.name,
+        mode=model.coefficients.mode,
+        hub=hub,
+        status=status,
+        message=message,
+        time_reached=t_reached,
+        nfev=nfev,
+        steps=int(stats[3]),
+        rejected=int(stats[4]),
+        time=np.arange(n) * dt,
+        theta=data[:, 0].copy(),
+        q=data[:, 1].copy(),
+        theta_dot=data[:, 2].copy(),
+        q_dot=data[:, 3].copy(),
+        pulse_end=pulse_end,
+        omega_n=wn,
+        target_speed_ratio=target,
+        final_speed_ratio=final,
         energy_drift=float(stats[6]),
         angular_momentum_drift=float(stats[7]) if hub == "free" else None,
-        torque_amplitude=amplitude, speed_iterations=runs)
+        torque_amplitude=amplitude,
+        speed_iterations=runs,
+    )
 
 
 def _validate_run(duration: float, pulse_duration: float) -> tuple[float, float]:
     pulse_duration = v.real("pulse_duration", pulse_duration, minimum=0.0)
     duration = v.real("duration", duration, minimum=0.0)
     if duration <= pulse_duration:
-        raise InputError(f"duration: must exceed the pulse duration {pulse_duration:.6g} s, "
-                         f"got {duration:g} s")
+        raise InputError(
+            f"duration: must exceed the pulse duration {pulse_duration:.6g} s, got {duration:g} s"
+        )
     return duration, pulse_duration
 
 
-def spin_up(model: HubBeamModel, target_speed_ratio: float, *, duration: float = 10.0,
-            pulse_duration: float | None = None, torque_shape: TorqueFunction | None = None,
-            options: SimulationOptions = SimulationOptions()) -> SimulationResult:
+def spin_up(
+    model: HubBeamModel,
+    target_speed_ratio: float,
+    *,
+    duration: float = 10.0,
+    pulse_duration: float | None = None,
+    torque_shape: TorqueFunction | None = None,
+    options: SimulationOptions = SimulationOptions(),
+) -> SimulationResult:
     """Spin the hub up to ``target_speed_ratio`` with a torque pulse, then let it run free.
 
     Parameters
@@ -168,35 +210,78 @@ def spin_up(model: HubBeamModel, target_speed_ratio: float, *, duration: float =
     dt = options.sample_interval(expected_frequency(model, target))
     ns = _n_samples(duration, dt)
     if torque_shape is not None:
-        return _spin_up_python(model, target, torque_shape, duration=duration, tau=tau,
-                               dt=dt, options=options)
-    return _compiled_spin_up(model, k.model_parameters(model), tau, target, duration, dt,
-                             ns, options)
+        return _spin_up_python(
+            model, target, torque_shape, duration=duration, tau=tau, dt=dt, options=options
+        )
+    return _compiled_spin_up(
+        model, k.model_parameters(model), tau, target, duration, dt, ns, options
+    )
 
 
-def _compiled_spin_up(model: HubBeamModel, params: np.ndarray, tau: float, target: float,
-                      duration: float, dt: float, ns: int, options: SimulationOptions
-                      ) -> SimulationResult:
+def _compiled_spin_up(
+    model: HubBeamModel,
+    params: np.ndarray,
+    tau: float,
+    target: float,
+    duration: float,
+    dt: float,
+    ns: int,
+    options: SimulationOptions,
+) -> SimulationResult:
     """One run of the compiled spin-up (pulse amplitude solved in the kernel)."""
     samples = np.empty((ns, k.NY))
-    stats, info = k.spin_up(params, tau, target * model.coefficients.omega_n, duration,
-                            options.rtol, options.atol, options.max_step, dt, ns,
-                            options.deflection_limit, options.max_steps, options.speed_rtol,
-                            options.max_speed_iterations, samples)
+    stats, info = k.spin_up(
+        params,
+        tau,
+        target * model.coefficients.omega_n,
+        duration,
+        options.rtol,
+        options.atol,
+        options.max_step,
+        dt,
+        ns,
+        options.deflection_limit,
+        options.max_steps,
+        options.speed_rtol,
+        options.max_speed_iterations,
+        samples,
+    )
     runs = int(info[2])
-    log.debug("spin-up %s mode %d Omega=%g: %d runs, T0=%g N m", model.variant.name,
-              model.coefficients.mode, target, runs, info[0])
-    return _result(model, stats, samples, dt, duration=duration, pulse_end=tau,
-                   target=target, options=options, amplitude=float(info[0]), runs=runs,
-                   nfev=int(info[4]), converged=bool(info[3]))
+    log.debug(
+        "spin-up %s mode %d Omega=%g: %d runs, T0=%g N m",
+        model.variant.name,
+        model.coefficients.mode,
+        target,
+        runs,
+        info[0],
+    )
+    return _result(
+        model,
+        stats,
+        samples,
+        dt,
+        duration=duration,
+        pulse_end=tau,
+        target=target,
+        options=options,
+        amplitude=float(info[0]),
+        runs=runs,
+        nfev=int(info[4]),
+        converged=bool(info[3]),
+    )
 
 
-def spin_up_many(models: Sequence[HubBeamModel], target_speed_ratios: Sequence[float], *,
-                 duration: float = 10.0, pulse_duration: float | None = None,
-                 sample_interval: float | None = None,
-                 options: SimulationOptions = SimulationOptions(),
-                 progress: Progress | None = None, workers: int | None = None
-                 ) -> list[SimulationResult]:
+def spin_up_many(
+    models: Sequence[HubBeamModel],
+    target_speed_ratios: Sequence[float],
+    *,
+    duration: float = 10.0,
+    pulse_duration: float | None = None,
+    sample_interval: float | None = None,
+    options: SimulationOptions = SimulationOptions(),
+    progress: Progress | None = None,
+    workers: int | None = None,
+) -> list[SimulationResult]:
     """Many spin-ups at once: the batch path (compiled runs on ``workers`` threads).
 
     ``models[i]`` is spun up to ``target_speed_ratios[i]``. All runs share one sample
@@ -205,16 +290,26 @@ def spin_up_many(models: Sequence[HubBeamModel], target_speed_ratios: Sequence[f
     ``workers`` defaults to the number of CPUs.
     """
     if len(models) != len(target_speed_ratios):
-        raise InputError(f"target_speed_ratios: expected {len(models)} values (one per "
-                         f"model), got {len(target_speed_ratios)}")
+        raise InputError(
+            f"target_speed_ratios: expected {len(models)} values (one per "
+            f"model), got {len(target_speed_ratios)}"
+        )
     for m in models:
         _check_model(m)
-    targets = np.array([v.real("target_speed_ratio", s, minimum=0.0, maximum=20.0)
-                        for s in target_speed_ratios], dtype=float)
+    targets = np.array(
+        [v.real("target_speed_ratio", s, minimum=0.0, maximum=20.0) for s in target_speed_ratios],
+        dtype=float,
+    )
     if targets.size == 0:
         return []
-    taus = np.array([default_pulse_duration(m.coefficients.omega_n) if pulse_duration is None
-                     else pulse_duration for m in models])
+    taus = np.array(
+        [
+            default_pulse_duration(m.coefficients.omega_n)
+            if pulse_duration is None
+            else pulse_duration
+            for m in models
+        ]
+    )
     for tau in taus:
         duration, _ = _validate_run(duration, tau)
     if sample_interval is None:
@@ -226,8 +321,9 @@ def spin_up_many(models: Sequence[HubBeamModel], target_speed_ratios: Sequence[f
     total = targets.size
 
     def run(r: int) -> SimulationResult:
-        return _compiled_spin_up(models[r], params[r], float(taus[r]), float(targets[r]),
-                                 duration, dt, ns, options)
+        return _compiled_spin_up(
+            models[r], params[r], float(taus[r]), float(targets[r]), duration, dt, ns, options
+        )
 
     workers = max(1, min(workers or os.cpu_count() or 1, total))
     results: list[SimulationResult] = []
@@ -239,9 +335,14 @@ def spin_up_many(models: Sequence[HubBeamModel], target_speed_ratios: Sequence[f
     return results
 
 
-def simulate(model: HubBeamModel, torque: SineSquaredPulse | TorqueFunction, *,
-             duration: float = 10.0, torque_end: float | None = None,
-             options: SimulationOptions = SimulationOptions()) -> SimulationResult:
+def simulate(
+    model: HubBeamModel,
+    torque: SineSquaredPulse | TorqueFunction,
+    *,
+    duration: float = 10.0,
+    torque_end: float | None = None,
+    options: SimulationOptions = SimulationOptions(),
+) -> SimulationResult:
     """Run eq. (36) from rest under a given torque (no amplitude search).
 
     Parameters
@@ -257,45 +358,104 @@ def simulate(model: HubBeamModel, torque: SineSquaredPulse | TorqueFunction, *,
         tau = torque.duration
     elif callable(torque):
         if torque_end is None:
-            raise InputError("torque_end: required with a torque callable (the time after "
-                             "which the torque is zero, s)")
+            raise InputError(
+                "torque_end: required with a torque callable (the time after "
+                "which the torque is zero, s)"
+            )
         tau = torque_end
     else:
-        raise InputError(f"torque: expected a SineSquaredPulse or a callable, got "
-                         f"{type(torque).__name__}")
+        raise InputError(
+            f"torque: expected a SineSquaredPulse or a callable, got {type(torque).__name__}"
+        )
     duration, tau = _validate_run(duration, tau)
     wn = model.coefficients.omega_n
     # the speed the pulse gives a rigid system: sets the sampling
-    impulse = torque.impulse if isinstance(torque, SineSquaredPulse) else quad(
-        lambda t: float(torque(t)), 0.0, tau, limit=200)[0]
+    impulse = (
+        torque.impulse
+        if isinstance(torque, SineSquaredPulse)
+        else quad(lambda t: float(torque(t)), 0.0, tau, limit=200)[0]
+    )
     rigid = abs(impulse) / (model.beam.inertia_scale * model.coefficients.beta1 * wn)
     dt = options.sample_interval(expected_frequency(model, rigid))
     ns = _n_samples(duration, dt)
     if isinstance(torque, SineSquaredPulse):
         samples = np.empty((ns, k.NY))
-        stats = k.integrate(k.COUPLED, np.zeros(k.NY), duration, tau, k.model_parameters(model),
-                            np.array([torque.amplitude, tau]), options.rtol, options.atol,
-                            options.max_step, dt, ns, options.deflection_limit,
-                            options.max_steps, samples)
-        return _result(model, stats, samples, dt, duration=duration, pulse_end=tau,
-                       target=rigid, options=options, amplitude=torque.amplitude, runs=1,
-                       nfev=int(stats[2]))
-    out = integrate_python(model, torque, duration=duration, torque_end=tau,
-                           sample_interval=dt, options=options)
-    return _result(model, _stats(out), out["samples"], dt, duration=duration, pulse_end=tau,
-                   target=rigid, options=options, amplitude=None, runs=1, nfev=out["nfev"])
+        stats = k.integrate(
+            k.COUPLED,
+            np.zeros(k.NY),
+            duration,
+            tau,
+            k.model_parameters(model),
+            np.array([torque.amplitude, tau]),
+            options.rtol,
+            options.atol,
+            options.max_step,
+            dt,
+            ns,
+            options.deflection_limit,
+            options.max_steps,
+            samples,
+        )
+        return _result(
+            model,
+            stats,
+            samples,
+            dt,
+            duration=duration,
+            pulse_end=tau,
+            target=rigid,
+            options=options,
+            amplitude=torque.amplitude,
+            runs=1,
+            nfev=int(stats[2]),
+        )
+    out = integrate_python(
+        model, torque, duration=duration, torque_end=tau, sample_interval=dt, options=options
+    )
+    return _result(
+        model,
+        _stats(out),
+        out["samples"],
+        dt,
+        duration=duration,
+        pulse_end=tau,
+        target=rigid,
+        options=options,
+        amplitude=None,
+        runs=1,
+        nfev=out["nfev"],
+    )
 
 
 def _stats(out: dict) -> np.ndarray:
     """The kernel's stats vector from :func:`integrate_python`'s dict."""
-    return np.array([out["status"], out["t_reached"], out["nfev"], out["steps"], 0,
-                     out["samples"].shape[0], out["energy_drift"], out["momentum_drift"],
-                     out["theta_break"], out["theta_end"]], dtype=float)
+    return np.array(
+        [
+            out["status"],
+            out["t_reached"],
+            out["nfev"],
+            out["steps"],
+            0,
+            out["samples"].shape[0],
+            out["energy_drift"],
+            out["momentum_drift"],
+            out["theta_break"],
+            out["theta_end"],
+        ],
+        dtype=float,
+    )
 
 
-def _spin_up_python(model: HubBeamModel, target: float, shape: TorqueFunction, *,
-                    duration: float, tau: float, dt: float, options: SimulationOptions
-                    ) -> SimulationResult:
+def _spin_up_python(
+    model: HubBeamModel,
+    target: float,
+    shape: TorqueFunction,
+    *,
+    duration: float,
+    tau: float,
+    dt: float,
+    options: SimulationOptions,
+) -> SimulationResult:
     """:func:`spin_up` with a user torque shape on the SciPy path (same secant)."""
     if not callable(shape):
         raise InputError(f"torque_shape: expected a callable f(t), got {type(shape).__name__}")
@@ -303,8 +463,9 @@ def _spin_up_python(model: HubBeamModel, target: float, shape: TorqueFunction, *
     w_target = target * wn
     impulse = quad(lambda t: float(shape(t)), 0.0, tau, limit=200)[0]
     if not (math.isfinite(impulse) and impulse > 0.0):
-        raise InputError(f"torque_shape: its integral over [0, pulse_duration] must be > 0, "
-                         f"got {impulse:g}")
+        raise InputError(
+            f"torque_shape: its integral over [0, pulse_duration] must be > 0, got {impulse:g}"
+        )
     x = model.beam.inertia_scale * model.coefficients.beta1 * w_target / impulse
     x_prev = f_prev = None
     nfev = 0
@@ -315,8 +476,14 @@ def _spin_up_python(model: HubBeamModel, target: float, shape: TorqueFunction, *
     # max_speed_iterations runs, a ratio update first, then secant steps.
     for runs in range(1, options.max_speed_iterations + 1):  # noqa: B007 (used after)
         amp = x
-        out = integrate_python(model, lambda t, a=amp: a * shape(t), duration=duration,
-                               torque_end=tau, sample_interval=dt, options=options)
+        out = integrate_python(
+            model,
+            lambda t, a=amp: a * shape(t),
+            duration=duration,
+            torque_end=tau,
+            sample_interval=dt,
+            options=options,
+        )
         nfev += out["nfev"]
         if out["status"] != k.OK:
             break
@@ -332,6 +499,17 @@ def _spin_up_python(model: HubBeamModel, target: float, shape: TorqueFunction, *
         else:
             x_next = x - fx * (x - x_prev) / (fx - f_prev)
         x_prev, f_prev, x = x, fx, x_next
-    return _result(model, _stats(out), out["samples"], dt, duration=duration, pulse_end=tau,
-                   target=target, options=options, amplitude=None, runs=runs, nfev=nfev,
-                   converged=converged)
+    return _result(
+        model,
+        _stats(out),
+        out["samples"],
+        dt,
+        duration=duration,
+        pulse_end=tau,
+        target=target,
+        options=options,
+        amplitude=None,
+        runs=runs,
+        nfev=nfev,
+        converged=converged,
+    )

@@ -47,8 +47,7 @@ class SineSquaredPulse:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "amplitude", v.real("amplitude", self.amplitude))
-        object.__setattr__(self, "duration", v.real("pulse_duration", self.duration,
-                                                    minimum=0.0))
+        object.__setattr__(self, "duration", v.real("pulse_duration", self.duration, minimum=0.0))
 
     @property
     def impulse(self) -> float:

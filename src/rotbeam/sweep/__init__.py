@@ -23,7 +23,26 @@ from .run import StopRequest, SweepOutcome, compute_sweep, graceful_stop, run_sw
 from .spec import AXES, Axis, QuantityRequest, SweepSpec, load_spec
 from .store import open_results, parts_dir
 
-__all__ = ["AXES", "QUANTITIES", "Axis", "Chunk", "DaskBackend", "ProcessBackend",
-           "Quantity", "QuantityRequest", "SerialBackend", "StopRequest", "SweepOutcome",
-           "SweepSpec", "Variable", "compute_sweep", "graceful_stop", "load_spec",
-           "make_backend", "open_results", "parts_dir", "plan", "run_sweep"]
+__all__ = [
+    "AXES",
+    "QUANTITIES",
+    "Axis",
+    "Chunk",
+    "DaskBackend",
+    "ProcessBackend",
+    "Quantity",
+    "QuantityRequest",
+    "SerialBackend",
+    "StopRequest",
+    "SweepOutcome",
+    "SweepSpec",
+    "Variable",
+    "compute_sweep",
+    "graceful_stop",
+    "load_spec",
+    "make_backend",
+    "open_results",
+    "parts_dir",
+    "plan",
+    "run_sweep",
+]

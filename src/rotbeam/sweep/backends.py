@@ -53,8 +53,9 @@ class SerialBackend:
     def __exit__(self, *exc: object) -> None:
         return None
 
-    def imap_unordered(self, fn: Callable, tasks: Iterable, *,
-                       stop: threading.Event | None = None) -> Iterator[tuple[Any, Any]]:
+    def imap_unordered(
+        self, fn: Callable, tasks: Iterable, *, stop: threading.Event | None = None
+    ) -> Iterator[tuple[Any, Any]]:
         for task in tasks:
             if stop is not None and stop.is_set():
                 return
@@ -97,8 +98,9 @@ class ProcessBackend:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
-    def imap_unordered(self, fn: Callable, tasks: Iterable, *,
-                       stop: threading.Event | None = None) -> Iterator[tuple[Any, Any]]:
+    def imap_unordered(
+        self, fn: Callable, tasks: Iterable, *, stop: threading.Event | None = None
+    ) -> Iterator[tuple[Any, Any]]:
         if self._pool is None:
             raise RuntimeError("ProcessBackend: use it as a context manager")
         it = iter(tasks)
@@ -140,14 +142,21 @@ class DaskBackend:
 
     name = "dask"
 
-    def __init__(self, *, scheduler: str | None = None, local_workers: int | None = None,
-                 client: Any = None, processes: bool = True) -> None:
+    def __init__(
+        self,
+        *,
+        scheduler: str | None = None,
+        local_workers: int | None = None,
+        client: Any = None,
+        processes: bool = True,
+    ) -> None:
         given = sum(x is not None for x in (scheduler, local_workers, client))
         if given != 1:
             raise InputError("dask: give exactly one of scheduler, local_workers, client")
         self.scheduler = scheduler
-        self.local_workers = (None if local_workers is None
-                              else v.integer("dask-local", local_workers))
+        self.local_workers = (
+            None if local_workers is None else v.integer("dask-local", local_workers)
+        )
         self.processes = processes
         self._client = client
         self._owned: list = []
@@ -157,8 +166,9 @@ class DaskBackend:
     def workers(self) -> int:
         if self._client is None:
             return self.local_workers or 1
-        return max(1, sum(w.get("nthreads", 1) for w in
-                          self._client.scheduler_info()["workers"].values()))
+        return max(
+            1, sum(w.get("nthreads", 1) for w in self._client.scheduler_info()["workers"].values())
+        )
 
     def __enter__(self) -> DaskBackend:
         self._depth += 1  # re-entrant, like ProcessBackend
@@ -167,24 +177,28 @@ class DaskBackend:
         try:
             from distributed import Client, LocalCluster
         except ImportError:
-            raise InputError("dask: the Dask backend needs dask[distributed] (pip install "
-                             "'rotbeam[dask]')") from None
+            raise InputError(
+                "dask: the Dask backend needs dask[distributed] (pip install 'rotbeam[dask]')"
+            ) from None
         if self.local_workers is not None:
             import dask
 
             # The sampling profiler takes the GIL every 10 ms: measurable on Python-heavy
             # kernels (spin-up), useless for a cluster we start and stop ourselves.
             with dask.config.set({"distributed.worker.profile.enabled": False}):
-                cluster = LocalCluster(n_workers=self.local_workers, threads_per_worker=1,
-                                       processes=self.processes, dashboard_address=None)
+                cluster = LocalCluster(
+                    n_workers=self.local_workers,
+                    threads_per_worker=1,
+                    processes=self.processes,
+                    dashboard_address=None,
+                )
             self._owned.append(cluster)
             self._client = Client(cluster)
         else:
             try:
                 self._client = Client(self.scheduler, timeout="20s")
             except (OSError, TimeoutError) as exc:
-                raise InputError(f"scheduler: cannot connect to {self.scheduler} "
-                                 f"({exc})") from None
+                raise InputError(f"scheduler: cannot connect to {self.scheduler} ({exc})") from None
         self._owned.insert(0, self._client)
         return self
 
@@ -198,8 +212,9 @@ class DaskBackend:
             self._client = None
         self._owned = []
 
-    def imap_unordered(self, fn: Callable, tasks: Iterable, *,
-                       stop: threading.Event | None = None) -> Iterator[tuple[Any, Any]]:
+    def imap_unordered(
+        self, fn: Callable, tasks: Iterable, *, stop: threading.Event | None = None
+    ) -> Iterator[tuple[Any, Any]]:
         from distributed import as_completed
 
         client = self._client
@@ -233,8 +248,9 @@ class DaskBackend:
                 queue.add(nxt)
 
 
-def make_backend(*, workers: int | None = None, scheduler: str | None = None,
-                 dask_local: int | None = None):
+def make_backend(
+    *, workers: int | None = None, scheduler: str | None = None, dask_local: int | None = None
+):
     """The backend the CLI options ask for.
 
     ``scheduler`` -> Dask client; ``dask_local`` -> Dask LocalCluster; ``workers == 1``

@@ -59,8 +59,9 @@ def plan(spec: SweepSpec) -> tuple[Chunk, ...]:
     chunks = []
     for req in spec.quantities:
         n = math.prod(spec.shape(req.name))
-        chunks += [Chunk(req.name, s, min(s + req.chunk_size, n))
-                   for s in range(0, n, req.chunk_size)]
+        chunks += [
+            Chunk(req.name, s, min(s + req.chunk_size, n)) for s in range(0, n, req.chunk_size)
+        ]
     return tuple(chunks)
 
 
@@ -92,8 +93,7 @@ def compute_chunk(task: ChunkTask) -> dict[str, np.ndarray]:
     outer = [i for i, d in enumerate(dims) if d in BEAM_AXES]
     inner = [i for i, d in enumerate(dims) if d not in BEAM_AXES]
     if outer:
-        key = np.ravel_multi_index(tuple(index[i] for i in outer),
-                                   tuple(shape[i] for i in outer))
+        key = np.ravel_multi_index(tuple(index[i] for i in outer), tuple(shape[i] for i in outer))
         cuts = np.flatnonzero(np.diff(key)) + 1
     else:  # pragma: no cover - every quantity has beam axes
         cuts = np.array([], int)
@@ -121,5 +121,10 @@ def _enforce_status(q, out: dict[str, np.ndarray]) -> None:
             arr[bad] = np.nan
         missing = valued & np.isnan(arr)
         if missing.any():
-            log.warning("%s: %d point(s) with status %s but no %s", q.name,
-                        int(missing.sum()), "/".join(sorted(q.valued)), var.name)
+            log.warning(
+                "%s: %d point(s) with status %s but no %s",
+                q.name,
+                int(missing.sum()),
+                "/".join(sorted(q.valued)),
+                var.name,
+            )

@@ -109,15 +109,15 @@ class Quantity:
 
     def check_available(self, where: str) -> None:
         if self.extra is not None and importlib.util.find_spec(self.extra) is None:
-            raise InputError(f"{where}: needs the optional package {self.extra!r}, which "
-                             "is not installed")
+            raise InputError(
+                f"{where}: needs the optional package {self.extra!r}, which is not installed"
+            )
 
     def check_axis(self, where: str, axis: str, values: tuple) -> None:
         if axis in self.bounds:
             lo, strict, hi = self.bounds[axis]
             for i, x in enumerate(values):
-                v.real(f"{where}[{i}] (for {self.name})", x, minimum=lo, strict=strict,
-                       maximum=hi)
+                v.real(f"{where}[{i}] (for {self.name})", x, minimum=lo, strict=strict, maximum=hi)
 
     def parse_options(self, where: str, table: dict) -> dict[str, Any]:
         """Validate ``table`` and return every option resolved (defaults filled in)."""
@@ -179,9 +179,11 @@ def linear_kernel(model, points, options, *, hub: str = "held", prefix: str = ""
     stable = r2 > 0.0
     ratio = np.full(r2.shape, np.nan)
     ratio[stable] = np.sqrt(r2[stable])
-    return {f"{prefix}linear_frequency_ratio": ratio,
-            f"{prefix}linear_frequency_squared_ratio": r2,
-            f"{prefix}linear_status": np.where(stable, 0, 1).astype(np.int8)}
+    return {
+        f"{prefix}linear_frequency_ratio": ratio,
+        f"{prefix}linear_frequency_squared_ratio": r2,
+        f"{prefix}linear_status": np.where(stable, 0, 1).astype(np.int8),
+    }
 
 
 def free_linear_kernel(model, points, options):
@@ -202,8 +204,13 @@ def exact_kernel(model, points, options):
 
 
 SPIN_UP_STATUS = ("ok", "statically_unstable", "failed")
-_SPIN_VARS = ("frequency_ratio", "tip_amplitude", "peak_deflection", "final_speed_ratio",
-              "energy_drift")
+_SPIN_VARS = (
+    "frequency_ratio",
+    "tip_amplitude",
+    "peak_deflection",
+    "final_speed_ratio",
+    "energy_drift",
+)
 
 
 def spin_up_kernel(model, points, options):
@@ -244,16 +251,25 @@ def forced_kernel(model, points, options):
     status = np.full(n, FORCED_STATUS.index("failed"), np.int8)
     for i in range(n):
         eq = model.constant_speed(float(points["speed_ratio"][i]))
-        c = frequency_response(eq, force=float(points["force"][i]),
-                               damping=float(points["damping"][i]), options=cont, **opts)
+        c = frequency_response(
+            eq,
+            force=float(points["force"][i]),
+            damping=float(points["damping"][i]),
+            options=cont,
+            **opts,
+        )
         if len(c) == 0 or c.status == "failed":
             continue
         j = int(np.argmax(c.amplitude))
         amp[i], freq[i], stable[i] = c.amplitude[j], c.frequency[j], float(c.stable[j])
         name = "unbounded" if c.amplitude[j] >= cont.max_amplitude else c.status
         status[i] = FORCED_STATUS.index(name if name in FORCED_STATUS else "failed")
-    return {"forced_peak_amplitude": amp, "forced_peak_frequency_ratio": freq,
-            "forced_peak_stable": stable, "forced_status": status}
+    return {
+        "forced_peak_amplitude": amp,
+        "forced_peak_frequency_ratio": freq,
+        "forced_peak_stable": stable,
+        "forced_status": status,
+    }
 
 
 REFERENCE_STATUS = ("ok", "mixed", "solver-failed", "too-few-crossings", "fit-failed")
@@ -273,20 +289,27 @@ def reference_kernel(model, points, options):
     freq, tip, spread = (np.full(n, np.nan) for _ in range(3))
     status = np.full(n, REFERENCE_STATUS.index("solver-failed"), np.int8)
     for i in range(n):
-        r = reference_frequency(model.coefficients.mode, float(points["speed_ratio"][i]),
-                                float(points["amplitude"][i]), options=ref_options,
-                                beam=model.beam)
+        r = reference_frequency(
+            model.coefficients.mode,
+            float(points["speed_ratio"][i]),
+            float(points["amplitude"][i]),
+            options=ref_options,
+            beam=model.beam,
+        )
         status[i] = REFERENCE_STATUS.index(r.status)
         if r.success:
             freq[i], tip[i], spread[i] = r.frequency_ratio, r.tip_amplitude, r.spread
-    return {"reference_frequency_ratio": freq, "reference_tip_amplitude": tip,
-            "reference_spread": spread, "reference_status": status}
+    return {
+        "reference_frequency_ratio": freq,
+        "reference_tip_amplitude": tip,
+        "reference_spread": spread,
+        "reference_status": status,
+    }
 
 
 def _reference_dims(options: dict) -> tuple[str, ...]:
     free = options.get("options", {}).get("free_hub", False)
-    return ("mode", "hub_radius") + (("hub_mass",) if free else ()) + ("speed_ratio",
-                                                                       "amplitude")
+    return ("mode", "hub_radius") + (("hub_mass",) if free else ()) + ("speed_ratio", "amplitude")
 
 
 # --- the registry ----------------------------------------------------------------------
@@ -294,71 +317,141 @@ _FR = "1 (omega / omega_n)"
 _M = "rotbeam.sweep.quantities:"
 _HELD = ("model", "mode", "hub_radius", "speed_ratio")
 
-QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
-    Quantity(
-        "linear_frequency", "linear frequency at a held hub speed (eq. 37)", _HELD,
-        (Variable("linear_frequency_ratio", _FR, "linear frequency ratio, held hub speed"),
-         Variable("linear_frequency_squared_ratio", "1", "(omega/omega_n)^2, held hub; "
-                  "<= 0 where statically unstable")),
-        "linear_status", ("ok", "statically_unstable"), frozenset({"ok"}),
-        _M + "linear_kernel", "rotbeam.linear:linear_frequencies", chunk_size=1 << 18),
-    Quantity(
-        "free_linear_frequency", "linear frequency with the hub free after spin-up (eq. 36)",
-        ("model", "mode", "hub_radius", "hub_mass", "speed_ratio"),
-        (Variable("free_linear_frequency_ratio", _FR, "linear frequency ratio, free hub"),
-         Variable("free_linear_frequency_squared_ratio", "1", "(omega/omega_n)^2, free hub")),
-        "free_linear_status", ("ok", "statically_unstable"), frozenset({"ok"}),
-        _M + "free_linear_kernel", "rotbeam.linear:linear_frequencies",
-        chunk_size=1 << 18),
-    Quantity(
-        "exact_frequency", "exact nonlinear frequency of eq. (38), held hub speed",
-        _HELD + ("amplitude",),
-        (Variable("frequency_ratio", _FR, "exact nonlinear frequency ratio, held hub speed"),),
-        "frequency_status", ("ok", "no_periodic_orbit", "statically_unstable",
-                             "not_converged"), frozenset({"ok"}),
-        _M + "exact_kernel", "rotbeam.frequency.exact:exact_frequency",
-        option_names=("tol", "max_nodes"), chunk_size=1 << 16),
-    Quantity(
-        "spin_up", "torque spin-up simulation of eq. (36), free hub after the pulse",
-        ("model", "mode", "hub_radius", "hub_mass", "speed_ratio"),
-        (Variable("spin_up_frequency_ratio", _FR, "vibration frequency after spin-up "
-                  "(spectral peak, free hub)"),
-         Variable("spin_up_tip_amplitude", "1", "spectral peak amplitude of q after spin-up"),
-         Variable("spin_up_peak_deflection", "1", "max |q| after the pulse (tip / l)"),
-         Variable("spin_up_final_speed_ratio", "1", "mean hub speed after the pulse / omega_n"),
-         Variable("spin_up_energy_drift", "1", "max relative drift of the Jacobi integral")),
-        "spin_up_status", SPIN_UP_STATUS, frozenset({"ok"}), _M + "spin_up_kernel",
-        "rotbeam.simulation:spin_up",
-        option_names=("duration", "pulse_duration"),
-        nested=(("options", "rotbeam.simulation:SimulationOptions"),),
-        chunk_size=64, bounds={"speed_ratio": (0.0, True, 20.0)}),
-    Quantity(
-        "forced_response", "peak of the forced response of eq. (40), held hub speed",
-        _HELD + ("damping", "force"),
-        (Variable("forced_peak_amplitude", "1", "largest max|q| on the response curve"),
-         Variable("forced_peak_frequency_ratio", "1 (w / omega_n)",
-                  "excitation frequency of the peak"),
-         Variable("forced_peak_stable", "1", "1 if the peak point is Floquet-stable")),
-        "forced_status", FORCED_STATUS, frozenset({"ok", "unbounded", "max_points"}),
-        _M + "forced_kernel", "rotbeam.response:frequency_response",
-        option_names=("harmonics", "odd_only", "freq_range", "stability", "floquet_steps",
-                      "stability_tolerance"),
-        nested=(("options", "rotbeam.response:ContinuationOptions"),),
-        chunk_size=8),
-    Quantity(
-        "reference_frequency", "geometrically exact reference (Exudyn ANCF beam), "
-        "model-independent; held hub speed unless options.free_hub",
-        ("mode", "hub_radius", "speed_ratio", "amplitude"),
-        (Variable("reference_frequency_ratio", _FR, "reference nonlinear frequency ratio "
-                  "(geometrically exact beam)"),
-         Variable("reference_tip_amplitude", "1", "measured max |tip deflection| / l"),
-         Variable("reference_spread", "1", "half-period spread (mode-mixing indicator)")),
-        "reference_status", REFERENCE_STATUS, frozenset({"ok", "mixed"}),
-        _M + "reference_kernel", "rotbeam.reference:reference_frequency",
-        nested=(("options", "rotbeam.reference:ReferenceOptions"),), chunk_size=1,
-        bounds={"amplitude": (0.0, True, 1.0)}, dims_option=_reference_dims,
-        extra="exudyn"),
-)}
+QUANTITIES: dict[str, Quantity] = {
+    q.name: q
+    for q in (
+        Quantity(
+            "linear_frequency",
+            "linear frequency at a held hub speed (eq. 37)",
+            _HELD,
+            (
+                Variable("linear_frequency_ratio", _FR, "linear frequency ratio, held hub speed"),
+                Variable(
+                    "linear_frequency_squared_ratio",
+                    "1",
+                    "(omega/omega_n)^2, held hub; <= 0 where statically unstable",
+                ),
+            ),
+            "linear_status",
+            ("ok", "statically_unstable"),
+            frozenset({"ok"}),
+            _M + "linear_kernel",
+            "rotbeam.linear:linear_frequencies",
+            chunk_size=1 << 18,
+        ),
+        Quantity(
+            "free_linear_frequency",
+            "linear frequency with the hub free after spin-up (eq. 36)",
+            ("model", "mode", "hub_radius", "hub_mass", "speed_ratio"),
+            (
+                Variable("free_linear_frequency_ratio", _FR, "linear frequency ratio, free hub"),
+                Variable("free_linear_frequency_squared_ratio", "1", "(omega/omega_n)^2, free hub"),
+            ),
+            "free_linear_status",
+            ("ok", "statically_unstable"),
+            frozenset({"ok"}),
+            _M + "free_linear_kernel",
+            "rotbeam.linear:linear_frequencies",
+            chunk_size=1 << 18,
+        ),
+        Quantity(
+            "exact_frequency",
+            "exact nonlinear frequency of eq. (38), held hub speed",
+            _HELD + ("amplitude",),
+            (Variable("frequency_ratio", _FR, "exact nonlinear frequency ratio, held hub speed"),),
+            "frequency_status",
+            ("ok", "no_periodic_orbit", "statically_unstable", "not_converged"),
+            frozenset({"ok"}),
+            _M + "exact_kernel",
+            "rotbeam.frequency.exact:exact_frequency",
+            option_names=("tol", "max_nodes"),
+            chunk_size=1 << 16,
+        ),
+        Quantity(
+            "spin_up",
+            "torque spin-up simulation of eq. (36), free hub after the pulse",
+            ("model", "mode", "hub_radius", "hub_mass", "speed_ratio"),
+            (
+                Variable(
+                    "spin_up_frequency_ratio",
+                    _FR,
+                    "vibration frequency after spin-up (spectral peak, free hub)",
+                ),
+                Variable(
+                    "spin_up_tip_amplitude", "1", "spectral peak amplitude of q after spin-up"
+                ),
+                Variable("spin_up_peak_deflection", "1", "max |q| after the pulse (tip / l)"),
+                Variable(
+                    "spin_up_final_speed_ratio", "1", "mean hub speed after the pulse / omega_n"
+                ),
+                Variable("spin_up_energy_drift", "1", "max relative drift of the Jacobi integral"),
+            ),
+            "spin_up_status",
+            SPIN_UP_STATUS,
+            frozenset({"ok"}),
+            _M + "spin_up_kernel",
+            "rotbeam.simulation:spin_up",
+            option_names=("duration", "pulse_duration"),
+            nested=(("options", "rotbeam.simulation:SimulationOptions"),),
+            chunk_size=64,
+            bounds={"speed_ratio": (0.0, True, 20.0)},
+        ),
+        Quantity(
+            "forced_response",
+            "peak of the forced response of eq. (40), held hub speed",
+            _HELD + ("damping", "force"),
+            (
+                Variable("forced_peak_amplitude", "1", "largest max|q| on the response curve"),
+                Variable(
+                    "forced_peak_frequency_ratio",
+                    "1 (w / omega_n)",
+                    "excitation frequency of the peak",
+                ),
+                Variable("forced_peak_stable", "1", "1 if the peak point is Floquet-stable"),
+            ),
+            "forced_status",
+            FORCED_STATUS,
+            frozenset({"ok", "unbounded", "max_points"}),
+            _M + "forced_kernel",
+            "rotbeam.response:frequency_response",
+            option_names=(
+                "harmonics",
+                "odd_only",
+                "freq_range",
+                "stability",
+                "floquet_steps",
+                "stability_tolerance",
+            ),
+            nested=(("options", "rotbeam.response:ContinuationOptions"),),
+            chunk_size=8,
+        ),
+        Quantity(
+            "reference_frequency",
+            "geometrically exact reference (Exudyn ANCF beam), "
+            "model-independent; held hub speed unless options.free_hub",
+            ("mode", "hub_radius", "speed_ratio", "amplitude"),
+            (
+                Variable(
+                    "reference_frequency_ratio",
+                    _FR,
+                    "reference nonlinear frequency ratio (geometrically exact beam)",
+                ),
+                Variable("reference_tip_amplitude", "1", "measured max |tip deflection| / l"),
+                Variable("reference_spread", "1", "half-period spread (mode-mixing indicator)"),
+            ),
+            "reference_status",
+            REFERENCE_STATUS,
+            frozenset({"ok", "mixed"}),
+            _M + "reference_kernel",
+            "rotbeam.reference:reference_frequency",
+            nested=(("options", "rotbeam.reference:ReferenceOptions"),),
+            chunk_size=1,
+            bounds={"amplitude": (0.0, True, 1.0)},
+            dims_option=_reference_dims,
+            extra="exudyn",
+        ),
+    )
+}
 """Every quantity a sweep can compute, keyed by the name used in ``[quantities]``."""
 
 

@@ -106,8 +106,7 @@ def graceful_stop() -> Iterator[StopRequest]:
         if stop.event.is_set():  # second signal: give up now
             raise KeyboardInterrupt
         stop.set(signal.Signals(signum).name)
-        log.warning("%s received: finishing the chunks in flight (again to abort)",
-                    stop.signal)
+        log.warning("%s received: finishing the chunks in flight (again to abort)", stop.signal)
 
     for s in old:
         signal.signal(s, handler)
@@ -125,10 +124,18 @@ def timed_chunk(task: ChunkTask) -> tuple[dict, float]:
     return out, time.perf_counter() - t0
 
 
-def run_sweep(spec: SweepSpec, out: str | Path, *, backend=None, resume: bool = False,
-              force: bool = False, keep_parts: bool = False, progress: Progress | None = None,
-              stop: StopRequest | None = None, on_plan: Callable[[int, int], None] | None = None
-              ) -> SweepOutcome:
+def run_sweep(
+    spec: SweepSpec,
+    out: str | Path,
+    *,
+    backend=None,
+    resume: bool = False,
+    force: bool = False,
+    keep_parts: bool = False,
+    progress: Progress | None = None,
+    stop: StopRequest | None = None,
+    on_plan: Callable[[int, int], None] | None = None,
+) -> SweepOutcome:
     """Run ``spec``, committing chunk by chunk, and write the results to ``out``.
 
     Parameters
@@ -176,19 +183,43 @@ def run_sweep(spec: SweepSpec, out: str | Path, *, backend=None, resume: bool = 
     if out.exists() and not force and not todo:  # complete already (resume)
         if not keep_parts:
             store.discard()
-        return SweepOutcome(out, spec.hash, len(chunks), total_points, len(chunks), (),
-                            True, None, time.perf_counter() - t0, backend.name)
-    log.info("sweep %s: %d chunks (%d committed), backend %s", spec.hash, len(chunks),
-             len(done), backend.name)
+        return SweepOutcome(
+            out,
+            spec.hash,
+            len(chunks),
+            total_points,
+            len(chunks),
+            (),
+            True,
+            None,
+            time.perf_counter() - t0,
+            backend.name,
+        )
+    log.info(
+        "sweep %s: %d chunks (%d committed), backend %s",
+        spec.hash,
+        len(chunks),
+        len(done),
+        backend.name,
+    )
     tasks = (ChunkTask(spec, c) for c in todo)
     with backend:
         try:
-            for task, (arrays, seconds) in backend.imap_unordered(timed_chunk, tasks,
-                                                                   stop=stop.event):
-                store.commit(task.chunk, arrays, {
-                    "run_id": run_id, "pid": os.getpid(), "host": socket.gethostname(),
-                    "backend": backend.name, "seconds": seconds,
-                    "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+            for task, (arrays, seconds) in backend.imap_unordered(
+                timed_chunk, tasks, stop=stop.event
+            ):
+                store.commit(
+                    task.chunk,
+                    arrays,
+                    {
+                        "run_id": run_id,
+                        "pid": os.getpid(),
+                        "host": socket.gethostname(),
+                        "backend": backend.name,
+                        "seconds": seconds,
+                        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                    },
+                )
                 computed.append(task.chunk.id)
                 if progress is not None:
                     progress(task.chunk.size)
@@ -196,16 +227,29 @@ def run_sweep(spec: SweepSpec, out: str | Path, *, backend=None, resume: bool = 
             if not stop.event.is_set():
                 raise
             # e.g. Ctrl-C also reached Dask's worker processes: what is committed stays
-            log.warning("backend failed after %s; %d chunk(s) committed", stop.signal,
-                        len(computed), exc_info=True)
+            log.warning(
+                "backend failed after %s; %d chunk(s) committed",
+                stop.signal,
+                len(computed),
+                exc_info=True,
+            )
     complete = len(computed) == len(todo)
     if complete:
         store.finish(chunks, keep_parts=keep_parts)
     elif stop.signal is None:  # pragma: no cover - backends drain fully
         raise RuntimeError("sweep: backend stopped early without a stop request")
-    return SweepOutcome(out, spec.hash, len(chunks), total_points, len(done),
-                        tuple(computed), complete, None if complete else stop.signal,
-                        time.perf_counter() - t0, backend.name)
+    return SweepOutcome(
+        out,
+        spec.hash,
+        len(chunks),
+        total_points,
+        len(done),
+        tuple(computed),
+        complete,
+        None if complete else stop.signal,
+        time.perf_counter() - t0,
+        backend.name,
+    )
 
 
 def compute_sweep(spec: SweepSpec, *, backend=None, progress: Progress | None = None):

@@ -80,22 +80,37 @@ class AxisInfo:
     maximum: float | None = None
 
 
-AXES: dict[str, AxisInfo] = {a.name: a for a in (
-    AxisInfo("model", "1", "axial-shortening model (paper Table 1)", str,
-             _HBM["model"].default),
-    AxisInfo("mode", "1", "cantilever mode index", int, _HBM["mode"].default, 1),
-    AxisInfo("hub_radius", "m", "hub radius R_H", float, "beam", 0.0),
-    AxisInfo("hub_radius_ratio", "1", "hub radius ratio delta = R_H / l", float, "beam", 0.0),
-    AxisInfo("hub_mass", "kg", "hub mass M_H", float, "beam", 0.0),
-    AxisInfo("speed_ratio", "1", "hub speed ratio Omega = theta_dot / omega_n", float, 0.0,
-             0.0),
-    AxisInfo("amplitude", "1", "tip amplitude A = max|q| (tip deflection / l)", float, None,
-             0.0, False, 1.0),
-    AxisInfo("damping", "1", "viscous damping ratio zeta (eq. 40 with 2 zeta q')", float,
-             0.0, 0.0),
-    AxisInfo("force", "1", "forcing amplitude F of eq. (40) (time omega_n t)", float, None,
-             0.0, True),
-)}
+AXES: dict[str, AxisInfo] = {
+    a.name: a
+    for a in (
+        AxisInfo(
+            "model", "1", "axial-shortening model (paper Table 1)", str, _HBM["model"].default
+        ),
+        AxisInfo("mode", "1", "cantilever mode index", int, _HBM["mode"].default, 1),
+        AxisInfo("hub_radius", "m", "hub radius R_H", float, "beam", 0.0),
+        AxisInfo("hub_radius_ratio", "1", "hub radius ratio delta = R_H / l", float, "beam", 0.0),
+        AxisInfo("hub_mass", "kg", "hub mass M_H", float, "beam", 0.0),
+        AxisInfo(
+            "speed_ratio", "1", "hub speed ratio Omega = theta_dot / omega_n", float, 0.0, 0.0
+        ),
+        AxisInfo(
+            "amplitude",
+            "1",
+            "tip amplitude A = max|q| (tip deflection / l)",
+            float,
+            None,
+            0.0,
+            False,
+            1.0,
+        ),
+        AxisInfo(
+            "damping", "1", "viscous damping ratio zeta (eq. 40 with 2 zeta q')", float, 0.0, 0.0
+        ),
+        AxisInfo(
+            "force", "1", "forcing amplitude F of eq. (40) (time omega_n t)", float, None, 0.0, True
+        ),
+    )
+}
 """Every axis a sweep may have, in the canonical dimension order (beam axes first)."""
 
 BEAM_AXES = ("model", "mode", "hub_radius", "hub_radius_ratio", "hub_mass")
@@ -157,8 +172,11 @@ class SweepSpec:
     def radius_axis(self) -> str:
         """``"hub_radius_ratio"`` if the sweep gives the hub radius as a ratio, else
         ``"hub_radius"``."""
-        return "hub_radius_ratio" if any(a.name == "hub_radius_ratio" for a in self.axes) \
+        return (
+            "hub_radius_ratio"
+            if any(a.name == "hub_radius_ratio" for a in self.axes)
             else "hub_radius"
+        )
 
     def quantity(self, name: str) -> QuantityRequest:
         for q in self.quantities:
@@ -187,8 +205,11 @@ class SweepSpec:
         hub mass replaced."""
         changes: dict[str, float] = {}
         if radius is not None:
-            changes["hub_radius"] = (float(radius) * self.beam.length
-                                     if self.radius_axis == "hub_radius_ratio" else float(radius))
+            changes["hub_radius"] = (
+                float(radius) * self.beam.length
+                if self.radius_axis == "hub_radius_ratio"
+                else float(radius)
+            )
         if mass is not None:
             changes["hub_mass"] = float(mass)
         return replace(self.beam, **changes) if changes else self.beam
@@ -200,8 +221,9 @@ class SweepSpec:
             "format": SPEC_FORMAT,
             "beam": self.beam.to_dict(),
             "axes": {a.name: list(a.values) for a in self.axes},
-            "quantities": {q.name: {**dict(q.options), "chunk_size": q.chunk_size}
-                           for q in self.quantities},
+            "quantities": {
+                q.name: {**dict(q.options), "chunk_size": q.chunk_size} for q in self.quantities
+            },
         }
 
     def canonical(self) -> str:
@@ -210,8 +232,7 @@ class SweepSpec:
 
     @cached_property
     def _canonical(self) -> str:  # a frozen spec: serialise its (large) axes once
-        return json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"),
-                          allow_nan=False)
+        return json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"), allow_nan=False)
 
     @cached_property
     def hash(self) -> str:
@@ -238,8 +259,10 @@ class SweepSpec:
             raise InputError(f"axes: expected a table, got {raw_axes!r}")
         v.no_unknown_keys("axes", raw_axes, AXES)
         if "hub_radius" in raw_axes and "hub_radius_ratio" in raw_axes:
-            raise InputError("axes.hub_radius_ratio: give either hub_radius (m) or "
-                             "hub_radius_ratio (R_H / l), not both")
+            raise InputError(
+                "axes.hub_radius_ratio: give either hub_radius (m) or "
+                "hub_radius_ratio (R_H / l), not both"
+            )
         radius_name = "hub_radius_ratio" if "hub_radius_ratio" in raw_axes else "hub_radius"
         used: dict[str, list[str]] = {}
         for req in requests:
@@ -250,8 +273,10 @@ class SweepSpec:
         for name, info in AXES.items():
             if name in raw_axes:
                 if name not in used:
-                    raise InputError(f"axes.{name}: not used by any requested quantity "
-                                     f"({', '.join(r.name for r in requests)})")
+                    raise InputError(
+                        f"axes.{name}: not used by any requested quantity "
+                        f"({', '.join(r.name for r in requests)})"
+                    )
                 values = _axis_values(f"axes.{name}", info, raw_axes[name])
             elif name in used:
                 values = _default_values(name, info, beam, used[name])
@@ -264,8 +289,7 @@ class SweepSpec:
         for req in requests:
             n = spec.n_points(req.name)
             if n > MAX_POINTS:
-                raise InputError(f"axes: {req.name} has {n:.3g} points, more than "
-                                 f"{MAX_POINTS:.0e}")
+                raise InputError(f"axes: {req.name} has {n:.3g} points, more than {MAX_POINTS:.0e}")
         return spec
 
 
@@ -273,8 +297,7 @@ def _quantities(raw: Any) -> tuple[QuantityRequest, ...]:
     from .quantities import QUANTITIES
 
     if raw is None:
-        raise InputError("quantities: missing (name at least one of "
-                         f"{', '.join(QUANTITIES)})")
+        raise InputError(f"quantities: missing (name at least one of {', '.join(QUANTITIES)})")
     if isinstance(raw, list):
         if not all(isinstance(x, str) for x in raw):
             raise InputError(f"quantities: expected names or tables, got {raw!r}")
@@ -295,8 +318,9 @@ def _quantities(raw: Any) -> tuple[QuantityRequest, ...]:
         q = QUANTITIES[name]
         q.check_available(where)
         table = dict(table)
-        chunk = v.integer(f"{where}.chunk_size", table.pop("chunk_size", q.chunk_size),
-                          minimum=1, maximum=10**8)
+        chunk = v.integer(
+            f"{where}.chunk_size", table.pop("chunk_size", q.chunk_size), minimum=1, maximum=10**8
+        )
         options = q.parse_options(where, table)
         out.append(QuantityRequest(name, tuple(sorted(options.items())), chunk))
     return tuple(out)
@@ -309,8 +333,10 @@ def _axis_values(where: str, info: AxisInfo, raw: Any) -> tuple:
         v.no_unknown_keys(where, raw, ("start", "stop", "num"))
         for key in ("start", "stop", "num"):
             if key not in raw:
-                raise InputError(f"{where}.{key}: missing (a range is "
-                                 "{ start = ..., stop = ..., num = ... }, stop included)")
+                raise InputError(
+                    f"{where}.{key}: missing (a range is "
+                    "{ start = ..., stop = ..., num = ... }, stop included)"
+                )
         start = v.real(f"{where}.start", raw["start"])
         stop = v.real(f"{where}.stop", raw["stop"])
         num = v.integer(f"{where}.num", raw["num"], minimum=1, maximum=MAX_AXIS_VALUES)
@@ -343,8 +369,13 @@ def _default_values(name: str, info: AxisInfo, beam: BeamHub, users: list[str]) 
     if info.default is None:
         raise InputError(f"axes.{name}: missing (required by {', '.join(users)})")
     if info.default == "beam":
-        return ({"hub_radius": beam.hub_radius, "hub_radius_ratio": beam.delta,
-                 "hub_mass": beam.hub_mass}[name],)
+        return (
+            {
+                "hub_radius": beam.hub_radius,
+                "hub_radius_ratio": beam.delta,
+                "hub_mass": beam.hub_mass,
+            }[name],
+        )
     return (info.default,)
 
 

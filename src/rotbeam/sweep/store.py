@@ -90,29 +90,43 @@ class PartStore:
         elif self.out.exists():
             other = read_spec_hash(self.out)
             if other != h:
-                raise InputError(f"{self.out}: exists and holds a different sweep (spec hash "
-                                 f"{other} != {h}); use --force to overwrite it or another "
-                                 "--out")
+                raise InputError(
+                    f"{self.out}: exists and holds a different sweep (spec hash "
+                    f"{other} != {h}); use --force to overwrite it or another "
+                    "--out"
+                )
             if not resume:
-                raise InputError(f"{self.out}: exists (the same sweep, complete); use "
-                                 "--resume to accept it or --force to recompute it")
+                raise InputError(
+                    f"{self.out}: exists (the same sweep, complete); use "
+                    "--resume to accept it or --force to recompute it"
+                )
             return {c.id for c in chunks}
         elif self.folder.exists():
             manifest = self._manifest()
             if manifest.get("spec_hash") != h:
-                raise InputError(f"{self.folder}: holds parts of a different sweep (spec hash "
-                                 f"{manifest.get('spec_hash')} != {h}); use --force to "
-                                 "discard them or another --out")
+                raise InputError(
+                    f"{self.folder}: holds parts of a different sweep (spec hash "
+                    f"{manifest.get('spec_hash')} != {h}); use --force to "
+                    "discard them or another --out"
+                )
             if not resume:
                 n = len(self._committed(chunks))
-                raise InputError(f"{self.folder}: {n} of {len(chunks)} chunks of this sweep "
-                                 "are already committed; rerun with --resume to continue or "
-                                 "--force to start over")
+                raise InputError(
+                    f"{self.folder}: {n} of {len(chunks)} chunks of this sweep "
+                    "are already committed; rerun with --resume to continue or "
+                    "--force to start over"
+                )
         self.folder.mkdir(parents=True, exist_ok=True)
         if not (self.folder / MANIFEST).exists():
-            write_json(self.folder / MANIFEST, {
-                "spec_hash": h, "spec": json.loads(self.spec.canonical()),
-                "chunks": len(chunks), "rotbeam_version": _version()})
+            write_json(
+                self.folder / MANIFEST,
+                {
+                    "spec_hash": h,
+                    "spec": json.loads(self.spec.canonical()),
+                    "chunks": len(chunks),
+                    "rotbeam_version": _version(),
+                },
+            )
         self._remove_stale_temporaries()
         return self._committed(chunks)
 
@@ -122,8 +136,7 @@ class PartStore:
         if not f.exists():
             return
         if not (f / MANIFEST).exists() and any(f.iterdir()):
-            raise InputError(f"{f}: not a rotbeam parts folder (no {MANIFEST}); remove it "
-                             "yourself")
+            raise InputError(f"{f}: not a rotbeam parts folder (no {MANIFEST}); remove it yourself")
         shutil.rmtree(f)
 
     def _manifest(self) -> dict[str, Any]:
@@ -145,8 +158,11 @@ class PartStore:
         """Write one chunk's arrays atomically."""
         names = variable_names(self.spec, chunk.quantity)
         with atomic_path(self.path(chunk)) as tmp, open(tmp, "wb") as fh:
-            np.savez(fh, __meta__=np.array(json.dumps(meta)),
-                     **{n: np.ascontiguousarray(arrays[n]) for n in names})
+            np.savez(
+                fh,
+                __meta__=np.array(json.dumps(meta)),
+                **{n: np.ascontiguousarray(arrays[n]) for n in names},
+            )
 
     def load(self, chunk: Chunk) -> dict[str, np.ndarray]:
         with np.load(self.path(chunk), allow_pickle=False) as z:
@@ -172,8 +188,11 @@ def assemble(spec: SweepSpec, parts: dict[Chunk, dict[str, np.ndarray]]):
     coords = {}
     for axis in spec.axes:
         info = axis.info
-        coords[axis.name] = (axis.name, axis.array(),
-                             {"units": info.units, "long_name": info.long_name})
+        coords[axis.name] = (
+            axis.name,
+            axis.array(),
+            {"units": info.units, "long_name": info.long_name},
+        )
     data = {}
     for req in spec.quantities:
         q = QUANTITIES[req.name]
@@ -184,25 +203,42 @@ def assemble(spec: SweepSpec, parts: dict[Chunk, dict[str, np.ndarray]]):
         filled = np.zeros(n, bool)
         for chunk in sorted(c for c in parts if c.quantity == req.name):
             for name, arr in parts[chunk].items():
-                flat[name][chunk.start:chunk.stop] = arr
-            filled[chunk.start:chunk.stop] = True
+                flat[name][chunk.start : chunk.stop] = arr
+            filled[chunk.start : chunk.stop] = True
         if not filled.all():
             raise RuntimeError(f"{req.name}: {int((~filled).sum())} point(s) missing")
         for var in q.variables:
-            data[var.name] = (dims, flat[var.name].reshape(shape), {
-                "units": var.units, "long_name": var.long_name, "quantity": req.name,
-                "status_variable": q.status})
-        data[q.status] = (dims, flat[q.status].reshape(shape), {
-            "long_name": f"status of {req.name}", "quantity": req.name,
-            "flag_values": np.arange(len(q.statuses), dtype=np.int8),
-            "flag_meanings": " ".join(q.statuses),
-            "valued_flags": " ".join(s for s in q.statuses if s in q.valued)})
-    return xr.Dataset(data, coords=coords, attrs={
-        "title": "rotbeam parameter sweep",
-        "rotbeam_version": _version(),
-        "sweep_spec": spec.canonical(),
-        "sweep_spec_hash": spec.hash,
-    })
+            data[var.name] = (
+                dims,
+                flat[var.name].reshape(shape),
+                {
+                    "units": var.units,
+                    "long_name": var.long_name,
+                    "quantity": req.name,
+                    "status_variable": q.status,
+                },
+            )
+        data[q.status] = (
+            dims,
+            flat[q.status].reshape(shape),
+            {
+                "long_name": f"status of {req.name}",
+                "quantity": req.name,
+                "flag_values": np.arange(len(q.statuses), dtype=np.int8),
+                "flag_meanings": " ".join(q.statuses),
+                "valued_flags": " ".join(s for s in q.statuses if s in q.valued),
+            },
+        )
+    return xr.Dataset(
+        data,
+        coords=coords,
+        attrs={
+            "title": "rotbeam parameter sweep",
+            "rotbeam_version": _version(),
+            "sweep_spec": spec.canonical(),
+            "sweep_spec_hash": spec.hash,
+        },
+    )
 
 
 def _encoding(ds) -> dict[str, dict]:
@@ -222,8 +258,10 @@ def write_dataset(path: str | Path, ds) -> Path:
         try:
             import zarr  # noqa: F401
         except ImportError:
-            raise InputError(f"{path}: writing Zarr needs the zarr package (pip install "
-                             "zarr); use a .nc output instead") from None
+            raise InputError(
+                f"{path}: writing Zarr needs the zarr package (pip install "
+                "zarr); use a .nc output instead"
+            ) from None
         tmp = path.with_name(f".{path.name}.{os.getpid()}.part")
         shutil.rmtree(tmp, ignore_errors=True)
         ds.to_zarr(tmp, mode="w", encoding=_encoding(ds))
