@@ -1,11 +1,17 @@
 site_name: rotbeam
 site_description: Nonlinear dynamics of rotating flexible beams on a rigid hub
 docs_dir: docs
+exclude_docs: |
+  /hooks/
+hooks:
+  - docs/hooks/mathml.py   # TeX -> MathML at build time: no JavaScript, no CDN
 strict: true
 theme:
   name: mkdocs
   navigation_depth: 3
   highlightjs: false   # no CDN: the site builds and reads offline
+extra_css:
+  - css/math.css
 markdown_extensions:
   - tables
   - toc:

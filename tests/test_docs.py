@@ -1,24 +1,41 @@
-"""The documentation builds (MkDocs, strict: any warning fails) - the CI docs step.
+"""The documentation builds (MkDocs, strict: any warning fails) and its maths is rendered.
 
-Needs the ``docs`` extra (``mkdocs``, ``mkdocstrings[python]``); skipped with the
-reason when it is not installed.
+Needs the ``docs`` extra (``mkdocs``, ``mkdocstrings[python]``, ``latex2mathml``); skipped
+with the reason when it is not installed. The browser check also needs Chromium (see the
+``browser`` fixture in conftest.py).
 """
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
+import unicodedata
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
+# What raw TeX looks like in a page's text: the arithmatex delimiters, $$ blocks, or a
+# control word such as \frac or \beta.
+RAW_TEX = re.compile(r"\\[()\[\]]|\$\$|\\[A-Za-z]+")
 
-def test_docs_build_strict(tmp_path):
-    pytest.importorskip("mkdocs", reason="docs extra not installed (pip install '.[docs]')")
-    pytest.importorskip("mkdocstrings", reason="docs extra not installed (pip install '.[docs]')")
-    site = tmp_path / "site"
+# The page's visible text without code (a code block may hold a legitimate backslash).
+_TEXT_WITHOUT_CODE = """
+const body = document.body.cloneNode(true);
+body.querySelectorAll('pre, code, script, style').forEach(e => e.remove());
+return body.innerText;
+"""
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    """The site, built once with ``mkdocs build --strict``."""
+    reason = "docs extra not installed (pip install '.[docs]')"
+    for module in ("mkdocs", "mkdocstrings", "latex2mathml"):
+        pytest.importorskip(module, reason=reason)
+    site = tmp_path_factory.mktemp("docs") / "site"
     proc = subprocess.run(
         [
             sys.executable,
@@ -39,6 +56,10 @@ def test_docs_build_strict(tmp_path):
         check=False,
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    return site
+
+
+def test_docs_build_strict(site):
     for page in (
         "index.html",
         "theory/index.html",
@@ -52,4 +73,44 @@ def test_docs_build_strict(tmp_path):
         assert name in api, f"{name} missing from the API reference"
     examples = (site / "examples" / "index.html").read_text(encoding="utf-8")
     assert "PM_LINEAR_RATIO" in examples  # the example sources are included, not copied
-    assert "cdnjs" not in (site / "index.html").read_text(encoding="utf-8")
+    for page in site.rglob("*.html"):
+        text = page.read_text(encoding="utf-8")
+        assert "cdnjs" not in text and "mathjax" not in text.lower(), page
+        # every arithmatex fragment was converted to MathML (docs/hooks/mathml.py)
+        assert not re.search(r'class="arithmatex">\s*\\[(\[]', text), page
+    theory = (site / "theory" / "index.html").read_text(encoding="utf-8")
+    assert theory.count("<math ") > 50
+    assert theory.count('display="block"') >= 8  # the display equations stay displayed
+
+
+def test_no_raw_tex_visible_in_chromium(site, browser):
+    pages = sorted(site.rglob("index.html"))
+    assert len(pages) >= 8
+    for page in pages:
+        browser.get(page.as_uri())
+        text = browser.execute_script(_TEXT_WITHOUT_CODE)
+        raw = sorted(set(RAW_TEX.findall(text)))
+        assert not raw, f"{page.relative_to(site)} shows raw TeX: {raw}"
+        errors = [e["message"] for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+        assert not errors, f"{page.relative_to(site)}: {errors}"
+    browser.get((site / "theory" / "index.html").as_uri())
+    text = browser.execute_script("return document.body.innerText;")
+    assert not RAW_TEX.search(text)
+    # the maths is there as rendered symbols (Chromium reports identifiers in their
+    # mathematical italic code points, U+1D6FD for beta: NFKC maps them back)
+    plain = unicodedata.normalize("NFKC", text)
+    for symbol in ("β", "θ", "ζ", "ε", "∫", "Ω"):
+        assert symbol in plain, symbol
+    # Chromium lays the MathML out (an unsupported <math> would have no box)
+    sizes = browser.execute_script(
+        "return Array.from(document.querySelectorAll('math'))"
+        ".map(m => [m.getBoundingClientRect().width, m.getBoundingClientRect().height]);"
+    )
+    assert len(sizes) > 50
+    assert all(w > 0 and h > 0 for w, h in sizes)
+    # a display equation with a fraction is taller than a line of text
+    tallest = max(h for _, h in sizes)
+    line = browser.execute_script(
+        "return parseFloat(getComputedStyle(document.querySelector('p')).lineHeight) || 20;"
+    )
+    assert tallest > 1.5 * line

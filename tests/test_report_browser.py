@@ -1,52 +1,13 @@
 """report.html in a real browser: headless Chromium loads every image, logs no error.
 
 Needs the Debian packages ``chromium`` and ``chromium-driver`` and the Python package
-``selenium`` (CI installs them); skipped with the reason when any is missing.
+``selenium`` (CI installs them); the ``browser`` fixture (conftest.py) skips with the reason
+when any is missing.
 """
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
-
-import pytest
-
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-DRIVER = shutil.which("chromedriver")
-
-pytestmark = [
-    pytest.mark.skipif(
-        CHROMIUM is None, reason="chromium not installed (apt-get install chromium chromium-driver)"
-    ),
-    pytest.mark.skipif(
-        DRIVER is None, reason="chromedriver not installed (apt-get install chromium-driver)"
-    ),
-]
-
-
-@pytest.fixture(scope="module")
-def browser():
-    webdriver = pytest.importorskip(
-        "selenium.webdriver", reason="selenium not installed (pip install selenium)"
-    )
-    from selenium.webdriver.chrome.service import Service
-
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for arg in (
-        "--headless=new",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-dev-shm-usage",
-        "--allow-file-access-from-files",
-        "--window-size=1280,1024",
-    ):
-        opts.add_argument(arg)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(DRIVER), options=opts)
-    driver.set_page_load_timeout(60)
-    yield driver
-    driver.quit()
 
 
 def test_report_images_load_without_console_errors(browser):
