@@ -1,4 +1,4 @@
-"""Sweep throughput (issue 8, item 5): ``python benchmarks/bench_sweep.py``.
+"""Sweep throughput: ``python benchmarks/bench_sweep.py``.
 
 1. A sweep of 10^6 exact nonlinear frequencies (eq. 38) on two cores, end to end:
    plan, compute (local processes), commit every chunk, assemble, write NetCDF.

@@ -8,9 +8,9 @@ from scipy.integrate import quad
 
 from rotbeam import TABLE2, BeamHub, cantilever_mode, coefficients
 
-# PAPER-NOTES "Independent values for Table 2" (5 significant figures). beta_8 of mode 1
-# is printed there as 0.11660; two independent quadratures here give 0.116558 (see
-# test_beta8_mode1_independent and docs/errata.md, N1), so it is checked separately.
+# Independent values (5 significant figures), docs/theory.md "Reference values for
+# Table 2". beta_8 of mode 1 is checked separately against two independent quadratures
+# (0.116558, test_beta8_mode1_independent).
 NOTES = {
     1: dict(
         k=1.87510,
@@ -54,13 +54,13 @@ def test_table2_values(mode):
 
 def test_frequency_scales():
     c = coefficients(1)
-    assert c.omega_n == pytest.approx(163.79, abs=0.005)  # PAPER-NOTES
+    assert c.omega_n == pytest.approx(163.79, abs=0.005)  # docs/theory.md, Table 2 values
     assert c.omega_n / np.sqrt(c.beta_squared) == pytest.approx(3.51602, abs=1e-5)
 
 
 @pytest.mark.parametrize("mode", [1, 2, 3, 8, 20])
 def test_identities(mode):
-    """PAPER-NOTES identities; beta_7 = beta_9 swaps the order of nested integrals."""
+    """The identities of docs/theory.md; beta_7 = beta_9 swaps the order of nested integrals."""
     c = coefficients(mode)
     assert c.beta2 == pytest.approx(c.beta4, rel=1e-14)
     assert c.beta7 == pytest.approx(c.beta9, rel=1e-12)

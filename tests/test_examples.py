@@ -24,7 +24,8 @@ def _load(name: str):
 
 def test_paper_reproduction(tmp_path, capsys):
     summary = _load("paper_reproduction").main(tmp_path / "out")
-    # PAPER-NOTES: KPM = 1.6672 omega_1 at Omega = 1 (the paper: "about 65% higher")
+    # KPM = 1.6672 omega_1 at Omega = 1 (the paper: "about 65% higher"); docs/theory.md,
+    # "Reference values for Table 2"
     assert summary["headline"]["kpm_over_nonrotating_linear"]["1"] == pytest.approx(
         1.6672, abs=1e-4
     )

@@ -11,7 +11,8 @@ from rotbeam import VARIANTS, coefficients, critical_speed_ratio, hub_beam_model
 
 
 def test_paper_headline_ratios():
-    """PAPER-NOTES: at Omega = 1, PM = KM = 1.1789, KPM = 1.6672; CM unstable."""
+    """At Omega = 1, PM = KM = 1.1789, KPM = 1.6672; CM unstable (docs/theory.md,
+    "Reference values for Table 2")."""
     at1 = {n: linear_frequencies(hub_beam_model(n, 1), [1.0]) for n in VARIANTS}
     assert at1["PM"].frequency_ratio[0] == pytest.approx(1.1789, abs=5e-5)
     assert at1["KM"].frequency_ratio[0] == pytest.approx(1.1789, abs=5e-5)
@@ -46,8 +47,8 @@ def test_pm_and_km_share_linear_stiffening():
 
 
 def test_free_hub_linearisation():
-    """PAPER-NOTES: PM at Omega = 0.5 vibrates at 2.750 omega_1 with the hub free and
-    1.048 omega_1 with the speed held."""
+    """PM at Omega = 0.5 vibrates at 2.750 omega_1 with the hub free and 1.048 omega_1 with
+    the speed held (docs/theory.md, "Free hub versus held speed")."""
     m = hub_beam_model("PM", 1)
     assert linear_frequencies(m, [0.5], hub="free").frequency_ratio[0] == pytest.approx(
         2.750, abs=5e-4

@@ -83,7 +83,7 @@ def test_accelerations_solve_mass_matrix():
 
 
 def test_constant_speed_eps_definitions():
-    """eq. (39) with the corrected betas; CM has eps_1 = 1 (PAPER-NOTES)."""
+    """eq. (39) with the corrected betas; CM has eps_1 = 1 (docs/theory.md)."""
     c = coefficients(1)
     cm = constant_speed_equation("CM", 1)
     assert cm.eps1 == pytest.approx(1.0, rel=1e-14) and cm.eps2 == cm.eps3 == cm.eps4 == 0

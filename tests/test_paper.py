@@ -53,7 +53,8 @@ def test_summary_is_stamped_with_inputs_and_version(run):
 
 def test_headline_numbers_reproduce_the_paper(run):
     h = json.loads((run.out / "summary.json").read_text())["headline"]
-    # PAPER-NOTES: PM = KM = 1.1789, KPM = 1.6672 at Omega = 1, mode 1 (held speed)
+    # PM = KM = 1.1789, KPM = 1.6672 at Omega = 1, mode 1, held speed (docs/theory.md,
+    # "Reference values for Table 2")
     lin = h["linear_frequency_ratio"]
     assert lin["PM"]["1"]["held"] == pytest.approx(1.1789, abs=1e-4)
     assert lin["KM"]["1"]["held"] == pytest.approx(1.1789, abs=1e-4)

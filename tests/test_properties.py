@@ -10,7 +10,7 @@ from rotbeam import TABLE2, BeamHub, InputError, load_beam
 
 
 def test_table2_scales():
-    # PAPER-NOTES: beta^2 = EI/(rho l^4) = 2170.1 s^-2, delta = 0.125.
+    # beta^2 = EI/(rho l^4) = 2170.1 s^-2, delta = 0.125 (docs/theory.md, Table 2 values).
     assert TABLE2.beta_squared == pytest.approx(75 / (1.35 * 0.4**4), rel=1e-15)
     assert round(TABLE2.beta_squared, 1) == 2170.1
     assert TABLE2.delta == pytest.approx(0.125)

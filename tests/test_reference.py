@@ -138,7 +138,8 @@ def test_cli_reference_json():
 
 
 def test_free_hub_small_amplitude_matches_coupled_linearisation():
-    """Free hub: the beam turns the light hub back and forth (PAPER-NOTES, free hub)."""
+    """Free hub: the beam turns the light hub back and forth (docs/theory.md, "Free hub
+    versus held speed")."""
     pytest.importorskip("exudyn")
     import rotbeam
 

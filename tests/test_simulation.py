@@ -39,8 +39,8 @@ def test_invariants_drift_below_1e8_over_10s(pm_run):
 
 
 def test_free_hub_frequency_is_the_coupled_linear_one(pm1, pm_run):
-    # PAPER-NOTES: a free-hub spin-up of PM at Omega = 0.5 vibrates at 2.750 omega_1,
-    # not at the held-hub 1.048 of eq. (37).
+    # A free-hub spin-up of PM at Omega = 0.5 vibrates at 2.750 omega_1, not at the
+    # held-hub 1.048 of eq. (37) (docs/theory.md, "Free hub versus held speed").
     free = rotbeam.linear_frequencies(pm1, [pm_run.final_speed_ratio], hub="free")
     held = rotbeam.linear_frequencies(pm1, [pm_run.final_speed_ratio], hub="held")
     measured = pm_run.spectrum().peak_frequency_ratio

@@ -95,7 +95,8 @@ def test_values_equal_direct_calls(serial):
             lin.frequency_squared_ratio,
             rtol=1e-14,
         )
-    # the paper's headline number (PAPER-NOTES): PM mode 1, Omega = 1, small amplitude
+    # the paper's headline number, PM mode 1, Omega = 1, small amplitude (docs/theory.md,
+    # "Reference values for Table 2")
     pm = rotbeam.hub_beam_model("PM", 1, rotbeam.TABLE2).constant_speed(1.0)
     assert ds["linear_frequency_ratio"].sel(
         model="PM", mode=1, hub_radius_ratio=0.125, speed_ratio=1.0

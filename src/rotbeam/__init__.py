@@ -28,7 +28,7 @@ __version__ = "0.1.0"
 # Analyses with heavy imports (Numba, SciPy's integrators, Matplotlib) load on first
 # use: ``rotbeam.spin_up`` imports ``rotbeam.simulation`` then. name -> module.
 _LAZY = {
-    # nonlinear natural frequencies (issue 4)
+    # nonlinear natural frequencies of eq. (38)
     "FrequencyResult": "frequency",
     "exact_frequency": "frequency",
     "approximate_frequency": "frequency",
@@ -37,7 +37,7 @@ _LAZY = {
     "frequency_vs_speed": "frequency.curves",
     "frequency_ratio": "frequency.curves",
     "approximation_errors": "frequency.curves",
-    # time simulation (issue 3)
+    # time simulation of eq. (36), spectra and cascades (Figs. 3-6)
     "SimulationOptions": "simulation",
     "SimulationResult": "simulation",
     "SineSquaredPulse": "simulation",

@@ -88,7 +88,8 @@ def linear_frequencies(model: HubBeamModel, speed_ratio, *, hub: Hub = "held") -
         ``Omega = theta_dot / omega_n`` (-).
     hub : {"held", "free"}
         ``"held"``: hub speed prescribed (eq. 37); ``"free"``: hub free after the
-        spin-up, angular momentum conserved (PAPER-NOTES, "free hub").
+        spin-up, angular momentum conserved (eq. 36 linearised with
+        theta_ddot eliminated; docs/theory.md, "Free hub versus held speed").
     """
     omega = np.atleast_1d(np.asarray(speed_ratio, dtype=float))
     k1 = 1.0 - model.constant_speed().eps1 * omega**2

@@ -14,7 +14,8 @@ cancels two numbers of size :math:`e^{k\zeta}` and loses every digit beyond mode
 
 in which every term is O(1), so the shapes keep full precision for any index.
 Shapes are normalised to :math:`\phi(1) = 1`, so the modal coordinate is the
-dimensionless tip deflection (PAPER-NOTES, "single assumed mode").
+dimensionless tip deflection, the paper's single assumed mode ``v = l phi(zeta) q(t)``
+with which its headline frequencies are reproduced (docs/theory.md).
 """
 
 from __future__ import annotations

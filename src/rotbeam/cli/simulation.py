@@ -1,4 +1,4 @@
-"""``rotbeam simulate`` and ``rotbeam cascade`` (issue 3)."""
+"""``rotbeam simulate`` and ``rotbeam cascade``: spin-up simulations of eq. (36), Figs. 3-6."""
 
 from __future__ import annotations
 
@@ -86,8 +86,9 @@ def _plot_run(result, stem: Path) -> list[Path]:
     type=click.Choice(["free", "prescribed"]),
     default="free",
     show_default=True,
-    help="free: torque spin-up, hub free after it (eq. 36); prescribed: the "
-    "smooth spin-up theta(t) of issue 3 over --ramp-time, then held speed.",
+    help="free: torque spin-up, hub free after it (eq. 36); prescribed: smooth "
+    "spin-up (hub acceleration shaped 1 - cos(2 pi t/T) over T = --ramp-time), then "
+    "held speed.",
 )
 @click.option(
     "--ramp-time",

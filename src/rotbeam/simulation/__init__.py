@@ -1,4 +1,4 @@
-"""Time simulation of the hub-beam system (issue 3): spin-up, prescribed motion.
+"""Time simulation of the hub-beam system (eq. 36): spin-up, prescribed motion.
 
 The integration is a Numba-compiled adaptive DOP853 loop (:mod:`._kernel`);
 ``import rotbeam.simulation`` compiles nothing until a run (the cache makes later

@@ -3,8 +3,8 @@ r"""Torque-driven spin-up of the coupled (theta, q) system, eq. (36).
 The system starts at rest (``q = q_dot = theta_dot = 0``). A torque pulse
 (:mod:`~rotbeam.simulation.torque`) spins the hub up and vanishes at ``tau``; the
 hub is then free, energy (Jacobi integral) and angular momentum are invariants,
-and the beam keeps vibrating at the coupled free-hub frequency (PAPER-NOTES,
-"free hub"; :func:`rotbeam.linear_frequencies` with ``hub="free"``).
+and the beam keeps vibrating at the coupled free-hub frequency (docs/theory.md,
+"Free hub versus held speed"; :func:`rotbeam.linear_frequencies` with ``hub="free"``).
 
 :func:`spin_up` finds the pulse amplitude so that the mean hub speed after the
 pulse is ``Omega omega_n``: first from the angular impulse
