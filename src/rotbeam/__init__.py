@@ -6,8 +6,8 @@ Heavy or optional parts (plots, simulation kernels, the Exudyn reference, Dask)
 are imported from their own modules on use.
 """
 
-from __future__ import annotations
-
+# No ``from __future__ import annotations`` here: it would bind ``annotations`` in the
+# package namespace (``dir(rotbeam)``, ``rotbeam.annotations``).
 from .coefficients import BETA_NAMES, Coefficients, coefficients
 from .errors import InputError
 from .linear import LinearFrequencies, critical_speed_ratio, linear_frequencies

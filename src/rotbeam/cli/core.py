@@ -20,7 +20,7 @@ from ._common import (
 )
 
 
-@click.command("coefficients")
+@click.command("coefficients", short_help="Corrected beta_1 to beta_13, k and omega_n of one mode.")
 @mode_option
 @beam_option
 @json_option
@@ -43,7 +43,7 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
         click.echo(f"  beta_{i:<3d} {c.beta(i): .12g}")
 
 
-@click.command("linear")
+@click.command("linear", short_help="Linear frequency ratio versus hub speed, hub held or free.")
 @model_option
 @mode_option
 @click.option(
@@ -52,7 +52,8 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
     type=float,
     multiple=False,
     default=None,
-    help="(use the positional form: --speed-ratio 0 0.5 1)",
+    help="Hub speed ratio Omega = theta_dot / omega_n (>= 0); more speeds may follow "
+    "as MORE_SPEEDS: --speed-ratio 0 0.5 1 [default: 0].",
 )
 @click.argument("more_speeds", nargs=-1, type=float)
 @click.option(
@@ -83,6 +84,8 @@ def linear_cmd(
     as_json: bool,
 ) -> None:
     """Linear frequency ratio omega/omega_n versus speed ratio Omega = theta_dot/omega_n.
+
+    The speeds are --speed-ratio and the MORE_SPEEDS after it.
 
     Example: rotbeam linear --model PM --mode 1 --speed-ratio 0 0.5 1 1.5 --json
     """

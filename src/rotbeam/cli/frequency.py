@@ -10,6 +10,7 @@ from .. import _validate
 from ..frequency.curves import METHODS, backbone, frequency_ratio
 from ..io import save_figure, write_csv, write_json
 from ..models import hub_beam_model
+from ..response.harmonic import MAX_HARMONICS
 from ._common import (
     beam_option,
     echo_json,
@@ -28,7 +29,9 @@ def _method(name: str) -> str:
     return "ttm1" if name == "ttm" else name  # the paper's method is first order
 
 
-@click.command("frequency")
+@click.command(
+    "frequency", short_help="Nonlinear natural frequency of eq. (38) at a held hub speed."
+)
 @model_option
 @mode_option
 @click.option(
@@ -55,10 +58,10 @@ def _method(name: str) -> str:
 )
 @click.option(
     "--harmonics",
-    type=click.IntRange(1, 99),
+    type=click.IntRange(1, MAX_HARMONICS),
     default=7,
     show_default=True,
-    help="Harmonics for --method hb.",
+    help="Highest harmonic H of --method hb.",
 )
 @beam_option
 @json_option
@@ -92,7 +95,9 @@ def frequency_cmd(model, mode, speed_ratio, amplitude, method, harmonics, beam_f
         )
 
 
-@click.command("backbone")
+@click.command(
+    "backbone", short_help="Frequency versus tip amplitude (Figs. 10-12): data and figure."
+)
 @model_option
 @mode_option
 @click.option(
@@ -115,7 +120,8 @@ def frequency_cmd(model, mode, speed_ratio, amplitude, method, harmonics, beam_f
     "out_dir",
     type=click.Path(file_okay=False),
     required=True,
-    help="Output folder for backbone_<model>_mode<mode>.csv/.png/.svg.",
+    help="Output folder for backbone_<model>_mode<mode>.csv (data), .json (run "
+    "parameters), .png and .svg (figure).",
 )
 @beam_option
 @handle_input_errors
@@ -148,4 +154,4 @@ def backbone_cmd(model, mode, speed_ratio, amplitudes, methods, out_dir, beam_fi
             "points": len(amps),
         },
     )
-    click.echo(f"wrote {stem}.csv, " + ", ".join(str(p) for p in figs))
+    click.echo(f"wrote {stem}.csv, {stem}.json, " + ", ".join(str(p) for p in figs))

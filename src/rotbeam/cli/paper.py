@@ -38,7 +38,7 @@ class _Progress:
         self.stream.flush()
 
 
-@click.command("paper")
+@click.command("paper", short_help="Reproduce the paper: Tables 1-2, Figs. 3-15 and a report.")
 @click.option(
     "--out",
     "out_dir",

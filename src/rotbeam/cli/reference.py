@@ -24,7 +24,7 @@ def _need_exudyn() -> None:
         fail("exudyn is not installed: pip install 'rotbeam[reference]'")
 
 
-@click.command("reference")
+@click.command("reference", short_help="Free-vibration frequency of the exact beam (Exudyn ANCF).")
 @mode_option
 @click.option(
     "--speed-ratio",
@@ -40,8 +40,21 @@ def _need_exudyn() -> None:
     show_default=True,
     help="Initial tip deflection / l.",
 )
-@click.option("--elements", type=click.IntRange(min=1), default=16, show_default=True)
-@click.option("--steps-per-period", type=click.IntRange(min=8), default=400, show_default=True)
+@click.option(
+    "--elements",
+    type=click.IntRange(min=1),
+    default=16,
+    show_default=True,
+    help="ANCF cable elements along the beam (equal length).",
+)
+@click.option(
+    "--steps-per-period",
+    type=click.IntRange(min=8),
+    default=400,
+    show_default=True,
+    help="Time steps per linear period of the mode (the coarse run; a second run at "
+    "half the step is Richardson-extrapolated).",
+)
 @click.option(
     "--axial-stiffness-ratio",
     type=click.FloatRange(min=0.0, min_open=True),
@@ -101,15 +114,35 @@ def reference_cmd(
     )
 
 
-@click.command("adjudicate")
-@click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
+@click.command(
+    "adjudicate", short_help="Error of each model against the exact beam: table and figure."
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    required=True,
+    help="Output folder for adjudication.csv, adjudication.md and adjudication_error.png/.svg.",
+)
 @click.option(
     "--quick",
     is_flag=True,
     help="Modes 1 and 2, speeds 0 and 1, amplitudes 0.01 and 0.2 (mode-1 slopes), 8 elements.",
 )
-@click.option("--n-modes", type=click.IntRange(min=1, max=20), default=6, show_default=True)
-@click.option("--workers", type=click.IntRange(min=1), default=2, show_default=True)
+@click.option(
+    "--n-modes",
+    type=click.IntRange(min=1, max=20),
+    default=6,
+    show_default=True,
+    help="Cantilever modes N of the N-mode models compared beside the single-mode ones.",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=2,
+    show_default=True,
+    help="Parallel processes, one reference run (grid point) each.",
+)
 @beam_option
 @handle_input_errors
 def adjudicate_cmd(

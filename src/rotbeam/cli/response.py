@@ -8,6 +8,7 @@ import click
 
 from .. import _validate
 from ..models import constant_speed_equation
+from ..response.harmonic import MAX_HARMONICS
 from ._common import (
     beam_option,
     echo_json,
@@ -19,7 +20,7 @@ from ._common import (
 )
 
 
-@click.command("response")
+@click.command("response", short_help="Forced response with stability and folds (Figs. 13-15).")
 @model_option
 @mode_option
 @click.option(
@@ -49,7 +50,7 @@ from ._common import (
     type=int,
     default=5,
     show_default=True,
-    help="Highest harmonic H (all harmonics 0..H are balanced).",
+    help=f"Highest harmonic H, 1 to {MAX_HARMONICS} (all harmonics 0..H are balanced).",
 )
 @click.option("--odd-only", is_flag=True, help="Balance odd harmonics only.")
 @click.option(
@@ -106,7 +107,7 @@ def response_cmd(
     from ..response import ContinuationOptions, backbone_hb, frequency_response
 
     speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
-    _validate.integer("harmonics", harmonics, minimum=1, maximum=200)
+    _validate.integer("harmonics", harmonics, minimum=1, maximum=MAX_HARMONICS)
     _validate.real("max-amplitude", max_amplitude, minimum=0.0)
     eq = constant_speed_equation(model, mode, speed_ratio, resolve_beam(beam_file))
     curve = frequency_response(

@@ -64,7 +64,7 @@ def _plot_run(result, stem: Path) -> list[Path]:
     return save_figure(fig, stem)
 
 
-@click.command("simulate")
+@click.command("simulate", short_help="Spin-up or prescribed-motion simulation; FFT of q(t).")
 @model_option
 @mode_option
 @click.option(
@@ -191,7 +191,9 @@ def _jsonable(payload: dict) -> dict:
     }
 
 
-@click.command("cascade")
+@click.command(
+    "cascade", short_help="Spin-up spectra over preset speeds as a waterfall (Figs. 3-6)."
+)
 @click.option(
     "--model",
     "models",

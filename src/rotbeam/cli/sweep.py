@@ -14,7 +14,7 @@ from ._common import fail, handle_input_errors
 _EXIT = {"SIGINT": 130, "SIGTERM": 143}
 
 
-@click.command("sweep")
+@click.command("sweep", short_help="Run a TOML parameter sweep into labelled NetCDF results.")
 @click.argument("spec_file", type=click.Path(dir_okay=False))
 @click.option(
     "--out",
@@ -128,7 +128,7 @@ def _selection(items: tuple[str, ...]) -> dict[str, str]:
     return out
 
 
-@click.command("plot")
+@click.command("plot", short_help="Quick look at a sweep's results: variable Y versus axis X.")
 @click.argument("results", type=click.Path(dir_okay=True))
 @click.option("--x", "x", required=True, help="Axis on the horizontal axis.")
 @click.option("--y", "y", required=True, help="Variable to plot.")
@@ -149,7 +149,10 @@ def _selection(items: tuple[str, ...]) -> dict[str, str]:
 )
 @handle_input_errors
 def plot_cmd(results, x, y, hue, sel, out):
-    """Quick look at a sweep's results: variable Y versus axis X, per HUE."""
+    """Quick look at a sweep's results: variable Y versus axis X, per HUE.
+
+    RESULTS is the .nc or .zarr file written by ``rotbeam sweep``.
+    """
     from ..io import save_figure
     from ..plots.sweep import plot_sweep
     from ..sweep import open_results

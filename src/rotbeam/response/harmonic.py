@@ -36,6 +36,7 @@ from .. import _validate
 from ..models import ConstantSpeedEquation
 
 __all__ = [
+    "MAX_HARMONICS",
     "HarmonicBasis",
     "amplitude",
     "evaluate",
@@ -43,6 +44,10 @@ __all__ = [
     "free_residual",
     "harmonic_basis",
 ]
+
+# Highest harmonic a basis accepts (the library and every CLI command use this one cap);
+# its AFT matrices grow as H^2 and the cubic eq. (38) converges with far fewer harmonics.
+MAX_HARMONICS = 200
 
 
 @dataclass(frozen=True)
@@ -109,7 +114,7 @@ def harmonic_basis(
     Parameters
     ----------
     harmonics : int
-        Highest harmonic ``H >= 1``.
+        Highest harmonic ``1 <= H <= MAX_HARMONICS`` (200).
     odd_only : bool
         Keep only odd harmonics. The reduced equation is odd in ``q`` so its symmetric
         solutions have only odd harmonics, but this is an *option*, never assumed:
@@ -118,7 +123,7 @@ def harmonic_basis(
     cosine_only : bool
         Keep only the constant and cosine terms (free vibration, ``q'(0) = 0``).
     """
-    H = _validate.integer("harmonics", harmonics, minimum=1, maximum=200)
+    H = _validate.integer("harmonics", harmonics, minimum=1, maximum=MAX_HARMONICS)
     orders, kinds = [], []
     if not odd_only:
         orders.append(0)
