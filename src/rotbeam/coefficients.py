@@ -65,7 +65,10 @@ _INTEGRANDS: dict[str, Callable[[SimpleNamespace], np.ndarray]] = {
 class Coefficients:
     """beta_1 ... beta_13 of one mode on one beam, with the frequency scales.
 
-    Attributes
+    All betas are dimensionless integrals over ``zeta = s / l`` of the tip-normalised
+    mode ``phi`` (module docstring; docs/theory.md lists them with their terms).
+
+    Parameters
     ----------
     mode : int
         Mode index (1-based).
@@ -77,8 +80,32 @@ class Coefficients:
         ``EI / (rho l^4)`` (s^-2).
     omega_n : float
         Nonrotating natural frequency ``k_i^2 beta`` (rad/s).
-    beta1 ... beta13 : float
-        Dimensionless coefficients (module docstring).
+    beta1 : float
+        Rigid inertia ``1/3 + delta + delta^2 + I_H/(m_b l^2)`` (eq. 11, errata E1).
+    beta2 : float
+        ``int phi^2``: the ``theta_dot^2 v^2`` term.
+    beta3 : float
+        ``2 int phi (zeta + delta)``: the ``theta_dot v_dot`` coupling.
+    beta4 : float
+        ``int phi^2``: the beam's kinetic energy ``v_dot^2``.
+    beta5 : float
+        ``int phi''^2``: linear bending.
+    beta6 : float
+        ``int phi'^2 phi''^2``: nonlinear bending (eq. 24, errata E2).
+    beta7 : float
+        ``int phi'^2 F``: PM's centrifugal ``q^2`` term (errata E3).
+    beta8 : float
+        ``1/4 int phi'^4 F``: PM's centrifugal ``q^4`` term (errata E3).
+    beta9 : float
+        ``int (zeta + delta) G``: KM's ``q^2`` term (eq. 30).
+    beta10 : float
+        ``1/4 int G^2``: KM's ``u^2 theta_dot^2`` term.
+    beta11 : float
+        ``1/4 int (zeta + delta) H``: KM's ``q^4`` term.
+    beta12 : float
+        ``int phi G``: KM's ``theta_dot q^2 q_dot`` term (errata E4).
+    beta13 : float
+        ``int G^2``: KM's axial kinetic energy ``u_dot^2``.
     """
 
     mode: int
@@ -101,11 +128,28 @@ class Coefficients:
     beta13: float
 
     def beta(self, i: int) -> float:
-        """``beta_i`` by index."""
+        """``beta_i`` by index.
+
+        Parameters
+        ----------
+        i : int
+            Index 1..13.
+
+        Returns
+        -------
+        float
+            The coefficient (-).
+        """
         return getattr(self, f"beta{i}")
 
     def to_dict(self) -> dict[str, Any]:
-        """All fields as a plain dict (JSON-ready)."""
+        """All fields as a plain dict (JSON-ready).
+
+        Returns
+        -------
+        dict
+            Field name -> value.
+        """
         return asdict(self)
 
 
@@ -154,6 +198,11 @@ def coefficients(
         Beam and hub; default the paper's Table 2.
     nodes : int, optional
         Gauss-Legendre nodes per level; the default converges to ~1e-14.
+
+    Returns
+    -------
+    Coefficients
+        beta_1 ... beta_13 with ``k``, ``delta``, ``beta^2`` and ``omega_n``.
 
     Examples
     --------

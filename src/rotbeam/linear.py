@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .models import HubBeamModel
 
@@ -32,10 +33,12 @@ Hub = Literal["held", "free"]
 class LinearFrequencies:
     """Linear frequencies of one mode over speed ratios.
 
-    Attributes
+    Parameters
     ----------
-    model, mode : str, int
-        Variant name and mode index.
+    model : str
+        Variant name.
+    mode : int
+        Mode index.
     hub : {"held", "free"}
         Held hub speed (eq. 37) or free hub after the torque (coupled eq. 36).
     speed_ratio : ndarray
@@ -64,7 +67,14 @@ class LinearFrequencies:
         return [math.sqrt(x) if x > 0 else None for x in self.frequency_squared_ratio]
 
     def points(self) -> list[dict]:
-        """JSON-ready ``[{"speed_ratio", "frequency_ratio", "stable"}, ...]``."""
+        """One JSON-ready record per speed.
+
+        Returns
+        -------
+        list of dict
+            ``{"speed_ratio", "frequency_ratio", "stable"}`` per speed; the frequency
+            ratio is ``None`` where the beam is statically unstable.
+        """
         return [
             {"speed_ratio": float(s), "frequency_ratio": f, "stable": bool(st)}
             for s, f, st in zip(self.speed_ratio, self.frequency_ratio, self.stable)
@@ -72,12 +82,28 @@ class LinearFrequencies:
 
 
 def critical_speed_ratio(model: HubBeamModel) -> float | None:
-    """``Omega`` at which ``k_1 = 1 - eps_1 Omega^2`` vanishes (same for both hubs)."""
+    """``Omega`` at which ``k_1 = 1 - eps_1 Omega^2`` vanishes (eq. 39).
+
+    The same for the held and the free hub: the free hub only changes the mass.
+
+    Parameters
+    ----------
+    model : HubBeamModel
+        From :func:`rotbeam.hub_beam_model`.
+
+    Returns
+    -------
+    float or None
+        The critical speed ratio (-); ``None`` if centrifugal stiffening never
+        cancels the bending stiffness (``eps_1 <= 0``). CM has exactly 1.
+    """
     eps1 = model.constant_speed().eps1
     return 1.0 / math.sqrt(eps1) if eps1 > 0 else None
 
 
-def linear_frequencies(model: HubBeamModel, speed_ratio, *, hub: Hub = "held") -> LinearFrequencies:
+def linear_frequencies(
+    model: HubBeamModel, speed_ratio: ArrayLike, *, hub: Hub = "held"
+) -> LinearFrequencies:
     """Linear frequency ratio ``omega/omega_n`` of ``model`` at each speed ratio.
 
     Parameters
@@ -90,6 +116,11 @@ def linear_frequencies(model: HubBeamModel, speed_ratio, *, hub: Hub = "held") -
         ``"held"``: hub speed prescribed (eq. 37); ``"free"``: hub free after the
         spin-up, angular momentum conserved (eq. 36 linearised with
         theta_ddot eliminated; docs/theory.md, "Free hub versus held speed").
+
+    Returns
+    -------
+    LinearFrequencies
+        ``(omega / omega_n)^2`` per speed and the critical speed ratio.
     """
     omega = np.atleast_1d(np.asarray(speed_ratio, dtype=float))
     k1 = 1.0 - model.constant_speed().eps1 * omega**2

@@ -26,9 +26,11 @@ equations give eq. (36) with a *symmetric* mass matrix (errata E5):
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
+from ._typing import FloatOrArray
 from .coefficients import Coefficients, coefficients
 from .errors import InputError
 from .properties import TABLE2, BeamHub
@@ -46,7 +48,17 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Variant:
-    """A way to account for axial shortening: the betas it sets to zero (Table 1)."""
+    """A way to account for axial shortening: the betas it sets to zero (Table 1).
+
+    Parameters
+    ----------
+    name : str
+        Model name: ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    vanishing : frozenset of str
+        Names of the coefficients (``"beta6"`` ... ``"beta13"``) the model drops.
+    description : str
+        One line saying what the model keeps.
+    """
 
     name: str
     vanishing: frozenset[str]
@@ -78,7 +90,23 @@ VARIANTS: dict[str, Variant] = {
 
 
 def variant(name: str | Variant) -> Variant:
-    """Look up a variant by name (case-insensitive); :class:`InputError` if unknown."""
+    """Look up a variant by name (case-insensitive).
+
+    Parameters
+    ----------
+    name : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``, or a :class:`Variant` (returned as is).
+
+    Returns
+    -------
+    Variant
+        The row of Table 1.
+
+    Raises
+    ------
+    InputError
+        If the name is not one of the four models.
+    """
     if isinstance(name, Variant):
         return name
     try:
@@ -88,9 +116,23 @@ def variant(name: str | Variant) -> Variant:
 
 
 def effective(coeffs: Coefficients, model: str | Variant) -> Coefficients:
-    """``coeffs`` with the betas that ``model`` drops set to zero (Table 1)."""
+    """``coeffs`` with the betas that ``model`` drops set to zero (Table 1).
+
+    Parameters
+    ----------
+    coeffs : Coefficients
+        All thirteen coefficients of one mode (:func:`rotbeam.coefficients`).
+    model : str or Variant
+        The axial-shortening model.
+
+    Returns
+    -------
+    Coefficients
+        A copy with the model's vanishing betas equal to 0.
+    """
     var = variant(model)
-    return replace(coeffs, **{name: 0.0 for name in var.vanishing})
+    zeros: dict[str, Any] = {name: 0.0 for name in var.vanishing}
+    return replace(coeffs, **zeros)
 
 
 @dataclass(frozen=True)
@@ -99,7 +141,17 @@ class HubBeamModel:
 
     Time is in seconds, ``theta`` in rad, ``q`` = tip deflection / l. Forces are
     those of the Lagrangian in units of ``m_b l^2 / 2``; the torque enters as
-    ``2 T / (m_b l^2)``.
+    ``2 T / (m_b l^2)``. Build it with :func:`hub_beam_model`.
+
+    Parameters
+    ----------
+    variant : Variant
+        The axial-shortening model (row of Table 1).
+    coefficients : Coefficients
+        The *effective* coefficients: the variant's vanishing betas are already zero
+        (:func:`effective`).
+    beam : BeamHub
+        Beam and hub properties (SI units).
     """
 
     variant: Variant
@@ -119,8 +171,19 @@ class HubBeamModel:
         c = self.coefficients
         return c.beta10 - c.beta8 - c.beta11
 
-    def inertia_terms(self, q):
-        """``(a, a', b, b', m, m')`` at ``q`` (arrays broadcast)."""
+    def inertia_terms(self, q: FloatOrArray) -> tuple[FloatOrArray, ...]:
+        """The inertia functions of the Lagrangian and their derivatives in ``q``.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate ``q`` = tip deflection / l (-); arrays broadcast.
+
+        Returns
+        -------
+        tuple of float or ndarray
+            ``(a, a', b, b', m, m')`` (units of ``m_b l^2 / 2``; primes are d/dq).
+        """
         c = self.coefficients
         q2 = q * q
         a = c.beta1 + self.c2 * q2 + self.c4 * q2 * q2
@@ -131,32 +194,91 @@ class HubBeamModel:
         dm = 2.0 * c.beta13 * q
         return a, da, b, db, m, dm
 
-    def potential(self, q):
-        """Elastic potential ``V(q) = beta^2 (beta_5 q^2 + beta_6 q^4)`` (units m_b l^2/2)."""
+    def potential(self, q: FloatOrArray) -> FloatOrArray:
+        """Elastic potential ``V(q) = beta^2 (beta_5 q^2 + beta_6 q^4)`` (eqs. 15, 24).
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate ``q`` = tip deflection / l (-); arrays broadcast.
+
+        Returns
+        -------
+        float or ndarray
+            ``V`` in units of ``m_b l^2 / 2`` times s^-2.
+        """
         c = self.coefficients
         q2 = q * q
         return c.beta_squared * (c.beta5 * q2 + c.beta6 * q2 * q2)
 
-    def potential_gradient(self, q):
-        """``V'(q)``."""
+    def potential_gradient(self, q: FloatOrArray) -> FloatOrArray:
+        """``V'(q) = beta^2 (2 beta_5 q + 4 beta_6 q^3)``.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate ``q`` = tip deflection / l (-); arrays broadcast.
+
+        Returns
+        -------
+        float or ndarray
+            ``dV/dq`` in the units of :meth:`potential`.
+        """
         c = self.coefficients
         return c.beta_squared * (2.0 * c.beta5 * q + 4.0 * c.beta6 * q**3)
 
     # --- eq. (36) ------------------------------------------------------------------
     def mass_matrix(self, q: float) -> np.ndarray:
-        """The symmetric 2x2 mass matrix of eq. (36) at ``q``."""
+        """The symmetric 2x2 mass matrix of eq. (36) at ``q`` (errata E5).
+
+        Parameters
+        ----------
+        q : float
+            Modal coordinate (-).
+
+        Returns
+        -------
+        ndarray, shape (2, 2)
+            ``[[2a, b], [b, 2m]]`` (units of ``m_b l^2 / 2``).
+        """
         a, _, b, _, m, _ = self.inertia_terms(q)
         return np.array([[2.0 * a, b], [b, 2.0 * m]])
 
     def velocity_forces(self, q: float, q_dot: float, theta_dot: float) -> np.ndarray:
-        """Gyroscopic and centrifugal terms of eq. (36): the vector beside M x''."""
+        """Gyroscopic and centrifugal terms of eq. (36): the vector beside M x''.
+
+        Parameters
+        ----------
+        q : float
+            Modal coordinate (-).
+        q_dot : float
+            Its rate (1/s).
+        theta_dot : float
+            Hub speed (rad/s).
+
+        Returns
+        -------
+        ndarray, shape (2,)
+            ``(2a' theta_dot q_dot + b' q_dot^2, m' q_dot^2 - a' theta_dot^2)`` (s^-2).
+        """
         _, da, _, db, _, dm = self.inertia_terms(q)
         return np.array(
             [2.0 * da * theta_dot * q_dot + db * q_dot**2, dm * q_dot**2 - da * theta_dot**2]
         )
 
     def elastic_forces(self, q: float) -> np.ndarray:
-        """``(0, V'(q))``: the bending stiffness forces of eq. (36)."""
+        """``(0, V'(q))``: the bending stiffness forces of eq. (36).
+
+        Parameters
+        ----------
+        q : float
+            Modal coordinate (-).
+
+        Returns
+        -------
+        ndarray, shape (2,)
+            The theta and q rows (s^-2).
+        """
         return np.array([0.0, self.potential_gradient(q)])
 
     def mass_definite_limit(self) -> float | None:
@@ -166,7 +288,11 @@ class HubBeamModel:
         ``theta_dot^2 q^2`` terms enter ``a(q)`` with negative coefficients, so at large
         amplitude (PM mode 3: ``|q|`` about 0.27) the coupled system loses its kinetic
         energy's definiteness and eq. (36) is no longer solvable for the accelerations.
-        ``None`` if it never happens.
+
+        Returns
+        -------
+        float or None
+            The amplitude ``|q|`` (-), or ``None`` if the matrix stays definite.
         """
         c = self.coefficients
         a = np.array([c.beta1, self.c2, self.c4])  # in powers of s = q^2
@@ -179,32 +305,102 @@ class HubBeamModel:
         return float(np.sqrt(min(real))) if real else None
 
     def torque_scale(self) -> float:
-        """``2 / (m_b l^2)`` (1/(kg m^2)): multiplies the torque in eq. (36)."""
+        """The factor of the torque in eq. (36).
+
+        Returns
+        -------
+        float
+            ``2 / (m_b l^2)`` (1/(kg m^2)).
+        """
         return 2.0 / self.beam.inertia_scale
 
     def accelerations(
-        self, q: float, q_dot: float, theta_dot: float, torque: float = 0.0
-    ) -> tuple[float, float]:
-        """``(theta_ddot, q_ddot)`` from eq. (36) (rad/s^2, 1/s^2)."""
+        self,
+        q: FloatOrArray,
+        q_dot: FloatOrArray,
+        theta_dot: FloatOrArray,
+        torque: FloatOrArray = 0.0,
+    ) -> tuple[FloatOrArray, FloatOrArray]:
+        """Solve eq. (36) for the accelerations.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate (-).
+        q_dot : float or ndarray
+            Its rate (1/s).
+        theta_dot : float or ndarray
+            Hub speed (rad/s).
+        torque : float or ndarray
+            Hub torque ``T`` (N m).
+
+        Returns
+        -------
+        tuple of float or ndarray
+            ``(theta_ddot, q_ddot)`` (rad/s^2, 1/s^2).
+        """
         a, da, b, db, m, dm = self.inertia_terms(q)
         r1 = self.torque_scale() * torque - (2.0 * da * theta_dot * q_dot + db * q_dot**2)
         r2 = -(dm * q_dot**2 - da * theta_dot**2 + self.potential_gradient(q))
         det = 4.0 * a * m - b * b
         return (2.0 * m * r1 - b * r2) / det, (2.0 * a * r2 - b * r1) / det
 
-    def energy(self, q, q_dot, theta_dot):
-        """Jacobi integral ``sum p x_dot - L`` (J); conserved when the torque is zero."""
+    def energy(self, q: FloatOrArray, q_dot: FloatOrArray, theta_dot: FloatOrArray) -> FloatOrArray:
+        """Jacobi integral ``sum p x_dot - L``; conserved when the torque is zero.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate (-).
+        q_dot : float or ndarray
+            Its rate (1/s).
+        theta_dot : float or ndarray
+            Hub speed (rad/s).
+
+        Returns
+        -------
+        float or ndarray
+            The energy (J).
+        """
         a, _, b, _, m, _ = self.inertia_terms(q)
         half = 0.5 * self.beam.inertia_scale
         return half * (a * theta_dot**2 + b * theta_dot * q_dot + m * q_dot**2 + self.potential(q))
 
-    def angular_momentum(self, q, q_dot, theta_dot):
-        """``p_theta = dL/d theta_dot`` (kg m^2/s); conserved when the torque is zero."""
+    def angular_momentum(
+        self, q: FloatOrArray, q_dot: FloatOrArray, theta_dot: FloatOrArray
+    ) -> FloatOrArray:
+        """``p_theta = dL/d theta_dot``; conserved when the torque is zero.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate (-).
+        q_dot : float or ndarray
+            Its rate (1/s).
+        theta_dot : float or ndarray
+            Hub speed (rad/s).
+
+        Returns
+        -------
+        float or ndarray
+            Angular momentum of hub and beam about the axis (kg m^2/s).
+        """
         a, _, b, _, _, _ = self.inertia_terms(q)
         return 0.5 * self.beam.inertia_scale * (2.0 * a * theta_dot + b * q_dot)
 
     def constant_speed(self, speed_ratio: float = 0.0) -> ConstantSpeedEquation:
-        """The reduced single-DOF equation (38) at ``Omega = theta_dot / omega_n``."""
+        """The reduced single-DOF equation (38) at a held hub speed.
+
+        Parameters
+        ----------
+        speed_ratio : float
+            ``Omega = theta_dot / omega_n`` (-).
+
+        Returns
+        -------
+        ConstantSpeedEquation
+            Eq. (38) with eq. (39)'s coefficients (eq. 37 corrected, errata E8).
+        """
         c = self.coefficients
         return ConstantSpeedEquation(
             eps1=self.c2 / c.beta4,
@@ -224,6 +420,19 @@ class ConstantSpeedEquation:
     with :math:`k_1 = 1 - \varepsilon_1\Omega^2`, :math:`k_3 = \varepsilon_4 - \varepsilon_2
     \Omega^2` (eq. 39). It is conservative with mass :math:`m(q) = 1 + \varepsilon_3 q^2`
     and potential :math:`V = k_1 q^2/2 + k_3 q^4/4`.
+
+    Parameters
+    ----------
+    eps1 : float
+        ``c_2 / beta_4``: centrifugal linear stiffening (-).
+    eps2 : float
+        ``2 c_4 / beta_4``: centrifugal cubic term (-).
+    eps3 : float
+        ``beta_13 / beta_4``: nonlinear inertia (-).
+    eps4 : float
+        ``2 beta_6 / beta_5``: nonlinear bending stiffness (-).
+    speed_ratio : float
+        ``Omega = theta_dot / omega_n`` (-).
     """
 
     eps1: float
@@ -243,30 +452,107 @@ class ConstantSpeedEquation:
         return self.eps4 - self.eps2 * self.speed_ratio**2
 
     def at_speed(self, speed_ratio: float) -> ConstantSpeedEquation:
-        """The same model at another speed ratio."""
+        """The same model at another speed ratio.
+
+        Parameters
+        ----------
+        speed_ratio : float
+            ``Omega = theta_dot / omega_n`` (-).
+
+        Returns
+        -------
+        ConstantSpeedEquation
+            A copy with the new speed.
+        """
         return replace(self, speed_ratio=float(speed_ratio))
 
-    def potential(self, q):
-        """``V(q) = k_1 q^2/2 + k_3 q^4/4``."""
+    def potential(self, q: FloatOrArray) -> FloatOrArray:
+        """``V(q) = k_1 q^2/2 + k_3 q^4/4``.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate (-).
+
+        Returns
+        -------
+        float or ndarray
+            The potential (dimensionless, time ``t* = omega_n t``).
+        """
         return 0.5 * self.k1 * q**2 + 0.25 * self.k3 * q**4
 
-    def mass(self, q):
-        """``m(q) = 1 + eps_3 q^2``."""
+    def mass(self, q: FloatOrArray) -> FloatOrArray:
+        """``m(q) = 1 + eps_3 q^2``.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate (-).
+
+        Returns
+        -------
+        float or ndarray
+            The position-dependent mass (-).
+        """
         return 1.0 + self.eps3 * q**2
 
-    def energy(self, q, q_dot):
-        """``m(q) q'^2 / 2 + V(q)``: conserved without forcing and damping."""
+    def energy(self, q: FloatOrArray, q_dot: FloatOrArray) -> FloatOrArray:
+        """``m(q) q'^2 / 2 + V(q)``: conserved without forcing and damping.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate (-).
+        q_dot : float or ndarray
+            ``dq/dt*`` (-).
+
+        Returns
+        -------
+        float or ndarray
+            The energy (dimensionless).
+        """
         return 0.5 * self.mass(q) * q_dot**2 + self.potential(q)
 
-    def acceleration(self, q, q_dot, force=0.0):
-        """``q''`` of eq. (38)/(40) for external force ``force`` (same time scale)."""
+    def acceleration(
+        self, q: FloatOrArray, q_dot: FloatOrArray, force: FloatOrArray = 0.0
+    ) -> FloatOrArray:
+        """``q''`` of eq. (38), or of eq. (40) with an external force.
+
+        Parameters
+        ----------
+        q : float or ndarray
+            Modal coordinate (-).
+        q_dot : float or ndarray
+            ``dq/dt*`` (-).
+        force : float or ndarray
+            External force ``f(t*)`` on the right of eq. (38) (dimensionless).
+
+        Returns
+        -------
+        float or ndarray
+            ``d^2q/dt*^2`` (-).
+        """
         return (force - self.eps3 * q * q_dot**2 - self.k1 * q - self.k3 * q**3) / self.mass(q)
 
 
 def hub_beam_model(
     model: str | Variant = "PM", mode: int = 1, beam: BeamHub = TABLE2
 ) -> HubBeamModel:
-    """The coupled model of eq. (36) for ``model`` in CM/PM/KM/KPM and mode ``mode``.
+    """The coupled model of eq. (36) for one variant and one mode.
+
+    Parameters
+    ----------
+    model : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"`` (Table 1).
+    mode : int
+        Clamped-free cantilever mode index, >= 1.
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    HubBeamModel
+        The model with its effective coefficients (errata E1-E4 applied).
 
     Examples
     --------
@@ -281,5 +567,24 @@ def hub_beam_model(
 def constant_speed_equation(
     model: str | Variant = "PM", mode: int = 1, speed_ratio: float = 0.0, beam: BeamHub = TABLE2
 ) -> ConstantSpeedEquation:
-    """Eq. (38) for one variant, mode and speed ratio (shortcut)."""
+    """Eq. (38) for one variant, mode and held hub speed.
+
+    Shortcut for ``hub_beam_model(model, mode, beam).constant_speed(speed_ratio)``.
+
+    Parameters
+    ----------
+    model : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    mode : int
+        Cantilever mode index, >= 1.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_n`` (-).
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    ConstantSpeedEquation
+        Eq. (38) with eq. (39)'s coefficients.
+    """
     return hub_beam_model(model, mode, beam).constant_speed(speed_ratio)

@@ -71,6 +71,19 @@ class CantileverMode:
 
     Use :func:`cantilever_mode` to build one. Derivatives are with respect to the
     dimensionless arc length ``zeta = s / l``.
+
+    Parameters
+    ----------
+    index : int
+        Mode index, >= 1.
+    k : float
+        Eigenvalue ``k_i``, root of ``1 + cos k cosh k = 0`` (-).
+    _a : float
+        Coefficient ``A`` of the growing exponential (module docstring).
+    _sigma : float
+        ``sigma = (sinh k - sin k) / (cosh k + cos k)`` (-).
+    _scale : float
+        Factor that makes ``phi(1) = 1``.
     """
 
     index: int
@@ -80,7 +93,20 @@ class CantileverMode:
     _scale: float
 
     def __call__(self, zeta: np.ndarray | float, derivative: int = 0) -> np.ndarray:
-        """``d^n phi / d zeta^n`` at ``zeta`` for ``derivative`` n in 0..3."""
+        """The mode shape or one of its derivatives.
+
+        Parameters
+        ----------
+        zeta : float or ndarray
+            Dimensionless arc length ``s / l`` in [0, 1].
+        derivative : int
+            Order ``n`` in 0..3 of ``d^n phi / d zeta^n``.
+
+        Returns
+        -------
+        ndarray
+            The values, shaped like ``zeta`` (-).
+        """
         x = self.k * np.asarray(zeta, dtype=float)
         grow = self._a * np.exp(x - self.k)
         decay = (1.0 - self._a * math.exp(-self.k)) * np.exp(-x)
@@ -108,6 +134,17 @@ class CantileverMode:
 @lru_cache(maxsize=256)
 def cantilever_mode(index: int) -> CantileverMode:
     """The clamped-free mode ``index`` (1-based), normalised to ``phi(1) = 1``.
+
+    Parameters
+    ----------
+    index : int
+        Mode index, >= 1.
+
+    Returns
+    -------
+    CantileverMode
+        The shape, evaluated by calling it (module docstring: full precision for any
+        index).
 
     Examples
     --------

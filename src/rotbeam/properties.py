@@ -102,11 +102,23 @@ class BeamHub:
         return self.beam_mass * self.length**2
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain dict of the inputs (for JSON stamps and TOML round trips)."""
+        """Plain dict of the inputs (for JSON stamps and TOML round trips).
+
+        Returns
+        -------
+        dict
+            The six fields by name (SI units).
+        """
         return asdict(self)
 
     def to_toml(self) -> str:
-        """TOML text that :func:`load_beam` reads back to an equal object."""
+        """TOML text that :func:`load_beam` reads back to an equal object.
+
+        Returns
+        -------
+        str
+            ``[beam]`` and ``[hub]`` tables, the keys of the beam-file format.
+        """
         lines = ["[beam]"]
         lines += [f"{key} = {getattr(self, attr)!r}" for key, attr in _BEAM_KEYS.items()]
         lines.append("[hub]")
@@ -122,6 +134,18 @@ class BeamHub:
 
         Every key of ``[beam]`` and ``[hub]`` except ``hub.inertia`` is required;
         unknown sections or keys are an :class:`InputError` naming them.
+
+        Parameters
+        ----------
+        data : dict
+            The parsed TOML: ``beam.length`` (m), ``beam.flexural_rigidity`` (N m^2),
+            ``beam.mass_per_length`` (kg/m), ``hub.radius`` (m), ``hub.mass`` (kg) and
+            optionally ``hub.inertia`` (kg m^2).
+
+        Returns
+        -------
+        BeamHub
+            The validated beam and hub.
         """
         v.no_unknown_keys("", data, ("beam", "hub"))
         kwargs: dict[str, Any] = {}
@@ -162,6 +186,16 @@ def _toml_name(message: str) -> str:
 
 def load_beam(path: str | Path) -> BeamHub:
     """Read a beam-hub TOML file (layout in the README) and validate it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file (keys as in :meth:`BeamHub.from_mapping`).
+
+    Returns
+    -------
+    BeamHub
+        The validated beam and hub.
 
     Raises
     ------
