@@ -22,6 +22,7 @@ computed in closed form (``_mean_f``) so no quadrature is involved.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .exact import NO_ORBIT, OK, FrequencyResult, orbit_status
 
@@ -74,10 +75,33 @@ APPROXIMATIONS = {"ttm1": _ttm1, "ttm2": _ttm2, "hb1": hb1_frequency}
 """Closed-form approximations by name."""
 
 
-def approximate_frequency(method: str, k1, k3, eps3, amplitude) -> FrequencyResult:
+def approximate_frequency(
+    method: str, k1: ArrayLike, k3: ArrayLike, eps3: ArrayLike, amplitude: ArrayLike
+) -> FrequencyResult:
     """Frequency ratio by ``method`` in :data:`APPROXIMATIONS` (vectorised).
 
     Points without a periodic orbit get the same statuses as the exact relation.
+
+    Parameters
+    ----------
+    method : {"ttm1", "ttm2", "hb1"}
+        First- or second-order time transformation, or one-term harmonic balance
+        (module docstring; docs/theory.md, "The approximations").
+    k1 : float or array_like
+        Linear stiffness ``1 - eps_1 Omega^2`` of eq. (39) (-).
+    k3 : float or array_like
+        Cubic stiffness ``eps_4 - eps_2 Omega^2`` of eq. (39) (-).
+    eps3 : float or array_like
+        Nonlinear inertia ``beta_13 / beta_4`` (-).
+    amplitude : float or array_like
+        Tip amplitude ``A = max|q|`` = tip deflection / l (-). All four broadcast.
+
+    Returns
+    -------
+    FrequencyResult
+        ``omega / omega_n`` per point with its status; ``error_estimate`` is zero
+        (an approximation has no internal error estimate; compare with
+        :func:`rotbeam.exact_frequency`).
     """
     try:
         formula = APPROXIMATIONS[method]

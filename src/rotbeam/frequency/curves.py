@@ -3,10 +3,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from ..models import ConstantSpeedEquation, hub_beam_model, variant
@@ -35,14 +36,32 @@ DEFAULT_SPEEDS = tuple(np.linspace(0.0, 2.0, 41))
 
 
 def frequency_ratio(
-    equation: ConstantSpeedEquation, amplitude, *, method: str = "exact", harmonics: int = 7
+    equation: ConstantSpeedEquation,
+    amplitude: ArrayLike,
+    *,
+    method: str = "exact",
+    harmonics: int = 7,
 ) -> FrequencyResult:
     """``omega / omega_n`` of eq. (38) at ``equation``'s speed for amplitude(s) ``A``.
 
-    ``method``: ``"exact"`` (period integral), ``"ttm1"``/``"ttm2"`` (time
-    transformation, first/second order), ``"hb1"`` (one-term harmonic balance),
-    ``"hb"`` (``harmonics``-term harmonic balance, numerical), ``"time_domain"``
-    (integration, scalar amplitude only).
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Eq. (38) at its held speed (:func:`rotbeam.constant_speed_equation`).
+    amplitude : float or array_like
+        Tip amplitude ``A = max|q|`` = tip deflection / l (-).
+    method : str
+        ``"exact"`` (period integral), ``"ttm1"``/``"ttm2"`` (time transformation,
+        first/second order), ``"hb1"`` (one-term harmonic balance), ``"hb"``
+        (``harmonics``-term harmonic balance, numerical) or ``"time_domain"``
+        (integration of eq. 38).
+    harmonics : int
+        Highest harmonic of ``method="hb"``.
+
+    Returns
+    -------
+    FrequencyResult
+        ``omega / omega_n`` per amplitude with a status per point.
     """
     k = (equation.k1, equation.k3, equation.eps3)
     if method == "exact":
@@ -87,7 +106,21 @@ def _harmonic_balance(
 
 @dataclass(frozen=True)
 class Backbone:
-    """Frequency ratio versus amplitude at one held speed, for one model and mode."""
+    """Frequency ratio versus amplitude at one held speed, for one model and mode.
+
+    Parameters
+    ----------
+    model : str
+        Variant name.
+    mode : int
+        Mode index.
+    speed_ratio : float
+        Held hub speed ``Omega = theta_dot / omega_n`` (-).
+    amplitude : ndarray
+        Tip amplitudes ``A`` (-).
+    results : dict of str to FrequencyResult
+        Method name -> frequency ratios over ``amplitude``.
+    """
 
     model: str
     mode: int
@@ -96,7 +129,14 @@ class Backbone:
     results: dict[str, FrequencyResult] = field(default_factory=dict)
 
     def rows(self) -> list[list]:
-        """CSV rows: amplitude, then per method frequency ratio and status."""
+        """CSV rows matching :meth:`header`.
+
+        Returns
+        -------
+        list of list
+            Per amplitude: the amplitude, then per method the frequency ratio
+            (empty where no value exists) and the status name.
+        """
         out = []
         for i, a in enumerate(self.amplitude):
             row: list = [float(a)]
@@ -124,7 +164,25 @@ def backbone(
 ) -> Backbone:
     """Frequency versus amplitude (Figs. 10-12) by each of ``methods``.
 
-    ``amplitudes`` defaults to 61 points on [0, 0.3], the paper's range.
+    Parameters
+    ----------
+    model : str
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    mode : int
+        Cantilever mode index, >= 1.
+    speed_ratio : float
+        Held hub speed ``Omega = theta_dot / omega_n`` (-).
+    amplitudes : sequence of float, optional
+        Tip amplitudes ``A`` (-); default 61 points on [0, 0.3], the paper's range.
+    methods : sequence of str
+        Methods of :func:`frequency_ratio`.
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    Backbone
+        The frequency ratio of every method at every amplitude.
     """
     eq = hub_beam_model(model, mode, beam).constant_speed(speed_ratio)
     amps = np.asarray(DEFAULT_AMPLITUDES if amplitudes is None else amplitudes, dtype=float)
@@ -134,7 +192,21 @@ def backbone(
 
 @dataclass(frozen=True)
 class SpeedCurves:
-    """Frequency ratio versus speed ratio for several models (Figs. 7-9)."""
+    """Frequency ratio versus speed ratio for several models (Figs. 7-9).
+
+    Parameters
+    ----------
+    mode : int
+        Mode index.
+    speed_ratio : ndarray
+        ``Omega = theta_dot / omega_n`` (-).
+    amplitude : dict of str to ndarray
+        Per model, the tip amplitude at each speed (-).
+    results : dict of str to FrequencyResult
+        Per model, the frequency ratio at each speed.
+    method : str
+        ``"exact"`` or an approximation name.
+    """
 
     mode: int
     speed_ratio: np.ndarray
@@ -147,7 +219,7 @@ def frequency_vs_speed(
     models: Sequence[str] = ("CM", "PM", "KM", "KPM"),
     mode: int = 1,
     speed_ratios: Sequence[float] | np.ndarray | None = None,
-    amplitude: float | dict[str, Sequence[float]] = 0.0,
+    amplitude: float | Mapping[str, ArrayLike] = 0.0,
     *,
     method: str = "exact",
     beam: BeamHub = TABLE2,
@@ -157,14 +229,33 @@ def frequency_vs_speed(
     ``amplitude`` is one number for all, or per model an array over ``speed_ratios``
     (e.g. the tip amplitudes that spin-up simulations produced, as the paper does).
     CM's curve ends at its critical speed (status ``statically_unstable`` beyond).
-    ``speed_ratios`` defaults to 41 points on [0, 2].
+
+    Parameters
+    ----------
+    models : sequence of str
+        Variant names.
+    mode : int
+        Cantilever mode index, >= 1.
+    speed_ratios : sequence of float, optional
+        ``Omega = theta_dot / omega_n`` (-); default 41 points on [0, 2].
+    amplitude : float or mapping of str to array_like
+        Tip amplitude ``A`` (-): one for all, or per model one per speed.
+    method : str
+        ``"exact"`` or one of the approximations ``"ttm1"``, ``"ttm2"``, ``"hb1"``.
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    SpeedCurves
+        Per model, the frequency ratio at each speed.
     """
     omega = np.asarray(DEFAULT_SPEEDS if speed_ratios is None else speed_ratios, dtype=float)
     results, amps = {}, {}
     for name in models:
         eq = hub_beam_model(name, mode, beam).constant_speed(0.0)
-        a = amplitude[name] if isinstance(amplitude, dict) else amplitude
-        a = np.broadcast_to(np.asarray(a, dtype=float), omega.shape)
+        given = amplitude[name] if isinstance(amplitude, Mapping) else amplitude
+        a = np.broadcast_to(np.asarray(given, dtype=float), omega.shape)
         k1 = 1.0 - eq.eps1 * omega**2
         k3 = eq.eps4 - eq.eps2 * omega**2
         if method == "exact":
@@ -191,6 +282,26 @@ def approximation_errors(
     """Max relative error of each approximation against the exact relation.
 
     Only amplitudes where the exact orbit exists count; ``n_points`` says how many.
+
+    Parameters
+    ----------
+    models : sequence of str
+        Variant names.
+    modes : sequence of int
+        Cantilever mode indices.
+    speed_ratio : float
+        Held hub speed ``Omega = theta_dot / omega_n`` (-).
+    amplitudes : sequence of float, optional
+        Tip amplitudes ``A`` (-); default that of :func:`backbone`.
+    methods : sequence of str
+        Approximations to assess.
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    list of dict
+        One record per model, mode and method (see :func:`backbone_errors`).
     """
     amplitudes = np.asarray(DEFAULT_AMPLITUDES if amplitudes is None else amplitudes)
     out = []
@@ -204,7 +315,22 @@ def approximation_errors(
 
 
 def backbone_errors(bb: Backbone, methods: Sequence[str]) -> list[dict]:
-    """Max relative error of ``methods`` in ``bb`` against its ``"exact"`` result."""
+    """Max relative error of ``methods`` in ``bb`` against its ``"exact"`` result.
+
+    Parameters
+    ----------
+    bb : Backbone
+        A backbone computed with ``"exact"`` among its methods.
+    methods : sequence of str
+        The methods to compare with it.
+
+    Returns
+    -------
+    list of dict
+        Per method: ``model``, ``mode``, ``method``, ``max_relative_error`` (-),
+        ``at_amplitude`` (-, where the maximum is) and ``n_points`` (amplitudes
+        where both have a value); the error and amplitude are ``None`` if none.
+    """
     exact = bb.results["exact"]
     out = []
     for m in methods:

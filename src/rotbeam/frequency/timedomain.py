@@ -21,6 +21,22 @@ def time_domain_frequency(
     Starts at ``q = A``, ``q' = 0``; the crossing times are located by the solver's
     event root finding on its dense output, and the period is the least-squares
     slope of crossing time against half-period index.
+
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Eq. (38) at its held speed.
+    amplitude : float
+        Tip amplitude ``A = q(0)`` (-).
+    periods : int
+        Periods integrated (their half-period crossings enter the fit).
+    rtol : float
+        Relative tolerance of the integrator; the absolute one is ``rtol * A``.
+
+    Returns
+    -------
+    FrequencyResult
+        Zero-dimensional result: ``omega / omega_n`` and its status.
     """
     status = orbit_status(equation.k1, equation.k3, equation.eps3, amplitude)
     if int(status) != OK or amplitude == 0.0:
