@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -26,6 +27,9 @@ from .properties import TABLE2, BeamHub
 from .simulation import SimulationOptions, spin_up_many
 from .spectra import amplitude_spectrum, refine_peaks
 
+if TYPE_CHECKING:
+    import xarray as xr
+
 __all__ = ["Cascade", "cascade"]
 
 
@@ -33,7 +37,7 @@ __all__ = ["Cascade", "cascade"]
 class Cascade:
     """Spectra of spin-up runs over models and preset speeds.
 
-    Attributes
+    Parameters
     ----------
     models : tuple of str
         Variant names (first axis).
@@ -84,14 +88,32 @@ class Cascade:
     messages: tuple[str, ...] = field(repr=False, default=())
 
     def index(self, model: str) -> int:
-        """Position of ``model`` on the first axis."""
+        """Position of ``model`` on the first axis.
+
+        Parameters
+        ----------
+        model : str
+            Variant name (case-insensitive).
+
+        Returns
+        -------
+        int
+            Index along the ``model`` axis of the arrays.
+        """
         name = variant(model).name
         if name not in self.models:
             raise InputError(f"model: {name} is not in this cascade ({', '.join(self.models)})")
         return self.models.index(name)
 
-    def to_dataset(self):
-        """``xarray.Dataset`` with dims model x speed_ratio x frequency (units in attrs)."""
+    def to_dataset(self) -> xr.Dataset:
+        """The cascade as labelled arrays (units in each variable's attrs).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dims ``model`` x ``speed_ratio`` x ``frequency``: the spectra, and per run
+            the status, peak, final speed, invariant drifts and linear frequencies.
+        """
         import xarray as xr
 
         ms = ("model", "speed_ratio")

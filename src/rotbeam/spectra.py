@@ -12,15 +12,17 @@ padding, biased by well under 1e-3 of a raw bin ``1 / (N dt)``.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import InputError
 
 __all__ = ["WINDOWS", "Peak", "Spectrum", "amplitude_spectrum", "refine_peaks", "spectrum"]
 
-WINDOWS = {
+WINDOWS: dict[str, Callable[[int], np.ndarray]] = {
     "hann": np.hanning,
     "blackman": np.blackman,
     "hamming": np.hamming,
@@ -41,7 +43,7 @@ class Peak:
 class Spectrum:
     """One-sided amplitude spectrum of a real signal.
 
-    Attributes
+    Parameters
     ----------
     frequency : ndarray
         Bin frequencies (Hz), zero padded grid.
@@ -155,7 +157,7 @@ def refine_peaks(
 
 
 def spectrum(
-    signal,
+    signal: ArrayLike,
     sample_interval: float,
     *,
     window: str = "hann",
@@ -178,6 +180,11 @@ def spectrum(
     min_frequency : float
         Peaks below this frequency (Hz) are ignored; at least two raw bins are
         always skipped so the removed mean cannot win.
+
+    Returns
+    -------
+    Spectrum
+        Frequencies (Hz), amplitudes, the refined dominant peak and the resolution.
 
     Examples
     --------

@@ -53,7 +53,7 @@ def integrate_python(
     def diverged(t, y):
         return limit - abs(y[1])
 
-    diverged.terminal = True
+    diverged.terminal = True  # type: ignore[attr-defined]  # solve_ivp reads it
     n = int(np.floor(duration / sample_interval + 1e-9)) + 1
     t_samples = np.arange(n) * sample_interval
     kw = dict(
@@ -91,8 +91,8 @@ def integrate_python(
             break
         if t0 >= torque_end:  # torque-free: invariants relative to the state at t0
             q, qd, thd = sol.y[1], sol.y[3], sol.y[2]
-            e = model.energy(q, qd, thd)
-            p = model.angular_momentum(q, qd, thd)
+            e = np.asarray(model.energy(q, qd, thd))
+            p = np.asarray(model.angular_momentum(q, qd, thd))
             e_drift = float(np.max(np.abs(e - e[0])) / abs(e[0]))
             p_drift = float(np.max(np.abs(p - p[0])) / abs(p[0]))
             theta_break = float(sol.y[0, 0])

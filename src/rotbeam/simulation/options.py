@@ -30,7 +30,7 @@ sweeps through.
 class SimulationOptions:
     """Options of the compiled DOP853 integration (keyword-only, validated).
 
-    Attributes
+    Parameters
     ----------
     rtol, atol : float
         Relative and absolute tolerances of the error control (as in
@@ -95,12 +95,34 @@ class SimulationOptions:
 
     @classmethod
     def from_mapping(cls, data: dict) -> SimulationOptions:
-        """Build from a TOML/JSON table; unknown keys are an error."""
+        """Build from a TOML/JSON table; unknown keys are an error.
+
+        Parameters
+        ----------
+        data : dict
+            Field name -> value (the fields above).
+
+        Returns
+        -------
+        SimulationOptions
+            The validated options.
+        """
         v.no_unknown_keys("simulation", data, (f.name for f in fields(cls)))
         return cls(**data)
 
     def sample_interval(self, highest_frequency: float) -> float:
-        """Output interval (s) for a highest expected frequency (rad/s)."""
+        """Output sample interval for a highest expected frequency.
+
+        Parameters
+        ----------
+        highest_frequency : float
+            Highest expected vibration frequency (rad/s).
+
+        Returns
+        -------
+        float
+            ``1 / sample_rate`` if set, else ``2 pi / (samples_per_period * omega)`` (s).
+        """
         if self.sample_rate is not None:
             return 1.0 / self.sample_rate
         return 2.0 * math.pi / (self.samples_per_period * highest_frequency)

@@ -5,11 +5,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from ..spectra import Spectrum, spectrum
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["Hub", "SimulationResult", "Status"]
 
@@ -21,7 +24,7 @@ Hub = Literal["free", "prescribed"]
 class SimulationResult:
     """One run of eq. (36) (free hub) or of its q row (prescribed hub motion).
 
-    Attributes
+    Parameters
     ----------
     model, mode : str, int
         Variant and mode.
@@ -115,7 +118,20 @@ class SimulationResult:
         return float(np.max(np.abs(q))) if q.size else 0.0
 
     def spectrum(self, *, window: str = "hann", zero_padding: int = 4) -> Spectrum | None:
-        """Amplitude spectrum of ``q(t)`` after the pulse; None unless status is ok."""
+        """Amplitude spectrum of ``q(t)`` after the pulse.
+
+        Parameters
+        ----------
+        window : str
+            Window name (:func:`rotbeam.spectra.amplitude_spectrum`).
+        zero_padding : int
+            Zero-padding factor of the FFT.
+
+        Returns
+        -------
+        Spectrum or None
+            The spectrum and its refined peak; ``None`` unless ``status`` is ``"ok"``.
+        """
         if self.status != "ok":
             return None
         if (window, zero_padding) == ("hann", 4):  # summary, dataset and plot share it
@@ -136,7 +152,15 @@ class SimulationResult:
         )
 
     def summary(self) -> dict[str, Any]:
-        """JSON-ready summary (the ``rotbeam simulate --json`` payload)."""
+        """JSON-ready summary (the ``rotbeam simulate --json`` payload).
+
+        Returns
+        -------
+        dict
+            Model, mode, hub, status and message, target and final speed ratios, the
+            vibration frequency ratio and tip amplitude of the spectrum's peak (``None``
+            unless ok), the invariants' drifts and the solver's counters.
+        """
         spec = self.spectrum()
         return {
             "model": self.model,
@@ -161,8 +185,15 @@ class SimulationResult:
             "speed_iterations": self.speed_iterations,
         }
 
-    def to_dataset(self):
-        """The time series as an ``xarray.Dataset`` (units in attrs)."""
+    def to_dataset(self) -> xr.Dataset:
+        """The time series as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            ``theta`` (rad), ``q`` (-), their rates (rad/s, 1/s) over ``time`` (s); the
+            :meth:`summary` as global attributes.
+        """
         import xarray as xr
 
         attrs = {

@@ -25,12 +25,13 @@ from scipy.integrate import quad
 
 from .. import _validate as v
 from ..errors import InputError
+from ..linear import Hub as LinearHub
 from ..linear import linear_frequencies
 from ..models import HubBeamModel
 from . import _kernel as k
 from ._python import integrate_python
 from .options import SimulationOptions
-from .results import SimulationResult
+from .results import Hub, SimulationResult, Status
 from .torque import SineSquaredPulse, TorqueFunction, default_pulse_duration
 
 __all__ = ["MAX_SAMPLES", "expected_frequency", "simulate", "spin_up", "spin_up_many"]
@@ -43,9 +44,25 @@ MAX_SAMPLES = 20_000_000
 Progress = Callable[[int, int], None]
 
 
-def expected_frequency(model: HubBeamModel, speed_ratio: float, *, hub: str = "free") -> float:
-    """Highest linear frequency (rad/s) expected at ``speed_ratio`` (``hub`` free or
-    held, see :func:`rotbeam.linear_frequencies`), at least omega_n."""
+def expected_frequency(
+    model: HubBeamModel, speed_ratio: float, *, hub: LinearHub = "free"
+) -> float:
+    """Highest linear vibration frequency expected at a hub speed (sets the sampling).
+
+    Parameters
+    ----------
+    model : HubBeamModel
+        The model.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_n`` (-).
+    hub : {"free", "held"}
+        Hub free after the spin-up or held (:func:`rotbeam.linear_frequencies`).
+
+    Returns
+    -------
+    float
+        The linear frequency (rad/s), at least ``omega_n``.
+    """
     r2 = float(linear_frequencies(model, [speed_ratio], hub=hub).frequency_squared_ratio[0])
     return model.coefficients.omega_n * math.sqrt(max(abs(r2), 1.0))
 
@@ -68,7 +85,7 @@ def _check_model(model: HubBeamModel) -> None:
         )
 
 
-def _message(code: int, t: float, options: SimulationOptions) -> tuple[str, str]:
+def _message(code: int, t: float, options: SimulationOptions) -> tuple[Status, str]:
     if code == k.OK:
         return "ok", f"integrated to t = {t:.6g} s"
     if code == k.UNSTABLE:
@@ -103,7 +120,7 @@ def _result(
     runs: int,
     nfev: int,
     converged: bool = True,
-    hub: str = "free",
+    hub: Hub = "free",
 ) -> SimulationResult:
     code = int(stats[0])
     t_reached = float(stats[1])
@@ -284,10 +301,34 @@ def spin_up_many(
 ) -> list[SimulationResult]:
     """Many spin-ups at once: the batch path (compiled runs on ``workers`` threads).
 
-    ``models[i]`` is spun up to ``target_speed_ratios[i]``. All runs share one sample
-    interval (default: the finest any run needs), so equal modes give equal
-    spectral grids. ``progress(done, total)`` is called after each run, in order.
-    ``workers`` defaults to the number of CPUs.
+    ``models[i]`` is spun up to ``target_speed_ratios[i]``, as :func:`spin_up` does with
+    the default sin^2 pulse.
+
+    Parameters
+    ----------
+    models : sequence of HubBeamModel
+        One model per run.
+    target_speed_ratios : sequence of float
+        ``Omega = theta_dot / omega_n`` per run (-), in (0, 20].
+    duration : float
+        Simulated time per run (s), pulse included.
+    pulse_duration : float, optional
+        ``tau`` (s) for every run; default per run
+        :data:`~rotbeam.simulation.DEFAULT_PULSE_PERIODS` nonrotating periods.
+    sample_interval : float, optional
+        Output interval shared by all runs (s), so equal modes give equal spectral
+        grids; default the finest any run needs.
+    options : SimulationOptions
+        Tolerances, sampling, limits.
+    progress : callable, optional
+        ``progress(done, total)``, called after each run, in order.
+    workers : int, optional
+        Threads running the compiled kernel; default the number of CPUs.
+
+    Returns
+    -------
+    list of SimulationResult
+        One per run, in input order; a numerical failure is a status, never raised.
     """
     if len(models) != len(target_speed_ratios):
         raise InputError(
@@ -347,11 +388,22 @@ def simulate(
 
     Parameters
     ----------
+    model : HubBeamModel
+        From :func:`rotbeam.hub_beam_model`.
     torque : SineSquaredPulse or callable
         A :class:`SineSquaredPulse` (compiled kernel) or ``torque(t) -> N m``, zero
         from ``torque_end`` on (SciPy path).
+    duration : float
+        Simulated time (s).
     torque_end : float
         End of the torque (s); required for a callable, the pulse duration otherwise.
+    options : SimulationOptions
+        Tolerances, sampling, limits.
+
+    Returns
+    -------
+    SimulationResult
+        The time series, status and invariants' drifts (free hub after the torque).
     """
     _check_model(model)
     if isinstance(torque, SineSquaredPulse):
@@ -476,9 +528,13 @@ def _spin_up_python(
     # max_speed_iterations runs, a ratio update first, then secant steps.
     for runs in range(1, options.max_speed_iterations + 1):  # noqa: B007 (used after)
         amp = x
+
+        def pulse(t: float, a: float = amp) -> float:
+            return a * shape(t)
+
         out = integrate_python(
             model,
-            lambda t, a=amp: a * shape(t),
+            pulse,
             duration=duration,
             torque_end=tau,
             sample_interval=dt,

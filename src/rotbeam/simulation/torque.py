@@ -63,5 +63,18 @@ class SineSquaredPulse:
 
 
 def default_pulse_duration(omega_n: float, periods: float = DEFAULT_PULSE_PERIODS) -> float:
-    """``periods * 2 pi / omega_n`` (s): the default spin-up pulse duration."""
+    """The default spin-up pulse duration.
+
+    Parameters
+    ----------
+    omega_n : float
+        Nonrotating natural frequency of the mode (rad/s).
+    periods : float
+        Nonrotating periods the pulse lasts.
+
+    Returns
+    -------
+    float
+        ``periods * 2 pi / omega_n`` (s).
+    """
     return periods * 2.0 * math.pi / omega_n
