@@ -27,6 +27,7 @@ from __future__ import annotations
 import logging
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import _validate
 from ..errors import InputError
@@ -44,9 +45,23 @@ _MAX_ITERATIONS = 40
 _TOLERANCE = 1e-12
 
 
-def single_term_frequency(equation: ConstantSpeedEquation, amplitude) -> np.ndarray:
-    """One-harmonic backbone ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))`` (over omega_n),
-    NaN where the numerator is not positive (the closed form of :mod:`rotbeam.frequency`)."""
+def single_term_frequency(equation: ConstantSpeedEquation, amplitude: ArrayLike) -> np.ndarray:
+    """One-harmonic backbone ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))``.
+
+    The closed form of :mod:`rotbeam.frequency` (``hb1``).
+
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Eq. (38) at its held speed.
+    amplitude : float or array_like
+        Tip amplitude ``A`` (-).
+
+    Returns
+    -------
+    ndarray
+        Frequency over omega_n; NaN where the numerator is not positive.
+    """
     a = np.asarray(amplitude, dtype=float)
     num = equation.k1 + 0.75 * equation.k3 * a * a
     with np.errstate(invalid="ignore"):
@@ -89,7 +104,11 @@ def _newton(
 
 
 def backbone_hb(
-    equation: ConstantSpeedEquation, amplitudes, *, harmonics: int = 7, odd_only: bool = False
+    equation: ConstantSpeedEquation,
+    amplitudes: ArrayLike,
+    *,
+    harmonics: int = 7,
+    odd_only: bool = False,
 ) -> BackboneResult:
     """Nonlinear free-vibration frequency ratio versus amplitude by harmonic balance.
 
@@ -150,6 +169,7 @@ def backbone_hb(
         )
     consts = (float(equation.eps3), float(k1), float(equation.k3), 0.0, 0.0, -1)
     i1 = basis.index(1, "cos")
+    assert i1 is not None  # a cosine basis always holds cos(tau)
     order = np.argsort(A, kind="stable")
     hist: list[tuple[float, np.ndarray]] = [(0.0, np.zeros(n + 1))]
     hist[0][1][n] = np.sqrt(k1)

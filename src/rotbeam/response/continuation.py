@@ -68,26 +68,38 @@ class ContinuationOptions:
 
     Arc length is measured in the unscaled ``(coefficients, frequency)`` space, in which
     both are O(1) for this problem (dimensionless tip deflection and frequency ratio).
+
+    Parameters
+    ----------
+    initial_step : float
+        First arc-length step (-).
+    min_step : float
+        Below this the branch stops with status ``"failed"`` (-).
+    max_step : float
+        Largest arc-length step (-); sets the resolution of smooth parts.
+    max_turn : float
+        Largest angle between consecutive tangents (rad); larger steps are rejected.
+    target_iterations : int
+        Newton iterations aimed at; the step grows when fewer are needed.
+    max_iterations : int
+        Newton cap per corrector call.
+    tolerance : float
+        Newton stops when both the residual (force units) and the update are below it.
+    max_points : int
+        Cap on points per branch.
+    max_amplitude : float
+        Stop a branch when the amplitude max|q| exceeds this (tip deflection / l).
     """
 
     initial_step: float = 0.01
-    """First arc-length step."""
     min_step: float = 1e-7
-    """Below this the branch stops with status ``"failed"``."""
     max_step: float = 0.05
-    """Largest arc-length step (sets the resolution of smooth parts)."""
     max_turn: float = 0.35
-    """Largest angle (rad) between consecutive tangents; larger steps are rejected."""
     target_iterations: int = 4
-    """Newton iterations aimed at; step grows when fewer are needed."""
     max_iterations: int = 12
-    """Newton cap per corrector call."""
     tolerance: float = 1e-11
-    """Newton stops when both the residual (force units) and the update are below this."""
     max_points: int = 3000
-    """Cap on points per branch."""
     max_amplitude: float = 1.0
-    """Stop a branch when the amplitude max|q| exceeds this (tip deflection / l)."""
 
     def __post_init__(self) -> None:
         for name in (

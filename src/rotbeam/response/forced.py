@@ -65,9 +65,35 @@ def solve_at_frequency(
     guess: np.ndarray | None = None,
     options: ContinuationOptions = ContinuationOptions(),
 ) -> tuple[np.ndarray, float, bool]:
-    """HB solution at one frequency by Newton from ``guess`` (default: linear solution).
+    """Harmonic-balance solution of eq. (40) at one excitation frequency, by Newton.
 
-    Returns ``(coefficients, residual max-norm, converged)``.
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Eq. (38) at its held speed.
+    w : float
+        Excitation frequency over omega_n (-).
+    force : float
+        Forcing amplitude ``F`` of eq. (40) (dimensionless).
+    damping : float
+        Viscous damping ratio ``zeta`` (-).
+    harmonics : int
+        Highest harmonic ``H``.
+    odd_only : bool
+        Keep only odd harmonics.
+    guess : ndarray, optional
+        Starting Fourier coefficients ``[a0, a1, b1, ...]``; default the linear solution.
+    options : ContinuationOptions
+        Newton tolerance and iteration cap (4 x ``max_iterations``).
+
+    Returns
+    -------
+    coefficients : ndarray
+        Fourier coefficients of ``q(tau)``.
+    residual : float
+        Max-norm of the HB residual (force units).
+    converged : bool
+        Whether Newton met the tolerance.
     """
     basis = harmonic_basis(harmonics, odd_only=odd_only)
     x0 = (

@@ -54,7 +54,7 @@ MAX_HARMONICS = 200
 class HarmonicBasis:
     """A set of retained harmonics and its AFT matrices (built by :func:`harmonic_basis`).
 
-    Attributes
+    Parameters
     ----------
     harmonics : int
         Highest harmonic ``H``.
@@ -66,6 +66,11 @@ class HarmonicBasis:
         Harmonic number and kind (0 constant, 1 cosine, 2 sine) of each unknown.
     samples : int
         Number of time samples ``N = 4 H + 1`` per period (exact, see module notes).
+    value, d1, d2 : numpy.ndarray
+        ``(N, n)`` matrices: ``q``, ``dq/dtau`` and ``d2q/dtau2`` at the samples per
+        unit coefficient.
+    project : numpy.ndarray
+        ``(n, N)`` projection of samples onto the coefficients.
     """
 
     harmonics: int
@@ -74,10 +79,10 @@ class HarmonicBasis:
     orders: np.ndarray = field(repr=False)
     kinds: np.ndarray = field(repr=False)
     samples: int
-    value: np.ndarray = field(repr=False)  # (N, n): q at the samples
-    d1: np.ndarray = field(repr=False)  # (N, n): dq/dtau
-    d2: np.ndarray = field(repr=False)  # (N, n): d2q/dtau2
-    project: np.ndarray = field(repr=False)  # (n, N): samples -> coefficients
+    value: np.ndarray = field(repr=False)
+    d1: np.ndarray = field(repr=False)
+    d2: np.ndarray = field(repr=False)
+    project: np.ndarray = field(repr=False)
 
     @property
     def size(self) -> int:
@@ -85,13 +90,37 @@ class HarmonicBasis:
         return int(self.orders.size)
 
     def index(self, order: int, kind: str) -> int | None:
-        """Position of the ``"cos"``/``"sin"``/``"const"`` term of ``order`` (or ``None``)."""
+        """Position of one Fourier term among the unknowns.
+
+        Parameters
+        ----------
+        order : int
+            Harmonic number.
+        kind : {"const", "cos", "sin"}
+            Kind of term.
+
+        Returns
+        -------
+        int or None
+            Its index in the coefficient vector, ``None`` if not retained.
+        """
         code = {"const": 0, "cos": 1, "sin": 2}[kind]
         hit = np.flatnonzero((self.orders == order) & (self.kinds == code))
         return int(hit[0]) if hit.size else None
 
     def matrices_at(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(value, d/dtau, d2/dtau2)`` matrices of shape ``(len(tau), n)`` at phases ``tau``."""
+        """The basis and its derivatives at arbitrary phases.
+
+        Parameters
+        ----------
+        tau : ndarray
+            Phases ``tau = w t*`` (rad).
+
+        Returns
+        -------
+        tuple of ndarray
+            ``(value, d/dtau, d2/dtau2)`` matrices of shape ``(len(tau), n)``.
+        """
         return _matrices(np.asarray(tau, dtype=float), self.orders, self.kinds)
 
 
@@ -122,6 +151,11 @@ def harmonic_basis(
         breaking would show.
     cosine_only : bool
         Keep only the constant and cosine terms (free vibration, ``q'(0) = 0``).
+
+    Returns
+    -------
+    HarmonicBasis
+        The retained terms and their AFT matrices on ``4 H + 1`` samples.
     """
     H = _validate.integer("harmonics", harmonics, minimum=1, maximum=MAX_HARMONICS)
     orders, kinds = [], []

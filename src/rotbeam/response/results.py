@@ -8,11 +8,15 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..io import write_csv, write_netcdf
 from ..models import ConstantSpeedEquation
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["BackboneResult", "Fold", "ResponseCurve"]
 
@@ -21,8 +25,17 @@ __all__ = ["BackboneResult", "Fold", "ResponseCurve"]
 class Fold:
     """A fold (saddle-node turning point) of a response branch.
 
-    ``frequency`` and ``amplitude`` come from a parabola through the three points
-    around the sign change of ``dw/ds``; ``index`` is the point just before it.
+    Parameters
+    ----------
+    frequency : float
+        Excitation frequency of the fold over omega_n (-), from a parabola through the
+        three points around the sign change of ``dw/ds``.
+    amplitude : float
+        ``max|q|`` at the fold (tip deflection / l).
+    branch : int
+        Branch number.
+    index : int
+        Index of the curve point just before the fold.
     """
 
     frequency: float
@@ -30,7 +43,14 @@ class Fold:
     branch: int
     index: int
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """The fold as a plain dict.
+
+        Returns
+        -------
+        dict
+            ``frequency``, ``amplitude``, ``branch``, ``index``.
+        """
         return asdict(self)
 
 
@@ -38,14 +58,16 @@ class Fold:
 class ResponseCurve:
     """Forced periodic response of eq. (40) along one or more continued branches.
 
-    Attributes
+    Parameters
     ----------
     equation : ConstantSpeedEquation
         The reduced equation solved (eq. 38-40).
     force, damping : float
         Forcing amplitude ``F`` and damping ratio ``zeta`` (time ``t* = omega_n t``).
     harmonics : int
-        Highest harmonic ``H``; ``odd_only`` says whether even ones were dropped.
+        Highest harmonic ``H``.
+    odd_only : bool
+        Whether the even harmonics were dropped.
     frequency : numpy.ndarray
         Excitation frequency over omega_n, per point, in continuation order.
     amplitude : numpy.ndarray
@@ -61,10 +83,15 @@ class ResponseCurve:
     branch : numpy.ndarray
         Branch number of each point (0, 1, ...).
     folds : tuple of Fold
+        The turning points found along the branches.
     status : str
         ``"ok"``, ``"failed"`` or ``"max_points"``.
     message : str
         Why each branch stopped.
+    newton_calls : int
+        Corrector solves used.
+    freq_range : tuple of float
+        The excitation range requested (over omega_n).
     """
 
     equation: ConstantSpeedEquation
@@ -93,19 +120,38 @@ class ResponseCurve:
         return int(self.frequency.size)
 
     def branches(self) -> list[np.ndarray]:
-        """Index arrays of the points of each branch, in order."""
+        """The points of each branch.
+
+        Returns
+        -------
+        list of ndarray
+            Per branch, the indices of its points, in continuation order.
+        """
         return [np.flatnonzero(self.branch == b) for b in np.unique(self.branch)]
 
     def points(self) -> list[dict]:
-        """One dict per point: frequency, amplitude, stable, branch."""
+        """One JSON-ready record per point.
+
+        Returns
+        -------
+        list of dict
+            ``frequency`` (over omega_n), ``amplitude`` (max|q|), ``stable``, ``branch``.
+        """
         return [
             {"frequency": float(f), "amplitude": float(a), "stable": bool(s), "branch": int(b)}
             for f, a, s, b in zip(self.frequency, self.amplitude, self.stable, self.branch)
         ]
 
     # --- persistence ------------------------------------------------------------------
-    def to_dataset(self):
-        """An ``xarray.Dataset`` (complex multipliers stored as real and imaginary parts)."""
+    def to_dataset(self) -> xr.Dataset:
+        """The curve as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            Per point and per fold; complex multipliers stored as real and imaginary
+            parts, the equation and options as attributes.
+        """
         import xarray as xr
 
         mu = np.asarray(self.multipliers)
@@ -139,12 +185,34 @@ class ResponseCurve:
         return ds
 
     def save(self, path: str | Path) -> Path:
-        """Write NetCDF-4 (atomically)."""
+        """Write NetCDF-4 (atomically).
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file (``.nc``).
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         return write_netcdf(path, self.to_dataset())
 
     @classmethod
     def load(cls, path: str | Path) -> ResponseCurve:
-        """Read a file written by :meth:`save`."""
+        """Read a file written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or Path
+            The NetCDF file.
+
+        Returns
+        -------
+        ResponseCurve
+            The curve as saved.
+        """
         import xarray as xr
 
         with xr.open_dataset(path, engine="h5netcdf") as ds:
@@ -182,7 +250,18 @@ class ResponseCurve:
         )
 
     def to_csv(self, path: str | Path) -> Path:
-        """Write one row per point: frequency, amplitude, stable, branch, residual."""
+        """Write one CSV row per point: frequency, amplitude, stable, branch, residual.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target CSV file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         rows = [
             (float(f), float(a), int(s), int(b), float(r))
             for f, a, s, b, r in zip(
@@ -198,11 +277,14 @@ class ResponseCurve:
 class BackboneResult:
     """Free-vibration frequency versus amplitude by harmonic balance.
 
-    Attributes
+    Parameters
     ----------
     equation : ConstantSpeedEquation
+        The reduced equation (eq. 38).
     harmonics : int
         Highest harmonic ``H`` of the cosine series.
+    odd_only : bool
+        Whether only odd harmonics were kept.
     amplitude : numpy.ndarray
         Requested amplitudes ``A`` (tip deflection / l), in the caller's order;
         ``q`` oscillates between ``-A`` and ``A`` (``A = q(0)``, the turning point).
@@ -235,6 +317,18 @@ class BackboneResult:
         return self.status == "ok"
 
     def to_csv(self, path: str | Path) -> Path:
+        """Write one CSV row per amplitude: amplitude, frequency ratio, status, residual.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target CSV file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         rows = [
             (float(a), float(f), s, float(r))
             for a, f, s, r in zip(self.amplitude, self.frequency, self.point_status, self.residual)

@@ -8,7 +8,9 @@ then measures :math:`\max|q|` over the last period from the located extrema
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -22,9 +24,22 @@ __all__ = ["SteadyState", "steady_state", "sweep"]
 class SteadyState:
     """Outcome of one long integration.
 
-    ``amplitude`` is ``max|q|`` over the last period; ``drift`` the change of that
-    maximum between the last two periods (a convergence indicator); ``state`` the final
-    ``(q, q')``, ready to seed the next frequency of a sweep.
+    Parameters
+    ----------
+    frequency : float
+        Excitation frequency ratio ``w`` (over omega_n).
+    amplitude : float
+        ``max|q|`` over the last period (tip deflection / l).
+    drift : float
+        Change of that maximum between the last two periods (a convergence indicator).
+    state : ndarray
+        The final ``(q, q')``, ready to seed the next frequency of a sweep.
+    periods : int
+        Excitation periods integrated.
+    status : str
+        ``"ok"`` or ``"failed"`` (the integrator's failure).
+    message : str
+        What happened.
     """
 
     frequency: float
@@ -97,6 +112,15 @@ def steady_state(
         Transient reduction factor: integrates ``ln(1/decay)/zeta`` time units (the
         slowest free decay rate is ``zeta / m_max``, ``m`` close to 1 here), rounded up to
         whole periods and at most ``max_periods``.
+    max_periods : int
+        Cap on the integrated excitation periods.
+    rtol, atol : float
+        Tolerances of the DOP853 integration.
+
+    Returns
+    -------
+    SteadyState
+        The amplitude of the last period and its drift, with a status.
     """
     period = 2.0 * np.pi / frequency
     f = _rhs(equation, force, damping, frequency)
@@ -124,9 +148,31 @@ def steady_state(
 
 
 def sweep(
-    equation: ConstantSpeedEquation, frequencies, *, force: float, damping: float, **kwargs
+    equation: ConstantSpeedEquation,
+    frequencies: Iterable[float],
+    *,
+    force: float,
+    damping: float,
+    **kwargs: Any,
 ) -> list[SteadyState]:
-    """Brute-force frequency sweep: each steady state seeds the next frequency."""
+    """Brute-force frequency sweep: each steady state seeds the next frequency.
+
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Reduced equation (38).
+    frequencies : iterable of float
+        Excitation frequency ratios ``w`` (over omega_n), in sweep order.
+    force, damping : float
+        ``F`` and ``zeta > 0`` of eq. (40) with damping.
+    **kwargs
+        Passed to :func:`steady_state` (``decay``, ``max_periods``, ``rtol``, ``atol``).
+
+    Returns
+    -------
+    list of SteadyState
+        One per frequency; a failed one does not seed the next.
+    """
     out, state = [], (0.0, 0.0)
     for w in frequencies:
         s = steady_state(equation, float(w), force=force, damping=damping, initial=state, **kwargs)
