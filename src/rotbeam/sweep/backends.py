@@ -56,6 +56,22 @@ class SerialBackend:
     def imap_unordered(
         self, fn: Callable, tasks: Iterable, *, stop: threading.Event | None = None
     ) -> Iterator[tuple[Any, Any]]:
+        """Run ``fn`` on every task; yield ``(task, result)`` as they complete.
+
+        Parameters
+        ----------
+        fn : callable
+            ``fn(task) -> result``; picklable for the process and Dask backends.
+        tasks : iterable
+            The tasks (chunks of the plan).
+        stop : threading.Event, optional
+            Once set, no further task is submitted; those in flight are still yielded.
+
+        Returns
+        -------
+        iterator of tuple
+            ``(task, fn(task))`` pairs, in plan order.
+        """
         for task in tasks:
             if stop is not None and stop.is_set():
                 return
@@ -101,8 +117,25 @@ class ProcessBackend:
     def imap_unordered(
         self, fn: Callable, tasks: Iterable, *, stop: threading.Event | None = None
     ) -> Iterator[tuple[Any, Any]]:
+        """Run ``fn`` on every task; yield ``(task, result)`` as they complete.
+
+        Parameters
+        ----------
+        fn : callable
+            ``fn(task) -> result``; picklable for the process and Dask backends.
+        tasks : iterable
+            The tasks (chunks of the plan).
+        stop : threading.Event, optional
+            Once set, no further task is submitted; those in flight are still yielded.
+
+        Returns
+        -------
+        iterator of tuple
+            ``(task, fn(task))`` pairs, in completion order.
+        """
         if self._pool is None:
             raise RuntimeError("ProcessBackend: use it as a context manager")
+        pool = self._pool
         it = iter(tasks)
         pending: dict = {}
         limit = IN_FLIGHT_PER_WORKER * self.workers
@@ -112,7 +145,7 @@ class ProcessBackend:
                 task = next(it, None)
                 if task is None:
                     return
-                pending[self._pool.submit(fn, task)] = task
+                pending[pool.submit(fn, task)] = task
 
         fill()
         while pending:
@@ -125,6 +158,8 @@ class ProcessBackend:
 class DaskBackend:
     """Dask distributed: an existing scheduler, a client, or a new LocalCluster.
 
+    Exactly one of ``scheduler``, ``local_workers`` and ``client`` is given.
+
     Parameters
     ----------
     scheduler : str, optional
@@ -136,8 +171,6 @@ class DaskBackend:
         Use this client (not closed on exit).
     processes : bool
         For ``local_workers``: worker processes (True) or threads in this process.
-
-    Exactly one of ``scheduler``, ``local_workers`` and ``client`` is given.
     """
 
     name = "dask"
@@ -215,6 +248,22 @@ class DaskBackend:
     def imap_unordered(
         self, fn: Callable, tasks: Iterable, *, stop: threading.Event | None = None
     ) -> Iterator[tuple[Any, Any]]:
+        """Run ``fn`` on every task; yield ``(task, result)`` as they complete.
+
+        Parameters
+        ----------
+        fn : callable
+            ``fn(task) -> result``; picklable for the process and Dask backends.
+        tasks : iterable
+            The tasks (chunks of the plan).
+        stop : threading.Event, optional
+            Once set, no further task is submitted; those in flight are still yielded.
+
+        Returns
+        -------
+        iterator of tuple
+            ``(task, fn(task))`` pairs, in completion order.
+        """
         from distributed import as_completed
 
         client = self._client
@@ -250,11 +299,23 @@ class DaskBackend:
 
 def make_backend(
     *, workers: int | None = None, scheduler: str | None = None, dask_local: int | None = None
-):
+) -> SerialBackend | ProcessBackend | DaskBackend:
     """The backend the CLI options ask for.
 
-    ``scheduler`` -> Dask client; ``dask_local`` -> Dask LocalCluster; ``workers == 1``
-    -> serial; otherwise local processes (default all cores).
+    Parameters
+    ----------
+    workers : int, optional
+        Local worker processes; 1 is serial, in this process; default all cores.
+    scheduler : str, optional
+        Dask scheduler address (a Dask client).
+    dask_local : int, optional
+        Workers of a new Dask ``LocalCluster``.
+
+    Returns
+    -------
+    SerialBackend or ProcessBackend or DaskBackend
+        ``scheduler`` -> Dask client; ``dask_local`` -> Dask LocalCluster;
+        ``workers == 1`` -> serial; otherwise local processes.
     """
     if scheduler is not None and dask_local is not None:
         raise InputError("scheduler: give --scheduler or --dask-local, not both")

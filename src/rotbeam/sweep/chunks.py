@@ -30,7 +30,17 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True, order=True)
 class Chunk:
-    """Flat indices ``[start, stop)`` of one quantity's grid."""
+    """Flat indices ``[start, stop)`` of one quantity's grid.
+
+    Parameters
+    ----------
+    quantity : str
+        Quantity name.
+    start : int
+        First flat index (C order over the quantity's dims).
+    stop : int
+        One past the last.
+    """
 
     quantity: str
     start: int
@@ -55,7 +65,18 @@ class ChunkTask:
 
 
 def plan(spec: SweepSpec) -> tuple[Chunk, ...]:
-    """All chunks of the sweep, quantity by quantity in specification order."""
+    """All chunks of the sweep, quantity by quantity in specification order.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+
+    Returns
+    -------
+    tuple of Chunk
+        Contiguous chunks of each quantity's ``chunk_size`` points (the last shorter).
+    """
     chunks = []
     for req in spec.quantities:
         n = math.prod(spec.shape(req.name))

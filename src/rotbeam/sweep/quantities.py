@@ -24,9 +24,12 @@ import inspect
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from ..linear import Hub
 
 from .. import _validate as v
 from ..errors import InputError
@@ -38,7 +41,17 @@ Kernel = Callable[[Any, Mapping[str, np.ndarray], Mapping[str, Any]], dict[str, 
 
 @dataclass(frozen=True)
 class Variable:
-    """One output variable: name, units and a long name (NetCDF attributes)."""
+    """One output variable: name, units and a long name (NetCDF attributes).
+
+    Parameters
+    ----------
+    name : str
+        Variable name in the results.
+    units : str
+        UDUNITS string (``"1"`` for dimensionless).
+    long_name : str
+        What it is, in words.
+    """
 
     name: str
     units: str
@@ -55,9 +68,10 @@ def _resolve(target: str) -> Any:
 class Quantity:
     """A computable quantity (see the module docstring for the kernel contract).
 
-    Attributes
+    Parameters
     ----------
     name, description : str
+        Registry name and one line saying what it computes.
     dims : tuple of str
         Axes it depends on, in canonical order (``hub_radius`` stands for the radius
         axis either way it is given).
@@ -66,12 +80,13 @@ class Quantity:
     status : str
         Name of the status variable (int8 index into ``statuses``).
     statuses : tuple of str
+        The status vocabulary of the status variable.
     valued : frozenset of str
         Statuses whose points carry values.
     kernel : str
         ``"module:function"`` of the kernel (imported in the worker).
-    function : tuple of str
-        ``"module:attr"`` candidates of the wrapped analysis: its keyword defaults
+    function : str
+        ``"module:attr"`` of the wrapped analysis: its keyword defaults
         are the option defaults, and its absence makes the quantity unavailable.
     option_names : tuple of str
         Keyword parameters of ``function`` exposed as options.
@@ -105,22 +120,75 @@ class Quantity:
     extra: str | None = None
 
     def dims_for(self, options: dict) -> tuple[str, ...]:
+        """The dimensions for resolved options.
+
+        Parameters
+        ----------
+        options : dict
+            Resolved options (:meth:`parse_options`).
+
+        Returns
+        -------
+        tuple of str
+            Axis names the quantity depends on, canonical order.
+        """
         return self.dims_option(options) if self.dims_option else self.dims
 
     def check_available(self, where: str) -> None:
+        """Refuse the quantity if its optional dependency is missing.
+
+        Parameters
+        ----------
+        where : str
+            Where the value comes from, for error messages (e.g. ``"quantities.linear"``).
+
+        Raises
+        ------
+        InputError
+            Naming the missing package.
+        """
         if self.extra is not None and importlib.util.find_spec(self.extra) is None:
             raise InputError(
                 f"{where}: needs the optional package {self.extra!r}, which is not installed"
             )
 
     def check_axis(self, where: str, axis: str, values: tuple) -> None:
+        """Check an axis's values against this quantity's extra bounds.
+
+        Parameters
+        ----------
+        where : str
+            Where the value comes from, for error messages (e.g. ``"quantities.linear"``).
+        axis : str
+            Axis name.
+        values : tuple
+            Its values.
+
+        Raises
+        ------
+        InputError
+            Naming the first value out of range.
+        """
         if axis in self.bounds:
             lo, strict, hi = self.bounds[axis]
             for i, x in enumerate(values):
                 v.real(f"{where}[{i}] (for {self.name})", x, minimum=lo, strict=strict, maximum=hi)
 
     def parse_options(self, where: str, table: dict) -> dict[str, Any]:
-        """Validate ``table`` and return every option resolved (defaults filled in)."""
+        """Validate an options table and resolve every option.
+
+        Parameters
+        ----------
+        where : str
+            Where the value comes from, for error messages (e.g. ``"quantities.linear"``).
+        table : dict
+            The quantity's table of the specification.
+
+        Returns
+        -------
+        dict
+            Every option, defaults (those of the wrapped function) filled in.
+        """
         allowed = set(self.option_names) | {n for n, _ in self.nested}
         v.no_unknown_keys(where, table, allowed | {"chunk_size"})
         params = inspect.signature(_resolve(self.function)).parameters
@@ -171,7 +239,7 @@ def _from_json(d: Mapping[str, Any]) -> dict[str, Any]:
 
 
 # --- kernels ---------------------------------------------------------------------------
-def linear_kernel(model, points, options, *, hub: str = "held", prefix: str = ""):
+def linear_kernel(model, points, options, *, hub: Hub = "held", prefix: str = ""):
     """Linear frequency of eq. (37) (held) or of the linearised eq. (36) (free hub)."""
     from ..linear import linear_frequencies
 

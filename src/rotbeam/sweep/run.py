@@ -20,11 +20,17 @@ import uuid
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from .backends import ProcessBackend, SerialBackend
+from .backends import DaskBackend, ProcessBackend, SerialBackend
 from .chunks import ChunkTask, compute_chunk, plan
 from .spec import SweepSpec
 from .store import PartStore, assemble
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+Backend = SerialBackend | ProcessBackend | DaskBackend
 
 __all__ = [
     "StopRequest",
@@ -45,11 +51,12 @@ Progress = Callable[[int], None]
 class SweepOutcome:
     """How a :func:`run_sweep` call ended.
 
-    Attributes
+    Parameters
     ----------
     path : Path
         The output file (written only when ``complete``).
     spec_hash : str
+        Hash of the canonical specification (the identity that resume checks).
     total_chunks, total_points : int
         Of the whole sweep.
     skipped_chunks : int
@@ -63,6 +70,7 @@ class SweepOutcome:
     elapsed : float
         Wall time of this call (s).
     backend : str
+        Name of the backend that ran it.
     """
 
     path: Path
@@ -89,6 +97,13 @@ class StopRequest:
         self.signal: str | None = None
 
     def set(self, name: str = "request") -> None:
+        """Ask the run to stop; the first caller's name is kept.
+
+        Parameters
+        ----------
+        name : str
+            What asked: a signal name such as ``"SIGTERM"``, or ``"request"``.
+        """
         self.signal = self.signal or name
         self.event.set()
 
@@ -128,7 +143,7 @@ def run_sweep(
     spec: SweepSpec,
     out: str | Path,
     *,
-    backend=None,
+    backend: Backend | None = None,
     resume: bool = False,
     force: bool = False,
     keep_parts: bool = False,
@@ -141,9 +156,10 @@ def run_sweep(
     Parameters
     ----------
     spec : SweepSpec
-    out : path
+        The sweep (:func:`~rotbeam.sweep.load_spec`).
+    out : str or Path
         ``.nc`` (NetCDF-4) or ``.zarr``; the parts live in ``<out>.parts/``.
-    backend : optional
+    backend : SerialBackend or ProcessBackend or DaskBackend, optional
         A backend of :mod:`~rotbeam.sweep.backends` (default: local processes on all
         cores); entered here if it is not running yet.
     resume : bool
@@ -159,6 +175,11 @@ def run_sweep(
         Checked between chunks (see :func:`graceful_stop`).
     on_plan : callable, optional
         ``on_plan(points_to_compute, points_already_committed)`` before computing.
+
+    Returns
+    -------
+    SweepOutcome
+        How the call ended: complete or interrupted, chunks computed and skipped.
 
     Raises
     ------
@@ -252,11 +273,27 @@ def run_sweep(
     )
 
 
-def compute_sweep(spec: SweepSpec, *, backend=None, progress: Progress | None = None):
-    """Compute ``spec`` in memory and return the results ``xarray.Dataset``.
+def compute_sweep(
+    spec: SweepSpec, *, backend: Backend | None = None, progress: Progress | None = None
+) -> xr.Dataset:
+    """Compute ``spec`` in memory.
 
     Same chunks and kernels as :func:`run_sweep` (so the same numbers), no files and
-    no resume. ``backend`` defaults to serial.
+    no resume.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    backend : SerialBackend or ProcessBackend or DaskBackend, optional
+        Where the chunks run; default serial, in this process.
+    progress : callable, optional
+        ``progress(points)`` after each chunk.
+
+    Returns
+    -------
+    xarray.Dataset
+        The results, as :func:`~rotbeam.sweep.open_results` reads them from a file.
     """
     backend = backend if backend is not None else SerialBackend()
     parts = {}

@@ -119,7 +119,15 @@ BEAM_AXES = ("model", "mode", "hub_radius", "hub_radius_ratio", "hub_mass")
 
 @dataclass(frozen=True)
 class Axis:
-    """One axis of the grid: a name (a key of :data:`AXES`) and its values."""
+    """One axis of the grid: a name (a key of :data:`AXES`) and its values.
+
+    Parameters
+    ----------
+    name : str
+        Axis name, a key of :data:`AXES` (its units are there).
+    values : tuple
+        The values, validated against the axis's kind and bounds.
+    """
 
     name: str
     values: tuple
@@ -132,20 +140,43 @@ class Axis:
         return len(self.values)
 
     def array(self) -> np.ndarray:
-        """The values as a numpy array (``str``, ``int64`` or ``float64``)."""
+        """The values as a numpy array.
+
+        Returns
+        -------
+        ndarray
+            Of dtype ``str``, ``int64`` or ``float64`` after the axis's kind.
+        """
         dtype = {str: str, int: np.int64, float: np.float64}[self.info.kind]
         return np.asarray(self.values, dtype=dtype)
 
 
 @dataclass(frozen=True)
 class QuantityRequest:
-    """A requested quantity: its registry name, resolved options and chunk size."""
+    """A requested quantity: its registry name, resolved options and chunk size.
+
+    Parameters
+    ----------
+    name : str
+        Name in the quantity registry (:data:`rotbeam.sweep.QUANTITIES`).
+    options : tuple of tuple
+        ``(option, value)`` pairs, every option resolved (defaults filled in).
+    chunk_size : int
+        Grid points per chunk (a unit of commit and resume).
+    """
 
     name: str
     options: tuple[tuple[str, Any], ...]
     chunk_size: int
 
     def option_dict(self) -> dict[str, Any]:
+        """The options as a fresh dict.
+
+        Returns
+        -------
+        dict
+            Option -> value, a deep copy.
+        """
         return json.loads(json.dumps(dict(self.options)))  # a fresh, deep copy
 
 
@@ -155,6 +186,15 @@ class SweepSpec:
 
     Build with :func:`load_spec` or :meth:`from_mapping`; :meth:`canonical` and
     :attr:`hash` identify it.
+
+    Parameters
+    ----------
+    beam : BeamHub
+        The base beam and hub (SI units); axes may vary its hub.
+    axes : tuple of Axis
+        The grid's axes, in canonical order.
+    quantities : tuple of QuantityRequest
+        What to compute over the grid.
     """
 
     beam: BeamHub
@@ -163,6 +203,18 @@ class SweepSpec:
 
     # --- lookup ------------------------------------------------------------------------
     def axis(self, name: str) -> Axis:
+        """The axis called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Axis name.
+
+        Returns
+        -------
+        Axis
+            The axis; :class:`~rotbeam.errors.InputError` if the sweep has none of that name.
+        """
         for a in self.axes:
             if a.name == name:
                 return a
@@ -179,13 +231,36 @@ class SweepSpec:
         )
 
     def quantity(self, name: str) -> QuantityRequest:
+        """The requested quantity called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Quantity name.
+
+        Returns
+        -------
+        QuantityRequest
+            Its resolved request.
+        """
         for q in self.quantities:
             if q.name == name:
                 return q
         raise KeyError(name)
 
     def dims(self, quantity: str) -> tuple[str, ...]:
-        """Dimensions of ``quantity``'s grid (canonical order)."""
+        """Dimensions of one quantity's grid.
+
+        Parameters
+        ----------
+        quantity : str
+            Quantity name.
+
+        Returns
+        -------
+        tuple of str
+            Axis names, canonical order.
+        """
         from .quantities import QUANTITIES
 
         req = self.quantity(quantity)
@@ -193,16 +268,51 @@ class SweepSpec:
         return tuple(self.radius_axis if d == "hub_radius" else d for d in dims)
 
     def shape(self, quantity: str) -> tuple[int, ...]:
+        """Shape of one quantity's grid.
+
+        Parameters
+        ----------
+        quantity : str
+            Quantity name.
+
+        Returns
+        -------
+        tuple of int
+            Length of each of :meth:`dims`.
+        """
         return tuple(len(self.axis(d)) for d in self.dims(quantity))
 
     def n_points(self, quantity: str | None = None) -> int:
-        """Points of one quantity's grid, or of all quantities."""
+        """Points of one quantity's grid, or of all quantities.
+
+        Parameters
+        ----------
+        quantity : str, optional
+            Quantity name; default all.
+
+        Returns
+        -------
+        int
+            Number of grid points.
+        """
         names = [quantity] if quantity else [q.name for q in self.quantities]
         return sum(math.prod(self.shape(n)) for n in names)
 
     def beam_for(self, radius: float | None = None, mass: float | None = None) -> BeamHub:
-        """The base beam with the hub radius (in the units of :attr:`radius_axis`) and
-        hub mass replaced."""
+        """The base beam with the hub radius and hub mass replaced.
+
+        Parameters
+        ----------
+        radius : float, optional
+            Hub radius in the units of :attr:`radius_axis`: m, or ``R_H / l`` (-).
+        mass : float, optional
+            Hub mass (kg).
+
+        Returns
+        -------
+        BeamHub
+            The beam for one grid point.
+        """
         changes: dict[str, float] = {}
         if radius is not None:
             changes["hub_radius"] = (
@@ -216,7 +326,13 @@ class SweepSpec:
 
     # --- identity ----------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        """The resolved specification as plain JSON-ready data."""
+        """The resolved specification as plain JSON-ready data.
+
+        Returns
+        -------
+        dict
+            Format version, beam, axes and quantities with every default filled in.
+        """
         return {
             "format": SPEC_FORMAT,
             "beam": self.beam.to_dict(),
@@ -227,7 +343,13 @@ class SweepSpec:
         }
 
     def canonical(self) -> str:
-        """Canonical JSON (sorted keys, no spaces, exact float ``repr``)."""
+        """Canonical JSON of :meth:`to_dict`.
+
+        Returns
+        -------
+        str
+            Sorted keys, no spaces, exact float ``repr``: equal sweeps, equal text.
+        """
         return self._canonical
 
     @cached_property
@@ -242,7 +364,18 @@ class SweepSpec:
     # --- construction ------------------------------------------------------------------
     @classmethod
     def from_mapping(cls, data: dict[str, Any]) -> SweepSpec:
-        """Validate a parsed TOML document (layout in the module docstring)."""
+        """Validate a parsed TOML document (layout in the module docstring).
+
+        Parameters
+        ----------
+        data : dict
+            The parsed TOML.
+
+        Returns
+        -------
+        SweepSpec
+            The validated sweep.
+        """
         from .quantities import QUANTITIES
 
         if not isinstance(data, dict):
@@ -361,7 +494,8 @@ def _value(where: str, info: AxisInfo, x: Any) -> Any:
             raise InputError(f"{where}: must be one of {', '.join(VARIANTS)}, got {x!r}")
         return x.upper()
     if info.kind is int:
-        return v.integer(where, x, minimum=int(info.minimum or 0), maximum=info.maximum)
+        top = None if info.maximum is None else int(info.maximum)
+        return v.integer(where, x, minimum=int(info.minimum or 0), maximum=top)
     return v.real(where, x, minimum=info.minimum, strict=info.strict, maximum=info.maximum)
 
 
@@ -381,6 +515,16 @@ def _default_values(name: str, info: AxisInfo, beam: BeamHub, users: list[str]) 
 
 def load_spec(path: str | Path) -> SweepSpec:
     """Read and validate a sweep specification TOML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file (layout in the module docstring).
+
+    Returns
+    -------
+    SweepSpec
+        The validated sweep.
 
     Raises
     ------

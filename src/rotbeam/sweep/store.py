@@ -24,7 +24,7 @@ import os
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -33,6 +33,9 @@ from ..io import atomic_path, write_json
 from .chunks import Chunk, variable_names
 from .quantities import QUANTITIES
 from .spec import SweepSpec
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = [
     "PartStore",
@@ -49,7 +52,18 @@ MANIFEST = "manifest.json"
 
 
 def parts_dir(out: str | Path) -> Path:
-    """``results.nc`` -> ``results.nc.parts``."""
+    """Folder of the per-chunk parts of a results file.
+
+    Parameters
+    ----------
+    out : str or Path
+        The results file.
+
+    Returns
+    -------
+    Path
+        ``results.nc`` -> ``results.nc.parts``.
+    """
     out = Path(out)
     return out.with_name(out.name + ".parts")
 
@@ -158,10 +172,11 @@ class PartStore:
         """Write one chunk's arrays atomically."""
         names = variable_names(self.spec, chunk.quantity)
         with atomic_path(self.path(chunk)) as tmp, open(tmp, "wb") as fh:
+            # numpy's stub types **kwds like its allow_pickle keyword
             np.savez(
                 fh,
                 __meta__=np.array(json.dumps(meta)),
-                **{n: np.ascontiguousarray(arrays[n]) for n in names},
+                **{n: np.ascontiguousarray(arrays[n]) for n in names},  # type: ignore[arg-type]
             )
 
     def load(self, chunk: Chunk) -> dict[str, np.ndarray]:
@@ -181,7 +196,7 @@ class PartStore:
         return self.out
 
 
-def assemble(spec: SweepSpec, parts: dict[Chunk, dict[str, np.ndarray]]):
+def assemble(spec: SweepSpec, parts: dict[Chunk, dict[str, np.ndarray]]) -> xr.Dataset:
     """The results ``xarray.Dataset`` from every chunk's arrays (deterministic)."""
     import xarray as xr
 
@@ -193,7 +208,7 @@ def assemble(spec: SweepSpec, parts: dict[Chunk, dict[str, np.ndarray]]):
             axis.array(),
             {"units": info.units, "long_name": info.long_name},
         )
-    data = {}
+    data: dict[str, tuple[Any, ...]] = {}
     for req in spec.quantities:
         q = QUANTITIES[req.name]
         dims, shape = spec.dims(req.name), spec.shape(req.name)
@@ -292,8 +307,19 @@ def read_spec_hash(path: str | Path) -> str | None:
         return None
 
 
-def open_results(path: str | Path):
-    """Open a results file written by a sweep (loaded into memory, file closed)."""
+def open_results(path: str | Path) -> xr.Dataset:
+    """Open a results file written by a sweep (loaded into memory, file closed).
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``.nc`` (NetCDF-4) or ``.zarr`` file of :func:`rotbeam.sweep.run_sweep`.
+
+    Returns
+    -------
+    xarray.Dataset
+        The labelled results (one variable per value and status, axes as coordinates).
+    """
     import xarray as xr
 
     path = Path(path)
