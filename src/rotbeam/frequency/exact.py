@@ -39,7 +39,7 @@ OK, NO_ORBIT, UNSTABLE, NOT_CONVERGED = range(4)
 class FrequencyResult:
     """Nonlinear frequency ratios ``omega / omega_n`` with a status per point.
 
-    Attributes
+    Parameters
     ----------
     frequency_ratio : ndarray
         ``omega / omega_n`` (-); NaN exactly where ``status != 0`` (no value exists).
@@ -60,7 +60,13 @@ class FrequencyResult:
     nodes: int = 0
 
     def status_names(self) -> np.ndarray:
-        """Status per point as strings."""
+        """Status per point as strings.
+
+        Returns
+        -------
+        ndarray of str
+            :data:`STATUS` names, shaped like :attr:`frequency_ratio`.
+        """
         return np.asarray(STATUS, dtype=object)[self.status]
 
     @property
@@ -68,7 +74,14 @@ class FrequencyResult:
         return self.status == OK
 
     def scalar(self) -> tuple[float | None, str]:
-        """``(frequency_ratio or None, status name)`` of a single-point result."""
+        """The value and status of a single-point result.
+
+        Returns
+        -------
+        tuple
+            ``(frequency_ratio or None, status name)``; ``None`` unless the status is
+            ``"ok"``.
+        """
         if self.frequency_ratio.size != 1:
             raise ValueError("scalar(): result has more than one point")
         s = int(self.status.ravel()[0])
@@ -113,6 +126,12 @@ def exact_frequency(
     max_nodes : int
         Cap on the nodes per half period; points not converged by then get status
         ``"not_converged"`` (they lie within ~1e-6 of a separatrix).
+
+    Returns
+    -------
+    FrequencyResult
+        ``omega / omega_n`` per point with its status and the difference of the last
+        two rules as error estimate.
 
     Examples
     --------

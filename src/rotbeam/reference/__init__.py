@@ -44,7 +44,13 @@ log = logging.getLogger(__name__)
 
 
 def exudyn_available() -> bool:
-    """True if the optional dependency ``exudyn`` can be imported."""
+    """Whether the optional dependency ``exudyn`` can be imported.
+
+    Returns
+    -------
+    bool
+        True if ``rotbeam[reference]`` is installed.
+    """
     import importlib.util
 
     return importlib.util.find_spec("exudyn") is not None
@@ -123,9 +129,10 @@ class ReferenceOptions:
 class ReferenceResult:
     """Frequency of the reference beam's free vibration.
 
-    Attributes
+    Parameters
     ----------
     mode : int
+        Mode index.
     speed_ratio : float
         ``Omega = theta_dot(0) / omega_n`` (-).
     amplitude : float
@@ -139,17 +146,23 @@ class ReferenceResult:
     linear_estimate : float
         Exact linear in-plane ratio (held hub) used to size the run.
     elements, steps : int
+        ANCF elements and time steps of the finest run.
     time_step : float
         Finest step used (s).
     axial_stiffness_ratio : float
+        ``EA l^2 / EI`` used (-).
     hub : {"held", "free"}
+        Hub speed held or hub free.
     wall_time : float
         Seconds (all runs).
     spread : float
         Half-period spread of the record (mode mixing indicator).
+    status, message : str
+        Outcome (:func:`reference_frequency` lists the statuses) and what happened.
     mixing : float
         RMS of the other modes' lines over the record's RMS (-).
-    status, message : str
+    options : dict
+        The :class:`ReferenceOptions` of the run, as a dict.
     """
 
     mode: int
@@ -177,14 +190,38 @@ class ReferenceResult:
         return self.status in ("ok", "mixed")
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (NaN left for the caller's cleaner)."""
+        """All fields as a dict.
+
+        Returns
+        -------
+        dict
+            JSON-ready apart from NaN (left for the caller's cleaner).
+        """
         return asdict(self)
 
 
 def axial_stiffness_ratio(
     mode: int, speed_ratio: float, options: ReferenceOptions, beam: BeamHub = TABLE2
 ) -> float:
-    """``EA l^2/EI`` of a run: the option, or the nearly-inextensible default (see options)."""
+    """The axial stiffness ratio of a run.
+
+    Parameters
+    ----------
+    mode : int
+        Mode index.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_n`` (-).
+    options : ReferenceOptions
+        Its ``axial_stiffness_ratio`` wins if given, else ``root_strain`` sets it.
+    beam : BeamHub
+        Beam and hub.
+
+    Returns
+    -------
+    float
+        ``EA l^2 / EI`` (-): the option, or the nearly inextensible default
+        ``max(1e6, lambda^2 (delta + 1/2) / root_strain)``.
+    """
     if options.axial_stiffness_ratio is not None:
         return float(options.axial_stiffness_ratio)
     lam = speed_ratio * cantilever_mode(mode).k ** 2
@@ -221,7 +258,9 @@ def reference_frequency(
     amplitude : float
         Initial tip deflection / l (-), > 0.
     options : ReferenceOptions
+        Discretisation and run options.
     beam : BeamHub
+        Beam and hub; default the paper's Table 2.
 
     Returns
     -------
