@@ -7,7 +7,7 @@ import click
 from .. import _validate
 from ..coefficients import BETA_NAMES, coefficients
 from ..errors import InputError
-from ..linear import linear_frequencies
+from ..linear import Hub, linear_frequencies
 from ..models import hub_beam_model
 from ._common import (
     beam_option,
@@ -78,7 +78,7 @@ def linear_cmd(
     mode: int,
     speed_ratio: float | None,
     more_speeds: tuple[float, ...],
-    hub: str,
+    hub: Hub,
     n_modes: int,
     beam_file: str | None,
     as_json: bool,

@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import click
 
 from .. import _validate
 from ..errors import InputError
 from ..models import VARIANTS, hub_beam_model
+
+if TYPE_CHECKING:
+    from ..simulation import SimulationOptions
 from ._common import (
     beam_option,
     echo_json,
@@ -22,10 +26,10 @@ from ._common import (
 )
 
 
-def _options(rtol: float | None, atol: float | None):
+def _options(rtol: float | None, atol: float | None) -> SimulationOptions:
     from ..simulation import SimulationOptions
 
-    kw = {}
+    kw: dict[str, Any] = {}
     if rtol is not None:
         kw["rtol"] = rtol
     if atol is not None:
