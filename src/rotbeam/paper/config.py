@@ -22,7 +22,7 @@ __all__ = ["PaperConfig"]
 class PaperConfig:
     """Grids and options of the paper reproduction (defaults: the full run).
 
-    Attributes
+    Parameters
     ----------
     beam : BeamHub
         Beam and hub (default: the paper's Table 2).
@@ -82,7 +82,20 @@ class PaperConfig:
 
     @classmethod
     def preset(cls, *, quick: bool = False, beam: BeamHub = TABLE2) -> PaperConfig:
-        """The full study, or with ``quick`` the coarse one (runs in seconds)."""
+        """The full study, or with ``quick`` the coarse one (runs in seconds).
+
+        Parameters
+        ----------
+        quick : bool
+            The coarse preset.
+        beam : BeamHub
+            Beam and hub.
+
+        Returns
+        -------
+        PaperConfig
+            The preset.
+        """
         full = cls(beam=beam)
         if not quick:
             return full
@@ -99,12 +112,29 @@ class PaperConfig:
         )
 
     def as_dict(self) -> dict:
-        """JSON-ready inputs (the beam as its parameters)."""
+        """JSON-ready inputs (the beam as its parameters).
+
+        Returns
+        -------
+        dict
+            Field name -> value.
+        """
         d = asdict(self)
         d["beam"] = asdict(self.beam)
         return d
 
     def digest(self, version: str) -> str:
-        """SHA-256 of the inputs and the rotbeam version (stamped in summary.json)."""
+        """SHA-256 of the inputs and the rotbeam version (stamped in summary.json).
+
+        Parameters
+        ----------
+        version : str
+            rotbeam's version.
+
+        Returns
+        -------
+        str
+            Hex digest.
+        """
         text = json.dumps({"inputs": self.as_dict(), "version": version}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()

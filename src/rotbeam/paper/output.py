@@ -36,7 +36,7 @@ log = logging.getLogger(__name__)
 class PaperRun:
     """What :func:`run_paper` produced.
 
-    Attributes
+    Parameters
     ----------
     out : Path
         The output folder.
@@ -71,7 +71,20 @@ def _is_previous_output(folder: Path) -> bool:
 
 
 def check_output_folder(out: Path, *, force: bool) -> None:
-    """:class:`InputError` if ``out`` is a file, or a non-empty folder and not ``force``."""
+    """Refuse an output folder that would lose data.
+
+    Parameters
+    ----------
+    out : Path
+        The output folder.
+    force : bool
+        Accept a non-empty folder (``--force``).
+
+    Raises
+    ------
+    InputError
+        If ``out`` is a file, or a non-empty folder and not ``force``.
+    """
     if out.exists() and not out.is_dir():
         raise InputError(f"out: {out} exists and is not a folder")
     if out.is_dir() and any(out.iterdir()) and not force:
@@ -137,6 +150,8 @@ def run_paper(
     Returns
     -------
     PaperRun
+        The stages' results, the summary and the wall time; a failed stage is a status
+        (see :attr:`PaperRun.missing`), not an exception.
 
     Raises
     ------

@@ -21,7 +21,19 @@ __all__ = ["Table", "coefficient_table", "linear_table", "table1", "table2"]
 
 @dataclass(frozen=True)
 class Table:
-    """A titled table: ``header`` names the columns, ``rows`` hold plain values."""
+    """A titled table of plain values (written as CSV and shown in the report).
+
+    Parameters
+    ----------
+    name : str
+        File stem.
+    title : str
+        Caption.
+    header : tuple of str
+        Column names.
+    rows : tuple of tuple
+        One tuple of plain values per row.
+    """
 
     name: str
     title: str
@@ -30,7 +42,13 @@ class Table:
 
 
 def table1() -> Table:
-    """Table 1: which of beta_6 ... beta_13 each model keeps (1) or drops (0)."""
+    """Table 1: which of beta_6 ... beta_13 each model keeps (1) or drops (0).
+
+    Returns
+    -------
+    Table
+        One row per model, from :data:`rotbeam.VARIANTS`.
+    """
     kept = BETA_NAMES[5:]
     rows = tuple(
         (v.name, v.description, *(0 if b in v.vanishing else 1 for b in kept))
@@ -45,7 +63,18 @@ def table1() -> Table:
 
 
 def table2(beam: BeamHub) -> Table:
-    """Table 2: the beam and hub properties (SI units), with derived scales."""
+    """Table 2: the beam and hub properties (SI units), with derived scales.
+
+    Parameters
+    ----------
+    beam : BeamHub
+        Beam and hub (SI units).
+
+    Returns
+    -------
+    Table
+        Quantity, value and unit per row.
+    """
     rows = (
         ("beam length l", beam.length, "m"),
         ("flexural rigidity EI", beam.flexural_rigidity, "N m^2"),
@@ -60,7 +89,20 @@ def table2(beam: BeamHub) -> Table:
 
 
 def coefficient_table(beam: BeamHub, modes: Sequence[int]) -> Table:
-    """beta_1 ... beta_13, k_i and omega_n per mode (corrected definitions, errata E1-E4)."""
+    """beta_1 ... beta_13, k_i and omega_n per mode (corrected definitions, errata E1-E4).
+
+    Parameters
+    ----------
+    beam : BeamHub
+        Beam and hub (SI units).
+    modes : sequence of int
+        Cantilever mode indices.
+
+    Returns
+    -------
+    Table
+        One row per mode; ``omega_n`` in rad/s, the rest dimensionless.
+    """
     rows = []
     for mode in modes:
         c = coefficients(mode, beam)
@@ -76,7 +118,25 @@ def coefficient_table(beam: BeamHub, modes: Sequence[int]) -> Table:
 def linear_table(
     beam: BeamHub, models: Sequence[str], modes: Sequence[int], speed_ratio: float
 ) -> Table:
-    """Linear frequency ratios at ``speed_ratio``, held and free hub, and critical speeds."""
+    """Linear frequency ratios at ``speed_ratio``, held and free hub, and critical speeds.
+
+    Parameters
+    ----------
+    beam : BeamHub
+        Beam and hub (SI units).
+    models : sequence of str
+        Variant names.
+    modes : sequence of int
+        Cantilever mode indices.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_n`` (-).
+
+    Returns
+    -------
+    Table
+        Per model and mode: ``omega / omega_n`` with the hub held and free, the critical
+        speed ratio and the mass-matrix definiteness limit (empty where none).
+    """
     rows = []
     for mode in modes:
         for name in models:
