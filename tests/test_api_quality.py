@@ -1,8 +1,9 @@
 """The public API: a clean namespace, numpydoc docstrings and type hints.
 
 "Public" is what a user can import by its documented name: ``rotbeam.__all__`` and the
-``__all__`` of every subpackage (computed here, so a new subpackage is checked as soon as
-it exists), with the public methods of those classes. Each function, class and method
+``__all__`` of every subpackage and top-level module (computed here, so a new one is
+checked as soon as it exists; the CLI is documented by its help text, see
+test_cli_help.py), with the public methods of those classes. Each function, class and method
 needs a numpydoc docstring whose Parameters section matches its signature and, if it
 returns a value, a Returns section (checked by ``numpydoc.validate``), and type hints on
 every parameter and the return value. mypy checks the whole package against those hints
@@ -44,7 +45,8 @@ CHECKS = {
 def _packages() -> Iterator[types.ModuleType]:
     yield rotbeam
     for info in pkgutil.iter_modules(rotbeam.__path__, "rotbeam."):
-        if info.ispkg and not info.name.rsplit(".", 1)[1].startswith("_"):
+        name = info.name.rsplit(".", 1)[1]
+        if not name.startswith("_") and name not in ("cli", "__main__"):
             yield importlib.import_module(info.name)
 
 

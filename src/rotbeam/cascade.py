@@ -215,6 +215,12 @@ def cascade(
         highest peak found (at least 2).
     progress : callable, optional
         ``progress(done, total)`` after each batch of runs.
+
+    Returns
+    -------
+    Cascade
+        Spectra, peaks, final speeds and invariants' drifts per model and speed; a run
+        that failed or diverged keeps its status and no spectrum.
     """
     names = [models] if isinstance(models, str) else list(models)
     if not names:

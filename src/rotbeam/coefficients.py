@@ -167,7 +167,21 @@ def axial_force(zeta: np.ndarray, delta: float) -> np.ndarray:
 def mode_samples(mode: CantileverMode, delta: float, n: int) -> tuple[SimpleNamespace, Any]:
     """The mode and its nested integrals at the nodes of an ``n``-point rule.
 
-    Returns the sample namespace (``zeta, phi, d1, d2, F, G, H, delta``) and the rule.
+    Parameters
+    ----------
+    mode : CantileverMode
+        The mode shape.
+    delta : float
+        ``R_H / l`` (-).
+    n : int
+        Gauss-Legendre nodes.
+
+    Returns
+    -------
+    samples : types.SimpleNamespace
+        ``zeta, phi, d1, d2, F, G, H, delta`` at the nodes (eqs. 14, 17).
+    rule : Rule
+        The quadrature rule on [0, 1].
     """
     rule = gauss_rule(n)
     z = rule.x

@@ -20,7 +20,18 @@ __all__ = ["atomic_path", "write_text", "write_json", "write_csv", "save_figure"
 
 @contextlib.contextmanager
 def atomic_path(target: str | Path) -> Iterator[Path]:
-    """Yield a temporary path beside ``target``; on success move it onto ``target``."""
+    """Yield a temporary path beside ``target``; on success move it onto ``target``.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+
+    Yields
+    ------
+    Path
+        A temporary file in the same folder; removed if the block raises.
+    """
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
@@ -38,19 +49,60 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
 
 
 def write_text(target: str | Path, text: str) -> Path:
-    """Write ``text`` (UTF-8) atomically."""
+    """Write ``text`` (UTF-8) atomically.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    text : str
+        The content.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(target)
 
 
 def write_json(target: str | Path, payload: Any) -> Path:
-    """Write strict JSON (no NaN) atomically, indented."""
+    """Write strict JSON (no NaN) atomically, indented.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    payload : Any
+        JSON-serialisable data.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     return write_text(target, json.dumps(payload, indent=2, allow_nan=False) + "\n")
 
 
 def write_csv(target: str | Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> Path:
-    """Write a CSV table atomically; floats keep full precision (``repr``)."""
+    """Write a CSV table atomically; floats keep full precision (``repr``).
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    header : sequence of str
+        Column names.
+    rows : iterable of sequence
+        One sequence of cells per row.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     with atomic_path(target) as tmp, open(tmp, "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
         writer.writerow(header)
@@ -66,6 +118,22 @@ def save_figure(
 
     The tight bounding box is computed once for all formats: ``bbox_inches="tight"``
     would cost a full extra draw per format.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    stem : str or Path
+        Path without extension.
+    formats : sequence of str
+        File extensions, one file each.
+    dpi : int
+        Resolution of raster formats.
+
+    Returns
+    -------
+    list of Path
+        The files written.
     """
     import matplotlib.pyplot as plt
 
@@ -89,7 +157,20 @@ def save_figure(
 
 
 def write_netcdf(target: str | Path, dataset: Any) -> Path:
-    """Write an ``xarray.Dataset`` to NetCDF-4 (h5netcdf engine) atomically."""
+    """Write an ``xarray.Dataset`` to NetCDF-4 (h5netcdf engine) atomically.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    dataset : xarray.Dataset
+        The data.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     with atomic_path(target) as tmp:
         dataset.to_netcdf(tmp, engine="h5netcdf")
     return Path(target)

@@ -33,7 +33,15 @@ WINDOWS: dict[str, Callable[[int], np.ndarray]] = {
 
 @dataclass(frozen=True)
 class Peak:
-    """A refined spectral peak: frequency (Hz) and amplitude (signal units)."""
+    """A refined spectral peak.
+
+    Parameters
+    ----------
+    frequency : float
+        Peak frequency (Hz).
+    amplitude : float
+        Peak amplitude (signal units).
+    """
 
     frequency: float
     amplitude: float
@@ -96,7 +104,7 @@ def _check(signal: np.ndarray, sample_interval: float, window: str, zero_padding
 
 
 def amplitude_spectrum(
-    signal, sample_interval: float, *, window: str = "hann", zero_padding: int = 4
+    signal: ArrayLike, sample_interval: float, *, window: str = "hann", zero_padding: int = 4
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """Windowed, zero-padded one-sided amplitude spectrum of ``signal`` (last axis).
 
@@ -113,7 +121,12 @@ def amplitude_spectrum(
 
     Returns
     -------
-    frequency : ndarray (Hz), amplitude : ndarray (..., M), resolution : float (Hz)
+    frequency : ndarray
+        Bin frequencies of the padded grid (Hz).
+    amplitude : ndarray, shape (..., M)
+        Amplitude per bin (signal units; a pure sine of amplitude ``a`` peaks at ``a``).
+    resolution : float
+        Raw resolution ``1 / (N dt)`` before padding (Hz).
     """
     x = np.asarray(signal, dtype=float)
     _check(x, sample_interval, window, zero_padding)
@@ -131,8 +144,24 @@ def refine_peaks(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Refined ``(frequency, amplitude)`` of the largest bin of each row.
 
-    ``df`` is the bin spacing (Hz); bins below ``min_bin`` (near DC) are ignored.
-    A peak at the edge of the searched range is returned unrefined.
+    A Gaussian (log-parabola) through the largest bin and its neighbours refines
+    each peak; one at the edge of the searched range is returned unrefined.
+
+    Parameters
+    ----------
+    amplitude : ndarray, shape (M,) or (R, M)
+        Amplitude spectra, one per row.
+    df : float
+        Bin spacing (Hz).
+    min_bin : int
+        Bins below it (near DC) are ignored.
+
+    Returns
+    -------
+    frequency : ndarray, shape (R,)
+        Refined peak frequency per row (Hz).
+    amplitude : ndarray, shape (R,)
+        Refined peak amplitude per row.
     """
     amp = np.atleast_2d(amplitude)
     rows = amp.shape[0]

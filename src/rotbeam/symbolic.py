@@ -54,7 +54,7 @@ _phi, _G, _H = (sp.Function(n)(_z) for n in ("phi", "G", "H"))
 class SymbolicModel:
     """The result of :func:`derive`.
 
-    Attributes
+    Parameters
     ----------
     lagrangian_terms : dict
         ``{monomial in (theta_dot, q, q_dot): coefficient}`` of L, in SI units.
