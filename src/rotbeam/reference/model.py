@@ -201,9 +201,9 @@ def simulate(
         log.warning("Exudyn run failed: %s", message)
         empty = np.zeros(0)
         return Run(empty, empty, empty, int(steps), wall, status, message)
-    tip = mbs.GetSensorStoredData(s_tip)
-    rot = mbs.GetSensorStoredData(s_rot)
-    vel = mbs.GetSensorStoredData(s_vel)
+    tip = np.asarray(mbs.GetSensorStoredData(s_tip))
+    rot = np.asarray(mbs.GetSensorStoredData(s_rot))
+    vel = np.asarray(mbs.GetSensorStoredData(s_vel))
     n = min(len(tip), len(rot), len(vel))
     t, x, y, th = tip[:n, 0], tip[:n, 1], tip[:n, 2], rot[:n, 3]
     tip_y = -np.sin(th) * x + np.cos(th) * y

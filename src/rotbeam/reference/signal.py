@@ -81,7 +81,7 @@ def _fft_peak(t: np.ndarray, y: np.ndarray) -> float:
     if 1 <= i < spec.size - 1:
         a, b, c = spec[i - 1], spec[i], spec[i + 1]
         den = a - 2 * b + c
-        i = i + (0.5 * (a - c) / den if den != 0 else 0.0)
+        return 2.0 * math.pi * (i + (0.5 * (a - c) / den if den != 0 else 0.0)) / (pad * dt)
     return 2.0 * math.pi * i / (pad * dt)
 
 
@@ -164,7 +164,7 @@ def measure_frequency(
     amp = float(np.max(np.abs(y - y.mean()))) if y.size else 0.0
     omega_fft = _fft_peak(t, y - y.mean())
     idx = np.nonzero(np.signbit(y0[:-1]) != np.signbit(y0[1:]))[0]
-    roots = []
+    found: list[float] = []
     for i in idx:
         lo, hi = max(i - 1, 0), min(i + 3, y0.size)
         tt, yy = t[lo:hi], y0[lo:hi]
@@ -172,14 +172,14 @@ def measure_frequency(
             poly = np.polynomial.Polynomial.fit(tt, yy, 3)
             cand = [
                 r.real
-                for r in poly.roots()
+                for r in np.asarray(poly.roots(), dtype=complex)
                 if abs(r.imag) < 1e-12 * (1 + abs(r)) and t[i] <= r.real <= t[i + 1]
             ]
             if cand:
-                roots.append(cand[0])
+                found.append(float(cand[0]))
                 continue
-        roots.append(t[i] - y0[i] * (t[i + 1] - t[i]) / (y0[i + 1] - y0[i]))
-    roots = np.asarray(roots)
+        found.append(float(t[i] - y0[i] * (t[i + 1] - t[i]) / (y0[i + 1] - y0[i])))
+    roots = np.asarray(found)
     if roots.size < 3:
         return MeasuredFrequency(
             float("nan"),
