@@ -50,7 +50,20 @@ MODE1_SLOPE = 1.3765  # max |phi_1'| of the tip-normalised first cantilever mode
 
 
 def amplitude_for_slope(mode: int, slope: float) -> float:
-    """Tip deflection / l whose cantilever shape has maximum slope ``slope``."""
+    """Tip deflection / l whose cantilever shape has maximum slope ``slope``.
+
+    Parameters
+    ----------
+    mode : int
+        Cantilever mode index.
+    slope : float
+        Largest ``|v'|`` along the beam (-).
+
+    Returns
+    -------
+    float
+        The tip amplitude ``A`` (tip deflection / l).
+    """
     z = np.linspace(0.0, 1.0, 4001)
     return float(slope / np.abs(cantilever_mode(mode)(z, 1)).max())
 
@@ -59,10 +72,23 @@ def amplitude_for_slope(mode: int, slope: float) -> float:
 class AdjudicationOptions:
     """Grid and discretisation of the adjudication (one source of defaults).
 
-    ``amplitudes`` are mode-1 tip amplitudes / l; modes 2 and 3 use the tip
-    amplitude with the same maximum slope (module docstring). ``n_modes`` is the
-    N of the N-mode models; ``workers`` parallel processes (one grid point each);
-    ``elements``/``steps_per_period`` go to :class:`rotbeam.reference.ReferenceOptions`.
+    Parameters
+    ----------
+    modes : tuple of int
+        Cantilever modes compared.
+    speed_ratios : tuple of float
+        Held hub speeds ``Omega = theta_dot / omega_n`` (-).
+    amplitudes : tuple of float
+        Mode-1 tip amplitudes / l; modes 2 and 3 use the tip amplitude with the same
+        maximum slope (module docstring).
+    n_modes : int
+        N of the N-mode models.
+    models : tuple of str
+        Variant names.
+    elements, steps_per_period : int
+        Discretisation of the reference (:class:`rotbeam.reference.ReferenceOptions`).
+    workers : int
+        Parallel processes, one grid point each.
     """
 
     modes: tuple[int, ...] = (1, 2, 3)
@@ -75,7 +101,13 @@ class AdjudicationOptions:
     workers: int = 2
 
     def grid(self) -> list[tuple[int, float, float, float]]:
-        """``(mode, speed_ratio, mode-1 amplitude, tip amplitude of this mode)`` per point."""
+        """The grid points of the comparison.
+
+        Returns
+        -------
+        list of tuple
+            ``(mode, speed_ratio, mode-1 amplitude, tip amplitude of this mode)``.
+        """
         return [
             (m, float(s), a, a if m == 1 else amplitude_for_slope(m, a * MODE1_SLOPE))
             for m in self.modes
@@ -86,7 +118,17 @@ class AdjudicationOptions:
 
 @dataclass(frozen=True)
 class Adjudication:
-    """One row per grid point (see :meth:`table` for the columns) and the options."""
+    """The result of :func:`adjudicate`.
+
+    Parameters
+    ----------
+    rows : list of dict
+        One record per grid point (:meth:`table` lists the columns).
+    options : AdjudicationOptions
+        The grid and discretisation.
+    wall_time : float
+        Seconds.
+    """
 
     rows: list[dict] = field(default_factory=list)
     options: AdjudicationOptions = AdjudicationOptions()
@@ -97,6 +139,13 @@ class Adjudication:
 
         Empty cells (NaN) mean the model has no value: ``unstable`` (CM beyond its
         false critical speed) or a failed reference.
+
+        Returns
+        -------
+        header : list of str
+            Column names.
+        rows : list of list
+            One row per grid point.
         """
         n = self.options.n_modes
         head = [
@@ -196,7 +245,20 @@ def _point(args) -> dict:
 def adjudicate(
     options: AdjudicationOptions = AdjudicationOptions(), *, beam: BeamHub = TABLE2
 ) -> Adjudication:
-    """Run the whole comparison, grid points in ``options.workers`` processes."""
+    """Run the whole comparison, grid points in ``options.workers`` processes.
+
+    Parameters
+    ----------
+    options : AdjudicationOptions
+        Grid and discretisation.
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    Adjudication
+        Reference and model frequencies and errors per grid point.
+    """
     start = time.perf_counter()
     jobs = [(g, options, beam) for g in options.grid()]
     if options.workers > 1 and len(jobs) > 1:

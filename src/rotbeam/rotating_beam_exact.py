@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.linalg import eig
 
 from . import _validate as v
@@ -44,7 +45,7 @@ __all__ = ["ExactFrequencies", "rotating_cantilever_eigenvalues", "exact_inplane
 class ExactFrequencies:
     """Lowest eigenvalues of the rotating cantilever.
 
-    Attributes
+    Parameters
     ----------
     lam : float
         ``lambda = Omega / beta`` (-).
@@ -115,6 +116,11 @@ def rotating_cantilever_eigenvalues(
         2 count)`` (capped at 96) keeps the first modes near 1e-8 and adds points
         for the boundary layer of the tension term at high speed.
 
+    Returns
+    -------
+    ExactFrequencies
+        ``mu^2`` ascending, with the inputs and the points used.
+
     Examples
     --------
     >>> r = rotating_cantilever_eigenvalues(0.0, 0.0)
@@ -150,7 +156,7 @@ def rotating_cantilever_eigenvalues(
 
 def exact_inplane_frequency_ratios(
     mode: int,
-    speed_ratio,
+    speed_ratio: ArrayLike,
     beam: BeamHub = TABLE2,
     *,
     count: int | None = None,
@@ -161,8 +167,25 @@ def exact_inplane_frequency_ratios(
 
     The hub speed is measured in the nonrotating frequency of ``mode``
     (``lambda = speed_ratio k_mode^2``); each frequency ``j`` is divided by its
-    own nonrotating value ``k_j^2 beta``. Returned **squared** (negative =
-    unstable), shape ``(n_speeds, count)``, ``count`` defaulting to ``mode + 3``.
+    own nonrotating value ``k_j^2 beta``.
+
+    Parameters
+    ----------
+    mode : int
+        Mode whose nonrotating frequency scales the hub speed, >= 1.
+    speed_ratio : float or array_like
+        ``Omega / omega_{n,mode}`` (-).
+    beam : BeamHub
+        Beam and hub (only ``delta = R_H / l`` enters).
+    count : int, optional
+        Frequencies per speed; default ``mode + 3``.
+    points : int, optional
+        Chebyshev points (:func:`rotating_cantilever_eigenvalues`).
+
+    Returns
+    -------
+    ndarray, shape (n_speeds, count)
+        ``(omega_j / omega_{n,j})^2``, **squared**: negative means statically unstable.
     """
     mode = v.integer("mode", mode, minimum=1)
     count = mode + 3 if count is None else count
