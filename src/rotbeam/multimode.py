@@ -51,6 +51,7 @@ from __future__ import annotations
 import itertools
 import logging
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -98,9 +99,10 @@ def _sym(t: np.ndarray, axes: tuple[int, ...]) -> np.ndarray:
 class MultiModeCoefficients:
     """Tensor coefficients of ``n_modes`` cantilever modes (module docstring).
 
-    Attributes
+    Parameters
     ----------
     n_modes : int
+        Cantilever modes in the basis.
     k : ndarray
         Clamped-free eigenvalues ``k_i`` (-).
     delta, beta_squared, beta1 : float
@@ -173,10 +175,20 @@ def multimode_coefficients(
 
 @dataclass(frozen=True)
 class MultiModeModel:
-    """One variant of Table 1 with ``n_modes`` modes: the tensors it keeps."""
+    """One variant of Table 1 with ``n_modes`` modes: the tensors it keeps.
+
+    Parameters
+    ----------
+    variant : Variant
+        The axial-shortening model.
+    coefficients : MultiModeCoefficients
+        The effective tensors: those the variant drops are zero.
+    beam : BeamHub
+        Beam and hub.
+    """
 
     variant: Variant
-    coefficients: MultiModeCoefficients  # effective: vanishing tensors are zero
+    coefficients: MultiModeCoefficients
     beam: BeamHub
 
     @property
@@ -196,12 +208,37 @@ class MultiModeModel:
         return _sym(c["beta10"] - c["beta8"] - c["beta11"], (0, 1, 2, 3))
 
     def linear_matrices(self, lam: float) -> tuple[np.ndarray, np.ndarray]:
-        """Mass ``beta4`` and stiffness ``beta5 - lambda^2 C2`` about steady spin."""
+        """Linearised mass and stiffness about steady spin.
+
+        Parameters
+        ----------
+        lam : float
+            ``lambda = theta_dot / beta`` (-).
+
+        Returns
+        -------
+        mass : ndarray
+            ``beta4``, shape ``(n, n)``.
+        stiffness : ndarray
+            ``beta5 - lambda^2 C2``, shape ``(n, n)``.
+        """
         c = self.coefficients
         return c["beta4"], c["beta5"] - lam**2 * self.c2
 
-    def held_speed_rhs(self, lam: float):
-        """``f(tau, [q, q'])`` of the held-speed equations (module docstring; Numba kernel)."""
+    def held_speed_rhs(self, lam: float) -> Callable[[float, np.ndarray], np.ndarray]:
+        """The right-hand side of the held-speed equations (module docstring; Numba kernel).
+
+        Parameters
+        ----------
+        lam : float
+            ``lambda = theta_dot / beta`` (-).
+
+        Returns
+        -------
+        callable
+            ``f(tau, y)`` with ``y = [q, q']`` (time ``tau = beta t``), for
+            :func:`scipy.integrate.solve_ivp`.
+        """
         c = self.coefficients
         args = tuple(
             np.ascontiguousarray(a, dtype=float)
@@ -281,6 +318,20 @@ def multimode_model(
 ) -> MultiModeModel:
     """The ``n_modes`` model of variant ``model``, Table 1 applied to the tensors.
 
+    Parameters
+    ----------
+    model : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    n_modes : int
+        Cantilever modes in the basis.
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    MultiModeModel
+        The model with its effective tensors.
+
     Examples
     --------
     >>> m = multimode_model("PM", 1)
@@ -300,9 +351,10 @@ def multimode_model(
 class MultiModeLinear:
     """Linear frequencies of an N-mode model about steady spin (held hub speed).
 
-    Attributes
+    Parameters
     ----------
     model : str
+        Variant name.
     n_modes, mode : int
         Modes in the basis; the mode whose ``omega_n`` measures the speed.
     speed_ratio : ndarray
@@ -330,7 +382,19 @@ class MultiModeLinear:
         return np.sqrt(np.maximum(self.frequency_squared_ratio, 0.0))
 
     def points(self, mode: int | None = None) -> list[dict]:
-        """JSON-ready per-speed records for ``mode`` (default: :attr:`mode`)."""
+        """JSON-ready per-speed records of one mode.
+
+        Parameters
+        ----------
+        mode : int, optional
+            Which eigenvalue (1-based); default :attr:`mode`.
+
+        Returns
+        -------
+        list of dict
+            ``{"speed_ratio", "frequency_ratio", "stable"}`` per speed; the ratio is
+            ``None`` where unstable.
+        """
         j = (self.mode if mode is None else mode) - 1
         return [
             {
@@ -347,7 +411,12 @@ def _lam(mode: int, speed_ratio: float) -> float:
 
 
 def multimode_linear_frequencies(
-    model: str | Variant, n_modes: int, speed_ratios, *, mode: int = 1, beam: BeamHub = TABLE2
+    model: str | Variant,
+    n_modes: int,
+    speed_ratios: Sequence[float] | np.ndarray,
+    *,
+    mode: int = 1,
+    beam: BeamHub = TABLE2,
 ) -> MultiModeLinear:
     r"""Eigenfrequencies of the linearised N-mode held-speed system.
 
@@ -357,12 +426,20 @@ def multimode_linear_frequencies(
     Parameters
     ----------
     model : {"CM", "PM", "KM", "KPM"}
+        The axial-shortening model.
     n_modes : int
         Cantilever modes in the basis.
     speed_ratios : array_like
         ``Omega = theta_dot / omega_{n,mode}`` (-).
     mode : int, keyword-only
         Mode whose nonrotating frequency measures the speed (the CLI's ``--mode``).
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    MultiModeLinear
+        ``(omega_j / omega_{n,j})^2`` per speed and eigenvalue.
 
     Examples
     --------
