@@ -40,7 +40,7 @@ Progress = Callable[[str, int, int, str], None]
 class Figure:
     """One figure of the report: files, the paper's number and caption, a comparison.
 
-    Attributes
+    Parameters
     ----------
     key : str
         Unique id (also the HTML anchor), e.g. ``"fig10"`` or ``"extra_linear"``.
@@ -71,8 +71,27 @@ class Figure:
 class StageResult:
     """What one stage produced.
 
-    ``status`` is ``"ok"``, ``"missing"`` (analysis not available in this
-    installation; ``message`` says what and how to get it) or ``"failed"``.
+    Parameters
+    ----------
+    name : str
+        Stage id.
+    title : str
+        Heading in the report.
+    status : str
+        ``"ok"``, ``"missing"`` (analysis not available in this installation;
+        ``message`` says what and how to get it) or ``"failed"``.
+    message : str
+        Why it is not ``"ok"``.
+    figures : tuple of Figure
+        The figures it drew.
+    tables : tuple of Table
+        The tables it wrote.
+    numbers : dict
+        The numbers it computed (they go into ``summary.json``).
+    notes : tuple of str
+        Sentences for the report, each generated from the numbers it cites.
+    seconds : float
+        Wall time (s).
     """
 
     name: str
@@ -140,26 +159,81 @@ class FigureWriter:
 
 @dataclass
 class Context:
-    """Shared state of one run: output folder, inputs, earlier results, progress."""
+    """Shared state of one run: output folder, inputs, earlier results, progress.
+
+    Parameters
+    ----------
+    out : Path
+        Output folder (the staging folder while the run goes on).
+    config : PaperConfig
+        Grids and options.
+    progress : callable
+        ``progress(stage, done, total, message)``.
+    results : dict of str to StageResult
+        Results of the stages run so far.
+    shared : dict
+        Data passed between stages.
+    writer : FigureWriter, optional
+        Saves figures in worker processes; ``None`` saves inline.
+    stage : str
+        The stage running.
+    """
 
     out: Path
     config: PaperConfig
     progress: Progress
     results: dict[str, StageResult] = field(default_factory=dict)
-    shared: dict[str, Any] = field(default_factory=dict)  # data passed between stages
+    shared: dict[str, Any] = field(default_factory=dict)
     writer: FigureWriter | None = None
     stage: str = ""
 
     def path(self, kind: str, name: str) -> Path:
-        """``out/kind/name`` (kind: ``figures`` or ``data``)."""
+        """Path of an output file.
+
+        Parameters
+        ----------
+        kind : {"figures", "data"}
+            Sub-folder.
+        name : str
+            File name.
+
+        Returns
+        -------
+        Path
+            ``out/kind/name``.
+        """
         return self.out / kind / name
 
     def rel(self, path: Path) -> str:
-        """``path`` relative to the output folder, with forward slashes."""
+        """A path relative to the output folder, as the report links it.
+
+        Parameters
+        ----------
+        path : Path
+            A path inside the output folder.
+
+        Returns
+        -------
+        str
+            Relative, with forward slashes.
+        """
         return Path(path).relative_to(self.out).as_posix()
 
     def save_figure(self, fig: Any, name: str) -> str:
-        """Save ``fig`` as ``figures/name.png`` and ``.svg``; return the relative stem."""
+        """Save a figure as ``figures/name.png`` and ``.svg``.
+
+        Parameters
+        ----------
+        fig : matplotlib.figure.Figure
+            The figure (closed once saved).
+        name : str
+            File stem.
+
+        Returns
+        -------
+        str
+            The stem relative to the output folder.
+        """
         stem = self.path("figures", name)
         if self.writer is None:
             save_figure(fig, stem, dpi=self.config.dpi)
@@ -168,6 +242,17 @@ class Context:
         return self.rel(stem)
 
     def step(self, stage: str, done: int, total: int, message: str = "") -> None:
+        """Report progress of a stage.
+
+        Parameters
+        ----------
+        stage : str
+            Stage id.
+        done, total : int
+            Steps done and in all.
+        message : str
+            What is running.
+        """
         self.progress(stage, done, total, message)
 
 
@@ -197,7 +282,13 @@ def _stages() -> tuple[Stage, ...]:
 
 
 def stage_names() -> tuple[str, ...]:
-    """Names of the stages, in run order."""
+    """Names of the stages, in run order.
+
+    Returns
+    -------
+    tuple of str
+        Stage ids, as ``rotbeam paper`` runs them.
+    """
     return tuple(s.name for s in _stages())
 
 

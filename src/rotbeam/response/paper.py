@@ -33,7 +33,25 @@ PAPER_MODELS = ("PM", "KM", "KPM")
 
 @dataclass(frozen=True, eq=False)
 class PaperFigure:
-    """Curves of one of Figs. 13-15 (mode 1, 2, 3 respectively)."""
+    """Curves of one of Figs. 13-15 (mode 1, 2, 3 respectively).
+
+    Parameters
+    ----------
+    mode : int
+        Cantilever mode.
+    speed_ratio : float
+        Held hub speed ``Omega = theta_dot / omega_n`` (-).
+    force : float
+        Forcing amplitude ``F`` of eq. (40) (dimensionless).
+    damping : float
+        Viscous damping ratio ``zeta`` (-).
+    freq_range : tuple of float
+        Excitation-frequency window over omega_n.
+    curves : dict of str to ResponseCurve
+        Forced response per model.
+    backbones : dict of str to BackboneResult
+        Harmonic-balance backbone per model.
+    """
 
     mode: int
     speed_ratio: float
@@ -92,6 +110,11 @@ def paper_figure(
         Amplitudes on each backbone.
     beam : BeamHub
         Beam-hub data (default the paper's Table 2).
+
+    Returns
+    -------
+    PaperFigure
+        Forced response and backbone of every model; failures are statuses.
     """
     eqs = {m: constant_speed_equation(m, mode, speed_ratio, beam) for m in models}
     if force is None:
