@@ -464,7 +464,25 @@ def linear_mode_shape(
     """Modal coordinates of linear mode ``mode`` about steady spin, tip value 1.
 
     Since every ``phi_i(1) = 1``, the tip deflection is ``sum(x)``; the vector is
-    scaled so that it is 1. ``Omega`` is measured in ``omega_{n,mode}``.
+    scaled so that it is 1.
+
+    Parameters
+    ----------
+    model : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    n_modes : int
+        Cantilever modes in the basis.
+    mode : int
+        Which linear mode (1-based, ascending frequency).
+    speed_ratio : float
+        Held hub speed ``Omega = theta_dot / omega_{n,mode}`` (-).
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    ndarray, shape (n_modes,)
+        Modal coordinates, summing to 1.
     """
     mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
     m = multimode_model(model, n_modes, beam)
@@ -478,10 +496,12 @@ def linear_mode_shape(
 class FreeVibration:
     """Free vibration of a reduced model at held hub speed.
 
-    Attributes
+    Parameters
     ----------
     model : str
+        Variant name.
     n_modes, mode : int
+        Modes in the basis; the mode released (and whose ``omega_n`` scales).
     speed_ratio, amplitude : float
         ``Omega`` (-) and initial tip deflection / l (-).
     frequency_ratio : float
@@ -491,6 +511,7 @@ class FreeVibration:
     tip_amplitude : float
         Measured ``max |tip| / l``.
     status, message : str
+        Outcome and what happened.
     """
 
     model: str
@@ -524,19 +545,33 @@ def multimode_free_vibration(
 ) -> FreeVibration:
     """Release the held-speed N-mode model from rest with tip ``amplitude`` and time it.
 
+    The frequency is measured like the reference's (harmonic fit near the linear
+    frequency, :func:`rotbeam.reference.signal.measure_frequency`).
+
     Parameters
     ----------
+    model : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    n_modes : int
+        Cantilever modes in the basis.
+    mode : int, keyword-only
+        Mode released; its ``omega_n`` scales speed and frequency.
+    speed_ratio : float
+        Held hub speed ``Omega = theta_dot / omega_{n,mode}`` (-).
+    amplitude : float
+        Initial tip deflection / l (-).
+    periods : float
+        Record length in linear periods.
+    samples_per_period : int
+        Output samples per linear period.
     shape : {"rotating", "cantilever"}, keyword-only
         Initial shape: linear mode ``mode`` of this basis about steady spin
         (PM's, which equals KM's) or cantilever mode ``mode`` alone. For one
         mode they coincide.
-    periods : float
-        Record length in linear periods.
     rtol : float
         DOP853 relative tolerance (the frequency changes by < 1e-7 from 1e-8 to 1e-10).
-
-    The frequency is measured like the reference's (harmonic fit near the linear
-    frequency, :func:`rotbeam.reference.signal.measure_frequency`).
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
 
     Returns
     -------
@@ -612,6 +647,24 @@ def single_mode_free_vibration(
     max|q|`` = tip deflection / l, the reference's initial tip deflection) is the
     energy-integral value :func:`rotbeam.frequency.exact_frequency`; no
     integration, no measurement error.
+
+    Parameters
+    ----------
+    model : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    mode : int, keyword-only
+        Cantilever mode.
+    speed_ratio : float
+        Held hub speed ``Omega = theta_dot / omega_n`` (-).
+    amplitude : float
+        Tip amplitude ``A = max|q|`` (-).
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    FreeVibration
+        With ``n_modes = 1``; its status is that of the period integral.
     """
     from .frequency.exact import exact_frequency
     from .models import hub_beam_model

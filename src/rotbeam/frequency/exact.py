@@ -25,6 +25,7 @@ import logging
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["STATUS", "FrequencyResult", "exact_frequency", "orbit_status"]
 
@@ -110,7 +111,13 @@ def _mean_inverse_sqrt(k1, k3e, eps3e, nodes: int) -> np.ndarray:
 
 
 def exact_frequency(
-    k1, k3, eps3, amplitude, *, tol: float = 1e-13, max_nodes: int = 1 << 16
+    k1: ArrayLike,
+    k3: ArrayLike,
+    eps3: ArrayLike,
+    amplitude: ArrayLike,
+    *,
+    tol: float = 1e-13,
+    max_nodes: int = 1 << 16,
 ) -> FrequencyResult:
     """Exact frequency ratio of eq. (38) for orbits of amplitude ``A`` (vectorised).
 
