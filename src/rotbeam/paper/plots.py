@@ -3,11 +3,17 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..plots import pyplot
 from ..plots.frequency import APPROX_STYLE, MODEL_STYLE
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..cascade import Cascade
 
 __all__ = ["plot_approximation_errors", "plot_cascade_peaks", "plot_linear_held_free"]
 
@@ -80,7 +86,7 @@ def plot_approximation_errors(
     return fig
 
 
-def plot_cascade_peaks(cascades: Mapping[int, object]):
+def plot_cascade_peaks(cascades: Mapping[int, Cascade]) -> Figure:
     """Spin-up peak frequencies per mode and model against the free/held linear curves."""
     plt = pyplot()
     modes = sorted(cascades)

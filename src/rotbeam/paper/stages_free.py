@@ -11,6 +11,7 @@ import math
 import re
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -62,7 +63,9 @@ def tables(ctx: Context) -> StageResult:
     )
     files = [_write_table(ctx, t) for t in tabs]
     speed = _speed_grid(ctx)
-    curves, linear, critical = {}, {}, {}
+    curves: dict = {}
+    linear: dict[str, Any] = {}
+    critical: dict[str, Any] = {}
     for mode in cfg.modes:
         for name in cfg.models:
             m = hub_beam_model(name, mode, cfg.beam)
@@ -270,7 +273,9 @@ def backbones(ctx: Context) -> StageResult:
     cfg = ctx.config
     amps = np.linspace(0.0, cfg.amplitude_max, cfg.amplitude_points)
     methods = ("exact", *cfg.approximations)
-    figures, trends, errors = [], {}, {}
+    figures: list[Figure] = []
+    trends: dict[str, Any] = {}
+    errors: dict = {}
     computed = {
         (n, mode): backbone(n, mode, cfg.speed_ratio, amps, methods=methods, beam=cfg.beam)
         for n in cfg.nonlinear_models
@@ -416,7 +421,8 @@ def forced_response(ctx: Context) -> StageResult:
     from ..io import write_netcdf
 
     cfg = ctx.config
-    figures, numbers = [], {}
+    figures: list[Figure] = []
+    numbers: dict[str, Any] = {}
     for i, mode in enumerate(cfg.modes):
         ctx.step("response", i, len(cfg.modes), f"mode {mode}")
         fig_data = paper_figure(
@@ -554,7 +560,7 @@ def errata(ctx: Context) -> StageResult:
             "docs/errata.md is not part of this installation; see the "
             "documentation site or the source repository."
         )
-    numbers = {}
+    numbers: dict[str, Any] = {}
     for mode in cfg.modes:
         pm = hub_beam_model("PM", mode, cfg.beam)
         c = pm.coefficients

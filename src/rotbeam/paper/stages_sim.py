@@ -12,6 +12,7 @@ import importlib.util
 import logging
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -69,7 +70,7 @@ def _describe(cas, name: str) -> tuple[str, dict]:
     s, f, a = cas.speed_ratio, cas.peak_frequency_ratio[i], cas.peak_amplitude[i]
     free = np.sqrt(np.abs(cas.free_frequency_squared_ratio[i]))
     held = np.sqrt(np.abs(cas.held_frequency_squared_ratio[i]))
-    nums = {"stable_runs": int(ok.sum()), "runs": int(ok.size)}
+    nums: dict[str, Any] = {"stable_runs": int(ok.sum()), "runs": int(ok.size)}
     if ok.sum() < 2:
         return (
             f"Only {int(ok.sum())} of {ok.size} runs stayed bounded; no trend to compare.",
@@ -132,7 +133,10 @@ def cascades(ctx: Context) -> StageResult:
     from .plots import plot_cascade_peaks
 
     cfg = ctx.config
-    figures, numbers, amplitudes, cascades_ = [], {}, {}, {}
+    figures: list[Figure] = []
+    numbers: dict[str, Any] = {}
+    amplitudes: dict = {}
+    cascades_: dict = {}
     for k, mode in enumerate(cfg.modes):
 
         def prog(done: int, total: int, mode: int = mode) -> None:

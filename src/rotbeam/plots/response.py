@@ -28,7 +28,7 @@ def plot_response(
     backbone=None,
     *,
     ax: Any = None,
-    color: str = "C0",
+    color: str | None = "C0",
     label: str | None = None,
     linestyle: str = "-",
 ) -> Any:
