@@ -8,6 +8,8 @@ are imported from their own modules on use.
 
 # No ``from __future__ import annotations`` here: it would bind ``annotations`` in the
 # package namespace (``dir(rotbeam)``, ``rotbeam.annotations``).
+from typing import Any as _Any
+
 from .coefficients import BETA_NAMES, Coefficients, coefficients
 from .errors import InputError
 from .linear import LinearFrequencies, critical_speed_ratio, linear_frequencies
@@ -51,7 +53,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> _Any:
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'rotbeam' has no attribute {name!r}")
