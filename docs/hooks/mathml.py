@@ -38,7 +38,7 @@ _DIRECTIVE = re.compile(r"^(?P<indent>\s*)\.\. math::\s*(?P<first>.*)$")
 
 
 class _SphinxMath(Preprocessor):
-    """``:math:`x``` -> ``\\(x\\)``; a ``.. math::`` block -> a ``$$`` block."""
+    """``:math:`x``` -> ``\\(x\\)``; a ``.. math::`` block -> ``$$`` blocks."""
 
     def run(self, lines: list[str]) -> list[str]:
         out: list[str] = []
@@ -59,10 +59,13 @@ class _SphinxMath(Preprocessor):
                 if lines[i].strip() or tex:
                     tex.append(lines[i].strip())
                 i += 1
-            while tex and not tex[-1]:
-                tex.pop()
-            out.extend(["", match["indent"] + "$$", *(match["indent"] + t for t in tex)])
-            out.extend([match["indent"] + "$$", ""])
+            # one displayed equation per paragraph, as Sphinx does (a $$ block cannot
+            # hold a blank line)
+            pad = match["indent"]
+            for equation in "\n".join(tex).split("\n\n"):
+                if equation.strip():
+                    out.extend(["", pad + "$$", *(pad + t for t in equation.splitlines())])
+                    out.extend([pad + "$$", ""])
         return out
 
 
