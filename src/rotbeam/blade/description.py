@@ -180,7 +180,7 @@ class Blade:
             i = int(np.flatnonzero(np.diff(s) <= 0.0)[0]) + 1
             raise InputError(f"span[{i}]: stations must increase strictly, got {s[i]:g}")
         object.__setattr__(self, "span", s)
-        for name, (required, _) in STATION_FIELDS.items():
+        for name in STATION_FIELDS:
             if name == "span":
                 continue
             value = getattr(self, name)
