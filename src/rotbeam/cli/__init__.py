@@ -26,6 +26,8 @@ COMMANDS: dict[str, str] = {
     "paper": "paper:paper_cmd",
     "sweep": "sweep:sweep_cmd",
     "plot": "sweep:plot_cmd",
+    "campbell": "blade:campbell_cmd",
+    "modes": "blade:modes_cmd",
 }
 
 
