@@ -7,8 +7,10 @@ convention), so a table means the same beam whatever discretisation reads it.
 
 Axes (the rotor-plane frame): ``w`` is the displacement out of the plane of rotation
 (flapwise at zero twist and pitch), ``v`` the displacement in the plane of rotation
-(edgewise at zero twist and pitch). The section's principal flap and edge axes are
-turned from these by ``theta = twist + pitch``.
+(edgewise at zero twist and pitch), positive as BModes' "lag". The section's
+principal flap and edge axes are turned from these by ``theta = twist + pitch``,
+with BModes' sign: the flapwise displacement is ``u_f = w cos(theta) + v sin(theta)``
+(checked against pyBmodes' mode shapes, MAC > 0.9999).
 """
 
 from __future__ import annotations

@@ -16,7 +16,7 @@ rotor speed ``Omega`` the small-vibration energies are (``s`` from the root,
         + M_t (R_H + L)\Big],
 
 with curvatures ``kappa = (w'', v'')`` and the principal components
-``u_f = w cos(theta) - v sin(theta)``, ``u_e = w sin(theta) + v cos(theta)``. The
+``u_f = w cos(theta) + v sin(theta)``, ``u_e = v cos(theta) - w sin(theta)``. The
 ``-m Omega^2 v`` term is the in-plane softening of the paper's model (the distance
 to the axis changes with ``v``; with precone ``w`` changes it by ``-w sin beta``).
 Coriolis coupling and the steady deflection under the centrifugal load are left
@@ -186,7 +186,7 @@ def assemble(blade: Blade, discretisation: Discretisation = Discretisation()) ->
     ef, ee = at(blade.flap_stiffness), at(blade.edge_stiffness)
     e_ww = ef * c * c + ee * s * s
     e_vv = ef * s * s + ee * c * c
-    e_wv = (ee - ef) * s * c
+    e_wv = (ef - ee) * s * c
     m = at(blade.mass_per_length)
     n = _tension_per_omega2(blade, zeta)
     sin2b = math.sin(math.radians(blade.precone)) ** 2
@@ -196,7 +196,7 @@ def assemble(blade: Blade, discretisation: Discretisation = Discretisation()) ->
     jf, je = at(jf), at(je)
     j_ww = jf * ci * ci + je * si * si
     j_vv = jf * si * si + je * ci * ci
-    j_wv = (je - jf) * si * ci
+    j_wv = (jf - je) * si * ci
 
     def block(weight: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         return np.einsum("ep,epi,epj->eij", wq * weight, a, b)
@@ -237,8 +237,8 @@ def assemble(blade: Blade, discretisation: Discretisation = Discretisation()) ->
     jf_t, je_t = blade.tip_flap_inertia / L**2, blade.tip_edge_inertia / L**2
     M[tip + 1, tip + 1] += jf_t * ct * ct + je_t * st * st
     M[tip + 3, tip + 3] += jf_t * st * st + je_t * ct * ct
-    M[tip + 1, tip + 3] += (je_t - jf_t) * st * ct
-    M[tip + 3, tip + 1] += (je_t - jf_t) * st * ct
+    M[tip + 1, tip + 3] += (jf_t - je_t) * st * ct
+    M[tip + 3, tip + 1] += (jf_t - je_t) * st * ct
     free = slice(DOF_PER_NODE, size)
     return BladeMatrices(
         blade,

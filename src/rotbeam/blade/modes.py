@@ -261,7 +261,7 @@ class BladeSolver:
             )
 
         w, vv = value(0), value(2)
-        return w * self._cos - vv * self._sin, w * self._sin + vv * self._cos
+        return w * self._cos + vv * self._sin, vv * self._cos - w * self._sin
 
     def participation(self, vectors: np.ndarray) -> np.ndarray:
         """``(mode, 2)`` kinetic-energy shares along the principal flap and edge axes."""
