@@ -267,7 +267,7 @@ class _Reduced:
         """Ritz values ``(speed, n)`` and vectors ``(speed, n, dof)`` at all speeds at once."""
         w2 = (np.asarray(rpm, dtype=float) * RPM) ** 2
         lam, y = np.linalg.eigh(self.k0[None] + w2[:, None, None] * self.k2[None])
-        return lam[:, :n], np.einsum("dr,srm->smd", self.basis, y[:, :, :n])
+        return lam[:, :n], np.swapaxes(np.matmul(self.basis, y[:, :, :n]), 1, 2)
 
 
 def campbell(

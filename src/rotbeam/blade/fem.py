@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -86,6 +87,15 @@ def mesh(blade: Blade, discretisation: Discretisation = Discretisation()) -> np.
     )
     pieces = [np.linspace(a, b, k, endpoint=False) for a, b, k in zip(s[:-1], s[1:], parts)]
     return np.concatenate(pieces + [np.array([1.0])])
+
+
+@lru_cache(maxsize=32)
+def gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``n``-point Gauss-Legendre rule on [-1, 1] (read-only arrays, cached)."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    x.flags.writeable = False
+    w.flags.writeable = False
+    return x, w
 
 
 def _hermite(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -144,7 +154,7 @@ class BladeMatrices:
 def _tension_per_omega2(blade: Blade, zeta: np.ndarray) -> np.ndarray:
     """``N / Omega^2`` (kg m) at ``zeta``, exact for linear mass between stations."""
     s, m, L, R = blade.span, blade.mass_per_length, blade.length, blade.hub_radius
-    g, gw = np.polynomial.legendre.leggauss(3)  # exact for the quadratic m (R + L sigma)
+    g, gw = gauss_legendre(3)  # exact for the quadratic m (R + L sigma)
 
     def integral(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         sig = 0.5 * (a + b)[..., None] + 0.5 * (b - a)[..., None] * g
@@ -172,7 +182,7 @@ def assemble(blade: Blade, discretisation: Discretisation = Discretisation()) ->
     nodes = mesh(blade, discretisation)
     L = blade.length
     le = np.diff(nodes)
-    xg, wg = np.polynomial.legendre.leggauss(discretisation.gauss_points)
+    xg, wg = gauss_legendre(discretisation.gauss_points)
     xi = 0.5 * (xg + 1.0)
     zeta = nodes[:-1, None] + le[:, None] * xi  # (element, point)
     wq = 0.5 * wg[None, :] * le[:, None]  # d zeta weights
@@ -199,7 +209,7 @@ def assemble(blade: Blade, discretisation: Discretisation = Discretisation()) ->
     j_wv = (jf - je) * si * ci
 
     def block(weight: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        return np.einsum("ep,epi,epj->eij", wq * weight, a, b)
+        return np.matmul(np.swapaxes(a * (wq * weight)[:, :, None], 1, 2), b)
 
     def coupled(ww: np.ndarray, wv: np.ndarray, vv: np.ndarray, f: np.ndarray) -> np.ndarray:
         out = np.zeros((le.size, 8, 8))

@@ -20,7 +20,14 @@ import scipy.linalg
 
 from .. import _validate as v
 from .description import Blade, IgnoredInput
-from .fem import DOF_PER_NODE, BladeMatrices, Discretisation, assemble, element_functions
+from .fem import (
+    DOF_PER_NODE,
+    BladeMatrices,
+    Discretisation,
+    assemble,
+    element_functions,
+    gauss_legendre,
+)
 
 __all__ = ["BladeModes", "BladeSolver", "SpanQuadrature", "blade_modes", "ordinal", "unused_inputs"]
 
@@ -149,7 +156,7 @@ class BladeModes:
 
     def generalized_mass(self) -> np.ndarray:
         """``x^T M x`` (kg) of each mode at its unit-tip scaling."""
-        return np.einsum("mi,ij,mj->m", self.vectors, self.matrices.mass, self.vectors)
+        return np.sum(self.vectors * (self.vectors @ self.matrices.mass), axis=1)
 
     def summary(self) -> list[dict[str, Any]]:
         """JSON-ready list of modes: label, frequency (Hz), participation."""
@@ -184,7 +191,7 @@ class BladeModes:
 def span_quadrature(nodes: np.ndarray, points_per_element: int = 4) -> SpanQuadrature:
     """Gauss-Legendre points per element of the mesh ``nodes`` (on [0, 1])."""
     n = v.integer("points_per_element", points_per_element, minimum=1, maximum=40)
-    x, w = np.polynomial.legendre.leggauss(n)
+    x, w = gauss_legendre(n)
     xi = 0.5 * (x + 1.0)
     le = np.diff(nodes)
     zeta = (nodes[:-1, None] + le[:, None] * xi).ravel()
@@ -245,7 +252,7 @@ class BladeSolver:
             lam, x = 1.0 / mu[::-1], x[:, ::-1]
         except np.linalg.LinAlgError:
             lam, x = scipy.linalg.eigh(k, mat.mass, subset_by_index=[0, n - 1])
-        x = x / np.sqrt(np.einsum("im,ij,jm->m", x, mat.mass, x))
+        x = x / np.sqrt(np.sum(x * (mat.mass @ x), axis=0))
         return lam, x.T
 
     def _principal(self, vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
