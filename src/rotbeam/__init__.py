@@ -48,6 +48,12 @@ _LAZY = {
     "Spectrum": "spectra",
     "spectrum": "spectra",
     "Cascade": "cascade",  # the function is rotbeam.cascade.cascade (module name)
+    # real blades (the function is rotbeam.campbell.campbell: module name)
+    "Blade": "blade",
+    "load_blade": "blade",
+    "blade_from_beam": "blade",
+    "blade_modes": "blade.modes",
+    "CampbellResult": "campbell",
 }
 
 

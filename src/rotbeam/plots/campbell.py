@@ -12,7 +12,7 @@ FAMILY_STYLE = {"flap": "-", "edge": "--"}
 def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5, 6)):
     """Plot a :class:`rotbeam.campbell.CampbellResult`; crossings with ``h P`` are circled."""
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4.8))
+    fig, ax = plt.subplots(figsize=(8, 4.8))
     rpm = result.rpm
     top = float(np.max(result.frequencies_hz)) * 1.08 if result.frequencies_hz.size else 1.0
     span = np.array([0.0, rpm.max() if rpm.max() > 0 else 1.0])
@@ -56,6 +56,6 @@ def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5,
     ax.set_xlabel("rotor speed (rpm)")
     ax.set_ylabel("frequency (Hz)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=2, loc="upper left")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(title if title is not None else f"Campbell diagram: {result.blade}")
     return fig
