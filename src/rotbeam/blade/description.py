@@ -16,8 +16,8 @@ with BModes' sign: the flapwise displacement is ``u_f = w cos(theta) + v sin(the
 from __future__ import annotations
 
 import dataclasses
+import json
 import logging
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -292,7 +292,7 @@ class Blade:
 
     def to_toml(self) -> str:
         """TOML text that :func:`rotbeam.blade.load_blade` reads back to an equal blade."""
-        lines = ["[blade]", f"name = {self.name!r}".replace("'", '"')]
+        lines = ["[blade]", f"name = {json.dumps(self.name)}"]
         lines += [f"length = {self.length!r}", f"hub_radius = {self.hub_radius!r}"]
         lines += [f"precone = {self.precone!r}", f"pitch = {self.pitch!r}"]
         if self.rotor_speed is not None:
@@ -348,8 +348,3 @@ def blade_from_beam(beam: BeamHub, *, name: str = "uniform beam") -> Blade:
         hub_radius=beam.hub_radius,
         name=name,
     )
-
-
-def rpm_to_rad(rpm: np.ndarray | float) -> np.ndarray | float:
-    """Rotor speed in rpm to rad/s."""
-    return np.asarray(rpm) * (2.0 * math.pi / 60.0)

@@ -12,7 +12,7 @@ counted in ascending frequency: "1st flap", "1st edge", "2nd flap", ...
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -110,7 +110,6 @@ class BladeModes:
     ignored: tuple[IgnoredInput, ...]
     status: str = "ok"
     message: str = ""
-    _nodal: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
 
     @property
     def blade(self) -> Blade:

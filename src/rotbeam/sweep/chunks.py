@@ -101,8 +101,11 @@ def compute_chunk(task: ChunkTask) -> dict[str, np.ndarray]:
     out = empty_arrays(spec, chunk.quantity, chunk.size)
     for lo, hi in itertools.pairwise(bounds):
         at = {dims[i]: values[dims[i]][index[i][lo]] for i in outer}
-        beam = spec.beam_for(at.get(spec.radius_axis), at.get("hub_mass"))
-        model = hub_beam_model(str(at.get("model", "PM")), int(at.get("mode", 1)), beam)
+        if q.subject == "blade":  # blade quantities: the kernel gets the varied blade
+            model = spec.blade_for(at.get("pitch"), at.get("stiffness_scale"), at.get("mass_scale"))
+        else:
+            beam = spec.beam_for(at.get(spec.radius_axis), at.get("hub_mass"))
+            model = hub_beam_model(str(at.get("model", "PM")), int(at.get("mode", 1)), beam)
         points = {dims[i]: values[dims[i]][index[i][lo:hi]] for i in inner}
         result = kernel(model, points, options)
         for name, arr in result.items():

@@ -86,6 +86,9 @@ class Quantity:
         ``dims_option(options) -> dims`` when the options change the dimensions.
     extra : str, optional
         An optional dependency the quantity needs (importable module name).
+    subject : {"beam", "blade"}
+        What the kernel receives as ``model``: the hub-beam model, or the spec's blade
+        (``rotbeam.blade.Blade``, pitch and scale axes applied).
     """
 
     name: str
@@ -103,6 +106,7 @@ class Quantity:
     bounds: Mapping[str, tuple] = field(default_factory=dict)
     dims_option: Callable[[dict], tuple[str, ...]] | None = None
     extra: str | None = None
+    subject: str = "beam"
 
     def dims_for(self, options: dict) -> tuple[str, ...]:
         return self.dims_option(options) if self.dims_option else self.dims
@@ -307,6 +311,31 @@ def reference_kernel(model, points, options):
     }
 
 
+BLADE_STATUS = ("ok", "statically_unstable")
+
+
+def blade_frequency_kernel(blade, points, options):
+    """Frequency (Hz) and flapwise energy share of blade mode ``blade_mode`` at ``rpm``
+    (modes in ascending frequency at each speed; one assembly per blade)."""
+    from ..blade.fem import Discretisation
+    from ..blade.modes import BladeSolver
+
+    solver = BladeSolver(blade, Discretisation(**options["discretisation"]))
+    rpm, mode = points["rpm"], points["blade_mode"].astype(int)
+    freq = np.full(rpm.shape, np.nan)
+    flap = np.full(rpm.shape, np.nan)
+    status = np.zeros(rpm.shape, np.int8)
+    for r in np.unique(rpm):
+        at = rpm == r
+        m = solver.modes(float(r), int(mode[at].max()))
+        k = mode[at] - 1
+        stable = m.frequency_squared[k] > 0.0
+        freq[at] = np.where(stable, m.frequencies_hz[k], np.nan)
+        flap[at] = m.participation[k, 0]
+        status[at] = np.where(stable, 0, 1)
+    return {"blade_frequency_hz": freq, "blade_flap_share": flap, "blade_status": status}
+
+
 def _reference_dims(options: dict) -> tuple[str, ...]:
     free = options.get("options", {}).get("free_hub", False)
     return ("mode", "hub_radius") + (("hub_mass",) if free else ()) + ("speed_ratio", "amplitude")
@@ -449,6 +478,23 @@ QUANTITIES: dict[str, Quantity] = {
             bounds={"amplitude": (0.0, True, 1.0)},
             dims_option=_reference_dims,
             extra="exudyn",
+        ),
+        Quantity(
+            "blade_frequency",
+            "linear frequency of a real blade (finite elements), held rotor speed",
+            ("pitch", "stiffness_scale", "mass_scale", "blade_mode", "rpm"),
+            (
+                Variable("blade_frequency_hz", "Hz", "natural frequency of the blade mode"),
+                Variable("blade_flap_share", "1", "flapwise share of the mode's kinetic energy"),
+            ),
+            "blade_status",
+            BLADE_STATUS,
+            frozenset({"ok"}),
+            _M + "blade_frequency_kernel",
+            "rotbeam.blade.modes:blade_modes",
+            nested=(("discretisation", "rotbeam.blade.fem:Discretisation"),),
+            chunk_size=256,
+            subject="blade",
         ),
     )
 }

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
+from ..blade.description import Blade
 from ..errors import InputError
 from ..models import VARIANTS, hub_beam_model
 from ..properties import TABLE2, BeamHub
@@ -109,11 +110,36 @@ AXES: dict[str, AxisInfo] = {
         AxisInfo(
             "force", "1", "forcing amplitude F of eq. (40) (time omega_n t)", float, None, 0.0, True
         ),
+        # blade axes (with a [blade] file): defaults "blade" come from the blade file
+        AxisInfo("pitch", "deg", "blade pitch setting", float, "blade"),
+        AxisInfo(
+            "stiffness_scale",
+            "1",
+            "factor on flap and edge bending stiffness",
+            float,
+            1.0,
+            0.0,
+            True,
+        ),
+        AxisInfo(
+            "mass_scale", "1", "factor on mass per length and tip mass", float, 1.0, 0.0, True
+        ),
+        AxisInfo("blade_mode", "1", "blade mode index (ascending frequency)", int, 1, 1),
+        AxisInfo("rpm", "rpm", "rotor speed", float, "blade", 0.0),
     )
 }
 """Every axis a sweep may have, in the canonical dimension order (beam axes first)."""
 
-BEAM_AXES = ("model", "mode", "hub_radius", "hub_radius_ratio", "hub_mass")
+BEAM_AXES = (
+    "model",
+    "mode",
+    "hub_radius",
+    "hub_radius_ratio",
+    "hub_mass",
+    "pitch",
+    "stiffness_scale",
+    "mass_scale",
+)
 """Axes that change the model (its coefficients); chunks are grouped by them."""
 
 
@@ -160,6 +186,8 @@ class SweepSpec:
     beam: BeamHub
     axes: tuple[Axis, ...]
     quantities: tuple[QuantityRequest, ...]
+    blade: Blade | None = None
+    """The blade of the blade quantities (``blade = "file"`` in the TOML), else None."""
 
     # --- lookup ------------------------------------------------------------------------
     def axis(self, name: str) -> Axis:
@@ -214,10 +242,24 @@ class SweepSpec:
             changes["hub_mass"] = float(mass)
         return replace(self.beam, **changes) if changes else self.beam
 
+    def blade_for(
+        self,
+        pitch: float | None = None,
+        stiffness_scale: float | None = None,
+        mass_scale: float | None = None,
+    ) -> Blade:
+        """The spec's blade with the pitch replaced and stiffness and mass scaled."""
+        if self.blade is None:
+            raise InputError("blade: this sweep has no blade file")
+        blade = self.blade if pitch is None else self.blade.replace(pitch=float(pitch))
+        ks = 1.0 if stiffness_scale is None else float(stiffness_scale)
+        ms = 1.0 if mass_scale is None else float(mass_scale)
+        return blade.scaled(stiffness=ks, mass=ms) if (ks, ms) != (1.0, 1.0) else blade
+
     # --- identity ----------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
         """The resolved specification as plain JSON-ready data."""
-        return {
+        out = {
             "format": SPEC_FORMAT,
             "beam": self.beam.to_dict(),
             "axes": {a.name: list(a.values) for a in self.axes},
@@ -225,6 +267,11 @@ class SweepSpec:
                 q.name: {**dict(q.options), "chunk_size": q.chunk_size} for q in self.quantities
             },
         }
+        if self.blade is not None:  # only then, so beam-only specs keep their hashes
+            blade = self.blade.to_dict()
+            blade.pop("source")  # the numbers identify the sweep, not where they came from
+            out["blade"] = blade
+        return out
 
     def canonical(self) -> str:
         """Canonical JSON (sorted keys, no spaces, exact float ``repr``)."""
@@ -241,19 +288,24 @@ class SweepSpec:
 
     # --- construction ------------------------------------------------------------------
     @classmethod
-    def from_mapping(cls, data: dict[str, Any]) -> SweepSpec:
-        """Validate a parsed TOML document (layout in the module docstring)."""
+    def from_mapping(cls, data: dict[str, Any], *, base: str | Path | None = None) -> SweepSpec:
+        """Validate a parsed TOML document (layout in the module docstring).
+
+        ``base`` is the folder a relative ``blade = "file"`` is read from (default: the
+        working directory).
+        """
         from .quantities import QUANTITIES
 
         if not isinstance(data, dict):
             raise InputError(f"spec: expected a table, got {data!r}")
-        v.no_unknown_keys("", data, ("beam", "hub", "axes", "quantities", "format"))
+        v.no_unknown_keys("", data, ("beam", "hub", "axes", "quantities", "format", "blade"))
         if "format" in data and data["format"] != SPEC_FORMAT:
             raise InputError(f"format: only {SPEC_FORMAT} is supported, got {data['format']!r}")
         beam = TABLE2
         if "beam" in data or "hub" in data:
             beam = BeamHub.from_mapping({k: data[k] for k in ("beam", "hub") if k in data})
         requests = _quantities(data.get("quantities"))
+        blade = _blade(data, requests, base)
         raw_axes = data.get("axes", {})
         if not isinstance(raw_axes, dict):
             raise InputError(f"axes: expected a table, got {raw_axes!r}")
@@ -279,13 +331,13 @@ class SweepSpec:
                     )
                 values = _axis_values(f"axes.{name}", info, raw_axes[name])
             elif name in used:
-                values = _default_values(name, info, beam, used[name])
+                values = _default_values(name, info, beam, used[name], blade=blade)
             else:
                 continue
             for qname in used[name]:
                 QUANTITIES[qname].check_axis(f"axes.{name}", name, values)
             axes.append(Axis(name, values))
-        spec = cls(beam, tuple(axes), requests)
+        spec = cls(beam, tuple(axes), requests, blade)
         for req in requests:
             n = spec.n_points(req.name)
             if n > MAX_POINTS:
@@ -365,9 +417,41 @@ def _value(where: str, info: AxisInfo, x: Any) -> Any:
     return v.real(where, x, minimum=info.minimum, strict=info.strict, maximum=info.maximum)
 
 
-def _default_values(name: str, info: AxisInfo, beam: BeamHub, users: list[str]) -> tuple:
+def _blade(data: dict[str, Any], requests: tuple[QuantityRequest, ...], base) -> Blade | None:
+    """The ``blade = "file"`` of the spec, required exactly when a blade quantity is asked."""
+    from ..blade import load_blade
+    from .quantities import QUANTITIES
+
+    users = [r.name for r in requests if QUANTITIES[r.name].subject == "blade"]
+    if "blade" not in data:
+        if users:
+            raise InputError(f"blade: missing (a blade file, required by {', '.join(users)})")
+        return None
+    if not users:
+        raise InputError("blade: not used by any requested quantity")
+    name = data["blade"]
+    if not isinstance(name, str):
+        raise InputError(f"blade: expected a file name, got {name!r}")
+    path = Path(name) if base is None else Path(base) / name
+    return load_blade(path)
+
+
+def _default_values(
+    name: str, info: AxisInfo, beam: BeamHub, users: list[str], *, blade: Blade | None = None
+) -> tuple:
     if info.default is None:
         raise InputError(f"axes.{name}: missing (required by {', '.join(users)})")
+    if info.default == "blade":
+        if blade is None:  # pragma: no cover - blade quantities require the blade
+            raise InputError(f"axes.{name}: missing (required by {', '.join(users)})")
+        if name == "rpm":
+            if blade.rotor_speed is None:
+                raise InputError(
+                    f"axes.rpm: missing (the blade file names no rotor speed; "
+                    f"required by {', '.join(users)})"
+                )
+            return (blade.rotor_speed,)
+        return (blade.pitch,)
     if info.default == "beam":
         return (
             {
@@ -389,4 +473,4 @@ def load_spec(path: str | Path) -> SweepSpec:
         message names it.
     """
     data = v.read_toml(path, "sweep spec")
-    return SweepSpec.from_mapping(data)
+    return SweepSpec.from_mapping(data, base=Path(path).parent)
