@@ -46,6 +46,14 @@ def test_reduced_basis_equals_full_model(nrel, sweep):
     assert sweep.status == "ok" and sweep.mac.min() > 0.99
 
 
+def test_weak_match_is_reported_as_a_status(nrel):
+    """Tracking failure is data: a status and a message naming the mode and speeds."""
+    strict = campbell(nrel, [0.0, 6.05, 12.1], n_modes=4, options=CampbellOptions(min_mac=0.999999))
+    assert strict.status == "tracking lost"
+    assert "MAC" in strict.message and "rpm" in strict.message
+    assert np.all(np.isfinite(strict.frequencies_hz))
+
+
 def test_tracking_follows_a_mode_through_a_crossing():
     """Untwisted uniform blade, edge 30 % stiffer: flap rises faster and crosses edge at
     lambda = sqrt(0.3) k_1^2; sorted by frequency the labels would swap, tracked they stay."""
