@@ -99,6 +99,10 @@ def test_save_writes_files_that_read_back(tmp_path, sweep):
         rows = list(csv.reader(fh))
     assert rows[0][1] == "1st flap (Hz)" and len(rows) == 32
     assert float(rows[-1][1]) == sweep.frequencies_hz[0, -1]
+    back = type(sweep).load(tmp_path / "campbell.nc")
+    assert back.labels == sweep.labels and back.crossings == sweep.crossings
+    np.testing.assert_array_equal(back.participation, sweep.participation)
+    assert [i.to_dict() for i in back.ignored] == [i.to_dict() for i in sweep.ignored]
 
 
 class _Out:
@@ -149,6 +153,16 @@ def test_cli_campbell_json(tmp_path, run):
     assert ranged["rpm"] == data["rpm"]
     written = run("campbell", str(BMI), "--rpm", "0:12.1:4", "--out", str(tmp_path))
     assert written.returncode == 0 and (tmp_path / "campbell.svg").is_file()
+
+
+def test_modes_save_and_plot(tmp_path, nrel):
+    m = blade_modes(nrel, 12.1, n_modes=3)
+    names = {p.name for p in m.save(tmp_path)}
+    assert names == {"modes.json", "modes.csv", "modes.png", "modes.svg"}
+    with open(tmp_path / "modes.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][:3] == ["span", "1st flap w", "1st flap v"]
+    assert float(rows[-1][1]) == pytest.approx(m.nodal[0, -1, 0], rel=1e-15)
 
 
 def test_cli_modes_json(run):

@@ -19,6 +19,7 @@ blades its round-off floor, ~1e-6, lies far above the true error, ~1e-10.)
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from dataclasses import dataclass, field
@@ -164,9 +165,30 @@ class CampbellResult:
                 "message": self.message,
                 "reduction_error": self.reduction_error,
                 "crossings": json.dumps(self.crossings),
-                "ignored": json.dumps([i.to_dict() for i in self.ignored]),
+                "ignored": json.dumps([dataclasses.asdict(i) for i in self.ignored]),
             },
         )
+
+    @classmethod
+    def load(cls, path: str | Path) -> CampbellResult:
+        """Read a result back from the NetCDF file :meth:`save` wrote."""
+        import xarray as xr
+
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            attrs = dict(ds.attrs)
+            return cls(
+                blade=str(attrs["blade"]),
+                rpm=ds["rpm"].values.copy(),
+                labels=tuple(str(x) for x in ds["label"].values),
+                frequencies_hz=ds["frequency_hz"].values.copy(),
+                participation=ds["participation"].values.copy(),
+                mac=ds["mac"].values.copy(),
+                crossings=json.loads(attrs["crossings"]),
+                ignored=tuple(IgnoredInput(**d) for d in json.loads(attrs["ignored"])),
+                status=str(attrs["status"]),
+                message=str(attrs["message"]),
+                reduction_error=float(attrs["reduction_error"]),
+            )
 
     def plot(self, *, title: str | None = None):
         """Hz against rpm with 1P..6P lines and crossings marked (a Matplotlib figure)."""

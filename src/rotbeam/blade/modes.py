@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -186,6 +187,28 @@ class BladeModes:
                 mode["shape"] = {"w": q[i, :, 0].tolist(), "v": q[i, :, 2].tolist()}
         return out
 
+    def plot(self, *, title: str | None = None):
+        """Mode shapes ``w`` and ``v`` along the span (a Matplotlib figure)."""
+        from ..plots.campbell import plot_mode_shapes
+
+        return plot_mode_shapes(self, title=title)
+
+    def save(self, out_dir: str | Path, *, stem: str = "modes") -> list[Path]:
+        """Write ``stem.json`` (with shapes), ``stem.csv`` (nodal shapes), ``.png``, ``.svg``."""
+        from .. import io
+
+        out = Path(out_dir)
+        paths = [io.write_json(out / f"{stem}.json", self.to_dict(shapes=True))]
+        q = self.nodal
+        header = ["span"] + [f"{label} {c}" for label in self.labels for c in ("w", "v")]
+        rows = [
+            [float(z)] + [float(q[i, j, k]) for i in range(self.n_modes) for k in (0, 2)]
+            for j, z in enumerate(self.matrices.nodes)
+        ]
+        paths.append(io.write_csv(out / f"{stem}.csv", header, rows))
+        paths += io.save_figure(self.plot(), out / stem)
+        return paths
+
 
 def span_quadrature(nodes: np.ndarray, points_per_element: int = 4) -> SpanQuadrature:
     """Gauss-Legendre points per element of the mesh ``nodes`` (on [0, 1])."""
@@ -207,8 +230,8 @@ class BladeSolver:
     blade : Blade
         The description.
     discretisation : Discretisation
-        The mesh (defaults converge the first ten modes of the reference blades to
-        better than 1e-5; see the convergence tests).
+        The mesh. The defaults put the first eight modes of the NREL 5MW and IEA-15
+        decks within 5e-6 of a mesh 8x finer (the first ten within 1.1e-5).
     """
 
     def __init__(self, blade: Blade, discretisation: Discretisation = Discretisation()) -> None:

@@ -165,6 +165,13 @@ def campbell_cmd(
     "--modes", "n_modes", type=click.IntRange(min=1, max=60), default=6, show_default=True
 )
 @_blade_options
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default=None,
+    help="Write the shapes (JSON, CSV) and their figure (PNG/SVG) here.",
+)
 @json_option
 @handle_input_errors
 def modes_cmd(
@@ -175,6 +182,7 @@ def modes_cmd(
     stiffness_scale: float,
     mass_scale: float,
     max_element: float | None,
+    out_dir: str | None,
     as_json: bool,
 ) -> None:
     """Modes of a blade at one rotor speed: frequencies (Hz), labels, shapes.
@@ -185,6 +193,7 @@ def modes_cmd(
 
     blade = _load(blade_file, pitch, stiffness_scale, mass_scale)
     result = blade_modes(blade, rpm, n_modes=n_modes, discretisation=_discretisation(max_element))
+    written = result.save(out_dir) if out_dir else []
     if as_json:
         echo_json(result.to_dict(shapes=True))
     else:
@@ -195,5 +204,7 @@ def modes_cmd(
                 f"  {mode['label']:<10s} {mode['frequency_hz']:10.5f} Hz   "
                 f"flap {p['flap']:.3f}  edge {p['edge']:.3f}"
             )
+        for path in written:
+            click.echo(f"wrote {path}")
     if result.status != "ok":
         click.echo(f"rotbeam: warning: {result.status}: {result.message}", err=True)

@@ -1,4 +1,4 @@
-"""Campbell diagram: blade frequencies (Hz) against rotor speed (rpm), 1P..6P lines."""
+"""Blade figures: the Campbell diagram (Hz against rpm, 1P..6P lines) and mode shapes."""
 
 from __future__ import annotations
 
@@ -58,4 +58,24 @@ def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5,
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(title if title is not None else f"Campbell diagram: {result.blade}")
+    return fig
+
+
+def plot_mode_shapes(modes, *, title: str | None = None):
+    """``w`` (out of the plane of rotation) and ``v`` (in it) of each mode, unit tip."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8), sharey=True)
+    zeta = np.linspace(0.0, 1.0, 201)
+    shapes = modes.shape(zeta)
+    for i, label in enumerate(modes.labels):
+        f = modes.frequencies_hz[i]
+        for k, ax in enumerate(axes):
+            ax.plot(zeta, shapes[i, k], lw=1.6, label=f"{label} ({f:.3f} Hz)")
+    for ax, name in zip(axes, ("w: out of the plane of rotation", "v: in the plane of rotation")):
+        ax.set_xlabel("r / L")
+        ax.set_title(name, fontsize=10)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("deflection / tip deflection")
+    axes[1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.suptitle(title if title is not None else f"{modes.blade.name} at {modes.rpm:g} rpm")
     return fig
