@@ -32,7 +32,7 @@ from . import _validate as v
 from .blade.description import Blade, IgnoredInput
 from .blade.fem import Discretisation
 from .blade.mac import track
-from .blade.modes import FAMILIES, RPM, BladeSolver, label_modes
+from .blade.modes import DEFAULT_MODES, FAMILIES, RPM, BladeSolver, label_modes
 from .errors import InputError
 
 __all__ = ["CampbellOptions", "CampbellResult", "campbell"]
@@ -296,7 +296,7 @@ def campbell(
     blade: Blade,
     rpm: np.ndarray | list[float],
     *,
-    n_modes: int = 6,
+    n_modes: int = DEFAULT_MODES,
     discretisation: Discretisation = Discretisation(),
     options: CampbellOptions = CampbellOptions(),
 ) -> CampbellResult:

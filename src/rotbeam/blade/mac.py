@@ -11,7 +11,6 @@ physical shape through a veering instead of with a frequency rank.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 __all__ = ["mac_matrix", "track"]
 
@@ -50,6 +49,8 @@ def track(previous: np.ndarray, current: np.ndarray, weight: np.ndarray | None =
     mac : ndarray
         ``(m,)``: the MAC of each match.
     """
+    from scipy.optimize import linear_sum_assignment
+
     table = mac_matrix(previous, current, weight)
     rows, cols = linear_sum_assignment(table, maximize=True)
     index = np.empty(table.shape[0], dtype=int)

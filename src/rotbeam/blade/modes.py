@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
 from .. import _validate as v
 from .description import Blade, IgnoredInput
@@ -33,6 +32,8 @@ from .fem import (
 __all__ = ["BladeModes", "BladeSolver", "SpanQuadrature", "blade_modes", "ordinal", "unused_inputs"]
 
 FAMILIES = ("flap", "edge")
+DEFAULT_MODES = 6
+"""Modes computed when none is asked for (API and CLI)."""
 RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
 
 
@@ -266,6 +267,8 @@ class BladeSolver:
         spans five decades). A stiffness that is not positive definite (statically
         unstable) falls back to the direct form, which resolves the negative root.
         """
+        import scipy.linalg  # on use: keeps the CLI's start-up light
+
         mat = self.matrices
         n = v.integer("modes", n_modes, minimum=1, maximum=mat.size)
         k = self.stiffness(rpm)
@@ -317,7 +320,7 @@ class BladeSolver:
             i = j
         return x
 
-    def modes(self, rpm: float, n_modes: int = 6) -> BladeModes:
+    def modes(self, rpm: float, n_modes: int = DEFAULT_MODES) -> BladeModes:
         """The lowest ``n_modes`` modes at ``rpm``, labelled and tip-normalised."""
         lam, x = self.eigen(rpm, n_modes)
         x = _tip_normalised(self.matrices, self._split_degenerate(lam, x))
@@ -360,7 +363,7 @@ def blade_modes(
     blade: Blade,
     rpm: float | None = None,
     *,
-    n_modes: int = 6,
+    n_modes: int = DEFAULT_MODES,
     discretisation: Discretisation = Discretisation(),
 ) -> BladeModes:
     """Linear modes of ``blade`` at a held rotor speed.

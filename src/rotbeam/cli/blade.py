@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import click
 
+from ..blade.modes import DEFAULT_MODES
+from ..campbell import CampbellOptions
 from ..errors import InputError
 from ._common import echo_json, handle_input_errors, json_option, parse_range
 
@@ -85,12 +87,16 @@ def _blade_options(func):
 )
 @click.argument("rpm_more", nargs=-1)
 @click.option(
-    "--modes", "n_modes", type=click.IntRange(min=1, max=60), default=6, show_default=True
+    "--modes",
+    "n_modes",
+    type=click.IntRange(min=1, max=60),
+    default=DEFAULT_MODES,
+    show_default=True,
 )
 @click.option(
     "--method",
     type=click.Choice(["reduced", "full"]),
-    default="reduced",
+    default=CampbellOptions().method,
     show_default=True,
     help="Reduced basis checked against a full solve, or the full model at every speed.",
 )
@@ -121,7 +127,7 @@ def campbell_cmd(
 
     Example: rotbeam campbell blade.bmi --rpm 0 6.05 12.1 --modes 6 --json
     """
-    from ..campbell import CampbellOptions, campbell
+    from ..campbell import campbell
 
     blade = _load(blade_file, pitch, stiffness_scale, mass_scale)
     values = (() if rpm_first is None else (rpm_first,)) + rpm_more
@@ -131,7 +137,7 @@ def campbell_cmd(
         speeds,
         n_modes=n_modes,
         discretisation=_discretisation(max_element),
-        options=CampbellOptions(method=method),
+        options=CampbellOptions(method="full" if method == "full" else "reduced"),
     )
     written = result.save(out_dir) if out_dir else []
     if as_json:
@@ -162,7 +168,11 @@ def campbell_cmd(
     help="Rotor speed (rpm); default the file's rotor speed (0 if none).",
 )
 @click.option(
-    "--modes", "n_modes", type=click.IntRange(min=1, max=60), default=6, show_default=True
+    "--modes",
+    "n_modes",
+    type=click.IntRange(min=1, max=60),
+    default=DEFAULT_MODES,
+    show_default=True,
 )
 @_blade_options
 @click.option(
