@@ -201,3 +201,14 @@ def test_frozen_and_validated():
             twist=[0, 0],
             length=1.0,
         )
+
+
+def test_elastodyn_and_bmodes_decks_give_the_same_blade():
+    """Same stations and stiffness (to the decks' rounding); ElastoDyn's AdjBlMs = 1.04536
+    scales the mass, so frequencies at rest scale by 1/sqrt(1.04536)."""
+    pytest.importorskip("openfast_io")
+    from rotbeam.blade.modes import blade_modes
+
+    e = blade_modes(load_blade(ED), 0.0, n_modes=6).frequencies_hz
+    b = blade_modes(load_blade(BMI), 0.0, n_modes=6).frequencies_hz
+    assert e == pytest.approx(b / 1.04536**0.5, rel=2e-4)

@@ -158,21 +158,35 @@ def test_twist_couples_flap_and_edge():
     np.testing.assert_allclose(t.participation.sum(axis=1), 1.0, rtol=1e-14)
 
 
-def test_tip_mass_frequency_equation():
-    """Uniform cantilever with a tip mass r m L at rest:
-    1 + cos k cosh k + r k (cos k sinh k - sin k cosh k) = 0."""
+@pytest.mark.parametrize("j", [0.0, 0.05])
+def test_tip_mass_frequency_equation(j):
+    """Uniform cantilever at rest with a tip mass r m L and rotary inertia j m L^3:
+    1 + cos k cosh k + r k (cos k sinh k - sin k cosh k) - j k^3 (cosh k sin k
+    + sinh k cos k) + r j k^4 (1 - cos k cosh k) = 0, flapwise and edgewise."""
     r = 0.7
-    blade = uniform(tip_mass=r * TABLE2.beam_mass)
+    m_l, length = TABLE2.beam_mass, TABLE2.length
+    blade = uniform(
+        tip_mass=r * m_l,
+        tip_flap_inertia=j * m_l * length**2,
+        tip_edge_inertia=j * m_l * length**2,
+    )
 
     def f(k: float) -> float:
+        c, ch, s, sh = math.cos(k), math.cosh(k), math.sin(k), math.sinh(k)
         return (
             1
-            + math.cos(k) * math.cosh(k)
-            + r * k * (math.cos(k) * math.sinh(k) - math.sin(k) * math.cosh(k))
+            + c * ch
+            + r * k * (c * sh - s * ch)
+            - j * k**3 * (ch * s + sh * c)
+            + r * j * k**4 * (1 - c * ch)
         )
 
-    roots = [brentq(f, a, b) for a, b in ((0.5, 2.5), (3.0, 5.5), (6.0, 8.5))]
-    assert np.sqrt(mu_squared(blade, 0.0, 3, "flap")) == pytest.approx(np.square(roots), rel=1e-7)
+    grid = np.linspace(0.3, 12.0, 2000)
+    values = np.array([f(k) for k in grid])
+    roots = [brentq(f, grid[i], grid[i + 1]) for i in np.flatnonzero(values[:-1] * values[1:] < 0)]
+    for family in ("flap", "edge"):
+        mu = np.sqrt(mu_squared(blade, 0.0, 3, family))
+        assert mu == pytest.approx(np.square(roots[:3]), rel=1e-7)
 
 
 def test_scaling_of_stiffness_and_mass():
