@@ -24,7 +24,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -34,6 +34,10 @@ from .blade.fem import Discretisation
 from .blade.mac import track
 from .blade.modes import DEFAULT_MODES, FAMILIES, RPM, BladeSolver, label_modes
 from .errors import InputError
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
 
 __all__ = ["CampbellOptions", "CampbellResult", "campbell"]
 
@@ -80,7 +84,7 @@ class CampbellOptions:
 class CampbellResult:
     """A Campbell diagram: tracked modes of one blade over rotor speeds.
 
-    Attributes
+    Parameters
     ----------
     blade : str
         The blade's name.
@@ -106,6 +110,8 @@ class CampbellResult:
         (0 for ``method="full"``).
     full_solves : int
         Full eigen-solves done.
+    options : dict
+        How it was solved: ``method``, ``n_modes``, ``elements``.
     """
 
     blade: str
@@ -123,7 +129,14 @@ class CampbellResult:
     options: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON payload of ``rotbeam campbell --json``."""
+        """The JSON payload of ``rotbeam campbell --json``.
+
+        Returns
+        -------
+        dict
+            Speeds, per mode its label, frequencies (Hz) and participation, the
+            crossings, status and ignored inputs.
+        """
         return {
             "rpm": self.rpm.tolist(),
             "modes": [
@@ -143,8 +156,14 @@ class CampbellResult:
             "message": self.message,
         }
 
-    def to_dataset(self):
-        """An ``xarray.Dataset`` with dims ``(mode, rpm, family)``."""
+    def to_dataset(self) -> xr.Dataset:
+        """The diagram as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            Dims ``(mode, rpm, family)``: frequencies (Hz), participation, MAC.
+        """
         import xarray as xr
 
         return xr.Dataset(
@@ -171,7 +190,18 @@ class CampbellResult:
 
     @classmethod
     def load(cls, path: str | Path) -> CampbellResult:
-        """Read a result back from the NetCDF file :meth:`save` wrote."""
+        """Read a result back from the NetCDF file :meth:`save` wrote.
+
+        Parameters
+        ----------
+        path : str or Path
+            The ``.nc`` file.
+
+        Returns
+        -------
+        CampbellResult
+            The result as saved.
+        """
         import xarray as xr
 
         with xr.open_dataset(path, engine="h5netcdf") as ds:
@@ -190,14 +220,38 @@ class CampbellResult:
                 reduction_error=float(attrs["reduction_error"]),
             )
 
-    def plot(self, *, title: str | None = None):
-        """Hz against rpm with 1P..6P lines and crossings marked (a Matplotlib figure)."""
+    def plot(self, *, title: str | None = None) -> Figure:
+        """Hz against rpm with 1P..6P lines and crossings marked.
+
+        Parameters
+        ----------
+        title : str, optional
+            Axes title; default ``"Campbell diagram: <blade>"``.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
         from .plots.campbell import plot_campbell
 
         return plot_campbell(self, title=title)
 
     def save(self, out_dir: str | Path, *, stem: str = "campbell") -> list[Path]:
-        """Write ``stem.json``, ``.csv``, ``_crossings.csv``, ``.nc``, ``.png``, ``.svg``."""
+        """Write ``stem.json``, ``.csv``, ``_crossings.csv``, ``.nc``, ``.png``, ``.svg``.
+
+        Parameters
+        ----------
+        out_dir : str or Path
+            Output folder.
+        stem : str
+            File stem.
+
+        Returns
+        -------
+        list of Path
+            The files written.
+        """
         from . import io
 
         out = Path(out_dir)

@@ -49,7 +49,7 @@ STATION_FIELDS: dict[str, tuple[bool, str]] = {
 class IgnoredInput:
     """An input the bending model does not use, kept so every result can list it.
 
-    Attributes
+    Parameters
     ----------
     name : str
         The input's name in its source file (e.g. ``"cg_offst"``).
@@ -72,6 +72,13 @@ class IgnoredInput:
         return self.max_abs != 0.0
 
     def to_dict(self) -> dict[str, Any]:
+        """The record as JSON-ready data.
+
+        Returns
+        -------
+        dict
+            ``name``, ``max_abs``, ``reason`` and ``warning`` (it matters here).
+        """
         return {
             "name": self.name,
             "max_abs": self.max_abs,
@@ -230,14 +237,35 @@ class Blade:
         return int(self.span.size)
 
     def at(self, zeta: np.ndarray | float, name: str) -> np.ndarray:
-        """Property ``name`` at ``zeta = r/L``, linear between stations."""
+        """A station property between stations (linear interpolation).
+
+        Parameters
+        ----------
+        zeta : float or ndarray
+            Span fraction ``r / L`` in [0, 1].
+        name : str
+            Field name, e.g. ``"mass_per_length"``.
+
+        Returns
+        -------
+        ndarray
+            The property at ``zeta``, in the field's units.
+        """
         values = getattr(self, name)
         if values is None:
             raise InputError(f"{name}: not given for blade {self.name!r}")
         return np.interp(zeta, self.span, values)
 
     def section_inertias(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Flap and edge section inertias (kg m, zero if absent) and their twist (deg)."""
+        """Flap and edge section inertias and the twist of their axes.
+
+        Returns
+        -------
+        flap, edge : ndarray
+            Section mass moments of inertia per length (kg m); zero if absent.
+        twist : ndarray
+            Angle of their axes (deg): ``inertia_twist``, else the structural twist.
+        """
         zero = np.zeros_like(self.span)
         flap = self.flap_inertia if self.flap_inertia is not None else zero
         edge = self.edge_inertia if self.edge_inertia is not None else zero
@@ -245,11 +273,35 @@ class Blade:
         return flap, edge, twist
 
     def replace(self, **changes: Any) -> Blade:
-        """A copy with ``changes`` (validated again), e.g. ``blade.replace(pitch=10)``."""
+        """A copy with some fields changed (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value, e.g. ``blade.replace(pitch=10)``.
+
+        Returns
+        -------
+        Blade
+            The new blade.
+        """
         return dataclasses.replace(self, **changes)
 
     def scaled(self, *, stiffness: float = 1.0, mass: float = 1.0) -> Blade:
-        """Bending stiffness and mass (distributed and tip) multiplied by factors (> 0)."""
+        """Bending stiffness and mass (distributed and tip) multiplied by factors.
+
+        Parameters
+        ----------
+        stiffness : float
+            Factor on flap and edge stiffness (> 0).
+        mass : float
+            Factor on mass per length, section and tip inertias and tip mass (> 0).
+
+        Returns
+        -------
+        Blade
+            The scaled blade.
+        """
         ks = v.real("stiffness scale", stiffness, minimum=0.0)
         ms = v.real("mass scale", mass, minimum=0.0)
         opt = {
@@ -279,7 +331,13 @@ class Blade:
                 )
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready inputs (arrays as lists)."""
+        """JSON-ready inputs.
+
+        Returns
+        -------
+        dict
+            Field name -> value, arrays as lists.
+        """
         out: dict[str, Any] = {}
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
@@ -291,7 +349,13 @@ class Blade:
         return out
 
     def to_toml(self) -> str:
-        """TOML text that :func:`rotbeam.blade.load_blade` reads back to an equal blade."""
+        """TOML text that :func:`rotbeam.blade.load_blade` reads back to an equal blade.
+
+        Returns
+        -------
+        str
+            The blade-file text.
+        """
         lines = ["[blade]", f"name = {json.dumps(self.name)}"]
         lines += [f"length = {self.length!r}", f"hub_radius = {self.hub_radius!r}"]
         lines += [f"precone = {self.precone!r}", f"pitch = {self.pitch!r}"]
@@ -313,7 +377,19 @@ class Blade:
         return "\n".join(lines) + "\n"
 
     def same_as(self, other: Blade) -> bool:
-        """True if every input equals ``other``'s (arrays elementwise)."""
+        """Whether two blades have the same inputs.
+
+        Parameters
+        ----------
+        other : Blade
+            The blade to compare with.
+
+        Returns
+        -------
+        bool
+            True if every input equals ``other``'s (arrays elementwise; the source and
+            the ignored inputs do not count).
+        """
         for f in dataclasses.fields(self):
             a, b = getattr(self, f.name), getattr(other, f.name)
             if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
@@ -330,6 +406,18 @@ def blade_from_beam(beam: BeamHub, *, name: str = "uniform beam") -> Blade:
     Flap and edge stiffness both equal ``EI``, so the flapwise and in-plane problems
     decouple; the in-plane one is the paper's (``delta = R_H / l``). Hub mass and
     inertia do not enter the blade's modes at a held rotor speed.
+
+    Parameters
+    ----------
+    beam : BeamHub
+        The uniform beam and hub (SI units).
+    name : str
+        The blade's name.
+
+    Returns
+    -------
+    Blade
+        Two stations (root and tip) with the beam's uniform properties.
 
     Examples
     --------

@@ -379,6 +379,11 @@ def blade_modes(
     discretisation : Discretisation
         Finite-element mesh.
 
+    Returns
+    -------
+    BladeModes
+        Frequencies (Hz), shapes and flap/edge labels of the lowest ``n_modes`` modes.
+
     Examples
     --------
     >>> from rotbeam import TABLE2

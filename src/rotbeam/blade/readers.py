@@ -50,6 +50,11 @@ def load_blade(path: str | Path, *, warn: bool = True) -> Blade:
     warn : bool
         Log a warning for each ignored input that is nonzero.
 
+    Returns
+    -------
+    Blade
+        The validated description, with the inputs it ignores listed.
+
     Raises
     ------
     InputError
@@ -98,6 +103,16 @@ def read_blade_toml(path: str | Path) -> Blade:
         twist = [...]                      # deg
         # optional: torsion_stiffness, flap_inertia, edge_inertia, inertia_twist
         # or instead of the arrays: table = "sections.csv" (same names as columns)
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file.
+
+    Returns
+    -------
+    Blade
+        The validated description.
     """
     path = Path(path)
     data = v.read_toml(path, "blade file")

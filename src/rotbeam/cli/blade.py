@@ -76,7 +76,9 @@ def _blade_options(func):
     return func
 
 
-@click.command("campbell")
+@click.command(
+    "campbell", short_help="Campbell diagram of a blade: tracked modes over rotor speed."
+)
 @click.argument("blade_file", type=_FILE)
 @click.option(
     "--rpm",
@@ -92,6 +94,7 @@ def _blade_options(func):
     type=click.IntRange(min=1, max=60),
     default=DEFAULT_MODES,
     show_default=True,
+    help="Modes computed and tracked, lowest first.",
 )
 @click.option(
     "--method",
@@ -124,6 +127,8 @@ def campbell_cmd(
     as_json: bool,
 ) -> None:
     """Campbell diagram of a blade (BModes .bmi, ElastoDyn main file or TOML).
+
+    BLADE_FILE is the blade; the rotor speeds are --rpm and the RPM_MORE after it.
 
     Example: rotbeam campbell blade.bmi --rpm 0 6.05 12.1 --modes 6 --json
     """
@@ -159,7 +164,7 @@ def campbell_cmd(
         click.echo(f"rotbeam: warning: {result.status}: {result.message}", err=True)
 
 
-@click.command("modes")
+@click.command("modes", short_help="Modes of a blade at one rotor speed: frequencies, shapes.")
 @click.argument("blade_file", type=_FILE)
 @click.option(
     "--rpm",
@@ -173,6 +178,7 @@ def campbell_cmd(
     type=click.IntRange(min=1, max=60),
     default=DEFAULT_MODES,
     show_default=True,
+    help="Modes computed and tracked, lowest first.",
 )
 @_blade_options
 @click.option(
@@ -196,6 +202,8 @@ def modes_cmd(
     as_json: bool,
 ) -> None:
     """Modes of a blade at one rotor speed: frequencies (Hz), labels, shapes.
+
+    BLADE_FILE is the blade (BModes .bmi, ElastoDyn main file or TOML).
 
     Example: rotbeam modes blade.bmi --rpm 12.1 --json
     """

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..models import hub_beam_model
+from ..blade.description import Blade
+from ..models import HubBeamModel, hub_beam_model
 from .quantities import QUANTITIES, kernel_of
 from .spec import BEAM_AXES, SweepSpec
 
@@ -122,6 +123,7 @@ def compute_chunk(task: ChunkTask) -> dict[str, np.ndarray]:
     out = empty_arrays(spec, chunk.quantity, chunk.size)
     for lo, hi in itertools.pairwise(bounds):
         at = {dims[i]: values[dims[i]][index[i][lo]] for i in outer}
+        model: Blade | HubBeamModel
         if q.subject == "blade":  # blade quantities: the kernel gets the varied blade
             model = spec.blade_for(at.get("pitch"), at.get("stiffness_scale"), at.get("mass_scale"))
         else:

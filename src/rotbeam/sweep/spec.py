@@ -221,13 +221,14 @@ class SweepSpec:
         The grid's axes, in canonical order.
     quantities : tuple of QuantityRequest
         What to compute over the grid.
+    blade : Blade or None
+        The blade of the blade quantities (``blade = "file"`` in the TOML), else None.
     """
 
     beam: BeamHub
     axes: tuple[Axis, ...]
     quantities: tuple[QuantityRequest, ...]
     blade: Blade | None = None
-    """The blade of the blade quantities (``blade = "file"`` in the TOML), else None."""
 
     # --- lookup ------------------------------------------------------------------------
     def axis(self, name: str) -> Axis:
@@ -358,7 +359,22 @@ class SweepSpec:
         stiffness_scale: float | None = None,
         mass_scale: float | None = None,
     ) -> Blade:
-        """The spec's blade with the pitch replaced and stiffness and mass scaled."""
+        """The spec's blade with the pitch replaced and stiffness and mass scaled.
+
+        Parameters
+        ----------
+        pitch : float, optional
+            Blade pitch (deg); default the blade's.
+        stiffness_scale : float, optional
+            Factor on the bending stiffness; default 1.
+        mass_scale : float, optional
+            Factor on the mass; default 1.
+
+        Returns
+        -------
+        Blade
+            The blade for one grid point.
+        """
         if self.blade is None:
             raise InputError("blade: this sweep has no blade file")
         blade = self.blade if pitch is None else self.blade.replace(pitch=float(pitch))
