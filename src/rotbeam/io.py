@@ -15,6 +15,8 @@ from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 __all__ = ["atomic_path", "write_text", "write_json", "write_csv", "save_figure", "write_netcdf"]
 
 
@@ -49,13 +51,26 @@ def write_json(target: str | Path, payload: Any) -> Path:
     return write_text(target, json.dumps(payload, indent=2, allow_nan=False) + "\n")
 
 
+CSV_FLOAT = "{:.15g}"
+"""Float format of the CSV files: 15 significant digits, the most a double carries for
+any decimal number, so a grid value such as ``0.1 * 4`` reads ``0.4``, not
+``0.4000000000000001`` (a value is off by at most 5e-16 relative, far below every
+tolerance in rotbeam); ``-0`` is written as ``0``."""
+
+
+def _csv_cell(x: Any) -> Any:
+    if isinstance(x, (float, np.floating)):
+        return CSV_FLOAT.format(float(x) + 0.0)  # + 0.0: -0.0 -> 0.0
+    return x
+
+
 def write_csv(target: str | Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> Path:
-    """Write a CSV table atomically; floats keep full precision (``repr``)."""
+    """Write a CSV table atomically; floats with :data:`CSV_FLOAT` (15 significant digits)."""
     with atomic_path(target) as tmp, open(tmp, "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
         writer.writerow(header)
         for row in rows:
-            writer.writerow([repr(x) if isinstance(x, float) else x for x in row])
+            writer.writerow([_csv_cell(x) for x in row])
     return Path(target)
 
 
@@ -64,14 +79,16 @@ def save_figure(
 ) -> list[Path]:
     """Save a Matplotlib figure as ``stem.png`` and ``stem.svg`` (atomically) and close it.
 
+    Works on a plain ``matplotlib.figure.Figure`` (what :mod:`rotbeam.plots` returns)
+    without touching pyplot or the user's backend; a pyplot figure is closed afterwards.
     The tight bounding box is computed once for all formats: ``bbox_inches="tight"``
     would cost a full extra draw per format.
     """
-    import matplotlib.pyplot as plt
+    import sys
 
     paths = []
     try:
-        box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(0.1)
+        box = fig.get_tightbbox().padded(0.1)
         for fmt in formats:
             target = Path(f"{stem}.{fmt}")
             with atomic_path(target) as tmp:
@@ -84,7 +101,9 @@ def save_figure(
                 )
             paths.append(target)
     finally:
-        plt.close(fig)
+        plt = sys.modules.get("matplotlib.pyplot")
+        if plt is not None:  # only a figure pyplot manages needs closing
+            plt.close(fig)
     return paths
 
 

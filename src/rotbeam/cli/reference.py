@@ -136,11 +136,49 @@ def adjudicate_cmd(
         f"(unstable). Wall time {result.wall_time:.0f} s.\n\n"
     )
     io.write_text(out / "adjudication.md", note + markdown_table(head, rows))
+    io.write_json(out / "adjudication.json", provenance(result, quick, beam_file, out))
     io.save_figure(error_figure(result), out / "adjudication_error")
     click.echo(
-        f"wrote {out / 'adjudication.csv'}, adjudication.md, adjudication_error.png/svg "
-        f"({result.wall_time:.0f} s)"
+        f"wrote {out / 'adjudication.csv'}, adjudication.json, adjudication.md, "
+        f"adjudication_error.png/svg ({result.wall_time:.0f} s)"
     )
+
+
+def provenance(result, quick: bool, beam_file: str | None, out: Path) -> dict:
+    """What produced ``adjudication.csv``: version, command, options, beam, digest.
+
+    Written beside the CSV as ``adjudication.json``; ``rotbeam paper`` reports it with
+    the table it ships (``rotbeam/data/adjudication_table2.json``).
+    """
+    import datetime
+    import hashlib
+    from dataclasses import asdict
+
+    from .. import __version__
+    from ..properties import TABLE2
+
+    opts = result.options
+    command = ["rotbeam", "adjudicate", "--out", "DIR"]
+    if quick:
+        command.append("--quick")
+    if opts.n_modes != 6:
+        command += ["--n-modes", str(opts.n_modes)]
+    if beam_file is not None:
+        command += ["--beam", str(beam_file)]
+    beam = TABLE2 if beam_file is None else resolve_beam(beam_file)
+    csv = (out / "adjudication.csv").read_bytes()
+    return {
+        "generator": "rotbeam adjudicate",
+        "rotbeam_version": __version__,
+        "command": " ".join(command),
+        "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(
+            timespec="seconds"
+        ),
+        "wall_time_s": result.wall_time,
+        "options": {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(opts).items()},
+        "beam": asdict(beam),
+        "csv_sha256": hashlib.sha256(csv).hexdigest(),
+    }
 
 
 def markdown_table(head: list[str], rows: list[list]) -> str:

@@ -142,7 +142,7 @@ def response_cmd(
         ]
         if bb is not None:
             files.append(str(bb.to_csv(out / "backbone.csv")))
-        fig = plot_response(curve, bb, label=f"{model.upper()} mode {mode}")
+        fig = plot_response(curve, bb, model=model, label=f"{model.upper()} mode {mode}")
         fig.axes[0].set_title(
             f"{model.upper()} mode {mode}, Omega = {speed_ratio:g}, "
             f"F = {force:g}, zeta = {damping:g}, H = {harmonics}",

@@ -44,24 +44,9 @@ def _tolerance_options(func):
 
 def _plot_run(result, stem: Path) -> list[Path]:
     from ..io import save_figure
-    from ..plots import pyplot
+    from ..plots.simulation import plot_run
 
-    plt = pyplot()
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6))
-    ax1.plot(result.time, result.q, lw=0.6)
-    ax1.axvline(result.pulse_end, color="k", ls=":", lw=0.8)
-    ax1.set_xlabel("t (s)")
-    ax1.set_ylabel("q = tip / l")
-    ax1.set_title(f"{result.model} mode {result.mode}, {result.hub} hub: {result.status}")
-    spec = result.spectrum()
-    if spec is not None:
-        ax2.semilogy(spec.frequency_ratio, spec.amplitude + 1e-16, lw=0.7)
-        ax2.axvline(spec.peak_frequency_ratio, color="r", ls="--", lw=0.8)
-        ax2.set_xlim(0, 2.5 * spec.peak_frequency_ratio)
-        ax2.set_xlabel(r"$\omega/\omega_n$")
-        ax2.set_ylabel("amplitude of q")
-    fig.tight_layout()
-    return save_figure(fig, stem)
+    return save_figure(plot_run(result), stem)
 
 
 @click.command("simulate")

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 from .config import PaperConfig
 from .output import PaperRun, check_output_folder, run_paper
-from .study import Context, Figure, StageResult, run_study, stage_names
+from .stage import Context, Figure, StageResult
+from .study import run_study, stage_names
 from .tables import Table, coefficient_table, linear_table, table1, table2
 
 __all__ = [

@@ -50,7 +50,7 @@ class PaperConfig:
         Highest harmonic of the harmonic balance (Figs. 13-15).
     response_damping : float
         Damping ratio in eq. (40) (the paper's equation is undamped: 0). Force and
-        frequency window are those of :func:`rotbeam.response.paper.paper_figure`.
+        frequency window are those of :func:`rotbeam.paper.forced_figures.paper_figure`.
     netcdf : bool
         Also write the rich NetCDF data (Floquet multipliers, Fourier coefficients,
         spectra); the CSV files are always written.

@@ -24,7 +24,8 @@ from ..io import write_json, write_text
 from ..properties import TABLE2, BeamHub
 from .config import PaperConfig
 from .report import render_report
-from .study import Progress, StageResult, run_study
+from .stage import Progress, StageResult
+from .study import run_study
 from .summary import GENERATOR, build_summary, manifest
 
 __all__ = ["PaperRun", "check_output_folder", "run_paper"]

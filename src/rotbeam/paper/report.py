@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from .study import Figure, StageResult
+from .stage import Figure, StageResult
 from .tables import Table
 
 __all__ = ["render_report"]

@@ -27,7 +27,7 @@ from .captions import (
     PAPER_TRENDS,
 )
 from .compare import amplitude_trend, fmt, verdict
-from .study import Context, Figure, StageResult
+from .stage import Context, Figure, StageResult
 from .tables import Table, coefficient_table, linear_table, table1, table2
 
 __all__ = ["backbones", "errata", "forced_response", "speed_curves", "tables"]
@@ -398,13 +398,13 @@ def backbones(ctx: Context) -> StageResult:
 def forced_response(ctx: Context) -> StageResult:
     """Figs. 13-15: harmonic balance + continuation at Omega = 1, with Floquet stability.
 
-    The curves come from :func:`rotbeam.response.paper.paper_figure` (its documented force
+    The curves come from :func:`rotbeam.paper.forced_figures.paper_figure` (its documented force
     and frequency window); the comparison classifies each curve's bending from the
     point of largest amplitude and checks the HB backbone against the exact one.
     """
     try:
-        from ..plots.response import plot_paper_figure
-        from ..response.paper import paper_figure
+        from .plots import plot_paper_figure
+        from .forced_figures import paper_figure
     except ImportError as exc:
         return StageResult(
             "response",

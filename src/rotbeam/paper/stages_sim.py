@@ -18,7 +18,7 @@ import numpy as np
 from ..io import write_csv, write_netcdf
 from .captions import PAPER_CAPTIONS
 from .compare import fmt
-from .study import Context, Figure, StageResult
+from .stage import Context, Figure, StageResult
 from .tables import Table
 
 __all__ = ["cascades", "reference"]

@@ -19,7 +19,7 @@ from typing import Any
 
 from .captions import PAPER_RESPONSE_TRENDS, PAPER_TRENDS
 from .config import PaperConfig
-from .study import StageResult
+from .stage import StageResult
 
 __all__ = ["GENERATOR", "build_summary", "jsonable", "manifest"]
 

@@ -1,17 +1,22 @@
-"""Figures. Matplotlib is imported here only, on use, with the Agg backend.
+"""Figures, drawn with Matplotlib's object-oriented API only.
 
 One module per analysis; each function takes result objects and returns a
-``matplotlib.figure.Figure`` (save it with :func:`rotbeam.io.save_figure`).
+``matplotlib.figure.Figure`` that is not registered with ``pyplot``, so rotbeam never
+selects or switches the user's backend (``import rotbeam.plots`` does not even import
+Matplotlib). Save a figure with :func:`rotbeam.io.save_figure` (PNG through Agg, SVG),
+or attach it to a GUI canvas yourself. Colours, line styles and markers of the models
+come from one table, :mod:`rotbeam.plots.style`.
 """
 
 from __future__ import annotations
 
+from typing import Any
 
-def pyplot():
-    """``matplotlib.pyplot`` on the non-interactive Agg backend."""
-    import matplotlib
+__all__ = ["new_figure"]
 
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
 
-    return plt
+def new_figure(**kwargs: Any) -> Any:
+    """A ``matplotlib.figure.Figure(**kwargs)`` outside pyplot (no backend involved)."""
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)

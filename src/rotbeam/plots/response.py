@@ -1,4 +1,4 @@
-"""Frequency-response figures: stable solid, unstable dashed, folds marked, backbone overlaid."""
+"""Frequency-response figures: stable lines, unstable parts thin and faded, folds marked."""
 
 from __future__ import annotations
 
@@ -6,11 +6,13 @@ from typing import Any
 
 import numpy as np
 
-from . import pyplot
+from . import new_figure
+from .style import line_kw
 
-__all__ = ["plot_paper_figure", "plot_response"]
+__all__ = ["UNSTABLE", "plot_response"]
 
-_STYLES = {"PM": ("-", "C0"), "KM": (":", "C1"), "KPM": ("-.", "C2"), "CM": ("--", "C3")}
+UNSTABLE = {"lw": 0.8, "alpha": 0.4}
+"""Floquet-unstable parts: the curve's own colour and dash, thin and faded."""
 
 
 def _runs(mask: np.ndarray) -> list[slice]:
@@ -28,34 +30,30 @@ def plot_response(
     backbone=None,
     *,
     ax: Any = None,
-    color: str = "C0",
+    model: str | None = None,
     label: str | None = None,
-    linestyle: str = "-",
 ) -> Any:
     """Draw one :class:`~rotbeam.response.ResponseCurve` (and optionally its backbone).
 
-    Stable parts use ``linestyle``, unstable parts are dashed; folds are marked with
-    open circles; the backbone (a :class:`~rotbeam.response.BackboneResult`) is a thin
-    grey line. Returns the figure.
+    Colour and dash are those of ``model`` (:mod:`rotbeam.plots.style`; default the
+    curve's own model); stable parts are drawn at full weight, Floquet-unstable parts
+    thin and faded (:data:`UNSTABLE`); folds are open circles; the backbone (a
+    :class:`~rotbeam.response.BackboneResult`) is a thin grey line. Returns the figure.
     """
-    plt = pyplot()
     if ax is None:
-        fig, ax = plt.subplots(figsize=(6.0, 4.2))
+        fig = new_figure(figsize=(6.0, 4.2))
+        ax = fig.subplots()
     else:
         fig = ax.figure
+    name = model or getattr(curve, "model", None) or ""
+    style = line_kw(name)
     first = True
     for idx in curve.branches():
         w, a, st = curve.frequency[idx], curve.amplitude[idx], curve.stable[idx]
         for sl in _runs(st):
             stable = bool(st[sl.stop - 1]) if sl.stop - sl.start > 1 else bool(st[sl.start])
-            ax.plot(
-                w[sl],
-                a[sl],
-                color=color,
-                linestyle=linestyle if stable else "--",
-                lw=1.4 if stable else 1.0,
-                label=label if first and stable else None,
-            )
+            extra = {"lw": 1.5} if stable else UNSTABLE
+            ax.plot(w[sl], a[sl], label=label if first and stable else None, **style, **extra)
             if stable:
                 first = False
     if curve.folds:
@@ -64,36 +62,15 @@ def plot_response(
             [f.amplitude for f in curve.folds],
             "o",
             mfc="none",
-            color=color,
+            color=style["color"],
             ms=5,
         )
     if backbone is not None:
         ok = np.isfinite(backbone.frequency)
-        ax.plot(backbone.frequency[ok], backbone.amplitude[ok], color="0.45", lw=0.9, zorder=0)
+        ax.plot(backbone.frequency[ok], backbone.amplitude[ok], color="0.55", lw=0.8, zorder=0)
     ax.set_xlabel(r"excitation frequency $w/\omega_n$")
     ax.set_ylabel(r"amplitude $\max|q|$ (tip deflection / $l$)")
     lo, hi = curve.freq_range
     if np.isfinite(lo) and np.isfinite(hi):
         ax.set_xlim(lo, hi)
-    return fig
-
-
-def plot_paper_figure(data) -> Any:
-    """Draw one of Figs. 13-15 from :func:`rotbeam.response.paper_figure` output."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for model, curve in data.curves.items():
-        ls, color = _STYLES.get(model, ("-", None))
-        plot_response(
-            curve, data.backbones.get(model), ax=ax, color=color, label=model, linestyle=ls
-        )
-    top = max((float(np.max(c.amplitude)) for c in data.curves.values() if len(c)), default=1.0)
-    ax.set_ylim(0.0, 1.05 * top)
-    ax.set_title(
-        f"Fig. {data.figure_number}: mode {data.mode}, "
-        rf"$\Omega$ = {data.speed_ratio:g}, F = {data.force:.3g}, "
-        rf"$\zeta$ = {data.damping:g} (dashed: unstable, o: folds, grey: backbones)",
-        fontsize=8,
-    )
-    ax.legend()
     return fig

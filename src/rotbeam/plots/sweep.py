@@ -8,8 +8,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from . import pyplot
-from .frequency import MODEL_STYLE
+from . import new_figure
+from .style import line_kw
 
 __all__ = ["plot_sweep", "select_line_data"]
 
@@ -87,15 +87,15 @@ def plot_sweep(
     Returns ``(figure, notes)``; points without a value (status not ok) are gaps.
     """
     da, notes, fixed = select_line_data(ds, x=x, y=y, hue=hue, select=select)
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig = new_figure(figsize=(6, 4.2))
+    ax = fig.subplots()
     if hue is None:
         ax.plot(da[x].values, da.transpose(x).values, lw=1.6)
     else:
         da = da.transpose(hue, x)
         for value, row in zip(da[hue].values, da.values):
-            color, ls = MODEL_STYLE.get(str(value), (None, "-")) if hue == "model" else (None, "-")
-            ax.plot(da[x].values, row, color=color, ls=ls, lw=1.6, label=f"{hue} = {value}")
+            style = line_kw(str(value)) if hue == "model" else {}
+            ax.plot(da[x].values, row, lw=1.6, label=f"{hue} = {value}", **style)
         ax.legend(fontsize=8)
     ax.set_xlabel(_label(ds[x], x))
     ax.set_ylabel(_label(ds[y], y))

@@ -1,7 +1,8 @@
 """Forced response (HB + continuation + Floquet) and free-vibration backbone by HB.
 
 Entry points: :func:`frequency_response` (paper eq. 40, Figs. 13-15),
-:func:`backbone_hb` (free vibration, eq. 38), :func:`paper_figure` (one figure's curves).
+:func:`backbone_hb` (free vibration, eq. 38). The curves of the paper's Figs. 13-15
+are :func:`rotbeam.paper.forced_figures.paper_figure`.
 """
 
 from __future__ import annotations
@@ -10,25 +11,21 @@ from .backbone import backbone_hb, single_term_frequency
 from .continuation import ContinuationOptions
 from .forced import frequency_response, solve_at_frequency
 from .harmonic import HarmonicBasis, harmonic_basis
-from .paper import PAPER_MODELS, PaperFigure, paper_figure
 from .results import BackboneResult, Fold, ResponseCurve
 from .stability import floquet_multipliers
 from .timeint import SteadyState, steady_state, sweep
 
 __all__ = [
-    "PAPER_MODELS",
     "BackboneResult",
     "ContinuationOptions",
     "Fold",
     "HarmonicBasis",
-    "PaperFigure",
     "ResponseCurve",
     "SteadyState",
     "backbone_hb",
     "floquet_multipliers",
     "frequency_response",
     "harmonic_basis",
-    "paper_figure",
     "single_term_frequency",
     "solve_at_frequency",
     "steady_state",

@@ -1,7 +1,7 @@
 """The data of the paper's Figs. 13-15: forced response of PM, KM, KPM at Omega = 1.
 
 One call computes one figure (one mode, three models) with the backbone of each model;
-:func:`rotbeam.plots.response.plot_paper_figure` draws it. The paper gives neither the
+:func:`rotbeam.paper.plots.plot_paper_figure` draws it. The paper gives neither the
 forcing amplitude nor the frequency window, so both are documented choices:
 
 * force ``F = 0.01 k1`` of the PM model (a static deflection of 1 % of l for PM, the
@@ -20,10 +20,13 @@ import numpy as np
 
 from ..models import constant_speed_equation
 from ..properties import TABLE2, BeamHub
-from .backbone import backbone_hb
-from .continuation import ContinuationOptions
-from .forced import frequency_response
-from .results import BackboneResult, ResponseCurve
+from ..response import (
+    BackboneResult,
+    ContinuationOptions,
+    ResponseCurve,
+    backbone_hb,
+    frequency_response,
+)
 
 __all__ = ["PAPER_MODELS", "PaperFigure", "paper_figure"]
 

@@ -1,0 +1,68 @@
+"""One colour, one line style and one marker per model, for every figure and the report.
+
+The line styles are the paper's (Figs. 7-15: CM solid, PM dashed, KM dotted, KPM
+dash-dot); every plotting function of rotbeam takes its model styles from
+:data:`MODEL_STYLES`, and the report's captions describe the lines with
+:func:`line_key`, so a caption always names the styles that are drawn. Other
+distinctions (approximation method, basis size, hub held or free, stability) use
+markers and line widths, never a model's colour or dash.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = [
+    "APPROX_MARKERS",
+    "DIVERGED",
+    "MODEL_STYLES",
+    "ModelStyle",
+    "line_key",
+    "line_kw",
+    "model_style",
+]
+
+
+@dataclass(frozen=True)
+class ModelStyle:
+    """How one model is drawn: Matplotlib colour, dash pattern and marker, in words too."""
+
+    color: str
+    linestyle: str
+    marker: str
+    words: str
+
+
+MODEL_STYLES: dict[str, ModelStyle] = {
+    "CM": ModelStyle("black", "-", "o", "solid black"),
+    "PM": ModelStyle("tab:blue", "--", "s", "dashed blue"),
+    "KM": ModelStyle("tab:green", ":", "^", "dotted green"),
+    "KPM": ModelStyle("tab:red", "-.", "D", "dash-dot red"),
+}
+"""Model name -> style (the paper's dash patterns; the colours are rotbeam's)."""
+
+_OTHER = ModelStyle("tab:gray", "-", "v", "solid grey")
+
+APPROX_MARKERS: dict[str, str] = {"ttm1": "x", "ttm2": "+", "hb1": "1", "hb": "2"}
+"""Approximate backbone method -> marker (drawn thin, in the model's colour and dash)."""
+
+DIVERGED: dict[str, Any] = {"marker": "x", "color": "tab:red", "ms": 6, "mew": 1.5, "ls": "none"}
+"""Marker of a run that diverged (statically unstable or failed), in every figure."""
+
+
+def model_style(name: str) -> ModelStyle:
+    """The style of model ``name`` (grey solid for a name outside Table 1)."""
+    return MODEL_STYLES.get(str(name).upper(), _OTHER)
+
+
+def line_kw(name: str, **overrides: Any) -> dict[str, Any]:
+    """``color`` and ``linestyle`` keyword arguments of model ``name`` for ``ax.plot``."""
+    s = model_style(name)
+    return {"color": s.color, "linestyle": s.linestyle, **overrides}
+
+
+def line_key(models: Iterable[str]) -> str:
+    """``"dashed blue: PM; dotted green: KM"``: the line key of a caption."""
+    return "; ".join(f"{model_style(m).words}: {m}" for m in models)
