@@ -52,7 +52,12 @@ class _Progress:
 @beam_option
 @handle_input_errors
 def paper_cmd(out_dir: str, quick: bool, force: bool, beam_file: str | None) -> None:
-    """Reproduce the paper: Tables 1-2, Figs. 3-15, additions, summary.json, report.html."""
+    """Reproduce the paper: Tables 1-2, Figs. 3-15, additions, summary.json, report.html.
+
+    Exit status 0 when every stage ran (a stage not applicable or not installed is
+    listed as "not included"), 1 when a stage failed (the report says which and why),
+    2 for bad input.
+    """
     from pathlib import Path
 
     from ..paper import check_output_folder, run_paper
@@ -68,6 +73,12 @@ def paper_cmd(out_dir: str, quick: bool, force: bool, beam_file: str | None) -> 
     click.echo(
         f"wrote {n_fig} figures, {n_files} files to {run.out}/ (report: {run.out / 'report.html'})"
     )
-    for m in run.missing:
-        click.echo(f"not included: {m}")
+    failed = [s for s in run.stages if s.status == "failed"]
+    for s in run.stages:
+        if s.status == "missing":
+            click.echo(f"not included: {s.title}: {s.message}")
     click.echo(f"time taken: {run.seconds:.1f} s ({'quick' if quick else 'full'} run)")
+    if failed:  # the report is written, but the study is incomplete: say so, exit 1
+        for s in failed:
+            click.echo(f"rotbeam: error: stage {s.name} failed: {s.message}", err=True)
+        sys.exit(1)

@@ -171,9 +171,7 @@ def provenance(result, quick: bool, beam_file: str | None, out: Path) -> dict:
         "generator": "rotbeam adjudicate",
         "rotbeam_version": __version__,
         "command": " ".join(command),
-        "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(
-            timespec="seconds"
-        ),
+        "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "wall_time_s": result.wall_time,
         "options": {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(opts).items()},
         "beam": asdict(beam),
@@ -189,7 +187,8 @@ def markdown_table(head: list[str], rows: list[list]) -> str:
             if x != x:
                 return "-"
             if name.endswith("_error"):
-                return f"{100 * x:+.2f}%"
+                pct = round(100 * x, 2) + 0.0  # + 0.0: no "-0.00%"
+                return f"{pct:+.2f}%" if pct else "0.00%"
             return f"{x:.3g}" if name in ("reference_mixing", "axial_ratio") else f"{x:.6g}"
         return str(x)
 

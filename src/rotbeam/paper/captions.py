@@ -1,6 +1,6 @@
 """The paper's figure captions and its qualitative claims, as data.
 
-Captions are quoted from the paper's text (line styles included). ``PAPER_TRENDS``
+Captions are quoted from the paper's text, without its line-style keys. ``PAPER_TRENDS``
 records what the paper's text says each model does with amplitude at Omega = 1
 (Figs. 10-12); the report compares rotbeam's computed trends with it, it never
 assumes them.
@@ -23,30 +23,22 @@ PAPER_CAPTIONS: dict[int, str] = {
     4: "Cascaded frequency spectrum for the (PM).",
     5: "Cascaded frequency spectrum for the (KM).",
     6: "Cascaded frequency spectrum for the KPM.",
-    7: "Nonlinear natural frequency versus rotational speed of the first mode. "
-    "\u2014, CM; ----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7, KM; -\u00b7-\u00b7-\u00b7-\u00b7, KPM.",
-    8: "Nonlinear natural frequency versus rotational speed of the second mode "
-    "\u2014\u2014\u2014, CM; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
-    "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
-    9: "Nonlinear natural frequency versus rotational speed of the third mode "
-    "\u2014\u2014\u2014, CM; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
-    "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
+    7: "Nonlinear natural frequency versus rotational speed of the first mode.",
+    8: "Nonlinear natural frequency versus rotational speed of the second mode.",
+    9: "Nonlinear natural frequency versus rotational speed of the third mode.",
     10: "Dimensionless nonlinear natural frequency versus the amplitude of the first mode, "
-    "\u03a9 = 1; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
-    "\u2014 \u00b7 \u2014 \u00b7 \u2014 \u00b7, KPM.",
+    "\u03a9 = 1.",
     11: "Dimensionless nonlinear natural frequency versus the amplitude of the second mode, "
-    "\u03a9 = 1; -----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; "
-    "\u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
+    "\u03a9 = 1.",
     12: "Dimensionless nonlinear natural frequency versus the amplitude of the third mode, "
-    "\u03a9 = 1; -----, PM; , KM; \u2014 \u00b7 \u2014 \u00b7 \u2014 \u00b7 , KPM.",
-    13: "Frequency response versus the excitation frequency for the first mode, \u03a9 = 1; "
-    "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u00b7\u2014\u00b7\u2014\u00b7, KPM.",
-    14: "Frequency response versus the excitation frequency for the second mode, \u03a9 = 1; "
-    "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u00b7\u2014\u00b7\u2014\u00b7\u2014, KPM.",
-    15: "Frequency response versus the excitation frequency for the third mode, \u03a9 = 1; "
-    "-----, PM; \u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7\u00b7, KM; \u2014\u2014\u2014\u2014, KPM.",
+    "\u03a9 = 1.",
+    13: "Frequency response versus the excitation frequency for the first mode, \u03a9 = 1.",
+    14: "Frequency response versus the excitation frequency for the second mode, \u03a9 = 1.",
+    15: "Frequency response versus the excitation frequency for the third mode, \u03a9 = 1.",
 }
-"""Figure number -> caption as printed in the paper."""
+"""Figure number -> the paper's caption without its line-style key: the report gives the
+key of the lines actually drawn (:func:`rotbeam.plots.style.line_key`), since the
+paper's keys differ from figure to figure (and Fig. 12's omits KM's symbol)."""
 
 PAPER_TRENDS: dict[tuple[str, int], str] = {
     ("PM", 1): "hardening",

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import asdict, dataclass, replace
 
 from ..properties import TABLE2, BeamHub
@@ -36,8 +37,12 @@ class PaperConfig:
         Held hub speed ``Omega`` of Figs. 10-15 (the paper: 1).
     cascade_speeds : tuple of float
         Preset speed ratios of the spin-up simulations (Figs. 3-6, amplitudes of 7-9).
-    cascade_duration : float
-        Simulated time of each spin-up (s), pulse included.
+    cascade_periods : float
+        Simulated time of each spin-up, pulse included, in nonrotating periods of the
+        lowest mode studied (:meth:`cascade_duration`): the runs scale with the beam,
+        so a long, slow beam gets the same number of cycles to analyse as Table 2's
+        (for which 26 periods are 0.997 s). The torque pulse lasts 2 periods of the
+        mode spun up, so at least 3 periods are needed.
     speed_grid : int
         Points of the frequency-versus-speed curves on ``[0, max(cascade_speeds)]``.
     amplitude_max : float
@@ -68,7 +73,7 @@ class PaperConfig:
     nonlinear_models: tuple[str, ...] = ("PM", "KM", "KPM")
     speed_ratio: float = 1.0
     cascade_speeds: tuple[float, ...] = tuple(round(0.1 * i, 10) for i in range(1, 21))
-    cascade_duration: float = 1.0
+    cascade_periods: float = 26.0
     speed_grid: int = 81
     amplitude_max: float = 0.3
     amplitude_points: int = 61
@@ -89,13 +94,26 @@ class PaperConfig:
         return replace(
             full,
             cascade_speeds=(0.375, 0.75, 1.125, 1.5),
-            cascade_duration=0.3,
+            cascade_periods=8.0,
             speed_grid=31,
             amplitude_points=21,
             response_harmonics=3,
             netcdf=False,
             dpi=72,
             quick=True,
+        )
+
+    def __post_init__(self) -> None:
+        from .._validate import real
+
+        real("cascade_periods", self.cascade_periods, minimum=3.0, strict=False, maximum=1e4)
+
+    def cascade_duration(self) -> float:
+        """Time simulated per spin-up (s): ``cascade_periods`` periods of mode ``min(modes)``."""
+        from ..coefficients import coefficients
+
+        return (
+            self.cascade_periods * 2.0 * math.pi / coefficients(min(self.modes), self.beam).omega_n
         )
 
     def as_dict(self) -> dict:

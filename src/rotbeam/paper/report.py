@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from .stage import Figure, StageResult
+from .stage import COMPUTED, Figure, StageResult
 from .tables import Table
 
 __all__ = ["render_report"]
@@ -32,7 +32,8 @@ figcaption{margin-top:.6em}.paper{font-weight:600}.hub{color:#555;font-style:ita
 .note{background:#fff6e0;border-left:4px solid #e0a000;padding:.4em .8em}
 .fail{background:#fdecea;border-left:4px solid #c33;padding:.4em .8em}
 .agree{color:#176}.differ{color:#a30}code{background:#f3f3f3;padding:0 .2em}
-nav ul{columns:2}small{color:#666}
+nav ul{columns:2}small{color:#666}.scroll{overflow-x:auto;max-width:100%}
+.src{color:#555;font-size:.9em}
 """
 
 
@@ -42,7 +43,8 @@ def _esc(x: Any) -> str:
 
 def _cell(x: Any) -> str:
     if isinstance(x, float):
-        return _esc(f"{x:.6g}")
+        text = f"{x + 0.0:.6g}"  # + 0.0: no "-0"
+        return _esc("0" if text in ("-0", "0") else text)
     return _esc(x)
 
 
@@ -52,8 +54,8 @@ def _table(t: Table) -> str:
         "<tr>" + "".join(f"<td>{_cell(c)}</td>" for c in row) + "</tr>" for row in t.rows
     )
     return (
-        f'<table id="{_esc(t.name)}"><caption>{_esc(t.title)}</caption>'
-        f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+        f'<div class="scroll"><table id="{_esc(t.name)}"><caption>{_esc(t.title)}</caption>'
+        f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>"
     )
 
 
@@ -90,11 +92,12 @@ def _trend_table(summary: dict) -> str:
                 f"<td>{_esc(r)}</td></tr>"
             )
     return (
-        "<table><caption>Amplitude dependence at the held speed: rotbeam's exact "
+        '<div class="scroll"><table><caption>Amplitude dependence at the held speed: '
+        "rotbeam's exact "
         "backbones, the paper's text (Figs. 10-12) and the bending of rotbeam's response "
         "curves (Figs. 13-15)</caption><thead><tr><th>model</th><th>mode</th>"
         "<th>rotbeam (exact backbone)</th><th>paper</th><th>rotbeam response curve</th>"
-        "</tr></thead><tbody>" + "".join(rows) + "</tbody></table>"
+        "</tr></thead><tbody>" + "".join(rows) + "</tbody></table></div>"
     )
 
 
@@ -106,6 +109,8 @@ def _stage(out: Path, s: StageResult) -> str:
         parts.append(f'<p class="fail"><b>This stage failed:</b> {_esc(s.message)}</p>')
     elif s.message:
         parts.append(f'<p class="note">{_esc(s.message)}</p>')
+    if s.status == "ok":
+        parts.append(f'<p class="src">Numbers: {_esc(s.source)}.</p>')
     parts += [_table(t) for t in s.tables]
     if s.notes:
         parts.append("<ul>" + "".join(f"<li>{_esc(n)}</li>" for n in s.notes) + "</ul>")
@@ -142,12 +147,35 @@ def render_report(out: Path, stages: Sequence[StageResult], summary: dict) -> st
         "</p>"
     )
     warn = ""
-    if missing:
-        warn = (
+    failed = [s for s in missing if s.status == "failed"]
+    if failed:
+        warn += (
+            '<div class="fail"><b>Stages that failed in this run</b> (their figures are '
+            "missing; the command exits with status 1):<ul>"
+            + "".join(
+                f'<li><a href="#stage-{_esc(s.name)}">{_esc(s.name)}</a> ({_esc(s.title)}): '
+                f"{_esc(s.message)}</li>"
+                for s in failed
+            )
+            + "</ul></div>"
+        )
+    absent = [s for s in missing if s.status != "failed"]
+    if absent:
+        warn += (
             '<p class="note"><b>Parts not included in this run:</b></p><ul>'
-            + "".join(f"<li>{_esc(s.title)}: {_esc(s.message)}</li>" for s in missing)
+            + "".join(f"<li>{_esc(s.title)}: {_esc(s.message)}</li>" for s in absent)
             + "</ul>"
         )
+    shipped = [s for s in stages if s.status == "ok" and s.source != COMPUTED]
+    sources = (
+        "<p>Every number in this report was computed in this run"
+        + (
+            ", except: " + "; ".join(f"{_esc(s.title)}: {_esc(s.source)}" for s in shipped)
+            if shipped
+            else ""
+        )
+        + ".</p>"
+    )
     body = "".join(_stage(out, s) for s in stages)
     return (
         '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
@@ -155,5 +183,5 @@ def render_report(out: Path, stages: Sequence[StageResult], summary: dict) -> st
         '<link rel="icon" href="data:,">'
         f"<title>rotbeam: paper reproduction</title><style>{_CSS}</style></head><body>"
         f"<h1>rotbeam: the paper's study redone, checked and extended</h1>{head}{intro}"
-        f"{warn}<nav><ul>{nav}</ul></nav>{_trend_table(summary)}{body}</body></html>\n"
+        f"{warn}{sources}<nav><ul>{nav}</ul></nav>{_trend_table(summary)}{body}</body></html>\n"
     )

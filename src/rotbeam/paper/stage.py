@@ -26,6 +26,9 @@ __all__ = ["Context", "Figure", "FigureWriter", "Progress", "StageResult"]
 
 log = logging.getLogger(__name__)
 
+COMPUTED = "computed in this run"
+"""``StageResult.source`` of a stage whose numbers were all computed by this run."""
+
 Progress = Callable[[str, int, int, str], None]
 """``progress(stage, done, total, message)``."""
 
@@ -66,7 +69,9 @@ class StageResult:
     """What one stage produced.
 
     ``status`` is ``"ok"``, ``"missing"`` (analysis not available in this
-    installation; ``message`` says what and how to get it) or ``"failed"``.
+    installation or not applicable to this beam; ``message`` says what and how to get
+    it) or ``"failed"`` (``message`` says why). ``source`` says where the numbers come
+    from: computed in this run, or a shipped table (with its provenance).
     """
 
     name: str
@@ -78,6 +83,7 @@ class StageResult:
     numbers: dict[str, Any] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
     seconds: float = 0.0
+    source: str = COMPUTED
 
 
 def _save_pickled(data: bytes, stem: str, dpi: int) -> str:

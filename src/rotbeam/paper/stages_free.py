@@ -19,14 +19,15 @@ from ..frequency.exact import STATUS
 from ..io import write_csv
 from ..linear import critical_speed_ratio, linear_frequencies
 from ..models import HubBeamModel, hub_beam_model
+from ..plots.style import line_key
 from .captions import (
     PAPER_CAPTIONS,
     PAPER_KPM_RATIO,
-    PAPER_PM_KM_CROSSING,
     PAPER_RESPONSE_TRENDS,
     PAPER_TRENDS,
 )
 from .compare import amplitude_trend, fmt, verdict
+from .findings import linear_finding, pm_km_backbone_finding, speed_finding
 from .stage import Context, Figure, StageResult
 from .tables import Table, coefficient_table, linear_table, table1, table2
 
@@ -45,7 +46,8 @@ def _write_table(ctx: Context, table: Table) -> str:
 
 
 def _speed_grid(ctx: Context) -> np.ndarray:
-    return np.linspace(0.0, max(ctx.config.cascade_speeds), ctx.config.speed_grid)
+    # rounded: the grid's values are what the CSV files print (0.4, not 0.4000000000000001)
+    return np.round(np.linspace(0.0, max(ctx.config.cascade_speeds), ctx.config.speed_grid), 12)
 
 
 # --- tables and linear frequencies ----------------------------------------------------------
@@ -87,26 +89,19 @@ def tables(ctx: Context) -> StageResult:
         plot_linear_held_free(speed, curves, cfg.modes), "extra_linear_held_free"
     )
     m1 = str(cfg.modes[0])
-    kpm1 = linear["KPM"][m1]["held"]
-    free_factor = (linear["PM"][m1]["free"] or math.nan) / (linear["PM"][m1]["held"] or math.nan)
-    pct = 100.0 * ((kpm1 or math.nan) - 1.0)
-    text = (
-        f"At Omega = {cfg.speed_ratio:g}, mode {m1}, held hub: PM = KM = "
-        f"{fmt(linear['PM'][m1]['held'])} (beta_7 = beta_9, so PM and KM share the linear "
-        f"stiffening), KPM = {fmt(kpm1)}, i.e. {pct:.1f}% above the nonrotating "
-        f"frequency and {fmt(ratios[m1])} times PM. The paper's 'about 65% higher' and "
-        f"'{PAPER_KPM_RATIO:g} times the linear resonance frequency' "
-        f"{'agree' if abs(kpm1 / PAPER_KPM_RATIO - 1) < 0.03 else 'differ'} "
-        f"({100 * (kpm1 / PAPER_KPM_RATIO - 1):+.1f}%): KPM counts the centrifugal "
-        f"stiffening twice. CM becomes statically unstable at Omega = "
-        f"{fmt(critical['CM'][m1])}. With the hub free (Table 2's light hub) PM vibrates "
-        f"{fmt(free_factor, 3)} times faster than with the speed held; that is the "
-        f"frequency the cascades of Figs. 3-6 show."
+    eps1 = {n: hub_beam_model(n, cfg.modes[0], cfg.beam).constant_speed().eps1 for n in cfg.models}
+    text = linear_finding(
+        speed_ratio=cfg.speed_ratio,
+        mode=cfg.modes[0],
+        held={n: linear[n][m1]["held"] for n in cfg.models},
+        free={n: linear[n][m1]["free"] for n in cfg.models},
+        eps1=eps1,
+        critical={n: critical[n][m1] for n in cfg.models},
     )
     fig = Figure(
         "extra_linear",
         None,
-        "rotbeam addition: linear frequency versus speed, held versus free hub.",
+        "Linear frequency versus speed, held versus free hub.",
         stem,
         f"{HELD} and {FREE}",
         text,
@@ -116,6 +111,7 @@ def tables(ctx: Context) -> StageResult:
         "linear_frequency_ratio": linear,
         "kpm_over_pm": ratios,
         "critical_speed_ratio": critical,
+        "eps1": {n: float(v) for n, v in eps1.items()},
         "mass_definite_limit": {
             n: {str(m): hub_beam_model(n, m, cfg.beam).mass_definite_limit() for m in cfg.modes}
             for n in cfg.models
@@ -189,33 +185,13 @@ def speed_curves(ctx: Context) -> StageResult:
             ),
             f"fig{6 + mode:02d}_speed_mode{mode}",
         )
-        end = {n: float(r.frequency_ratio[-1]) for n, r in curves.results.items()}
-        start = {n: float(r.frequency_ratio[0]) for n, r in curves.results.items()}
-        rate = {n: end[n] - start[n] for n in end if n != "CM"}
-        cm = curves.results.get("CM")
-        cm_end = float(speed[np.flatnonzero(cm.ok)[-1]]) if cm is not None and cm.ok.any() else None
-        steepest = max(rate, key=lambda n: rate[n] if math.isfinite(rate[n]) else -1e300)
-        parts = []
-        if cm is not None:
-            parts.append(
-                f"CM falls from {fmt(start['CM'])} and ends at Omega = "
-                f"{fmt(cm_end, 3)} (critical speed "
-                f"{fmt(critical_speed_ratio(hub_beam_model('CM', mode, cfg.beam)), 4)}"
-                f"), as the paper says (static instability)"
-            )
-        rising = [n for n in rate if rate[n] > 0]
-        parts.append(
-            f"{', '.join(rising) or 'none'} rise with speed; the steepest is "
-            f"{steepest} ({fmt(start[steepest])} -> {fmt(end[steepest])}), "
-            f"{'as' if steepest == 'KPM' else 'unlike'} the paper (KPM)"
+        cm_model = hub_beam_model("CM", mode, cfg.beam) if "CM" in curves.results else None
+        sentence, found = speed_finding(
+            mode=mode,
+            speed=speed,
+            frequency={n: r.frequency_ratio for n, r in curves.results.items()},
+            cm_critical=critical_speed_ratio(cm_model) if cm_model is not None else None,
         )
-        if mode > 1 and "PM" in rate and "KM" in rate:
-            harder = rate["PM"] > rate["KM"]
-            parts.append(
-                f"PM rises {'faster' if harder else 'slower'} than KM "
-                f"({fmt(rate['PM'], 3)} vs {fmt(rate['KM'], 3)} over the range), "
-                f"{'as the paper reports' if harder else 'unlike the paper'}"
-            )
         why = (
             "The frequencies are those of the held-speed eq. (38), at the tip amplitude "
             "each spin-up simulation produced (interpolated between the simulated speeds)."
@@ -229,19 +205,14 @@ def speed_curves(ctx: Context) -> StageResult:
             Figure(
                 f"fig{6 + mode:02d}",
                 6 + mode,
-                PAPER_CAPTIONS[6 + mode],
+                f"{PAPER_CAPTIONS[6 + mode]} Lines: {line_key(curves.results)}.",
                 stem,
                 HELD,
-                "; ".join(parts) + ". " + why,
+                sentence + " " + why,
                 (data,),
             )
         )
-        numbers[str(mode)] = {
-            "frequency_at_max_speed": end,
-            "cm_last_stable_speed": cm_end,
-            "steepest": steepest,
-            "amplitude_source": source,
-        }
+        numbers[str(mode)] = {**found, "amplitude_source": source}
     return StageResult(
         "speed",
         "Nonlinear frequency versus speed (Figs. 7-9)",
@@ -253,15 +224,6 @@ def speed_curves(ctx: Context) -> StageResult:
 
 
 # --- Figs. 10-12 --------------------------------------------------------------------------
-def _crossing(a: np.ndarray, f1: np.ndarray, f2: np.ndarray) -> float | None:
-    """First amplitude > 0 where ``f1 - f2`` changes sign (linear interpolation)."""
-    d = f1 - f2
-    for j in range(1, d.size - 1):
-        if np.isfinite(d[j]) and np.isfinite(d[j + 1]) and d[j] * d[j + 1] < 0:
-            return float(a[j] - d[j] * (a[j + 1] - a[j]) / (d[j + 1] - d[j]))
-    return None
-
-
 def backbones(ctx: Context) -> StageResult:
     """Figs. 10-12: exact and approximate backbones at Omega = 1, and approximation errors."""
     from ..plots.frequency import plot_backbones
@@ -302,21 +264,10 @@ def backbones(ctx: Context) -> StageResult:
         text = "Exact period integral: " + "; ".join(parts) + "."
         by = {bb.model: bb for bb in bbs}
         if mode == 1 and "PM" in by and "KM" in by:
-            x = _crossing(
+            text += pm_km_backbone_finding(
                 amps,
                 by["PM"].results["exact"].frequency_ratio,
                 by["KM"].results["exact"].frequency_ratio,
-            )
-            text += (
-                " PM and KM start from the same linear frequency (beta_7 = beta_9) "
-                + (
-                    f"and cross again at A = {fmt(x, 3)}"
-                    if x is not None
-                    else "and do not cross for A > 0"
-                )
-                + f"; the paper's crossing at A = {PAPER_PM_KM_CROSSING:g}, with PM "
-                "lower below it, needs different linear frequencies, which its "
-                "misprinted coefficients (errata E3) give."
             )
         worst = [
             e
@@ -334,7 +285,8 @@ def backbones(ctx: Context) -> StageResult:
             Figure(
                 f"fig{9 + mode:02d}",
                 9 + mode,
-                PAPER_CAPTIONS[9 + mode],
+                f"{PAPER_CAPTIONS[9 + mode]} Lines: {line_key(cfg.nonlinear_models)}, "
+                "exact period integral thick, approximations thin with markers.",
                 stem,
                 HELD,
                 text,
@@ -377,8 +329,7 @@ def backbones(ctx: Context) -> StageResult:
         Figure(
             "extra_errors",
             None,
-            "rotbeam addition: error of the approximate "
-            "backbones against the exact period integral.",
+            "Error of the approximate backbones against the exact period integral.",
             stem,
             HELD,
             text,
@@ -403,8 +354,8 @@ def forced_response(ctx: Context) -> StageResult:
     point of largest amplitude and checks the HB backbone against the exact one.
     """
     try:
-        from .plots import plot_paper_figure
         from .forced_figures import paper_figure
+        from .plots import plot_paper_figure
     except ImportError as exc:
         return StageResult(
             "response",
@@ -496,7 +447,8 @@ def forced_response(ctx: Context) -> StageResult:
             Figure(
                 f"fig{12 + mode:02d}",
                 12 + mode,
-                PAPER_CAPTIONS[12 + mode],
+                f"{PAPER_CAPTIONS[12 + mode]} Lines: {line_key(fig_data.curves)}; "
+                "Floquet-unstable parts thin and faded, folds as circles, HB backbones grey.",
                 stem,
                 HELD,
                 text,
@@ -519,6 +471,31 @@ def _errata_markdown() -> Path | None:
     return p if p.is_file() else None
 
 
+def _split_row(line: str) -> list[str]:
+    """Cells of one Markdown table row: a ``|`` inside a code span or escaped (``\\|``)
+    belongs to the cell (``|R_P_dot|^2`` in errata E4), as in GitHub's renderer."""
+    body = line.strip()
+    body = body[1:] if body.startswith("|") else body
+    body = body[:-1] if body.endswith("|") and not body.endswith("\\|") else body
+    out, cell, code, i = [], [], False, 0
+    while i < len(body):
+        ch = body[i]
+        if ch == "\\" and i + 1 < len(body) and body[i + 1] == "|":
+            cell.append("|")
+            i += 2
+            continue
+        if ch == "`":
+            code = not code
+        if ch == "|" and not code:
+            out.append("".join(cell))
+            cell = []
+        else:
+            cell.append(ch)
+        i += 1
+    out.append("".join(cell))
+    return out
+
+
 def _markdown_table(text: str) -> tuple[tuple[str, ...], tuple[tuple[str, ...], ...]]:
     """The first pipe table of ``text``: header and rows (cells stripped of backticks)."""
     lines = [ln.strip() for ln in text.splitlines()]
@@ -532,7 +509,7 @@ def _markdown_table(text: str) -> tuple[tuple[str, ...], tuple[tuple[str, ...], 
         block.append(ln)
 
     def cells(ln: str) -> tuple[str, ...]:
-        return tuple(c.strip().replace("`", "") for c in ln.strip("|").split("|"))
+        return tuple(c.strip().replace("`", "") for c in _split_row(ln))
 
     rows = tuple(cells(ln) for ln in block[2:] if not re.fullmatch(r"[|\-\s:]+", ln))
     return cells(block[0]), rows

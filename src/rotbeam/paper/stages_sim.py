@@ -8,7 +8,9 @@ by Figs. 7-15 (PAPER-NOTES, "free hub"). Their tip amplitudes feed Figs. 7-9.
 from __future__ import annotations
 
 import csv
+import hashlib
 import importlib.util
+import json
 import logging
 import math
 from pathlib import Path
@@ -16,8 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from ..io import write_csv, write_netcdf
+from ..plots.style import line_key
 from .captions import PAPER_CAPTIONS
-from .compare import fmt
+from .findings import cascade_finding, cascade_peaks_finding, reference_finding
 from .stage import Context, Figure, StageResult
 from .tables import Table
 
@@ -62,57 +65,24 @@ def _cascade_rows(cas) -> tuple[list[str], list[list]]:
     return header, rows
 
 
-def _describe(cas, name: str) -> tuple[str, dict]:
+def _describe(cas, name: str, beam) -> tuple[str, dict]:
     """The comparison sentence for one model's cascade (mode ``cas.mode``)."""
+    from ..linear import critical_speed_ratio
+    from ..models import hub_beam_model
+
     i = cas.index(name)
-    ok = cas.status[i] == "ok"
-    s, f, a = cas.speed_ratio, cas.peak_frequency_ratio[i], cas.peak_amplitude[i]
-    free = np.sqrt(np.abs(cas.free_frequency_squared_ratio[i]))
-    held = np.sqrt(np.abs(cas.held_frequency_squared_ratio[i]))
-    nums = {"stable_runs": int(ok.sum()), "runs": int(ok.size)}
-    if ok.sum() < 2:
-        return (
-            f"Only {int(ok.sum())} of {ok.size} runs stayed bounded; no trend to compare.",
-            nums,
-        )
-    fi, fe, ai, ae = f[ok][0], f[ok][-1], a[ok][0], a[ok][-1]
-    lin = ok & (free > 0) & (held > 0)  # CM exactly at its critical speed has none
-    dev = float(np.max(np.abs(f[lin] / free[lin] - 1.0))) if lin.any() else math.nan
-    ratio = float(np.median(f[lin] / held[lin])) if lin.any() else math.nan
-    rising = fe > fi
-    nums.update(
-        first_speed=float(s[ok][0]),
-        last_stable_speed=float(s[ok][-1]),
-        frequency_first=float(fi),
-        frequency_last=float(fe),
-        amplitude_first=float(ai),
-        amplitude_last=float(ae),
-        max_deviation_from_free_linear=dev,
-        median_ratio_to_held=ratio,
+    return cascade_finding(
+        model=name,
+        speed=cas.speed_ratio,
+        status=cas.status[i],
+        peak_frequency=cas.peak_frequency_ratio[i],
+        peak_amplitude=cas.peak_amplitude[i],
+        free_linear=np.sqrt(np.abs(cas.free_frequency_squared_ratio[i]))
+        * (cas.free_frequency_squared_ratio[i] > 0),
+        held_linear=np.sqrt(np.abs(cas.held_frequency_squared_ratio[i]))
+        * (cas.held_frequency_squared_ratio[i] > 0),
+        critical_speed=critical_speed_ratio(hub_beam_model(name, cas.mode, beam)),
     )
-    expect = "falls" if name == "CM" else "rises"
-    got = "rises" if rising else "falls"
-    text = (
-        f"The vibration frequency {got} with speed ({fmt(fi)} omega_n at Omega = "
-        f"{fmt(s[ok][0], 3)} to {fmt(fe)} at {fmt(s[ok][-1], 3)}); the paper: it "
-        f"{expect} ({'agrees' if got == expect else 'differs'}). The spectral amplitude "
-        f"goes from {fmt(ai, 3)} to {fmt(ae, 3)} ({'down' if ae < ai else 'up'}; the "
-        f"paper reports {'an increase' if name == 'CM' else 'a decrease'}: "
-        f"{'agrees' if (ae > ai) == (name == 'CM') else 'differs'}; the amplitude depends "
-        "on the torque pulse, which the paper does not give: rotbeam uses a sin^2 pulse)."
-    )
-    if (~ok).any():
-        bad = s[~ok]
-        text += (
-            f" {int((~ok).sum())} run(s) diverged (Omega >= {fmt(bad.min(), 3)}): static "
-            "instability beyond the critical speed."
-        )
-    text += (
-        f" The peaks match the free-hub linear frequency to {100 * dev:.2g}% and are "
-        f"about {fmt(ratio, 3)} times the held-speed frequency of eq. (37): these "
-        "cascades show the coupled frequency of a hub left free after the pulse."
-    )
-    return text, nums
 
 
 def cascades(ctx: Context) -> StageResult:
@@ -132,6 +102,7 @@ def cascades(ctx: Context) -> StageResult:
     from .plots import plot_cascade_peaks
 
     cfg = ctx.config
+    duration = cfg.cascade_duration()
     figures, numbers, amplitudes, cascades_ = [], {}, {}, {}
     for k, mode in enumerate(cfg.modes):
 
@@ -143,7 +114,7 @@ def cascades(ctx: Context) -> StageResult:
             mode,
             cfg.cascade_speeds,
             beam=cfg.beam,
-            duration=cfg.cascade_duration,
+            duration=duration,
             progress=prog,
         )
         cascades_[mode] = cas
@@ -156,7 +127,7 @@ def cascades(ctx: Context) -> StageResult:
         for i, name in enumerate(cas.models):
             amp = np.where(cas.status[i] == "ok", cas.peak_amplitude[i], np.nan)
             amplitudes[(name, mode)] = (cas.speed_ratio, amp)
-            text, nums = _describe(cas, name)
+            text, nums = _describe(cas, name, cfg.beam)
             numbers.setdefault(name, {})[str(mode)] = nums
             if k == 0:  # the paper's Figs. 3-6: one per model, first mode
                 number = {"CM": 3, "PM": 4, "KM": 5, "KPM": 6}.get(name)
@@ -176,27 +147,18 @@ def cascades(ctx: Context) -> StageResult:
                 )
     ctx.shared["cascade_amplitude"] = amplitudes
     stem = ctx.save_figure(plot_cascade_peaks(cascades_), "extra_cascade_peaks")
-    checks = [
-        numbers[n][str(m)].get("max_deviation_from_free_linear")
-        for n in numbers
-        for m in numbers[n]
-    ]
-    checks = [c for c in checks if c is not None and math.isfinite(c)]
-    text = (
-        "Peak frequencies of all spin-up runs (markers) against the two linearisations: "
-        "free hub (dashed, coupled eq. 36) and held hub (dotted, eq. 37). The largest "
-        f"deviation from the free-hub line is {100 * max(checks):.2g}% "
-        "(spectral resolution and nonlinearity), so the simulations confirm that the "
-        "paper's cascades show the coupled frequency."
-        if checks
-        else "No bounded spin-up run to compare."
+    text = cascade_peaks_finding(
+        [
+            numbers[n][str(m)].get("max_deviation_from_free_linear")
+            for n in numbers
+            for m in numbers[n]
+        ]
     )
     figures.append(
         Figure(
             "extra_cascade_peaks",
             None,
-            "rotbeam addition: spin-up peak "
-            "frequencies for modes 1-3 against the free-hub and held-hub linear "
+            "Spin-up peak frequencies per mode against the free-hub and held-hub linear "
             "frequencies.",
             stem,
             FREE,
@@ -211,61 +173,102 @@ def cascades(ctx: Context) -> StageResult:
         figures=tuple(figures),
         numbers={
             "spin_up": numbers,
-            "duration_s": cfg.cascade_duration,
+            "duration_s": duration,
+            "duration_periods_of_mode": [cfg.cascade_periods, min(cfg.modes)],
             "speed_ratios": list(cfg.cascade_speeds),
         },
     )
 
 
-_ADJUDICATION = Path(__file__).resolve().parents[1] / "data" / "adjudication_table2.csv"
-"""The full ``rotbeam adjudicate`` grid for Table 2 (16 elements; see docs/reference.md)."""
+_DATA = Path(__file__).resolve().parents[1] / "data"
+ADJUDICATION_TABLE = _DATA / "adjudication_table2.csv"
+"""The full ``rotbeam adjudicate`` grid for Table 2, shipped with rotbeam."""
+ADJUDICATION_PROVENANCE = _DATA / "adjudication_table2.json"
+"""What produced :data:`ADJUDICATION_TABLE` (written by ``rotbeam adjudicate``)."""
+
+LIVE_POINT = (1, 1.0, 0.1)
+"""(mode, speed ratio, tip amplitude) of the point a full run recomputes with Exudyn."""
 
 
-def _adjudication_rows() -> list[dict]:
-    with open(_ADJUDICATION, newline="", encoding="utf-8") as fh:
+def adjudication_rows(path: Path = ADJUDICATION_TABLE) -> list[dict]:
+    """The rows of an ``adjudication.csv``: numbers as floats (NaN for empty), mode as int."""
+    with open(path, newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
     out = []
     for r in rows:
-        d: dict = {k: (float(x) if k not in ("reference_status",) else x) for k, x in r.items()}
+        d: dict = {}
+        for k, x in r.items():
+            if k == "reference_status":
+                d[k] = x
+            else:
+                d[k] = float(x) if x not in ("", "nan") else math.nan
         d["mode"] = int(d["mode"])
         out.append(d)
     return out
+
+
+def adjudication_provenance(
+    table: Path = ADJUDICATION_TABLE, meta: Path = ADJUDICATION_PROVENANCE
+) -> dict:
+    """The provenance of the shipped table, with ``digest_matches``: the CSV is the one
+    the metadata describes (its SHA-256)."""
+    try:
+        info = json.loads(meta.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        info = {"command": "unknown", "rotbeam_version": "unknown"}
+    digest = hashlib.sha256(table.read_bytes()).hexdigest()
+    info["digest_matches"] = info.get("csv_sha256") == digest
+    info["table"] = "rotbeam/data/" + table.name
+    return info
 
 
 def _live_check(ctx: Context, rows: list[dict]) -> tuple[str, dict]:
     """One reference point recomputed in this installation, against the shipped table."""
     from ..reference import ReferenceOptions, reference_frequency
 
+    mode, speed, amp = LIVE_POINT
     row = next(
         r
         for r in rows
-        if r["mode"] == 1 and r["speed_ratio"] == 1.0 and r["mode1_amplitude"] == 0.1
+        if r["mode"] == mode and r["speed_ratio"] == speed and r["tip_amplitude"] == amp
     )
-    res = reference_frequency(1, 1.0, 0.1, options=ReferenceOptions(), beam=ctx.config.beam)
+    res = reference_frequency(mode, speed, amp, options=ReferenceOptions(), beam=ctx.config.beam)
     if res.status not in ("ok", "mixed"):
         return (
-            f"A live check of one point (mode 1, Omega = 1, A = 0.1) did not finish: "
-            f"{res.status} ({res.message}).",
+            f"A live check of one point (mode {mode}, Omega = {speed:g}, A = {amp:g}) did "
+            f"not finish: {res.status} ({res.message}).",
             {"live_status": res.status},
         )
     diff = res.frequency_ratio / row["reference"] - 1.0
     return (
-        f"Recomputed here for mode 1, Omega = 1, A = 0.1: {res.frequency_ratio:.6f} "
-        f"against {row['reference']:.6f} in the table ({100 * diff:+.3f} %).",
-        {"live_frequency_ratio": res.frequency_ratio, "live_relative_difference": diff},
+        f"Computed in this run for mode {mode}, Omega = {speed:g}, A = {amp:g}: "
+        f"{res.frequency_ratio:.6f} against {row['reference']:.6f} in the shipped table "
+        f"({100 * diff:+.3f} %).",
+        {
+            "live_point": {"mode": mode, "speed_ratio": speed, "tip_amplitude": amp},
+            "live_frequency_ratio": res.frequency_ratio,
+            "live_relative_difference": diff,
+        },
     )
+
+
+MIXED_NOTE = (
+    "Reference status 'mixed': the exact beam's record contains other modes besides the "
+    "one excited (the nonlinear Coriolis and inertia terms couple them; reference_mixing "
+    "is their RMS share); its frequency comes from a harmonic fit that separates those "
+    "lines and is usable, but less certain than an 'ok' point."
+)
 
 
 def reference(ctx: Context) -> StageResult:
     """Adjudication against the geometrically exact reference (extra ``rotbeam[reference]``).
 
     The full grid takes minutes (``rotbeam adjudicate``), more than this run's budget;
-    its result for Table 2 ships with rotbeam and is reported here, labelled as such.
-    With Exudyn installed and a full (not ``--quick``) run, one point is recomputed live.
+    its result for Table 2 ships with rotbeam with the version and command that
+    produced it (:data:`ADJUDICATION_PROVENANCE`) and is reported as such. With Exudyn
+    installed and a full (not ``--quick``) run, one point is recomputed live.
     """
-    from types import SimpleNamespace
-
-    from ..plots.adjudicate import error_figure
+    from ..plots.adjudicate import error_figure_from_rows
     from ..properties import TABLE2
 
     title = "Geometrically exact reference (adjudication)"
@@ -278,9 +281,11 @@ def reference(ctx: Context) -> StageResult:
             "`rotbeam adjudicate --beam FILE --out DIR` (needs "
             "`pip install 'rotbeam[reference]'`)",
         )
-    rows = _adjudication_rows()
-    models = ("CM", "PM", "KM", "KPM")
-    n = 6
+    rows = adjudication_rows()
+    prov = adjudication_provenance()
+    n = int(prov.get("options", {}).get("n_modes", 6))
+    elements = prov.get("options", {}).get("elements", "?")
+    models = tuple(m for m in ("CM", "PM", "KM", "KPM") if f"{m}_1" in rows[0])
     header = (
         "mode",
         "speed_ratio",
@@ -300,7 +305,7 @@ def reference(ctx: Context) -> StageResult:
                 (
                     ""
                     if not math.isfinite(r[f"{m}_{k}_error"])
-                    else round(100 * r[f"{m}_{k}_error"], 3)
+                    else round(100 * r[f"{m}_{k}_error"], 3) + 0.0
                 )
                 for m in models
                 for k in (1, n)
@@ -308,74 +313,69 @@ def reference(ctx: Context) -> StageResult:
         )
         for r in rows
     )
+    shipped = (
+        f"shipped table {prov['table']}, written by rotbeam {prov.get('rotbeam_version')} "
+        f"with `{prov.get('command')}` ({elements} elements"
+        + (f", {prov['created_utc']}" if "created_utc" in prov else "")
+        + ")"
+    )
     table = Table(
         "adjudication",
-        "Frequency error (%) against the exact ANCF beam, held hub "
-        "speed (shipped result of `rotbeam adjudicate`, 16 elements)",
+        f"Frequency error (%) against the exact ANCF beam, held hub speed ({shipped})",
         header,
         table_rows,
     )
     write_csv(ctx.path("data", "adjudication.csv"), table.header, table.rows)
-    # Mean |error| where the model has a value, per model and basis size.
-    means = {}
-    for m in models:
-        for k in (1, n):
-            vals = [
-                abs(r[f"{m}_{k}_error"])
-                for r in rows
-                if math.isfinite(r[f"{m}_{k}_error"]) and r["speed_ratio"] > 0
-            ]
-            means[f"{m}_{k}"] = (100 * float(np.mean(vals))) if vals else None
-    ranked = sorted((v, key) for key, v in means.items() if v is not None)
-    best = ranked[0][1].replace("_", " with ") + " modes"
-    soft = all(
-        r["reference"] <= p["reference"] + 1e-9
-        for r, p in zip(rows[1:], rows)
-        if r["mode"] == p["mode"] and r["speed_ratio"] == p["speed_ratio"] and r["speed_ratio"] > 0
-    )
-    text = (
-        f"At speed ratios 1 and 2 the exact beam {'softens' if soft else 'does not soften'} "
-        f"with amplitude in every mode; the closest model is {best} "
-        f"(mean |error| {ranked[0][0]:.2f} %), PM with {n} modes {means[f'PM_{n}']:.2f} %, "
-        f"single-mode PM {means['PM_1']:.2f} %, single-mode KM {means['KM_1']:.2f} %, KPM "
-        f"{means['KPM_1']:.0f} %; CM is statically unstable there while the exact beam is "
-        "not. This contradicts the paper's conclusion that PM is right and KM's softening "
-        "unphysical: the inextensibility constraint in the kinetic energy (KM) is what the "
-        "exact beam obeys."
-    )
-    numbers = {
-        "mean_abs_error_percent": means,
-        "reference_softens": soft,
-        "source": "shipped adjudication table (rotbeam adjudicate, 16 elements)",
-    }
-    notes = [
-        "Shipped result: `rotbeam adjudicate --out DIR` recomputes the whole grid "
-        "(about 2 minutes on two cores)."
-    ]
+    text, numbers = reference_finding(rows, n)
+    numbers["source"] = shipped
+    numbers["provenance"] = prov
+    notes = [f"Every number of this section except the live point below comes from the {shipped}."]
+    if not prov["digest_matches"]:
+        notes.append(
+            "The shipped table's SHA-256 does not match its provenance file: it was "
+            "edited after `rotbeam adjudicate` wrote it."
+        )
+    if any(r["reference_status"] == "mixed" for r in rows):
+        notes.append(MIXED_NOTE)
+    computed = "none (quick run or no Exudyn)"
     if importlib.util.find_spec("exudyn") is not None and not ctx.config.quick:
         live, nums = _live_check(ctx, rows)
         notes.append(live)
         numbers.update(nums)
+        computed = "one point (mode {}, Omega = {:g}, A = {:g})".format(*LIVE_POINT)
     else:
         notes.append(
             "Exudyn not installed or quick run: no point recomputed live "
-            "(`pip install 'rotbeam[reference]'`)."
+            "(`pip install 'rotbeam[reference]'`, full run)."
         )
+    numbers["computed_in_this_run"] = computed
+    source = f"{shipped}; computed in this run: {computed}"
     if ctx.config.quick:  # the 3 x 3 panel figure costs seconds of rendering
         notes.insert(0, text)
         return StageResult(
-            "reference", title, "ok", tables=(table,), numbers=numbers, notes=tuple(notes)
+            "reference",
+            title,
+            "ok",
+            tables=(table,),
+            numbers=numbers,
+            notes=tuple(notes),
+            source=source,
         )
-    opts = SimpleNamespace(modes=(1, 2, 3), speed_ratios=(0.0, 1.0, 2.0), n_modes=n, models=models)
     plot_rows = [{**r, **{f"{m}_N": r[f"{m}_{n}"] for m in models}} for r in rows]
-    stem = ctx.save_figure(
-        error_figure(SimpleNamespace(options=opts, rows=plot_rows)), "adjudication_error"
+    fig = error_figure_from_rows(
+        plot_rows,
+        modes=sorted({r["mode"] for r in rows}),
+        speed_ratios=sorted({r["speed_ratio"] for r in rows}),
+        n_modes=n,
+        models=models,
     )
-    fig = Figure(
+    stem = ctx.save_figure(fig, "adjudication_error")
+    figure = Figure(
         "extra_adjudication",
         None,
-        "rotbeam addition: frequency error of each "
-        "shortening model against the geometrically exact beam",
+        "Frequency error of each shortening model against the geometrically exact beam; "
+        + line_key(models)
+        + f"; thin with open markers: single mode (eq. 38), thick with filled markers: {n} modes.",
         stem,
         "held hub speed (eq. 38)",
         text,
@@ -385,8 +385,9 @@ def reference(ctx: Context) -> StageResult:
         "reference",
         title,
         "ok",
-        figures=(fig,),
+        figures=(figure,),
         tables=(table,),
         numbers=numbers,
         notes=tuple(notes),
+        source=source,
     )

@@ -19,7 +19,7 @@ from typing import Any
 
 from .captions import PAPER_RESPONSE_TRENDS, PAPER_TRENDS
 from .config import PaperConfig
-from .stage import StageResult
+from .stage import COMPUTED, StageResult
 
 __all__ = ["GENERATOR", "build_summary", "jsonable", "manifest"]
 
@@ -154,10 +154,22 @@ def build_summary(
                     "status": s.status,
                     "message": s.message,
                     "seconds": s.seconds,
+                    "source": s.source,
                     "notes": list(s.notes),
                 }
                 for s in stages
             ],
+            "sources": {
+                "computed_in_this_run": [
+                    s.name for s in stages if s.status == "ok" and s.source == COMPUTED
+                ],
+                "shipped": {
+                    s.name: {"source": s.source, "provenance": s.numbers.get("provenance")}
+                    for s in stages
+                    if s.status == "ok" and s.source != COMPUTED
+                },
+            },
+            "failed": {s.name: s.message for s in stages if s.status == "failed"},
             "missing": [f"{s.title}: {s.message}" for s in stages if s.status != "ok"],
             "headline": _headline(by),
             "figures": [

@@ -16,7 +16,7 @@ BASIS = {"1": {"lw": 0.9, "mfc": "white"}, "N": {"lw": 2.0}}
 
 
 def error_figure(result: Any) -> Any:
-    """The figure of an :class:`rotbeam.adjudicate.Adjudication` (see :func:`error_figure_from_rows`)."""
+    """Figure of an :class:`~rotbeam.adjudicate.Adjudication` (see error_figure_from_rows)."""
     o = result.options
     return error_figure_from_rows(
         result.rows, modes=o.modes, speed_ratios=o.speed_ratios, n_modes=o.n_modes, models=o.models
@@ -41,7 +41,7 @@ def error_figure_from_rows(
     """
     fig = new_figure(figsize=(3.7 * len(speed_ratios), 2.9 * len(modes) + 0.6))
     axes = fig.subplots(len(modes), len(speed_ratios), squeeze=False, sharex="row", sharey=True)
-    top = 0.0
+    top, bottom = 0.0, 0.0
     for i, mode in enumerate(modes):
         for j, speed in enumerate(speed_ratios):
             ax = axes[i][j]
@@ -55,7 +55,7 @@ def error_figure_from_rows(
                     ]
                     if pts:
                         x, y = zip(*pts)
-                        top = max(top, *(abs(v) for v in y))
+                        top, bottom = max(top, *y), min(bottom, *y)
                         ax.plot(
                             x,
                             y,
@@ -71,8 +71,8 @@ def error_figure_from_rows(
             ax.set_xlabel(f"mode-{mode} tip amplitude / l", fontsize=8)
             if j == 0:
                 ax.set_ylabel("error vs exact beam (%)", fontsize=8)
-    lim = 10 ** math.ceil(math.log10(max(top, 1.0)) + 0.3) if top > 0 else 1.0
-    axes[0][0].set_ylim(-lim, lim)  # shared: every panel keeps KPM off the frame
+    # shared y axis; a factor 3 of margin on the symlog scale keeps KPM off the frame
+    axes[0][0].set_ylim(min(3.0 * bottom, -1.0), max(3.0 * top, 1.0))
     handles = []
     for name in models:
         for basis, tag in (("1", "1 mode"), ("N", f"{n_modes} modes")):

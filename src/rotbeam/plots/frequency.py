@@ -23,7 +23,12 @@ def plot_frequency_vs_speed(curves, *, title: str | None = None) -> Any:
     ax = fig.subplots()
     for z, (name, res) in enumerate(curves.results.items()):
         ax.plot(
-            curves.speed_ratio, res.frequency_ratio, lw=1.8, label=name, zorder=2 + z, **line_kw(name)
+            curves.speed_ratio,
+            res.frequency_ratio,
+            lw=1.8,
+            label=name,
+            zorder=2 + z,
+            **line_kw(name),
         )
     ax.set_xlabel(r"speed ratio $\Omega = \dot\theta/\omega_n$")
     ax.set_ylabel(r"frequency ratio $\omega/\omega_n$")
@@ -54,9 +59,7 @@ def split_panels(ranges: dict[str, tuple[float, float]], ratio: float = 3.0) -> 
     for k in range(1, len(names)):
         lo, hi = names[:k], names[k:]
         gap = min(ranges[n][0] for n in hi) - max(ranges[n][1] for n in lo)
-        span = max(
-            max(ranges[n][1] for n in g) - min(ranges[n][0] for n in g) for g in (lo, hi)
-        )
+        span = max(max(ranges[n][1] for n in g) - min(ranges[n][0] for n in g) for g in (lo, hi))
         score = gap / max(span, 1e-12)
         if gap > 0 and score > best:
             best, at = score, k
