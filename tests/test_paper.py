@@ -68,19 +68,61 @@ def test_headline_numbers_reproduce_the_paper(run):
     assert {e["method"] for e in h["approximation_errors"]} == {"ttm1", "ttm2", "hb1"}
 
 
-def test_every_figure_has_png_svg_data_and_a_comparison(run):
+def test_every_stage_ran_and_every_figure_has_png_svg_data_and_a_comparison(run):
     s = json.loads((run.out / "summary.json").read_text())
-    numbers = {f["paper_figure"] for f in s["figures"]}
-    expected = set(range(7, 16))
-    by = {st["name"]: st["status"] for st in s["stages"]}
-    if by["cascades"] == "ok":
-        expected |= {3, 4, 5, 6}
-    assert expected <= numbers
+    assert {st["name"]: st["status"] for st in s["stages"]} == dict.fromkeys(
+        ("tables", "cascades", "speed", "backbones", "response", "reference", "errata"), "ok"
+    )
+    assert s["failed"] == {}
+    assert {f["paper_figure"] for f in s["figures"]} >= set(range(3, 16))
     for f in s["figures"]:
         for rel in f["files"] + f["data"]:
             assert (run.out / rel).is_file() and (run.out / rel).stat().st_size > 0, rel
-        assert len(f["comparison"]) > 40
         assert "hub" in f["hub"]
+
+
+def _fmt(x, digits=4):
+    return f"{x:.{digits}g}"
+
+
+def test_comparisons_quote_the_numbers_of_the_summary(run):
+    """Each paper figure's sentence cites the numbers its stage put in summary.json."""
+    s = json.loads((run.out / "summary.json").read_text())
+    h, by = s["headline"], {f["key"]: f["comparison"] for f in s["figures"]}
+    for number, model in ((3, "CM"), (4, "PM"), (5, "KM"), (6, "KPM")):
+        spin = h["spin_up"][model]["1"]
+        for key in ("frequency_first", "frequency_last"):
+            assert _fmt(spin[key]) in by[f"fig{number:02d}"]
+    for mode in (1, 2, 3):
+        speed = h["frequency_vs_speed"][str(mode)]
+        steep = speed["steepest"]
+        assert f"steepest is {steep} " in by[f"fig{6 + mode:02d}"]
+        assert _fmt(speed["frequency_at_max_speed"][steep]) in by[f"fig{6 + mode:02d}"]
+        for model, per in h["amplitude_trend_detail"].items():
+            t = per[str(mode)]
+            assert (
+                f"{model} {t['kind']} ({_fmt(t['f0'])} at A = 0 to {_fmt(t['f_end'])}"
+                in (by[f"fig{9 + mode:02d}"])
+            )
+        for model, per in h["forced_response"].items():
+            r = per[str(mode)]
+            assert f"{model} bends" in by[f"fig{12 + mode:02d}"]
+            assert f"linear {_fmt(r['linear_frequency'])}" in by[f"fig{12 + mode:02d}"]
+    lin = h["linear_frequency_ratio"]
+    assert f"KPM = {_fmt(lin['KPM']['1']['held'])}" in by["extra_linear"]
+
+
+def test_captions_name_the_line_styles_drawn(run):
+    from rotbeam.plots.style import line_key
+
+    s = json.loads((run.out / "summary.json").read_text())
+    caps = {f["paper_figure"]: f["caption"] for f in s["figures"]}
+    for n in (7, 8, 9):
+        assert line_key(("CM", "PM", "KM", "KPM")) in caps[n]
+    for n in range(10, 16):
+        assert line_key(("PM", "KM", "KPM")) in caps[n]
+        assert "-----" not in caps[n] and "\u00b7" not in caps[n]
+    assert not [c for c in caps.values() if "rotbeam addition" in c]
 
 
 def test_manifest_matches_the_files(run):
@@ -189,3 +231,151 @@ def test_output_path_that_is_a_file_is_an_input_error(tmp_path):
     f.write_text("x")
     with pytest.raises(rotbeam.InputError, match="not a folder"):
         run_paper(f)
+
+
+# --- report.html: tables, captions, provenance ----------------------------------------
+def _tables(text: str) -> dict[str, list[list[str]]]:
+    """``{table id: rows of cell texts}`` of an HTML page (header row first)."""
+    from html.parser import HTMLParser
+
+    class P(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.tables, self.cur, self.row, self.cell = {}, None, None, None
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "table":
+                self.cur = self.tables.setdefault(dict(attrs).get("id", f"t{len(self.tables)}"), [])
+            elif tag == "tr" and self.cur is not None:
+                self.row = []
+                self.cur.append(self.row)
+            elif tag in ("td", "th") and self.row is not None:
+                self.cell = []
+
+        def handle_endtag(self, tag):
+            if tag in ("td", "th") and self.cell is not None:
+                self.row.append("".join(self.cell))
+                self.cell = None
+            elif tag == "table":
+                self.cur = None
+
+        def handle_data(self, data):
+            if self.cell is not None:
+                self.cell.append(data)
+
+    p = P()
+    p.feed(text)
+    return p.tables
+
+
+def test_report_tables_keep_their_columns_and_print_no_minus_zero(run):
+    text = (run.out / "report.html").read_text()
+    tables = _tables(text)
+    errata = tables["errata"]
+    assert {len(r) for r in errata} == {len(errata[0])} == {6}
+    e4 = next(r for r in errata if r[0] == "E4")
+    assert "|R_P_dot|^2" in e4[2] and e4[5].startswith("test_symbolic.py")
+    cells = [c.strip() for rows in tables.values() for r in rows for c in r]
+    assert "-0" not in cells and "-0.0" not in cells
+    assert text.count('<div class="scroll"><table') == text.count("<table")
+    assert "rotbeam addition. rotbeam addition" not in text
+
+
+def test_report_and_summary_say_where_the_numbers_come_from(run):
+    import hashlib as _h
+
+    from rotbeam.paper.stages_sim import ADJUDICATION_PROVENANCE, ADJUDICATION_TABLE
+
+    prov = json.loads(ADJUDICATION_PROVENANCE.read_text())
+    assert prov["csv_sha256"] == _h.sha256(ADJUDICATION_TABLE.read_bytes()).hexdigest()
+    assert prov["command"].startswith("rotbeam adjudicate")
+    s = json.loads((run.out / "summary.json").read_text())
+    assert set(s["sources"]["computed_in_this_run"]) == {
+        "tables",
+        "cascades",
+        "speed",
+        "backbones",
+        "response",
+        "errata",
+    }
+    shipped = s["sources"]["shipped"]["reference"]
+    assert shipped["provenance"]["rotbeam_version"] == prov["rotbeam_version"]
+    assert shipped["provenance"]["digest_matches"] is True
+    assert prov["command"] in shipped["source"]
+    text = (run.out / "report.html").read_text()
+    assert "Every number in this report was computed in this run, except" in text
+    assert prov["command"] in text
+    if any(r == "mixed" for r in _column(ADJUDICATION_TABLE, "reference_status")):
+        assert "Reference status &#x27;mixed&#x27;" in text
+
+
+def _column(path, name):
+    import csv
+
+    with open(path, newline="") as fh:
+        return [r[name] for r in csv.DictReader(fh)]
+
+
+def test_csv_axes_print_as_written(run):
+    import csv
+
+    with open(run.out / "data" / "fig07_speed_mode1.csv", newline="") as fh:
+        speeds = [r["speed_ratio"] for r in csv.DictReader(fh)]
+    assert "0.4" in speeds and "0.75" in speeds
+    assert all(len(x) <= 17 for x in speeds)
+
+
+# --- a long, slow beam; a stage that fails ------------------------------------------------
+LONG_BEAM = "[beam]\nlength = 2.0\nflexural_rigidity = 75\nmass_per_length = 1.35\n" + (
+    "[hub]\nradius = 0.05\nmass = 3.18\n"
+)
+
+
+def test_cascades_follow_the_beams_own_periods(tmp_path):
+    """A 2 m beam (omega_n 25 times lower than Table 2's): the spin-ups last as many
+    periods as Table 2's, so the cascades stage runs and finds the free-hub frequency."""
+    from rotbeam.paper import run_study
+    from rotbeam.properties import load_beam
+
+    path = tmp_path / "long.toml"
+    path.write_text(LONG_BEAM)
+    beam = load_beam(path)
+    short, long = PaperConfig.preset(quick=True), PaperConfig.preset(quick=True, beam=beam)
+    assert long.cascade_duration() / short.cascade_duration() == pytest.approx(25.0, rel=1e-9)
+    cfg = replace(long, modes=(1,), models=("PM",), cascade_speeds=(0.5, 1.0), workers=1)
+    (res,) = run_study(tmp_path / "out", cfg, only=["cascades"])
+    assert res.status == "ok", res.message
+    pm = res.numbers["spin_up"]["PM"]["1"]
+    assert pm["stable_runs"] == 2 and pm["max_deviation_from_free_linear"] < 0.02
+    assert res.numbers["duration_s"] == pytest.approx(long.cascade_duration())
+
+
+def test_a_failed_stage_is_reported_and_exits_non_zero(tmp_path, monkeypatch, capsys):
+    import rotbeam.cascade
+
+    def broken(*args, **kwargs):
+        raise ValueError("duration: must exceed the pulse duration 1.9 s, got 1 s")
+
+    monkeypatch.setattr(rotbeam.cascade, "cascade", broken)
+    from rotbeam.paper import study
+
+    real = study.run_study
+
+    def only_two(out, config, *, progress=None, only=None):
+        return real(out, replace(config, workers=1), progress=progress, only=["tables", "cascades"])
+
+    monkeypatch.setattr(paper_output, "run_study", only_two)
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as exc:
+        main(["paper", "--out", str(out), "--quick"])
+    assert exc.value.code == 1
+    err = capsys.readouterr().err
+    assert "stage cascades failed: ValueError: duration: must exceed the pulse duration" in err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["failed"] == {
+        "cascades": "ValueError: duration: must exceed the pulse duration 1.9 s, got 1 s"
+    }
+    assert [st["status"] for st in s["stages"]] == ["ok", "failed"]
+    text = (out / "report.html").read_text()
+    assert "Stages that failed in this run" in text
+    assert "cascades</a> (Spin-up simulations and cascades (Figs. 3-6)): ValueError" in text

@@ -151,7 +151,10 @@ def test_free_hub_small_amplitude_matches_coupled_linearisation():
     free = rotbeam.linear_frequencies(m, [0.5], hub="free").frequency_squared_ratio[0]
     # single-mode PM linearisation, scaled by the exact held-hub value
     expect = frequency_ratio(1, 0.5) * math.sqrt(free / held)
-    assert r.frequency_ratio == pytest.approx(expect, rel=3e-2)  # measured -1.9% (16 el.)
+    # measured r / expect - 1 = -1.835 %, -1.843 %, -1.844 % with 4, 8, 16 elements: the
+    # exact beam is converged in elements, the -1.84 % is the single-mode model's
+    # hub-beam coupling (its free/held factor), not a discretisation error.
+    assert r.frequency_ratio / expect - 1.0 == pytest.approx(-0.0184, abs=1e-3)
     assert r.frequency_ratio > 2.0 * frequency_ratio(1, 0.5)
 
 

@@ -74,3 +74,23 @@ def test_report_images_load_without_console_errors(browser):
     assert local
     for h in local:
         assert (report.parent / h).is_file(), h
+
+
+def test_wide_tables_scroll_inside_the_page(browser):
+    """No table makes the page wider than the window: wide ones scroll in their box."""
+    from test_paper import quick_paper_output
+
+    run = quick_paper_output()
+    browser.get(Path(run.out / "report.html").resolve().as_uri())
+    page, window = browser.execute_script(
+        "return [document.documentElement.scrollWidth, window.innerWidth];"
+    )
+    assert page <= window
+    boxes = browser.execute_script(
+        "return Array.from(document.querySelectorAll('table')).map(t => "
+        "[t.id, t.parentElement.className, t.parentElement.clientWidth, t.scrollWidth]);"
+    )
+    assert boxes and all(cls == "scroll" for _, cls, _, _ in boxes)
+    # the adjudication table is wider than its box, so the box scrolls
+    wide = [b for b in boxes if b[3] > b[2]]
+    assert any(b[0] == "adjudication" for b in wide), boxes

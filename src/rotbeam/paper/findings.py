@@ -295,9 +295,11 @@ def pm_km_backbone_finding(
     p, k = np.asarray(pm, dtype=float), np.asarray(km, dtype=float)
     d = p - k
     x = None
-    for j in range(1, d.size - 1):
-        if np.isfinite(d[j]) and np.isfinite(d[j + 1]) and d[j] * d[j + 1] < 0:
-            x = float(a[j] - d[j] * (a[j + 1] - a[j]) / (d[j + 1] - d[j]))
+    # first sign change of p - k for A > 0 (exact zeros skipped, then interpolated)
+    idx = [j for j in range(1, d.size) if np.isfinite(d[j]) and d[j] != 0]
+    for j0, j1 in zip(idx, idx[1:]):
+        if d[j0] * d[j1] < 0:
+            x = float(a[j0] - d[j0] * (a[j1] - a[j0]) / (d[j1] - d[j0]))
             break
     same = abs(k[0] / p[0] - 1.0) <= COINCIDE_TOLERANCE
     cross = f"cross at A = {fmt(x, 3)}" if x is not None else "do not cross for A > 0"
