@@ -41,8 +41,14 @@ def test_dataset_round_trip_and_figure(small, tmp_path):
     back = xr.open_dataset(path, engine="h5netcdf")
     np.testing.assert_allclose(back["amplitude"].values, small.amplitude)
     back.close()
-    files = save_figure(waterfall(small, "PM"), tmp_path / "w")
-    assert all(f.stat().st_size > 0 for f in files)
+    save_figure(waterfall(small, "CM"), tmp_path / "w")
+    svg = (tmp_path / "w.svg").read_text()
+    # omega_n = k_1^2 sqrt(EI / (rho l^4)) with k_1 = 1.875104 (Table 2): 163.79 rad/s, 26.07 Hz
+    wn = 1.875104**2 * (75.0 / (1.35 * 0.4**4)) ** 0.5
+    assert small.omega_n == pytest.approx(wn, rel=1e-6)
+    assert f"$f_n$ = {wn / (2 * np.pi):.4g} Hz, $\\omega_n$ = {wn:.4g} rad/s" in svg
+    assert "<!-- diverged run (1 of 3) -->" in svg  # CM at Omega = 1.3 is in the legend
+    assert "<!-- free hub, linear -->" in svg and "<!-- held hub, eq. 37 -->" in svg
 
 
 def test_progress_and_bad_input():

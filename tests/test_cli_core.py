@@ -26,7 +26,24 @@ def test_coefficients_json():
 
 def test_coefficients_table():
     out = run("coefficients", "--mode", "2")
-    assert out.returncode == 0 and "beta_13" in out.stdout
+    assert out.returncode == 0, out.stderr
+    printed = {
+        name: float(value)
+        for name, value in (ln.split() for ln in out.stdout.splitlines()[1:] if ln.strip())
+    }
+    assert list(printed) == [f"beta_{i}" for i in range(1, 14)]
+    k = 4.694091132974175  # second root of cos k cosh k = -1
+    # identities of a tip-normalised clamped-free mode: int phi^2 = 1/4,
+    # int phi''^2 = k^4 int phi^2; beta_7 = beta_9 (PM and KM share the linear stiffening)
+    assert printed["beta_4"] == pytest.approx(0.25, rel=1e-11)
+    assert printed["beta_5"] == pytest.approx(k**4 / 4, rel=1e-9)
+    assert printed["beta_7"] == pytest.approx(printed["beta_9"], rel=1e-11)
+    head = out.stdout.splitlines()[0]
+    # omega_n = k^2 sqrt(EI / (rho l^4)), Table 2
+    assert f"omega_n = {k**2 * (75 / (1.35 * 0.4**4)) ** 0.5:.4f} rad/s" in head
+    data = json.loads(run("coefficients", "--mode", "2", "--json").stdout)
+    for i in range(1, 14):  # the table prints the same numbers as the JSON, 12 digits
+        assert printed[f"beta_{i}"] == pytest.approx(data[f"beta{i}"], rel=1e-11)
 
 
 @pytest.mark.parametrize(("model", "ratio"), [("KPM", 1.667), ("PM", 1.179), ("KM", 1.179)])

@@ -33,7 +33,34 @@ def test_frequency_json(method):
     )
     data = json.loads(out.output)
     assert data["status"] == "ok" and data["method"] == method
-    assert data["frequency_ratio"] == pytest.approx(1.18441, abs=5e-5)
+    # independent value: the period of eq. (38), T = 4 int_0^A sqrt(m(q) / 2(V(A) - V(q))) dq,
+    # by adaptive quadrature (q = A sin(t) removes the end singularity)
+    ref = _period_quadrature("PM", 1, 1.0, 0.1)
+    assert ref == pytest.approx(1.184406, abs=1e-6)
+    if method == "exact":
+        assert data["frequency_ratio"] == pytest.approx(ref, rel=1e-10)
+    else:  # first-order approximations: measured error 1.8e-6 at A = 0.1
+        assert data["frequency_ratio"] == pytest.approx(ref, rel=5e-6)
+        assert abs(data["frequency_ratio"] / ref - 1) > 1e-7  # not the exact method
+
+
+def _period_quadrature(model: str, mode: int, speed_ratio: float, a: float) -> float:
+    import math
+
+    from scipy.integrate import quad
+
+    import rotbeam
+
+    e = rotbeam.hub_beam_model(model, mode).constant_speed(speed_ratio)
+
+    def v(q):
+        return e.k1 * q * q / 2 + e.k3 * q**4 / 4
+
+    def integrand(t):
+        q = a * math.sin(t)
+        return math.sqrt((1 + e.eps3 * q * q) / (2 * (v(a) - v(q)))) * a * math.cos(t)
+
+    return 2 * math.pi / (4 * quad(integrand, 0, math.pi / 2, limit=200, epsabs=1e-13)[0])
 
 
 def test_frequency_statuses():
@@ -61,8 +88,13 @@ def test_backbone_writes_data_and_figure(tmp_path):
         str(tmp_path),
     )
     assert out.exit_code == 0
-    for ext in ("csv", "png", "svg"):
-        assert (tmp_path / f"backbone_PM_mode1.{ext}").stat().st_size > 0
+    import matplotlib.image
+
+    png = matplotlib.image.imread(tmp_path / "backbone_PM_mode1.png")
+    assert png.shape[0] > 200 and png.shape[1] > 300 and png.std() > 0.05  # a drawn figure
+    svg = (tmp_path / "backbone_PM_mode1.svg").read_text()
+    for label in ("PM exact", "PM ttm1", "tip amplitude $A$ (tip deflection / $l$)"):
+        assert f"<!-- {label} -->" in svg  # Matplotlib's SVG keeps each text as a comment
     with open(tmp_path / "backbone_PM_mode1.csv") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 61 and float(rows[-1]["amplitude"]) == pytest.approx(0.3)

@@ -40,9 +40,34 @@ def test_custom_beam():
     assert ex.PM_LINEAR_RATIO == pytest.approx(
         (1 - (c.beta2 - c.beta7) / c.beta4) ** 0.5, rel=1e-12
     )
+    # independent value: with beta_2 = beta_4, PM's (omega/omega_n)^2 at Omega = 1 is the
+    # Southwell coefficient K = int phi'^2 F / int phi^2, F = (1 - z^2)/2 + delta (1 - z),
+    # here by quadrature of the closed-form first cantilever mode; K(delta = 0) = 1.1933,
+    # the classical first-mode value
+    assert _southwell(0.0) == pytest.approx(1.1933, abs=1e-4)
+    assert ex.PM_LINEAR_RATIO == pytest.approx(_southwell(0.25) ** 0.5, rel=1e-9)
     assert ex.PM_LINEAR_RATIO == pytest.approx(1.2594, abs=1e-4)
     assert ex.CM_CRITICAL == pytest.approx(1.0)
     ex.main()
+
+
+def _southwell(delta: float) -> float:
+    import math
+
+    from scipy.integrate import quad
+
+    k = 1.8751040687119611  # first root of cos k cosh k = -1
+    sig = (math.cosh(k) + math.cos(k)) / (math.sinh(k) + math.sin(k))
+
+    def phi(z):
+        return math.cosh(k * z) - math.cos(k * z) - sig * (math.sinh(k * z) - math.sin(k * z))
+
+    def dphi(z):
+        return k * (math.sinh(k * z) + math.sin(k * z) - sig * (math.cosh(k * z) - math.cos(k * z)))
+
+    num = quad(lambda z: dphi(z) ** 2 * ((1 - z * z) / 2 + delta * (1 - z)), 0, 1, epsabs=1e-13)
+    den = quad(lambda z: phi(z) ** 2, 0, 1, epsabs=1e-13)
+    return num[0] / den[0]
 
 
 def test_frequency_response():

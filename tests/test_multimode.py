@@ -121,6 +121,20 @@ def test_cli_point_mode2_8modes():
     assert r.points()[0]["frequency_ratio"] == pytest.approx(exact, rel=1e-3)
 
 
-def test_rotating_shape_has_unit_tip():
+def test_rotating_shape_is_the_eigenvector_with_unit_tip():
+    from rotbeam.modes import cantilever_mode
+    from rotbeam.multimode import _lam, multimode_model
+
     x = linear_mode_shape("PM", 6, 2, 1.0)
-    assert x.sum() == pytest.approx(1.0)
+    # it solves the linear eigenproblem with the second eigenvalue of the same model
+    m = multimode_model("PM", 6)
+    mass, stiff = m.linear_matrices(_lam(2, 1.0))
+    r2 = multimode_linear_frequencies("PM", 6, [1.0], mode=2).frequency_squared_ratio[0, 1]
+    lam = r2 * m.coefficients.k[1] ** 4
+    assert np.abs(stiff @ x - lam * mass @ x).max() < 1e-9 * np.abs(stiff @ x).max()
+    # the tip of w(z) = sum x_i phi_i(z), from the mode functions themselves, is 1
+    tip = sum(xi * cantilever_mode(i + 1)(np.array([1.0]), 0)[0] for i, xi in enumerate(x))
+    assert tip == pytest.approx(1.0, abs=1e-9)
+    # the second cantilever mode dominates, and the shape converges with the basis
+    assert np.argmax(np.abs(x)) == 1 and abs(x[1]) > 0.8
+    assert np.abs(linear_mode_shape("PM", 10, 2, 1.0)[:6] - x).max() < 5e-3  # measured 1.9e-3
