@@ -2,7 +2,7 @@
 
 The cascades are free-hub results (the hub runs free after the torque pulse, eq. 36),
 so their frequencies are the coupled ones, not those of the held-speed reduction used
-by Figs. 7-15 (PAPER-NOTES, "free hub"). Their tip amplitudes feed Figs. 7-9.
+by Figs. 7-15. Their tip amplitudes feed Figs. 7-9.
 """
 
 from __future__ import annotations
