@@ -379,3 +379,26 @@ def test_a_failed_stage_is_reported_and_exits_non_zero(tmp_path, monkeypatch, ca
     text = (out / "report.html").read_text()
     assert "Stages that failed in this run" in text
     assert "cascades</a> (Spin-up simulations and cascades (Figs. 3-6)): ValueError" in text
+
+
+def test_paper_modules_depend_one_way():
+    """stage <- stages_* <- study <- output: no module imports one above it (not lazily either)."""
+    import ast
+
+    order = ["stage", "findings", "stages_free", "stages_sim", "study", "report", "output"]
+    root = Path(rotbeam.paper.__file__).parent
+    for i, name in enumerate(order):
+        tree = ast.parse((root / f"{name}.py").read_text())
+        imported = {
+            node.module
+            for node in ast.walk(tree)
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module
+        } | {
+            alias.name
+            for node in ast.walk(tree)
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module is None
+            for alias in node.names
+        }
+        above = set(order[i + 1 :])
+        assert not imported & above, (name, imported & above)
+    assert not (Path(rotbeam.__file__).parent / "response" / "paper.py").exists()

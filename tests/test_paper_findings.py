@@ -178,7 +178,8 @@ def test_reference_finding_on_the_shipped_table_contradicts_the_paper():
     assert nums["km_closer_than_pm"] is True
     assert nums["pm_hardens_where_exact_softens"] == 6  # modes 1-3 at Omega = 1 and 2
     km, pm = nums["mean_abs_error_percent"]["KM_1"], nums["mean_abs_error_percent"]["PM_1"]
-    assert f"PM with 1 mode(s) {pm:.2f} %" in text and km < pm
+    assert f"PM with 1 mode {pm:.2f} %" in text and km < pm
+    assert "Closest model: KM with 6 modes" in text
 
 
 def test_reference_finding_turns_when_the_exact_beam_agrees_with_pm():
@@ -205,3 +206,12 @@ def test_reference_finding_mixed_verdict():
     assert "The verdict on the paper is mixed" in text
     assert "contradicts" not in text and "supports" not in text
     assert "softens at 0 of 6 (mode, speed) pairs" in text
+
+
+def test_approximation_finding():
+    ok = fd.approximation_finding(0.41, "KM", 0.3, {"PM": ("hardening", "hardening")})
+    assert "off by up to 41% (KM, A = 0.3)" in ok and "every model's trend right" in ok
+    bad = fd.approximation_finding(
+        0.41, "KM", 0.3, {"PM": ("hardening", "hardening"), "KM": ("softening", "hardening")}
+    )
+    assert "wrong for KM (hardening instead of softening)" in bad and "right" not in bad

@@ -18,6 +18,7 @@ from .captions import PAPER_KPM_RATIO, PAPER_PM_KM_CROSSING
 from .compare import fmt
 
 __all__ = [
+    "approximation_finding",
     "COINCIDE_TOLERANCE",
     "VISUAL_TOLERANCE",
     "FREE_HUB_TOLERANCE",
@@ -318,6 +319,29 @@ def pm_km_backbone_finding(
     )
 
 
+def approximation_finding(
+    worst: float, model: str, at: float, kinds: Mapping[str, tuple[str, str]]
+) -> str:
+    """Figs. 10-12: the paper's ttm1 error and whether it changes a trend.
+
+    ``kinds[model] = (exact trend, ttm1 trend)`` (``"hardening"``, ``"softening"``, ...).
+    """
+    text = (
+        f" The paper's first-order time transformation (ttm1, thin lines) is off by up to "
+        f"{100 * worst:.2g}% ({model}, A = {fmt(at, 3)})"
+    )
+    wrong = [f"{m} ({t} instead of {e})" for m, (e, t) in kinds.items() if e != t]
+    if not wrong:
+        return text + "; it gives every model's trend right."
+    return text + "; it gets the trend wrong for " + ", ".join(wrong) + "."
+
+
+def _basis(key: str) -> str:
+    """``"PM_1"`` -> ``"PM with 1 mode"``, ``"KM_6"`` -> ``"KM with 6 modes"``."""
+    model, n = key.split("_")
+    return f"{model} with {n} mode{'' if n == '1' else 's'}"
+
+
 def _mean_abs(rows: Sequence[Mapping], key: str) -> float | None:
     vals = [abs(r[key]) for r in rows if math.isfinite(r[key]) and r["speed_ratio"] > 0]
     return 100 * float(np.mean(vals)) if vals else None
@@ -382,13 +406,11 @@ def reference_finding(rows: Sequence[Mapping], n_modes: int) -> tuple[str, dict]
         )
         + f"; single-mode PM hardens at {len(pm_hard)} of those"
         + f" and single-mode KM softens at {len(km_soft)}. Closest model: "
-        + f"{best.split('_')[0]} with {best.split('_')[1]} mode(s) "
-        + f"(mean |error| {ranked[0][0]:.2f} %)"
+        + f"{_basis(best)} (mean |error| {ranked[0][0]:.2f} %)"
     )
     for key in ("PM_1", "KM_1", f"PM_{n_modes}", f"KM_{n_modes}", "KPM_1"):
         if means.get(key) is not None and key != best:
-            m, k = key.split("_")
-            text += f", {m} with {k} mode(s) {means[key]:.2f} %"
+            text += f", {_basis(key)} {means[key]:.2f} %"
     cm_gone = "CM" in models and all(
         not math.isfinite(r["CM_1"]) for r in rows if r["speed_ratio"] >= 1.0
     )

@@ -27,7 +27,12 @@ from .captions import (
     PAPER_TRENDS,
 )
 from .compare import amplitude_trend, fmt, verdict
-from .findings import linear_finding, pm_km_backbone_finding, speed_finding
+from .findings import (
+    approximation_finding,
+    linear_finding,
+    pm_km_backbone_finding,
+    speed_finding,
+)
 from .stage import Context, Figure, StageResult
 from .tables import Table, coefficient_table, linear_table, table1, table2
 
@@ -276,10 +281,18 @@ def backbones(ctx: Context) -> StageResult:
         ]
         if worst:
             w = max(worst, key=lambda e: e["max_relative_error"])
-            text += (
-                f" The paper's first-order time transformation (ttm1, thin lines) is off "
-                f"by up to {100 * w['max_relative_error']:.2g}% ({w['model']}, A = "
-                f"{fmt(w['at_amplitude'], 3)}); the trends do not depend on it."
+            text += approximation_finding(
+                w["max_relative_error"],
+                w["model"],
+                w["at_amplitude"],
+                {
+                    bb.model: (
+                        trends[bb.model][str(mode)]["kind"],
+                        amplitude_trend(amps, bb.results["ttm1"].frequency_ratio).kind,
+                    )
+                    for bb in bbs
+                    if "ttm1" in bb.results
+                },
             )
         figures.append(
             Figure(
