@@ -19,7 +19,7 @@ from ..frequency.exact import STATUS
 from ..io import write_csv
 from ..linear import critical_speed_ratio, linear_frequencies
 from ..models import HubBeamModel, hub_beam_model
-from ..plots.style import line_key
+from ..plots.style import line_key, marker_key
 from .captions import (
     PAPER_CAPTIONS,
     PAPER_KPM_RATIO,
@@ -106,7 +106,8 @@ def tables(ctx: Context) -> StageResult:
     fig = Figure(
         "extra_linear",
         None,
-        "Linear frequency versus speed, held versus free hub.",
+        f"Linear frequency versus speed, held versus free hub. Lines: {line_key(cfg.models)}; "
+        "free hub thick, held hub thin.",
         stem,
         f"{HELD} and {FREE}",
         text,
@@ -299,7 +300,8 @@ def backbones(ctx: Context) -> StageResult:
                 f"fig{9 + mode:02d}",
                 9 + mode,
                 f"{PAPER_CAPTIONS[9 + mode]} Lines: {line_key(cfg.nonlinear_models)}, "
-                "exact period integral thick, approximations thin with markers.",
+                "exact period integral thick, approximations thin with markers "
+                f"({marker_key(cfg.approximations)}).",
                 stem,
                 HELD,
                 text,
@@ -342,7 +344,8 @@ def backbones(ctx: Context) -> StageResult:
         Figure(
             "extra_errors",
             None,
-            "Error of the approximate backbones against the exact period integral.",
+            "Error of the approximate backbones against the exact period integral. Lines: "
+            f"{line_key(cfg.nonlinear_models)}; markers: {marker_key(cfg.approximations)}.",
             stem,
             HELD,
             text,

@@ -159,7 +159,8 @@ def cascades(ctx: Context) -> StageResult:
             "extra_cascade_peaks",
             None,
             "Spin-up peak frequencies per mode against the free-hub and held-hub linear "
-            "frequencies.",
+            f"frequencies. Markers and lines: {line_key(cfg.models)}; free hub thick, held "
+            "hub thin; a red cross marks a run that diverged.",
             stem,
             FREE,
             text,

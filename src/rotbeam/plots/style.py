@@ -17,10 +17,12 @@ from typing import Any
 __all__ = [
     "APPROX_MARKERS",
     "DIVERGED",
+    "MARKER_WORDS",
     "MODEL_STYLES",
     "ModelStyle",
     "line_key",
     "line_kw",
+    "marker_key",
     "model_style",
 ]
 
@@ -45,8 +47,11 @@ MODEL_STYLES: dict[str, ModelStyle] = {
 
 _OTHER = ModelStyle("tab:gray", "-", "v", "solid grey")
 
-APPROX_MARKERS: dict[str, str] = {"ttm1": "x", "ttm2": "+", "hb1": "1", "hb": "2"}
+APPROX_MARKERS: dict[str, str] = {"ttm1": "x", "ttm2": "+", "hb1": "*", "hb": "."}
 """Approximate backbone method -> marker (drawn thin, in the model's colour and dash)."""
+
+MARKER_WORDS: dict[str, str] = {"x": "crosses", "+": "pluses", "*": "stars", ".": "dots"}
+"""Approximation markers in words, for captions (:func:`marker_key`)."""
 
 DIVERGED: dict[str, Any] = {"marker": "x", "color": "tab:red", "ms": 6, "mew": 1.5, "ls": "none"}
 """Marker of a run that diverged (statically unstable or failed), in every figure."""
@@ -66,3 +71,10 @@ def line_kw(name: str, **overrides: Any) -> dict[str, Any]:
 def line_key(models: Iterable[str]) -> str:
     """``"dashed blue: PM; dotted green: KM"``: the line key of a caption."""
     return "; ".join(f"{model_style(m).words}: {m}" for m in models)
+
+
+def marker_key(methods: Iterable[str]) -> str:
+    """``"crosses: ttm1; pluses: ttm2"``: the marker key of a caption."""
+    return "; ".join(
+        f"{MARKER_WORDS.get(APPROX_MARKERS.get(m, '.'), 'dots')}: {m}" for m in methods
+    )
