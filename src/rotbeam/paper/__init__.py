@@ -11,6 +11,14 @@ linear held/free frequencies), ``cascades`` (Figs. 3-6, free hub), ``speed``
 (Figs. 7-9), ``backbones`` (Figs. 10-12, exact and approximate), ``response``
 (Figs. 13-15, with Floquet stability), ``reference`` (adjudication, optional),
 ``errata``.
+
+Layout, dependencies one way: :mod:`~rotbeam.paper.stage` (context, figure, result)
+and :mod:`~rotbeam.paper.findings` (every sentence that states a finding, built from
+its numbers) <- :mod:`~rotbeam.paper.stages_free`, :mod:`~rotbeam.paper.stages_sim`
+(with :mod:`~rotbeam.paper.forced_figures`, the curves of Figs. 13-15, and
+:mod:`~rotbeam.paper.plots`) <- :mod:`~rotbeam.paper.study` <-
+:mod:`~rotbeam.paper.output` (with :mod:`~rotbeam.paper.report`,
+:mod:`~rotbeam.paper.summary`).
 """
 
 from __future__ import annotations
