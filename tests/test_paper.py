@@ -279,6 +279,9 @@ def test_report_tables_keep_their_columns_and_print_no_minus_zero(run):
     assert "-0" not in cells and "-0.0" not in cells
     assert text.count('<div class="scroll"><table') == text.count("<table")
     assert "rotbeam addition. rotbeam addition" not in text
+    assert "redone for the paper&#x27;s beam (Table 2)" in text or (
+        "redone for the paper's beam (Table 2)" in text
+    )
 
 
 def test_report_and_summary_say_where_the_numbers_come_from(run):
@@ -385,7 +388,16 @@ def test_paper_modules_depend_one_way():
     """stage <- stages_* <- study <- output: no module imports one above it (not lazily either)."""
     import ast
 
-    order = ["stage", "findings", "stages_free", "stages_sim", "study", "report", "output"]
+    order = [
+        "stage",
+        "findings",
+        "stages_free",
+        "stages_sim",
+        "stages_errata",
+        "study",
+        "report",
+        "output",
+    ]
     root = Path(rotbeam.paper.__file__).parent
     for i, name in enumerate(order):
         tree = ast.parse((root / f"{name}.py").read_text())
@@ -402,3 +414,32 @@ def test_paper_modules_depend_one_way():
         above = set(order[i + 1 :])
         assert not imported & above, (name, imported & above)
     assert not (Path(rotbeam.__file__).parent / "response" / "paper.py").exists()
+
+
+def test_full_run_reference_stage_draws_the_error_figure_and_names_its_sources(
+    tmp_path, monkeypatch
+):
+    """The full (not quick) reference stage: figure, finding, and which point was live."""
+    from rotbeam.paper import run_study, stages_sim
+
+    calls = []
+
+    def live(ctx, rows):
+        calls.append(len(rows))
+        return "Computed in this run for mode 1 ...", {"live_frequency_ratio": 1.17214}
+
+    monkeypatch.setattr(stages_sim, "_live_check", live)
+    real = stages_sim.importlib.util.find_spec
+    monkeypatch.setattr(  # as if Exudyn were installed: the live point is stubbed above
+        stages_sim.importlib.util,
+        "find_spec",
+        lambda name, *a: object() if name == "exudyn" else real(name, *a),
+    )
+    (res,) = run_study(tmp_path, replace(PaperConfig.preset(), workers=1), only=["reference"])
+    assert res.status == "ok" and calls == [27]
+    (fig,) = res.figures
+    assert (tmp_path / f"{fig.stem}.png").is_file()
+    assert "This contradicts the paper's conclusion" in fig.comparison
+    assert "computed in this run: one point (mode 1, Omega = 1, A = 0.1)" in res.source
+    assert "rotbeam adjudicate --out DIR" in res.source
+    assert res.numbers["live_frequency_ratio"] == 1.17214

@@ -11,9 +11,11 @@ from __future__ import annotations
 import base64
 import html
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from ..properties import TABLE2
 from .stage import COMPUTED, Figure, StageResult
 from .tables import Table
 
@@ -138,10 +140,17 @@ def render_report(out: Path, stages: Sequence[StageResult], summary: dict) -> st
         f"<code>{_esc(str(summary.get('inputs_digest'))[:16])}</code> (all inputs in "
         '<a href="summary.json">summary.json</a>).</p>'
     )
+    beam = inputs.get("beam", {})
+    if beam == asdict(TABLE2):
+        beam_words = "for the paper's beam (Table 2)"
+    else:
+        beam_words = "for a beam other than the paper's: " + _esc(
+            ", ".join(f"{k} = {v}" for k, v in beam.items())
+        )
     intro = (
         "<p>Al-Qaisia &amp; Al-Bedoor, <i>Evaluation of different methods for the "
         "consideration of the effect of rotation on the stiffening of rotating beams</i>, "
-        "redone from Table 2 with the corrected equations (see the errata section). "
+        f"redone {beam_words} with the corrected equations (see the errata section). "
         "Figs. 3-6 come from spin-up simulations with the hub free after the torque "
         "pulse (coupled frequency); Figs. 7-15 use the held-speed reduction (eqs. 37-40)."
         "</p>"

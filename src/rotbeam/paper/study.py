@@ -19,7 +19,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from . import stages_free, stages_sim
+from . import stages_errata, stages_free, stages_sim
 from .config import PaperConfig
 from .stage import Context, Figure, FigureWriter, Progress, StageResult
 
@@ -47,7 +47,7 @@ def _stages() -> tuple[Stage, ...]:
             "response", "Forced response and stability (Figs. 13-15)", stages_free.forced_response
         ),
         Stage("reference", "Geometrically exact reference (adjudication)", stages_sim.reference),
-        Stage("errata", "Errata and model limits", stages_free.errata),
+        Stage("errata", "Errata and model limits", stages_errata.errata),
     )
 
 
