@@ -13,6 +13,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .captions import PAPER_KPM_RATIO, PAPER_PM_KM_CROSSING
 from .compare import fmt
@@ -43,7 +44,7 @@ FREE_HUB_TOLERANCE = 0.02
 which the cascades are said to show the coupled (free-hub) frequency."""
 
 
-def coincidence(names: tuple[str, str], a: Sequence[float], b: Sequence[float]) -> str:
+def coincidence(names: tuple[str, str], a: ArrayLike, b: ArrayLike) -> str:
     """Whether two curves coincide: ``"PM and KM coincide (largest difference ...)"``."""
     x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     ok = np.isfinite(x) & np.isfinite(y) & (x != 0)
@@ -130,12 +131,12 @@ def linear_finding(
 def cascade_finding(
     *,
     model: str,
-    speed: Sequence[float],
+    speed: ArrayLike,
     status: Sequence[str],
-    peak_frequency: Sequence[float],
-    peak_amplitude: Sequence[float],
-    free_linear: Sequence[float],
-    held_linear: Sequence[float],
+    peak_frequency: ArrayLike,
+    peak_amplitude: ArrayLike,
+    free_linear: ArrayLike,
+    held_linear: ArrayLike,
     critical_speed: float | None,
 ) -> tuple[str, dict]:
     """One model's spin-up cascade against the paper (Figs. 3-6), and its numbers.
@@ -206,9 +207,9 @@ def cascade_finding(
     return text, nums
 
 
-def cascade_peaks_finding(deviations: Sequence[float]) -> str:
+def cascade_peaks_finding(deviations: Sequence[float | None]) -> str:
     """All spin-up peaks against the free-hub line (the extra cascade-peaks figure)."""
-    checks = [d for d in deviations if d is not None and math.isfinite(d)]
+    checks = [float(d) for d in deviations if d is not None and math.isfinite(d)]
     if not checks:
         return "No bounded spin-up run to compare."
     worst = max(checks)
@@ -228,8 +229,8 @@ def cascade_peaks_finding(deviations: Sequence[float]) -> str:
 def speed_finding(
     *,
     mode: int,
-    speed: Sequence[float],
-    frequency: Mapping[str, Sequence[float]],
+    speed: ArrayLike,
+    frequency: Mapping[str, ArrayLike],
     cm_critical: float | None,
 ) -> tuple[str, dict]:
     """Figs. 7-9: trends with speed per model, against the paper's text, from the curves."""
@@ -246,10 +247,12 @@ def speed_finding(
         cm_end = float(s[np.flatnonzero(good)[-1]]) if good.any() else None
         falls = good.sum() > 1 and cm[good][-1] < cm[good][0]
         ends = cm_end is not None and cm_end < s[-1]
+        step = float(s[1] - s[0]) if s.size > 1 else 0.0
         at_crit = (
             ends
+            and cm_end is not None
             and cm_critical is not None
-            and abs(cm_end - cm_critical) <= 1.5 * (s[1] - s[0] if s.size > 1 else 0.0)
+            and abs(cm_end - cm_critical) <= 1.5 * step
         )
         parts.append(
             f"CM {'falls' if falls else 'does not fall'} from {fmt(start['CM'])}"
@@ -288,9 +291,7 @@ def speed_finding(
     return "; ".join(parts) + ".", nums
 
 
-def pm_km_backbone_finding(
-    amplitude: Sequence[float], pm: Sequence[float], km: Sequence[float]
-) -> str:
+def pm_km_backbone_finding(amplitude: ArrayLike, pm: ArrayLike, km: ArrayLike) -> str:
     """Fig. 10: where the PM and KM backbones start and whether they cross (the paper: 0.07)."""
     a = np.asarray(amplitude, dtype=float)
     p, k = np.asarray(pm, dtype=float), np.asarray(km, dtype=float)

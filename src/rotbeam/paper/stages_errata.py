@@ -6,6 +6,7 @@ import math
 import re
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from ..models import HubBeamModel, hub_beam_model
 from .compare import fmt
@@ -89,7 +90,7 @@ def errata(ctx: Context) -> StageResult:
             "docs/errata.md is not part of this installation; see the "
             "documentation site or the source repository."
         )
-    numbers = {}
+    numbers: dict[str, Any] = {}
     for mode in cfg.modes:
         pm = hub_beam_model("PM", mode, cfg.beam)
         c = pm.coefficients

@@ -66,7 +66,9 @@ def tables(ctx: Context) -> StageResult:
     )
     files = [_write_table(ctx, t) for t in tabs]
     speed = _speed_grid(ctx)
-    curves, linear, critical = {}, {}, {}
+    curves: dict = {}
+    linear: dict[str, dict[str, dict[str, float | None]]] = {}
+    critical: dict[str, dict[str, float | None]] = {}
     for mode in cfg.modes:
         for name in cfg.models:
             m = hub_beam_model(name, mode, cfg.beam)
@@ -235,7 +237,9 @@ def backbones(ctx: Context) -> StageResult:
     cfg = ctx.config
     amps = np.linspace(0.0, cfg.amplitude_max, cfg.amplitude_points)
     methods = ("exact", *cfg.approximations)
-    figures, trends, errors = [], {}, {}
+    figures: list[Figure] = []
+    trends: dict[str, dict[str, dict]] = {}
+    errors: dict[tuple[str, int, str], np.ndarray] = {}
     computed = {
         (n, mode): backbone(n, mode, cfg.speed_ratio, amps, methods=methods, beam=cfg.beam)
         for n in cfg.nonlinear_models
@@ -250,8 +254,8 @@ def backbones(ctx: Context) -> StageResult:
             path = ctx.path("data", f"fig{9 + mode:02d}_backbone_mode{mode}_{bb.model}.csv")
             data.append(ctx.rel(write_csv(path, bb.header(), bb.rows())))
             ex = bb.results["exact"]
-            t = amplitude_trend(amps, ex.frequency_ratio)
-            trends.setdefault(bb.model, {})[str(mode)] = t.as_dict()
+            trend = amplitude_trend(amps, ex.frequency_ratio)
+            trends.setdefault(bb.model, {})[str(mode)] = trend.as_dict()
             for m in cfg.approximations:
                 errors[(bb.model, mode, m)] = bb.results[m].frequency_ratio / ex.frequency_ratio - 1
         stem = ctx.save_figure(plot_backbones(bbs), f"fig{9 + mode:02d}_backbone_mode{mode}")
@@ -380,7 +384,8 @@ def forced_response(ctx: Context) -> StageResult:
     from ..io import write_netcdf
 
     cfg = ctx.config
-    figures, numbers = [], {}
+    figures: list[Figure] = []
+    numbers: dict[str, dict] = {}
     for i, mode in enumerate(cfg.modes):
         ctx.step("response", i, len(cfg.modes), f"mode {mode}")
         fig_data = paper_figure(

@@ -103,7 +103,10 @@ def cascades(ctx: Context) -> StageResult:
 
     cfg = ctx.config
     duration = cfg.cascade_duration()
-    figures, numbers, amplitudes, cascades_ = [], {}, {}, {}
+    figures: list[Figure] = []
+    numbers: dict[str, dict] = {}
+    amplitudes: dict[tuple[str, int], tuple] = {}
+    cascades_: dict[int, object] = {}
     for k, mode in enumerate(cfg.modes):
 
         def prog(done: int, total: int, mode: int = mode) -> None:

@@ -11,7 +11,7 @@ from .style import line_kw, model_style
 
 __all__ = ["error_figure", "error_figure_from_rows"]
 
-BASIS = {"1": {"lw": 0.9, "mfc": "white"}, "N": {"lw": 2.0}}
+BASIS: dict[str, dict[str, Any]] = {"1": {"lw": 0.9, "mfc": "white"}, "N": {"lw": 2.0}}
 """Single-mode model (eq. 38): thin line, open markers; N-mode model: thick, filled."""
 
 
