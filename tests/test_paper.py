@@ -443,3 +443,22 @@ def test_full_run_reference_stage_draws_the_error_figure_and_names_its_sources(
     assert "computed in this run: one point (mode 1, Omega = 1, A = 0.1)" in res.source
     assert "rotbeam adjudicate --out DIR" in res.source
     assert res.numbers["live_frequency_ratio"] == 1.17214
+
+
+def test_csv_writer_prints_grids_as_written(tmp_path):
+    import csv
+
+    import numpy as np
+
+    from rotbeam.io import write_csv
+
+    grid = np.linspace(0.0, 2.0, 21)  # holds 0.30000000000000004 and the like
+    rng = np.random.default_rng(1)
+    data = rng.normal(size=21) * 10.0 ** rng.integers(-12, 12, size=21)
+    path = write_csv(tmp_path / "t.csv", ["x", "y", "z"], zip(grid, data, [-0.0] * 21))
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["x"] for r in rows[:5]] == ["0", "0.1", "0.2", "0.3", "0.4"]
+    assert {r["z"] for r in rows} == {"0"}  # no "-0"
+    back = np.array([float(r["y"]) for r in rows])
+    assert np.max(np.abs(back / data - 1)) <= 5e-15  # 15 significant digits

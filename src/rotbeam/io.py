@@ -54,7 +54,7 @@ def write_json(target: str | Path, payload: Any) -> Path:
 CSV_FLOAT = "{:.15g}"
 """Float format of the CSV files: 15 significant digits, the most a double carries for
 any decimal number, so a grid value such as ``0.1 * 4`` reads ``0.4``, not
-``0.4000000000000001`` (a value is off by at most 5e-16 relative, far below every
+``0.4000000000000001`` (a value is off by at most 5e-15 relative, far below every
 tolerance in rotbeam); ``-0`` is written as ``0``."""
 
 
