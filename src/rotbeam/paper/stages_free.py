@@ -1,4 +1,4 @@
-"""Stages that need no time simulation: tables, Figs. 7-15, errata.
+"""Stages that need no time simulation: tables and Figs. 7-15.
 
 Each stage writes CSV/NetCDF data and PNG+SVG figures under the output folder and
 phrases its comparison with the paper from the numbers it computed.
@@ -8,10 +8,6 @@ from __future__ import annotations
 
 import logging
 import math
-import re
-from dataclasses import replace
-from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -19,19 +15,25 @@ from ..frequency.curves import backbone, backbone_errors, frequency_vs_speed
 from ..frequency.exact import STATUS
 from ..io import write_csv
 from ..linear import critical_speed_ratio, linear_frequencies
-from ..models import HubBeamModel, hub_beam_model
+from ..models import hub_beam_model
+from ..plots.style import line_key, marker_key
 from .captions import (
     PAPER_CAPTIONS,
     PAPER_KPM_RATIO,
-    PAPER_PM_KM_CROSSING,
     PAPER_RESPONSE_TRENDS,
     PAPER_TRENDS,
 )
 from .compare import amplitude_trend, fmt, verdict
-from .study import Context, Figure, StageResult
+from .findings import (
+    approximation_finding,
+    linear_finding,
+    pm_km_backbone_finding,
+    speed_finding,
+)
+from .stage import Context, Figure, StageResult
 from .tables import Table, coefficient_table, linear_table, table1, table2
 
-__all__ = ["backbones", "errata", "forced_response", "speed_curves", "tables"]
+__all__ = ["backbones", "forced_response", "speed_curves", "tables"]
 
 log = logging.getLogger(__name__)
 
@@ -46,7 +48,8 @@ def _write_table(ctx: Context, table: Table) -> str:
 
 
 def _speed_grid(ctx: Context) -> np.ndarray:
-    return np.linspace(0.0, max(ctx.config.cascade_speeds), ctx.config.speed_grid)
+    # rounded: the grid's values are what the CSV files print (0.4, not 0.4000000000000001)
+    return np.round(np.linspace(0.0, max(ctx.config.cascade_speeds), ctx.config.speed_grid), 12)
 
 
 # --- tables and linear frequencies ----------------------------------------------------------
@@ -64,8 +67,8 @@ def tables(ctx: Context) -> StageResult:
     files = [_write_table(ctx, t) for t in tabs]
     speed = _speed_grid(ctx)
     curves: dict = {}
-    linear: dict[str, Any] = {}
-    critical: dict[str, Any] = {}
+    linear: dict[str, dict[str, dict[str, float | None]]] = {}
+    critical: dict[str, dict[str, float | None]] = {}
     for mode in cfg.modes:
         for name in cfg.models:
             m = hub_beam_model(name, mode, cfg.beam)
@@ -90,26 +93,20 @@ def tables(ctx: Context) -> StageResult:
         plot_linear_held_free(speed, curves, cfg.modes), "extra_linear_held_free"
     )
     m1 = str(cfg.modes[0])
-    kpm1 = linear["KPM"][m1]["held"]
-    free_factor = (linear["PM"][m1]["free"] or math.nan) / (linear["PM"][m1]["held"] or math.nan)
-    pct = 100.0 * ((kpm1 or math.nan) - 1.0)
-    text = (
-        f"At Omega = {cfg.speed_ratio:g}, mode {m1}, held hub: PM = KM = "
-        f"{fmt(linear['PM'][m1]['held'])} (beta_7 = beta_9, so PM and KM share the linear "
-        f"stiffening), KPM = {fmt(kpm1)}, i.e. {pct:.1f}% above the nonrotating "
-        f"frequency and {fmt(ratios[m1])} times PM. The paper's 'about 65% higher' and "
-        f"'{PAPER_KPM_RATIO:g} times the linear resonance frequency' "
-        f"{'agree' if abs(kpm1 / PAPER_KPM_RATIO - 1) < 0.03 else 'differ'} "
-        f"({100 * (kpm1 / PAPER_KPM_RATIO - 1):+.1f}%): KPM counts the centrifugal "
-        f"stiffening twice. CM becomes statically unstable at Omega = "
-        f"{fmt(critical['CM'][m1])}. With the hub free (Table 2's light hub) PM vibrates "
-        f"{fmt(free_factor, 3)} times faster than with the speed held; that is the "
-        f"frequency the cascades of Figs. 3-6 show."
+    eps1 = {n: hub_beam_model(n, cfg.modes[0], cfg.beam).constant_speed().eps1 for n in cfg.models}
+    text = linear_finding(
+        speed_ratio=cfg.speed_ratio,
+        mode=cfg.modes[0],
+        held={n: linear[n][m1]["held"] for n in cfg.models},
+        free={n: linear[n][m1]["free"] for n in cfg.models},
+        eps1=eps1,
+        critical={n: critical[n][m1] for n in cfg.models},
     )
     fig = Figure(
         "extra_linear",
         None,
-        "rotbeam addition: linear frequency versus speed, held versus free hub.",
+        f"Linear frequency versus speed, held versus free hub. Lines: {line_key(cfg.models)}; "
+        "free hub thick, held hub thin.",
         stem,
         f"{HELD} and {FREE}",
         text,
@@ -119,6 +116,7 @@ def tables(ctx: Context) -> StageResult:
         "linear_frequency_ratio": linear,
         "kpm_over_pm": ratios,
         "critical_speed_ratio": critical,
+        "eps1": {n: float(v) for n, v in eps1.items()},
         "mass_definite_limit": {
             n: {str(m): hub_beam_model(n, m, cfg.beam).mass_definite_limit() for m in cfg.modes}
             for n in cfg.models
@@ -192,33 +190,13 @@ def speed_curves(ctx: Context) -> StageResult:
             ),
             f"fig{6 + mode:02d}_speed_mode{mode}",
         )
-        end = {n: float(r.frequency_ratio[-1]) for n, r in curves.results.items()}
-        start = {n: float(r.frequency_ratio[0]) for n, r in curves.results.items()}
-        rate = {n: end[n] - start[n] for n in end if n != "CM"}
-        cm = curves.results.get("CM")
-        cm_end = float(speed[np.flatnonzero(cm.ok)[-1]]) if cm is not None and cm.ok.any() else None
-        steepest = max(rate, key=lambda n: rate[n] if math.isfinite(rate[n]) else -1e300)
-        parts = []
-        if cm is not None:
-            parts.append(
-                f"CM falls from {fmt(start['CM'])} and ends at Omega = "
-                f"{fmt(cm_end, 3)} (critical speed "
-                f"{fmt(critical_speed_ratio(hub_beam_model('CM', mode, cfg.beam)), 4)}"
-                f"), as the paper says (static instability)"
-            )
-        rising = [n for n in rate if rate[n] > 0]
-        parts.append(
-            f"{', '.join(rising) or 'none'} rise with speed; the steepest is "
-            f"{steepest} ({fmt(start[steepest])} -> {fmt(end[steepest])}), "
-            f"{'as' if steepest == 'KPM' else 'unlike'} the paper (KPM)"
+        cm_model = hub_beam_model("CM", mode, cfg.beam) if "CM" in curves.results else None
+        sentence, found = speed_finding(
+            mode=mode,
+            speed=speed,
+            frequency={n: r.frequency_ratio for n, r in curves.results.items()},
+            cm_critical=critical_speed_ratio(cm_model) if cm_model is not None else None,
         )
-        if mode > 1 and "PM" in rate and "KM" in rate:
-            harder = rate["PM"] > rate["KM"]
-            parts.append(
-                f"PM rises {'faster' if harder else 'slower'} than KM "
-                f"({fmt(rate['PM'], 3)} vs {fmt(rate['KM'], 3)} over the range), "
-                f"{'as the paper reports' if harder else 'unlike the paper'}"
-            )
         why = (
             "The frequencies are those of the held-speed eq. (38), at the tip amplitude "
             "each spin-up simulation produced (interpolated between the simulated speeds)."
@@ -232,19 +210,14 @@ def speed_curves(ctx: Context) -> StageResult:
             Figure(
                 f"fig{6 + mode:02d}",
                 6 + mode,
-                PAPER_CAPTIONS[6 + mode],
+                f"{PAPER_CAPTIONS[6 + mode]} Lines: {line_key(curves.results)}.",
                 stem,
                 HELD,
-                "; ".join(parts) + ". " + why,
+                sentence + " " + why,
                 (data,),
             )
         )
-        numbers[str(mode)] = {
-            "frequency_at_max_speed": end,
-            "cm_last_stable_speed": cm_end,
-            "steepest": steepest,
-            "amplitude_source": source,
-        }
+        numbers[str(mode)] = {**found, "amplitude_source": source}
     return StageResult(
         "speed",
         "Nonlinear frequency versus speed (Figs. 7-9)",
@@ -256,15 +229,6 @@ def speed_curves(ctx: Context) -> StageResult:
 
 
 # --- Figs. 10-12 --------------------------------------------------------------------------
-def _crossing(a: np.ndarray, f1: np.ndarray, f2: np.ndarray) -> float | None:
-    """First amplitude > 0 where ``f1 - f2`` changes sign (linear interpolation)."""
-    d = f1 - f2
-    for j in range(1, d.size - 1):
-        if np.isfinite(d[j]) and np.isfinite(d[j + 1]) and d[j] * d[j + 1] < 0:
-            return float(a[j] - d[j] * (a[j + 1] - a[j]) / (d[j + 1] - d[j]))
-    return None
-
-
 def backbones(ctx: Context) -> StageResult:
     """Figs. 10-12: exact and approximate backbones at Omega = 1, and approximation errors."""
     from ..plots.frequency import plot_backbones
@@ -274,8 +238,8 @@ def backbones(ctx: Context) -> StageResult:
     amps = np.linspace(0.0, cfg.amplitude_max, cfg.amplitude_points)
     methods = ("exact", *cfg.approximations)
     figures: list[Figure] = []
-    trends: dict[str, Any] = {}
-    errors: dict = {}
+    trends: dict[str, dict[str, dict]] = {}
+    errors: dict[tuple[str, int, str], np.ndarray] = {}
     computed = {
         (n, mode): backbone(n, mode, cfg.speed_ratio, amps, methods=methods, beam=cfg.beam)
         for n in cfg.nonlinear_models
@@ -290,8 +254,8 @@ def backbones(ctx: Context) -> StageResult:
             path = ctx.path("data", f"fig{9 + mode:02d}_backbone_mode{mode}_{bb.model}.csv")
             data.append(ctx.rel(write_csv(path, bb.header(), bb.rows())))
             ex = bb.results["exact"]
-            t = amplitude_trend(amps, ex.frequency_ratio)
-            trends.setdefault(bb.model, {})[str(mode)] = t.as_dict()
+            trend = amplitude_trend(amps, ex.frequency_ratio)
+            trends.setdefault(bb.model, {})[str(mode)] = trend.as_dict()
             for m in cfg.approximations:
                 errors[(bb.model, mode, m)] = bb.results[m].frequency_ratio / ex.frequency_ratio - 1
         stem = ctx.save_figure(plot_backbones(bbs), f"fig{9 + mode:02d}_backbone_mode{mode}")
@@ -307,21 +271,10 @@ def backbones(ctx: Context) -> StageResult:
         text = "Exact period integral: " + "; ".join(parts) + "."
         by = {bb.model: bb for bb in bbs}
         if mode == 1 and "PM" in by and "KM" in by:
-            x = _crossing(
+            text += pm_km_backbone_finding(
                 amps,
                 by["PM"].results["exact"].frequency_ratio,
                 by["KM"].results["exact"].frequency_ratio,
-            )
-            text += (
-                " PM and KM start from the same linear frequency (beta_7 = beta_9) "
-                + (
-                    f"and cross again at A = {fmt(x, 3)}"
-                    if x is not None
-                    else "and do not cross for A > 0"
-                )
-                + f"; the paper's crossing at A = {PAPER_PM_KM_CROSSING:g}, with PM "
-                "lower below it, needs different linear frequencies, which its "
-                "misprinted coefficients (errata E3) give."
             )
         worst = [
             e
@@ -330,16 +283,26 @@ def backbones(ctx: Context) -> StageResult:
         ]
         if worst:
             w = max(worst, key=lambda e: e["max_relative_error"])
-            text += (
-                f" The paper's first-order time transformation (ttm1, thin lines) is off "
-                f"by up to {100 * w['max_relative_error']:.2g}% ({w['model']}, A = "
-                f"{fmt(w['at_amplitude'], 3)}); the trends do not depend on it."
+            text += approximation_finding(
+                w["max_relative_error"],
+                w["model"],
+                w["at_amplitude"],
+                {
+                    bb.model: (
+                        trends[bb.model][str(mode)]["kind"],
+                        amplitude_trend(amps, bb.results["ttm1"].frequency_ratio).kind,
+                    )
+                    for bb in bbs
+                    if "ttm1" in bb.results
+                },
             )
         figures.append(
             Figure(
                 f"fig{9 + mode:02d}",
                 9 + mode,
-                PAPER_CAPTIONS[9 + mode],
+                f"{PAPER_CAPTIONS[9 + mode]} Lines: {line_key(cfg.nonlinear_models)}, "
+                "exact period integral thick, approximations thin with markers "
+                f"({marker_key(cfg.approximations)}).",
                 stem,
                 HELD,
                 text,
@@ -382,8 +345,8 @@ def backbones(ctx: Context) -> StageResult:
         Figure(
             "extra_errors",
             None,
-            "rotbeam addition: error of the approximate "
-            "backbones against the exact period integral.",
+            "Error of the approximate backbones against the exact period integral. Lines: "
+            f"{line_key(cfg.nonlinear_models)}; markers: {marker_key(cfg.approximations)}.",
             stem,
             HELD,
             text,
@@ -403,13 +366,13 @@ def backbones(ctx: Context) -> StageResult:
 def forced_response(ctx: Context) -> StageResult:
     """Figs. 13-15: harmonic balance + continuation at Omega = 1, with Floquet stability.
 
-    The curves come from :func:`rotbeam.response.paper.paper_figure` (its documented force
+    The curves come from :func:`rotbeam.paper.forced_figures.paper_figure` (its documented force
     and frequency window); the comparison classifies each curve's bending from the
     point of largest amplitude and checks the HB backbone against the exact one.
     """
     try:
-        from ..plots.response import plot_paper_figure
-        from ..response.paper import paper_figure
+        from .forced_figures import paper_figure
+        from .plots import plot_paper_figure
     except ImportError as exc:
         return StageResult(
             "response",
@@ -422,7 +385,7 @@ def forced_response(ctx: Context) -> StageResult:
 
     cfg = ctx.config
     figures: list[Figure] = []
-    numbers: dict[str, Any] = {}
+    numbers: dict[str, dict] = {}
     for i, mode in enumerate(cfg.modes):
         ctx.step("response", i, len(cfg.modes), f"mode {mode}")
         fig_data = paper_figure(
@@ -502,7 +465,8 @@ def forced_response(ctx: Context) -> StageResult:
             Figure(
                 f"fig{12 + mode:02d}",
                 12 + mode,
-                PAPER_CAPTIONS[12 + mode],
+                f"{PAPER_CAPTIONS[12 + mode]} Lines: {line_key(fig_data.curves)}; "
+                "Floquet-unstable parts thin and faded, folds as circles, HB backbones grey.",
                 stem,
                 HELD,
                 text,
@@ -515,93 +479,4 @@ def forced_response(ctx: Context) -> StageResult:
         "ok",
         figures=tuple(figures),
         numbers=numbers,
-    )
-
-
-# --- errata ------------------------------------------------------------------------------
-def _errata_markdown() -> Path | None:
-    """The errata table shipped with the package (docs/errata.md includes the same file)."""
-    p = Path(__file__).resolve().parents[1] / "data" / "errata.md"
-    return p if p.is_file() else None
-
-
-def _markdown_table(text: str) -> tuple[tuple[str, ...], tuple[tuple[str, ...], ...]]:
-    """The first pipe table of ``text``: header and rows (cells stripped of backticks)."""
-    lines = [ln.strip() for ln in text.splitlines()]
-    start = next((i for i, ln in enumerate(lines) if ln.startswith("|")), None)
-    if start is None:
-        return (), ()
-    block = []
-    for ln in lines[start:]:
-        if not ln.startswith("|"):
-            break
-        block.append(ln)
-
-    def cells(ln: str) -> tuple[str, ...]:
-        return tuple(c.strip().replace("`", "") for c in ln.strip("|").split("|"))
-
-    rows = tuple(cells(ln) for ln in block[2:] if not re.fullmatch(r"[|\-\s:]+", ln))
-    return cells(block[0]), rows
-
-
-def errata(ctx: Context) -> StageResult:
-    """The paper's typos (docs/errata.md) and their computed consequences."""
-    cfg = ctx.config
-    tabs, notes = [], []
-    path = _errata_markdown()
-    if path is not None:
-        header, rows = _markdown_table(path.read_text(encoding="utf-8"))
-        if rows:
-            t = Table("errata", "Errata of the paper (docs/errata.md)", header, rows)
-            _write_table(ctx, t)
-            tabs.append(t)
-    else:
-        notes.append(
-            "docs/errata.md is not part of this installation; see the "
-            "documentation site or the source repository."
-        )
-    numbers: dict[str, Any] = {}
-    for mode in cfg.modes:
-        pm = hub_beam_model("PM", mode, cfg.beam)
-        c = pm.coefficients
-        printed = HubBeamModel(pm.variant, replace(c, beta7=-c.beta7, beta8=-c.beta8), pm.beam)
-        k1_printed = printed.constant_speed(cfg.speed_ratio).k1
-        k1 = pm.constant_speed(cfg.speed_ratio).k1
-        half = 1.0 - 0.5 * pm.constant_speed().eps1 * cfg.speed_ratio**2
-        numbers[str(mode)] = {
-            "k1_correct": k1,
-            "k1_printed_E3": k1_printed,
-            "frequency_ratio_printed_E8": math.sqrt(half) if half > 0 else None,
-        }
-        notes.append(
-            f"Mode {mode}, PM at Omega = {cfg.speed_ratio:g}: the corrected linear stiffness "
-            f"is k_1 = {fmt(k1)} (omega/omega_n = {fmt(math.sqrt(k1)) if k1 > 0 else 'n/a'}); "
-            f"with E3's printed signs of beta_7, beta_8 it would be {fmt(k1_printed)} "
-            + (
-                "(statically unstable: rotation would soften the beam)"
-                if k1_printed <= 0
-                else f"(omega/omega_n = {fmt(math.sqrt(k1_printed))}, softer than at rest)"
-            )
-            + f"; with eq. (37)'s missing factor 2 (E8) omega/omega_n = "
-            f"{fmt(math.sqrt(half)) if half > 0 else 'n/a'}."
-        )
-    limits = {
-        n: {str(m): hub_beam_model(n, m, cfg.beam).mass_definite_limit() for m in cfg.modes}
-        for n in cfg.models
-    }
-    for n, per in limits.items():
-        if any(v is not None for v in per.values()):
-            notes.append(
-                f"{n}: eq. (36)'s mass matrix stops being positive definite at |q| = "
-                + ", ".join(f"{fmt(v, 3)} (mode {m})" for m, v in per.items())
-                + "; simulations report reaching it as a failure."
-            )
-    numbers["mass_definite_limit"] = limits
-    return StageResult(
-        "errata",
-        "Errata and model limits",
-        "ok",
-        tables=tuple(tabs),
-        numbers=numbers,
-        notes=tuple(notes),
     )
