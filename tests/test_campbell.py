@@ -98,7 +98,8 @@ def test_save_writes_files_that_read_back(tmp_path, sweep):
     with open(tmp_path / "campbell.csv", newline="") as fh:
         rows = list(csv.reader(fh))
     assert rows[0][1] == "1st flap (Hz)" and len(rows) == 32
-    assert float(rows[-1][1]) == sweep.frequencies_hz[0, -1]
+    # CSVs carry 15 significant digits (rotbeam.io.write_csv)
+    assert float(rows[-1][1]) == pytest.approx(sweep.frequencies_hz[0, -1], rel=1e-14)
     back = type(sweep).load(tmp_path / "campbell.nc")
     assert back.labels == sweep.labels and back.crossings == sweep.crossings
     np.testing.assert_array_equal(back.participation, sweep.participation)
@@ -162,7 +163,7 @@ def test_modes_save_and_plot(tmp_path, nrel):
     with open(tmp_path / "modes.csv", newline="") as fh:
         rows = list(csv.reader(fh))
     assert rows[0][:3] == ["span", "1st flap w", "1st flap v"]
-    assert float(rows[-1][1]) == pytest.approx(m.nodal[0, -1, 0], rel=1e-15)
+    assert float(rows[-1][1]) == pytest.approx(m.nodal[0, -1, 0], rel=1e-14)
 
 
 def test_cli_modes_json(run):
