@@ -11,8 +11,6 @@ FAMILY_STYLE = {"flap": "-", "edge": "--"}
 
 def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5, 6)):
     """Plot a :class:`rotbeam.campbell.CampbellResult`; crossings with ``h P`` are circled."""
-    from matplotlib import rcParams
-
     fig = new_figure(figsize=(8, 4.8))
     ax = fig.subplots()
     rpm = result.rpm
@@ -29,6 +27,8 @@ def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5,
             xytext=(2, 2),
             textcoords="offset points",
         )
+    from matplotlib import rcParams
+
     colors = rcParams["axes.prop_cycle"].by_key()["color"]
     for i, label in enumerate(result.labels):
         family = label.split()[-1]
