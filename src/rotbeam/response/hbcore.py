@@ -1,0 +1,195 @@
+r"""Harmonic balance of the N-DOF polynomial oscillator: residual, Newton, Floquet.
+
+Every coordinate is the truncated series of :mod:`.harmonic` in the phase
+:math:`\theta = w t^*`; the unknowns are stacked DOF-major,
+``x = [x_1 (nb), x_2 (nb), ..., x_N (nb)]``. The residual is balanced by AFT with
+``4H+1`` samples, exact for these cubic polynomials (the argument of :mod:`.harmonic`
+holds term by term), and the Jacobian is exact: it is assembled from the analytic
+partial derivatives of the time-domain residual (:func:`._nkernels.terms`).
+
+Stability: a perturbation obeys :math:`A_a\delta'' + A_p\delta' + A_q\delta = 0` with
+the same partial derivatives evaluated along the orbit; its fundamental matrix over one
+period (RK4, rescaled to Liouville's determinant) is the monodromy matrix, whose
+eigenvalues are the Floquet multipliers.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from .harmonic import HarmonicBasis, harmonic_basis
+from .polynomial import PolynomialSystem
+
+__all__ = [
+    "FLOQUET_STEPS_PER_CYCLE",
+    "floquet_steps",
+    "monodromy",
+    "multipliers",
+    "residual",
+    "split",
+]
+
+FLOQUET_STEPS_PER_CYCLE = 80
+"""RK4 steps per cycle of the fastest linear mode (at least 400 per period)."""
+
+
+def split(basis: HarmonicBasis, n_dof: int, x: np.ndarray) -> np.ndarray:
+    """Flat unknowns ``(N nb,)`` -> coefficient array ``(N, nb)``."""
+    return np.asarray(x, dtype=float).reshape(n_dof, basis.size)
+
+
+def residual(
+    system: PolynomialSystem,
+    basis: HarmonicBasis,
+    x: np.ndarray,
+    w: float,
+    *,
+    gamma: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """HB residual and exact Jacobian ``[R_x R_w R_gamma]`` of ``system`` at ``(x, w)``.
+
+    Parameters
+    ----------
+    system : PolynomialSystem
+    basis : HarmonicBasis
+        Retained harmonics (forcing needs the ``sin`` term).
+    x : numpy.ndarray
+        ``(N nb,)`` Fourier coefficients, DOF-major.
+    w : float
+        Frequency over omega_{n,m}.
+    gamma : float
+        Artificial damping ``gamma M0 q_dot`` (free continuation only; 0 on a solution).
+    """
+    from ._nkernels import hb_system
+
+    i_sin = basis.index(1, "sin")
+    return hb_system(
+        basis.value,
+        basis.d1,
+        basis.d2,
+        basis.project,
+        np.ascontiguousarray(split(basis, system.n_dof, x)),
+        float(w),
+        float(gamma),
+        *system.arrays,
+        np.ascontiguousarray(system.force, dtype=float),
+        -1 if i_sin is None else int(i_sin),
+    )
+
+
+def floquet_steps(system: PolynomialSystem, w: float) -> int:
+    """RK4 steps per period: :data:`FLOQUET_STEPS_PER_CYCLE` per cycle of the fastest mode.
+
+    ``w`` is the lowest orbit frequency the steps must serve (rounded up to 64s).
+    """
+    lam = system.linear_eigenvalues()
+    fastest = math.sqrt(max(float(np.max(np.abs(lam))), 1e-30)) / max(abs(w), 1e-12)
+    steps = max(400, math.ceil(FLOQUET_STEPS_PER_CYCLE * fastest))
+    return int(64 * math.ceil(steps / 64))  # a few distinct values: cached node matrices
+
+
+@functools.lru_cache(maxsize=32)
+def _interpolation(harmonics: int, steps: int) -> np.ndarray:
+    """Samples at the ``4H+1`` AFT phases -> values at the RK4 nodes ``k pi / steps``.
+
+    The partial derivatives are quadratic in ``q`` and so contain harmonics up to ``2H``,
+    which ``4H+1`` equispaced samples determine exactly (trigonometric interpolation).
+    """
+    n_s = 4 * harmonics + 1
+    theta = 2.0 * np.pi * np.arange(n_s) / n_s
+    nodes = np.pi / steps * np.arange(2 * steps + 1)
+    k = np.arange(1, 2 * harmonics + 1)
+    # Dirichlet kernel: (1 + 2 sum_k cos k(theta - theta_s)) / n_s, cos of a difference
+    c = np.cos(np.outer(nodes, k)) @ np.cos(np.outer(k, theta))
+    c += np.sin(np.outer(nodes, k)) @ np.sin(np.outer(k, theta))
+    return (1.0 + 2.0 * c) / n_s
+
+
+def monodromy(
+    system: PolynomialSystem,
+    basis: HarmonicBasis,
+    x: np.ndarray,
+    w: float,
+    *,
+    steps: int | None = None,
+) -> np.ndarray:
+    """Monodromy matrix ``(2N, 2N)`` of the HB orbit ``(x, w)`` (state ``[delta, delta']``).
+
+    The variational equation's coefficients are evaluated at the AFT samples (exactly
+    as in the Jacobian) and interpolated exactly to the RK4 nodes.
+    """
+    from ._nkernels import rk4_monodromy, sampled_derivatives
+
+    if basis.odd_only or basis.cosine_only:
+        raise ValueError("monodromy: needs the full harmonic set")
+    n = int(steps) if steps is not None else floquet_steps(system, w)
+    N = system.n_dof
+    A3 = sampled_derivatives(
+        basis.value,
+        basis.d1,
+        basis.d2,
+        np.ascontiguousarray(split(basis, N, x)),
+        float(w),
+        *system.arrays,
+    )
+    E = _interpolation(basis.harmonics, n)
+    S = A3.shape[1]
+    Aq, Ap, Aa = ((E @ A3[k].reshape(S, N * N)).reshape(-1, N, N) for k in range(3))
+    lower = -np.linalg.solve(Aa, np.concatenate([Aq, Ap], axis=2))
+    A = np.zeros((E.shape[0], 2 * N, 2 * N))
+    A[:, :N, N:] = np.eye(N)
+    A[:, N:, :] = lower
+    tr = np.trace(lower[:, :, N:], axis1=1, axis2=2)
+    return rk4_monodromy(np.ascontiguousarray(A), np.ascontiguousarray(tr), n)
+
+
+def multipliers(
+    system: PolynomialSystem,
+    basis: HarmonicBasis,
+    X: np.ndarray,
+    w: np.ndarray,
+    *,
+    steps: int | None = None,
+) -> np.ndarray:
+    """Floquet multipliers ``(P, 2N)`` (complex, by decreasing modulus) of many orbits."""
+    X = np.atleast_2d(X)
+    w = np.atleast_1d(w)
+    out = np.empty((X.shape[0], 2 * system.n_dof), dtype=complex)
+    for p in range(X.shape[0]):
+        mu = np.linalg.eigvals(monodromy(system, basis, X[p], float(w[p]), steps=steps))
+        out[p] = mu[np.argsort(-np.abs(mu), kind="stable")]
+    return out
+
+
+def newton(
+    fun,
+    y: np.ndarray,
+    *,
+    tolerance: float,
+    max_iterations: int,
+) -> tuple[np.ndarray, np.ndarray, float, int, bool]:
+    """Newton on a square system ``fun(y) -> (F, dF/dy)``; stops on residual and update.
+
+    Returns ``(y, jacobian at y, residual max-norm, iterations, converged)``.
+    """
+    y = np.array(y, dtype=float)
+    F, J = fun(y)
+    res = float(np.max(np.abs(F)))
+    floor = max(tolerance, 1e-9)
+    for it in range(1, max_iterations + 1):
+        try:
+            dy = np.linalg.solve(J, -F)
+        except np.linalg.LinAlgError:
+            return y, J, res, it, False
+        y = y + dy
+        F, J = fun(y)
+        res = float(np.max(np.abs(F)))
+        step = float(np.max(np.abs(dy)))
+        if not (math.isfinite(res) and math.isfinite(step)):
+            return y, J, res, it, False
+        if res < tolerance and step < floor:
+            return y, J, res, it, True
+    return y, J, res, max_iterations, False
