@@ -21,6 +21,7 @@ COMMANDS: dict[str, str] = {
     "frequency": "frequency:frequency_cmd",
     "backbone": "frequency:backbone_cmd",
     "response": "response:response_cmd",
+    "nnm": "nnm:nnm_cmd",
     "reference": "reference:reference_cmd",
     "adjudicate": "reference:adjudicate_cmd",
     "paper": "paper:paper_cmd",

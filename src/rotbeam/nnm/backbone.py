@@ -167,7 +167,7 @@ def nnm_backbone(
     for idx in order:
         A = float(amps[idx])
         if A == 0.0:
-            y_sol[idx] = history[0][1]
+            y_sol[idx] = history[-1][1]
             residuals[idx] = 0.0
             continue
         ok = _march(sys_, basis, A, history, lin_dir)
@@ -181,7 +181,8 @@ def nnm_backbone(
             log.warning(message)
             break
         y_sol[idx] = history[-1][1]
-        residuals[idx] = _extended(sys_, basis, A)(history[-1][1])[0].__abs__().max()
+        residuals[idx] = float(np.max(np.abs(_extended(sys_, basis, A)(history[-1][1])[0])))
+        del history[:-2]
     done = np.isfinite(residuals)
     X = y_sol[:, : n * nb]
     w = y_sol[:, n * nb]
@@ -201,10 +202,10 @@ def nnm_backbone(
         p0 = w[i] * (Xi @ basis.d1[0])
         energy[i] = float(sys_.energy(q0, p0))
         shape0[i] = q0
-    stable = np.max(np.abs(mu), axis=1) <= 1.0 + stability_tolerance if stability else None
-    partners = (
-        partner_frequencies(amps, w, mu, w_lin, mode, done) if stability else None
-    )
+    stable = partners = None
+    if stability:
+        partners, modulus = partner_frequencies(amps, w, mu, w_lin, mode, done)
+        stable = modulus <= 1.0 + stability_tolerance
     bps = branch_points(amps, w, partners, mode, done) if stability else ()
     return NNMResult(
         **meta,

@@ -54,13 +54,17 @@ def partner_frequencies(
     linear: np.ndarray,
     mode: int,
     converged: np.ndarray,
-) -> np.ndarray:
-    """Floquet frequencies ``nu_j`` ``(P, N)`` of every mode along the branch (``nu_m = w``).
+) -> tuple[np.ndarray, np.ndarray]:
+    """Floquet frequencies ``nu_j`` ``(P, N)`` of every mode (``nu_m = w``) and stability.
 
-    NaN where the point did not converge.
+    Returns ``(nu, modulus)``: ``modulus`` ``(P,)`` is the largest modulus among the
+    non-trivial multipliers. The trivial pair (the orbit's own direction and its energy
+    neighbour, a Jordan block at +1) is excluded: it splits by the square root of any
+    truncation error and says nothing about stability. NaN where not converged.
     """
     P, N = multipliers.shape[0], linear.size
     out = np.full((P, N), np.nan)
+    modulus = np.full(P, np.nan)
     pred = np.array(linear, dtype=float)
     for i in np.argsort(amplitude, kind="stable"):
         if not converged[i]:
@@ -77,6 +81,8 @@ def partner_frequencies(
         rows, cols = linear_sum_assignment(cost)
         assigned = np.empty(2 * N, dtype=complex)
         assigned[cols] = mu[rows]
+        others = np.delete(assigned, [2 * (mode - 1), 2 * (mode - 1) + 1])
+        modulus[i] = float(np.max(np.abs(others))) if others.size else 1.0
         for j in range(N):
             if j == mode - 1:
                 out[i, j] = w
@@ -85,7 +91,7 @@ def partner_frequencies(
             turns = round(pred[j] / w - alpha / (2.0 * np.pi))
             out[i, j] = w * (turns + alpha / (2.0 * np.pi))
         pred = out[i].copy()
-    return out
+    return out, modulus
 
 
 def branch_points(

@@ -1,0 +1,139 @@
+"""``rotbeam nnm``: nonlinear normal modes of the N-mode held-speed models."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from .. import _validate
+from ._common import (
+    beam_option,
+    echo_json,
+    handle_input_errors,
+    json_option,
+    mode_option,
+    model_option,
+    parse_range,
+    resolve_beam,
+)
+
+_DEFAULT_AMPLITUDES = "0:0.2:41"
+
+
+@click.command("nnm")
+@model_option
+@mode_option
+@click.option(
+    "--n-modes",
+    "n_modes",
+    type=int,
+    default=6,
+    show_default=True,
+    help="Cantilever modes in the basis (1-40).",
+)
+@click.option(
+    "--speed-ratio",
+    "speed_ratio",
+    type=float,
+    default=1.0,
+    show_default=True,
+    help="Held hub speed over the mode's nonrotating frequency, Omega.",
+)
+@click.option(
+    "--amplitudes",
+    default=_DEFAULT_AMPLITUDES,
+    show_default=True,
+    help="START:STOP:COUNT or a comma list of tip amplitudes at the turning point (tip/l).",
+)
+@click.option(
+    "--harmonics",
+    type=int,
+    default=None,
+    help="Highest harmonic H of the HB series (default: the library's).",
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default=None,
+    help="Write nnm.csv, nnm.nc, nnm.json and the frequency-amplitude/-energy figures here.",
+)
+@beam_option
+@json_option
+@handle_input_errors
+def nnm_cmd(
+    model: str,
+    mode: int,
+    n_modes: int,
+    speed_ratio: float,
+    amplitudes: str,
+    harmonics: int | None,
+    out_dir: str | None,
+    beam_file: str | None,
+    as_json: bool,
+) -> None:
+    """Nonlinear normal mode backbone by harmonic balance, with Floquet stability.
+
+    Frequency against tip amplitude and energy of the periodic orbits continuing a
+    linear mode of the N-mode model at held hub speed; internal resonances (the NNM
+    meeting a k:1 ratio with another mode) are reported as branch points.
+
+    Example: rotbeam nnm --model KM --mode 2 --n-modes 6 --speed-ratio 1 --json
+    """
+    from ..nnm import DEFAULT_HARMONICS, nnm_backbone
+
+    n_modes = _validate.integer("n-modes", n_modes, minimum=1, maximum=40)
+    _validate.integer("mode", mode, minimum=1, maximum=n_modes)
+    speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False, maximum=1e3)
+    H = DEFAULT_HARMONICS if harmonics is None else harmonics
+    _validate.integer("harmonics", H, minimum=1, maximum=200)
+    amps = parse_range(amplitudes, "amplitudes")
+    for a in amps:
+        _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
+    result = nnm_backbone(
+        model, mode, n_modes, speed_ratio, amps, harmonics=H, beam=resolve_beam(beam_file)
+    )
+    payload = {
+        "model": result.model,
+        "mode": mode,
+        "n_modes": n_modes,
+        "speed_ratio": speed_ratio,
+        "harmonics": H,
+        "points": result.points(),
+        "branch_points": [b.as_dict() for b in result.branch_points],
+        "status": result.status,
+        "message": result.message,
+    }
+    files: list[str] = []
+    if out_dir is not None:
+        from ..io import save_figure, write_json
+        from ..plots.nnm import plot_nnm
+
+        out = Path(out_dir)
+        files += [str(result.to_csv(out / "nnm.csv")), str(result.save(out / "nnm.nc"))]
+        for axis in ("amplitude", "energy"):
+            files += [str(p) for p in save_figure(plot_nnm(result, x=axis), out / f"nnm_{axis}")]
+        files.append(str(out / "nnm.json"))
+        write_json(out / "nnm.json", {**payload, "files": files})
+    payload["files"] = files
+    if as_json:
+        echo_json(payload)
+        return
+    click.echo(
+        f"{result.model} NNM {mode} ({n_modes} modes, Omega = {speed_ratio:g}, H = {H}): "
+        f"{len(result.points())} points, status {result.status} ({result.message})"
+    )
+    for p in result.points():
+        st = "stable" if p["stable"] else "unstable"
+        click.echo(
+            f"  A = {p['amplitude']:.4f}  w/omega_n = {p['frequency_ratio']:.8f}  "
+            f"E = {p['energy']:.6g}  {st}"
+        )
+    for b in result.branch_points:
+        click.echo(
+            f"  branch point: {b.ratio} with mode {b.partner_mode} at A = {b.amplitude:.4f}, "
+            f"w/omega_n = {b.frequency_ratio:.6f}"
+        )
+    for f in files:
+        click.echo(f"  wrote {f}")
