@@ -141,7 +141,11 @@ def nnm_backbone(
     mode = _validate.integer("mode", mode, minimum=1, maximum=n_modes)
     amps = _parse_amplitudes(amplitudes)
     basis = harmonic_basis(harmonics)
-    sys_ = system if system is not None else from_multimode(model, n_modes, mode, speed_ratio, beam=beam)
+    sys_ = (
+        system
+        if system is not None
+        else from_multimode(model, n_modes, mode, speed_ratio, beam=beam)
+    )
     n, nb = sys_.n_dof, basis.size
     meta = dict(model=str(model).upper(), mode=mode, n_modes=n, speed_ratio=float(speed_ratio))
     lam = sys_.linear_eigenvalues()
@@ -161,7 +165,9 @@ def nnm_backbone(
     x_lin = np.zeros((n, nb))
     x_lin[:, i_cos] = shapes[:, mode - 1]
     w0 = float(w_lin[mode - 1])
-    history: list[tuple[float, np.ndarray]] = [(0.0, np.concatenate([0 * x_lin.ravel(), [w0, 0.0]]))]
+    history: list[tuple[float, np.ndarray]] = [
+        (0.0, np.concatenate([0 * x_lin.ravel(), [w0, 0.0]]))
+    ]
     lin_dir = np.concatenate([x_lin.ravel(), [0.0, 0.0]])
     status, message = "ok", f"{amps.size} amplitudes converged"
     for idx in order:

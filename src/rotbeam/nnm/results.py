@@ -132,9 +132,7 @@ class NNMResult:
 
         mu = np.asarray(self.multipliers)
         stable = (
-            np.full(len(self), -1, np.int8)
-            if self.stable is None
-            else self.stable.astype(np.int8)
+            np.full(len(self), -1, np.int8) if self.stable is None else self.stable.astype(np.int8)
         )
         bp = self.branch_points
         data = {

@@ -107,8 +107,9 @@ def shoot_orbit(
         return np.concatenate([yT - z[: 2 * n], [z[n : 2 * n].sum(), z[:n].sum() - amplitude]])
 
     F = defect(z)
-    converged, it = False, 0
-    for it in range(1, _MAX_ITERATIONS + 1):
+    converged, iterations = False, 0
+    while iterations < _MAX_ITERATIONS:
+        iterations += 1
         J = np.empty((F.size, z.size))
         for k in range(z.size):
             h = 1e-6 * max(1.0, abs(z[k])) if k == z.size - 1 else 1e-6 * max(amplitude, 1e-3)
@@ -139,5 +140,5 @@ def shoot_orbit(
         mu[np.argsort(-np.abs(mu), kind="stable")],
         float(np.max(np.abs(F))),
         converged,
-        it,
+        iterations,
     )

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .harmonic import HarmonicBasis, harmonic_basis
+from .harmonic import HarmonicBasis
 from .polynomial import PolynomialSystem
 
 __all__ = [
