@@ -9,7 +9,8 @@ import pytest
 
 import rotbeam
 from rotbeam.response import ContinuationOptions, frequency_response, harmonic_basis
-from rotbeam.response._kernels import hb_system
+from rotbeam.response import hbcore
+from rotbeam.response.polynomial import from_equation
 from rotbeam.response.harmonic import amplitude, evaluate, forced_residual
 
 KM1 = rotbeam.constant_speed_equation("KM", 1, 1.0)
@@ -80,22 +81,9 @@ def test_compiled_kernel_equals_numpy_reference():
     basis = harmonic_basis(5)
     x, w = 0.2 * rng.standard_normal(basis.size), 1.4
     R, Rx, Rw = forced_residual(KM1, basis, x, w, force=0.02, damping=0.01)
-    Rk, Jk = hb_system(
-        basis.value,
-        basis.d1,
-        basis.d2,
-        basis.project,
-        x,
-        w,
-        KM1.eps3,
-        KM1.k1,
-        KM1.k3,
-        0.01,
-        0.02,
-        basis.index(1, "sin"),
-    )
+    Rk, Jk = hbcore.residual(from_equation(KM1, force=0.02, damping=0.01), basis, x, w)
     assert np.allclose(Rk, R, atol=1e-15, rtol=1e-13)
-    assert np.allclose(Jk, np.column_stack([Rx, Rw]), atol=1e-15, rtol=1e-13)
+    assert np.allclose(Jk[:, :-1], np.column_stack([Rx, Rw]), atol=1e-15, rtol=1e-13)
 
 
 def test_harmonic_sets():

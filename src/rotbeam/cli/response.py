@@ -1,4 +1,4 @@
-"""``rotbeam response``: forced frequency response of eq. (40) by HB and continuation."""
+"""``rotbeam response``: forced frequency response by HB and continuation (1 or N modes)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ import click
 
 from .. import _validate
 from ..models import constant_speed_equation
+from ..response.continuation import ContinuationOptions
+from ..response.polynomial import LOADS
 from ._common import (
     beam_option,
     echo_json,
@@ -62,6 +64,36 @@ from ._common import (
     help="Excitation frequency range, ratio to omega_n.",
 )
 @click.option(
+    "--n-modes",
+    "n_modes",
+    type=int,
+    default=1,
+    show_default=True,
+    help="Cantilever modes 1..N in the basis (1: the paper's eq. 40 of --mode alone).",
+)
+@click.option(
+    "--load",
+    default="mode",
+    show_default=True,
+    help="With --n-modes > 1: the force on mode --mode alone ('mode'), a spanwise load "
+    f"({', '.join(LOADS[1:])}) projected on the modes, or a mode number.",
+)
+@click.option(
+    "--max-step",
+    "max_step",
+    type=float,
+    default=ContinuationOptions.max_step,
+    show_default=True,
+    help="Largest arc-length step of the continuation (smaller: denser points).",
+)
+@click.option(
+    "--frequencies",
+    "frequencies",
+    multiple=True,
+    help="Report every coexisting solution, with stability, at these excitation "
+    "frequencies (repeat or comma list, ratio to omega_n).",
+)
+@click.option(
     "--max-amplitude",
     type=float,
     default=1.0,
@@ -93,6 +125,10 @@ def response_cmd(
     harmonics: int,
     odd_only: bool,
     freq_range: tuple[float, float],
+    n_modes: int,
+    load: str,
+    max_step: float,
+    frequencies: tuple[str, ...],
     max_amplitude: float,
     backbone: bool,
     out_dir: str | None,
@@ -101,23 +137,81 @@ def response_cmd(
 ) -> None:
     """Frequency-response curve with stability and folds (paper Figs. 13-15).
 
+    With --n-modes N > 1 the N-mode held-speed model is balanced (all modes coupled,
+    modal damping --damping on each); the amplitude is the tip deflection / l.
+
     Example: rotbeam response --model PM --mode 1 --force 0.005 --damping 0.01 --json
     """
-    from ..response import ContinuationOptions, backbone_hb, frequency_response
+    from ..response import (
+        backbone_hb,
+        frequency_response,
+        modal_frequency_response,
+        solutions_at,
+    )
 
     speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
     _validate.integer("harmonics", harmonics, minimum=1, maximum=200)
     _validate.real("max-amplitude", max_amplitude, minimum=0.0)
-    eq = constant_speed_equation(model, mode, speed_ratio, resolve_beam(beam_file))
-    curve = frequency_response(
-        eq,
-        force=force,
-        damping=damping,
-        harmonics=harmonics,
-        odd_only=odd_only,
-        freq_range=freq_range,
-        options=ContinuationOptions(max_amplitude=max_amplitude),
+    n_modes = _validate.integer("n-modes", n_modes, minimum=1, maximum=40)
+    _validate.real("max-step", max_step, minimum=0.0, maximum=1.0)
+    load_spec: str | int = int(load) if load.isdigit() else load
+    if n_modes == 1 and load != "mode":
+        _validate.integer("n-modes", 1, minimum=2)  # a load shape needs N > 1
+    probe = []
+    for text in frequencies:
+        for item in text.replace(",", " ").split():
+            try:
+                value = float(item)
+            except ValueError:
+                value = float("nan")
+            probe.append(_validate.real("frequencies", value, minimum=0.0))
+    opts = ContinuationOptions(
+        max_amplitude=max_amplitude,
+        max_step=max_step,
+        initial_step=min(ContinuationOptions.initial_step, max_step),
+        min_step=min(ContinuationOptions.min_step, max_step),
     )
+    beam = resolve_beam(beam_file)
+    system = None
+    if n_modes == 1:
+        eq = constant_speed_equation(model, mode, speed_ratio, beam)
+        curve = frequency_response(
+            eq,
+            force=force,
+            damping=damping,
+            harmonics=harmonics,
+            odd_only=odd_only,
+            freq_range=freq_range,
+            options=opts,
+        )
+    else:
+        from ..response.polynomial import from_multimode, load_vector
+
+        _validate.integer("mode", mode, minimum=1, maximum=n_modes)
+        curve = modal_frequency_response(
+            model,
+            mode,
+            n_modes,
+            speed_ratio,
+            force=force,
+            damping=damping,
+            load=load_spec,
+            beam=beam,
+            harmonics=harmonics,
+            odd_only=odd_only,
+            freq_range=freq_range,
+            options=opts,
+        )
+        system = from_multimode(
+            model,
+            n_modes,
+            mode,
+            speed_ratio,
+            force=force * load_vector(n_modes, load_spec, mode=mode),
+            damping=damping,
+            beam=beam,
+        )
+    at = solutions_at(curve, probe, system=system, options=opts) if probe else []
     files: list[str] = []
     if out_dir is not None:
         import numpy as np
@@ -126,25 +220,30 @@ def response_cmd(
         from ..plots.response import plot_response
 
         out = Path(out_dir)
-        bb = (
-            backbone_hb(
-                eq,
-                np.linspace(0.0, float(np.max(curve.amplitude, initial=0.1)), 60),
-                harmonics=harmonics,
-            )
-            if backbone
-            else None
-        )
+        top = min(float(np.max(curve.amplitude, initial=0.1)), 1.0)
+        bb = None
+        if backbone and n_modes == 1:
+            bb = backbone_hb(eq, np.linspace(0.0, top, 60), harmonics=harmonics)
+        elif backbone:
+            from types import SimpleNamespace
+
+            from ..nnm import nnm_backbone
+
+            nb = nnm_backbone(
+                model, mode, n_modes, speed_ratio, np.linspace(0.0, top, 60),
+                harmonics=harmonics, stability=False, beam=beam,
+            )  # fmt: skip
+            bb = SimpleNamespace(frequency=nb.frequency_ratio, amplitude=nb.amplitude)
         files += [
             str(curve.to_csv(out / "response.csv")),
             str(curve.save(out / "response.nc")),
             str(write_json(out / "folds.json", [f.as_dict() for f in curve.folds])),
         ]
-        if bb is not None:
+        if bb is not None and hasattr(bb, "to_csv"):
             files.append(str(bb.to_csv(out / "backbone.csv")))
         fig = plot_response(curve, bb, label=f"{model.upper()} mode {mode}")
         fig.axes[0].set_title(
-            f"{model.upper()} mode {mode}, Omega = {speed_ratio:g}, "
+            f"{model.upper()} mode {mode} ({n_modes} modes), Omega = {speed_ratio:g}, "
             f"F = {force:g}, zeta = {damping:g}, H = {harmonics}",
             fontsize=9,
         )
@@ -156,8 +255,11 @@ def response_cmd(
         "force": curve.force,
         "damping": curve.damping,
         "harmonics": harmonics,
+        "n_modes": n_modes,
+        "load": load if n_modes > 1 else "mode",
         "points": [{k: p[k] for k in ("frequency", "amplitude", "stable")} for p in curve.points()],
         "folds": [f.as_dict() for f in curve.folds],
+        "solutions_at": at,
         "status": curve.status,
         "message": curve.message,
         "files": files,
@@ -171,5 +273,11 @@ def response_cmd(
     )
     for f in curve.folds:
         click.echo(f"  fold at w = {f.frequency:.6f}, amplitude {f.amplitude:.6f}")
+    for entry in at:
+        sols = ", ".join(
+            f"{s['amplitude']:.6f} ({'stable' if s['stable'] else 'unstable'})"
+            for s in entry["solutions"]
+        )
+        click.echo(f"  at w = {entry['frequency']:g}: {sols or 'no solution on the curve'}")
     for p in files:
         click.echo(f"  wrote {p}")

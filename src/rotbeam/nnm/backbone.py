@@ -94,12 +94,13 @@ def _parse_amplitudes(amplitudes) -> np.ndarray:
     return a
 
 
+@hbcore.with_serial_blas
 def nnm_backbone(
-    model: str = "KM",
-    mode: int = 1,
-    n_modes: int = 6,
-    speed_ratio: float = 1.0,
-    amplitudes=np.linspace(0.0, 0.2, 41),
+    model: str,
+    mode: int,
+    n_modes: int,
+    speed_ratio: float,
+    amplitudes,
     *,
     harmonics: int = DEFAULT_HARMONICS,
     stability: bool = True,

@@ -1,6 +1,8 @@
 """Forced response (HB + continuation + Floquet) and free-vibration backbone by HB.
 
-Entry points: :func:`frequency_response` (paper eq. 40, Figs. 13-15),
+Entry points: :func:`frequency_response` (paper eq. 40, Figs. 13-15; any number of
+modes through :func:`modal_frequency_response`), :func:`solutions_at` (all coexisting
+solutions at given frequencies),
 :func:`backbone_hb` (free vibration, eq. 38), :func:`paper_figure` (one figure's curves).
 """
 
@@ -8,7 +10,12 @@ from __future__ import annotations
 
 from .backbone import backbone_hb, single_term_frequency
 from .continuation import ContinuationOptions
-from .forced import frequency_response, solve_at_frequency
+from .forced import (
+    frequency_response,
+    modal_frequency_response,
+    solutions_at,
+    solve_at_frequency,
+)
 from .harmonic import HarmonicBasis, harmonic_basis
 from .paper import PAPER_MODELS, PaperFigure, paper_figure
 from .results import BackboneResult, Fold, ResponseCurve
@@ -28,8 +35,10 @@ __all__ = [
     "floquet_multipliers",
     "frequency_response",
     "harmonic_basis",
+    "modal_frequency_response",
     "paper_figure",
     "single_term_frequency",
+    "solutions_at",
     "solve_at_frequency",
     "steady_state",
     "sweep",

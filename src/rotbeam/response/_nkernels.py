@@ -151,6 +151,25 @@ def sampled_derivatives(value, d1, d2, X, w, M0, M2, T, G, D, K, K3):  # pragma:
 
 
 @njit(cache=True)
+def state_matrices(Aq, Ap, Aa):  # pragma: no cover - compiled
+    """``A = [[0, I], [-Aa^-1 Aq, -Aa^-1 Ap]]`` at every node, and its trace."""
+    S, N, _ = Aq.shape
+    A = np.zeros((S, 2 * N, 2 * N))
+    tr = np.zeros(S)
+    rhs = np.empty((N, 2 * N))
+    for s in range(S):
+        rhs[:, :N] = Aq[s]
+        rhs[:, N:] = Ap[s]
+        low = -np.linalg.solve(Aa[s], rhs)
+        for i in range(N):
+            A[s, i, N + i] = 1.0
+            tr[s] += low[i, N + i]
+            for j in range(2 * N):
+                A[s, N + i, j] = low[i, j]
+    return A, tr
+
+
+@njit(cache=True)
 def rk4_monodromy(A, tr, steps):  # pragma: no cover
     """Fundamental matrix over ``theta in [0, 2 pi]`` by RK4 on nodes ``A[0], A[1], ...``.
 

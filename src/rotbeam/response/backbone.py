@@ -33,6 +33,8 @@ from ..errors import InputError
 from ..frequency.approximate import hb1_frequency
 from ..models import ConstantSpeedEquation
 from .harmonic import HarmonicBasis, harmonic_basis
+from .hbcore import residual
+from .polynomial import PolynomialSystem, from_equation
 from .results import BackboneResult
 
 __all__ = ["backbone_hb", "single_term_frequency"]
@@ -54,10 +56,9 @@ def single_term_frequency(equation: ConstantSpeedEquation, amplitude) -> np.ndar
 
 
 def _newton(
-    basis: HarmonicBasis, consts: tuple, x: np.ndarray, w: float, A: float
+    basis: HarmonicBasis, system: PolynomialSystem, x: np.ndarray, w: float, A: float
 ) -> tuple[np.ndarray, float, float, bool]:
-    """Solve ``R(x, w) = 0, sum(x) = A`` from ``(x, w)``."""
-    from ._kernels import hb_system
+    """Solve ``R(x, w) = 0, sum(x) = A`` from ``(x, w)`` (the N-DOF core with N = 1)."""
 
     n = basis.size
     y = np.append(x, w)
@@ -66,9 +67,8 @@ def _newton(
     M[n, n] = 0.0
     res = np.inf
     for _ in range(_MAX_ITERATIONS):
-        R, J = hb_system(
-            basis.value, basis.d1, basis.d2, basis.project, y[:n].copy(), float(y[n]), *consts
-        )
+        R, J = residual(system, basis, y[:n], float(y[n]))
+        J = J[:, :-1]
         b = np.append(R, y[:n].sum() - A)
         res = float(np.max(np.abs(b)))
         M[:n, :] = J
@@ -81,9 +81,7 @@ def _newton(
             return y[:n], float(y[n]), np.inf, False
         step = float(np.max(np.abs(dy)))
         if step < 1e-12 * max(1.0, A) and res < _TOLERANCE:
-            R, _ = hb_system(
-                basis.value, basis.d1, basis.d2, basis.project, y[:n].copy(), float(y[n]), *consts
-            )
+            R, _ = residual(system, basis, y[:n], float(y[n]))
             return y[:n], float(y[n]), float(np.max(np.abs(R))), True
     return y[:n], float(y[n]), res, res < 1e-10 * max(1.0, A)
 
@@ -148,7 +146,7 @@ def backbone_hb(
             "failed",
             msg,
         )
-    consts = (float(equation.eps3), float(k1), float(equation.k3), 0.0, 0.0, -1)
+    system = from_equation(equation)
     i1 = basis.index(1, "cos")
     order = np.argsort(A, kind="stable")
     hist: list[tuple[float, np.ndarray]] = [(0.0, np.zeros(n + 1))]
@@ -163,7 +161,7 @@ def backbone_hb(
         a_try, halvings, ok = target, 0, False
         while True:
             y_guess = _predict(hist, a_try, i1, equation)
-            x, w, res, ok = _newton(basis, consts, y_guess[:n], y_guess[n], a_try)
+            x, w, res, ok = _newton(basis, system, y_guess[:n], y_guess[n], a_try)
             if ok:
                 hist = (hist + [(a_try, np.append(x, w))])[-2:]
                 if a_try == target:

@@ -48,7 +48,7 @@ class System(Protocol):
     """What :func:`continue_branch` needs: the residual and the two correctors.
 
     The correctors are Newton iterations returning a :class:`Correction`; the HB problem
-    supplies compiled ones (:mod:`.forced`, :func:`._kernels.hb_newton`).
+    supplies them (:mod:`.forced`, on the N-DOF core :mod:`.hbcore`).
     """
 
     def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
@@ -140,9 +140,7 @@ class Branch:
 
 
 def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    from ._kernels import solve
-
-    x = solve(A, b)
+    x = np.linalg.solve(A, b)
     if not np.all(np.isfinite(x)):
         raise np.linalg.LinAlgError("singular bordered system")
     return x

@@ -29,37 +29,73 @@ import numpy as np
 from .. import _validate
 from ..errors import InputError
 from ..models import ConstantSpeedEquation
+from . import hbcore
 from .continuation import Branch, ContinuationOptions, Correction, continue_branch
 from .harmonic import HarmonicBasis, amplitude, harmonic_basis
+from .polynomial import PolynomialSystem, from_equation
 from .results import Fold, ResponseCurve
-from .stability import FLOQUET_STEPS, STABILITY_TOLERANCE, floquet_multipliers, is_stable
+from .stability import FLOQUET_STEPS, STABILITY_TOLERANCE, is_stable
 
-__all__ = ["frequency_response", "linear_guess", "solve_at_frequency"]
+__all__ = [
+    "frequency_response",
+    "linear_guess",
+    "modal_frequency_response",
+    "solutions_at",
+    "solve_at_frequency",
+]
 
 log = logging.getLogger(__name__)
 
 
+def _as_system(
+    equation: ConstantSpeedEquation | PolynomialSystem, force: float | None, damping: float | None
+) -> PolynomialSystem:
+    """Eq. (40) with ``force``/``damping``, or an N-DOF system (which carries its own)."""
+    if isinstance(equation, PolynomialSystem):
+        if force is not None or damping is not None:
+            raise InputError("force, damping: an N-mode system carries its own; pass None")
+        return equation
+    if force is None:
+        raise InputError("force: required for eq. (40)")
+    F = _validate.real("force", force, minimum=0.0)
+    zeta = _validate.real("damping", 0.0 if damping is None else damping, minimum=0.0, strict=False)
+    return from_equation(equation, force=F, damping=zeta)
+
+
 def linear_guess(
-    equation: ConstantSpeedEquation, basis: HarmonicBasis, w: float, *, force: float, damping: float
+    equation: ConstantSpeedEquation | PolynomialSystem,
+    basis: HarmonicBasis,
+    w: float,
+    *,
+    force: float | None = None,
+    damping: float | None = None,
 ) -> np.ndarray:
-    """First-harmonic solution of the linearised eq. (40): a starting guess."""
-    x = np.zeros(basis.size)
-    k = equation.k1 - w * w
-    c = 2.0 * damping * w
-    den = k * k + c * c
-    if den == 0.0:
-        den = 1e-12
-    x[basis.index(1, "cos")] = -c * force / den
-    x[basis.index(1, "sin")] = k * force / den
-    return x
+    """First-harmonic solution of the linearised equations: a starting guess ``(N nb,)``.
+
+    ``(K - w^2 M0) a + w D b = 0``, ``(K - w^2 M0) b - w D a = f`` for
+    ``q = a cos + b sin``.
+    """
+    s = _as_system(equation, force, damping)
+    n = s.n_dof
+    Kd = s.K - w * w * s.M0
+    A = np.block([[Kd, w * s.D], [-w * s.D, Kd]])
+    rhs = np.concatenate([np.zeros(n), s.force])
+    try:
+        ab = np.linalg.solve(A, rhs)
+    except np.linalg.LinAlgError:
+        ab = np.linalg.lstsq(A + 1e-12 * np.eye(2 * n), rhs, rcond=None)[0]
+    x = np.zeros((n, basis.size))
+    x[:, basis.index(1, "cos")] = ab[:n]
+    x[:, basis.index(1, "sin")] = ab[n:]
+    return x.ravel()
 
 
 def solve_at_frequency(
-    equation: ConstantSpeedEquation,
+    equation: ConstantSpeedEquation | PolynomialSystem,
     w: float,
     *,
-    force: float,
-    damping: float = 0.0,
+    force: float | None = None,
+    damping: float | None = None,
     harmonics: int = 5,
     odd_only: bool = False,
     guess: np.ndarray | None = None,
@@ -70,12 +106,12 @@ def solve_at_frequency(
     Returns ``(coefficients, residual max-norm, converged)``.
     """
     basis = harmonic_basis(harmonics, odd_only=odd_only)
+    system = _HBSystem(_as_system(equation, force, damping), basis)
     x0 = (
-        linear_guess(equation, basis, w, force=force, damping=damping)
+        linear_guess(system.system, basis, w)
         if guess is None
         else np.asarray(guess, dtype=float)
     )
-    system = _system(equation, basis, force, damping)
     c = system.correct_fixed(
         np.append(x0, w), tolerance=options.tolerance, max_iterations=4 * options.max_iterations
     )
@@ -84,69 +120,47 @@ def solve_at_frequency(
 
 @dataclass(frozen=True)
 class _HBSystem:
-    """The forced HB problem as a continuation :class:`.continuation.System`.
+    """The forced HB problem as a continuation :class:`.continuation.System` (any N)."""
 
-    Residual and correctors are the compiled kernels of :mod:`._kernels`, which
-    implement :func:`.harmonic.forced_residual` and :func:`.continuation.correct`.
-    """
-
+    system: PolynomialSystem
     basis: HarmonicBasis
-    consts: tuple
+
+    def __post_init__(self) -> None:
+        if self.basis.index(1, "sin") is None:
+            raise InputError("harmonics: the harmonic set must contain sin(tau)")
 
     def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        from ._kernels import hb_system
-
-        b = self.basis
-        return hb_system(b.value, b.d1, b.d2, b.project, y[:-1].copy(), float(y[-1]), *self.consts)
-
-    def _newton(self, y_pred, t, fixed, tolerance, max_iterations) -> Correction:
-        from ._kernels import hb_newton
-
-        b = self.basis
-        y, J, res, it, ok = hb_newton(
-            b.value,
-            b.d1,
-            b.d2,
-            b.project,
-            *self.consts,
-            np.asarray(y_pred, dtype=float),
-            t,
-            fixed,
-            float(tolerance),
-            int(max_iterations),
-        )
-        return Correction(y, J, float(res), int(it), bool(ok))
+        R, J = hbcore.residual(self.system, self.basis, y[:-1], float(y[-1]))
+        return R, J[:, :-1]
 
     def correct(self, y_pred, t, *, tolerance, max_iterations) -> Correction:
-        try:
-            return self._newton(y_pred, t, False, tolerance, max_iterations)
-        except np.linalg.LinAlgError:
-            return Correction(y_pred, self(y_pred)[1], np.inf, max_iterations, False)
+        """Newton on the pseudo-arclength system ``R = 0, t.(y - y_pred) = 0``."""
+        y_pred = np.asarray(y_pred, dtype=float)
+
+        def fun(y):
+            R, J = self(y)
+            return np.append(R, t @ (y - y_pred)), np.vstack([J, t[None, :]])
+
+        y, _, res, it, ok = hbcore.newton(
+            fun, y_pred, tolerance=tolerance, max_iterations=max_iterations
+        )
+        R, J = self(y)
+        return Correction(y, J, float(np.max(np.abs(R))), it, ok)
 
     def correct_fixed(self, y_pred, *, tolerance, max_iterations) -> Correction:
-        try:
-            return self._newton(y_pred, np.zeros(y_pred.size), True, tolerance, max_iterations)
-        except np.linalg.LinAlgError:
-            return Correction(y_pred, self(y_pred)[1], np.inf, max_iterations, False)
+        """Newton in the coefficients at the frequency ``y_pred[-1]``."""
+        w = float(y_pred[-1])
 
+        def fun(x):
+            R, J = hbcore.residual(self.system, self.basis, x, w)
+            return R, J[:, :-2]
 
-def _system(
-    equation: ConstantSpeedEquation, basis: HarmonicBasis, force: float, damping: float
-) -> _HBSystem:
-    i_sin = basis.index(1, "sin")
-    if i_sin is None:
-        raise InputError("harmonics: the harmonic set must contain sin(tau)")
-    return _HBSystem(
-        basis,
-        (
-            float(equation.eps3),
-            float(equation.k1),
-            float(equation.k3),
-            float(damping),
-            float(force),
-            int(i_sin),
-        ),
-    )
+        x, _, res, it, ok = hbcore.newton(
+            fun, np.asarray(y_pred[:-1], dtype=float), tolerance=tolerance,
+            max_iterations=max_iterations,
+        )  # fmt: skip
+        y = np.append(x, w)
+        return Correction(y, self(y)[1], res, it, ok)
 
 
 def _locate_fold(s: np.ndarray, w: np.ndarray, a: np.ndarray) -> tuple[float, float]:
@@ -170,11 +184,12 @@ def _folds(branch: Branch, amp: np.ndarray, number: int) -> list[Fold]:
     return out
 
 
+@hbcore.with_serial_blas
 def frequency_response(
-    equation: ConstantSpeedEquation,
+    equation: ConstantSpeedEquation | PolynomialSystem,
     *,
-    force: float,
-    damping: float = 0.0,
+    force: float | None = None,
+    damping: float | None = None,
     harmonics: int = 5,
     odd_only: bool = False,
     freq_range: tuple[float, float] = (0.8, 2.5),
@@ -183,16 +198,22 @@ def frequency_response(
     floquet_steps: int = FLOQUET_STEPS,
     stability_tolerance: float = STABILITY_TOLERANCE,
 ) -> ResponseCurve:
-    """Frequency-response curve of eq. (40) by harmonic balance and arc-length continuation.
+    """Frequency-response curve by harmonic balance and arc-length continuation.
+
+    One code for one and N degrees of freedom: eq. (40) of one mode, or an N-mode
+    :class:`~rotbeam.response.polynomial.PolynomialSystem` (built by
+    :func:`modal_frequency_response`).
 
     Parameters
     ----------
-    equation : ConstantSpeedEquation
-        Reduced equation (38) of one model, mode and speed (``constant_speed_equation``).
+    equation : ConstantSpeedEquation or PolynomialSystem
+        Reduced equation (38) of one model, mode and speed (``constant_speed_equation``),
+        or an N-DOF system carrying its own force vector and damping matrix.
     force : float
-        Forcing amplitude ``F`` in eq. (40) (dimensionless, time ``t* = omega_n t``), > 0.
+        Forcing amplitude ``F`` in eq. (40) (dimensionless, time ``t* = omega_n t``), > 0
+        (eq. 40 only).
     damping : float
-        Viscous damping ratio ``zeta >= 0`` (term ``2 zeta q'``); the paper uses 0.
+        Viscous damping ratio ``zeta >= 0`` (term ``2 zeta q'``; eq. 40 only; default 0).
     harmonics : int
         Highest harmonic ``H`` (all harmonics 0..H unless ``odd_only``).
     odd_only : bool
@@ -204,14 +225,16 @@ def frequency_response(
     stability : bool
         Compute Floquet multipliers (otherwise ``stable`` is all True, multipliers NaN).
     floquet_steps : int
-        RK4 steps per period for the monodromy matrix.
+        RK4 steps per period for the monodromy matrix (raised for N modes to resolve
+        the fastest one, :func:`rotbeam.response.hbcore.floquet_steps`).
     stability_tolerance : float
         Unstable when ``max|mu| > 1 + stability_tolerance``.
 
     Returns
     -------
     ResponseCurve
-        All converged points of every branch, stability, folds, status and message.
+        All converged points of every branch, stability, folds, status and message;
+        ``amplitude`` is the tip amplitude ``max |sum_i q_i|``.
 
     Examples
     --------
@@ -221,8 +244,7 @@ def frequency_response(
     >>> c.status, len(c.folds)
     ('ok', 2)
     """
-    F = _validate.real("force", force, minimum=0.0)
-    zeta = _validate.real("damping", damping, minimum=0.0, strict=False)
+    system = _as_system(equation, force, damping)
     try:
         lo, hi = (float(v) for v in freq_range)
     except (TypeError, ValueError):
@@ -231,13 +253,11 @@ def frequency_response(
     if not hi > lo:
         raise InputError(f"freq_range: need 0 < low < high, got ({lo:g}, {hi:g})")
     basis = harmonic_basis(harmonics, odd_only=odd_only)
-    fun = _system(equation, basis, F, zeta)
-
-    def amp(y: np.ndarray) -> float:
-        return float(np.max(np.abs(basis.value @ y[:-1])))
+    fun = _HBSystem(system, basis)
+    amp = _tip_amplitude(system, basis)
 
     def start(w: float) -> np.ndarray:
-        return np.append(linear_guess(equation, basis, w, force=F, damping=zeta), w)
+        return np.append(linear_guess(system, basis, w), w)
 
     branches = [
         continue_branch(fun, start(lo), +1.0, freq_range=(lo, hi), amplitude=amp, options=options)
@@ -249,8 +269,77 @@ def frequency_response(
             )
         )
     return _assemble(
-        equation, basis, branches, F, zeta, (lo, hi), stability, floquet_steps, stability_tolerance
+        equation if isinstance(equation, ConstantSpeedEquation) else None,
+        system,
+        basis,
+        branches,
+        (lo, hi),
+        stability,
+        floquet_steps,
+        stability_tolerance,
     )
+
+
+def modal_frequency_response(
+    model: str,
+    mode: int,
+    n_modes: int,
+    speed_ratio: float,
+    *,
+    force: float,
+    damping: float = 0.0,
+    load: str | int = "mode",
+    beam=None,
+    **kwargs,
+) -> ResponseCurve:
+    """Forced response of the N-mode held-speed model (:mod:`rotbeam.multimode`).
+
+    Parameters
+    ----------
+    model : {"CM", "PM", "KM", "KPM"}
+    mode : int
+        Reference mode ``m``: frequencies are ratios to ``omega_{n,m}``, the speed is
+        ``Omega = theta_dot / omega_{n,m}``.
+    n_modes : int
+        Cantilever modes ``1..n_modes`` in the basis.
+    speed_ratio : float
+        ``Omega`` (-).
+    force : float
+        Amplitude ``F`` (eq. 40 units: for ``load = "mode"`` the generalised force on
+        mode ``m`` is exactly eq. (40)'s ``F``).
+    damping : float
+        Modal damping ratio ``zeta`` of every mode.
+    load : {"mode", "uniform", "linear", "tip"} or int
+        Spanwise load shape projected on the modes
+        (:func:`rotbeam.response.polynomial.load_vector`); an integer forces that mode.
+    **kwargs
+        Passed to :func:`frequency_response` (harmonics, freq_range, options, ...).
+    """
+    from .polynomial import from_multimode, load_vector
+
+    F = _validate.real("force", force, minimum=0.0)
+    n_modes = _validate.integer("n_modes", n_modes, minimum=1, maximum=40)
+    mode = _validate.integer("mode", mode, minimum=1, maximum=n_modes)
+    f = F * load_vector(n_modes, load, mode=mode)
+    system = from_multimode(
+        model, n_modes, mode, speed_ratio, force=f, damping=damping, beam=beam
+    )
+    if np.min(system.linear_eigenvalues()) <= 0.0:
+        raise InputError(
+            f"speed_ratio: the straight {model} beam is statically unstable at "
+            f"Omega = {speed_ratio:g} ({n_modes} modes); no periodic response about it"
+        )
+    return frequency_response(system, **kwargs)
+
+
+def _tip_amplitude(system: PolynomialSystem, basis: HarmonicBasis):
+    n = system.n_dof
+
+    def amp(y: np.ndarray) -> float:
+        tip = y[:-1].reshape(n, basis.size).sum(axis=0)
+        return float(np.max(np.abs(basis.value @ tip)))
+
+    return amp
 
 
 def _ends_at(
@@ -265,21 +354,30 @@ def _ends_at(
     return c.converged and float(np.max(np.abs(c.y - branch.points[-1]))) < 1e-7
 
 
+def _stability(system, basis, X, w, steps, tol):
+    """Multipliers ``(P, 2N)`` and stability of HB solutions ``X (P, N nb)``."""
+    if not len(w):
+        return np.empty((0, 2 * system.n_dof), complex), np.empty(0, bool)
+    mu = hbcore.multipliers(system, basis, X, w, min_steps=int(steps))
+    return mu, is_stable(mu, tol)
+
+
 def _assemble(
-    equation, basis, branches, F, zeta, freq_range, stability, steps, tol
+    equation, system, basis, branches, freq_range, stability, steps, tol
 ) -> ResponseCurve:
     kept = [b for b in branches if b.points.shape[0]]
+    n = system.n_dof
     if kept:
         pts = np.vstack([b.points for b in kept])
     else:
-        pts = np.empty((0, basis.size + 1))
+        pts = np.empty((0, n * basis.size + 1))
     X, w = pts[:, :-1], pts[:, -1]
-    amp = amplitude(basis, X) if len(w) else np.empty(0)
-    if stability and len(w):
-        mu, _ = floquet_multipliers(equation, basis, X, w, damping=zeta, steps=steps)
-        stable = is_stable(mu, tol)
+    tip = X.reshape(-1, n, basis.size).sum(axis=1)
+    amp = amplitude(basis, tip) if len(w) else np.empty(0)
+    if stability:
+        mu, stable = _stability(system, basis, X, w, steps, tol)
     else:
-        mu = np.full((len(w), 2), np.nan + 0j)
+        mu = np.full((len(w), 2 * n), np.nan + 0j)
         stable = np.ones(len(w), dtype=bool)
     number = (
         np.concatenate([np.full(b.points.shape[0], i) for i, b in enumerate(kept)])
@@ -288,12 +386,12 @@ def _assemble(
     )
     folds, offset = [], 0
     for i, b in enumerate(kept):
-        n = b.points.shape[0]
+        m = b.points.shape[0]
         folds += [
             Fold(f.frequency, f.amplitude, f.branch, f.index + offset)
-            for f in _folds(b, amp[offset : offset + n], i)
+            for f in _folds(b, amp[offset : offset + m], i)
         ]
-        offset += n
+        offset += m
     res = np.concatenate([b.residuals for b in kept]) if kept else np.empty(0)
     statuses = [b.status for b in branches]
     status = (
@@ -306,8 +404,8 @@ def _assemble(
     log.info("frequency response: %d points, %d folds, %s", len(w), len(folds), status)
     return ResponseCurve(
         equation,
-        F,
-        zeta,
+        float(np.max(np.abs(system.force))),
+        system.zeta,
         basis.harmonics,
         basis.odd_only,
         w,
@@ -322,4 +420,66 @@ def _assemble(
         message,
         calls,
         tuple(freq_range),
+        n_dof=n,
+        label=system.label,
     )
+
+
+def solutions_at(
+    curve: ResponseCurve,
+    frequencies,
+    *,
+    system: PolynomialSystem | None = None,
+    options: ContinuationOptions = ContinuationOptions(),
+    stability_tolerance: float = STABILITY_TOLERANCE,
+) -> list[dict]:
+    """Every coexisting periodic solution of ``curve`` at each of ``frequencies``.
+
+    Each crossing of ``w = W`` by a branch (including the far side of folds) is refined
+    by Newton at ``W`` from the interpolated neighbours; duplicates are merged. Returns
+    one ``{"frequency", "solutions": [{"amplitude", "stable", "branch"}, ...]}`` per
+    requested frequency, solutions by increasing amplitude. ``system`` defaults to
+    eq. (40) of the curve's equation.
+    """
+    sys_ = system
+    if sys_ is None:
+        if curve.equation is None:
+            raise InputError("system: required for an N-mode curve")
+        sys_ = from_equation(curve.equation, force=curve.force, damping=curve.damping)
+    basis = harmonic_basis(curve.harmonics, odd_only=curve.odd_only)
+    fun = _HBSystem(sys_, basis)
+    n = sys_.n_dof
+    out = []
+    for W in np.atleast_1d(np.asarray(frequencies, dtype=float)):
+        W = _validate.real("frequencies", W, minimum=0.0)
+        found: list[tuple[np.ndarray, int]] = []
+        for idx in curve.branches():
+            for a, b in zip(idx[:-1], idx[1:]):
+                fa, fb = curve.frequency[a], curve.frequency[b]
+                if (fa - W) * (fb - W) > 0 or fa == fb:
+                    continue
+                t = (W - fa) / (fb - fa)
+                guess = (1 - t) * curve.coefficients[a] + t * curve.coefficients[b]
+                c = fun.correct_fixed(
+                    np.append(guess, W),
+                    tolerance=options.tolerance,
+                    max_iterations=4 * options.max_iterations,
+                )
+                if c.converged and not any(
+                    np.max(np.abs(c.y[:-1] - x)) < 1e-8 for x, _ in found
+                ):
+                    found.append((c.y[:-1], int(curve.branch[a])))
+        sols = []
+        if found:
+            X = np.array([x for x, _ in found])
+            tip = X.reshape(-1, n, basis.size).sum(axis=1)
+            amp = np.atleast_1d(amplitude(basis, tip))
+            _, stable = _stability(sys_, basis, X, np.full(len(found), W), FLOQUET_STEPS,
+                                   stability_tolerance)  # fmt: skip
+            for k in np.argsort(amp):
+                sols.append(
+                    {"amplitude": float(amp[k]), "stable": bool(stable[k]),
+                     "branch": found[k][1]}
+                )  # fmt: skip
+        out.append({"frequency": float(W), "solutions": sols})
+    return out

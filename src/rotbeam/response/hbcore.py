@@ -25,6 +25,8 @@ from .polynomial import PolynomialSystem
 
 __all__ = [
     "FLOQUET_STEPS_PER_CYCLE",
+    "serial_blas",
+    "with_serial_blas",
     "floquet_steps",
     "monodromy",
     "multipliers",
@@ -34,6 +36,29 @@ __all__ = [
 
 FLOQUET_STEPS_PER_CYCLE = 80
 """RK4 steps per cycle of the fastest linear mode (at least 400 per period)."""
+
+
+def serial_blas():
+    """Context manager: one BLAS thread while HB solves its small dense systems.
+
+    The matrices (a few hundred rows at most) are far below the size where threads pay;
+    on a shared or loaded machine OpenBLAS's spinning threads made a 100-point NNM
+    backbone 10x slower. The caller's thread settings are restored on exit.
+    """
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+def with_serial_blas(func):
+    """Decorator: run ``func`` under :func:`serial_blas` (signature and docs kept)."""
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        with serial_blas():
+            return func(*args, **kwargs)
+
+    return wrapper
 
 
 def split(basis: HarmonicBasis, n_dof: int, x: np.ndarray) -> np.ndarray:
@@ -121,10 +146,8 @@ def monodromy(
     The variational equation's coefficients are evaluated at the AFT samples (exactly
     as in the Jacobian) and interpolated exactly to the RK4 nodes.
     """
-    from ._nkernels import rk4_monodromy, sampled_derivatives
+    from ._nkernels import rk4_monodromy, sampled_derivatives, state_matrices
 
-    if basis.odd_only or basis.cosine_only:
-        raise ValueError("monodromy: needs the full harmonic set")
     n = int(steps) if steps is not None else floquet_steps(system, w)
     N = system.n_dof
     A3 = sampled_derivatives(
@@ -138,12 +161,8 @@ def monodromy(
     E = _interpolation(basis.harmonics, n)
     S = A3.shape[1]
     Aq, Ap, Aa = ((E @ A3[k].reshape(S, N * N)).reshape(-1, N, N) for k in range(3))
-    lower = -np.linalg.solve(Aa, np.concatenate([Aq, Ap], axis=2))
-    A = np.zeros((E.shape[0], 2 * N, 2 * N))
-    A[:, :N, N:] = np.eye(N)
-    A[:, N:, :] = lower
-    tr = np.trace(lower[:, :, N:], axis1=1, axis2=2)
-    return rk4_monodromy(np.ascontiguousarray(A), np.ascontiguousarray(tr), n)
+    A, tr = state_matrices(Aq, Ap, Aa)
+    return rk4_monodromy(A, tr, n)
 
 
 def multipliers(
@@ -153,13 +172,18 @@ def multipliers(
     w: np.ndarray,
     *,
     steps: int | None = None,
+    min_steps: int = 0,
 ) -> np.ndarray:
-    """Floquet multipliers ``(P, 2N)`` (complex, by decreasing modulus) of many orbits."""
+    """Floquet multipliers ``(P, 2N)`` (complex, by decreasing modulus) of many orbits.
+
+    ``steps=None``: :func:`floquet_steps` for each orbit's frequency, at least ``min_steps``.
+    """
     X = np.atleast_2d(X)
     w = np.atleast_1d(w)
     out = np.empty((X.shape[0], 2 * system.n_dof), dtype=complex)
     for p in range(X.shape[0]):
-        mu = np.linalg.eigvals(monodromy(system, basis, X[p], float(w[p]), steps=steps))
+        n = steps if steps is not None else max(min_steps, floquet_steps(system, float(w[p])))
+        mu = np.linalg.eigvals(monodromy(system, basis, X[p], float(w[p]), steps=n))
         out[p] = mu[np.argsort(-np.abs(mu), kind="stable")]
     return out
 

@@ -70,6 +70,8 @@ class PolynomialSystem:
         ``(N,)`` amplitude ``f`` of the harmonic generalised force ``f sin(w t*)``.
     label : str
         What the system is (for messages and files).
+    zeta : float
+        The modal damping ratio ``D`` was built from (for records).
     """
 
     M0: np.ndarray
@@ -81,6 +83,7 @@ class PolynomialSystem:
     K3: np.ndarray
     force: np.ndarray
     label: str = ""
+    zeta: float = 0.0
     _arrays: tuple = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -113,6 +116,7 @@ class PolynomialSystem:
             self.K3,
             self.force if force is None else np.asarray(force, dtype=float),
             self.label,
+            self.zeta,
         )
 
     def mass(self, q: np.ndarray) -> np.ndarray:
@@ -167,6 +171,7 @@ def from_equation(
         one(equation.k3, 4),
         np.array([float(force)]),
         "eq. (40)",
+        float(damping),
     )
 
 
@@ -266,4 +271,5 @@ def from_multimode(
         K3,
         f,
         f"{mm.variant.name} {n_modes} modes, mode {mode}, Omega = {omega:g}",
+        zeta,
     )

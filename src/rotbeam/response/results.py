@@ -40,22 +40,24 @@ class ResponseCurve:
 
     Attributes
     ----------
-    equation : ConstantSpeedEquation
-        The reduced equation solved (eq. 38-40).
+    equation : ConstantSpeedEquation or None
+        The reduced equation solved (eq. 38-40); ``None`` for an N-mode system.
     force, damping : float
-        Forcing amplitude ``F`` and damping ratio ``zeta`` (time ``t* = omega_n t``).
+        Forcing amplitude ``F`` (largest generalised force for N modes) and damping
+        ratio ``zeta`` (time ``t* = omega_n t``).
     harmonics : int
         Highest harmonic ``H``; ``odd_only`` says whether even ones were dropped.
     frequency : numpy.ndarray
         Excitation frequency over omega_n, per point, in continuation order.
     amplitude : numpy.ndarray
-        ``max |q|`` over a period (tip deflection / l).
+        Tip amplitude ``max |sum_i q_i|`` over a period (tip deflection / l).
     stable : numpy.ndarray
         Floquet-stable (all multipliers in the unit disc).
     multipliers : numpy.ndarray
-        ``(P, 2)`` complex Floquet multipliers.
+        ``(P, 2 n_dof)`` complex Floquet multipliers.
     coefficients : numpy.ndarray
-        ``(P, n)`` Fourier coefficients ``[a0, a1, b1, ...]`` of ``q(tau)``.
+        ``(P, n_dof n)`` Fourier coefficients ``[a0, a1, b1, ...]`` of each ``q_i(tau)``,
+        DOF-major.
     residual : numpy.ndarray
         Max-norm of the HB residual at each point (force units).
     branch : numpy.ndarray
@@ -65,9 +67,13 @@ class ResponseCurve:
         ``"ok"``, ``"failed"`` or ``"max_points"``.
     message : str
         Why each branch stopped.
+    n_dof : int
+        Modal coordinates (1 for eq. 40).
+    label : str
+        What was solved.
     """
 
-    equation: ConstantSpeedEquation
+    equation: ConstantSpeedEquation | None
     force: float
     damping: float
     harmonics: int
@@ -84,6 +90,8 @@ class ResponseCurve:
     message: str
     newton_calls: int = 0
     freq_range: tuple[float, float] = field(default=(np.nan, np.nan))
+    n_dof: int = 1
+    label: str = ""
 
     @property
     def success(self) -> bool:
@@ -133,7 +141,13 @@ class ResponseCurve:
                 "message": self.message,
                 "newton_calls": self.newton_calls,
                 "freq_range": list(self.freq_range),
-                **{f"eq_{k}": v for k, v in asdict(self.equation).items()},
+                "n_dof": self.n_dof,
+                "label": self.label,
+                **(
+                    {}
+                    if self.equation is None
+                    else {f"eq_{k}": v for k, v in asdict(self.equation).items()}
+                ),
             },
         )
         return ds
@@ -150,7 +164,8 @@ class ResponseCurve:
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             ds = ds.load()
         a = ds.attrs
-        eq = ConstantSpeedEquation(**{k[3:]: float(v) for k, v in a.items() if k.startswith("eq_")})
+        eqk = {k[3:]: float(v) for k, v in a.items() if k.startswith("eq_")}
+        eq = ConstantSpeedEquation(**eqk) if eqk else None
         folds = tuple(
             Fold(float(f), float(am), int(b), int(i))
             for f, am, b, i in zip(
@@ -179,6 +194,8 @@ class ResponseCurve:
             str(a["message"]),
             int(a["newton_calls"]),
             (float(fr[0]), float(fr[1])),
+            int(a.get("n_dof", 1)),
+            str(a.get("label", "")),
         )
 
     def to_csv(self, path: str | Path) -> Path:

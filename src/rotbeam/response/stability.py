@@ -11,8 +11,8 @@ with :math:`m = 1 + \varepsilon_3 q^2`. Integrating the 2x2 fundamental matrix o
 period :math:`\tau \in [0, 2\pi]` gives the monodromy matrix :math:`\Phi`; its eigenvalues
 are the Floquet multipliers, and the solution is stable when all lie in the unit disc.
 
-The integration is classical RK4 with a fixed number of steps (compiled kernel
-:func:`._kernels.monodromy`) for all points of a branch at once. Liouville's formula
+The integration is classical RK4 with a fixed number of steps (the N-degree-of-freedom
+kernel of :mod:`.hbcore`, here with N = 1). Liouville's formula
 gives the determinant exactly,
 
 .. math:: \det\Phi = \exp\!\Big(-\int_0^{2\pi}\frac{2\zeta}{w\,m(q)}\,d\tau\Big)
@@ -26,13 +26,12 @@ stability tolerance can be used.
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from ..models import ConstantSpeedEquation
-from ._kernels import monodromy
-from .harmonic import HarmonicBasis, harmonic_basis
+from . import hbcore
+from .harmonic import HarmonicBasis
+from .polynomial import from_equation
 
 __all__ = ["FLOQUET_STEPS", "STABILITY_TOLERANCE", "floquet_multipliers", "is_stable"]
 
@@ -52,7 +51,9 @@ def floquet_multipliers(
     damping: float = 0.0,
     steps: int = FLOQUET_STEPS,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Floquet multipliers and monodromy matrices of many periodic solutions at once.
+    """Floquet multipliers and monodromy matrices of many periodic solutions of eq. (40).
+
+    The one-degree-of-freedom case of :func:`rotbeam.response.hbcore.monodromy`.
 
     Parameters
     ----------
@@ -78,18 +79,13 @@ def floquet_multipliers(
     """
     X = np.atleast_2d(np.asarray(coefficients, dtype=float))
     w = np.atleast_1d(np.asarray(frequencies, dtype=float))
-    e3, k1, k3 = equation.eps3, equation.k1, equation.k3
-    V, D1, D2 = _rk4_matrices(basis.harmonics, basis.odd_only, basis.cosine_only, int(steps))
-    y, mu = monodromy(V, D1, D2, np.ascontiguousarray(X), w, e3, k1, k3, float(damping), int(steps))
-    return mu, y
-
-
-@functools.lru_cache(maxsize=16)
-def _rk4_matrices(harmonics: int, odd_only: bool, cosine_only: bool, steps: int):
-    """Basis matrices at the RK4 nodes and midpoints ``tau = k pi / steps``."""
-    basis = harmonic_basis(harmonics, odd_only=odd_only, cosine_only=cosine_only)
-    tau = np.pi / steps * np.arange(2 * steps + 1)
-    return tuple(np.ascontiguousarray(m) for m in basis.matrices_at(tau))
+    system = from_equation(equation, damping=damping)
+    phi = np.array(
+        [hbcore.monodromy(system, basis, x, float(f), steps=int(steps)) for x, f in zip(X, w)]
+    ).reshape(X.shape[0], 2, 2)
+    mu = np.linalg.eigvals(phi)
+    order = np.argsort(-np.abs(mu), axis=1, kind="stable")
+    return np.take_along_axis(mu, order, axis=1), phi
 
 
 def is_stable(multipliers: np.ndarray, tolerance: float = STABILITY_TOLERANCE) -> np.ndarray:
