@@ -1,11 +1,20 @@
 """rotbeam forced response vs pyHarm and vs a brute-force time-integration sweep.
 
-Same damped equation (PM, mode 1, Omega = 1: eps3 = 0, so eq. 40 is a Duffing
-oscillator that pyHarm can express with its CubicSpring), same H, same frequency range,
-comparable number of curve points. All times are warm (after JIT compilation of both
-codes), best of ``--repeat`` runs, measured in this process.
+Single mode: same damped equation (PM, mode 1, Omega = 1: eps3 = 0, so eq. 40 is a
+Duffing oscillator that pyHarm can express with its CubicSpring), same H, same frequency
+range, comparable number of curve points.
 
-Run: python benchmarks/bench_response.py [--repeat 10] [--sweep-points N]
+Three modes: the linear part of the 3-mode PM model at Omega = 1 (coupled stiffness
+matrix, modal damping) with the diagonal of its cubic tensor as grounded cubic springs,
+which is what pyHarm's matrix substructure and CubicSpring connectors express; both codes
+solve exactly that system (force on mode 1), same H and range. rotbeam also computes the
+Floquet stability of every point; pyHarm does not.
+
+All times are warm (after JIT compilation of both codes), best of ``--repeat`` runs,
+measured in this process, wall clock and CPU time of this process (the CPU time is the
+fair figure on a shared machine).
+
+Run: python benchmarks/bench_response.py [--repeat 10] [--sweep-points N] [--modes 1,3]
 """
 
 from __future__ import annotations
@@ -39,6 +48,144 @@ def best(fn, repeat):
         out = fn()
         times.append(time.perf_counter() - t)
     return out, min(times)
+
+
+def best_cpu(fn, repeat):
+    """Best wall and best CPU (this process) time of ``repeat`` runs."""
+    out, wall, cpu = None, [], []
+    for _ in range(repeat):
+        t, c = time.perf_counter(), time.process_time()
+        out = fn()
+        wall.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    return out, min(wall), min(cpu)
+
+
+def three_mode_system():
+    """The 3-DOF system both codes solve (module docstring)."""
+    from rotbeam.response.polynomial import PolynomialSystem, from_multimode
+
+    pm = from_multimode("PM", 3, 1, 1.0, damping=DAMPING)
+    K3 = np.zeros_like(pm.K3)
+    for i in range(3):
+        K3[i, i, i, i] = pm.K3[i, i, i, i]
+    z4 = np.zeros_like(K3)
+    f = np.array([FORCE, 0.0, 0.0])
+    return PolynomialSystem(
+        np.eye(3), z4, z4, np.zeros((3, 3, 3)), pm.D, pm.K, K3, f, "PM 3-mode, diagonal cubic"
+    )
+
+
+def pyharm_run_n(system, nti=64):
+    """pyHarm on ``system`` (linear matrices + grounded cubic springs, force on DOF 0)."""
+    from pyHarm.Maestro import Maestro
+
+    n = system.n_dof
+    data = {
+        "analysis": {
+            "frf": {
+                "study": "frf",
+                "puls_inf": RANGE[0],
+                "puls_sup": RANGE[1],
+                "ds0": 1e-2,
+                "ds_min": 1e-8,
+                "ds_max": 5e-2,
+                "sign_ds": 1,
+                "verbose": False,
+                "stepsizer": "acceptance",
+                "predictor": "tangent",
+                "corrector": "arc_length",
+                "stopper": "bounds",
+            }
+        },
+        "system": {
+            "type": "Base",
+            "nh": H,
+            "nti": nti,
+            "adim": {"status": False, "lc": 1.0, "wc": 1.0},
+        },
+        "substructures": {
+            "beam": {
+                "matrix": {"M": system.M0, "C": system.D, "K": system.K, "G": np.zeros((n, n))},
+                "ndofs": 1,
+            }
+        },
+        "connectors": {
+            "load": {
+                "type": "SinusForcing",
+                "connect": {"beam": [0]},
+                "dirs": [0],
+                "amp": float(system.force[0]),
+            },
+            **{
+                f"cubic{i}": {
+                    "type": "CubicSpring",
+                    "connect": {"beam": [i]},
+                    "dirs": [0],
+                    "k": float(system.K3[i, i, i, i]),
+                }
+                for i in range(n)
+            },
+        },
+    }
+    cwd = os.getcwd()
+    with tempfile.TemporaryDirectory() as tmp:
+        os.chdir(tmp)
+        try:
+            m = Maestro(data)
+            m.operate()
+        finally:
+            os.chdir(cwd)
+    sols = [s for s in m.nls["frf"].SolList if s.flag_accepted]
+    X = np.array([s.x for s in sols])  # harmonic-major: [h0: dofs, c1: dofs, s1: dofs, ...]
+    n_h = 2 * H + 1
+    coeff = X[:, :-1].reshape(-1, n_h, n).transpose(0, 2, 1).reshape(-1, n * n_h)
+    return coeff, X[:, -1]  # DOF-major like rotbeam, and the frequencies
+
+
+def bench_three_modes(repeat):
+    system = three_mode_system()
+    print(
+        f"\n3 modes: {system.label}; F = {FORCE} on mode 1, zeta = {DAMPING}, H = {H}, "
+        f"range = {RANGE}"
+    )
+
+    def ours(stability):
+        return frequency_response(system, harmonics=H, freq_range=RANGE, stability=stability)
+
+    ours(True)
+    curve, t_ours, c_ours = best_cpu(lambda: ours(True), repeat)
+    _, t_nostab, c_nostab = best_cpu(lambda: ours(False), repeat)
+    print(
+        f"rotbeam : {len(curve)} points, {len(curve.folds)} folds, status {curve.status}; "
+        f"{t_ours * 1e3:.1f} ms wall / {c_ours * 1e3:.1f} ms CPU with Floquet stability, "
+        f"{t_nostab * 1e3:.1f} / {c_nostab * 1e3:.1f} ms without"
+    )
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            pyharm_run_n(system)
+            (ph, w_ph), t_ph, c_ph = best_cpu(lambda: pyharm_run_n(system), repeat)
+    except Exception as exc:  # pragma: no cover - optional
+        print(f"pyHarm  : unavailable ({type(exc).__name__}: {exc}); pip install pyHarm-os")
+        return
+    basis = harmonic_basis(H)
+    rel = []
+    for x, w in zip(ph, w_ph):
+        y, _, ok = solve_at_frequency(system, float(w), harmonics=H, guess=x)
+        a_ph = amplitude(basis, x.reshape(3, -1).sum(axis=0))
+        a_us = amplitude(basis, y.reshape(3, -1).sum(axis=0))
+        rel.append(abs(a_us / a_ph - 1.0) if ok else np.inf)
+    print(f"pyHarm  : {len(ph)} points, {t_ph * 1e3:.1f} ms wall / {c_ph * 1e3:.1f} ms CPU")
+    print(
+        f"ratio pyHarm / rotbeam (3 modes, CPU): {c_ph / c_ours:.1f}x with stability, "
+        f"{c_ph / c_nostab:.1f}x without (wall: {t_ph / t_ours:.1f}x, {t_ph / t_nostab:.1f}x); "
+        f"per point with stability: {(c_ph / len(ph)) / (c_ours / len(curve)):.1f}x"
+    )
+    print(
+        f"tip-amplitude agreement at pyHarm's {len(ph)} points: max relative difference "
+        f"{max(rel):.2e}"
+    )
 
 
 def pyharm_run(eq, nti=64):
@@ -104,8 +251,14 @@ def main() -> None:
         default=None,
         help="frequencies of the brute-force sweep (default: rotbeam's count)",
     )
+    ap.add_argument("--modes", default="1,3", help="which benchmarks: 1, 3 or 1,3")
     args = ap.parse_args()
     logging.disable(logging.WARNING)
+    which = {int(m) for m in args.modes.split(",")}
+    if 3 in which:
+        bench_three_modes(args.repeat)
+    if 1 not in which:
+        return
     eq = rotbeam.constant_speed_equation("PM", 1, 1.0)
     print(
         f"equation: PM mode 1, Omega = 1, k1 = {eq.k1:.6f}, k3 = {eq.k3:.6f}, "

@@ -152,45 +152,158 @@ def sampled_derivatives(value, d1, d2, X, w, M0, M2, T, G, D, K, K3):  # pragma:
 
 @njit(cache=True)
 def state_matrices(Aq, Ap, Aa):  # pragma: no cover - compiled
-    """``A = [[0, I], [-Aa^-1 Aq, -Aa^-1 Ap]]`` at every node, and its trace."""
+    """Lower block ``L = -Aa^-1 [Aq Ap]`` (S, N, 2N) of ``A = [[0, I], L]``, and ``tr A``.
+
+    Gaussian elimination with partial pivoting in place: these are tiny systems at
+    thousands of nodes, where a LAPACK call per node costs more than the arithmetic.
+    """
     S, N, _ = Aq.shape
-    A = np.zeros((S, 2 * N, 2 * N))
+    L = np.empty((S, N, 2 * N))
     tr = np.zeros(S)
-    rhs = np.empty((N, 2 * N))
+    a = np.empty((N, N))
+    b = np.empty((N, 2 * N))
     for s in range(S):
-        rhs[:, :N] = Aq[s]
-        rhs[:, N:] = Ap[s]
-        low = -np.linalg.solve(Aa[s], rhs)
         for i in range(N):
-            A[s, i, N + i] = 1.0
-            tr[s] += low[i, N + i]
+            for j in range(N):
+                a[i, j] = Aa[s, i, j]
+                b[i, j] = -Aq[s, i, j]
+                b[i, N + j] = -Ap[s, i, j]
+        for c in range(N):
+            piv = c
+            for r in range(c + 1, N):
+                if abs(a[r, c]) > abs(a[piv, c]):
+                    piv = r
+            if piv != c:
+                for j in range(N):
+                    a[c, j], a[piv, j] = a[piv, j], a[c, j]
+                for j in range(2 * N):
+                    b[c, j], b[piv, j] = b[piv, j], b[c, j]
+            inv = 1.0 / a[c, c]
+            for r in range(c + 1, N):
+                f = a[r, c] * inv
+                if f != 0.0:
+                    for j in range(c, N):
+                        a[r, j] -= f * a[c, j]
+                    for j in range(2 * N):
+                        b[r, j] -= f * b[c, j]
+        for c in range(N - 1, -1, -1):
             for j in range(2 * N):
-                A[s, N + i, j] = low[i, j]
-    return A, tr
+                acc = b[c, j]
+                for k in range(c + 1, N):
+                    acc -= a[c, k] * L[s, k, j]
+                L[s, c, j] = acc / a[c, c]
+        for i in range(N):
+            tr[s] += L[s, i, N + i]
+    return L, tr
 
 
 @njit(cache=True)
-def rk4_monodromy(A, tr, steps):  # pragma: no cover
-    """Fundamental matrix over ``theta in [0, 2 pi]`` by RK4 on nodes ``A[0], A[1], ...``.
+def _apply(L, Y, out):  # pragma: no cover - compiled
+    """``out = [[0, I], L] @ Y`` for ``Y`` (2N, 2N)."""
+    N = L.shape[0]
+    M = Y.shape[1]
+    for i in range(N):
+        for j in range(M):
+            out[i, j] = Y[N + i, j]
+    for i in range(N):
+        for j in range(M):
+            acc = 0.0
+            for k in range(2 * N):
+                acc += L[i, k] * Y[k, j]
+            out[N + i, j] = acc
 
-    ``A`` holds ``2 steps + 1`` matrices at ``theta = k pi / steps``. The result is
-    rescaled to Liouville's determinant ``exp(int tr A)`` (periodic trapezoid rule).
+
+@njit(cache=True)
+def rk4_monodromy(L, tr, steps):  # pragma: no cover - compiled
+    """Fundamental matrix over ``theta in [0, 2 pi]`` by RK4 on the nodes of ``L``.
+
+    ``L`` holds the lower blocks at ``2 steps + 1`` nodes ``theta = k pi / steps``. With
+    one degree of freedom the result is rescaled to Liouville's determinant
+    ``exp(int tr A)`` (periodic trapezoid rule), which removes RK4's volume error
+    exactly. With several it is not: the volume error sits in the fastest modes (RK4
+    damps them slightly, which cannot fake an instability), and spreading it over all
+    multipliers could.
     """
-    n = A.shape[1]
+    N = L.shape[1]
+    n = 2 * N
     h = 2.0 * np.pi / steps
     Y = np.eye(n)
+    k1 = np.empty((n, n))
+    k2 = np.empty((n, n))
+    k3 = np.empty((n, n))
+    k4 = np.empty((n, n))
+    T = np.empty((n, n))
     for i in range(steps):
         j = 2 * i
-        k1 = A[j] @ Y
-        k2 = A[j + 1] @ (Y + 0.5 * h * k1)
-        k3 = A[j + 1] @ (Y + 0.5 * h * k2)
-        k4 = A[j + 2] @ (Y + h * k3)
-        Y = Y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    integral = 0.0
-    for i in range(steps):
-        integral += tr[2 * i]
-    integral *= h
-    det = np.linalg.det(Y)
-    if det > 0.0:
-        Y *= (np.exp(integral) / det) ** (1.0 / n)
+        _apply(L[j], Y, k1)
+        for a in range(n):
+            for b in range(n):
+                T[a, b] = Y[a, b] + 0.5 * h * k1[a, b]
+        _apply(L[j + 1], T, k2)
+        for a in range(n):
+            for b in range(n):
+                T[a, b] = Y[a, b] + 0.5 * h * k2[a, b]
+        _apply(L[j + 1], T, k3)
+        for a in range(n):
+            for b in range(n):
+                T[a, b] = Y[a, b] + h * k3[a, b]
+        _apply(L[j + 2], T, k4)
+        for a in range(n):
+            for b in range(n):
+                Y[a, b] += h / 6.0 * (k1[a, b] + 2.0 * k2[a, b] + 2.0 * k3[a, b] + k4[a, b])
+    if n == 2:
+        integral = 0.0
+        for i in range(steps):
+            integral += tr[2 * i]
+        integral *= h
+        det = Y[0, 0] * Y[1, 1] - Y[0, 1] * Y[1, 0]
+        if det > 0.0:
+            Y *= np.sqrt(np.exp(integral) / det)
     return Y
+
+
+@njit(cache=True)
+def hb_newton(
+    value, d1, d2, project, M0, M2, T, G, D, K, K3, force, i_sin, y_pred, t, fixed, tol, max_it
+):  # pragma: no cover - compiled
+    """Newton corrector of the forced HB system, compiled (loop of :func:`.hbcore.newton`).
+
+    ``y = [x (N nb), w]``. ``fixed``: hold ``w`` (square system in ``x``); otherwise the
+    pseudo-arclength system ``R = 0, t.(y - y_pred) = 0``. Returns
+    ``(y, [R_x R_w], residual max-norm, iterations, converged)``.
+    """
+    N = M0.shape[0]
+    m = y_pred.size - 1
+    nb = m // N
+    y = y_pred.copy()
+    R, J = hb_system(
+        value, d1, d2, project, y[:m].copy().reshape(N, nb), y[m], 0.0,
+        M0, M2, T, G, D, K, K3, force, i_sin,
+    )  # fmt: skip
+    res = np.max(np.abs(R))
+    floor = max(tol, 1e-9)
+    for it in range(1, max_it + 1):
+        if fixed:
+            dx = np.linalg.solve(np.ascontiguousarray(J[:, :m]), -R)
+            step = np.max(np.abs(dx))
+            y[:m] += dx
+        else:
+            A = np.empty((m + 1, m + 1))
+            A[:m, :] = J[:, : m + 1]
+            A[m, :] = t
+            b = np.empty(m + 1)
+            b[:m] = -R
+            b[m] = -np.dot(t, y - y_pred)
+            dy = np.linalg.solve(A, b)
+            step = np.max(np.abs(dy))
+            y += dy
+        R, J = hb_system(
+            value, d1, d2, project, y[:m].copy().reshape(N, nb), y[m], 0.0,
+            M0, M2, T, G, D, K, K3, force, i_sin,
+        )  # fmt: skip
+        res = np.max(np.abs(R))
+        if not (np.isfinite(res) and np.isfinite(step)):
+            return y, J[:, : m + 1].copy(), res, it, False
+        if res < tol and step < floor:
+            return y, J[:, : m + 1].copy(), res, it, True
+    return y, J[:, : m + 1].copy(), res, max_it, False

@@ -107,11 +107,7 @@ def solve_at_frequency(
     """
     basis = harmonic_basis(harmonics, odd_only=odd_only)
     system = _HBSystem(_as_system(equation, force, damping), basis)
-    x0 = (
-        linear_guess(system.system, basis, w)
-        if guess is None
-        else np.asarray(guess, dtype=float)
-    )
+    x0 = linear_guess(system.system, basis, w) if guess is None else np.asarray(guess, dtype=float)
     c = system.correct_fixed(
         np.append(x0, w), tolerance=options.tolerance, max_iterations=4 * options.max_iterations
     )
@@ -133,34 +129,38 @@ class _HBSystem:
         R, J = hbcore.residual(self.system, self.basis, y[:-1], float(y[-1]))
         return R, J[:, :-1]
 
+    def _newton(self, y_pred, t, fixed, tolerance, max_iterations) -> Correction:
+        from ._nkernels import hb_newton
+
+        b = self.basis
+        i_sin = b.index(1, "sin")
+        try:
+            y, J, res, it, ok = hb_newton(
+                b.value,
+                b.d1,
+                b.d2,
+                b.project,
+                *self.system.arrays,
+                np.ascontiguousarray(self.system.force, dtype=float),
+                int(i_sin),
+                np.ascontiguousarray(y_pred, dtype=float),
+                np.ascontiguousarray(t, dtype=float),
+                bool(fixed),
+                float(tolerance),
+                int(max_iterations),
+            )
+        except np.linalg.LinAlgError:
+            y = np.asarray(y_pred, dtype=float)
+            return Correction(y, self(y)[1], np.inf, max_iterations, False)
+        return Correction(y, J, float(res), int(it), bool(ok))
+
     def correct(self, y_pred, t, *, tolerance, max_iterations) -> Correction:
         """Newton on the pseudo-arclength system ``R = 0, t.(y - y_pred) = 0``."""
-        y_pred = np.asarray(y_pred, dtype=float)
-
-        def fun(y):
-            R, J = self(y)
-            return np.append(R, t @ (y - y_pred)), np.vstack([J, t[None, :]])
-
-        y, _, res, it, ok = hbcore.newton(
-            fun, y_pred, tolerance=tolerance, max_iterations=max_iterations
-        )
-        R, J = self(y)
-        return Correction(y, J, float(np.max(np.abs(R))), it, ok)
+        return self._newton(y_pred, t, False, tolerance, max_iterations)
 
     def correct_fixed(self, y_pred, *, tolerance, max_iterations) -> Correction:
         """Newton in the coefficients at the frequency ``y_pred[-1]``."""
-        w = float(y_pred[-1])
-
-        def fun(x):
-            R, J = hbcore.residual(self.system, self.basis, x, w)
-            return R, J[:, :-2]
-
-        x, _, res, it, ok = hbcore.newton(
-            fun, np.asarray(y_pred[:-1], dtype=float), tolerance=tolerance,
-            max_iterations=max_iterations,
-        )  # fmt: skip
-        y = np.append(x, w)
-        return Correction(y, self(y)[1], res, it, ok)
+        return self._newton(y_pred, np.zeros(len(y_pred)), True, tolerance, max_iterations)
 
 
 def _locate_fold(s: np.ndarray, w: np.ndarray, a: np.ndarray) -> tuple[float, float]:
@@ -321,9 +321,7 @@ def modal_frequency_response(
     n_modes = _validate.integer("n_modes", n_modes, minimum=1, maximum=40)
     mode = _validate.integer("mode", mode, minimum=1, maximum=n_modes)
     f = F * load_vector(n_modes, load, mode=mode)
-    system = from_multimode(
-        model, n_modes, mode, speed_ratio, force=f, damping=damping, beam=beam
-    )
+    system = from_multimode(model, n_modes, mode, speed_ratio, force=f, damping=damping, beam=beam)
     if np.min(system.linear_eigenvalues()) <= 0.0:
         raise InputError(
             f"speed_ratio: the straight {model} beam is statically unstable at "
@@ -465,9 +463,7 @@ def solutions_at(
                     tolerance=options.tolerance,
                     max_iterations=4 * options.max_iterations,
                 )
-                if c.converged and not any(
-                    np.max(np.abs(c.y[:-1] - x)) < 1e-8 for x, _ in found
-                ):
+                if c.converged and not any(np.max(np.abs(c.y[:-1] - x)) < 1e-8 for x, _ in found):
                     found.append((c.y[:-1], int(curve.branch[a])))
         sols = []
         if found:

@@ -10,7 +10,8 @@ partial derivatives of the time-domain residual (:func:`._nkernels.terms`).
 Stability: a perturbation obeys :math:`A_a\delta'' + A_p\delta' + A_q\delta = 0` with
 the same partial derivatives evaluated along the orbit; its fundamental matrix over one
 period (RK4, rescaled to Liouville's determinant) is the monodromy matrix, whose
-eigenvalues are the Floquet multipliers.
+eigenvalues are the Floquet multipliers (see :func:`._nkernels.rk4_monodromy` for
+the determinant).
 """
 
 from __future__ import annotations
@@ -34,8 +35,9 @@ __all__ = [
     "split",
 ]
 
-FLOQUET_STEPS_PER_CYCLE = 80
-"""RK4 steps per cycle of the fastest linear mode (at least 400 per period)."""
+FLOQUET_STEPS_PER_CYCLE = 40
+"""RK4 steps per cycle of the fastest linear mode (at least 400 per period): its
+multiplier modulus is then within 1e-5 per cycle, always on the damped side."""
 
 
 def serial_blas():
@@ -45,9 +47,15 @@ def serial_blas():
     on a shared or loaded machine OpenBLAS's spinning threads made a 100-point NNM
     backbone 10x slower. The caller's thread settings are restored on exit.
     """
-    from threadpoolctl import threadpool_limits
+    return _controller().limit(limits=1, user_api="blas")
 
-    return threadpool_limits(limits=1, user_api="blas")
+
+@functools.lru_cache(maxsize=1)
+def _controller():
+    """The BLAS libraries loaded in this process (found once: the scan costs ms)."""
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
 
 
 def with_serial_blas(func):
@@ -161,8 +169,8 @@ def monodromy(
     E = _interpolation(basis.harmonics, n)
     S = A3.shape[1]
     Aq, Ap, Aa = ((E @ A3[k].reshape(S, N * N)).reshape(-1, N, N) for k in range(3))
-    A, tr = state_matrices(Aq, Ap, Aa)
-    return rk4_monodromy(A, tr, n)
+    L, tr = state_matrices(Aq, Ap, Aa)
+    return rk4_monodromy(L, tr, n)
 
 
 def multipliers(
