@@ -196,11 +196,10 @@ def nnm_backbone(
     mu = np.full((amps.size, 2 * n), np.nan + 0j)
     if stability and done.any():
         steps = hbcore.floquet_steps(sys_, float(np.min(w[done])))
-        for i in np.flatnonzero(done):
-            if amps[i] == 0.0:
-                mu[i] = np.exp(2j * np.pi * np.concatenate([w_lin, -w_lin]) / w0)
-            else:
-                mu[i] = hbcore.multipliers(sys_, basis, X[i], w[i], steps=steps)[0]
+        orbit = done & (amps > 0.0)
+        if orbit.any():
+            mu[orbit] = hbcore.multipliers(sys_, basis, X[orbit], w[orbit], steps=steps)
+        mu[done & (amps == 0.0)] = np.exp(2j * np.pi * np.concatenate([w_lin, -w_lin]) / w0)
     energy = np.full(amps.size, np.nan)
     shape0 = np.full((amps.size, n), np.nan)
     for i in np.flatnonzero(done):

@@ -75,9 +75,12 @@ class ReferenceOptions:
         Target centrifugal root strain of the default axial stiffness (-).
     prestretch : bool
         Start from the steady centrifugally stretched state.
-    shape : {"rotating", "cantilever"}
+    shape : {"rotating", "cantilever", "nnm"}
         Initial shape: the linear mode about steady spin (from ``shape_modes``
-        cantilever modes, PM = exact linear stiffening) or the cantilever mode.
+        cantilever modes, PM = exact linear stiffening), the cantilever mode, or the
+        KM ``shape_modes``-mode nonlinear normal mode at this amplitude (shape and
+        velocity at its turning point, :func:`rotbeam.reference.initial.nnm_start`),
+        which removes most of the other modes' lines from the record.
     shape_modes : int
         Cantilever modes representing the rotating shape.
     free_hub : bool
@@ -115,8 +118,10 @@ class ReferenceOptions:
         v.real("root_strain", self.root_strain, minimum=0.0)
         v.integer("shape_modes", self.shape_modes, minimum=1, maximum=40)
         v.real("spectral_radius", self.spectral_radius, minimum=0.0, maximum=1.0, strict=False)
-        if self.shape not in ("rotating", "cantilever"):
-            raise InputError(f"shape: must be 'rotating' or 'cantilever', got {self.shape!r}")
+        if self.shape not in ("rotating", "cantilever", "nnm"):
+            raise InputError(
+                f"shape: must be 'rotating', 'cantilever' or 'nnm', got {self.shape!r}"
+            )
 
 
 @dataclass(frozen=True)
@@ -191,10 +196,34 @@ def axial_stiffness_ratio(
     return max(1e6, lam**2 * (beam.delta + 0.5) / options.root_strain)
 
 
+def _failed(mode, speed_ratio, amplitude, lin, options, status, message) -> ReferenceResult:
+    nan = float("nan")
+    return ReferenceResult(
+        mode=mode,
+        speed_ratio=speed_ratio,
+        amplitude=amplitude,
+        frequency_ratio=nan,
+        frequency_ratio_coarse=nan,
+        tip_amplitude=nan,
+        linear_estimate=lin,
+        elements=options.elements,
+        steps=0,
+        time_step=nan,
+        axial_stiffness_ratio=nan,
+        hub="free" if options.free_hub else "held",
+        wall_time=0.0,
+        spread=nan,
+        status=status,
+        message=message,
+        mixing=nan,
+        options=asdict(options),
+    )
+
+
 def _shape_coeffs(
     mode: int, speed_ratio: float, opts: ReferenceOptions, beam: BeamHub
 ) -> np.ndarray:
-    if opts.shape == "cantilever" or speed_ratio == 0.0:
+    if opts.shape == "cantilever" or (speed_ratio == 0.0 and opts.shape != "nnm"):
         return np.eye(max(mode, 1))[mode - 1]
     from ..multimode import linear_mode_shape
 
@@ -254,14 +283,26 @@ def reference_frequency(
         held = linear_frequencies(m, [speed_ratio]).frequency_squared_ratio[0]
         free = linear_frequencies(m, [speed_ratio], hub="free").frequency_squared_ratio[0]
         expect = lin * math.sqrt(max(free / held, 1.0))
+    coeffs, rates = _shape_coeffs(mode, speed_ratio, options, beam), None
+    if options.shape == "nnm" and amplitude > 0.0:
+        from .initial import nnm_start
+
+        try:
+            start_nnm = nnm_start(
+                beam, mode, speed_ratio, amplitude, n_modes=max(options.shape_modes, mode)
+            )
+        except ValueError as exc:
+            return _failed(mode, speed_ratio, amplitude, lin, options, "failed", f"NNM start: {exc}")
+        coeffs, rates = start_nnm.shape_coeffs, start_nnm.velocity_coeffs
     state = initial_state(
         beam,
         elements=options.elements,
         amplitude=amplitude,
-        shape_coeffs=_shape_coeffs(mode, speed_ratio, options, beam),
+        shape_coeffs=coeffs,
         hub_speed=hub_speed,
         axial_stiffness=ea,
         prestretch=options.prestretch,
+        velocity_coeffs=rates,
     )
     period = 2.0 * math.pi / (expect * omega_n)
     t_end = options.periods * period

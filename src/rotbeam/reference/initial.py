@@ -16,6 +16,15 @@ O(epsilon^3)). The deflection keeps the stretch of the steady state and does
 not stretch the beam further, so no axial vibration is started. Released from
 rest in the hub frame: the inertial velocity is the rigid rotation
 ``Omega e_z x r`` for positions and slopes.
+
+**Starting on a nonlinear normal mode** (:func:`nnm_start`): the shape is the KM
+N-mode NNM's modal coordinates at the orbit's turning point and the hub-frame
+velocity its modal velocities there, ``dy/dt = l sum_i qdot_i phi_i``,
+``d y'/dt = sum_i qdot_i phi_i'``, with ``d x'/dt = -y' (d y'/dt) / x'`` (no
+stretching) integrated for ``dx/dt``. At a turning point of the tip the tip
+velocity is zero, but the other stations need not be at rest: the gyroscopic and
+velocity-quadratic terms of the rotating beam make the NNM's coordinates reach
+their extremes at slightly different times.
 """
 
 from __future__ import annotations
@@ -28,7 +37,7 @@ from numpy.polynomial import Polynomial
 from ..modes import cantilever_mode
 from ..properties import BeamHub
 
-__all__ = ["InitialState", "initial_state"]
+__all__ = ["InitialState", "NNMStart", "initial_state", "nnm_start"]
 
 
 @dataclass(frozen=True)
@@ -66,6 +75,7 @@ def initial_state(
     axial_stiffness: float,
     prestretch: bool = True,
     gauss: int = 8,
+    velocity_coeffs: np.ndarray | None = None,
 ) -> InitialState:
     """Nodal coordinates and velocities of the initial state (module docstring).
 
@@ -84,6 +94,8 @@ def initial_state(
         ``EA`` (N).
     prestretch : bool
         Include the steady centrifugal stretch.
+    velocity_coeffs : ndarray, optional
+        Modal velocities ``qdot_i`` (1/s) of the hub-frame deflection (default: at rest).
     """
     l, rho, r_h = beam.length, beam.mass_per_length, beam.hub_radius
     psi = shape_function(np.asarray(shape_coeffs, dtype=float))
@@ -99,7 +111,62 @@ def initial_state(
     y_n = amplitude * l * psi(nodes / l)
     coords = np.column_stack([x_n, y_n, dx_n, dy_n])
     vel = hub_speed * np.column_stack([-y_n, x_n, -dy_n, dx_n])
+    if velocity_coeffs is not None:
+        rate = shape_function(np.asarray(velocity_coeffs, dtype=float))
+        dyr_g = rate(sg / l, 1)
+        dy_g = amplitude * psi(sg / l, 1)
+        dxr_g = -dy_g * dyr_g / dx_g  # x'^2 + y'^2 fixed: no stretching
+        xr_n = np.concatenate([[0.0], np.cumsum(dxr_g @ (0.5 * h * wg))])
+        dyr_n = rate(nodes / l, 1)
+        vel = vel + np.column_stack([xr_n, l * rate(nodes / l), -dy_n * dyr_n / dx_n, dyr_n])
     return InitialState(nodes, coords, vel, float(strain(0.0)))
+
+
+@dataclass(frozen=True)
+class NNMStart:
+    """Shape and velocity of a KM NNM at its turning point (for :func:`initial_state`).
+
+    ``shape_coeffs`` sum to 1 (tip deflection ``A l``); ``velocity_coeffs`` are
+    ``qdot_i`` in 1/s; ``frequency_ratio`` is the NNM's; ``status`` the NNM
+    computation's.
+    """
+
+    shape_coeffs: np.ndarray
+    velocity_coeffs: np.ndarray
+    frequency_ratio: float
+    status: str
+    message: str
+
+
+def nnm_start(
+    beam: BeamHub, mode: int, speed_ratio: float, amplitude: float, *, n_modes: int = 8
+) -> NNMStart:
+    """The KM ``n_modes`` NNM of ``mode`` at tip amplitude ``amplitude`` (module docstring).
+
+    Parameters
+    ----------
+    beam : BeamHub
+    mode : int
+    speed_ratio : float
+        ``Omega = theta_dot / omega_{n,mode}`` (-).
+    amplitude : float
+        Tip deflection / l at the turning point (-), > 0.
+    n_modes : int
+        Cantilever modes of the NNM.
+    """
+    from ..nnm import nnm_backbone
+    from ..response.harmonic import harmonic_basis
+
+    amps = np.linspace(0.0, amplitude, max(3, int(np.ceil(amplitude / 0.01)) + 1))
+    r = nnm_backbone("KM", mode, n_modes, speed_ratio, amps, stability=False, beam=beam)
+    if not r.converged[-1]:
+        raise ValueError(r.message)
+    b = harmonic_basis(r.harmonics)
+    X = r.coefficients[-1].reshape(n_modes, b.size)
+    omega_n = cantilever_mode(mode).k ** 2 * np.sqrt(beam.beta_squared)
+    q0 = X @ b.value[0]
+    qdot = omega_n * r.frequency_ratio[-1] * (X @ b.d1[0])
+    return NNMStart(q0 / q0.sum(), qdot, float(r.frequency_ratio[-1]), r.status, r.message)
 
 
 def _steady_strain(

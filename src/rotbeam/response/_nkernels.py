@@ -20,12 +20,25 @@ def terms(q, p, a, w, M0, M2, T, G, D, K, K3):  # pragma: no cover - compiled
     ``a = q''``. Returns ``(r, dr/dq, dr/dp, dr/da, dr/dw)``.
     """
     n = q.size
-    w2 = w * w
     r = np.zeros(n)
     Aq = np.zeros((n, n))
     Ap = np.zeros((n, n))
     Aa = np.zeros((n, n))
     rw = np.zeros(n)
+    terms_into(q, p, a, w, M0, M2, T, G, D, K, K3, r, Aq, Ap, Aa, rw)
+    return r, Aq, Ap, Aa, rw
+
+
+@njit(cache=True)
+def terms_into(q, p, a, w, M0, M2, T, G, D, K, K3, r, Aq, Ap, Aa, rw):  # pragma: no cover
+    """:func:`terms` writing into preallocated ``r, Aq, Ap, Aa, rw`` (overwritten)."""
+    n = q.size
+    w2 = w * w
+    r[:] = 0.0
+    Aq[:, :] = 0.0
+    Ap[:, :] = 0.0
+    Aa[:, :] = 0.0
+    rw[:] = 0.0
     for i in range(n):
         inert = 0.0
         visc = 0.0
@@ -66,7 +79,6 @@ def terms(q, p, a, w, M0, M2, T, G, D, K, K3):  # pragma: no cover - compiled
                     Aq[i, j] += 3.0 * c * q[k] * q[m]  # K3 symmetric in (j, k, m)
         r[i] = w2 * inert + w * visc + stiff
         rw[i] = 2.0 * w * inert + visc
-    return r, Aq, Ap, Aa, rw
 
 
 @njit(cache=True)
@@ -81,9 +93,9 @@ def hb_system(
     """
     N, nb = X.shape
     S = value.shape[0]
-    Q = X @ value.T  # (N, S)
-    P1 = X @ d1.T
-    P2 = X @ d2.T
+    Q = value @ X.T  # (S, N): contiguous rows
+    P1 = d1 @ X.T
+    P2 = d2 @ X.T
     Dg = D + gamma * M0
     R = np.zeros(N * nb)
     J = np.zeros((N * nb, N * nb + 2))
@@ -92,17 +104,18 @@ def hb_system(
     Aa_all = np.empty((S, N, N))
     rs = np.empty((S, N))
     rws = np.empty((S, N))
-    rgs = np.empty((S, N))
+    rgs = np.zeros((S, N))
     for s in range(S):
-        r, Aq, Ap, Aa, rw = terms(
-            Q[:, s].copy(), P1[:, s].copy(), P2[:, s].copy(), w, M0, M2, T, G, Dg, K, K3
-        )
-        rs[s] = r
-        rws[s] = rw  # includes gamma M0 p through Dg
-        rgs[s] = w * (M0 @ np.ascontiguousarray(P1[:, s]))
-        Aq_all[s] = Aq
-        Ap_all[s] = Ap
-        Aa_all[s] = Aa
+        # rws includes gamma M0 p through Dg
+        terms_into(
+            Q[s], P1[s], P2[s], w, M0, M2, T, G, Dg, K, K3,
+            rs[s], Aq_all[s], Ap_all[s], Aa_all[s], rws[s],
+        )  # fmt: skip
+        for i in range(N):
+            acc = 0.0
+            for k in range(N):
+                acc += M0[i, k] * P1[s, k]
+            rgs[s, i] = w * acc
     for i in range(N):
         for b in range(nb):
             acc = 0.0
@@ -118,13 +131,14 @@ def hb_system(
         if i_sin >= 0:
             R[i * nb + i_sin] -= force[i]
     tmp = np.empty((S, nb))
+    blk = np.empty((nb, nb))
     for i in range(N):
         for m in range(N):
             for s in range(S):
                 aq, ap, aa = Aq_all[s, i, m], Ap_all[s, i, m], Aa_all[s, i, m]
                 for c in range(nb):
                     tmp[s, c] = aq * value[s, c] + ap * d1[s, c] + aa * d2[s, c]
-            blk = project @ tmp
+            np.dot(project, tmp, blk)
             for b in range(nb):
                 for c in range(nb):
                     J[i * nb + b, m * nb + c] = blk[b, c]
@@ -132,21 +146,44 @@ def hb_system(
 
 
 @njit(cache=True)
+def sampled_derivatives_many(value, d1, d2, X, w, M0, M2, T, G, D, K, K3):  # pragma: no cover
+    """:func:`sampled_derivatives` for ``X (P, N, nb)``, ``w (P,)``: ``(3, S, P, N, N)``."""
+    P, N, _ = X.shape
+    S = value.shape[0]
+    out = np.empty((3, S, P, N, N))
+    for p in range(P):
+        one = sampled_derivatives(value, d1, d2, X[p], w[p], M0, M2, T, G, D, K, K3)
+        for k in range(3):
+            for s in range(S):
+                out[k, s, p] = one[k, s]
+    return out
+
+
+@njit(cache=True)
+def monodromy_many(L, tr, steps):  # pragma: no cover - compiled
+    """:func:`rk4_monodromy` for lower blocks ``L (P, nodes, N, 2N)``: ``(P, 2N, 2N)``."""
+    P, _, N, _ = L.shape
+    out = np.empty((P, 2 * N, 2 * N))
+    for p in range(P):
+        out[p] = rk4_monodromy(L[p], tr[p], steps)
+    return out
+
+
+@njit(cache=True)
 def sampled_derivatives(value, d1, d2, X, w, M0, M2, T, G, D, K, K3):  # pragma: no cover
     """``(dr/dq, dr/dp, dr/da)`` at the AFT samples, each ``(S, N, N)``."""
     N = X.shape[0]
     S = value.shape[0]
-    Q = X @ value.T
-    P1 = X @ d1.T
-    P2 = X @ d2.T
+    Q = value @ X.T
+    P1 = d1 @ X.T
+    P2 = d2 @ X.T
     out = np.empty((3, S, N, N))
+    r = np.empty(N)
+    rw = np.empty(N)
     for s in range(S):
-        _, Aq, Ap, Aa, _ = terms(
-            Q[:, s].copy(), P1[:, s].copy(), P2[:, s].copy(), w, M0, M2, T, G, D, K, K3
+        terms_into(
+            Q[s], P1[s], P2[s], w, M0, M2, T, G, D, K, K3, r, out[0, s], out[1, s], out[2, s], rw
         )
-        out[0, s] = Aq
-        out[1, s] = Ap
-        out[2, s] = Aa
     return out
 
 
@@ -277,7 +314,7 @@ def hb_newton(
     nb = m // N
     y = y_pred.copy()
     R, J = hb_system(
-        value, d1, d2, project, y[:m].copy().reshape(N, nb), y[m], 0.0,
+        value, d1, d2, project, np.ascontiguousarray(y[:m]).reshape(N, nb), y[m], 0.0,
         M0, M2, T, G, D, K, K3, force, i_sin,
     )  # fmt: skip
     res = np.max(np.abs(R))
@@ -298,7 +335,7 @@ def hb_newton(
             step = np.max(np.abs(dy))
             y += dy
         R, J = hb_system(
-            value, d1, d2, project, y[:m].copy().reshape(N, nb), y[m], 0.0,
+            value, d1, d2, project, np.ascontiguousarray(y[:m]).reshape(N, nb), y[m], 0.0,
             M0, M2, T, G, D, K, K3, force, i_sin,
         )  # fmt: skip
         res = np.max(np.abs(R))

@@ -173,6 +173,48 @@ def monodromy(
     return rk4_monodromy(L, tr, n)
 
 
+def monodromies(
+    system: PolynomialSystem,
+    basis: HarmonicBasis,
+    X: np.ndarray,
+    w: np.ndarray,
+    *,
+    steps: int | None = None,
+    min_steps: int = 0,
+) -> np.ndarray:
+    """Monodromy matrices ``(P, 2N, 2N)`` of many orbits, batched by step count.
+
+    ``steps=None``: :func:`floquet_steps` for each orbit's frequency, at least
+    ``min_steps`` (rounded to 64s, so a branch needs only a few batches).
+    """
+    from ._nkernels import monodromy_many, sampled_derivatives_many, state_matrices
+
+    N = system.n_dof
+    X = np.ascontiguousarray(np.atleast_2d(X), dtype=float).reshape(-1, N, basis.size)
+    w = np.ascontiguousarray(np.atleast_1d(w), dtype=float)
+    P = X.shape[0]
+    n_steps = np.array(
+        [steps if steps is not None else max(min_steps, floquet_steps(system, f)) for f in w]
+    )
+    A3 = sampled_derivatives_many(basis.value, basis.d1, basis.d2, X, w, *system.arrays)
+    S = A3.shape[1]
+    out = np.empty((P, 2 * N, 2 * N))
+    for n in np.unique(n_steps):
+        sel = np.flatnonzero(n_steps == n)
+        E = _interpolation(basis.harmonics, int(n))
+        nodes = E.shape[0]
+        parts = [
+            (E @ A3[k][:, sel].reshape(S, -1)).reshape(nodes, sel.size, N, N).transpose(1, 0, 2, 3)
+            for k in range(3)
+        ]
+        flat = [np.ascontiguousarray(q.reshape(-1, N, N)) for q in parts]
+        L, tr = state_matrices(*flat)
+        out[sel] = monodromy_many(
+            L.reshape(sel.size, nodes, N, 2 * N), tr.reshape(sel.size, nodes), int(n)
+        )
+    return out
+
+
 def multipliers(
     system: PolynomialSystem,
     basis: HarmonicBasis,
@@ -182,18 +224,11 @@ def multipliers(
     steps: int | None = None,
     min_steps: int = 0,
 ) -> np.ndarray:
-    """Floquet multipliers ``(P, 2N)`` (complex, by decreasing modulus) of many orbits.
-
-    ``steps=None``: :func:`floquet_steps` for each orbit's frequency, at least ``min_steps``.
-    """
-    X = np.atleast_2d(X)
-    w = np.atleast_1d(w)
-    out = np.empty((X.shape[0], 2 * system.n_dof), dtype=complex)
-    for p in range(X.shape[0]):
-        n = steps if steps is not None else max(min_steps, floquet_steps(system, float(w[p])))
-        mu = np.linalg.eigvals(monodromy(system, basis, X[p], float(w[p]), steps=n))
-        out[p] = mu[np.argsort(-np.abs(mu), kind="stable")]
-    return out
+    """Floquet multipliers ``(P, 2N)`` (complex, by decreasing modulus) of many orbits."""
+    phi = monodromies(system, basis, X, w, steps=steps, min_steps=min_steps)
+    mu = np.linalg.eigvals(phi)
+    order = np.argsort(-np.abs(mu), axis=1, kind="stable")
+    return np.take_along_axis(mu, order, axis=1)
 
 
 def newton(

@@ -31,6 +31,7 @@ The conserved energy of the undamped, unforced system (the Jacobi integral, in u
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import dataclass, field
 
@@ -145,11 +146,15 @@ class PolynomialSystem:
         vec = vec / np.where(np.abs(tip) > 1e-300, tip, 1.0)
         return np.sqrt(np.maximum(lam, 0.0)), vec
 
-    def linear_eigenvalues(self) -> np.ndarray:
-        """Eigenvalues ``w_j^2`` of ``K x = w^2 M0 x`` (negative: statically unstable)."""
+    @functools.cached_property
+    def _eigenvalues(self) -> np.ndarray:
         from scipy.linalg import eigh
 
         return eigh(self.K, self.M0, eigvals_only=True)
+
+    def linear_eigenvalues(self) -> np.ndarray:
+        """Eigenvalues ``w_j^2`` of ``K x = w^2 M0 x`` (negative: statically unstable)."""
+        return self._eigenvalues.copy()
 
 
 def from_equation(

@@ -80,9 +80,7 @@ def floquet_multipliers(
     X = np.atleast_2d(np.asarray(coefficients, dtype=float))
     w = np.atleast_1d(np.asarray(frequencies, dtype=float))
     system = from_equation(equation, damping=damping)
-    phi = np.array(
-        [hbcore.monodromy(system, basis, x, float(f), steps=int(steps)) for x, f in zip(X, w)]
-    ).reshape(X.shape[0], 2, 2)
+    phi = hbcore.monodromies(system, basis, X, w, steps=int(steps))
     mu = np.linalg.eigvals(phi)
     order = np.argsort(-np.abs(mu), axis=1, kind="stable")
     return np.take_along_axis(mu, order, axis=1), phi
