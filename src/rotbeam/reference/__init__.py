@@ -292,7 +292,9 @@ def reference_frequency(
                 beam, mode, speed_ratio, amplitude, n_modes=max(options.shape_modes, mode)
             )
         except ValueError as exc:
-            return _failed(mode, speed_ratio, amplitude, lin, options, "failed", f"NNM start: {exc}")
+            return _failed(
+                mode, speed_ratio, amplitude, lin, options, "failed", f"NNM start: {exc}"
+            )
         coeffs, rates = start_nnm.shape_coeffs, start_nnm.velocity_coeffs
     state = initial_state(
         beam,

@@ -2,8 +2,8 @@
 
 Entry points: :func:`frequency_response` (paper eq. 40, Figs. 13-15; any number of
 modes through :func:`modal_frequency_response`), :func:`solutions_at` (all coexisting
-solutions at given frequencies),
-:func:`backbone_hb` (free vibration, eq. 38), :func:`paper_figure` (one figure's curves).
+solutions at given frequencies), :func:`backbone_hb` (free vibration, eq. 38). The
+curves of the paper's Figs. 13-15 are :func:`rotbeam.paper.forced_figures.paper_figure`.
 """
 
 from __future__ import annotations
@@ -17,18 +17,15 @@ from .forced import (
     solve_at_frequency,
 )
 from .harmonic import HarmonicBasis, harmonic_basis
-from .paper import PAPER_MODELS, PaperFigure, paper_figure
 from .results import BackboneResult, Fold, ResponseCurve
 from .stability import floquet_multipliers
 from .timeint import SteadyState, steady_state, sweep
 
 __all__ = [
-    "PAPER_MODELS",
     "BackboneResult",
     "ContinuationOptions",
     "Fold",
     "HarmonicBasis",
-    "PaperFigure",
     "ResponseCurve",
     "SteadyState",
     "backbone_hb",
@@ -36,7 +33,6 @@ __all__ = [
     "frequency_response",
     "harmonic_basis",
     "modal_frequency_response",
-    "paper_figure",
     "single_term_frequency",
     "solutions_at",
     "solve_at_frequency",
