@@ -6,7 +6,9 @@ from typing import Any
 
 import numpy as np
 
-from . import pyplot
+from . import new_figure
+from .response import UNSTABLE
+from .style import line_kw
 
 __all__ = ["plot_nnm"]
 
@@ -15,11 +17,14 @@ def plot_nnm(result, *, x: str = "amplitude") -> Any:
     """Frequency ratio of an :class:`~rotbeam.nnm.NNMResult` against ``x``.
 
     ``x`` is ``"amplitude"`` (tip deflection / l, linear axis) or ``"energy"``
-    (log axis). Stable orbits solid, unstable dashed; branch points (internal
-    resonances) are marked and labelled with the partner mode and the ratio.
+    (log axis). The model's colour and dash (:mod:`rotbeam.plots.style`); stable
+    orbits at full weight, Floquet-unstable ones thin and faded, as in the response
+    figures; branch points (internal resonances) are open circles labelled with the
+    partner mode and the ratio.
     """
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    fig = new_figure(figsize=(6.0, 4.0))
+    ax = fig.subplots()
+    style = line_kw(result.model)
     ok = np.flatnonzero(result.converged)
     order = ok[np.argsort(result.amplitude[ok], kind="stable")]
     xs = (result.amplitude if x == "amplitude" else result.energy)[order]
@@ -30,13 +35,13 @@ def plot_nnm(result, *, x: str = "amplitude") -> Any:
     if x == "energy":
         keep = xs > 0
         xs, ws, stable = xs[keep], ws[keep], stable[keep]
-    for flag, style, name in ((True, "-", "stable"), (False, "--", "unstable")):
+    for flag, extra, name in ((True, {"lw": 1.5}, "stable"), (False, UNSTABLE, "unstable")):
         y = np.where(stable == flag, ws, np.nan)
-        if flag is False:  # join dashed segments to their neighbours
+        if flag is False:  # join the unstable stretches to their neighbours
             edge = np.convolve((stable == flag).astype(int), [1, 1, 1], "same") > 0
             y = np.where(edge, ws, np.nan)
         if np.any(np.isfinite(y)):
-            ax.plot(xs, y, style, color="C1", label=f"NNM {result.mode}, {name}")
+            ax.plot(xs, y, label=f"{result.model} NNM {result.mode}, {name}", **style, **extra)
     for bp in result.branch_points:
         bx = bp.amplitude
         if x == "energy":
@@ -62,5 +67,5 @@ def plot_nnm(result, *, x: str = "amplitude") -> Any:
     )
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
+    fig.set_layout_engine("tight")
     return fig
