@@ -1,0 +1,130 @@
+r"""The adjudication rebuilt on nonlinear normal modes.
+
+Same grid and table as :func:`rotbeam.adjudicate.adjudicate`, with two changes that
+remove the modal mixing of the single-shape release:
+
+* the exact beam starts on the KM NNM at that amplitude (shape and velocity at its
+  turning point, :func:`rotbeam.reference.initial.nnm_start`), and
+* each N-mode model's value is its own NNM frequency at that amplitude (harmonic
+  balance, :func:`rotbeam.nnm.nnm_backbone`), not a timed release from one shape.
+
+The single-mode columns stay eq. (38)'s energy integral. Each row also says why a
+reference could still be ``mixed``: the internal resonances (branch points) the KM NNM
+passes below that amplitude, with partner mode and ratio, computed on the row.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from ..adjudicate import Adjudication, AdjudicationOptions
+from ..modes import cantilever_mode
+from ..multimode import single_mode_free_vibration
+from ..properties import TABLE2, BeamHub
+from ..rotating_beam_exact import exact_inplane_frequency_ratios
+
+__all__ = ["adjudicate_nnm"]
+
+log = logging.getLogger(__name__)
+
+
+def _nnm_value(model, mode, n_modes, speed, amp, beam):
+    from ..nnm import nnm_backbone
+
+    amps = np.linspace(0.0, amp, max(3, int(math.ceil(amp / 0.005)) + 1))
+    r = nnm_backbone(model, mode, n_modes, speed, amps, beam=beam)
+    f = float(r.frequency_ratio[-1]) if r.converged.size and r.converged[-1] else float("nan")
+    return f, r
+
+
+def _point(args) -> dict:
+    from . import ReferenceOptions, reference_frequency
+
+    (mode, speed, a1, amp), options, beam = args
+    start = time.perf_counter()
+    ref = reference_frequency(
+        mode,
+        speed,
+        amp,
+        beam=beam,
+        options=ReferenceOptions(
+            elements=options.elements,
+            steps_per_period=options.steps_per_period,
+            shape="nnm",
+            shape_modes=max(options.n_modes, mode),
+        ),
+    )
+    r2 = exact_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]
+    z = np.linspace(0.0, 1.0, 4001)
+    row = {
+        "mode": mode,
+        "speed_ratio": speed,
+        "mode1_amplitude": a1,
+        "tip_amplitude": amp,
+        "max_slope": float(amp * np.abs(cantilever_mode(mode)(z, 1)).max()),
+        "reference": ref.frequency_ratio if ref.success else float("nan"),
+        "reference_status": ref.status,
+        "reference_mixing": ref.mixing,
+        "reference_message": ref.message,
+        "axial_ratio": ref.axial_stiffness_ratio,
+        "reference_measured_amplitude": ref.tip_amplitude,
+        "exact_linear": math.sqrt(r2) if r2 > 0 else float("nan"),
+    }
+    notes = []
+    for name in options.models:
+        one = single_mode_free_vibration(
+            name, mode=mode, speed_ratio=speed, amplitude=amp, beam=beam
+        )
+        f, nnm = _nnm_value(name, mode, options.n_modes, speed, amp, beam)
+        row[f"{name}_1"] = one.frequency_ratio
+        row[f"{name}_N"] = f
+        row[f"{name}_N_status"] = nnm.status
+        if name == "KM":
+            notes = [
+                f"{b.ratio} with mode {b.partner_mode} at A = {b.amplitude:.4g}"
+                for b in nnm.branch_points
+            ]
+    row["nnm_branch_points"] = "; ".join(notes)
+    row["wall_time"] = time.perf_counter() - start
+    log.info(
+        "adjudicate (NNM) mode %d Omega %g A %.4g: ref %.6g (%s, %.1f s)",
+        mode,
+        speed,
+        amp,
+        row["reference"],
+        ref.status,
+        row["wall_time"],
+    )
+    return row
+
+
+def adjudicate_nnm(
+    options: AdjudicationOptions = AdjudicationOptions(), *, beam: BeamHub = TABLE2
+) -> Adjudication:
+    """The adjudication with NNM-started references and NNM backbones (module docstring).
+
+    Parameters
+    ----------
+    options : AdjudicationOptions
+        Grid, N of the N-mode models (also the modes of the NNM start), discretisation
+        and worker processes.
+    beam : BeamHub
+
+    Returns
+    -------
+    Adjudication
+        Its rows carry ``nnm_branch_points`` besides the usual columns.
+    """
+    start = time.perf_counter()
+    jobs = [(g, options, beam) for g in options.grid()]
+    if options.workers > 1 and len(jobs) > 1:
+        with ProcessPoolExecutor(max_workers=options.workers) as pool:
+            rows = list(pool.map(_point, jobs))
+    else:
+        rows = [_point(j) for j in jobs]
+    return Adjudication(rows, options, time.perf_counter() - start)
