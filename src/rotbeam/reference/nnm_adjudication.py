@@ -9,8 +9,10 @@ remove the modal mixing of the single-shape release:
   balance, :func:`rotbeam.nnm.nnm_backbone`), not a timed release from one shape.
 
 The single-mode columns stay eq. (38)'s energy integral. Each row also says why a
-reference could still be ``mixed``: the internal resonances (branch points) the KM NNM
-passes below that amplitude, with partner mode and ratio, computed on the row.
+reference is still flagged ``mixed`` (``reference_note``), from the row's numbers: the
+half-period spread and the other lines' RMS of the record, the share of constant and
+even harmonics in the KM NNM (an asymmetric orbit has unequal half periods), and the
+internal resonances (branch points) the KM NNM passes below that amplitude.
 """
 
 from __future__ import annotations
@@ -42,6 +44,38 @@ def _nnm_value(model, mode, n_modes, speed, amp, beam):
     return f, r
 
 
+def _even_share(result) -> float:
+    """RMS share of the constant and even harmonics in the KM NNM's tip motion (-)."""
+    from ..response.harmonic import harmonic_basis
+
+    if not (result.converged.size and result.converged[-1]):
+        return float("nan")
+    b = harmonic_basis(result.harmonics)
+    tip = result.coefficients[-1].reshape(result.n_modes, b.size).sum(axis=0)
+    weight = np.where(b.kinds == 0, 1.0, 0.5)  # mean square of each term
+    power = weight * tip**2
+    return float(np.sqrt(power[b.orders % 2 == 0].sum() / max(power.sum(), 1e-300)))
+
+
+def _note(ref, even: float, branch_points: list[str]) -> str:
+    """Why a reference is ``mixed``, from the numbers of the row ('' when it is not)."""
+    if ref.status != "mixed":
+        return ""
+    parts = [
+        f"half periods spread by {ref.spread:.2f} (> 0.25), "
+        f"other lines {100 * ref.mixing:.1f} % RMS"
+    ]
+    if math.isfinite(even) and ref.mixing < 0.02:
+        parts.append(
+            f"the KM NNM's constant and even harmonics carry {100 * even:.1f} % of its tip "
+            "RMS: an asymmetric periodic orbit, whose positive and negative half periods "
+            "differ without any other mode's line"
+        )
+    if branch_points:
+        parts.append("internal resonances below this amplitude: " + "; ".join(branch_points))
+    return "; ".join(parts)
+
+
 def _point(args) -> dict:
     from . import ReferenceOptions, reference_frequency
 
@@ -56,7 +90,6 @@ def _point(args) -> dict:
             elements=options.elements,
             steps_per_period=options.steps_per_period,
             shape="nnm",
-            shape_modes=max(options.n_modes, mode),
         ),
     )
     r2 = exact_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]
@@ -75,7 +108,8 @@ def _point(args) -> dict:
         "reference_measured_amplitude": ref.tip_amplitude,
         "exact_linear": math.sqrt(r2) if r2 > 0 else float("nan"),
     }
-    notes = []
+    notes: list[str] = []
+    even = float("nan")
     for name in options.models:
         one = single_mode_free_vibration(
             name, mode=mode, speed_ratio=speed, amplitude=amp, beam=beam
@@ -89,7 +123,10 @@ def _point(args) -> dict:
                 f"{b.ratio} with mode {b.partner_mode} at A = {b.amplitude:.4g}"
                 for b in nnm.branch_points
             ]
+            even = _even_share(nnm)
     row["nnm_branch_points"] = "; ".join(notes)
+    row["nnm_even_harmonics"] = even
+    row["reference_note"] = _note(ref, even, notes)
     row["wall_time"] = time.perf_counter() - start
     log.info(
         "adjudicate (NNM) mode %d Omega %g A %.4g: ref %.6g (%s, %.1f s)",
