@@ -72,8 +72,9 @@ def test_harmonics_cap_is_one_constant():
         for p in cmd.params:
             if p.name == "harmonics":
                 caps[name] = getattr(p.type, "max", None)
-    assert set(caps) == {"frequency", "response"}
-    assert caps["frequency"] == MAX_HARMONICS
+    assert {"frequency", "response"} <= set(caps)
+    for name, cap in caps.items():  # a click range, if any, is the library's cap
+        assert cap in (None, MAX_HARMONICS), (name, cap)
     for name in caps:  # the value past the cap is refused with exit 2, naming the option
         out = CliRunner().invoke(cli, [name, "--harmonics", str(MAX_HARMONICS + 1)])
         assert out.exit_code == 2, (name, out.output)

@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from .. import _validate
+from ..response.harmonic import MAX_HARMONICS
 from ._common import (
     beam_option,
     echo_json,
@@ -21,7 +22,7 @@ from ._common import (
 _DEFAULT_AMPLITUDES = "0:0.2:41"
 
 
-@click.command("nnm")
+@click.command("nnm", short_help="Nonlinear normal modes of the N-mode held-speed models.")
 @model_option
 @mode_option
 @click.option(
@@ -50,7 +51,7 @@ _DEFAULT_AMPLITUDES = "0:0.2:41"
     "--harmonics",
     type=int,
     default=None,
-    help="Highest harmonic H of the HB series (default: the library's).",
+    help=f"Highest harmonic H of the HB series, 1 to {MAX_HARMONICS} (default: the library's).",
 )
 @click.option(
     "--out",
@@ -87,7 +88,7 @@ def nnm_cmd(
     _validate.integer("mode", mode, minimum=1, maximum=n_modes)
     speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False, maximum=1e3)
     H = DEFAULT_HARMONICS if harmonics is None else harmonics
-    _validate.integer("harmonics", H, minimum=1, maximum=200)
+    _validate.integer("harmonics", H, minimum=1, maximum=MAX_HARMONICS)
     amps = parse_range(amplitudes, "amplitudes")
     for a in amps:
         _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)

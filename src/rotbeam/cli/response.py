@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -222,7 +223,7 @@ def response_cmd(
 
         out = Path(out_dir)
         top = min(float(np.max(curve.amplitude, initial=0.1)), 1.0)
-        bb = None
+        bb: Any = None  # a BackboneResult, or the NNM backbone's two arrays
         if backbone and n_modes == 1:
             bb = backbone_hb(eq, np.linspace(0.0, top, 60), harmonics=harmonics)
         elif backbone:

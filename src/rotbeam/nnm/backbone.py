@@ -21,13 +21,16 @@ from __future__ import annotations
 
 import logging
 import math
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import _validate
 from ..errors import InputError
+from ..properties import BeamHub
 from ..response import hbcore
-from ..response.harmonic import harmonic_basis
+from ..response.harmonic import HarmonicBasis, harmonic_basis
 from ..response.polynomial import PolynomialSystem, from_multimode
 from .resonance import branch_points, partner_frequencies
 from .results import NNMResult
@@ -65,7 +68,7 @@ def _extended(system: PolynomialSystem, basis, amplitude: float):
 
 def solve_orbit(
     system: PolynomialSystem,
-    basis,
+    basis: HarmonicBasis,
     amplitude: float,
     guess: np.ndarray,
     *,
@@ -74,7 +77,30 @@ def solve_orbit(
 ) -> tuple[np.ndarray, float, bool]:
     """One NNM orbit of tip amplitude ``A`` by Newton from ``guess = [x, w, gamma]``.
 
-    Returns ``(y, residual max-norm, converged)``.
+    Parameters
+    ----------
+    system : PolynomialSystem
+        The N-DOF held-speed equations.
+    basis : HarmonicBasis
+        Retained harmonics.
+    amplitude : float
+        Tip deflection / l at the turning point (-).
+    guess : ndarray
+        Start ``[x, w, gamma]``: Fourier coefficients, frequency over omega_{n,mode}
+        and the phase-condition multiplier.
+    tolerance : float
+        Newton tolerance on the residual and the update.
+    max_iterations : int
+        Newton cap.
+
+    Returns
+    -------
+    y : ndarray
+        The solution ``[x, w, gamma]``.
+    residual : float
+        Max-norm of the HB residual.
+    converged : bool
+        Whether Newton met the tolerance.
     """
     y, _, res, _, ok = hbcore.newton(
         _extended(system, basis, amplitude),
@@ -100,12 +126,12 @@ def nnm_backbone(
     mode: int,
     n_modes: int,
     speed_ratio: float,
-    amplitudes,
+    amplitudes: ArrayLike,
     *,
     harmonics: int = DEFAULT_HARMONICS,
     stability: bool = True,
     stability_tolerance: float = STABILITY_TOLERANCE,
-    beam=None,
+    beam: BeamHub | None = None,
     system: PolynomialSystem | None = None,
 ) -> NNMResult:
     """Backbone of NNM ``mode`` of the ``n_modes`` model at held speed, by HB.
@@ -129,6 +155,7 @@ def nnm_backbone(
     stability_tolerance : float
         Unstable when ``max |mu| > 1 + stability_tolerance``.
     beam : BeamHub, optional
+        Beam and hub; default the paper's Table 2.
     system : PolynomialSystem, optional
         Solve this system instead of the model (``model`` etc. then only label it).
 
@@ -148,7 +175,9 @@ def nnm_backbone(
         else from_multimode(model, n_modes, mode, speed_ratio, beam=beam)
     )
     n, nb = sys_.n_dof, basis.size
-    meta = dict(model=str(model).upper(), mode=mode, n_modes=n, speed_ratio=float(speed_ratio))
+    meta: dict[str, Any] = dict(
+        model=str(model).upper(), mode=mode, n_modes=n, speed_ratio=float(speed_ratio)
+    )
     lam = sys_.linear_eigenvalues()
     w_lin, shapes = sys_.linear_modes()
     if np.min(lam) <= 1e-10:
@@ -212,7 +241,7 @@ def nnm_backbone(
     if stability:
         partners, modulus = partner_frequencies(amps, w, mu, w_lin, mode, done)
         stable = modulus <= 1.0 + stability_tolerance
-    bps = branch_points(amps, w, partners, mode, done) if stability else ()
+    bps = branch_points(amps, w, partners, mode, done) if partners is not None else ()
     return NNMResult(
         **meta,
         harmonics=basis.harmonics,

@@ -26,7 +26,7 @@ __all__ = ["BranchPoint", "branch_points", "partner_frequencies"]
 class BranchPoint:
     """An internal resonance of an NNM branch.
 
-    Attributes
+    Parameters
     ----------
     amplitude : float
         Tip deflection / l where the ratio crosses the integer (linear interpolation).
@@ -44,6 +44,13 @@ class BranchPoint:
     ratio: str
 
     def as_dict(self) -> dict:
+        """The branch point as a plain dict.
+
+        Returns
+        -------
+        dict
+            ``amplitude``, ``frequency_ratio``, ``partner_mode``, ``ratio``.
+        """
         return asdict(self)
 
 
@@ -71,11 +78,11 @@ def partner_frequencies(
             continue
         w = float(frequency[i])
         pred[mode - 1] = w
-        targets = []
+        pairs: list[complex] = []
         for j in range(N):
             phase = 0.0 if j == mode - 1 else 2.0 * np.pi * pred[j] / w
-            targets += [np.exp(1j * phase), np.exp(-1j * phase)]
-        targets = np.array(targets)
+            pairs += [np.exp(1j * phase), np.exp(-1j * phase)]
+        targets = np.array(pairs)
         mu = multipliers[i]
         cost = np.abs(mu[:, None] - targets[None, :])
         rows, cols = linear_sum_assignment(cost)

@@ -4,11 +4,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..io import write_csv, write_netcdf
 from .resonance import BranchPoint
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from numpy.typing import ArrayLike
 
 __all__ = ["NNMResult"]
 
@@ -17,10 +22,12 @@ __all__ = ["NNMResult"]
 class NNMResult:
     """NNM ``mode`` of an N-mode model at held speed, per requested amplitude.
 
-    Attributes
+    Parameters
     ----------
     model : str
+        Variant name.
     mode, n_modes : int
+        The NNM's linear mode and the modes in the basis.
     speed_ratio : float
         ``Omega = theta_dot / omega_{n,mode}``.
     harmonics : int
@@ -45,10 +52,13 @@ class NNMResult:
     residual : numpy.ndarray
         Max-norm of the HB residual per point.
     converged : numpy.ndarray
+        Whether each point converged.
     linear : numpy.ndarray
         Linear frequencies of all modes of the model (over omega_{n,mode}).
     branch_points : tuple of BranchPoint
+        Internal resonances met along the backbone (:mod:`.resonance`).
     status, message : str
+        Outcome and what happened.
     """
 
     model: str
@@ -72,7 +82,40 @@ class NNMResult:
     message: str
 
     @classmethod
-    def empty(cls, *, model, mode, n_modes, speed_ratio, harmonics, linear, status, message):
+    def empty(
+        cls,
+        *,
+        model: str,
+        mode: int,
+        n_modes: int,
+        speed_ratio: float,
+        harmonics: int,
+        linear: ArrayLike,
+        status: str,
+        message: str,
+    ) -> NNMResult:
+        """A result without points (no NNM exists or none converged).
+
+        Parameters
+        ----------
+        model : str
+            Variant name.
+        mode, n_modes : int
+            The NNM's linear mode and the modes in the basis.
+        speed_ratio : float
+            ``Omega = theta_dot / omega_{n,mode}`` (-).
+        harmonics : int
+            Highest harmonic.
+        linear : array_like
+            Linear frequencies of all modes (over omega_{n,mode}).
+        status, message : str
+            Why it is empty.
+
+        Returns
+        -------
+        NNMResult
+            With zero points.
+        """
         e = np.empty(0)
         return cls(
             model,
@@ -104,7 +147,14 @@ class NNMResult:
         return int(self.amplitude.size)
 
     def points(self) -> list[dict]:
-        """JSON-ready ``{amplitude, frequency_ratio, energy, stable}`` per converged point."""
+        """One JSON-ready record per converged point.
+
+        Returns
+        -------
+        list of dict
+            ``amplitude``, ``frequency_ratio``, ``energy``, ``stable`` (``None`` if not
+            computed).
+        """
         out = []
         for i in np.flatnonzero(self.converged):
             out.append(
@@ -117,8 +167,19 @@ class NNMResult:
             )
         return out
 
-    def deflection(self, zeta) -> np.ndarray:
-        """Spanwise NNM shape ``v(zeta)/l`` at each turning point, ``(P, len(zeta))``."""
+    def deflection(self, zeta: ArrayLike) -> np.ndarray:
+        """Spanwise NNM shape at each turning point.
+
+        Parameters
+        ----------
+        zeta : float or array_like
+            Span fraction ``s / l`` in [0, 1].
+
+        Returns
+        -------
+        ndarray, shape (P, len(zeta))
+            ``v(zeta) / l``.
+        """
         from ..modes import cantilever_mode
 
         z = np.atleast_1d(np.asarray(zeta, dtype=float))
@@ -126,8 +187,14 @@ class NNMResult:
         return self.turning_shape @ phi
 
     # --- persistence ------------------------------------------------------------------
-    def to_dataset(self):
-        """An ``xarray.Dataset`` (complex multipliers as real and imaginary parts)."""
+    def to_dataset(self) -> xr.Dataset:
+        """The backbone as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            Per point; complex multipliers as real and imaginary parts.
+        """
         import xarray as xr
 
         mu = np.asarray(self.multipliers)
@@ -174,11 +241,33 @@ class NNMResult:
         )
 
     def save(self, path: str | Path) -> Path:
-        """Write NetCDF-4 atomically."""
+        """Write NetCDF-4 atomically.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target ``.nc`` file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         return write_netcdf(path, self.to_dataset())
 
     def to_csv(self, path: str | Path) -> Path:
-        """One row per amplitude: frequency, energy, stability and the turning shape."""
+        """One CSV row per amplitude: frequency, energy, stability and the turning shape.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target CSV file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         header = ["amplitude", "frequency_ratio", "energy", "stable", "converged", "residual"]
         header += [f"q{i + 1}" for i in range(self.n_modes)]
         rows = []

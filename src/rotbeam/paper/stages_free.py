@@ -405,6 +405,7 @@ def forced_response(ctx: Context) -> StageResult:
             hb = fig_data.backbones[name]
             data.append(ctx.rel(hb.to_csv(ctx.path("data", f"{base}_backbone_hb.csv"))))
             eq = c.equation
+            assert eq is not None  # Figs. 13-15 solve eq. (40), a single-mode equation
             lin = math.sqrt(eq.k1) if eq.k1 > 0 else math.nan
             j = int(np.nanargmax(c.amplitude)) if len(c) else 0
             w_top, a_top = (
@@ -449,7 +450,7 @@ def forced_response(ctx: Context) -> StageResult:
         )
         kpm = fig_data.curves.get("KPM")
         text = "; ".join(parts) + "."
-        if mode == 1 and kpm is not None and kpm.equation.k1 > 0:
+        if mode == 1 and kpm is not None and kpm.equation is not None and kpm.equation.k1 > 0:
             r = math.sqrt(kpm.equation.k1)
             text += (
                 f" The KPM backbone starts at {fmt(r)} times the nonrotating frequency "

@@ -23,12 +23,15 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import _validate
 from ..errors import InputError
 from ..models import ConstantSpeedEquation
+from ..properties import BeamHub
 from . import hbcore
 from .continuation import Branch, ContinuationOptions, Correction, continue_branch
 from .harmonic import HarmonicBasis, amplitude, harmonic_basis
@@ -160,6 +163,7 @@ class _HBSystem:
 
         b = self.basis
         i_sin = b.index(1, "sin")
+        assert i_sin is not None  # every forced basis holds sin(tau)
         try:
             y, J, res, it, ok = hb_newton(
                 b.value,
@@ -315,14 +319,15 @@ def modal_frequency_response(
     force: float,
     damping: float = 0.0,
     load: str | int = "mode",
-    beam=None,
-    **kwargs,
+    beam: BeamHub | None = None,
+    **kwargs: Any,
 ) -> ResponseCurve:
     """Forced response of the N-mode held-speed model (:mod:`rotbeam.multimode`).
 
     Parameters
     ----------
     model : {"CM", "PM", "KM", "KPM"}
+        The axial-shortening model.
     mode : int
         Reference mode ``m``: frequencies are ratios to ``omega_{n,m}``, the speed is
         ``Omega = theta_dot / omega_{n,m}``.
@@ -338,8 +343,15 @@ def modal_frequency_response(
     load : {"mode", "uniform", "linear", "tip"} or int
         Spanwise load shape projected on the modes
         (:func:`rotbeam.response.polynomial.load_vector`); an integer forces that mode.
+    beam : BeamHub, optional
+        Beam and hub; default the paper's Table 2.
     **kwargs
         Passed to :func:`frequency_response` (harmonics, freq_range, options, ...).
+
+    Returns
+    -------
+    ResponseCurve
+        The branches with stability and folds; the amplitude is the tip deflection / l.
     """
     from .polynomial import from_multimode, load_vector
 
@@ -451,7 +463,7 @@ def _assemble(
 
 def solutions_at(
     curve: ResponseCurve,
-    frequencies,
+    frequencies: ArrayLike,
     *,
     system: PolynomialSystem | None = None,
     options: ContinuationOptions = ContinuationOptions(),
@@ -460,10 +472,27 @@ def solutions_at(
     """Every coexisting periodic solution of ``curve`` at each of ``frequencies``.
 
     Each crossing of ``w = W`` by a branch (including the far side of folds) is refined
-    by Newton at ``W`` from the interpolated neighbours; duplicates are merged. Returns
-    one ``{"frequency", "solutions": [{"amplitude", "stable", "branch"}, ...]}`` per
-    requested frequency, solutions by increasing amplitude. ``system`` defaults to
-    eq. (40) of the curve's equation.
+    by Newton at ``W`` from the interpolated neighbours; duplicates are merged.
+
+    Parameters
+    ----------
+    curve : ResponseCurve
+        A computed response curve.
+    frequencies : array_like
+        Excitation frequencies ``W`` over omega_n (-).
+    system : PolynomialSystem, optional
+        The equations of the curve; default eq. (40) of the curve's equation
+        (required for an N-mode curve).
+    options : ContinuationOptions
+        Newton tolerance and iteration cap.
+    stability_tolerance : float
+        Unstable when ``max |mu| > 1 + stability_tolerance``.
+
+    Returns
+    -------
+    list of dict
+        Per requested frequency ``{"frequency", "solutions": [{"amplitude", "stable",
+        "branch"}, ...]}``, solutions by increasing amplitude.
     """
     sys_ = system
     if sys_ is None:
