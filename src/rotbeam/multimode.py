@@ -61,6 +61,7 @@ from scipy.linalg import eigh
 
 from . import _validate as v
 from .coefficients import axial_force, beta1_of
+from .errors import InputError
 from .models import Variant, variant
 from .modes import cantilever_mode
 from .properties import TABLE2, BeamHub
@@ -195,10 +196,22 @@ class MultiModeModel:
         c = self.coefficients
         return _sym(c["beta10"] - c["beta8"] - c["beta11"], (0, 1, 2, 3))
 
-    def linear_matrices(self, lam: float) -> tuple[np.ndarray, np.ndarray]:
-        """Mass ``beta4`` and stiffness ``beta5 - lambda^2 C2`` about steady spin."""
+    def linear_matrices(self, lam: float, *, hub: str = "held") -> tuple[np.ndarray, np.ndarray]:
+        """Mass and stiffness ``beta5 - lambda^2 C2`` about steady spin.
+
+        Held hub speed: mass ``beta4``. Free hub (angular momentum conserved,
+        ``2 beta1 dtheta_dot + beta3 . q_dot = 0`` eliminates the hub): mass
+        ``beta4 - beta3 beta3^T / (4 beta1)``, the N-mode form of
+        :func:`rotbeam.linear_frequencies` with ``hub="free"``.
+        """
         c = self.coefficients
-        return c["beta4"], c["beta5"] - lam**2 * self.c2
+        stiff = c["beta5"] - lam**2 * self.c2
+        if hub == "held":
+            return c["beta4"], stiff
+        if hub == "free":
+            b3 = np.asarray(c["beta3"])
+            return c["beta4"] - np.outer(b3, b3) / (4.0 * c.beta1), stiff
+        raise InputError(f"hub: must be 'held' or 'free', got {hub!r}")
 
     def held_speed_rhs(self, lam: float):
         """``f(tau, [q, q'])`` of the held-speed equations (module docstring; Numba kernel)."""
@@ -311,6 +324,8 @@ class MultiModeLinear:
         ``(omega_j / omega_{n,j})^2``, shape ``(n_speeds, n_modes)``: eigenvalue
         ``j`` (ascending) over the *j-th* nonrotating frequency squared;
         ``<= 0`` where that eigenvalue is statically unstable.
+    hub : {"held", "free"}
+        Hub speed held, or hub free with its angular momentum conserved.
     """
 
     model: str
@@ -318,6 +333,7 @@ class MultiModeLinear:
     mode: int
     speed_ratio: np.ndarray
     frequency_squared_ratio: np.ndarray
+    hub: str = "held"
 
     @property
     def stable(self) -> np.ndarray:
@@ -347,12 +363,21 @@ def _lam(mode: int, speed_ratio: float) -> float:
 
 
 def multimode_linear_frequencies(
-    model: str | Variant, n_modes: int, speed_ratios, *, mode: int = 1, beam: BeamHub = TABLE2
+    model: str | Variant,
+    n_modes: int,
+    speed_ratios,
+    *,
+    mode: int = 1,
+    beam: BeamHub = TABLE2,
+    hub: str = "held",
 ) -> MultiModeLinear:
-    r"""Eigenfrequencies of the linearised N-mode held-speed system.
+    r"""Eigenfrequencies of the linearised N-mode system about steady spin.
 
-    Solves :math:`(\beta_5 - \lambda^2 C^{(2)})x = \mu^2\beta_4 x`,
-    ``lambda = Omega k_mode^2``, and returns ``mu_j^2 / k_j^4``.
+    Solves :math:`(\beta_5 - \lambda^2 C^{(2)})x = \mu^2 M x`,
+    ``lambda = Omega k_mode^2``, and returns ``mu_j^2 / k_j^4``; ``M = beta4``
+    with the hub speed held (eq. 37 with N modes), ``M = beta4 - beta3 beta3^T /
+    (4 beta1)`` with the hub free after a spin-up (eq. 36 linearised, the hub
+    angle eliminated through the angular momentum).
 
     Parameters
     ----------
@@ -363,6 +388,8 @@ def multimode_linear_frequencies(
         ``Omega = theta_dot / omega_{n,mode}`` (-).
     mode : int, keyword-only
         Mode whose nonrotating frequency measures the speed (the CLI's ``--mode``).
+    hub : {"held", "free"}, keyword-only
+        Hub speed held, or hub free (angular momentum conserved).
 
     Examples
     --------
@@ -376,9 +403,9 @@ def multimode_linear_frequencies(
     k4 = m.coefficients.k**4
     out = np.empty((speeds.size, m.n_modes))
     for s, om in enumerate(speeds):
-        mass, stiff = m.linear_matrices(_lam(mode, om))
+        mass, stiff = m.linear_matrices(_lam(mode, om), hub=hub)
         out[s] = eigh(stiff, mass, eigvals_only=True) / k4
-    return MultiModeLinear(m.variant.name, m.n_modes, mode, speeds, out)
+    return MultiModeLinear(m.variant.name, m.n_modes, mode, speeds, out, hub)
 
 
 def linear_mode_shape(

@@ -23,6 +23,11 @@ motion exactly (their derivatives are the prescribed ``theta_dot``,
 ``theta_ddot``), ``q`` from the q row of eq. (36) with the hub motion
 given: ``theta_dot = W/T_s (t - T_s/(2 pi) sin(2 pi t/T_s))`` for ``t < T_s`` and
 ``W`` after (``T_s = 0``: constant speed ``W``); drive = ``(W [rad/s], T_s [s])``.
+
+``COUPLED_N``, ``PRESCRIBED_N``: the same two systems with N modes
+(:mod:`._nmode`), state ``(theta, q_1..q_N, theta_dot, q_dot_1..q_dot_N, W)`` with
+the hub work ``W`` outside the error control, parameters from
+:func:`._nmode.nmode_parameters`. With ``N = 1`` they take the single-mode steps.
 """
 
 from __future__ import annotations
@@ -33,8 +38,12 @@ import numpy as np
 from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dop
 
+from ._nmode import H_B1, H_N, H_TS, nmode_invariants, nmode_rhs_into, workspace_size
+
 COUPLED = 0
 PRESCRIBED = 1
+COUPLED_N = 2
+PRESCRIBED_N = 3
 
 # status codes returned by the kernel
 OK, UNSTABLE, STEP_TOO_SMALL, TOO_MANY_STEPS, NOT_FINITE, SINGULAR = 0, 1, 2, 3, 4, 5
@@ -54,7 +63,8 @@ ERROR_EXPONENT = -1.0 / 8.0  # error estimator order 7
 # parameter vector layout (units m_b l^2 / 2; see HubBeamModel)
 P_B1, P_C2, P_C4, P_B3, P_B12, P_B4, P_B13, P_K1, P_K3, P_TS = range(10)
 N_PARAMS = 10
-NY = 4  # state (theta, q, theta_dot, q_dot) for both systems
+NY = 4  # state (theta, q, theta_dot, q_dot) of the single-mode systems
+N_STATS = 11
 
 
 def model_parameters(model) -> np.ndarray:
@@ -111,10 +121,7 @@ def _rhs(kind, t, y1, y2, y3, p, drive):
         th_d = y2
         a = p[P_B1] + p[P_C2] * q2 + p[P_C4] * q2 * q2
         db = 2.0 * p[P_B12] * q
-        torque = 0.0
-        if 0.0 <= t < drive[1]:
-            s = math.sin(math.pi * t / drive[1])
-            torque = drive[0] * s * s
+        torque = _torque(t, drive)
         r1 = p[P_TS] * torque - (2.0 * da * th_d * q_d + db * q_d * q_d)
         r2 = -(dm * q_d * q_d - da * th_d * th_d + dv)
         det = 4.0 * a * m - b * b
@@ -131,6 +138,27 @@ def _rhs_into(kind, t, y, p, drive, K, row):
     K[row, 1] = f1
     K[row, 2] = f2
     K[row, 3] = f3
+
+
+@njit(cache=True, inline="always")
+def _torque(t, drive):
+    """The sin^2 pulse ``T0 sin^2(pi t / tau)`` on ``[0, tau)`` (N m)."""
+    if 0.0 <= t < drive[1]:
+        s = math.sin(math.pi * t / drive[1])
+        return drive[0] * s * s
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def _eval(kind, t, y, p, p_arr, drive, K, row, ws):
+    """``dy/dt`` of any system into ``K[row]`` (single-mode or N-mode)."""
+    if kind == COUPLED_N:
+        nmode_rhs_into(False, t, y, p_arr, 0.0, 0.0, _torque(t, drive), K, row, ws)
+    elif kind == PRESCRIBED_N:
+        th_d, th_dd = _hub_motion(t, drive)
+        nmode_rhs_into(True, t, y, p_arr, th_d, th_dd, 0.0, K, row, ws)
+    else:
+        _rhs_into(kind, t, y, p, drive, K, row)
 
 
 @njit(cache=True)
@@ -174,16 +202,17 @@ def _rms(x, scale):
 
 
 @njit(cache=True)
-def _initial_step(kind, t0, y0, f0, t_bound, max_step, rtol, atol, p, drive):
-    """SciPy's ``select_initial_step`` (Hairer's algorithm), order 7 estimator."""
-    scale = atol + np.abs(y0) * rtol
-    d0 = _rms(y0, scale)
-    d1 = _rms(f0, scale)
+def _initial_step(kind, t0, y0, f0, t_bound, max_step, rtol, atol, p, p_arr, drive, K, ws, n_err):
+    """SciPy's ``select_initial_step`` (Hairer's algorithm), order 7 estimator,
+    over the first ``n_err`` (error-controlled) components."""
+    scale = atol + np.abs(y0[:n_err]) * rtol
+    d0 = _rms(y0[:n_err], scale)
+    d1 = _rms(f0[:n_err], scale)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_bound - t0)
     y1 = y0 + h0 * f0
-    f1 = np.array(_rhs(kind, t0 + h0, y1[1], y1[2], y1[3], p, drive))
-    d2 = _rms(f1 - f0, scale) / h0
+    _eval(kind, t0 + h0, y1, p, p_arr, drive, K, 1, ws)
+    d2 = _rms(K[1, :n_err] - f0[:n_err], scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
@@ -216,26 +245,36 @@ def integrate(
 
     Returns
     -------
-    stats : float64[10]
+    stats : float64[11]
         ``status, t_reached, nfev, steps, rejected, n_filled, energy_drift,
-        momentum_drift, theta_at_break, theta_end``. Status: OK; UNSTABLE (``|q| >
-        q_limit``); STEP_TOO_SMALL; TOO_MANY_STEPS; SINGULAR (the mass matrix of
-        eq. 36 is close to singular, ``det M(q) < MIN_DET_RATIO det M(0)``: the
-        truncated model has left its range of validity).
+        momentum_drift, theta_at_break, theta_end, work_balance_drift``; the last
+        (N-mode systems only, else -1) is ``max |E - W - E(0)| / max |E|`` over the
+        whole run. Status: OK; UNSTABLE (``|q| > q_limit``, or any ``|q_i|``);
+        STEP_TOO_SMALL; TOO_MANY_STEPS; SINGULAR (the mass matrix is close to
+        singular, ``det M(q) < MIN_DET_RATIO det M(0)``: the truncated model has
+        left its range of validity).
     """
-    n = NY
-    p = (
-        p_arr[0],
-        p_arr[1],
-        p_arr[2],
-        p_arr[3],
-        p_arr[4],
-        p_arr[5],
-        p_arr[6],
-        p_arr[7],
-        p_arr[8],
-        p_arr[9],
-    )
+    n = y0.size
+    nmode = kind >= COUPLED_N
+    n_err = n - 1 if nmode else n
+    n_q = (n - 3) // 2 if nmode else 1
+    if nmode:
+        p = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        ws = np.zeros(workspace_size(n_q))
+    else:
+        p = (
+            p_arr[0],
+            p_arr[1],
+            p_arr[2],
+            p_arr[3],
+            p_arr[4],
+            p_arr[5],
+            p_arr[6],
+            p_arr[7],
+            p_arr[8],
+            p_arr[9],
+        )
+        ws = np.zeros(1)
     drive = (drive_arr[0], drive_arr[1])
     K = np.empty((16, n))
     y = y0.copy()
@@ -247,10 +286,10 @@ def integrate(
     scale = np.empty(n)
     F = np.empty((7, n))
     t = 0.0
-    _rhs_into(kind, t, y, p, drive, K, 0)
+    _eval(kind, t, y, p, p_arr, drive, K, 0, ws)
     f[:] = K[0]
     nfev = 1
-    h_abs = _initial_step(kind, t, y, f, t_end, max_step, rtol, atol, p, drive)
+    h_abs = _initial_step(kind, t, y, f, t_end, max_step, rtol, atol, p, p_arr, drive, K, ws, n_err)
     nfev += 1
     steps = 0
     rejected = 0
@@ -260,13 +299,21 @@ def integrate(
     p0 = 0.0
     have_ref = t_break <= 0.0
     if have_ref:
-        e0, p0 = _invariants(kind, t, y[1], y[2], y[3], p, drive)
+        e0, p0 = _reference(kind, t, y, p, p_arr, drive, ws)
     e_drift = 0.0
     p_drift = 0.0
+    balance0 = 0.0
+    balance_dev = 0.0
+    e_max = 0.0
+    if nmode:
+        e_full = nmode_invariants(kind == PRESCRIBED_N, y, p_arr, _hub_motion(t, drive)[0], ws)[0]
+        balance0 = e_full - y[n - 1]
+        e_max = abs(e_full)
     theta_break = y[0]
     if n_samples > 0:
         samples[0, :] = y
         k_sample = 1
+    det_new = 1.0
     while t < t_end:
         if steps >= max_steps:
             status = TOO_MANY_STEPS
@@ -295,18 +342,21 @@ def integrate(
                     for j in range(s):
                         acc += A[s, j] * K[j, i]
                     ytmp[i] = y[i] + h * acc
-                _rhs_into(kind, t + C[s] * h, ytmp, p, drive, K, s)
+                _eval(kind, t + C[s] * h, ytmp, p, p_arr, drive, K, s, ws)
             for i in range(n):
                 acc = 0.0
                 for j in range(N_STAGES):
                     acc += B[j] * K[j, i]
                 y_new[i] = y[i] + h * acc
-            _rhs_into(kind, t_new, y_new, p, drive, K, N_STAGES)
+            _eval(kind, t_new, y_new, p, p_arr, drive, K, N_STAGES, ws)
+            if nmode:
+                det_new = ws[0]
             nfev += N_STAGES
             finite = True
             for i in range(n):
                 if not math.isfinite(y_new[i]) or not math.isfinite(K[N_STAGES, i]):
                     finite = False
+            for i in range(n_err):
                 scale[i] = atol + max(abs(y[i]), abs(y_new[i])) * rtol
                 a5 = 0.0
                 a3 = 0.0
@@ -320,13 +370,13 @@ def integrate(
             else:
                 e5 = 0.0
                 e3 = 0.0
-                for i in range(n):
+                for i in range(n_err):
                     e5 += err5[i] * err5[i]
                     e3 += err3[i] * err3[i]
                 if e5 == 0.0 and e3 == 0.0:
                     error_norm = 0.0
                 else:
-                    error_norm = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+                    error_norm = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * n_err)
             if error_norm < 1.0:
                 if error_norm == 0.0:
                     factor = MAX_FACTOR
@@ -341,7 +391,10 @@ def integrate(
                 was_rejected = True
                 rejected += 1
         if not accepted:
-            if kind == COUPLED and _det_ratio(y[1], p) < 10.0 * MIN_DET_RATIO:
+            if nmode:
+                if det_new < 10.0 * MIN_DET_RATIO:
+                    status = SINGULAR
+            elif kind == COUPLED and _det_ratio(y[1], p) < 10.0 * MIN_DET_RATIO:
                 status = SINGULAR
             break
         steps += 1
@@ -353,7 +406,7 @@ def integrate(
                     for j in range(s):
                         acc += A[s, j] * K[j, i]
                     ytmp[i] = y[i] + h * acc
-                _rhs_into(kind, t + C[s] * h, ytmp, p, drive, K, s)
+                _eval(kind, t + C[s] * h, ytmp, p, p_arr, drive, K, s, ws)
             nfev += 3
             for i in range(n):
                 dy = y_new[i] - y[i]
@@ -381,24 +434,34 @@ def integrate(
         for i in range(n):
             y[i] = y_new[i]
             f[i] = K[N_STAGES, i]
-        if abs(y[1]) > q_limit:
+        if _beyond(nmode, n_q, y, q_limit):
             status = UNSTABLE
             break
-        if kind == COUPLED and _det_ratio(y[1], p) < MIN_DET_RATIO:
+        if nmode:
+            if det_new < MIN_DET_RATIO:
+                status = SINGULAR
+                break
+        elif kind == COUPLED and _det_ratio(y[1], p) < MIN_DET_RATIO:
             status = SINGULAR
             break
+        if nmode:
+            e_full = nmode_invariants(
+                kind == PRESCRIBED_N, y, p_arr, _hub_motion(t, drive)[0], ws
+            )[0]
+            e_max = max(e_max, abs(e_full))
+            balance_dev = max(balance_dev, abs(e_full - y[n - 1] - balance0))
         if t >= t_break:
-            e, pt = _invariants(kind, t, y[1], y[2], y[3], p, drive)
+            e, pt = _reference(kind, t, y, p, p_arr, drive, ws)
             if not have_ref:
                 e0, p0 = e, pt
                 have_ref = True
                 theta_break = y[0]
             else:
                 de = abs(e - e0) / max(abs(e0), 1e-300)
-                dp = abs(pt - p0) / max(abs(p0), 1e-300)
+                dp = abs(pt - p0) / max(abs(p0), 1e-300) if p0 != 0.0 else 0.0
                 e_drift = max(e_drift, de)
                 p_drift = max(p_drift, dp)
-    stats = np.empty(10)
+    stats = np.empty(N_STATS)
     stats[0] = status
     stats[1] = t
     stats[2] = nfev
@@ -409,7 +472,35 @@ def integrate(
     stats[7] = p_drift
     stats[8] = theta_break
     stats[9] = y[0]
+    stats[10] = balance_dev / max(e_max, 1e-300) if nmode else -1.0
     return stats
+
+
+@njit(cache=True)
+def _reference(kind, t, y, p, p_arr, drive, ws):
+    """The invariants compared after ``t_break``: ``(energy, angular momentum)``;
+    held hub: ``(Jacobi integral of the q equations, 0)``."""
+    if kind == COUPLED_N:
+        e, pt, _ = nmode_invariants(False, y, p_arr, 0.0, ws)
+        return e, pt
+    if kind == PRESCRIBED_N:
+        _, _, h = nmode_invariants(True, y, p_arr, _hub_motion(t, drive)[0], ws)
+        return h, 0.0
+    return _invariants(kind, t, y[1], y[2], y[3], p, drive)
+
+
+@njit(cache=True)
+def _beyond(nmode, n_q, y, q_limit):
+    """Tip deflection (sum of the modal coordinates, every ``phi_i(1) = 1``) or any
+    modal coordinate beyond ``q_limit``."""
+    if not nmode:
+        return abs(y[1]) > q_limit
+    tip = 0.0
+    for i in range(n_q):
+        tip += y[1 + i]
+        if abs(y[1 + i]) > q_limit:
+            return True
+    return abs(tip) > q_limit
 
 
 @njit(cache=True)
@@ -420,6 +511,7 @@ def mean_speed(stats, t_end, t_break):
 
 @njit(cache=True, nogil=True)
 def spin_up(
+    kind,
     p,
     tau,
     target_speed,
@@ -444,28 +536,34 @@ def spin_up(
     otherwise the ratio update ``T0 W / W_achieved`` and then secant steps on
     ``W_achieved(T0) - W`` follow, at most ``max_iterations`` runs in all.
 
+    ``kind`` is ``COUPLED`` or ``COUPLED_N`` (a plain int64, so :func:`integrate` is
+    compiled once).
+
     Returns
     -------
-    stats : float64[10]
+    stats : float64[11]
         As :func:`integrate`, for the last run.
     info : float64[5]
         ``amplitude T0 (N m), achieved mean speed (rad/s), runs, converged (0/1),
         total nfev``.
     """
-    # a plain int64 variable (not a literal), so integrate() is compiled only once
-    coupled = np.int64(COUPLED)
-    y0 = np.zeros(NY)
+    if kind == COUPLED_N:
+        y0 = np.zeros(2 * int(p[H_N]) + 3)
+        beta1, t_scale = p[H_B1], p[H_TS]
+    else:
+        y0 = np.zeros(NY)
+        beta1, t_scale = p[P_B1], p[P_TS]
     drive = np.empty(2)
     drive[1] = tau
-    x = 4.0 * p[P_B1] * target_speed / (p[P_TS] * tau)
+    x = 4.0 * beta1 * target_speed / (t_scale * tau)
     info = np.zeros(5)
-    stats = np.zeros(10)
+    stats = np.zeros(N_STATS)
     x_prev = x
     f_prev = 0.0
     for it in range(max_iterations):
         drive[0] = x
         stats = integrate(
-            coupled,
+            kind,
             y0,
             t_end,
             tau,

@@ -14,6 +14,10 @@ then constant speed :math:`\Omega_s`. After :math:`T_s` the hub speed is held, t
 Jacobi integral :math:`m\dot q^2 + V - a\dot\theta^2` is invariant, and small
 vibrations have the constant-speed frequency of eq. (37)
 (:func:`rotbeam.linear_frequencies` with ``hub="held"``).
+
+N-mode models (:func:`rotbeam.multimode.multimode_model`) solve the N q rows
+(:mod:`._nmode`) and also integrate the work ``W`` of the hub torque the motion
+needs, so the energy balance ``E - W`` is checked over the ramp too.
 """
 
 from __future__ import annotations
@@ -22,19 +26,21 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import InputError
-from ..models import HubBeamModel
 from . import _kernel as k
 from .options import SimulationOptions
 from .results import SimulationResult
-from .spinup import _check_model, _n_samples, _result, expected_frequency
+from .spinup import _n_samples, _result
+from .system import system
 
 __all__ = ["prescribed_motion"]
 
 
 def prescribed_motion(
-    model: HubBeamModel,
-    speed_ratio: float,
+    model,
+    speed_ratio: float | None = None,
     *,
+    final_speed: float | None = None,
+    mode: int | None = None,
     duration: float = 10.0,
     ramp_time: float = 0.0,
     initial_deflection: float = 0.0,
@@ -45,17 +51,22 @@ def prescribed_motion(
 
     Parameters
     ----------
-    model : HubBeamModel
-        From :func:`rotbeam.hub_beam_model`.
+    model : HubBeamModel or MultiModeModel
+        From :func:`rotbeam.hub_beam_model` or :func:`rotbeam.multimode.multimode_model`.
     speed_ratio : float
         Final hub speed ``Omega_s / omega_n`` (-), in [0, 20].
+    final_speed : float, keyword-only
+        The final hub speed in rad/s instead (give one of the two).
+    mode : int, keyword-only
+        N-mode models: the mode whose ``omega_n`` measures speeds (default 1).
     duration : float
         Simulated time (s).
     ramp_time : float
         ``T_s`` of the smooth spin-up (s); 0 for constant speed from ``t = 0``.
     initial_deflection, initial_velocity : float
-        ``q(0)`` (tip / l) and ``q_dot(0)`` (1/s). With ``ramp_time = 0`` one of them
-        must be nonzero (the straight beam at constant speed does not move).
+        ``q(0)`` (tip / l) and ``q_dot(0)`` (1/s), in mode ``mode`` of an N-mode
+        basis. With ``ramp_time = 0`` one of them must be nonzero (the straight
+        beam at constant speed does not move).
     options : SimulationOptions
         Tolerances and sampling (``speed_rtol`` is unused).
 
@@ -66,7 +77,17 @@ def prescribed_motion(
         the Jacobi integral after the ramp; ``angular_momentum_drift`` is None (the
         hub is driven).
     """
-    _check_model(model)
+    sys_ = system(model, mode)
+    if (speed_ratio is None) == (final_speed is None):
+        raise InputError("speed_ratio: give either speed_ratio or final_speed (rad/s)")
+    if final_speed is not None:
+        w = v.real("final_speed", final_speed, minimum=0.0, strict=False)
+        speed_ratio = w / sys_.omega_n
+        if speed_ratio > 20.0:
+            raise InputError(
+                f"final_speed: must be <= {20.0 * sys_.omega_n:.6g} rad/s (20 omega_n), "
+                f"got {w:g}"
+            )
     omega = v.real("speed_ratio", speed_ratio, minimum=0.0, strict=False, maximum=20.0)
     ramp = v.real("ramp_time", ramp_time, minimum=0.0, strict=False)
     duration = v.real("duration", duration, minimum=0.0)
@@ -81,18 +102,25 @@ def prescribed_motion(
         )
     if ramp > 0.0 and omega == 0.0:
         raise InputError("speed_ratio: must be > 0 with a ramp")
-    wn = model.coefficients.omega_n
+    wn = sys_.omega_n
     w = omega * wn
-    dt = options.sample_interval(expected_frequency(model, omega, hub="held"))
-    ns = _n_samples(duration, dt)
-    y0 = np.array([0.0, q0, w if ramp == 0.0 else 0.0, qd0])
-    samples = np.empty((ns, k.NY))
+    dt = options.sample_interval(sys_.expected_frequency(omega, hub="held"))
+    ns = _n_samples(duration, dt, sys_.state_size)
+    y0 = np.zeros(sys_.state_size)
+    n = sys_.n_modes
+    if sys_.state_size == k.NY:
+        y0[:] = (0.0, q0, w if ramp == 0.0 else 0.0, qd0)
+    else:
+        y0[sys_.mode] = q0
+        y0[1 + n] = w if ramp == 0.0 else 0.0
+        y0[1 + n + sys_.mode] = qd0
+    samples = np.empty((ns, sys_.state_size))
     stats = k.integrate(
-        k.PRESCRIBED,
+        sys_.prescribed,
         y0,
         duration,
         ramp,
-        k.model_parameters(model),
+        sys_.params,
         np.array([w, ramp]),
         options.rtol,
         options.atol,
@@ -104,7 +132,7 @@ def prescribed_motion(
         samples,
     )
     return _result(
-        model,
+        sys_,
         stats,
         samples,
         dt,

@@ -61,6 +61,17 @@ class SimulationResult:
         Peak torque of the sin^2 pulse (N m), if one was used.
     speed_iterations : int
         Runs made by the amplitude search (1 if none).
+    n_modes : int
+        Modes in the model (1: eq. 36; ``mode`` then is the reference mode whose
+        ``omega_n`` measures speeds and frequencies).
+    modal : ndarray or None
+        Modal coordinates ``q_i`` (tip / l each), shape ``(samples, n_modes)``, for
+        N-mode runs; :attr:`q` is their sum, the tip deflection.
+    work_balance_drift : float or None
+        N-mode runs: largest ``|E - W - E(0)|`` over the whole run (torque pulse or
+        ramp included), ``W`` the work done on the hub, over the largest ``|E|``.
+    length : float or None
+        Beam length (m): :attr:`tip_deflection_m` is ``q * length``.
     """
 
     model: str
@@ -85,6 +96,10 @@ class SimulationResult:
     angular_momentum_drift: float | None
     torque_amplitude: float | None = None
     speed_iterations: int = 1
+    n_modes: int = 1
+    modal: np.ndarray | None = field(default=None, repr=False)
+    work_balance_drift: float | None = None
+    length: float | None = None
 
     @property
     def success(self) -> bool:
@@ -107,6 +122,20 @@ class SimulationResult:
         if self.target_speed_ratio == 0.0:
             return self.final_speed_ratio
         return self.final_speed_ratio / self.target_speed_ratio - 1.0
+
+    @property
+    def tip_deflection_m(self) -> np.ndarray:
+        """Tip deflection in the hub frame (m), ``q * length``."""
+        if self.length is None:
+            raise AttributeError("tip_deflection_m: this result has no beam length")
+        return self.q * self.length
+
+    def series(self) -> dict[str, list[float]]:
+        """JSON-ready time series: ``t`` (s), ``tip_deflection_m`` (m), ``theta_dot``
+        (rad/s)."""
+        out = {"t": self.time.tolist(), "tip_deflection_m": self.tip_deflection_m.tolist()}
+        out["theta_dot"] = self.theta_dot.tolist()
+        return out
 
     @property
     def peak_deflection(self) -> float:
@@ -159,6 +188,8 @@ class SimulationResult:
             "steps": self.steps,
             "rejected": self.rejected,
             "speed_iterations": self.speed_iterations,
+            "n_modes": self.n_modes,
+            "work_balance_drift": self.work_balance_drift,
         }
 
     def to_dataset(self):
@@ -170,13 +201,18 @@ class SimulationResult:
             for k, val in self.summary().items()
             if not (isinstance(val, float) and not math.isfinite(val))
         }
-        return xr.Dataset(
-            {
-                "theta": ("time", self.theta, {"units": "rad", "long_name": "hub angle"}),
-                "q": ("time", self.q, {"units": "1", "long_name": "tip deflection / l"}),
-                "theta_dot": ("time", self.theta_dot, {"units": "rad/s", "long_name": "hub speed"}),
-                "q_dot": ("time", self.q_dot, {"units": "1/s"}),
-            },
-            coords={"time": ("time", self.time, {"units": "s"})},
-            attrs=attrs,
-        )
+        data = {
+            "theta": ("time", self.theta, {"units": "rad", "long_name": "hub angle"}),
+            "q": ("time", self.q, {"units": "1", "long_name": "tip deflection / l"}),
+            "theta_dot": ("time", self.theta_dot, {"units": "rad/s", "long_name": "hub speed"}),
+            "q_dot": ("time", self.q_dot, {"units": "1/s"}),
+        }
+        coords = {"time": ("time", self.time, {"units": "s"})}
+        if self.modal is not None:
+            data["modal_q"] = (
+                ("time", "basis_mode"),
+                self.modal,
+                {"units": "1", "long_name": "modal coordinate q_i (tip / l)"},
+            )
+            coords["basis_mode"] = ("basis_mode", np.arange(1, self.n_modes + 1))
+        return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -25,12 +25,12 @@ from scipy.integrate import quad
 
 from .. import _validate as v
 from ..errors import InputError
-from ..linear import linear_frequencies
 from ..models import HubBeamModel
 from . import _kernel as k
 from ._python import integrate_python
 from .options import SimulationOptions
 from .results import SimulationResult
+from .system import System, system
 from .torque import SineSquaredPulse, TorqueFunction, default_pulse_duration
 
 __all__ = ["MAX_SAMPLES", "expected_frequency", "simulate", "spin_up", "spin_up_many"]
@@ -38,34 +38,30 @@ __all__ = ["MAX_SAMPLES", "expected_frequency", "simulate", "spin_up", "spin_up_
 log = logging.getLogger(__name__)
 
 MAX_SAMPLES = 20_000_000
-"""Cap on output samples per run (memory: 4 doubles each)."""
+"""Cap on output samples per run of a single-mode model (memory: 4 doubles each);
+N-mode runs are capped at the same memory, ``4 * MAX_SAMPLES`` doubles."""
 
 Progress = Callable[[int, int], None]
 
 
-def expected_frequency(model: HubBeamModel, speed_ratio: float, *, hub: str = "free") -> float:
+def expected_frequency(
+    model, speed_ratio: float, *, hub: str = "free", mode: int | None = None
+) -> float:
     """Highest linear frequency (rad/s) expected at ``speed_ratio`` (``hub`` free or
-    held, see :func:`rotbeam.linear_frequencies`), at least omega_n."""
-    r2 = float(linear_frequencies(model, [speed_ratio], hub=hub).frequency_squared_ratio[0])
-    return model.coefficients.omega_n * math.sqrt(max(abs(r2), 1.0))
+    held, see :func:`rotbeam.linear_frequencies`), at least omega_n (of the highest
+    mode of an N-mode basis; ``mode`` measures the speed)."""
+    return system(model, mode).expected_frequency(speed_ratio, hub=hub)
 
 
-def _n_samples(duration: float, dt: float) -> int:
+def _n_samples(duration: float, dt: float, state_size: int = k.NY) -> int:
     n = int(math.floor(duration / dt + 1e-9)) + 1
-    if n > MAX_SAMPLES:
+    if n * state_size > MAX_SAMPLES * k.NY:
         raise InputError(
             f"duration: {duration:g} s at a sample interval of {dt:.3g} s gives "
-            f"{n} samples, more than {MAX_SAMPLES}; shorten it or lower "
-            f"sample_rate"
+            f"{n} samples of {state_size} values, more than {MAX_SAMPLES * k.NY} values; "
+            f"shorten it or lower sample_rate"
         )
     return n
-
-
-def _check_model(model: HubBeamModel) -> None:
-    if not isinstance(model, HubBeamModel):
-        raise InputError(
-            f"model: expected a HubBeamModel (rotbeam.hub_beam_model), got {type(model).__name__}"
-        )
 
 
 def _message(code: int, t: float, options: SimulationOptions) -> tuple[str, str]:
@@ -90,7 +86,7 @@ def _message(code: int, t: float, options: SimulationOptions) -> tuple[str, str]
 
 
 def _result(
-    model: HubBeamModel,
+    sys_: System,
     stats: np.ndarray,
     samples: np.ndarray,
     dt: float,
@@ -109,8 +105,8 @@ def _result(
     t_reached = float(stats[1])
     status, message = _message(code, t_reached, options)
     n = int(stats[5])
-    data = samples[:n]
-    wn = model.coefficients.omega_n
+    parts = sys_.split(samples[:n])
+    wn = sys_.omega_n
     final = 0.0
     if code == k.OK:
         if hub == "free":
@@ -123,9 +119,10 @@ def _result(
             f"target speed ratio {target:g} not reached to {options.speed_rtol:g} "
             f"after {runs} runs (mean speed ratio {final:.8g})"
         )
+    balance = float(stats[10]) if stats.size > 10 and stats[10] >= 0.0 else None
     return SimulationResult(
-        model=model.variant.name,
-        mode=model.coefficients.mode,
+        model=sys_.name,
+        mode=sys_.mode,
         hub=hub,
         status=status,
         message=message,
@@ -134,10 +131,10 @@ def _result(
         steps=int(stats[3]),
         rejected=int(stats[4]),
         time=np.arange(n) * dt,
-        theta=data[:, 0].copy(),
-        q=data[:, 1].copy(),
-        theta_dot=data[:, 2].copy(),
-        q_dot=data[:, 3].copy(),
+        theta=parts["theta"],
+        q=parts["q"],
+        theta_dot=parts["theta_dot"],
+        q_dot=parts["q_dot"],
         pulse_end=pulse_end,
         omega_n=wn,
         target_speed_ratio=target,
@@ -146,6 +143,10 @@ def _result(
         angular_momentum_drift=float(stats[7]) if hub == "free" else None,
         torque_amplitude=amplitude,
         speed_iterations=runs,
+        n_modes=sys_.n_modes,
+        modal=parts["modal"],
+        work_balance_drift=balance,
+        length=sys_.beam.length,
     )
 
 
@@ -160,9 +161,10 @@ def _validate_run(duration: float, pulse_duration: float) -> tuple[float, float]
 
 
 def spin_up(
-    model: HubBeamModel,
+    model,
     target_speed_ratio: float,
     *,
+    mode: int | None = None,
     duration: float = 10.0,
     pulse_duration: float | None = None,
     torque_shape: TorqueFunction | None = None,
@@ -172,11 +174,15 @@ def spin_up(
 
     Parameters
     ----------
-    model : HubBeamModel
-        From :func:`rotbeam.hub_beam_model` (any variant, any mode).
+    model : HubBeamModel or MultiModeModel
+        From :func:`rotbeam.hub_beam_model` (any variant, any mode, eq. 36) or
+        :func:`rotbeam.multimode.multimode_model` (N modes, any variant).
     target_speed_ratio : float
         ``Omega = theta_dot / omega_n`` to reach as the mean hub speed after the pulse
         (-), in (0, 20].
+    mode : int, optional
+        N-mode models: the mode whose ``omega_n`` measures speeds, the pulse and the
+        spectrum (default 1). Single-mode models: their own mode.
     duration : float
         Simulated time (s), pulse included.
     pulse_duration : float, optional
@@ -185,7 +191,8 @@ def spin_up(
     torque_shape : callable, optional
         ``f(t)`` (dimensionless shape, zero from ``pulse_duration`` on); the torque is
         ``A f(t)`` with ``A`` (N m) found as for the default sin^2 pulse. Runs on the
-        slower SciPy path. Default: ``sin^2(pi t / tau)`` in the compiled kernel.
+        slower SciPy path (single-mode models only). Default: ``sin^2(pi t / tau)``
+        in the compiled kernel.
     options : SimulationOptions
         Tolerances, sampling, limits.
 
@@ -202,25 +209,27 @@ def spin_up(
     >>> r.status, abs(r.speed_error) < 1e-4, r.energy_drift < 1e-8
     ('ok', True, True)
     """
-    _check_model(model)
+    sys_ = system(model, mode)
     target = v.real("target_speed_ratio", target_speed_ratio, minimum=0.0, maximum=20.0)
-    wn = model.coefficients.omega_n
+    wn = sys_.omega_n
     tau = default_pulse_duration(wn) if pulse_duration is None else pulse_duration
     duration, tau = _validate_run(duration, tau)
-    dt = options.sample_interval(expected_frequency(model, target))
-    ns = _n_samples(duration, dt)
+    dt = options.sample_interval(sys_.expected_frequency(target))
+    ns = _n_samples(duration, dt, sys_.state_size)
     if torque_shape is not None:
+        if sys_.n_modes > 1:
+            raise InputError(
+                "torque_shape: a user torque shape runs on the SciPy path, which has the "
+                "single-mode model only; use the default sin^2 pulse with N modes"
+            )
         return _spin_up_python(
-            model, target, torque_shape, duration=duration, tau=tau, dt=dt, options=options
+            sys_, target, torque_shape, duration=duration, tau=tau, dt=dt, options=options
         )
-    return _compiled_spin_up(
-        model, k.model_parameters(model), tau, target, duration, dt, ns, options
-    )
+    return _compiled_spin_up(sys_, tau, target, duration, dt, ns, options)
 
 
 def _compiled_spin_up(
-    model: HubBeamModel,
-    params: np.ndarray,
+    sys_: System,
     tau: float,
     target: float,
     duration: float,
@@ -229,11 +238,12 @@ def _compiled_spin_up(
     options: SimulationOptions,
 ) -> SimulationResult:
     """One run of the compiled spin-up (pulse amplitude solved in the kernel)."""
-    samples = np.empty((ns, k.NY))
+    samples = np.empty((ns, sys_.state_size))
     stats, info = k.spin_up(
-        params,
+        sys_.coupled,
+        sys_.params,
         tau,
-        target * model.coefficients.omega_n,
+        target * sys_.omega_n,
         duration,
         options.rtol,
         options.atol,
@@ -248,15 +258,16 @@ def _compiled_spin_up(
     )
     runs = int(info[2])
     log.debug(
-        "spin-up %s mode %d Omega=%g: %d runs, T0=%g N m",
-        model.variant.name,
-        model.coefficients.mode,
+        "spin-up %s (%d modes) mode %d Omega=%g: %d runs, T0=%g N m",
+        sys_.name,
+        sys_.n_modes,
+        sys_.mode,
         target,
         runs,
         info[0],
     )
     return _result(
-        model,
+        sys_,
         stats,
         samples,
         dt,
@@ -272,7 +283,7 @@ def _compiled_spin_up(
 
 
 def spin_up_many(
-    models: Sequence[HubBeamModel],
+    models: Sequence,
     target_speed_ratios: Sequence[float],
     *,
     duration: float = 10.0,
@@ -281,10 +292,12 @@ def spin_up_many(
     options: SimulationOptions = SimulationOptions(),
     progress: Progress | None = None,
     workers: int | None = None,
+    mode: int | None = None,
 ) -> list[SimulationResult]:
     """Many spin-ups at once: the batch path (compiled runs on ``workers`` threads).
 
-    ``models[i]`` is spun up to ``target_speed_ratios[i]``. All runs share one sample
+    ``models[i]`` (single- or N-mode) is spun up to ``target_speed_ratios[i]``;
+    ``mode`` measures the speed of N-mode models (default 1). All runs share one sample
     interval (default: the finest any run needs), so equal modes give equal
     spectral grids. ``progress(done, total)`` is called after each run, in order.
     ``workers`` defaults to the number of CPUs.
@@ -294,8 +307,7 @@ def spin_up_many(
             f"target_speed_ratios: expected {len(models)} values (one per "
             f"model), got {len(target_speed_ratios)}"
         )
-    for m in models:
-        _check_model(m)
+    systems = [system(m, mode if not isinstance(m, HubBeamModel) else None) for m in models]
     targets = np.array(
         [v.real("target_speed_ratio", s, minimum=0.0, maximum=20.0) for s in target_speed_ratios],
         dtype=float,
@@ -304,25 +316,22 @@ def spin_up_many(
         return []
     taus = np.array(
         [
-            default_pulse_duration(m.coefficients.omega_n)
-            if pulse_duration is None
-            else pulse_duration
-            for m in models
+            default_pulse_duration(s.omega_n) if pulse_duration is None else pulse_duration
+            for s in systems
         ]
     )
     for tau in taus:
         duration, _ = _validate_run(duration, tau)
     if sample_interval is None:
-        fmax = max(expected_frequency(m, s) for m, s in zip(models, targets))
+        fmax = max(sy.expected_frequency(s) for sy, s in zip(systems, targets))
         sample_interval = options.sample_interval(fmax)
     dt = v.real("sample_interval", sample_interval, minimum=0.0)
-    ns = _n_samples(duration, dt)
-    params = [k.model_parameters(m) for m in models]
+    ns = _n_samples(duration, dt, max(s.state_size for s in systems))
     total = targets.size
 
     def run(r: int) -> SimulationResult:
         return _compiled_spin_up(
-            models[r], params[r], float(taus[r]), float(targets[r]), duration, dt, ns, options
+            systems[r], float(taus[r]), float(targets[r]), duration, dt, ns, options
         )
 
     workers = max(1, min(workers or os.cpu_count() or 1, total))
@@ -336,24 +345,28 @@ def spin_up_many(
 
 
 def simulate(
-    model: HubBeamModel,
+    model,
     torque: SineSquaredPulse | TorqueFunction,
     *,
     duration: float = 10.0,
     torque_end: float | None = None,
     options: SimulationOptions = SimulationOptions(),
+    mode: int | None = None,
 ) -> SimulationResult:
-    """Run eq. (36) from rest under a given torque (no amplitude search).
+    """Run eq. (36) (or its N-mode form) from rest under a given torque (no amplitude search).
 
     Parameters
     ----------
+    model : HubBeamModel or MultiModeModel
     torque : SineSquaredPulse or callable
         A :class:`SineSquaredPulse` (compiled kernel) or ``torque(t) -> N m``, zero
-        from ``torque_end`` on (SciPy path).
+        from ``torque_end`` on (SciPy path, single-mode models only).
     torque_end : float
         End of the torque (s); required for a callable, the pulse duration otherwise.
+    mode : int, optional
+        N-mode models: the mode whose ``omega_n`` measures speeds (default 1).
     """
-    _check_model(model)
+    sys_ = system(model, mode)
     if isinstance(torque, SineSquaredPulse):
         tau = torque.duration
     elif callable(torque):
@@ -368,24 +381,29 @@ def simulate(
             f"torque: expected a SineSquaredPulse or a callable, got {type(torque).__name__}"
         )
     duration, tau = _validate_run(duration, tau)
-    wn = model.coefficients.omega_n
+    if sys_.n_modes > 1 and not isinstance(torque, SineSquaredPulse):
+        raise InputError(
+            "torque: a torque callable runs on the SciPy path, which has the single-mode "
+            "model only; give a SineSquaredPulse with N modes"
+        )
+    wn = sys_.omega_n
     # the speed the pulse gives a rigid system: sets the sampling
     impulse = (
         torque.impulse
         if isinstance(torque, SineSquaredPulse)
         else quad(lambda t: float(torque(t)), 0.0, tau, limit=200)[0]
     )
-    rigid = abs(impulse) / (model.beam.inertia_scale * model.coefficients.beta1 * wn)
-    dt = options.sample_interval(expected_frequency(model, rigid))
-    ns = _n_samples(duration, dt)
+    rigid = abs(impulse) / (sys_.beam.inertia_scale * sys_.beta1 * wn)
+    dt = options.sample_interval(sys_.expected_frequency(rigid))
+    ns = _n_samples(duration, dt, sys_.state_size)
     if isinstance(torque, SineSquaredPulse):
-        samples = np.empty((ns, k.NY))
+        samples = np.empty((ns, sys_.state_size))
         stats = k.integrate(
-            k.COUPLED,
-            np.zeros(k.NY),
+            sys_.coupled,
+            np.zeros(sys_.state_size),
             duration,
             tau,
-            k.model_parameters(model),
+            sys_.params,
             np.array([torque.amplitude, tau]),
             options.rtol,
             options.atol,
@@ -397,7 +415,7 @@ def simulate(
             samples,
         )
         return _result(
-            model,
+            sys_,
             stats,
             samples,
             dt,
@@ -410,10 +428,10 @@ def simulate(
             nfev=int(stats[2]),
         )
     out = integrate_python(
-        model, torque, duration=duration, torque_end=tau, sample_interval=dt, options=options
+        sys_.model, torque, duration=duration, torque_end=tau, sample_interval=dt, options=options
     )
     return _result(
-        model,
+        sys_,
         _stats(out),
         out["samples"],
         dt,
@@ -441,13 +459,14 @@ def _stats(out: dict) -> np.ndarray:
             out["momentum_drift"],
             out["theta_break"],
             out["theta_end"],
+            -1.0,
         ],
         dtype=float,
     )
 
 
 def _spin_up_python(
-    model: HubBeamModel,
+    sys_: System,
     target: float,
     shape: TorqueFunction,
     *,
@@ -459,7 +478,8 @@ def _spin_up_python(
     """:func:`spin_up` with a user torque shape on the SciPy path (same secant)."""
     if not callable(shape):
         raise InputError(f"torque_shape: expected a callable f(t), got {type(shape).__name__}")
-    wn = model.coefficients.omega_n
+    model = sys_.model
+    wn = sys_.omega_n
     w_target = target * wn
     impulse = quad(lambda t: float(shape(t)), 0.0, tau, limit=200)[0]
     if not (math.isfinite(impulse) and impulse > 0.0):
@@ -500,7 +520,7 @@ def _spin_up_python(
             x_next = x - fx * (x - x_prev) / (fx - f_prev)
         x_prev, f_prev, x = x, fx, x_next
     return _result(
-        model,
+        sys_,
         _stats(out),
         out["samples"],
         dt,

@@ -1,0 +1,317 @@
+r"""The N-mode hub-beam system inside the compiled integrator: parameters and right-hand side.
+
+The N-mode Lagrangian of :mod:`rotbeam.multimode` (units ``m_b l^2 / 2``),
+``L = a(q) th'^2 + th' b_i(q) q_i' + q_i' M_ik(q) q_k' - V(q)``, gives with
+``x = (theta, q_1 .. q_N)`` the symmetric mass matrix ``[[2a, b^T], [b, 2M]]`` and
+
+.. math::
+    2a\ddot\theta + b\cdot\ddot q = \tfrac{2T}{m_b l^2} - 2(\nabla a\cdot\dot q)\dot\theta
+        - \dot q^T J\dot q,
+
+    b\ddot\theta + 2M\ddot q = -\dot\theta(J - J^T)\dot q - Q + \dot\theta^2\nabla a - \nabla V,
+
+``J_ij = db_i/dq_j = 2 beta12_ijk q_k`` and, since ``M = beta4 + int (G q)(G q)^T``,
+``Q_i = sum_jk (2 dM_ik/dq_j - dM_jk/dq_i) q_j' q_k' = 2 U_kji q_j' q_k'`` with
+``U_ijk = beta13_ijkl q_l``. For ``N = 1`` these are eq. (36) term by term.
+
+The state is ``(theta, q_1..q_N, theta_dot, q_1'..q_N', W)``: ``W`` is the work
+done on the hub (units ``m_b l^2 / 2``), integrated with the same stages but
+left out of the error control, so ``E - W`` (energy minus work) is an invariant
+of the whole run, pulse or ramp included, and the steps are those of the
+mechanical state alone (``N = 1`` takes the single-mode kernel's steps).
+``PRESCRIBED_N`` solves only the q rows with ``theta(t)`` given; the hub torque
+the motion needs is the left side of the theta row, and its power ``T th'``
+feeds ``W``.
+
+Everything is in one flat float64 vector (:func:`nmode_parameters`), so the
+integrator stays one compiled function for every ``N``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["nmode_parameters", "nmode_state_size"]
+
+# header of the flat parameter vector
+H_N, H_B1, H_TS, H_DET_COUPLED, H_DET_HELD = range(5)
+HEADER = 5
+
+
+def nmode_state_size(n_modes: int) -> int:
+    """``2 N + 3``: theta, q, theta_dot, q_dot and the hub work ``W``."""
+    return 2 * n_modes + 3
+
+
+def nmode_parameters(model) -> np.ndarray:
+    """Flat parameter vector of a :class:`~rotbeam.multimode.MultiModeModel`.
+
+    ``(N, beta1, 2/(m_b l^2), det M_full(0), det 2 beta4, c2, c4, beta3, beta12,
+    beta4, beta13, beta^2 beta5, beta^2 beta6)``, the tensors C-ordered; the only
+    place a model becomes numbers for the kernel.
+    """
+    c = model.coefficients
+    n = c.n_modes
+    b1 = c.beta1
+    b3 = np.asarray(c["beta3"], dtype=float)
+    m4 = np.asarray(c["beta4"], dtype=float)
+    full = np.zeros((n + 1, n + 1))
+    full[0, 0] = 2.0 * b1
+    full[0, 1:] = full[1:, 0] = b3
+    full[1:, 1:] = 2.0 * m4
+    k6 = c["beta6"]
+    head = [
+        float(n),
+        b1,
+        2.0 / model.beam.inertia_scale,
+        float(np.linalg.det(full)),
+        float(np.linalg.det(2.0 * m4)),
+    ]
+    parts = [
+        np.asarray(head),
+        model.c2,
+        model.c4,
+        b3,
+        c["beta12"],
+        m4,
+        c["beta13"],
+        c.beta_squared * c["beta5"],
+        c.beta_squared * k6,
+    ]
+    return np.ascontiguousarray(np.concatenate([np.ravel(x) for x in parts]), dtype=np.float64)
+
+
+@njit(cache=True, inline="always")
+def _offsets(n):
+    n2 = n * n
+    n3 = n2 * n
+    n4 = n3 * n
+    o_c2 = HEADER
+    o_c4 = o_c2 + n2
+    o_b3 = o_c4 + n4
+    o_b12 = o_b3 + n
+    o_m4 = o_b12 + n3
+    o_m13 = o_m4 + n2
+    o_k5 = o_m13 + n4
+    o_k6 = o_k5 + n2
+    return o_c2, o_c4, o_b3, o_b12, o_m4, o_m13, o_k5, o_k6
+
+
+@njit(cache=True)
+def workspace_size(n):
+    """Scratch doubles the right-hand side needs for ``n`` modes."""
+    m = n + 1
+    return 8 + n * n * n + m * m + 6 * m + n * n * n
+
+
+# workspace layout: [0] det of the last solve, then U (n^3), the matrix (m^2),
+# rhs, grad a, grad V, b, J q', J^T q' (m each), q q q (n^3)
+
+
+@njit(cache=True)
+def _terms(n, q, qd, p, ws):
+    """Fill the workspace with ``U, M, grad a, grad V, b, J q', J^T q'``; return
+    ``(a, V, q'^T J q', q'^T M q', Q offset)``; M goes into the matrix block at
+    rows/columns 1..n (scaled by 2)."""
+    o_c2, o_c4, o_b3, o_b12, o_m4, o_m13, o_k5, o_k6 = _offsets(n)
+    m = n + 1
+    o_u = 8
+    o_mat = o_u + n * n * n
+    o_rhs = o_mat + m * m
+    o_ga = o_rhs + m
+    o_gv = o_ga + m
+    o_b = o_gv + m
+    o_jq = o_b + m
+    o_jtq = o_jq + m
+    o_qqq = o_jtq + m
+    # q_j q_k q_l
+    for j in range(n):
+        for k in range(n):
+            qjk = q[j] * q[k]
+            base = o_qqq + (j * n + k) * n
+            for l in range(n):
+                ws[base + l] = qjk * q[l]
+    a = p[H_B1]
+    vpot = 0.0
+    for i in range(n):
+        # U_ijk = beta13_ijkl q_l
+        for j in range(n):
+            for k in range(n):
+                acc = 0.0
+                base = o_m13 + ((i * n + j) * n + k) * n
+                for l in range(n):
+                    acc += p[base + l] * q[l]
+                ws[o_u + (i * n + j) * n + k] = acc
+        # cubic parts of grad a and grad V: one pass over c4 and k6
+        ca = 0.0
+        cv = 0.0
+        base4 = i * n * n * n
+        for r in range(n * n * n):
+            t = ws[o_qqq + r]
+            ca += p[o_c4 + base4 + r] * t
+            cv += p[o_k6 + base4 + r] * t
+        la = 0.0
+        lv = 0.0
+        for j in range(n):
+            la += p[o_c2 + i * n + j] * q[j]
+            lv += p[o_k5 + i * n + j] * q[j]
+        ws[o_ga + i] = 2.0 * la + 4.0 * ca
+        ws[o_gv + i] = 2.0 * lv + 4.0 * cv
+        # a and V (q . c2 q + q . c4 qqq, the same for V)
+        a += q[i] * (la + ca)
+        vpot += q[i] * (lv + cv)
+        # b_i = beta3_i + beta12_ijk q_j q_k ; (J q')_i, (J^T q')_i
+        bi = p[o_b3 + i]
+        jq = 0.0
+        jtq = 0.0
+        for j in range(n):
+            sj = 0.0  # beta12_ijk q_k
+            st = 0.0  # beta12_jik q_k
+            for k in range(n):
+                sj += p[o_b12 + (i * n + j) * n + k] * q[k]
+                st += p[o_b12 + (j * n + i) * n + k] * q[k]
+            bi += sj * q[j]
+            jq += 2.0 * sj * qd[j]
+            jtq += 2.0 * st * qd[j]
+        ws[o_b + i] = bi
+        ws[o_jq + i] = jq
+        ws[o_jtq + i] = jtq
+    # M_ik = beta4_ik + U_ijk q_j (into the matrix block, times 2) ; q' M q'
+    qmq = 0.0
+    for i in range(n):
+        for k in range(n):
+            acc = p[o_m4 + i * n + k]
+            for j in range(n):
+                acc += ws[o_u + (i * n + j) * n + k] * q[j]
+            ws[o_mat + (i + 1) * m + (k + 1)] = 2.0 * acc
+            qmq += qd[i] * acc * qd[k]
+    qjq = 0.0
+    for i in range(n):
+        qjq += qd[i] * ws[o_jq + i]
+    return a, vpot, qjq, qmq
+
+
+@njit(cache=True)
+def _cholesky_solve(ws, o_mat, o_rhs, m, first):
+    """Solve the SPD block ``first..m-1`` of the ``m x m`` matrix in place (rhs
+    overwritten by the solution); return its determinant, or -1 if not positive
+    definite."""
+    det = 1.0
+    for j in range(first, m):
+        s = ws[o_mat + j * m + j]
+        for k in range(first, j):
+            s -= ws[o_mat + j * m + k] ** 2
+        if not s > 0.0:
+            return -1.0
+        d = math.sqrt(s)
+        det *= s
+        ws[o_mat + j * m + j] = d
+        for i in range(j + 1, m):
+            s = ws[o_mat + i * m + j]
+            for k in range(first, j):
+                s -= ws[o_mat + i * m + k] * ws[o_mat + j * m + k]
+            ws[o_mat + i * m + j] = s / d
+    for i in range(first, m):  # L z = r
+        s = ws[o_rhs + i]
+        for k in range(first, i):
+            s -= ws[o_mat + i * m + k] * ws[o_rhs + k]
+        ws[o_rhs + i] = s / ws[o_mat + i * m + i]
+    for i in range(m - 1, first - 1, -1):  # L^T x = z
+        s = ws[o_rhs + i]
+        for k in range(i + 1, m):
+            s -= ws[o_mat + k * m + i] * ws[o_rhs + k]
+        ws[o_rhs + i] = s / ws[o_mat + i * m + i]
+    return det
+
+
+@njit(cache=True)
+def nmode_rhs_into(prescribed, t, y, p, th_d_given, th_dd_given, torque, K, row, ws):
+    """``dy/dt`` into ``K[row]``; ``ws[0]`` gets the mass determinant over its value at
+    ``q = 0``. ``prescribed``: hub speed and acceleration given (``th_*_given``);
+    otherwise ``torque`` (N m) drives a free hub."""
+    n = int(p[H_N])
+    m = n + 1
+    q = y[1 : 1 + n]
+    qd = y[2 + n : 2 + 2 * n]
+    th_d = th_d_given if prescribed else y[1 + n]
+    a, vpot, qjq, qmq = _terms(n, q, qd, p, ws)
+    o_u = 8
+    o_mat = o_u + n * n * n
+    o_rhs = o_mat + m * m
+    o_ga = o_rhs + m
+    o_gv = o_ga + m
+    o_b = o_gv + m
+    o_jq = o_b + m
+    o_jtq = o_jq + m
+    ga_qd = 0.0
+    for i in range(n):
+        ga_qd += ws[o_ga + i] * qd[i]
+    # q rows: r_q = -th'(J - J^T) q' - Q + th'^2 grad a - grad V
+    for i in range(n):
+        quad = 0.0
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += ws[o_u + (k * n + j) * n + i] * qd[k]
+            quad += acc * qd[j]
+        ws[o_rhs + 1 + i] = (
+            -th_d * (ws[o_jq + i] - ws[o_jtq + i])
+            - 2.0 * quad
+            + th_d * th_d * ws[o_ga + i]
+            - ws[o_gv + i]
+        )
+    if prescribed:
+        for i in range(n):
+            ws[o_rhs + 1 + i] -= ws[o_b + i] * th_dd_given
+        det = _cholesky_solve(ws, o_mat, o_rhs, m, 1)
+        ws[0] = det / p[H_DET_HELD]
+        th_dd = th_dd_given
+    else:
+        ws[o_mat] = 2.0 * a
+        for i in range(n):
+            ws[o_mat + 1 + i] = ws[o_b + i]
+            ws[o_mat + (1 + i) * m] = ws[o_b + i]
+        ws[o_rhs] = p[H_TS] * torque - 2.0 * ga_qd * th_d - qjq
+        det = _cholesky_solve(ws, o_mat, o_rhs, m, 0)
+        ws[0] = det / p[H_DET_COUPLED]
+        th_dd = ws[o_rhs]
+    out = K[row]
+    if det < 0.0:  # not positive definite: a non-finite derivative rejects the step
+        for i in range(out.size):
+            out[i] = math.nan
+        return
+    out[0] = th_d
+    for i in range(n):
+        out[1 + i] = qd[i]
+        out[2 + n + i] = ws[o_rhs + 1 + i]
+    out[1 + n] = th_dd
+    if prescribed:  # hub torque of the theta row, in units m_b l^2 / 2
+        bq = 0.0
+        for i in range(n):
+            bq += ws[o_b + i] * ws[o_rhs + 1 + i]
+        hub = 2.0 * a * th_dd + bq + 2.0 * ga_qd * th_d + qjq
+        out[2 + 2 * n] = hub * th_d
+    else:
+        out[2 + 2 * n] = p[H_TS] * torque * th_d
+
+
+@njit(cache=True)
+def nmode_invariants(prescribed, y, p, th_d_given, ws):
+    """``(E, p_theta, h)``: energy ``a th'^2 + th' b.q' + q'Mq' + V``, angular
+    momentum ``2 a th' + b.q'`` and the held-speed Jacobi integral
+    ``q'Mq' + V - a th'^2`` (units ``m_b l^2/2``)."""
+    n = int(p[H_N])
+    m = n + 1
+    q = y[1 : 1 + n]
+    qd = y[2 + n : 2 + 2 * n]
+    th_d = th_d_given if prescribed else y[1 + n]
+    a, vpot, _, qmq = _terms(n, q, qd, p, ws)
+    o_b = 8 + n * n * n + m * m + 3 * m
+    bqd = 0.0
+    for i in range(n):
+        bqd += ws[o_b + i] * qd[i]
+    energy = a * th_d * th_d + th_d * bqd + qmq + vpot
+    return energy, 2.0 * a * th_d + bqd, qmq + vpot - a * th_d * th_d
