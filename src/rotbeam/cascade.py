@@ -22,8 +22,10 @@ from . import _validate as v
 from .errors import InputError
 from .linear import linear_frequencies
 from .models import hub_beam_model, variant
+from .multimode import multimode_linear_frequencies, multimode_model
 from .properties import TABLE2, BeamHub
 from .simulation import SimulationOptions, spin_up_many
+from .simulation.system import system
 from .spectra import amplitude_spectrum, refine_peaks
 
 __all__ = ["Cascade", "cascade"]
@@ -61,6 +63,9 @@ class Cascade:
         Run length, torque pulse length and output sampling (s).
     messages : tuple of str
         Each run's message, model-major.
+    n_modes : int
+        Modes in the basis (1: the paper's single-mode model of ``mode``; more:
+        N-mode models, ``mode`` measures speeds and frequencies).
     """
 
     models: tuple[str, ...]
@@ -82,6 +87,7 @@ class Cascade:
     pulse_duration: float
     sample_interval: float
     messages: tuple[str, ...] = field(repr=False, default=())
+    n_modes: int = 1
 
     def index(self, model: str) -> int:
         """Position of ``model`` on the first axis."""
@@ -151,6 +157,7 @@ class Cascade:
                 "pulse_duration_s": self.pulse_duration,
                 "sample_interval_s": self.sample_interval,
                 "hub": "free after the pulse",
+                "n_modes": self.n_modes,
                 "title": "rotbeam spin-up cascade (paper Figs. 3-6)",
             },
         )
@@ -169,6 +176,7 @@ def cascade(
     zero_padding: int = 2,
     max_frequency_ratio: float | None = None,
     progress: Callable[[int, int], None] | None = None,
+    n_modes: int = 1,
 ) -> Cascade:
     """Spin-up spectra for every model and preset speed (Figs. 3-6).
 
@@ -193,6 +201,10 @@ def cascade(
         highest peak found (at least 2).
     progress : callable, optional
         ``progress(done, total)`` after each batch of runs.
+    n_modes : int
+        1: the single-mode model of ``mode`` (eq. 36); more: the N-mode models
+        (:func:`rotbeam.multimode.multimode_model`), speeds and frequencies in
+        ``omega_n`` of ``mode``.
     """
     names = [models] if isinstance(models, str) else list(models)
     if not names:
@@ -203,7 +215,14 @@ def cascade(
     )
     if speeds.size == 0:
         raise InputError("speed_ratios: give at least one speed ratio")
-    hbm = [hub_beam_model(n, mode, beam) for n in names]
+    n_modes = v.integer("n_modes", n_modes, minimum=1, maximum=40)
+    if n_modes == 1:
+        hbm = [hub_beam_model(n, mode, beam) for n in names]
+        ref_mode = None
+    else:
+        mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
+        hbm = [multimode_model(n, n_modes, beam) for n in names]
+        ref_mode = mode
     runs_models = [m for m in hbm for _ in speeds]
     runs_speeds = [float(s) for _ in hbm for s in speeds]
     results = spin_up_many(
@@ -213,9 +232,10 @@ def cascade(
         pulse_duration=pulse_duration,
         options=options,
         progress=progress,
+        mode=ref_mode,
     )
     M, S = len(names), speeds.size
-    wn = hbm[0].coefficients.omega_n
+    wn = system(hbm[0], ref_mode).omega_n
     dt = results[0].sample_interval
     tau = results[0].pulse_end
     shape = (M, S)
@@ -246,19 +266,24 @@ def cascade(
     keep = ratio <= fmax
     amp = np.zeros((M * S, int(keep.sum())))
     amp[ok] = amp_ok[:, keep]
-    free = np.stack(
-        [linear_frequencies(m, speeds, hub="free").frequency_squared_ratio for m in hbm]
-    )
-    held = np.stack(
-        [linear_frequencies(m, speeds, hub="held").frequency_squared_ratio for m in hbm]
-    )
+
+    def linear(m, hub: str) -> np.ndarray:
+        if n_modes == 1:
+            return linear_frequencies(m, speeds, hub=hub).frequency_squared_ratio
+        lin = multimode_linear_frequencies(
+            m.variant, n_modes, speeds, mode=mode, beam=beam, hub=hub
+        )
+        return lin.frequency_squared_ratio[:, mode - 1]
+
+    free = np.stack([linear(m, "free") for m in hbm])
+    held = np.stack([linear(m, "held") for m in hbm])
 
     def grid(attr: str) -> np.ndarray:
         return np.array([float(getattr(r, attr) or 0.0) for r in results]).reshape(shape)
 
     return Cascade(
         models=tuple(names),
-        mode=hbm[0].coefficients.mode,
+        mode=results[0].mode,
         speed_ratio=speeds,
         frequency_ratio=ratio[keep],
         amplitude=amp.reshape(M, S, -1),
@@ -276,4 +301,5 @@ def cascade(
         pulse_duration=tau,
         sample_interval=dt,
         messages=tuple(r.message for r in results),
+        n_modes=n_modes,
     )

@@ -6,7 +6,6 @@ import click
 
 from .. import _validate
 from ..coefficients import BETA_NAMES, coefficients
-from ..errors import InputError
 from ..linear import linear_frequencies
 from ..models import hub_beam_model
 from ._common import (
@@ -67,7 +66,7 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
     type=click.IntRange(min=1, max=40),
     default=1,
     show_default=True,
-    help="Cantilever modes in the basis (held hub); --mode picks the eigenvalue.",
+    help="Cantilever modes in the basis (held or free hub); --mode picks the eigenvalue.",
 )
 @beam_option
 @json_option
@@ -95,12 +94,9 @@ def linear_cmd(
     if n_modes > 1:
         from ..multimode import multimode_linear_frequencies
 
-        if hub != "held":
-            raise InputError(
-                "hub: the N-mode linearisation (--n-modes > 1) is for a held "
-                "hub speed; use --hub held"
-            )
-        points = multimode_linear_frequencies(model, n_modes, speeds, mode=mode, beam=beam).points()
+        points = multimode_linear_frequencies(
+            model, n_modes, speeds, mode=mode, beam=beam, hub=hub
+        ).points()
         crit = None
     else:
         result = linear_frequencies(m, speeds, hub=hub)

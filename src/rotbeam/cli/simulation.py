@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -21,8 +22,11 @@ from ._common import (
     resolve_beam,
 )
 
+DEFAULT_TARGET_SPEED_RATIO = 0.5
+"""``simulate``'s hub speed when neither a ratio nor a physical speed is given."""
 
-def _options(rtol: float | None, atol: float | None):
+
+def _options(rtol: float | None, atol: float | None, sample_interval: float | None = None):
     from ..simulation import SimulationOptions
 
     kw = {}
@@ -30,7 +34,43 @@ def _options(rtol: float | None, atol: float | None):
         kw["rtol"] = rtol
     if atol is not None:
         kw["atol"] = atol
+    if sample_interval is not None:
+        kw["sample_rate"] = 1.0 / _validate.real("sample-interval", sample_interval, minimum=0.0)
     return SimulationOptions(**kw)
+
+
+def _model(name: str, mode: int, n_modes: int, beam):
+    """The single-mode model of ``mode`` (``n_modes = 1``) or the N-mode model."""
+    if n_modes == 1:
+        return hub_beam_model(name, mode, beam)
+    from ..multimode import multimode_model
+
+    if mode > n_modes:
+        raise InputError(f"mode: must be <= --n-modes {n_modes}, got {mode}")
+    return multimode_model(name, n_modes, beam)
+
+
+def _speed(target: float | None, final_speed: float | None, rpm: float | None) -> tuple:
+    """``(speed_ratio, final_speed_rad_s)``: exactly one is set (ratio by default)."""
+    given = [x is not None for x in (target, final_speed, rpm)]
+    if sum(given) > 1:
+        raise InputError("rpm: give one of --target-speed-ratio, --final-speed (rad/s) and --rpm")
+    if final_speed is not None:
+        return None, _validate.real("final-speed", final_speed, minimum=0.0)
+    if rpm is not None:
+        return None, _validate.real("rpm", rpm, minimum=0.0) * 2.0 * math.pi / 60.0
+    return (DEFAULT_TARGET_SPEED_RATIO if target is None else target), None
+
+
+def _n_modes_option(func):
+    return click.option(
+        "--n-modes",
+        type=click.IntRange(min=1, max=40),
+        default=1,
+        show_default=True,
+        help="Cantilever modes in the basis; 1 = the paper's single-mode model of --mode. "
+        "With more, --mode is the mode whose omega_n measures speeds and frequencies.",
+    )(func)
 
 
 def _tolerance_options(func):
@@ -67,12 +107,28 @@ def _plot_run(result, stem: Path) -> list[Path]:
 @click.command("simulate")
 @model_option
 @mode_option
+@_n_modes_option
 @click.option(
     "--target-speed-ratio",
     type=float,
-    default=0.5,
-    show_default=True,
-    help="Hub speed to reach, Omega = theta_dot / omega_n.",
+    default=None,
+    help=f"Hub speed to reach, Omega = theta_dot / omega_n [default: "
+    f"{DEFAULT_TARGET_SPEED_RATIO}].",
+)
+@click.option(
+    "--final-speed",
+    type=float,
+    default=None,
+    help="Hub speed to reach in rad/s (instead of --target-speed-ratio).",
+)
+@click.option("--rpm", type=float, default=None, help="Hub speed to reach in rev/min (instead).")
+@click.option(
+    "--sample-interval",
+    type=float,
+    default=None,
+    help="Output sample interval (s) [default: 16 samples per period of the highest "
+    "linear frequency]. The JSON then also carries the time series t (s), "
+    "tip_deflection_m (m, hub frame) and theta_dot (rad/s).",
 )
 @click.option("--duration", type=float, default=10.0, show_default=True, help="Simulated time (s).")
 @click.option(
@@ -87,7 +143,8 @@ def _plot_run(result, stem: Path) -> list[Path]:
     default="free",
     show_default=True,
     help="free: torque spin-up, hub free after it (eq. 36); prescribed: the "
-    "smooth spin-up theta(t) of issue 3 over --ramp-time, then held speed.",
+    "smooth spin-up theta = (W/T_s)[t^2/2 + (T_s/2pi)^2 (cos(2 pi t/T_s) - 1)] over "
+    "T_s = --ramp-time, then held speed W.",
 )
 @click.option(
     "--ramp-time",
@@ -116,7 +173,11 @@ def _plot_run(result, stem: Path) -> list[Path]:
 def simulate_cmd(
     model: str,
     mode: int,
-    target_speed_ratio: float,
+    n_modes: int,
+    target_speed_ratio: float | None,
+    final_speed: float | None,
+    rpm: float | None,
+    sample_interval: float | None,
     duration: float,
     pulse_duration: float | None,
     hub: str,
@@ -128,38 +189,55 @@ def simulate_cmd(
     beam_file: str | None,
     as_json: bool,
 ) -> None:
-    """Spin-up (or prescribed-motion) simulation of one model and mode; FFT of q(t).
+    """Spin-up (or prescribed-motion) simulation of one model, 1 or N modes; FFT of q(t).
 
     Example: rotbeam simulate --model PM --mode 1 --target-speed-ratio 0.5 --duration 10 --json
+
+    Kane's spin-up: rotbeam simulate --beam kane.toml --model KM --n-modes 4 --hub
+    prescribed --ramp-time 15 --final-speed 6 --duration 20 --sample-interval 0.05 --json
     """
     from ..simulation import default_pulse_duration, prescribed_motion, spin_up
+    from ..simulation.system import system
 
-    m = hub_beam_model(model, mode, resolve_beam(beam_file))
-    options = _options(rtol, atol)
+    m = _model(model, mode, n_modes, resolve_beam(beam_file))
+    ref_mode = None if n_modes == 1 else mode
+    ratio, speed = _speed(target_speed_ratio, final_speed, rpm)
+    options = _options(rtol, atol, sample_interval)
+    omega_n = system(m, ref_mode).omega_n
     if hub == "free":
         result = spin_up(
-            m, target_speed_ratio, duration=duration, pulse_duration=pulse_duration, options=options
+            m,
+            ratio if speed is None else speed / omega_n,
+            mode=ref_mode,
+            duration=duration,
+            pulse_duration=pulse_duration,
+            options=options,
         )
     else:
         ramp = (
-            default_pulse_duration(m.coefficients.omega_n)
+            default_pulse_duration(omega_n)
             if ramp_time is None
             else _validate.real("ramp-time", ramp_time, minimum=0.0, strict=False)
         )
         result = prescribed_motion(
             m,
-            target_speed_ratio,
+            ratio,
+            final_speed=speed,
+            mode=ref_mode,
             duration=duration,
             ramp_time=ramp,
             initial_deflection=initial_deflection,
             options=options,
         )
     payload = result.summary()
+    if sample_interval is not None:
+        payload.update(result.series())
     if out_dir is not None:
         from ..io import write_json, write_netcdf
 
         out = Path(out_dir)
-        stem = f"simulate_{result.model}_mode{result.mode}_{result.hub}"
+        basis = "" if result.n_modes == 1 else f"_{result.n_modes}modes"
+        stem = f"simulate_{result.model}_mode{result.mode}{basis}_{result.hub}"
         write_json(out / f"{stem}.json", _jsonable(payload))
         write_netcdf(out / f"{stem}.nc", result.to_dataset())
         _plot_run(result, out / stem)
@@ -168,8 +246,10 @@ def simulate_cmd(
         echo_json(payload)
         return
     f = payload["vibration_frequency_ratio"]
+    basis = "" if result.n_modes == 1 else f" ({result.n_modes}-mode basis)"
     click.echo(
-        f"{result.model} mode {result.mode}, {result.hub} hub: {result.status} ({result.message})"
+        f"{result.model} mode {result.mode}{basis}, {result.hub} hub: {result.status} "
+        f"({result.message})"
     )
     click.echo(
         f"  final speed ratio     {result.final_speed_ratio:.8g} "
@@ -201,6 +281,7 @@ def _jsonable(payload: dict) -> dict:
     help="Axial-shortening model; repeat it, or 'all'.",
 )
 @mode_option
+@_n_modes_option
 @click.option(
     "--speed-ratios",
     default="0.1:1.5:15",
@@ -236,6 +317,7 @@ def _jsonable(payload: dict) -> dict:
 def cascade_cmd(
     models: tuple[str, ...],
     mode: int,
+    n_modes: int,
     speed_ratios: str,
     duration: float,
     pulse_duration: float | None,
@@ -281,9 +363,10 @@ def cascade_cmd(
             options=_options(rtol, atol),
             max_frequency_ratio=max_frequency_ratio,
             progress=progress,
+            n_modes=n_modes,
         )
     out = Path(out_dir)
-    stem = f"cascade_mode{result.mode}"
+    stem = f"cascade_mode{result.mode}" + ("" if n_modes == 1 else f"_{n_modes}modes")
     files = [write_netcdf(out / f"{stem}.nc", result.to_dataset())]
     rows = []
     for i, name in enumerate(result.models):
@@ -320,6 +403,7 @@ def cascade_cmd(
         files += save_figure(waterfall(result, name), out / f"{stem}_{name}")
     payload = {
         "mode": result.mode,
+        "n_modes": result.n_modes,
         "models": list(result.models),
         "speed_ratios": [float(s) for s in result.speed_ratio],
         "status": {n: [str(s) for s in result.status[i]] for i, n in enumerate(result.models)},

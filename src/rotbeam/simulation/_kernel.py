@@ -445,9 +445,9 @@ def integrate(
             status = SINGULAR
             break
         if nmode:
-            e_full = nmode_invariants(
-                kind == PRESCRIBED_N, y, p_arr, _hub_motion(t, drive)[0], ws
-            )[0]
+            e_full = nmode_invariants(kind == PRESCRIBED_N, y, p_arr, _hub_motion(t, drive)[0], ws)[
+                0
+            ]
             e_max = max(e_max, abs(e_full))
             balance_dev = max(balance_dev, abs(e_full - y[n - 1] - balance0))
         if t >= t_break:

@@ -29,6 +29,7 @@ integrator stays one compiled function for every ``N``.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -51,7 +52,8 @@ def nmode_parameters(model) -> np.ndarray:
 
     ``(N, beta1, 2/(m_b l^2), det M_full(0), det 2 beta4, c2, c4, beta3, beta12,
     beta4, beta13, beta^2 beta5, beta^2 beta6)``, the tensors C-ordered; the only
-    place a model becomes numbers for the kernel.
+    place a model becomes numbers for the kernel. The fully symmetric ``c4`` and
+    ``beta6`` are stored compressed (:func:`_compress`).
     """
     c = model.coefficients
     n = c.n_modes
@@ -73,15 +75,35 @@ def nmode_parameters(model) -> np.ndarray:
     parts = [
         np.asarray(head),
         model.c2,
-        model.c4,
+        _compress(model.c4),
         b3,
         c["beta12"],
         m4,
         c["beta13"],
         c.beta_squared * c["beta5"],
-        c.beta_squared * k6,
+        _compress(c.beta_squared * k6),
     ]
     return np.ascontiguousarray(np.concatenate([np.ravel(x) for x in parts]), dtype=np.float64)
+
+
+def _compress(t: np.ndarray) -> np.ndarray:
+    """A fully symmetric ``t_ijkl`` as ``(triple, i)``: the triples ``j <= k <= l`` in
+    loop order, each times its number of distinct permutations, so that
+    ``sum_r out[r, i] q_j q_k q_l = sum_jkl t_ijkl q_j q_k q_l`` with about a sixth
+    of the products."""
+    n = t.shape[0]
+    rows = []
+    for j in range(n):
+        for k in range(j, n):
+            for l in range(k, n):
+                mult = len(set(itertools.permutations((j, k, l))))
+                rows.append(mult * t[:, j, k, l])
+    return np.array(rows)
+
+
+@njit(cache=True, inline="always")
+def _triples(n):
+    return n * (n + 1) * (n + 2) // 6
 
 
 @njit(cache=True, inline="always")
@@ -89,9 +111,10 @@ def _offsets(n):
     n2 = n * n
     n3 = n2 * n
     n4 = n3 * n
+    nt = _triples(n) * n
     o_c2 = HEADER
     o_c4 = o_c2 + n2
-    o_b3 = o_c4 + n4
+    o_b3 = o_c4 + nt
     o_b12 = o_b3 + n
     o_m4 = o_b12 + n3
     o_m13 = o_m4 + n2
@@ -104,17 +127,17 @@ def _offsets(n):
 def workspace_size(n):
     """Scratch doubles the right-hand side needs for ``n`` modes."""
     m = n + 1
-    return 8 + n * n * n + m * m + 6 * m + n * n * n
+    return 8 + n * n * n + m * m + 8 * m + n * n
 
 
 # workspace layout: [0] det of the last solve, then U (n^3), the matrix (m^2),
-# rhs, grad a, grad V, b, J q', J^T q' (m each), q q q (n^3)
+# rhs, grad a, grad V, b, J q', J^T q', cubic a, cubic V (m each), J^T (n^2)
 
 
 @njit(cache=True)
 def _terms(n, q, qd, p, ws):
     """Fill the workspace with ``U, M, grad a, grad V, b, J q', J^T q'``; return
-    ``(a, V, q'^T J q', q'^T M q', Q offset)``; M goes into the matrix block at
+    ``(a, V, q'^T J q', q'^T M q')``; M goes into the matrix block at
     rows/columns 1..n (scaled by 2)."""
     o_c2, o_c4, o_b3, o_b12, o_m4, o_m13, o_k5, o_k6 = _offsets(n)
     m = n + 1
@@ -126,33 +149,39 @@ def _terms(n, q, qd, p, ws):
     o_b = o_gv + m
     o_jq = o_b + m
     o_jtq = o_jq + m
-    o_qqq = o_jtq + m
-    # q_j q_k q_l
-    for j in range(n):
-        for k in range(n):
-            qjk = q[j] * q[k]
-            base = o_qqq + (j * n + k) * n
-            for l in range(n):
-                ws[base + l] = qjk * q[l]
-    a = p[H_B1]
-    vpot = 0.0
+    o_ca = o_jtq + m
+    o_cv = o_ca + m
+    o_jt = o_cv + m
+    # cubic parts: c4_ijkl q_j q_k q_l over the triples j <= k <= l (compressed)
     for i in range(n):
-        # U_ijk = beta13_ijkl q_l
-        for j in range(n):
+        ws[o_ca + i] = 0.0
+        ws[o_cv + i] = 0.0
+    r = 0
+    for j in range(n):
+        for k in range(j, n):
+            qjk = q[j] * q[k]
+            for l in range(k, n):
+                t = qjk * q[l]
+                base = r * n
+                for i in range(n):
+                    ws[o_ca + i] += p[o_c4 + base + i] * t
+                    ws[o_cv + i] += p[o_k6 + base + i] * t
+                r += 1
+    # U_ijk = beta13_ijkl q_l, symmetric in i, j (beta13 = int G_ij G_kl)
+    for i in range(n):
+        for j in range(i, n):
             for k in range(n):
                 acc = 0.0
                 base = o_m13 + ((i * n + j) * n + k) * n
                 for l in range(n):
                     acc += p[base + l] * q[l]
                 ws[o_u + (i * n + j) * n + k] = acc
-        # cubic parts of grad a and grad V: one pass over c4 and k6
-        ca = 0.0
-        cv = 0.0
-        base4 = i * n * n * n
-        for r in range(n * n * n):
-            t = ws[o_qqq + r]
-            ca += p[o_c4 + base4 + r] * t
-            cv += p[o_k6 + base4 + r] * t
+                ws[o_u + (j * n + i) * n + k] = acc
+    a = p[H_B1]
+    vpot = 0.0
+    for i in range(n):
+        ca = ws[o_ca + i]
+        cv = ws[o_cv + i]
         la = 0.0
         lv = 0.0
         for j in range(n):
@@ -163,31 +192,36 @@ def _terms(n, q, qd, p, ws):
         # a and V (q . c2 q + q . c4 qqq, the same for V)
         a += q[i] * (la + ca)
         vpot += q[i] * (lv + cv)
-        # b_i = beta3_i + beta12_ijk q_j q_k ; (J q')_i, (J^T q')_i
+    # J_ij = 2 beta12_ijk q_k (kept transposed), b_i = beta3_i + beta12_ijk q_j q_k,
+    # J q' and J^T q'
+    for i in range(n):
         bi = p[o_b3 + i]
         jq = 0.0
-        jtq = 0.0
         for j in range(n):
-            sj = 0.0  # beta12_ijk q_k
-            st = 0.0  # beta12_jik q_k
+            acc = 0.0
+            base = o_b12 + (i * n + j) * n
             for k in range(n):
-                sj += p[o_b12 + (i * n + j) * n + k] * q[k]
-                st += p[o_b12 + (j * n + i) * n + k] * q[k]
-            bi += sj * q[j]
-            jq += 2.0 * sj * qd[j]
-            jtq += 2.0 * st * qd[j]
+                acc += p[base + k] * q[k]
+            bi += acc * q[j]
+            jq += 2.0 * acc * qd[j]
+            ws[o_jt + j * n + i] = 2.0 * acc  # J^T
         ws[o_b + i] = bi
         ws[o_jq + i] = jq
-        ws[o_jtq + i] = jtq
+    for i in range(n):
+        acc = 0.0
+        for j in range(n):
+            acc += ws[o_jt + i * n + j] * qd[j]
+        ws[o_jtq + i] = acc
     # M_ik = beta4_ik + U_ijk q_j (into the matrix block, times 2) ; q' M q'
     qmq = 0.0
     for i in range(n):
-        for k in range(n):
+        for k in range(i, n):  # M is symmetric
             acc = p[o_m4 + i * n + k]
             for j in range(n):
                 acc += ws[o_u + (i * n + j) * n + k] * q[j]
             ws[o_mat + (i + 1) * m + (k + 1)] = 2.0 * acc
-            qmq += qd[i] * acc * qd[k]
+            ws[o_mat + (k + 1) * m + (i + 1)] = 2.0 * acc
+            qmq += (2.0 if k > i else 1.0) * qd[i] * acc * qd[k]
     qjq = 0.0
     for i in range(n):
         qjq += qd[i] * ws[o_jq + i]

@@ -85,8 +85,7 @@ def prescribed_motion(
         speed_ratio = w / sys_.omega_n
         if speed_ratio > 20.0:
             raise InputError(
-                f"final_speed: must be <= {20.0 * sys_.omega_n:.6g} rad/s (20 omega_n), "
-                f"got {w:g}"
+                f"final_speed: must be <= {20.0 * sys_.omega_n:.6g} rad/s (20 omega_n), got {w:g}"
             )
     omega = v.real("speed_ratio", speed_ratio, minimum=0.0, strict=False, maximum=20.0)
     ramp = v.real("ramp_time", ramp_time, minimum=0.0, strict=False)

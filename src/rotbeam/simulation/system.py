@@ -70,7 +70,7 @@ class System:
         lin = multimode_linear_frequencies(
             self.model.variant, self.n_modes, [speed_ratio], mode=self.mode, hub=hub, beam=self.beam
         )
-        wn = self.model.coefficients.k ** 2 * math.sqrt(self.beam.beta_squared)
+        wn = self.model.coefficients.k**2 * math.sqrt(self.beam.beta_squared)
         return float(np.max(wn * np.sqrt(np.maximum(np.abs(lin.frequency_squared_ratio[0]), 1.0))))
 
     def split(self, samples: np.ndarray) -> dict[str, np.ndarray]:

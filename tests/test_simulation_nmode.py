@@ -1,0 +1,264 @@
+"""N-mode time simulation: the equations against independent forms, N = 1 against the
+single-mode kernel, invariants, and the free-hub linearisation against spin-up spectra."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import rotbeam
+from rotbeam.multimode import multimode_linear_frequencies, multimode_model
+from rotbeam.simulation import prescribed_motion, spin_up
+from rotbeam.simulation._nmode import nmode_parameters, nmode_rhs_into, workspace_size
+
+LIGHT_HUB = rotbeam.BeamHub(
+    length=10.0, flexural_rigidity=14000.0, mass_per_length=1.2, hub_radius=0.0, hub_mass=0.0
+)
+
+
+def _kernel_rhs(model, y, *, prescribed=False, th_d=0.0, th_dd=0.0, torque=0.0):
+    n = model.n_modes
+    K = np.zeros((16, y.size))
+    nmode_rhs_into(
+        prescribed,
+        0.0,
+        y,
+        nmode_parameters(model),
+        th_d,
+        th_dd,
+        torque,
+        K,
+        0,
+        np.zeros(workspace_size(n)),
+    )
+    return K[0]
+
+
+def _lagrangian(model, x, xd):
+    """L of the N-mode module docstring, in plain NumPy (units m_b l^2 / 2)."""
+    c = model.coefficients
+    q, th_d, qd = x[1:], xd[0], xd[1:]
+    a = c.beta1 + q @ model.c2 @ q + np.einsum("ijkl,i,j,k,l", model.c4, q, q, q, q)
+    b = c["beta3"] + np.einsum("ijk,j,k->i", c["beta12"], q, q)
+    m = c["beta4"] + np.einsum("ijkl,j,l->ik", c["beta13"], q, q)
+    v = c.beta_squared * (q @ c["beta5"] @ q + np.einsum("ijkl,i,j,k,l", c["beta6"], q, q, q, q))
+    return a * th_d**2 + th_d * (b @ qd) + qd @ m @ qd - v
+
+
+def test_coupled_rhs_is_lagrange_equations_by_finite_differences():
+    """Euler-Lagrange equations of L, differentiated numerically, for KPM with 3 modes
+    (every tensor present), a free hub and a torque."""
+    model = multimode_model("KPM", 3)
+    n = 3
+    rng = np.random.default_rng(7)
+    x = np.concatenate([[0.3], 0.08 * rng.normal(size=n)])
+    xd = np.concatenate([[40.0], 3.0 * rng.normal(size=n)])
+    torque = 2.5
+    dim = n + 1
+    eye = np.eye(dim)
+
+    def d(fun, z, h):
+        """Central differences: exact for L's quadratic velocity dependence (h = 1),
+        O(h^2) in the positions (L is a quartic in q)."""
+        return np.array([(fun(z + h * e) - fun(z - h * e)) / (2 * h) for e in eye])
+
+    def p_of(xx, vv):  # dL/dxd
+        return d(lambda w: _lagrangian(model, xx, w), vv, 1.0)
+
+    mass = d(lambda w: p_of(x, w), xd, 1.0).T
+    dpdx = d(lambda w: p_of(w, xd), x, 1e-4).T
+    dldx = d(lambda w: _lagrangian(model, w, xd), x, 1e-4)
+    force = dldx - dpdx @ xd
+    force[0] += 2.0 / model.beam.inertia_scale * torque
+    expect = np.linalg.solve(mass, force)
+    y = np.concatenate([x, xd, [0.0]])
+    f = _kernel_rhs(model, y, torque=torque)
+    np.testing.assert_allclose(f[:dim], xd, rtol=0, atol=0)
+    np.testing.assert_allclose(
+        f[dim : 2 * dim], expect, rtol=1e-6, atol=1e-7 * np.abs(expect).max()
+    )
+    # the hub work rate is the torque's power
+    assert f[-1] == pytest.approx(2.0 / model.beam.inertia_scale * torque * xd[0], rel=1e-14)
+
+
+@pytest.mark.parametrize("name", ["PM", "KM"])
+def test_prescribed_constant_speed_rhs_is_the_held_speed_form(name):
+    """The q rows at held speed against the einsum form of rotbeam.multimode."""
+    model = multimode_model(name, 4)
+    beta = math.sqrt(model.beam.beta_squared)
+    lam = 3.0
+    rng = np.random.default_rng(3)
+    q, qd = 0.05 * rng.normal(size=4), 0.05 * beta * rng.normal(size=4)
+    y = np.concatenate([[0.0], q, [lam * beta], qd, [0.0]])
+    f = _kernel_rhs(model, y, prescribed=True, th_d=lam * beta)
+    ref = model.held_speed_rhs(lam)(0.0, np.concatenate([q, qd / beta]))[4:] * beta**2
+    np.testing.assert_allclose(f[6:10], ref, rtol=1e-11, atol=1e-11 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("name", list(rotbeam.VARIANTS))
+def test_one_mode_reproduces_the_single_mode_kernel(name):
+    """N = 1 takes the single-mode kernel's steps: results equal to round-off."""
+    speed = 0.5 if name == "CM" else 1.2
+    a = spin_up(rotbeam.hub_beam_model(name, 1), speed, duration=2.0)
+    b = spin_up(multimode_model(name, 1), speed, duration=2.0)
+    assert a.status == b.status == "ok"
+    assert a.steps == b.steps and a.nfev == b.nfev
+    assert np.max(np.abs(a.q - b.q)) < 1e-13
+    assert np.max(np.abs(a.theta - b.theta)) < 1e-10
+    assert b.final_speed_ratio == pytest.approx(a.final_speed_ratio, rel=1e-12)
+    a = prescribed_motion(rotbeam.hub_beam_model(name, 1), 0.8, duration=2.0, ramp_time=0.5)
+    b = prescribed_motion(multimode_model(name, 1), 0.8, duration=2.0, ramp_time=0.5)
+    assert a.steps == b.steps
+    assert np.max(np.abs(a.q - b.q)) < 1e-13
+
+
+def test_free_hub_invariants_and_energy_balance_with_six_modes():
+    """Energy (with the pulse's work) and angular momentum of a 6-mode spin-up."""
+    r = spin_up(multimode_model("KM", 6, LIGHT_HUB), 0.3, duration=5.0)
+    assert r.status == "ok", r.message
+    assert r.n_modes == 6 and r.modal.shape == (r.time.size, 6)
+    np.testing.assert_allclose(r.q, r.modal.sum(axis=1), rtol=0, atol=0)
+    assert r.energy_drift < 1e-8
+    assert r.angular_momentum_drift < 1e-8
+    assert r.work_balance_drift < 1e-8
+    assert abs(r.speed_error) < 1e-4
+
+
+def test_prescribed_ramp_energy_balance_with_ten_modes():
+    """Hub work of the prescribed ramp balances the energy; Jacobi integral after it."""
+    beam = LIGHT_HUB
+    r = prescribed_motion(
+        multimode_model("KPM", 10, beam), final_speed=6.0, ramp_time=1.0, duration=1.5
+    )
+    assert r.status == "ok", r.message
+    assert r.work_balance_drift < 1e-8
+    assert r.energy_drift < 1e-8
+    assert r.theta_dot[-1] == pytest.approx(6.0, rel=1e-12)
+
+
+def test_spin_up_spectrum_is_the_nmode_free_hub_frequency():
+    """FFT peak of a 3-mode spin-up = the 3-mode free-hub linearisation (not the held one)."""
+    r = spin_up(multimode_model("PM", 3), 0.5, duration=10.0)
+    assert r.status == "ok" and r.peak_deflection < 0.01
+    free = multimode_linear_frequencies("PM", 3, [r.final_speed_ratio], hub="free")
+    held = multimode_linear_frequencies("PM", 3, [r.final_speed_ratio], hub="held")
+    measured = r.spectrum().peak_frequency_ratio
+    assert measured == pytest.approx(free.frequency_ratio[0, 0], rel=2e-4)
+    assert measured > 2.0 * held.frequency_ratio[0, 0]
+
+
+def test_free_hub_linearisation_one_mode_is_the_single_mode_one():
+    single = rotbeam.linear_frequencies(
+        rotbeam.hub_beam_model("KM", 1), [0.0, 0.5, 1.0], hub="free"
+    )
+    multi = multimode_linear_frequencies("KM", 1, [0.0, 0.5, 1.0], hub="free")
+    np.testing.assert_allclose(
+        multi.frequency_squared_ratio[:, 0], single.frequency_squared_ratio, rtol=1e-12
+    )
+
+
+def test_free_hub_linearisation_converges_in_modes():
+    """Adding modes lowers the free-hub frequency (Rayleigh-Ritz) and converges."""
+    f = [
+        multimode_linear_frequencies("KM", n, [1.0], hub="free").frequency_ratio[0, 0]
+        for n in (1, 2, 4, 8, 12)
+    ]
+    assert all(b <= a + 1e-12 for a, b in zip(f, f[1:]))
+    assert abs(f[-1] - f[-2]) < 1e-3 * abs(f[0] - f[-1])
+
+
+def test_free_hub_linearisation_matches_the_exact_beam():
+    """A cheap exact-beam point: Omega = 0.5, 8 ANCF elements, small amplitude."""
+    pytest.importorskip("exudyn")
+    from rotbeam.reference import ReferenceOptions, reference_frequency
+
+    r = reference_frequency(
+        1,
+        0.5,
+        1e-3,
+        options=ReferenceOptions(elements=8, free_hub=True, periods=3.0, steps_per_period=400),
+    )
+    assert r.success, r.message
+    n_mode = multimode_linear_frequencies("PM", 8, [0.5], hub="free").frequency_ratio[0, 0]
+    one = multimode_linear_frequencies("PM", 1, [0.5], hub="free").frequency_ratio[0, 0]
+    assert abs(n_mode / r.frequency_ratio - 1) < 2e-3
+    assert abs(one / r.frequency_ratio - 1) > 5 * abs(n_mode / r.frequency_ratio - 1)
+
+
+def test_user_torque_with_n_modes_is_an_input_error():
+    with pytest.raises(rotbeam.InputError, match="torque_shape"):
+        spin_up(multimode_model("PM", 2), 0.5, duration=1.0, torque_shape=lambda t: 1.0)
+    with pytest.raises(rotbeam.InputError, match="mode"):
+        spin_up(multimode_model("PM", 2), 0.5, mode=3)
+
+
+def test_cli_simulate_and_linear_with_n_modes():
+    from click.testing import CliRunner
+
+    from rotbeam.cli import cli as main
+
+    runner = CliRunner()
+    res = runner.invoke(
+        main,
+        [
+            "simulate",
+            "--model",
+            "KM",
+            "--n-modes",
+            "2",
+            "--target-speed-ratio",
+            "0.5",
+            "--duration",
+            "2",
+            "--json",
+        ],
+    )
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.output)
+    assert out["status"] == "ok" and out["n_modes"] == 2
+    assert out["energy_drift"] < 1e-8 and out["work_balance_drift"] < 1e-8
+    res = runner.invoke(
+        main, ["linear", "--model", "KM", "--hub", "free", "--n-modes", "4", "0.5", "--json"]
+    )
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.output)
+    expect = multimode_linear_frequencies("KM", 4, [0.5], hub="free").frequency_ratio[0, 0]
+    assert out["hub"] == "free" and out["points"][0]["frequency_ratio"] == pytest.approx(expect)
+
+
+def test_cli_final_speed_and_rpm_agree(tmp_path):
+    from click.testing import CliRunner
+
+    from rotbeam.cli import cli as main
+
+    beam = tmp_path / "b.toml"
+    beam.write_text(LIGHT_HUB.to_toml())
+    common = [
+        "simulate",
+        "--beam",
+        str(beam),
+        "--model",
+        "KM",
+        "--n-modes",
+        "2",
+        "--hub",
+        "prescribed",
+        "--ramp-time",
+        "1",
+        "--duration",
+        "1.5",
+        "--sample-interval",
+        "0.05",
+        "--json",
+    ]
+    runner = CliRunner()
+    a = json.loads(runner.invoke(main, common + ["--final-speed", "3"]).output)
+    b = json.loads(runner.invoke(main, common + ["--rpm", str(3 * 60 / (2 * math.pi))]).output)
+    assert a["status"] == "ok" and len(a["t"]) == 31
+    assert a["t"][-1] == pytest.approx(1.5)
+    np.testing.assert_allclose(a["tip_deflection_m"], b["tip_deflection_m"], rtol=1e-9, atol=1e-12)
+    res = runner.invoke(main, common + ["--final-speed", "3", "--rpm", "10"])
+    assert res.exit_code == 2 and "rpm" in res.output
