@@ -22,7 +22,9 @@ _BEAM_KEYS = {
     "length": "length",
     "flexural_rigidity": "flexural_rigidity",
     "mass_per_length": "mass_per_length",
+    "axial_stiffness": "axial_stiffness",
 }
+_OPTIONAL_KEYS = {"beam": {"axial_stiffness"}, "hub": {"inertia"}}
 _HUB_KEYS = {"radius": "hub_radius", "mass": "hub_mass", "inertia": "hub_inertia"}
 
 
@@ -45,6 +47,10 @@ class BeamHub:
     hub_inertia : float or None
         ``I_H`` (kg m^2), >= 0; ``None`` means a uniform disc, ``M_H R_H^2 / 2``
         (paper eq. 4).
+    axial_stiffness : float or None
+        ``EA`` (N), > 0, used by the geometrically exact reference (the reduced
+        models are inextensible); ``None``: the reference picks a nearly
+        inextensible value.
 
     Examples
     --------
@@ -58,6 +64,7 @@ class BeamHub:
     hub_radius: float = 0.05
     hub_mass: float = 3.18
     hub_inertia: float | None = field(default=None)
+    axial_stiffness: float | None = field(default=None)
 
     def __post_init__(self) -> None:
         for name in ("length", "flexural_rigidity", "mass_per_length"):
@@ -71,6 +78,12 @@ class BeamHub:
                 self,
                 "hub_inertia",
                 v.real("hub_inertia", self.hub_inertia, minimum=0.0, strict=False),
+            )
+        if self.axial_stiffness is not None:
+            object.__setattr__(
+                self,
+                "axial_stiffness",
+                v.real("axial_stiffness", self.axial_stiffness, minimum=0.0),
             )
 
     # Derived quantities (never stored, so they cannot disagree with the inputs).
@@ -102,13 +115,24 @@ class BeamHub:
         return self.beam_mass * self.length**2
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain dict of the inputs (for JSON stamps and TOML round trips)."""
-        return asdict(self)
+        """Plain dict of the inputs (for JSON stamps and TOML round trips).
+
+        ``axial_stiffness`` appears only when set, so stamps and hashes of beams
+        without it are those of the beam description before the key existed.
+        """
+        out = asdict(self)
+        if out["axial_stiffness"] is None:
+            del out["axial_stiffness"]
+        return out
 
     def to_toml(self) -> str:
         """TOML text that :func:`load_beam` reads back to an equal object."""
         lines = ["[beam]"]
-        lines += [f"{key} = {getattr(self, attr)!r}" for key, attr in _BEAM_KEYS.items()]
+        lines += [
+            f"{key} = {getattr(self, attr)!r}"
+            for key, attr in _BEAM_KEYS.items()
+            if getattr(self, attr) is not None
+        ]
         lines.append("[hub]")
         for key, attr in _HUB_KEYS.items():
             value = getattr(self, attr)
@@ -120,7 +144,8 @@ class BeamHub:
     def from_mapping(cls, data: dict[str, Any]) -> BeamHub:
         """Build from the TOML layout ``{"beam": {...}, "hub": {...}}``.
 
-        Every key of ``[beam]`` and ``[hub]`` except ``hub.inertia`` is required;
+        Every key of ``[beam]`` and ``[hub]`` except ``beam.axial_stiffness`` and
+        ``hub.inertia`` is required;
         unknown sections or keys are an :class:`InputError` naming them.
         """
         v.no_unknown_keys("", data, ("beam", "hub"))
@@ -135,7 +160,7 @@ class BeamHub:
             for key, attr in keys.items():
                 if key in table:
                     kwargs[attr] = _named(f"{section}.{key}", table[key])
-                elif key != "inertia":
+                elif key not in _OPTIONAL_KEYS[section]:
                     raise InputError(f"{section}.{key}: missing (required)")
         try:
             return cls(**kwargs)

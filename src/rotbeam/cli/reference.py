@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import click
+import numpy as np
 
+from ..errors import InputError
 from ._common import (
     beam_option,
     echo_json,
@@ -50,6 +53,24 @@ def _need_exudyn() -> None:
     "root strain <= 1e-3, at least 1e6].",
 )
 @click.option("--free-hub", is_flag=True, help="Hub free (coupled case) instead of held speed.")
+@click.option(
+    "--prescribed-spin-up",
+    is_flag=True,
+    help="Instead of a free vibration: spin the straight beam up from rest along "
+    "theta = (W/T_s)[t^2/2 + (T_s/2pi)^2 (cos(2 pi t/T_s) - 1)], then hold W; "
+    "prints the hub-frame tip deflection (Kane, Ryan & Banerjee 1987).",
+)
+@click.option("--ramp-time", type=float, default=None, help="Spin-up: T_s (s).")
+@click.option("--final-speed", type=float, default=None, help="Spin-up: W (rad/s).")
+@click.option("--rpm", type=float, default=None, help="Spin-up: W in rev/min (instead).")
+@click.option("--duration", type=float, default=None, help="Spin-up: simulated time (s).")
+@click.option("--sample-interval", type=float, default=None, help="Spin-up: output interval (s).")
+@click.option(
+    "--time-step",
+    type=float,
+    default=None,
+    help="Spin-up: largest time step (s) [default: SpinUpOptions].",
+)
 @beam_option
 @json_option
 @handle_input_errors
@@ -61,11 +82,51 @@ def reference_cmd(
     steps_per_period: int,
     axial_stiffness_ratio: float | None,
     free_hub: bool,
+    prescribed_spin_up: bool,
+    ramp_time: float | None,
+    final_speed: float | None,
+    rpm: float | None,
+    duration: float | None,
+    sample_interval: float | None,
+    time_step: float | None,
     beam_file: str | None,
     as_json: bool,
 ) -> None:
-    """Free-vibration frequency of the geometrically exact (Exudyn ANCF) beam."""
+    """Free vibration (frequency) or prescribed spin-up of the exact (Exudyn ANCF) beam.
+
+    Example: rotbeam reference --beam kane.toml --prescribed-spin-up --ramp-time 15
+    --final-speed 6 --duration 20 --sample-interval 0.05 --json
+    """
     _need_exudyn()
+    if prescribed_spin_up:
+        _spin_up(
+            elements,
+            axial_stiffness_ratio,
+            free_hub,
+            ramp_time,
+            final_speed,
+            rpm,
+            duration,
+            sample_interval,
+            time_step,
+            resolve_beam(beam_file),
+            as_json,
+        )
+        return
+    spin_only = dict(
+        ramp_time=ramp_time,
+        final_speed=final_speed,
+        rpm=rpm,
+        duration=duration,
+        sample_interval=sample_interval,
+        time_step=time_step,
+    )
+    for name, value in spin_only.items():
+        if value is not None:
+            raise InputError(
+                f"{name.replace('_', '-')}: only with --prescribed-spin-up (the free "
+                f"vibration is sized in periods: --steps-per-period)"
+            )
     from ..reference import ReferenceOptions, reference_frequency
 
     opts = ReferenceOptions(
@@ -99,6 +160,57 @@ def reference_cmd(
         f"{r.frequency_ratio:.6f} (tip amplitude {r.tip_amplitude:.4g} l, {r.status}: "
         f"{r.message})"
     )
+
+
+def _spin_up(
+    elements,
+    axial_stiffness_ratio,
+    free_hub,
+    ramp_time,
+    final_speed,
+    rpm,
+    duration,
+    sample_interval,
+    time_step,
+    beam,
+    as_json,
+) -> None:
+    """``reference --prescribed-spin-up``: the exact beam under the smooth hub spin-up."""
+    from ..reference.prescribed import SpinUpOptions, prescribed_spin_up
+
+    if free_hub:
+        raise InputError("free-hub: the spin-up prescribes the hub motion; drop --free-hub")
+    for name, value in (("ramp-time", ramp_time), ("duration", duration)):
+        if value is None:
+            raise InputError(f"{name}: required with --prescribed-spin-up")
+    if (final_speed is None) == (rpm is None):
+        raise InputError("final-speed: give one of --final-speed (rad/s) and --rpm")
+    speed = final_speed if rpm is None else rpm * 2.0 * math.pi / 60.0
+    kw: dict = {"elements": elements}
+    if time_step is not None:
+        kw["time_step"] = time_step
+    if axial_stiffness_ratio is not None:
+        kw["axial_stiffness"] = axial_stiffness_ratio * beam.flexural_rigidity / beam.length**2
+    extra = {} if sample_interval is None else {"sample_interval": sample_interval}
+    r = prescribed_spin_up(
+        beam,
+        final_speed=speed,
+        ramp_time=ramp_time,
+        duration=duration,
+        options=SpinUpOptions(**kw),
+        **extra,
+    )
+    payload = r.summary()
+    if as_json:
+        echo_json(payload)
+        return
+    click.echo(
+        f"exact beam, spin-up to {r.final_speed:g} rad/s over {r.ramp_time:g} s: {r.status} "
+        f"({r.message})"
+    )
+    if r.success:
+        for t in np.linspace(0.0, r.duration, 9):
+            click.echo(f"  t = {t:7.3f} s  tip deflection = {float(r.at(t)):+.5f} m")
 
 
 @click.command("adjudicate")

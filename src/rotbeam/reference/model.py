@@ -56,6 +56,8 @@ def simulate(
     hub_torque: float = 0.0,
     spectral_radius: float = 1.0,
     newton_tolerance: float = 1e-6,
+    hub_angle=None,
+    newton_settings: dict | None = None,
 ) -> Run:
     """Integrate the reference beam from ``state`` for ``end_time`` s in ``steps`` steps.
 
@@ -74,6 +76,12 @@ def simulate(
     newton_tolerance : float
         Newton relative tolerance; 1e-8 (Exudyn's default) stalls on round-off
         when ``EA l^2/EI`` is large, 1e-6 changes frequencies by < 1e-8.
+    hub_angle : callable, optional
+        ``theta(t)`` (rad): the hub angle prescribed instead of the held speed
+        (``free_hub`` must be False; ``hub_speed`` is then the initial speed).
+    newton_settings : dict, optional
+        Further Exudyn ``timeIntegration.newton`` settings by name (e.g.
+        ``absoluteTolerance``), applied after the defaults above.
     """
     import exudyn as exu
     from exudyn.itemInterface import (
@@ -115,10 +123,11 @@ def simulate(
         mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[m_ground, m]))
     m_rot = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=2))
     if not free_hub:
+        angle = hub_angle if hub_angle is not None else (lambda t: hub_speed * t)
         mbs.AddObject(
             ObjectConnectorCoordinate(
                 markerNumbers=[m_ground, m_rot],
-                offsetUserFunction=lambda mbs_, t, item, offset: hub_speed * t,
+                offsetUserFunction=lambda mbs_, t, item, offset: angle(t),
             )
         )
     n_el = state.s.size - 1
@@ -148,7 +157,7 @@ def simulate(
     m_hub = mbs.AddMarker(MarkerBodyRigid(bodyNumber=hub, localPosition=[beam.hub_radius, 0, 0]))
     m_hub_q = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=hub_node))
     m_root_q = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=nodes[0]))
-    clamp, clamp_jac = _clamp_functions(beam.hub_radius, None if free_hub else hub_speed)
+    clamp, clamp_jac = _clamp_functions(beam.hub_radius, None if free_hub else angle)
     mbs.AddObject(
         ObjectConnectorCoordinateVector(
             markerNumbers=[m_hub_q, m_root_q],
@@ -179,6 +188,8 @@ def simulate(
     ti.adaptiveStep = False  # a failed Newton step is a failure, not an endless retry
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.newton.relativeTolerance = newton_tolerance
+    for key, value in (newton_settings or {}).items():
+        setattr(ti.newton, key, value)
     ti.newton.maxIterations = 25
     ti.newton.useModifiedNewton = False  # the Jacobian turns with the hub: update it
     ss.solution.sensors.writePeriod = end_time / steps
@@ -218,7 +229,7 @@ def simulate(
     )
 
 
-def _clamp_functions(r_h: float, held_speed: float | None):
+def _clamp_functions(r_h: float, held_angle):
     r"""Clamp of the root node to the hub rim, as a user constraint with exact Jacobian.
 
     Exudyn passes the marker coordinates *including* reference values: hub
@@ -228,21 +239,22 @@ def _clamp_functions(r_h: float, held_speed: float | None):
               -x'\sin\theta + y'\cos\theta = 0,
 
     i.e. position on the rim and slope along the rotating radius; the slope
-    *length* (root axial strain) stays free. With the hub speed held,
-    ``theta = Omega t`` is inserted explicitly, so the constraint is linear in
+    *length* (root axial strain) stays free. With the hub motion given,
+    ``held_angle(t)`` (``Omega t`` at held speed) is inserted explicitly, so the
+    constraint is linear in
     the coordinates (Exudyn's Newton gets no geometric stiffness from a user
     constraint, and a ``theta``-dependent one converges slowly under the
     large root reaction).
     """
 
     def angle(t, q):
-        return held_speed * t if held_speed is not None else q[2]
+        return held_angle(t) if held_angle is not None else q[2]
 
     def jac(t, q):
         th = angle(t, q)
         c, s = math.cos(th), math.sin(th)
         xp, yp = q[5], q[6]
-        free = 0.0 if held_speed is not None else 1.0
+        free = 0.0 if held_angle is not None else 1.0
         return np.array(
             [
                 [0.0, 0.0, free * r_h * s, 1.0, 0.0, 0.0, 0.0],

@@ -32,7 +32,25 @@ from .results import SimulationResult
 from .spinup import _n_samples, _result
 from .system import system
 
-__all__ = ["prescribed_motion"]
+__all__ = ["prescribed_motion", "smooth_spin_up_angle"]
+
+
+def smooth_spin_up_angle(t, final_speed: float, ramp_time: float):
+    """Hub angle (rad) of the smooth spin-up at time ``t`` (s), arrays broadcast.
+
+    ``theta = (W/T_s)[t^2/2 + (T_s/2 pi)^2 (cos(2 pi t/T_s) - 1)]`` for ``t < T_s``,
+    then ``W T_s / 2 + W (t - T_s)``; ``T_s = 0``: ``W t``. The compiled kernel
+    integrates the same motion from its speed and acceleration.
+    """
+    t = np.asarray(t, dtype=float)
+    w, ts = float(final_speed), float(ramp_time)
+    if ts <= 0.0:
+        out = w * t
+    else:
+        c = ts / (2.0 * np.pi)
+        ramp = (w / ts) * (0.5 * t**2 + c**2 * (np.cos(t / c) - 1.0))
+        out = np.where(t < ts, ramp, 0.5 * w * ts + w * (t - ts))
+    return float(out) if out.ndim == 0 else out
 
 
 def prescribed_motion(
