@@ -51,3 +51,18 @@ def test_frequency_response():
     assert ex.PEAK_FREQUENCY == pytest.approx(ex.BACKBONE_AT_PEAK, rel=5e-3)
     assert ex.PEAK_FREQUENCY > (ex.EQUATION.k1) ** 0.5  # PM mode 1 hardens
     assert all(c.status == "ok" for c in ex.CURVES.values())
+
+
+def test_kane_spin_up(tmp_path, capsys):
+    pytest.importorskip("exudyn")
+    ex = _load("kane_spin_up")
+    table = ex.main(
+        tmp_path, models=("CM", "KM", "KPM"), n_modes=(1, 4), elements=8, time_step=0.01
+    )
+    exact, km = table["exact"], table["KM N=4"]
+    # KM with 4 modes follows the exact beam to about a millimetre (coarse exact run)
+    assert max(abs(a - b) for a, b in zip(km, exact)) < 2e-3
+    assert table["CM N=4"][-1] is None  # CM diverges before the end of the ramp
+    assert min(table["KPM N=4"]) > min(exact) + 0.1  # KPM is far too stiff
+    assert (tmp_path / "kane_tip_deflection.png").is_file()
+    assert "diverged" in capsys.readouterr().out

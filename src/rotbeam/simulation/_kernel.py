@@ -7,8 +7,10 @@ selection are those of :class:`scipy.integrate.DOP853` (Hairer, Norsett & Wanner
 *Solving ODEs I*, Sec. II.5); the tableau is read from SciPy so both take the
 same steps.
 
-A model enters only as the parameter vector built by :func:`model_parameters`
-(the one place that maps a :class:`~rotbeam.HubBeamModel` to numbers); a drive
+A model enters only as the parameter vector built by
+:func:`._single.model_parameters` (a :class:`~rotbeam.HubBeamModel`) or
+:func:`._nmode.nmode_parameters` (N modes), the one place each maps a model to
+numbers; the right-hand sides live beside them. A drive
 (torque pulse or prescribed hub motion) as a second small vector. Nothing here
 knows about CM/PM/KM/KPM.
 
@@ -39,9 +41,21 @@ from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dop
 
 from ._nmode import H_B1, H_N, H_TS, nmode_invariants, nmode_rhs_into, workspace_size
+from ._single import (  # noqa: F401 (model_parameters, N_PARAMS: the kernel's interface)
+    COUPLED,
+    N_PARAMS,
+    NY,
+    P_B1,
+    P_TS,
+    PRESCRIBED,
+    _det_ratio,
+    _invariants,
+    _rhs_into,
+    hub_motion,
+    model_parameters,
+    sin2_torque,
+)
 
-COUPLED = 0
-PRESCRIBED = 1
 COUPLED_N = 2
 PRESCRIBED_N = 3
 
@@ -60,136 +74,19 @@ D = np.ascontiguousarray(_dop.D, dtype=np.float64)
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 ERROR_EXPONENT = -1.0 / 8.0  # error estimator order 7
 
-# parameter vector layout (units m_b l^2 / 2; see HubBeamModel)
-P_B1, P_C2, P_C4, P_B3, P_B12, P_B4, P_B13, P_K1, P_K3, P_TS = range(10)
-N_PARAMS = 10
-NY = 4  # state (theta, q, theta_dot, q_dot) of the single-mode systems
 N_STATS = 11
-
-
-def model_parameters(model) -> np.ndarray:
-    """The parameter vector of one :class:`~rotbeam.HubBeamModel` (the only mapping).
-
-    ``(beta1, c2, c4, beta3, beta12, beta4, beta13, beta^2 beta5, beta^2 beta6,
-    2/(m_b l^2))``: ``a = p0 + p1 q^2 + p2 q^4``, ``b = p3 + p4 q^2``,
-    ``m = p5 + p6 q^2``, ``V = p7 q^2 + p8 q^4``; ``p9`` scales the torque (1/(kg m^2)).
-    """
-    c = model.coefficients
-    return np.array(
-        [
-            c.beta1,
-            model.c2,
-            model.c4,
-            c.beta3,
-            c.beta12,
-            c.beta4,
-            c.beta13,
-            c.beta_squared * c.beta5,
-            c.beta_squared * c.beta6,
-            model.torque_scale(),
-        ],
-        dtype=np.float64,
-    )
-
-
-@njit(cache=True)
-def _hub_motion(t, drive):
-    """``(theta_dot, theta_ddot)`` of the prescribed hub motion at ``t``."""
-    w = drive[0]
-    ts = drive[1]
-    if ts > 0.0 and t < ts:
-        x = 2.0 * math.pi * t / ts
-        return w / ts * (t - ts / (2.0 * math.pi) * math.sin(x)), w / ts * (1.0 - math.cos(x))
-    return w, 0.0
-
-
-@njit(cache=True)
-def _rhs(kind, t, y1, y2, y3, p, drive):
-    """``dy/dt`` of the state ``(theta, q, theta_dot, q_dot)`` as a 4-tuple.
-
-    ``p`` and ``drive`` are tuples (passed by value: no reference counting).
-    """
-    q = y1
-    q_d = y3
-    q2 = q * q
-    da = 2.0 * p[P_C2] * q + 4.0 * p[P_C4] * q2 * q
-    b = p[P_B3] + p[P_B12] * q2
-    m = p[P_B4] + p[P_B13] * q2
-    dm = 2.0 * p[P_B13] * q
-    dv = 2.0 * p[P_K1] * q + 4.0 * p[P_K3] * q2 * q
-    if kind == COUPLED:
-        th_d = y2
-        a = p[P_B1] + p[P_C2] * q2 + p[P_C4] * q2 * q2
-        db = 2.0 * p[P_B12] * q
-        torque = _torque(t, drive)
-        r1 = p[P_TS] * torque - (2.0 * da * th_d * q_d + db * q_d * q_d)
-        r2 = -(dm * q_d * q_d - da * th_d * th_d + dv)
-        det = 4.0 * a * m - b * b
-        return th_d, q_d, (2.0 * m * r1 - b * r2) / det, (2.0 * a * r2 - b * r1) / det
-    # prescribed: theta and theta_dot follow the given motion exactly; the q row of eq. 36
-    th_d, th_dd = _hub_motion(t, drive)
-    return th_d, q_d, th_dd, -(b * th_dd + dm * q_d * q_d - da * th_d * th_d + dv) / (2.0 * m)
-
-
-@njit(cache=True, inline="always")
-def _rhs_into(kind, t, y, p, drive, K, row):
-    f0, f1, f2, f3 = _rhs(kind, t, y[1], y[2], y[3], p, drive)
-    K[row, 0] = f0
-    K[row, 1] = f1
-    K[row, 2] = f2
-    K[row, 3] = f3
-
-
-@njit(cache=True, inline="always")
-def _torque(t, drive):
-    """The sin^2 pulse ``T0 sin^2(pi t / tau)`` on ``[0, tau)`` (N m)."""
-    if 0.0 <= t < drive[1]:
-        s = math.sin(math.pi * t / drive[1])
-        return drive[0] * s * s
-    return 0.0
 
 
 @njit(cache=True, inline="always")
 def _eval(kind, t, y, p, p_arr, drive, K, row, ws):
     """``dy/dt`` of any system into ``K[row]`` (single-mode or N-mode)."""
     if kind == COUPLED_N:
-        nmode_rhs_into(False, t, y, p_arr, 0.0, 0.0, _torque(t, drive), K, row, ws)
+        nmode_rhs_into(False, t, y, p_arr, 0.0, 0.0, sin2_torque(t, drive), K, row, ws)
     elif kind == PRESCRIBED_N:
-        th_d, th_dd = _hub_motion(t, drive)
+        th_d, th_dd = hub_motion(t, drive)
         nmode_rhs_into(True, t, y, p_arr, th_d, th_dd, 0.0, K, row, ws)
     else:
         _rhs_into(kind, t, y, p, drive, K, row)
-
-
-@njit(cache=True)
-def _invariants(kind, t, y1, y2, y3, p, drive):
-    """``(energy, angular momentum)`` in units of ``m_b l^2 / 2`` (see models.py).
-
-    COUPLED: the Jacobi integral ``a th'^2 + b th' q' + m q'^2 + V`` and
-    ``p_theta = 2 a th' + b q'``. PRESCRIBED: the Jacobi integral of the q equation
-    at constant hub speed, ``m q'^2 + V - a th'^2``; no angular momentum (0).
-    """
-    q = y1
-    th_d = y2 if kind == COUPLED else _hub_motion(t, drive)[0]
-    q_d = y3
-    q2 = q * q
-    a = p[P_B1] + p[P_C2] * q2 + p[P_C4] * q2 * q2
-    b = p[P_B3] + p[P_B12] * q2
-    m = p[P_B4] + p[P_B13] * q2
-    v = p[P_K1] * q2 + p[P_K3] * q2 * q2
-    if kind == COUPLED:
-        return a * th_d * th_d + b * th_d * q_d + m * q_d * q_d + v, 2.0 * a * th_d + b * q_d
-    return m * q_d * q_d + v - a * th_d * th_d, 0.0
-
-
-@njit(cache=True)
-def _det_ratio(q, p):
-    """``det M(q) / det M(0)`` of the 2x2 mass matrix of eq. (36), ``4 a m - b^2``."""
-    q2 = q * q
-    a = p[P_B1] + p[P_C2] * q2 + p[P_C4] * q2 * q2
-    b = p[P_B3] + p[P_B12] * q2
-    m = p[P_B4] + p[P_B13] * q2
-    return (4.0 * a * m - b * b) / (4.0 * p[P_B1] * p[P_B4] - p[P_B3] * p[P_B3])
 
 
 @njit(cache=True)
@@ -306,7 +203,7 @@ def integrate(
     balance_dev = 0.0
     e_max = 0.0
     if nmode:
-        e_full = nmode_invariants(kind == PRESCRIBED_N, y, p_arr, _hub_motion(t, drive)[0], ws)[0]
+        e_full = nmode_invariants(kind == PRESCRIBED_N, y, p_arr, hub_motion(t, drive)[0], ws)[0]
         balance0 = e_full - y[n - 1]
         e_max = abs(e_full)
     theta_break = y[0]
@@ -444,14 +341,21 @@ def integrate(
         elif kind == COUPLED and _det_ratio(y[1], p) < MIN_DET_RATIO:
             status = SINGULAR
             break
-        if nmode:
-            e_full = nmode_invariants(kind == PRESCRIBED_N, y, p_arr, _hub_motion(t, drive)[0], ws)[
-                0
-            ]
+        e = 0.0
+        pt = 0.0
+        if nmode:  # one evaluation serves the energy balance and the invariants
+            e_full, p_full, jacobi = nmode_invariants(
+                kind == PRESCRIBED_N, y, p_arr, hub_motion(t, drive)[0], ws
+            )
             e_max = max(e_max, abs(e_full))
             balance_dev = max(balance_dev, abs(e_full - y[n - 1] - balance0))
+            if kind == COUPLED_N:
+                e, pt = e_full, p_full
+            else:
+                e = jacobi
         if t >= t_break:
-            e, pt = _reference(kind, t, y, p, p_arr, drive, ws)
+            if not nmode:
+                e, pt = _invariants(kind, t, y[1], y[2], y[3], p, drive)
             if not have_ref:
                 e0, p0 = e, pt
                 have_ref = True
@@ -484,7 +388,7 @@ def _reference(kind, t, y, p, p_arr, drive, ws):
         e, pt, _ = nmode_invariants(False, y, p_arr, 0.0, ws)
         return e, pt
     if kind == PRESCRIBED_N:
-        _, _, h = nmode_invariants(True, y, p_arr, _hub_motion(t, drive)[0], ws)
+        _, _, h = nmode_invariants(True, y, p_arr, hub_motion(t, drive)[0], ws)
         return h, 0.0
     return _invariants(kind, t, y[1], y[2], y[3], p, drive)
 

@@ -53,7 +53,7 @@ def nmode_parameters(model) -> np.ndarray:
     ``(N, beta1, 2/(m_b l^2), det M_full(0), det 2 beta4, c2, c4, beta3, beta12,
     beta4, beta13, beta^2 beta5, beta^2 beta6)``, the tensors C-ordered; the only
     place a model becomes numbers for the kernel. The fully symmetric ``c4`` and
-    ``beta6`` are stored compressed (:func:`_compress`).
+    ``beta6`` are stored compressed (:func:`_compress`), ``beta13`` as ``(i, j, l, k)``.
     """
     c = model.coefficients
     n = c.n_modes
@@ -79,7 +79,7 @@ def nmode_parameters(model) -> np.ndarray:
         b3,
         c["beta12"],
         m4,
-        c["beta13"],
+        np.transpose(c["beta13"], (0, 1, 3, 2)),
         c.beta_squared * c["beta5"],
         _compress(c.beta_squared * k6),
     ]
@@ -127,11 +127,12 @@ def _offsets(n):
 def workspace_size(n):
     """Scratch doubles the right-hand side needs for ``n`` modes."""
     m = n + 1
-    return 8 + n * n * n + m * m + 8 * m + n * n
+    return 8 + n * n * n + m * m + 8 * m + 2 * n * n
 
 
 # workspace layout: [0] det of the last solve, then U (n^3), the matrix (m^2),
-# rhs, grad a, grad V, b, J q', J^T q', cubic a, cubic V (m each), J^T (n^2)
+# rhs, grad a, grad V, b, J q', J^T q', cubic a, cubic V (m each), J^T (n^2),
+# w = U q' (n^2)
 
 
 @njit(cache=True)
@@ -167,16 +168,22 @@ def _terms(n, q, qd, p, ws):
                     ws[o_ca + i] += p[o_c4 + base + i] * t
                     ws[o_cv + i] += p[o_k6 + base + i] * t
                 r += 1
-    # U_ijk = beta13_ijkl q_l, symmetric in i, j (beta13 = int G_ij G_kl)
+    # U_ijk = beta13_ijkl q_l, symmetric in i, j (beta13 = int G_ij G_kl); beta13 is
+    # stored as (i, j, l, k), so the innermost loop runs over contiguous k
     for i in range(n):
         for j in range(i, n):
+            ub = o_u + (i * n + j) * n
             for k in range(n):
-                acc = 0.0
-                base = o_m13 + ((i * n + j) * n + k) * n
-                for l in range(n):
-                    acc += p[base + l] * q[l]
-                ws[o_u + (i * n + j) * n + k] = acc
-                ws[o_u + (j * n + i) * n + k] = acc
+                ws[ub + k] = 0.0
+            for l in range(n):
+                ql = q[l]
+                base = o_m13 + ((i * n + j) * n + l) * n
+                for k in range(n):
+                    ws[ub + k] += p[base + k] * ql
+            if j > i:
+                um = o_u + (j * n + i) * n
+                for k in range(n):
+                    ws[um + k] = ws[ub + k]
     a = p[H_B1]
     vpot = 0.0
     for i in range(n):
@@ -213,15 +220,23 @@ def _terms(n, q, qd, p, ws):
             acc += ws[o_jt + i * n + j] * qd[j]
         ws[o_jtq + i] = acc
     # M_ik = beta4_ik + U_ijk q_j (into the matrix block, times 2) ; q' M q'
+    for i in range(n):
+        row = o_mat + (i + 1) * m + 1
+        for k in range(i, n):  # M is symmetric: the upper triangle, then mirrored
+            ws[row + k] = p[o_m4 + i * n + k]
+        for j in range(n):
+            qj = q[j]
+            base = o_u + (i * n + j) * n
+            for k in range(i, n):
+                ws[row + k] += ws[base + k] * qj
     qmq = 0.0
     for i in range(n):
-        for k in range(i, n):  # M is symmetric
-            acc = p[o_m4 + i * n + k]
-            for j in range(n):
-                acc += ws[o_u + (i * n + j) * n + k] * q[j]
-            ws[o_mat + (i + 1) * m + (k + 1)] = 2.0 * acc
-            ws[o_mat + (k + 1) * m + (i + 1)] = 2.0 * acc
+        row = o_mat + (i + 1) * m + 1
+        for k in range(i, n):
+            acc = ws[row + k]
             qmq += (2.0 if k > i else 1.0) * qd[i] * acc * qd[k]
+            ws[row + k] = 2.0 * acc
+            ws[o_mat + (k + 1) * m + (i + 1)] = 2.0 * acc
     qjq = 0.0
     for i in range(n):
         qjq += qd[i] * ws[o_jq + i]
@@ -284,13 +299,20 @@ def nmode_rhs_into(prescribed, t, y, p, th_d_given, th_dd_given, torque, K, row,
     for i in range(n):
         ga_qd += ws[o_ga + i] * qd[i]
     # q rows: r_q = -th'(J - J^T) q' - Q + th'^2 grad a - grad V
+    # Q_i = 2 sum_jk U_kji q'_j q'_k: first w_ji = sum_k U_kji q'_k (contiguous blocks)
+    o_w = o_jtq + 3 * m + n * n
+    nn = n * n
+    for x in range(nn):
+        ws[o_w + x] = 0.0
+    for k in range(n):
+        qk = qd[k]
+        base = o_u + k * nn
+        for x in range(nn):
+            ws[o_w + x] += ws[base + x] * qk
     for i in range(n):
         quad = 0.0
         for j in range(n):
-            acc = 0.0
-            for k in range(n):
-                acc += ws[o_u + (k * n + j) * n + i] * qd[k]
-            quad += acc * qd[j]
+            quad += ws[o_w + j * n + i] * qd[j]
         ws[o_rhs + 1 + i] = (
             -th_d * (ws[o_jq + i] - ws[o_jtq + i])
             - 2.0 * quad
