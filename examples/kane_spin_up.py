@@ -73,29 +73,32 @@ def run(models=MODELS, n_modes=N_MODES, *, elements: int = 16, time_step: float 
 
 
 def figure(results):
-    """Tip deflection versus time: every variant with its largest basis, KM with each."""
+    """Left: tip deflection versus time, every variant with its largest basis and the
+    exact beam. Right: difference from the exact beam, KM with each basis and PM."""
     from rotbeam.plots import pyplot
 
     plt = pyplot()
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     ref = results["exact"]
     n_max = max(key[1] for key in results if key != "exact")
-    for ax in (ax1, ax2):
-        ax.plot(ref.t, ref.tip_deflection_m, "k", lw=2.2, label="exact beam (ANCF)")
-        ax.axvline(RAMP_TIME, color="0.6", ls=":", lw=0.8)
-        ax.set_xlabel("t (s)")
-        ax.set_xlim(0, DURATION)
-        ax.set_ylim(-1.0, 0.4)
+    ax1.plot(ref.t, ref.tip_deflection_m, "k", lw=2.2, label="exact beam (ANCF)")
     styles = {"CM": "C3", "PM": "C1", "KM": "C0", "KPM": "C2"}
     for (name, n), r in ((k, r) for k, r in results.items() if k != "exact"):
         if n == n_max:
             ax1.plot(r.time, r.tip_deflection_m, color=styles[name], lw=1.1, label=f"{name}, N={n}")
-        if name == "KM":
-            ax2.plot(r.time, r.tip_deflection_m, lw=1.0, ls="--", label=f"KM, N={n}")
+        if name == "KM" or (name == "PM" and n == n_max):
+            diff = 1e3 * (r.tip_deflection_m - np.interp(r.time, ref.t, ref.tip_deflection_m))
+            ls = "-" if name == "KM" else ":"
+            ax2.plot(r.time, diff, lw=1.0, ls=ls, label=f"{name}, N={n}")
+    ax1.set_ylim(-1.0, 0.4)
     ax1.set_ylabel("tip deflection in the hub frame (m)")
     ax1.set_title(f"all variants, {n_max} modes (CM diverges)")
-    ax2.set_title("KM: convergence in modes")
+    ax2.set_ylabel("model - exact beam (mm)")
+    ax2.set_title("convergence in modes")
     for ax in (ax1, ax2):
+        ax.axvline(RAMP_TIME, color="0.6", ls=":", lw=0.8)
+        ax.set_xlabel("t (s)")
+        ax.set_xlim(0, DURATION)
         ax.legend(fontsize=8, loc="lower right")
     fig.suptitle(
         f"Kane spin-up: L = {BEAM.length:g} m, W = {FINAL_SPEED:g} rad/s, T_s = {RAMP_TIME:g} s"
