@@ -11,7 +11,7 @@ Run: ``python benchmarks/bench_simulation.py``. Prints
    (``examples/kane.toml``, KM, 0 -> 6 rad/s in 8 s, then held) in the compiled kernel
    against ``solve_ivp(method="DOP853")`` with a NumPy right-hand side of the same
    N-mode equations, same tolerances and samples (target: under 50 ms); then the
-   torque spin-up of the same 6-mode model on Table 2, whose sixth mode is 85
+   torque spin-up (2 s) of the same 6-mode model on Table 2, whose sixth mode is 85
    times faster than the first, which an explicit integrator must resolve.
 
 Times are the best of a few repeats (the machine may be shared).
@@ -153,7 +153,9 @@ def nmode(options: SimulationOptions) -> None:
         )
 
     compiled()  # JIT (or cache load)
+    cpu0 = time.process_time()
     t_fast, fast = best(compiled, 9)
+    cpu = (time.process_time() - cpu0) / 9
     t_eval = np.arange(int(round(duration / dt)) + 1) * dt
 
     def baseline():
@@ -175,9 +177,9 @@ def nmode(options: SimulationOptions) -> None:
         f"{ramp:g} s, {fast.q.size} samples):"
     )
     print(
-        f"  compiled DOP853 kernel : {t_fast * 1e3:8.2f} ms  steps={fast.steps:6d}  "
-        f"nfev={fast.nfev:7d}  energy balance drift={fast.work_balance_drift:.1e}  "
-        f"target < 50 ms: {'met' if t_fast < 0.05 else 'NOT met'}"
+        f"  compiled DOP853 kernel : {t_fast * 1e3:8.2f} ms  (CPU {cpu * 1e3:.2f} ms)  "
+        f"steps={fast.steps:6d}  nfev={fast.nfev:7d}  energy balance drift="
+        f"{fast.work_balance_drift:.1e}  target < 50 ms: {'met' if t_fast < 0.05 else 'NOT met'}"
     )
     print(f"  solve_ivp DOP853 (NumPy): {t_slow * 1e3:8.2f} ms  nfev={slow.nfev:7d}")
     print(
@@ -185,10 +187,10 @@ def nmode(options: SimulationOptions) -> None:
     )
     table2 = multimode_model("KM", 6)
     spin_up(table2, 0.5, duration=1.0)
-    t_t2, r = best(lambda: spin_up(table2, 0.5, duration=10.0), 1)
+    t_t2, r = best(lambda: spin_up(table2, 0.5, duration=2.0), 1)  # 10 s: five times this
     k = table2.coefficients.k
     print(
-        f"N = 6, 10 s torque spin-up on Table 2 (KM, Omega = 0.5): {t_t2:.2f} s, "
+        f"N = 6, 2 s torque spin-up on Table 2 (KM, Omega = 0.5): {t_t2:.2f} s, "
         f"{r.steps} steps (omega_6 / omega_1 = {(k[5] / k[0]) ** 2:.0f}: the step is "
         f"bounded by the sixth mode), energy drift {r.energy_drift:.1e}, angular "
         f"momentum drift {r.angular_momentum_drift:.1e}"
