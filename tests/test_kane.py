@@ -174,3 +174,13 @@ def test_cli_reference_spin_up_json_keys():
     assert out["t"][-1] == pytest.approx(2.0) and out["elements"] == 4
     bad = CliRunner().invoke(cli, ["reference", "--beam", str(beam), "--prescribed-spin-up"])
     assert bad.exit_code == 2 and "ramp-time" in bad.output
+
+
+def test_axial_stiffness_key_is_optional_and_validated(tmp_path):
+    text = KANE.to_toml()
+    assert "axial_stiffness = 28000000.0" in text
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace("28000000.0", "-1.0"))
+    with pytest.raises(rotbeam.InputError, match=r"beam\.axial_stiffness: must be > 0"):
+        rotbeam.load_beam(bad)
+    assert "axial_stiffness" not in rotbeam.TABLE2.to_dict()  # stamps of older beams unchanged

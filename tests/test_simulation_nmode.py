@@ -262,3 +262,42 @@ def test_cli_final_speed_and_rpm_agree(tmp_path):
     np.testing.assert_allclose(a["tip_deflection_m"], b["tip_deflection_m"], rtol=1e-9, atol=1e-12)
     res = runner.invoke(main, common + ["--final-speed", "3", "--rpm", "10"])
     assert res.exit_code == 2 and "rpm" in res.output
+
+
+def test_cli_cascade_with_n_modes_and_netcdf(tmp_path):
+    import xarray as xr
+    from click.testing import CliRunner
+
+    from rotbeam.cli import cli as main
+
+    res = CliRunner().invoke(
+        main,
+        [
+            "cascade",
+            "--model",
+            "KM",
+            "--n-modes",
+            "2",
+            "--speed-ratios",
+            "0.3,0.6",
+            "--duration",
+            "1.5",
+            "--out",
+            str(tmp_path),
+            "--json",
+        ],
+    )
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.output[res.output.index("{") :])
+    assert out["n_modes"] == 2 and out["status"]["KM"] == ["ok", "ok"]
+    free = multimode_linear_frequencies("KM", 2, [0.3, 0.6], hub="free").frequency_ratio[:, 0]
+    np.testing.assert_allclose(out["peak_frequency_ratio"]["KM"], free, rtol=2e-2)
+    res = CliRunner().invoke(
+        main,
+        ["simulate", "--model", "PM", "--n-modes", "3", "--duration", "1", "--out", str(tmp_path)],
+    )
+    assert res.exit_code == 0, res.output
+    ds = xr.open_dataset(tmp_path / "simulate_PM_mode1_3modes_free.nc")
+    assert ds["modal_q"].shape[1] == 3
+    np.testing.assert_allclose(ds["modal_q"].sum("basis_mode"), ds["q"], rtol=1e-12)
+    ds.close()
