@@ -301,3 +301,14 @@ def test_cli_cascade_with_n_modes_and_netcdf(tmp_path):
     assert ds["modal_q"].shape[1] == 3
     np.testing.assert_allclose(ds["modal_q"].sum("basis_mode"), ds["q"], rtol=1e-12)
     ds.close()
+
+
+def test_simulate_with_the_spin_up_pulse_repeats_the_spin_up():
+    from rotbeam.simulation import SineSquaredPulse, simulate
+
+    model = multimode_model("KM", 2)
+    a = spin_up(model, 0.4, duration=1.0)
+    b = simulate(model, SineSquaredPulse(a.torque_amplitude, a.pulse_end), duration=1.0)
+    assert b.status == "ok" and b.n_modes == 2
+    assert b.final_speed_ratio == pytest.approx(a.final_speed_ratio, rel=1e-12)
+    assert b.angular_momentum_drift < 1e-8 and b.work_balance_drift < 1e-8
