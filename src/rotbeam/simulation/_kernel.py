@@ -30,6 +30,10 @@ given: ``theta_dot = W/T_s (t - T_s/(2 pi) sin(2 pi t/T_s))`` for ``t < T_s`` an
 (:mod:`._nmode`), state ``(theta, q_1..q_N, theta_dot, q_dot_1..q_dot_N, W)`` with
 the hub work ``W`` outside the error control, parameters from
 :func:`._nmode.nmode_parameters`. With ``N = 1`` they take the single-mode steps.
+
+Numba's on-disk cache checks only the timestamp of the file a function lives in:
+after editing ``_single.py`` or ``_nmode.py`` alone (a development checkout),
+delete ``simulation/__pycache__`` so that :func:`integrate` is compiled afresh.
 """
 
 from __future__ import annotations
