@@ -75,21 +75,21 @@ def run(models=MODELS, n_modes=N_MODES, *, elements: int = 16, time_step: float 
 def figure(results):
     """Left: tip deflection versus time, every variant with its largest basis and the
     exact beam. Right: difference from the exact beam, KM with each basis and PM."""
-    from rotbeam.plots import pyplot
+    from rotbeam.plots import new_figure
+    from rotbeam.plots.style import line_kw
 
-    plt = pyplot()
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig = new_figure(figsize=(11, 4.2))
+    ax1, ax2 = fig.subplots(1, 2)
     ref = results["exact"]
     n_max = max(key[1] for key in results if key != "exact")
-    ax1.plot(ref.t, ref.tip_deflection_m, "k", lw=2.2, label="exact beam (ANCF)")
-    styles = {"CM": "C3", "PM": "C1", "KM": "C0", "KPM": "C2"}
+    ax1.plot(ref.t, ref.tip_deflection_m, color="0.7", lw=4.0, label="exact beam (ANCF)")
     for (name, n), r in ((k, r) for k, r in results.items() if k != "exact"):
         if n == n_max:
-            ax1.plot(r.time, r.tip_deflection_m, color=styles[name], lw=1.1, label=f"{name}, N={n}")
+            ax1.plot(r.time, r.tip_deflection_m, label=f"{name}, N={n}", **line_kw(name, lw=1.3))
         if name == "KM" or (name == "PM" and n == n_max):
             diff = 1e3 * (r.tip_deflection_m - np.interp(r.time, ref.t, ref.tip_deflection_m))
-            ls = "-" if name == "KM" else ":"
-            ax2.plot(r.time, diff, lw=1.0, ls=ls, label=f"{name}, N={n}")
+            kw = {"color": f"C{n_modes_seen(results, n) + 1}"} if name == "KM" else line_kw(name)
+            ax2.plot(r.time, diff, lw=1.0, label=f"{name}, N={n}", **kw)
     ax1.set_ylim(-1.0, 0.4)
     ax1.set_ylabel("tip deflection in the hub frame (m)")
     ax1.set_title(f"all variants, {n_max} modes (CM diverges)")
@@ -105,6 +105,11 @@ def figure(results):
     )
     fig.tight_layout()
     return fig
+
+
+def n_modes_seen(results, n: int) -> int:
+    """Position of basis size ``n`` among the runs (a colour index for the KM lines)."""
+    return sorted({key[1] for key in results if key != "exact"}).index(n)
 
 
 def main(out: str | Path = "kane-output", **kwargs) -> dict:
