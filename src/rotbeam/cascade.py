@@ -21,9 +21,9 @@ import numpy as np
 
 from . import _validate as v
 from .errors import InputError
-from .linear import linear_frequencies
-from .models import hub_beam_model, variant
-from .multimode import multimode_linear_frequencies, multimode_model
+from .linear import Hub, linear_frequencies
+from .models import HubBeamModel, hub_beam_model, variant
+from .multimode import MultiModeModel, multimode_linear_frequencies, multimode_model
 from .properties import TABLE2, BeamHub
 from .simulation import SimulationOptions, spin_up_many
 from .simulation.system import system
@@ -244,6 +244,7 @@ def cascade(
     if speeds.size == 0:
         raise InputError("speed_ratios: give at least one speed ratio")
     n_modes = v.integer("n_modes", n_modes, minimum=1, maximum=40)
+    hbm: list[HubBeamModel | MultiModeModel]
     if n_modes == 1:
         hbm = [hub_beam_model(n, mode, beam) for n in names]
         ref_mode = None
@@ -295,7 +296,7 @@ def cascade(
     amp = np.zeros((M * S, int(keep.sum())))
     amp[ok] = amp_ok[:, keep]
 
-    def linear(m, hub: str) -> np.ndarray:
+    def linear(m, hub: Hub) -> np.ndarray:
         if n_modes == 1:
             return linear_frequencies(m, speeds, hub=hub).frequency_squared_ratio
         lin = multimode_linear_frequencies(

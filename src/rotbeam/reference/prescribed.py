@@ -211,7 +211,7 @@ def prescribed_spin_up(
         newton_settings={"absoluteTolerance": options.newton_absolute_tolerance},
     )
     wall = time.perf_counter() - start
-    args = dict(
+    args: dict[str, Any] = dict(
         final_speed=w,
         ramp_time=ts,
         duration=duration,

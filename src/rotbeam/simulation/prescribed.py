@@ -22,9 +22,13 @@ needs, so the energy balance ``E - W`` is checked over the ramp too.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import _validate as v
+from .._typing import FloatOrArray
 from ..errors import InputError
 from . import _kernel as k
 from .options import SimulationOptions
@@ -32,15 +36,33 @@ from .results import SimulationResult
 from .spinup import _n_samples, _result
 from .system import system
 
+if TYPE_CHECKING:
+    from ..models import HubBeamModel
+    from ..multimode import MultiModeModel
+
 __all__ = ["prescribed_motion", "smooth_spin_up_angle"]
 
 
-def smooth_spin_up_angle(t, final_speed: float, ramp_time: float):
+def smooth_spin_up_angle(t: ArrayLike, final_speed: float, ramp_time: float) -> FloatOrArray:
     """Hub angle (rad) of the smooth spin-up at time ``t`` (s), arrays broadcast.
 
     ``theta = (W/T_s)[t^2/2 + (T_s/2 pi)^2 (cos(2 pi t/T_s) - 1)]`` for ``t < T_s``,
     then ``W T_s / 2 + W (t - T_s)``; ``T_s = 0``: ``W t``. The compiled kernel
     integrates the same motion from its speed and acceleration.
+
+    Parameters
+    ----------
+    t : float or array_like
+        Time (s).
+    final_speed : float
+        Hub speed ``W`` reached at the end of the ramp (rad/s).
+    ramp_time : float
+        Ramp duration ``T_s`` (s).
+
+    Returns
+    -------
+    float or ndarray
+        The hub angle (rad), shaped like ``t``.
     """
     t = np.asarray(t, dtype=float)
     w, ts = float(final_speed), float(ramp_time)
@@ -54,7 +76,7 @@ def smooth_spin_up_angle(t, final_speed: float, ramp_time: float):
 
 
 def prescribed_motion(
-    model,
+    model: HubBeamModel | MultiModeModel,
     speed_ratio: float | None = None,
     *,
     final_speed: float | None = None,

@@ -134,8 +134,13 @@ class SimulationResult:
         return self.q * self.length
 
     def series(self) -> dict[str, list[float]]:
-        """JSON-ready time series: ``t`` (s), ``tip_deflection_m`` (m), ``theta_dot``
-        (rad/s)."""
+        """JSON-ready time series.
+
+        Returns
+        -------
+        dict
+            ``t`` (s), ``tip_deflection_m`` (m) and ``theta_dot`` (rad/s), as lists.
+        """
         out = {"t": self.time.tolist(), "tip_deflection_m": self.tip_deflection_m.tolist()}
         out["theta_dot"] = self.theta_dot.tolist()
         return out
@@ -232,13 +237,13 @@ class SimulationResult:
             for k, val in self.summary().items()
             if not (isinstance(val, float) and not math.isfinite(val))
         }
-        data = {
+        data: dict[str, Any] = {
             "theta": ("time", self.theta, {"units": "rad", "long_name": "hub angle"}),
             "q": ("time", self.q, {"units": "1", "long_name": "tip deflection / l"}),
             "theta_dot": ("time", self.theta_dot, {"units": "rad/s", "long_name": "hub speed"}),
             "q_dot": ("time", self.q_dot, {"units": "1/s"}),
         }
-        coords = {"time": ("time", self.time, {"units": "s"})}
+        coords: dict[str, Any] = {"time": ("time", self.time, {"units": "s"})}
         if self.modal is not None:
             data["modal_q"] = (
                 ("time", "basis_mode"),

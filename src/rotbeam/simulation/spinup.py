@@ -19,13 +19,14 @@ import math
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from scipy.integrate import quad
 
 from .. import _validate as v
 from ..errors import InputError
+from ..linear import Hub as LinearHub
 from ..models import HubBeamModel
 from . import _kernel as k
 from ._python import integrate_python
@@ -52,7 +53,7 @@ def expected_frequency(
     model: HubBeamModel | MultiModeModel,
     speed_ratio: float,
     *,
-    hub: str = "free",
+    hub: LinearHub = "free",
     mode: int | None = None,
 ) -> float:
     """Highest linear vibration frequency expected at a hub speed (sets the sampling).
@@ -185,7 +186,7 @@ def _validate_run(duration: float, pulse_duration: float) -> tuple[float, float]
 
 
 def spin_up(
-    model,
+    model: HubBeamModel | MultiModeModel,
     target_speed_ratio: float,
     *,
     mode: int | None = None,
@@ -394,7 +395,7 @@ def spin_up_many(
 
 
 def simulate(
-    model,
+    model: HubBeamModel | MultiModeModel,
     torque: SineSquaredPulse | TorqueFunction,
     *,
     duration: float = 10.0,
@@ -487,7 +488,12 @@ def simulate(
             nfev=int(stats[2]),
         )
     out = integrate_python(
-        sys_.model, torque, duration=duration, torque_end=tau, sample_interval=dt, options=options
+        cast(HubBeamModel, sys_.model),  # the SciPy path is single-mode only
+        torque,
+        duration=duration,
+        torque_end=tau,
+        sample_interval=dt,
+        options=options,
     )
     return _result(
         sys_,
@@ -560,7 +566,7 @@ def _spin_up_python(
             return a * shape(t)
 
         out = integrate_python(
-            model,
+            cast(HubBeamModel, model),  # the SciPy path is single-mode only
             pulse,
             duration=duration,
             torque_end=tau,

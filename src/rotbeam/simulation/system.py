@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import InputError
-from ..linear import linear_frequencies
+from ..linear import Hub, linear_frequencies
 from ..models import HubBeamModel
 from ..multimode import MultiModeModel, multimode_linear_frequencies
 from ..properties import BeamHub
@@ -49,7 +49,7 @@ class System:
         Length of the kernel state.
     """
 
-    model: object = field(repr=False)
+    model: HubBeamModel | MultiModeModel = field(repr=False)
     name: str
     n_modes: int
     mode: int
@@ -61,7 +61,7 @@ class System:
     prescribed: int
     state_size: int
 
-    def expected_frequency(self, speed_ratio: float, *, hub: str = "free") -> float:
+    def expected_frequency(self, speed_ratio: float, *, hub: Hub = "free") -> float:
         """Highest linear frequency (rad/s) at ``speed_ratio`` (``hub`` free or held),
         at least ``omega_n`` of the highest mode in the basis."""
         if isinstance(self.model, HubBeamModel):
@@ -125,15 +125,15 @@ def system(model, mode: int | None = None) -> System:
     if isinstance(model, MultiModeModel):
         n = model.n_modes
         mode = v.integer("mode", 1 if mode is None else mode, minimum=1, maximum=n)
-        c = model.coefficients
-        wn = float(c.k[mode - 1] ** 2 * math.sqrt(c.beta_squared))
+        mc = model.coefficients
+        wn = float(mc.k[mode - 1] ** 2 * math.sqrt(mc.beta_squared))
         return System(
             model,
             model.variant.name,
             n,
             mode,
             wn,
-            c.beta1,
+            mc.beta1,
             model.beam,
             nmode_parameters(model),
             k.COUPLED_N,
