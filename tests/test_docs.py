@@ -83,6 +83,18 @@ def test_docs_build_strict(site):
     assert theory.count('display="block"') >= 8  # the display equations stay displayed
 
 
+def test_headings_make_valid_anchors():
+    """A heading that starts with a digit gives an id that the theme's scrollspy
+    rejects as a CSS selector (a JavaScript error on that page)."""
+    bad = [
+        f"{md.name}:{n}: {line.strip()}"
+        for md in sorted((ROOT / "docs").glob("*.md"))
+        for n, line in enumerate(md.read_text(encoding="utf-8").splitlines(), 1)
+        if re.match(r"#+\s+\d", line)
+    ]
+    assert not bad, "start these headings with a word:\n" + "\n".join(bad)
+
+
 def test_no_raw_tex_visible_in_chromium(site, browser):
     pages = sorted(site.rglob("index.html"))
     assert len(pages) >= 8
