@@ -26,6 +26,7 @@ equations give eq. (36) with a *symmetric* mass matrix (errata E5):
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Protocol
 
 import numpy as np
 
@@ -35,6 +36,7 @@ from .properties import TABLE2, BeamHub
 
 __all__ = [
     "VARIANTS",
+    "CoefficientSource",
     "Variant",
     "HubBeamModel",
     "ConstantSpeedEquation",
@@ -263,10 +265,28 @@ class ConstantSpeedEquation:
         return (force - self.eps3 * q * q_dot**2 - self.k1 * q - self.k3 * q**3) / self.mass(q)
 
 
+class CoefficientSource(Protocol):
+    """Where a model's betas come from when the beam is not the uniform one.
+
+    :class:`rotbeam.blade.coefficients.BladeBasis` is one: a blade's own modes,
+    integrals weighted by ``m(x)`` and ``EI(x)``. ``scales`` is the reference uniform
+    beam whose ``m_b l^2`` and ``beta^2`` the betas are made dimensionless with.
+    """
+
+    @property
+    def scales(self) -> BeamHub: ...
+
+    def coefficients(self, mode: int | str = 1) -> Coefficients: ...
+
+
 def hub_beam_model(
-    model: str | Variant = "PM", mode: int = 1, beam: BeamHub = TABLE2
+    model: str | Variant = "PM", mode: int | str = 1, beam: BeamHub | CoefficientSource = TABLE2
 ) -> HubBeamModel:
     """The coupled model of eq. (36) for ``model`` in CM/PM/KM/KPM and mode ``mode``.
+
+    ``beam`` is the uniform beam (closed-form cantilever modes) or a
+    :class:`CoefficientSource` such as a blade's modal basis (``mode`` may then be a
+    label, "1st edge"); the model code is the same.
 
     Examples
     --------
@@ -275,11 +295,16 @@ def hub_beam_model(
     1.3897
     """
     var = variant(model)
-    return HubBeamModel(var, effective(coefficients(mode, beam), var), beam)
+    if isinstance(beam, BeamHub):
+        return HubBeamModel(var, effective(coefficients(mode, beam), var), beam)
+    return HubBeamModel(var, effective(beam.coefficients(mode), var), beam.scales)
 
 
 def constant_speed_equation(
-    model: str | Variant = "PM", mode: int = 1, speed_ratio: float = 0.0, beam: BeamHub = TABLE2
+    model: str | Variant = "PM",
+    mode: int | str = 1,
+    speed_ratio: float = 0.0,
+    beam: BeamHub | CoefficientSource = TABLE2,
 ) -> ConstantSpeedEquation:
     """Eq. (38) for one variant, mode and speed ratio (shortcut)."""
     return hub_beam_model(model, mode, beam).constant_speed(speed_ratio)

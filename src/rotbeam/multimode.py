@@ -53,6 +53,7 @@ import logging
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -277,9 +278,14 @@ def _held_speed_kernel(y, lam, m4, m13, b12, k5, k6, c2, c4):  # pragma: no cove
 
 
 def multimode_model(
-    model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub = TABLE2
+    model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub | Any = TABLE2
 ) -> MultiModeModel:
     """The ``n_modes`` model of variant ``model``, Table 1 applied to the tensors.
+
+    ``beam`` is the uniform beam (cantilever modes) or a coefficient source
+    (:class:`rotbeam.models.CoefficientSource`, e.g. a blade's modal basis) whose
+    ``tensors(n_modes)`` are the tensors by name and ``coefficients(i)`` mode ``i``'s
+    betas (for ``k_i`` and ``beta_1``).
 
     Examples
     --------
@@ -288,7 +294,20 @@ def multimode_model(
     -0.09742
     """
     var = variant(model)
-    c = multimode_coefficients(n_modes, beam)
+    if isinstance(beam, BeamHub):
+        c = multimode_coefficients(n_modes, beam)
+    else:
+        single = [beam.coefficients(i) for i in range(1, n_modes + 1)]
+        scales = beam.scales
+        c = MultiModeCoefficients(
+            n_modes,
+            np.array([x.k for x in single]),
+            scales.delta,
+            scales.beta_squared,
+            single[0].beta1,
+            beam.tensors(n_modes),
+        )
+        beam = scales
     tensors = {
         name: (np.zeros_like(t) if name in var.vanishing else t) for name, t in c.tensors.items()
     }
