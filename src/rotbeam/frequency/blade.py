@@ -1,0 +1,299 @@
+r"""Nonlinear natural frequencies of a real blade at a held rotor speed, in physical units.
+
+The basis is the blade's own linear modes at the held speed
+(:func:`rotbeam.blade.coefficients.blade_basis`), so at zero amplitude PM and KM give the
+blade's Campbell frequency; CM leaves out the centrifugal stiffening and KPM counts it
+twice. With ``q`` = tip deflection / ``L`` and ``Omega = theta_dot / omega_n``:
+
+* single mode: eq. (38) of the mode's coefficients, frequency by the exact period
+  integral (:func:`rotbeam.frequency.curves.frequency_ratio`, ``method="exact"``);
+* N modes: the held-speed equations of :mod:`rotbeam.multimode` on the first ``N``
+  basis modes, released from rest in the mode's shape with the given tip deflection,
+  integrated (DOP853) and timed by the tip's zero crossings.
+
+Frequencies are in Hz, speeds in rpm, tip deflections in m.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .. import _validate as v
+from ..blade.coefficients import BladeBasis, blade_basis
+from ..blade.description import Blade
+from ..blade.fem import Discretisation
+from ..blade.modes import RPM
+from ..errors import InputError
+from ..models import hub_beam_model, variant
+from ..multimode import multimode_model
+from .curves import frequency_ratio
+from .exact import STATUS
+
+__all__ = ["BladeBackbone", "blade_backbone", "blade_backbones", "nmode_frequency"]
+
+log = logging.getLogger(__name__)
+
+MAX_TIP_FRACTION = 0.5
+"""Largest tip deflection accepted, as a fraction of the blade length (the expansions
+behind every model are to fourth order in the slopes)."""
+
+
+@dataclass(frozen=True, eq=False)
+class BladeBackbone:
+    """Frequency against tip deflection of one model and mode at one held rotor speed.
+
+    Attributes
+    ----------
+    model, mode : str
+        Variant name and mode label ("1st edge").
+    rpm : float
+        Held rotor speed (rpm).
+    length : float
+        Blade length (m), for deflections in % of ``L``.
+    n_modes : int
+        Modes in the model (1: the paper's single-mode model).
+    linear_frequency_hz : float or None
+        The model's zero-amplitude frequency (Hz); ``None`` if statically unstable.
+    blade_frequency_hz : float
+        The blade's linear (Campbell) frequency of this mode at ``rpm`` (Hz).
+    tip_deflection_m, frequency_hz : ndarray
+        Points (m, Hz); frequency NaN exactly where ``status != "ok"``.
+    status : tuple of str
+        Per point.
+    method : str
+        ``"period_integral"`` (single mode) or ``"time_integration"`` (N modes).
+    """
+
+    model: str
+    mode: str
+    rpm: float
+    length: float
+    n_modes: int
+    linear_frequency_hz: float | None
+    blade_frequency_hz: float
+    tip_deflection_m: np.ndarray
+    frequency_hz: np.ndarray
+    status: tuple[str, ...]
+    method: str
+    ignored: tuple = field(default=(), repr=False)
+
+    @property
+    def tip_deflection_percent(self) -> np.ndarray:
+        return 100.0 * self.tip_deflection_m / self.length
+
+    @property
+    def ok(self) -> np.ndarray:
+        return np.array([s == "ok" for s in self.status], dtype=bool)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON payload of ``rotbeam frequency --blade ... --json``."""
+        return {
+            "model": self.model,
+            "mode": self.mode,
+            "rpm": self.rpm,
+            "n_modes": self.n_modes,
+            "method": self.method,
+            "linear_frequency_hz": self.linear_frequency_hz,
+            "blade_frequency_hz": self.blade_frequency_hz,
+            "length_m": self.length,
+            "points": [
+                {
+                    "tip_deflection_m": float(a),
+                    "tip_deflection_percent": float(100.0 * a / self.length),
+                    "frequency_hz": float(f) if s == "ok" else None,
+                    "status": s,
+                }
+                for a, f, s in zip(self.tip_deflection_m, self.frequency_hz, self.status)
+            ],
+            "ignored": [item.to_dict() for item in self.ignored],
+        }
+
+    def header(self) -> list[str]:
+        return ["tip_deflection_m", "tip_deflection_percent", "frequency_hz", "status"]
+
+    def rows(self) -> list[list]:
+        return [
+            [float(a), float(100.0 * a / self.length), float(f) if s == "ok" else "", s]
+            for a, f, s in zip(self.tip_deflection_m, self.frequency_hz, self.status)
+        ]
+
+
+def _deflections(basis: BladeBasis, tip_deflection_m) -> np.ndarray:
+    a = np.atleast_1d(np.asarray(tip_deflection_m, dtype=float))
+    top = MAX_TIP_FRACTION * basis.blade.length
+    for x in a:
+        v.real("tip_deflection", float(x), minimum=0.0, strict=False, maximum=top)
+    return a
+
+
+def _basis(
+    blade: Blade | BladeBasis, rpm: float, n_modes: int, discretisation: Discretisation
+) -> BladeBasis:
+    if isinstance(blade, BladeBasis):
+        if abs(blade.rpm - rpm) > 1e-12 * max(1.0, rpm):
+            raise InputError(
+                f"rpm: the basis holds the modes at {blade.rpm:g} rpm, got {rpm:g} "
+                "(build the basis at the held speed)"
+            )
+        return blade
+    return blade_basis(blade, rpm, n_modes=n_modes, discretisation=discretisation)
+
+
+def blade_backbone(
+    blade: Blade | BladeBasis,
+    model: str = "KM",
+    mode: int | str = 1,
+    rpm: float = 0.0,
+    tip_deflection_m: Sequence[float] | np.ndarray | float = 0.0,
+    *,
+    n_modes: int = 1,
+    basis_modes: int = 6,
+    discretisation: Discretisation = Discretisation(),
+) -> BladeBackbone:
+    """Nonlinear frequency (Hz) of ``model``'s ``mode`` against tip deflection (m).
+
+    Parameters
+    ----------
+    blade : Blade or BladeBasis
+        The blade, or its basis already built at ``rpm``.
+    model : {"CM", "PM", "KM", "KPM"}
+    mode : int or str
+        A label of ``rotbeam campbell`` ("1st edge") or a 1-based number.
+    rpm : float
+        Held rotor speed (rpm), >= 0.
+    tip_deflection_m : array_like
+        Tip deflections (m), 0 .. ``MAX_TIP_FRACTION L``.
+    n_modes : int
+        1: the single-mode model and its exact period integral; > 1: the first
+        ``n_modes`` basis modes, integrated in time (the mode must be among them).
+    basis_modes : int
+        Modes in the basis when ``blade`` is a :class:`Blade`.
+
+    Examples
+    --------
+    >>> from rotbeam import TABLE2
+    >>> from rotbeam.blade import blade_from_beam
+    >>> bb = blade_backbone(blade_from_beam(TABLE2), "PM", "1st edge", 0.0, [0.0], basis_modes=2)
+    >>> round(float(bb.frequency_hz[0]), 3)  # 3.51602^2 (75 / (1.35 0.4^4))^0.5 / 2 pi
+    26.068
+    """
+    rpm = v.real("rpm", rpm, minimum=0.0, strict=False)
+    var = variant(model)
+    basis = _basis(blade, rpm, max(basis_modes, n_modes), discretisation)
+    i = basis.index(mode)
+    label = basis.labels[i - 1]
+    n_modes = v.integer("n_modes", n_modes, minimum=1, maximum=len(basis.labels))
+    if i > n_modes and n_modes > 1:
+        raise InputError(f"n_modes: must include mode {label!r} (>= {i}), got {n_modes}")
+    amps = _deflections(basis, tip_deflection_m)
+    L = basis.blade.length
+    hub = hub_beam_model(var, i, basis)
+    c = hub.coefficients
+    theta_dot = rpm * RPM
+    eq = hub.constant_speed(theta_dot / c.omega_n)
+    linear = c.omega_n * math.sqrt(eq.k1) / (2.0 * math.pi) if eq.k1 > 0 else None
+    blade_hz = float(basis.modes.frequencies_hz[i - 1]) if basis.modes is not None else float("nan")
+    if n_modes == 1:
+        res = frequency_ratio(eq, amps / L, method="exact")
+        freq = res.frequency_ratio * c.omega_n / (2.0 * math.pi)
+        status = tuple(STATUS[int(s)] for s in res.status)
+        method = "period_integral"
+    else:
+        pts = [nmode_frequency(basis, var.name, i, rpm, a, n_modes=n_modes) for a in amps]
+        freq = np.array([p[0] for p in pts])
+        status = tuple(p[1] for p in pts)
+        method = "time_integration"
+    ignored = basis.modes.ignored if basis.modes is not None else ()
+    return BladeBackbone(
+        var.name, label, rpm, L, n_modes, linear, blade_hz, amps, freq, status, method, ignored
+    )
+
+
+def blade_backbones(
+    blade: Blade | BladeBasis,
+    models: Sequence[str] = ("CM", "PM", "KM", "KPM"),
+    modes: Sequence[int | str] = (1,),
+    rpm: float = 0.0,
+    tip_deflection_m: Sequence[float] | np.ndarray = (0.0,),
+    *,
+    n_modes: int = 1,
+    basis_modes: int = 6,
+    discretisation: Discretisation = Discretisation(),
+) -> list[BladeBackbone]:
+    """:func:`blade_backbone` for every model and mode on one basis (built once)."""
+    basis = _basis(blade, float(rpm), max(basis_modes, n_modes), discretisation)
+    return [
+        blade_backbone(basis, m, mode, rpm, tip_deflection_m, n_modes=n_modes)
+        for mode in modes
+        for m in models
+    ]
+
+
+def nmode_frequency(
+    basis: BladeBasis,
+    model: str,
+    mode: int,
+    rpm: float,
+    tip_deflection_m: float,
+    *,
+    n_modes: int,
+    periods: int = 6,
+    rtol: float = 1e-9,
+) -> tuple[float, str]:
+    """Frequency (Hz) and status of the N-mode held-speed model released from rest.
+
+    The initial shape is basis mode ``mode`` alone (the basis holds the blade's modes
+    at ``rpm``, which are also the N-mode PM/KM linear modes there), scaled to the tip
+    deflection. The frequency is ``(k - 1) / (2 (t_k - t_1))`` over the ``k`` zero
+    crossings of the mode's coordinate in ``periods`` linear periods (crossing times
+    from the dense output). Statuses: ``"ok"``, ``"statically_unstable"`` (a basis mode
+    with ``omega^2 <= 0``), ``"failed"`` (the integrator stopped), ``"not_converged"``
+    (too few crossings).
+    """
+    from scipy.integrate import solve_ivp
+    from scipy.linalg import eigh
+
+    m = multimode_model(model, n_modes, basis)
+    beta = math.sqrt(m.coefficients.beta_squared)
+    lam = rpm * RPM / beta
+    mass, stiff = m.linear_matrices(lam)
+    mu2 = eigh(stiff, mass, eigvals_only=True)
+    if mu2[0] <= 0.0:
+        return float("nan"), "statically_unstable"
+    j = mode - 1
+    mu = math.sqrt(max(stiff[j, j] / mass[j, j], 1e-300))  # omega / beta of the start shape
+    a = tip_deflection_m / basis.blade.length
+    if a == 0.0:  # the linear eigenvalue whose vector is mostly mode j
+        vals, vecs = eigh(stiff, mass)
+        k = int(np.argmax(np.abs(vecs[j, :])))
+        return math.sqrt(vals[k]) * beta / (2.0 * math.pi), "ok"
+    x0 = np.zeros(2 * n_modes)
+    x0[j] = a
+    t_end = periods * 2.0 * math.pi / mu
+
+    def crossing(_t: float, y: np.ndarray) -> float:
+        return y[j]
+
+    sol = solve_ivp(
+        m.held_speed_rhs(lam),
+        (0.0, t_end),
+        x0,
+        method="DOP853",
+        rtol=rtol,
+        atol=1e-12 * a,
+        events=crossing,
+    )
+    if sol.status < 0:
+        log.info("N-mode integration failed: %s", sol.message)
+        return float("nan"), "failed"
+    times = sol.t_events[0]
+    if times.size < 3:
+        return float("nan"), "not_converged"
+    omega_over_beta = math.pi * (times.size - 1) / (times[-1] - times[0])
+    return omega_over_beta * beta / (2.0 * math.pi), "ok"
