@@ -1,0 +1,325 @@
+r"""The models' side of a real blade's adjudication: each shortening model against the
+geometrically exact blade.
+
+Given exact-beam frequencies at (direction, mode, rpm, tip deflection)
+(:class:`~rotbeam.frequency.blade_points.ExactBeamPoint`, produced by the reference), every
+model of Table 1 is evaluated at the same points, single-mode (period integral) and
+N-mode (time integration), on the blade's modes at each held speed
+(:mod:`rotbeam.frequency.blade`). Per point:
+
+* ``error = f_model / f_exact - 1``;
+* the amplitude-dependence error ``f_model(A)/f_model(A_0) - f_exact(A)/f_exact(A_0)``
+  against the smallest deflection ``A_0`` of the same mode and speed, which isolates the
+  nonlinear terms from the linear (discretisation) difference;
+* the trend: whether frequency rises or falls from ``A_0`` to ``A``, model and exact.
+
+Every verdict sentence is built from these numbers (:func:`verdicts`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..blade.description import Blade
+from ..blade.fem import Discretisation
+from ..errors import InputError
+from ..models import VARIANTS, variant
+from .blade import _basis, blade_backbone
+from .blade_points import DIRECTIONS, ExactBeamPoint
+
+__all__ = [
+    "BladeAdjudication",
+    "adjudicate_blade",
+    "exact_points_from_json",
+    "uniform_verdict",
+    "verdicts",
+]
+
+TREND_TOLERANCE = 1e-5
+"""A relative frequency change below this counts as flat (neither rising nor falling)."""
+
+
+@dataclass(frozen=True, eq=False)
+class BladeAdjudication:
+    """Model errors against the exact blade.
+
+    Attributes
+    ----------
+    blade : str
+    models : tuple of str
+    n_modes : int
+        Modes of the N-mode models.
+    rows : list of dict
+        One per (point, model): ``direction, mode, rpm, tip_deflection_m, model,
+        exact_hz, single_hz, nmode_hz, error_single, error_nmode, shift_error_single,
+        shift_error_nmode, trend_exact, trend_single, trend_nmode, status``.
+    summary : list of dict
+        Per (direction, model, kind): ``max_abs_error``, ``max_abs_shift_error``,
+        ``trend_agreement`` (matching trends / cases), ``n_points``.
+    verdicts : list of str
+        Sentences generated from :attr:`summary`.
+    skipped : list of dict
+        Exact points without a value, with their status.
+    """
+
+    blade: str
+    models: tuple[str, ...]
+    n_modes: int
+    rows: list[dict[str, Any]]
+    summary: list[dict[str, Any]]
+    verdicts: list[str]
+    skipped: list[dict[str, Any]] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "blade": self.blade,
+            "models": list(self.models),
+            "n_modes": self.n_modes,
+            "rows": self.rows,
+            "summary": self.summary,
+            "verdicts": self.verdicts,
+            "skipped": self.skipped,
+        }
+
+    def plot(self, *, title: str | None = None):
+        from ..plots.blade import plot_adjudication_errors
+
+        return plot_adjudication_errors(self, title=title)
+
+    def header(self) -> list[str]:
+        return list(self.rows[0]) if self.rows else []
+
+    def table_rows(self) -> list[list]:
+        return [list(r.values()) for r in self.rows]
+
+
+def _trend(f0: float | None, f: float | None) -> int | None:
+    if f0 is None or f is None:
+        return None
+    change = f / f0 - 1.0
+    return 0 if abs(change) < TREND_TOLERANCE else (1 if change > 0 else -1)
+
+
+def adjudicate_blade(
+    blade: Blade,
+    points: Sequence[ExactBeamPoint],
+    *,
+    models: Sequence[str] = tuple(VARIANTS),
+    n_modes: int = 6,
+    discretisation: Discretisation = Discretisation(),
+) -> BladeAdjudication:
+    """Each model's error against exact-beam ``points`` (module docstring).
+
+    Parameters
+    ----------
+    blade : Blade
+        The blade the exact points were computed for.
+    points : sequence of ExactBeamPoint
+        Exact frequencies; points without a value (status not ``"ok"``) are listed in
+        :attr:`BladeAdjudication.skipped`.
+    models : sequence of str
+        Variants of Table 1.
+    n_modes : int
+        Basis modes of the N-mode models (>= the highest mode adjudicated).
+    """
+    names = tuple(variant(m).name for m in models)
+    if not points:
+        raise InputError("points: need at least one exact-beam point")
+    skipped = [p.to_dict() for p in points if not p.ok]
+    good = [p for p in points if p.ok]
+    rows: list[dict[str, Any]] = []
+    for rpm in sorted({p.rpm for p in good}):
+        basis = _basis(blade, rpm, n_modes, discretisation)
+        at_speed = [p for p in good if p.rpm == rpm]
+        for label in dict.fromkeys(p.label for p in at_speed):
+            if label not in basis.labels:
+                skipped += [
+                    {**p.to_dict(), "status": "missing", "reason": f"no {label} among the modes"}
+                    for p in at_speed
+                    if p.label == label
+                ]
+                continue
+            pts = sorted(
+                (p for p in at_speed if p.label == label), key=lambda p: p.tip_deflection_m
+            )
+            tips = [p.tip_deflection_m for p in pts]
+            exact0 = pts[0].frequency_hz
+            for model in names:
+                single = blade_backbone(basis, model, label, rpm, tips)
+                multi = blade_backbone(basis, model, label, rpm, tips, n_modes=n_modes)
+                s0 = single.frequency_hz[0] if single.status[0] == "ok" else None
+                m0 = multi.frequency_hz[0] if multi.status[0] == "ok" else None
+                for k, p in enumerate(pts):
+                    fs = float(single.frequency_hz[k]) if single.status[k] == "ok" else None
+                    fm = float(multi.frequency_hz[k]) if multi.status[k] == "ok" else None
+                    ex = float(p.frequency_hz)
+                    first = k == 0
+                    rows.append(
+                        {
+                            "direction": p.direction,
+                            "mode": label,
+                            "rpm": rpm,
+                            "tip_deflection_m": p.tip_deflection_m,
+                            "model": model,
+                            "exact_hz": ex,
+                            "single_hz": fs,
+                            "nmode_hz": fm,
+                            "error_single": None if fs is None else fs / ex - 1.0,
+                            "error_nmode": None if fm is None else fm / ex - 1.0,
+                            "shift_error_single": None
+                            if fs is None or s0 is None or first
+                            else fs / s0 - ex / exact0,
+                            "shift_error_nmode": None
+                            if fm is None or m0 is None or first
+                            else fm / m0 - ex / exact0,
+                            "trend_exact": None if first else _trend(exact0, ex),
+                            "trend_single": None if first else _trend(s0, fs),
+                            "trend_nmode": None if first else _trend(m0, fm),
+                            "status_single": single.status[k],
+                            "status_nmode": multi.status[k],
+                        }
+                    )
+    summary = _summarise(rows, names)
+    return BladeAdjudication(
+        blade.name, names, n_modes, rows, summary, verdicts(summary, names), skipped
+    )
+
+
+def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
+    out = []
+    for direction in DIRECTIONS:
+        for model in models:
+            sel = [r for r in rows if r["direction"] == direction and r["model"] == model]
+            if not sel:
+                continue
+            for kind in ("single", "nmode"):
+                err = [abs(r[f"error_{kind}"]) for r in sel if r[f"error_{kind}"] is not None]
+                shift = [
+                    abs(r[f"shift_error_{kind}"])
+                    for r in sel
+                    if r[f"shift_error_{kind}"] is not None
+                ]
+                cases = [
+                    r
+                    for r in sel
+                    if r["trend_exact"] not in (None, 0) and r[f"trend_{kind}"] is not None
+                ]
+                agree = sum(r[f"trend_{kind}"] == r["trend_exact"] for r in cases)
+                out.append(
+                    {
+                        "direction": direction,
+                        "model": model,
+                        "kind": kind,
+                        "n_points": len(err),
+                        "max_abs_error": max(err) if err else None,
+                        "max_abs_shift_error": max(shift) if shift else None,
+                        "trend_cases": len(cases),
+                        "trend_agreement": agree,
+                    }
+                )
+    return out
+
+
+def _pct(x: float) -> str:
+    return f"{100.0 * x:.3g} %"
+
+
+def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
+    """Sentences from the summary numbers: per direction and kind, the ranking by the
+    largest amplitude-dependence error, and which models get the trend right.
+
+    Examples
+    --------
+    >>> s = [
+    ...     dict(direction="edge", model="PM", kind="single", n_points=2, max_abs_error=0.02,
+    ...          max_abs_shift_error=0.01, trend_cases=2, trend_agreement=0),
+    ...     dict(direction="edge", model="KM", kind="single", n_points=2, max_abs_error=0.001,
+    ...          max_abs_shift_error=0.0005, trend_cases=2, trend_agreement=2),
+    ... ]
+    >>> print(verdicts(s, ["PM", "KM"])[0])  # doctest: +NORMALIZE_WHITESPACE
+    Edgewise, single-mode: KM follows the exact beam best (largest error of the
+    amplitude dependence 0.05 %, of the frequency 0.1 %), then PM (1 %).
+    """
+    out = []
+    for direction in DIRECTIONS:
+        for kind, kind_text in (("single", "single-mode"), ("nmode", "N-mode")):
+            sel = [
+                s
+                for s in summary
+                if s["direction"] == direction
+                and s["kind"] == kind
+                and s["model"] in models
+                and s["max_abs_error"] is not None
+            ]
+            if not sel:
+                continue
+            key = "max_abs_shift_error"
+            ranked = sorted(
+                sel, key=lambda s: (s[key] if s[key] is not None else math.inf, s["max_abs_error"])
+            )
+            best = ranked[0]
+            where = "Flapwise" if direction == "flap" else "Edgewise"
+            shift = best[key]
+            text = (
+                f"{where}, {kind_text}: {best['model']} follows the exact beam best (largest "
+                f"error of the amplitude dependence "
+                f"{_pct(shift) if shift is not None else 'n/a'}, of the frequency "
+                f"{_pct(best['max_abs_error'])})"
+            )
+            rest = [
+                f"{s['model']} ({_pct(s[key]) if s[key] is not None else 'n/a'})"
+                for s in ranked[1:]
+            ]
+            out.append(text + (", then " + ", ".join(rest) if rest else "") + ".")
+            wrong = [s for s in sel if s["trend_cases"] and s["trend_agreement"] < s["trend_cases"]]
+            for s in wrong:
+                out.append(
+                    f"{where}, {kind_text}: {s['model']} gets the direction of the amplitude "
+                    f"dependence wrong in {s['trend_cases'] - s['trend_agreement']} of "
+                    f"{s['trend_cases']} cases."
+                )
+            sentence = uniform_verdict(summary, direction, kind)
+            if sentence:
+                out.append(sentence)
+    return out
+
+
+def uniform_verdict(summary: list[dict], direction: str, kind: str = "single") -> str | None:
+    """Whether the uniform beam's verdict (KM right; PM's amplitude trend wrong) survives in
+    ``direction``: a sentence from the numbers, or ``None`` without KM and PM rows."""
+    sel = {s["model"]: s for s in summary if s["direction"] == direction and s["kind"] == kind}
+    if "KM" not in sel or "PM" not in sel or sel["KM"]["max_abs_shift_error"] is None:
+        return None
+    km, pm = sel["KM"], sel["PM"]
+    km_best = all(
+        km["max_abs_shift_error"] <= s["max_abs_shift_error"]
+        for s in sel.values()
+        if s["max_abs_shift_error"] is not None
+    )
+    pm_wrong = pm["trend_cases"] > 0 and pm["trend_agreement"] < pm["trend_cases"]
+    where = "flapwise" if direction == "flap" else "edgewise"
+    holds = km_best and pm_wrong
+    parts = [
+        f"KM {'has' if km_best else 'does not have'} the smallest amplitude-dependence error "
+        f"({_pct(km['max_abs_shift_error'])})",
+        f"PM's trend is wrong in {pm['trend_cases'] - pm['trend_agreement']} of "
+        f"{pm['trend_cases']} cases",
+    ]
+    return (
+        f"The uniform-beam verdict {'holds' if holds else 'does not hold'} {where} "
+        f"({kind.replace('nmode', 'N-mode').replace('single', 'single-mode')}): "
+        + "; ".join(parts)
+        + "."
+    )
+
+
+def exact_points_from_json(data: Any) -> list[ExactBeamPoint]:
+    """A list of :meth:`ExactBeamPoint.to_dict` records (or ``{"points": [...]}``)."""
+    if isinstance(data, dict):
+        data = data.get("points")
+    if not isinstance(data, list):
+        raise InputError("exact points: expected a list of point records")
+    return [ExactBeamPoint.from_dict(d) for d in data]

@@ -1,0 +1,103 @@
+"""Blade figures: nonlinear frequency against tip deflection, mode shapes, model errors."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import pyplot
+from .frequency import MODEL_STYLE
+
+
+def plot_blade_backbones(backbones: Sequence, *, title: str | None = None, percent: bool = False):
+    """Frequency (Hz) against tip deflection (m or % of L), one line per model and mode.
+
+    The blade's linear (Campbell) frequency of each mode is the thin grey line.
+    """
+    plt = pyplot()
+    modes = list(dict.fromkeys(b.mode for b in backbones))
+    fig, axes = plt.subplots(1, len(modes), figsize=(4.6 * len(modes), 3.8), squeeze=False)
+    for ax, mode in zip(axes[0], modes):
+        for bb in (b for b in backbones if b.mode == mode):
+            color, ls = MODEL_STYLE.get(bb.model, ("gray", "-"))
+            x = bb.tip_deflection_percent if percent else bb.tip_deflection_m
+            tag = "" if bb.n_modes == 1 else f", N={bb.n_modes}"
+            lw = 1.8 if bb.n_modes == 1 else 1.0
+            ax.plot(x, bb.frequency_hz, color=color, ls=ls, lw=lw, label=f"{bb.model}{tag}")
+            if np.isfinite(bb.blade_frequency_hz):
+                ax.axhline(bb.blade_frequency_hz, color="0.6", lw=0.6)
+        ax.set_xlabel("tip deflection (% of L)" if percent else "tip deflection (m)")
+        ax.set_ylabel("frequency (Hz)")
+        rpm = backbones[0].rpm
+        ax.set_title(f"{mode} at {rpm:g} rpm (held speed)", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_mode_shapes(modes, *, title: str | None = None):
+    """Flapwise ``w`` and edgewise ``v`` of each mode along the span (tip deflection 1)."""
+    plt = pyplot()
+    n = modes.n_modes
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.8 * cols, 2.8 * rows), squeeze=False)
+    z = np.linspace(0.0, 1.0, 201)
+    shape = modes.shape(z)
+    for i in range(rows * cols):
+        ax = axes[i // cols][i % cols]
+        if i >= n:
+            ax.set_visible(False)
+            continue
+        ax.plot(z, shape[i, 0], color="tab:blue", label="w (out of plane)")
+        ax.plot(z, shape[i, 1], color="tab:orange", ls="--", label="v (in plane)")
+        ax.axhline(0.0, color="0.7", lw=0.6)
+        ax.set_title(f"{modes.labels[i]}, {modes.frequencies_hz[i]:.4g} Hz", fontsize=9)
+        ax.set_xlabel("r/L")
+        ax.grid(alpha=0.3)
+        if i == 0:
+            ax.legend(fontsize=7)
+    fig.suptitle(title or f"Mode shapes at {modes.rpm:g} rpm", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_adjudication_errors(adjudication, *, title: str | None = None):
+    """Each model's frequency error (%) against the exact beam, per mode, against tip
+    deflection; single-mode solid, N-mode thin, one panel per (mode, rpm)."""
+    plt = pyplot()
+    keys = list(dict.fromkeys((r["mode"], r["rpm"]) for r in adjudication.rows))
+    cols = min(len(keys), 3) or 1
+    rows = max(1, -(-len(keys) // cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    for k, (mode, rpm) in enumerate(keys):
+        ax = axes[k // cols][k % cols]
+        sel = [r for r in adjudication.rows if r["mode"] == mode and r["rpm"] == rpm]
+        for model in adjudication.models:
+            color, ls = MODEL_STYLE.get(model, ("gray", "-"))
+            for kind, lw in (("single", 1.8), ("nmode", 0.9)):
+                pts = [
+                    (r["tip_deflection_m"], 100.0 * r[f"error_{kind}"])
+                    for r in sel
+                    if r["model"] == model and r.get(f"error_{kind}") is not None
+                ]
+                if pts:
+                    x, y = zip(*sorted(pts))
+                    tag = "" if kind == "single" else f", N={adjudication.n_modes}"
+                    ax.plot(x, y, color=color, ls=ls, lw=lw, marker="o", ms=3, label=model + tag)
+        ax.axhline(0.0, color="0.6", lw=0.6)
+        ax.set_title(f"{mode}, {rpm:g} rpm", fontsize=9)
+        ax.set_xlabel("tip deflection (m)")
+        ax.set_ylabel("error (%)")
+        ax.grid(alpha=0.3)
+        if k == 0:
+            ax.legend(fontsize=6, ncol=2)
+    for k in range(len(keys), rows * cols):
+        axes[k // cols][k % cols].set_visible(False)
+    fig.suptitle(title or "Model frequency error against the exact beam", fontsize=10)
+    fig.tight_layout()
+    return fig
