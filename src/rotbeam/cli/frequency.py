@@ -7,15 +7,15 @@ from pathlib import Path
 import click
 
 from .. import _validate
+from ..errors import InputError
 from ..frequency.curves import METHODS, backbone, frequency_ratio
 from ..io import save_figure, write_csv, write_json
-from ..models import hub_beam_model
+from ..models import VARIANTS, hub_beam_model
 from ._common import (
     beam_option,
     echo_json,
     handle_input_errors,
     json_option,
-    mode_option,
     model_option,
     parse_range,
     resolve_beam,
@@ -28,9 +28,89 @@ def _method(name: str) -> str:
     return "ttm1" if name == "ttm" else name  # the paper's method is first order
 
 
+def _blade_mode_option(func):
+    return click.option(
+        "--mode",
+        default="1",
+        show_default=True,
+        help="Mode: a number, or with --blade a label of 'rotbeam campbell' ('1st edge').",
+    )(func)
+
+
+def _blade_options(func):
+    for option in reversed(
+        [
+            click.option(
+                "--blade",
+                "blade_file",
+                type=click.Path(dir_okay=False),
+                default=None,
+                help="Blade file (BModes .bmi, ElastoDyn main file or TOML): frequencies in "
+                "Hz of the blade's own modes; replaces --beam, --speed-ratio, --amplitude.",
+            ),
+            click.option(
+                "--rpm",
+                type=float,
+                default=None,
+                help="With --blade: held rotor speed (rpm, >= 0); default the file's.",
+            ),
+            click.option(
+                "--tip-deflection",
+                default=None,
+                help="With --blade: tip deflections, START:STOP:COUNT or a comma list "
+                "(in --tip-unit); default 0 to 10 % of L in 11 steps.",
+            ),
+            click.option(
+                "--tip-unit",
+                type=click.Choice(["m", "percent"]),
+                default="m",
+                show_default=True,
+                help="With --blade: unit of --tip-deflection (m, or % of the blade length).",
+            ),
+            click.option(
+                "--n-modes",
+                type=click.IntRange(1, 40),
+                default=1,
+                show_default=True,
+                help="With --blade: 1 = single-mode model (exact period integral); N > 1 = "
+                "the first N blade modes, integrated in time.",
+            ),
+        ]
+    ):
+        func = option(func)
+    return func
+
+
+def _int_mode(mode: str) -> int:
+    try:
+        value = int(mode)
+    except ValueError:
+        raise InputError(f"mode: must be an integer >= 1 without --blade, got {mode!r}") from None
+    return _validate.integer("mode", value, minimum=1)
+
+
+def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes):
+    """The blade path of ``frequency`` and ``backbone``: load, resolve, compute."""
+    from ..blade import load_blade
+    from ..frequency.blade import blade_backbone
+
+    blade = load_blade(blade_file)
+    blade.warn_ignored()
+    if rpm is None:
+        rpm = blade.rotor_speed or 0.0
+    rpm = _validate.real("rpm", rpm, minimum=0.0, strict=False)
+    text = tips if tips is not None else f"0:{0.1 * blade.length!r}:11"
+    values = parse_range(text, "tip-deflection")
+    if tips is not None and unit == "percent":
+        values = [x * blade.length / 100.0 for x in values]
+    return blade_backbone(
+        blade, model, mode, rpm, values, n_modes=n_modes, basis_modes=max(6, n_modes)
+    )
+
+
 @click.command("frequency")
 @model_option
-@mode_option
+@_blade_mode_option
 @click.option(
     "--speed-ratio",
     type=float,
@@ -61,10 +141,48 @@ def _method(name: str) -> str:
     help="Harmonics for --method hb.",
 )
 @beam_option
+@_blade_options
 @json_option
 @handle_input_errors
-def frequency_cmd(model, mode, speed_ratio, amplitude, method, harmonics, beam_file, as_json):
-    """Nonlinear natural frequency of eq. (38) at a held hub speed (relative to omega_n)."""
+def frequency_cmd(
+    model,
+    mode,
+    speed_ratio,
+    amplitude,
+    method,
+    harmonics,
+    beam_file,
+    blade_file,
+    rpm,
+    tip_deflection,
+    tip_unit,
+    n_modes,
+    as_json,
+):
+    """Nonlinear natural frequency at a held hub speed (relative to omega_n, or in Hz).
+
+    With --blade: the blade's own modes at --rpm, frequency (Hz) against tip deflection
+    (m), e.g. rotbeam frequency --blade blade.bmi --model KM --mode "1st edge"
+    --rpm 12.1 --tip-deflection 0:6:31 --json
+    """
+    if blade_file is not None:
+        if method != "exact":
+            raise InputError("method: with --blade only 'exact' (single mode) is available")
+        bb = _blade_backbone(blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes)
+        if as_json:
+            echo_json(bb.to_dict())
+        else:
+            lin = bb.linear_frequency_hz
+            click.echo(
+                f"{bb.model} {bb.mode} at {bb.rpm:g} rpm: linear "
+                f"{f'{lin:.6g} Hz' if lin is not None else 'statically unstable'} "
+                f"(blade {bb.blade_frequency_hz:.6g} Hz), {bb.method}, N = {bb.n_modes}"
+            )
+            for a, f, st in zip(bb.tip_deflection_m, bb.frequency_hz, bb.status):
+                value = f"{f:.6g} Hz" if st == "ok" else st.replace("_", " ")
+                click.echo(f"  tip {a:9.4g} m ({100 * a / bb.length:6.3g} % L): {value}")
+        return
+    mode = _int_mode(mode)
     speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
     amplitude = _validate.real("amplitude", amplitude, minimum=0.0, strict=False, maximum=1.0)
     eq = hub_beam_model(model, mode, resolve_beam(beam_file)).constant_speed(speed_ratio)
@@ -93,8 +211,12 @@ def frequency_cmd(model, mode, speed_ratio, amplitude, method, harmonics, beam_f
 
 
 @click.command("backbone")
-@model_option
-@mode_option
+@click.option(
+    "--model",
+    default=None,
+    help="Axial-shortening model (default PM; with --blade: a comma list, default all four).",
+)
+@_blade_mode_option
 @click.option(
     "--speed-ratio", type=float, default=1.0, show_default=True, help="Held hub speed ratio."
 )
@@ -118,10 +240,38 @@ def frequency_cmd(model, mode, speed_ratio, amplitude, method, harmonics, beam_f
     help="Output folder for backbone_<model>_mode<mode>.csv/.png/.svg.",
 )
 @beam_option
+@_blade_options
 @handle_input_errors
-def backbone_cmd(model, mode, speed_ratio, amplitudes, methods, out_dir, beam_file):
-    """Frequency versus tip amplitude (paper Figs. 10-12): data and figure."""
+def backbone_cmd(
+    model,
+    mode,
+    speed_ratio,
+    amplitudes,
+    methods,
+    out_dir,
+    beam_file,
+    blade_file,
+    rpm,
+    tip_deflection,
+    tip_unit,
+    n_modes,
+):
+    """Frequency versus tip amplitude (paper Figs. 10-12, or a blade in Hz): data and figure.
+
+    With --blade: every model (or --model PM,KM) for --mode at --rpm, frequency (Hz)
+    against tip deflection (m); writes blade_backbone_<mode>.csv/.json/.png/.svg.
+    """
     from ..plots.frequency import plot_backbones
+
+    if blade_file is not None:
+        _blade_backbone_files(
+            blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes, out_dir
+        )
+        return
+    model = "PM" if model is None else model
+    if model.upper() not in VARIANTS:
+        raise InputError(f"model: must be one of {', '.join(VARIANTS)}, got {model!r}")
+    mode = _int_mode(mode)
 
     speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
     amps = parse_range(amplitudes, "amplitudes")
@@ -130,8 +280,6 @@ def backbone_cmd(model, mode, speed_ratio, amplitudes, methods, out_dir, beam_fi
     names = [m.strip() for m in methods.split(",") if m.strip()]
     for m in names:
         if m not in METHODS:
-            from ..errors import InputError
-
             raise InputError(f"methods: each must be one of {', '.join(METHODS)}, got {m!r}")
     bb = backbone(model, mode, speed_ratio, amps, methods=names, beam=resolve_beam(beam_file))
     out = Path(out_dir)
@@ -149,3 +297,17 @@ def backbone_cmd(model, mode, speed_ratio, amplitudes, methods, out_dir, beam_fi
         },
     )
     click.echo(f"wrote {stem}.csv, " + ", ".join(str(p) for p in figs))
+
+
+def _blade_backbone_files(blade_file, model, mode, rpm, tips, unit, n_modes, out_dir):
+    from ..plots.blade import plot_blade_backbones
+
+    names = [m.strip().upper() for m in (model or ",".join(VARIANTS)).split(",") if m.strip()]
+    curves = [_blade_backbone(blade_file, m, mode, rpm, tips, unit, n_modes) for m in names]
+    out = Path(out_dir)
+    stem = out / f"blade_backbone_{curves[0].mode.replace(' ', '_')}"
+    header = ["model", *curves[0].header()]
+    write_csv(f"{stem}.csv", header, [[c.model, *row] for c in curves for row in c.rows()])
+    write_json(f"{stem}.json", {"backbones": [c.to_dict() for c in curves]})
+    figs = save_figure(plot_blade_backbones(curves), stem)
+    click.echo(f"wrote {stem}.csv, {stem}.json, " + ", ".join(str(p) for p in figs))
