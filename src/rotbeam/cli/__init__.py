@@ -28,6 +28,7 @@ COMMANDS: dict[str, str] = {
     "plot": "sweep:plot_cmd",
     "campbell": "blade:campbell_cmd",
     "modes": "blade:modes_cmd",
+    "blade": "blade_report:blade_cmd",
 }
 
 

@@ -1,0 +1,82 @@
+"""``rotbeam blade``: one report for a blade."""
+
+from __future__ import annotations
+
+import time
+
+import click
+
+from ._common import handle_input_errors
+
+
+@click.command("blade")
+@click.argument("blade_file", type=click.Path(dir_okay=False))
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    required=True,
+    help="Output folder for report.html, summary.json, figures and data.",
+)
+@click.option(
+    "--rpm",
+    type=click.FloatRange(min=0.0),
+    default=None,
+    help="Held rotor speed of the nonlinear frequencies (rpm); default the file's.",
+)
+@click.option(
+    "--max-tip",
+    type=click.FloatRange(min=0.0, max=50.0, min_open=True),
+    default=None,
+    help="Largest tip deflection of the backbones (% of the blade length); default 10.",
+)
+@click.option(
+    "--n-modes",
+    "nmode",
+    type=click.IntRange(1, 40),
+    default=1,
+    show_default=True,
+    help="N > 1 adds N-mode backbones (time integration) beside the single-mode ones.",
+)
+@click.option(
+    "--exact",
+    "exact_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="JSON list of exact-beam points (direction, mode, rpm, tip_deflection_m, "
+    "frequency_hz, status) to adjudicate the models against.",
+)
+@click.option("--quick", is_flag=True, help="Fewer speeds, modes and points (under 10 s).")
+@handle_input_errors
+def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, quick):
+    """Report for a blade: Campbell diagram, mode shapes, each model's nonlinear frequency.
+
+    Example: rotbeam blade blade.bmi --out report/
+    """
+    from ..blade import load_blade
+    from ..blade_report import (
+        BladeStudyOptions,
+        load_exact_points,
+        run_blade_study,
+        write_blade_report,
+    )
+    from .blade import _speeds
+
+    t0 = time.perf_counter()
+    blade = load_blade(blade_file)
+    blade.warn_ignored()
+    changes = {"rpm": rpm, "n_modes_nmode": nmode}
+    if max_tip is not None:
+        changes["max_tip_percent"] = max_tip
+    options = BladeStudyOptions.quick(**changes) if quick else BladeStudyOptions(**changes)
+    if blade.rotor_speed:
+        speeds = _speeds((f"0:{blade.rotor_speed!r}:{options.campbell_count}",), None)
+        options = BladeStudyOptions(**{**options.__dict__, "campbell_rpm": tuple(speeds)})
+    exact = load_exact_points(exact_file) if exact_file else None
+    study = run_blade_study(blade, options, exact=exact)
+    paths = write_blade_report(study, out_dir, formats=("png",) if quick else ("png", "svg"))
+    for p in paths:
+        click.echo(f"wrote {p}")
+    click.echo(f"{blade.name}: done in {time.perf_counter() - t0:.1f} s")
+    if study.adjudication is None:
+        click.echo(f"no adjudication: {study.adjudication_reason}")
