@@ -46,6 +46,14 @@ def test_reduced_basis_equals_full_model(nrel, sweep):
     assert sweep.status == "ok" and sweep.mac.min() > 0.99
 
 
+def test_weak_match_is_reported_as_a_status(nrel):
+    """Tracking failure is data: a status and a message naming the mode and speeds."""
+    strict = campbell(nrel, [0.0, 6.05, 12.1], n_modes=4, options=CampbellOptions(min_mac=0.999999))
+    assert strict.status == "tracking lost"
+    assert "MAC" in strict.message and "rpm" in strict.message
+    assert np.all(np.isfinite(strict.frequencies_hz))
+
+
 def test_tracking_follows_a_mode_through_a_crossing():
     """Untwisted uniform blade, edge 30 % stiffer: flap rises faster and crosses edge at
     lambda = sqrt(0.3) k_1^2; sorted by frequency the labels would swap, tracked they stay."""
@@ -91,6 +99,10 @@ def test_save_writes_files_that_read_back(tmp_path, sweep):
         rows = list(csv.reader(fh))
     assert rows[0][1] == "1st flap (Hz)" and len(rows) == 32
     assert float(rows[-1][1]) == sweep.frequencies_hz[0, -1]
+    back = type(sweep).load(tmp_path / "campbell.nc")
+    assert back.labels == sweep.labels and back.crossings == sweep.crossings
+    np.testing.assert_array_equal(back.participation, sweep.participation)
+    assert [i.to_dict() for i in back.ignored] == [i.to_dict() for i in sweep.ignored]
 
 
 class _Out:
@@ -141,6 +153,16 @@ def test_cli_campbell_json(tmp_path, run):
     assert ranged["rpm"] == data["rpm"]
     written = run("campbell", str(BMI), "--rpm", "0:12.1:4", "--out", str(tmp_path))
     assert written.returncode == 0 and (tmp_path / "campbell.svg").is_file()
+
+
+def test_modes_save_and_plot(tmp_path, nrel):
+    m = blade_modes(nrel, 12.1, n_modes=3)
+    names = {p.name for p in m.save(tmp_path)}
+    assert names == {"modes.json", "modes.csv", "modes.png", "modes.svg"}
+    with open(tmp_path / "modes.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][:3] == ["span", "1st flap w", "1st flap v"]
+    assert float(rows[-1][1]) == pytest.approx(m.nodal[0, -1, 0], rel=1e-15)
 
 
 def test_cli_modes_json(run):

@@ -12,19 +12,28 @@ counted in ascending frequency: "1st flap", "1st edge", "2nd flap", ...
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
 from .. import _validate as v
 from .description import Blade, IgnoredInput
-from .fem import DOF_PER_NODE, BladeMatrices, Discretisation, assemble, element_functions
+from .fem import (
+    DOF_PER_NODE,
+    BladeMatrices,
+    Discretisation,
+    assemble,
+    element_functions,
+    gauss_legendre,
+)
 
 __all__ = ["BladeModes", "BladeSolver", "SpanQuadrature", "blade_modes", "ordinal", "unused_inputs"]
 
 FAMILIES = ("flap", "edge")
+DEFAULT_MODES = 6
+"""Modes computed when none is asked for (API and CLI)."""
 RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
 
 
@@ -103,7 +112,6 @@ class BladeModes:
     ignored: tuple[IgnoredInput, ...]
     status: str = "ok"
     message: str = ""
-    _nodal: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
 
     @property
     def blade(self) -> Blade:
@@ -149,7 +157,7 @@ class BladeModes:
 
     def generalized_mass(self) -> np.ndarray:
         """``x^T M x`` (kg) of each mode at its unit-tip scaling."""
-        return np.einsum("mi,ij,mj->m", self.vectors, self.matrices.mass, self.vectors)
+        return np.sum(self.vectors * (self.vectors @ self.matrices.mass), axis=1)
 
     def summary(self) -> list[dict[str, Any]]:
         """JSON-ready list of modes: label, frequency (Hz), participation."""
@@ -180,11 +188,33 @@ class BladeModes:
                 mode["shape"] = {"w": q[i, :, 0].tolist(), "v": q[i, :, 2].tolist()}
         return out
 
+    def plot(self, *, title: str | None = None):
+        """Mode shapes ``w`` and ``v`` along the span (a Matplotlib figure)."""
+        from ..plots.campbell import plot_mode_shapes
+
+        return plot_mode_shapes(self, title=title)
+
+    def save(self, out_dir: str | Path, *, stem: str = "modes") -> list[Path]:
+        """Write ``stem.json`` (with shapes), ``stem.csv`` (nodal shapes), ``.png``, ``.svg``."""
+        from .. import io
+
+        out = Path(out_dir)
+        paths = [io.write_json(out / f"{stem}.json", self.to_dict(shapes=True))]
+        q = self.nodal
+        header = ["span"] + [f"{label} {c}" for label in self.labels for c in ("w", "v")]
+        rows = [
+            [float(z)] + [float(q[i, j, k]) for i in range(self.n_modes) for k in (0, 2)]
+            for j, z in enumerate(self.matrices.nodes)
+        ]
+        paths.append(io.write_csv(out / f"{stem}.csv", header, rows))
+        paths += io.save_figure(self.plot(), out / stem)
+        return paths
+
 
 def span_quadrature(nodes: np.ndarray, points_per_element: int = 4) -> SpanQuadrature:
     """Gauss-Legendre points per element of the mesh ``nodes`` (on [0, 1])."""
     n = v.integer("points_per_element", points_per_element, minimum=1, maximum=40)
-    x, w = np.polynomial.legendre.leggauss(n)
+    x, w = gauss_legendre(n)
     xi = 0.5 * (x + 1.0)
     le = np.diff(nodes)
     zeta = (nodes[:-1, None] + le[:, None] * xi).ravel()
@@ -201,8 +231,8 @@ class BladeSolver:
     blade : Blade
         The description.
     discretisation : Discretisation
-        The mesh (defaults converge the first ten modes of the reference blades to
-        better than 1e-5; see the convergence tests).
+        The mesh. The defaults put the first eight modes of the NREL 5MW and IEA-15
+        decks within 5e-6 of a mesh 8x finer (the first ten within 1.1e-5).
     """
 
     def __init__(self, blade: Blade, discretisation: Discretisation = Discretisation()) -> None:
@@ -237,6 +267,8 @@ class BladeSolver:
         spans five decades). A stiffness that is not positive definite (statically
         unstable) falls back to the direct form, which resolves the negative root.
         """
+        import scipy.linalg  # on use: keeps the CLI's start-up light
+
         mat = self.matrices
         n = v.integer("modes", n_modes, minimum=1, maximum=mat.size)
         k = self.stiffness(rpm)
@@ -245,7 +277,7 @@ class BladeSolver:
             lam, x = 1.0 / mu[::-1], x[:, ::-1]
         except np.linalg.LinAlgError:
             lam, x = scipy.linalg.eigh(k, mat.mass, subset_by_index=[0, n - 1])
-        x = x / np.sqrt(np.einsum("im,ij,jm->m", x, mat.mass, x))
+        x = x / np.sqrt(np.sum(x * (mat.mass @ x), axis=0))
         return lam, x.T
 
     def _principal(self, vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -288,7 +320,7 @@ class BladeSolver:
             i = j
         return x
 
-    def modes(self, rpm: float, n_modes: int = 6) -> BladeModes:
+    def modes(self, rpm: float, n_modes: int = DEFAULT_MODES) -> BladeModes:
         """The lowest ``n_modes`` modes at ``rpm``, labelled and tip-normalised."""
         lam, x = self.eigen(rpm, n_modes)
         x = _tip_normalised(self.matrices, self._split_degenerate(lam, x))
@@ -331,7 +363,7 @@ def blade_modes(
     blade: Blade,
     rpm: float | None = None,
     *,
-    n_modes: int = 6,
+    n_modes: int = DEFAULT_MODES,
     discretisation: Discretisation = Discretisation(),
 ) -> BladeModes:
     """Linear modes of ``blade`` at a held rotor speed.
