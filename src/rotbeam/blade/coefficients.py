@@ -72,7 +72,7 @@ from ..properties import BeamHub
 from ..quadrature import nodes_for_wavenumber
 from .description import Blade
 from .fem import Discretisation
-from .modes import BladeModes, blade_modes
+from .modes import DEFAULT_MODES, BladeModes, blade_modes
 
 __all__ = [
     "BladeBasis",
@@ -483,7 +483,7 @@ def blade_basis(
     blade: Blade,
     rpm: float | None = None,
     *,
-    n_modes: int = 6,
+    n_modes: int = DEFAULT_MODES,
     discretisation: Discretisation = Discretisation(),
     hub_inertia: float = 0.0,
 ) -> BladeBasis:

@@ -21,7 +21,7 @@ from .. import _validate as v
 from ..blade.coefficients import BladeBasis, blade_basis
 from ..blade.description import Blade
 from ..blade.fem import Discretisation
-from ..blade.modes import BladeModes, unused_inputs
+from ..blade.modes import DEFAULT_MODES, BladeModes, unused_inputs
 from ..campbell import CampbellResult, campbell
 from ..frequency.blade import BladeBackbone, blade_backbone
 from ..frequency.blade_adjudication import BladeAdjudication, adjudicate_blade
@@ -71,7 +71,7 @@ class BladeStudyOptions:
     rpm: float | None = None
     campbell_rpm: tuple[float, ...] | None = None
     campbell_count: int = 11
-    n_modes: int = 6
+    n_modes: int = DEFAULT_MODES
     backbone_modes: int = 4
     max_tip_percent: float = 10.0
     tip_points: int = 21

@@ -92,6 +92,7 @@ def _int_mode(mode: str) -> int:
 def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes):
     """The blade path of ``frequency`` and ``backbone``: load, resolve, compute."""
     from ..blade import load_blade
+    from ..blade.modes import DEFAULT_MODES
     from ..frequency.blade import blade_backbone
 
     blade = load_blade(blade_file)
@@ -104,7 +105,7 @@ def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes):
     if tips is not None and unit == "percent":
         values = [x * blade.length / 100.0 for x in values]
     return blade_backbone(
-        blade, model, mode, rpm, values, n_modes=n_modes, basis_modes=max(6, n_modes)
+        blade, model, mode, rpm, values, n_modes=n_modes, basis_modes=max(DEFAULT_MODES, n_modes)
     )
 
 

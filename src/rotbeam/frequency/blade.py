@@ -28,7 +28,7 @@ from .. import _validate as v
 from ..blade.coefficients import BladeBasis, blade_basis
 from ..blade.description import Blade
 from ..blade.fem import Discretisation
-from ..blade.modes import RPM
+from ..blade.modes import DEFAULT_MODES, RPM
 from ..errors import InputError
 from ..models import hub_beam_model, variant
 from ..multimode import multimode_model
@@ -153,7 +153,7 @@ def blade_backbone(
     tip_deflection_m: Sequence[float] | np.ndarray | float = 0.0,
     *,
     n_modes: int = 1,
-    basis_modes: int = 6,
+    basis_modes: int = DEFAULT_MODES,
     discretisation: Discretisation = Discretisation(),
 ) -> BladeBackbone:
     """Nonlinear frequency (Hz) of ``model``'s ``mode`` against tip deflection (m).
@@ -223,7 +223,7 @@ def blade_backbones(
     tip_deflection_m: Sequence[float] | np.ndarray = (0.0,),
     *,
     n_modes: int = 1,
-    basis_modes: int = 6,
+    basis_modes: int = DEFAULT_MODES,
     discretisation: Discretisation = Discretisation(),
 ) -> list[BladeBackbone]:
     """:func:`blade_backbone` for every model and mode on one basis (built once)."""
