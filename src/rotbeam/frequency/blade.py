@@ -32,8 +32,8 @@ from ..blade.modes import DEFAULT_MODES, RPM
 from ..errors import InputError
 from ..models import hub_beam_model, variant
 from ..multimode import multimode_model
+from . import STATUS  # the package exports it whatever module defines it
 from .curves import frequency_ratio
-from .exact import STATUS
 
 __all__ = ["BladeBackbone", "blade_backbone", "blade_backbones", "nmode_frequency"]
 

@@ -1,0 +1,89 @@
+"""The models' side of a blade adjudication: the exact-point interface, errors and
+verdicts that turn with the numbers."""
+
+from __future__ import annotations
+
+import pytest
+
+from rotbeam import TABLE2
+from rotbeam.blade import blade_from_beam
+from rotbeam.blade.coefficients import blade_basis
+from rotbeam.errors import InputError
+from rotbeam.frequency.blade import blade_backbone
+from rotbeam.frequency.blade_adjudication import adjudicate_blade, exact_points_from_json
+from rotbeam.frequency.blade_points import ExactBeamPoint
+
+BLADE = blade_from_beam(TABLE2)
+RPM = 300.0
+TIPS = [0.0, 0.02, 0.04]
+
+
+def test_exact_point_validation_and_round_trip():
+    p = ExactBeamPoint("edge", 2, 12.1, 3.0, 4.1, mixing=0.02)
+    assert p.label == "2nd edge"
+    assert ExactBeamPoint.from_dict(p.to_dict()) == p
+    assert exact_points_from_json({"points": [p.to_dict()]}) == [p]
+    for kwargs, needle in [
+        (dict(direction="lag"), "direction"),
+        (dict(mode=0), "mode"),
+        (dict(rpm=-1.0), "rpm"),
+        (dict(tip_deflection_m=-0.1), "tip_deflection_m"),
+        (dict(frequency_hz=None), "frequency_hz"),
+        (dict(frequency_hz=-2.0), "frequency_hz"),
+        (dict(status="mixed"), "frequency_hz: must be None"),
+    ]:
+        args = dict(direction="flap", mode=1, rpm=0.0, tip_deflection_m=0.0, frequency_hz=1.0)
+        with pytest.raises(InputError, match=needle):
+            ExactBeamPoint(**{**args, **kwargs})
+    with pytest.raises(InputError, match="unknown key"):
+        ExactBeamPoint.from_dict({**p.to_dict(), "freq": 1})
+
+
+def _stand_in(model: str, n_modes: int = 1) -> list[ExactBeamPoint]:
+    basis = blade_basis(BLADE, RPM, n_modes=4)
+    points = []
+    for label, direction in (("1st edge", "edge"), ("2nd edge", "edge"), ("1st flap", "flap")):
+        bb = blade_backbone(basis, model, label, RPM, TIPS, n_modes=n_modes)
+        number = int(label[0])
+        points += [
+            ExactBeamPoint(direction, number, RPM, a, float(f))
+            for a, f in zip(TIPS, bb.frequency_hz)
+        ]
+    return points
+
+
+@pytest.mark.parametrize("truth", ["PM", "KM"])
+def test_errors_vanish_for_the_model_that_made_the_points_and_verdicts_follow(truth):
+    adj = adjudicate_blade(BLADE, _stand_in(truth), n_modes=3, models=("PM", "KM"))
+    own = [r for r in adj.rows if r["model"] == truth]
+    assert own and all(abs(r["error_single"]) < 1e-12 for r in own)
+    other = "KM" if truth == "PM" else "PM"
+    assert any(abs(r["error_single"]) > 1e-4 for r in adj.rows if r["model"] == other)
+    for where in ("Edgewise", "Flapwise"):
+        head = f"{where}, single-mode: {truth} follows the exact beam best"
+        assert any(v.startswith(head) for v in adj.verdicts), adj.verdicts
+    # the uniform-beam verdict turns with the numbers: edgewise the 2nd mode's KM softens
+    # and PM hardens, so it holds when the points are KM's and fails when they are PM's
+    edge = next(v for v in adj.verdicts if v.startswith("The uniform-beam verdict") and
+                "edgewise (single-mode)" in v)  # fmt: skip
+    expected = "holds" if truth == "KM" else "does not hold"
+    assert edge.startswith(f"The uniform-beam verdict {expected} edgewise"), edge
+
+
+def test_nmode_errors_against_nmode_truth():
+    """Exact points from KM with 3 modes: KM's N-mode error is round-off-free timing
+    only (same method), its single-mode error is the truncation to one mode."""
+    adj = adjudicate_blade(BLADE, _stand_in("KM", 3), n_modes=3, models=("KM",))
+    rows = [r for r in adj.rows if r["tip_deflection_m"] > 0]
+    assert all(abs(r["error_nmode"]) < 1e-12 for r in rows)
+    assert max(abs(r["error_single"]) for r in rows) > 1e-6
+    assert len(adj.summary) == 4  # (edge, flap) x (single, nmode)
+
+
+def test_missing_modes_and_bad_input_are_reported():
+    pts = [ExactBeamPoint("edge", 9, RPM, 0.0, 100.0), ExactBeamPoint("flap", 1, RPM, 0.0, 30.0)]
+    adj = adjudicate_blade(BLADE, pts, n_modes=3, models=("KM",))
+    assert [p["label"] for p in adj.skipped] == ["9th edge"]
+    assert adj.skipped[0]["status"] == "missing"
+    with pytest.raises(InputError, match="points"):
+        adjudicate_blade(BLADE, [])
