@@ -31,7 +31,6 @@ from ..blade.fem import Discretisation
 from ..blade.modes import DEFAULT_MODES, RPM
 from ..errors import InputError
 from ..models import hub_beam_model, variant
-from ..multimode import multimode_model
 from . import STATUS  # the package exports it whatever module defines it
 from .curves import frequency_ratio
 
@@ -258,6 +257,8 @@ def nmode_frequency(
     """
     from scipy.integrate import solve_ivp
     from scipy.linalg import eigh
+
+    from ..multimode import multimode_model  # Numba: loaded only for N-mode models
 
     m = multimode_model(model, n_modes, basis)
     beta = math.sqrt(m.coefficients.beta_squared)
