@@ -87,3 +87,18 @@ def test_missing_modes_and_bad_input_are_reported():
     assert adj.skipped[0]["status"] == "missing"
     with pytest.raises(InputError, match="points"):
         adjudicate_blade(BLADE, [])
+
+
+def test_adjudication_grid_is_the_nrel5mw_plan():
+    from test_blade_coefficients import NREL5MW
+
+    from rotbeam.blade import load_blade
+    from rotbeam.frequency.blade_points import adjudication_grid
+
+    grid = adjudication_grid(load_blade(NREL5MW))
+    assert len(grid) == 2 * 2 * 3 * 3
+    assert {g["rpm"] for g in grid} == {0.0, 6.05, 12.1}
+    assert max(g["tip_deflection_m"] for g in grid) == pytest.approx(6.15)
+    assert {g["label"] for g in grid} == {"1st flap", "2nd flap", "1st edge", "2nd edge"}
+    with pytest.raises(InputError, match="rated_rpm"):
+        adjudication_grid(BLADE)

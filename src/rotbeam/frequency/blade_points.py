@@ -13,9 +13,10 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from .. import _validate as v
+from ..blade.description import Blade
 from ..errors import InputError
 
-__all__ = ["DIRECTIONS", "ExactBeamPoint"]
+__all__ = ["DIRECTIONS", "ExactBeamPoint", "adjudication_grid"]
 
 DIRECTIONS = ("flap", "edge")
 
@@ -92,3 +93,43 @@ class ExactBeamPoint:
         if unknown:
             raise InputError(f"exact-beam point: unknown key {sorted(unknown)[0]!r}")
         return cls(**{k: data[k] for k in keys if k in data})
+
+
+def adjudication_grid(
+    blade: Blade,
+    *,
+    rated_rpm: float | None = None,
+    modes: tuple[int, ...] = (1, 2),
+    speed_fractions: tuple[float, ...] = (0.0, 0.5, 1.0),
+    tip_fractions: tuple[float, ...] = (0.01, 0.05, 0.1),
+) -> list[dict[str, Any]]:
+    """The points at which the exact blade is wanted: flap and edge, ``modes``, at
+    ``speed_fractions`` of the rated speed, tip deflections ``tip_fractions`` of ``L``.
+
+    The defaults are the NREL 5MW adjudication: modes 1-2 at 0, half and full rated
+    speed, up to 10 % of ``L`` (the smallest deflection is the reference of each
+    amplitude dependence). Returns ``{"direction", "mode", "label", "rpm",
+    "tip_deflection_m"}`` records; the reference answers each with an
+    :class:`ExactBeamPoint`.
+    """
+    rated = blade.rotor_speed if rated_rpm is None else rated_rpm
+    if rated is None:
+        raise InputError("rated_rpm: the blade file names no rotor speed; give one (rpm)")
+    rated = v.real("rated_rpm", rated, minimum=0.0, strict=False)
+    for f in tip_fractions:
+        v.real("tip_fractions", f, minimum=0.0, maximum=0.5, strict=False)
+    from ..blade.modes import ordinal
+
+    return [
+        {
+            "direction": d,
+            "mode": int(m),
+            "label": f"{ordinal(int(m))} {d}",
+            "rpm": float(s * rated),
+            "tip_deflection_m": float(f * blade.length),
+        }
+        for d in DIRECTIONS
+        for m in modes
+        for s in speed_fractions
+        for f in tip_fractions
+    ]
