@@ -146,14 +146,22 @@ def _coning_load(basis, mode):
     return -2.0 * np.cos(beta) * np.sin(beta) * mean
 
 
-@pytest.mark.parametrize("name", list(VARIANTS))
-def test_blade_lagrangian_monomials(name):
+@pytest.mark.parametrize(
+    ("name", "mode"),
+    [
+        ("KPM", 1),  # every term, on the flap-dominated mode
+        ("KPM", 2),  # and on the edge-dominated one
+        ("CM", 2),
+        pytest.param("PM", 2, marks=pytest.mark.slow),
+        pytest.param("KM", 1, marks=pytest.mark.slow),
+    ],
+)
+def test_blade_lagrangian_monomials(name, mode):
     """For a tapered, twisted, pitched, preconed blade with a tip mass, the Lagrangian
     derived from the kinematics equals the generalized form with the blade coefficients,
     monomial by monomial; the only other terms are the precone's odd ones (left out of
     the models, as the steady coning deflection is out of the linear modes)."""
     basis = blade_basis(BLADE, 10.0, n_modes=3)
-    mode = 2 if name != "KM" else 1  # KM also on the flap-dominated mode
     terms = {str(k): v for k, v in derive_blade(name, basis, mode).items()}
     c, expected = _expected(name, mode, basis)
     for monomial, value in expected.items():
