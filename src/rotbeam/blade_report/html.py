@@ -68,7 +68,7 @@ def _sentences(items: Sequence[str]) -> str:
 
 def _files(study: BladeStudy, out: Path, formats: tuple[str, ...]) -> list[str]:
     """Write figures (``formats``) and data; return the backbone figure stems."""
-    from ..plots.blade import plot_blade_backbones, plot_mode_shapes
+    from ..plots.blade import plot_adjudication_errors, plot_blade_backbones, plot_mode_shapes
 
     names = []
     if "svg" in formats:  # everything rotbeam campbell --out writes
@@ -89,7 +89,7 @@ def _files(study: BladeStudy, out: Path, formats: tuple[str, ...]) -> list[str]:
         names.append(stem)
     if study.adjudication is not None:
         adj = study.adjudication
-        io.save_figure(adj.plot(), out / "adjudication", formats)
+        io.save_figure(plot_adjudication_errors(adj), out / "adjudication", formats)
         io.write_csv(out / "adjudication.csv", adj.header(), adj.table_rows())
     return names
 

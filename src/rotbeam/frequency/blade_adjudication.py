@@ -84,11 +84,6 @@ class BladeAdjudication:
             "skipped": self.skipped,
         }
 
-    def plot(self, *, title: str | None = None):
-        from ..plots.blade import plot_adjudication_errors
-
-        return plot_adjudication_errors(self, title=title)
-
     def header(self) -> list[str]:
         return list(self.rows[0]) if self.rows else []
 
