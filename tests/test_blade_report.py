@@ -86,7 +86,8 @@ def test_backbone_sentences_cite_their_numbers():
         for b in (x for x in summary["backbones"] if x["mode"] == mode):
             f = [p["frequency_hz"] for p in b["points"]]
             change = 100 * (f[-1] / f[0] - 1)
-            assert f"{b['model']} {change:+.3g} %" in sentence
+            text = "not at all" if change == 0 else f"{change:+.3g} %"
+            assert f"{b['model']} {text}" in sentence
 
 
 def test_adjudication_with_exact_points():

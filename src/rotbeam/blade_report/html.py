@@ -105,7 +105,10 @@ def _adjudication_html(study: BladeStudy, out: Path) -> str:
     rows = [[s[k] for k in keys] + [f"{s['trend_agreement']}/{s['trend_cases']}"]
             for s in adj.summary]  # fmt: skip
     table = _table(
-        [*keys, "trend right"], rows, ident="adjudication-summary", title="Errors (fractions)"
+        [*keys, "same trend as exact"],
+        rows,
+        ident="adjudication-summary",
+        title="Errors (fractions)",
     )
     point_keys = ["direction", "mode", "rpm", "tip_deflection_m", "model", "exact_hz",
                   "single_hz", "nmode_hz", "error_single", "error_nmode"]  # fmt: skip

@@ -160,7 +160,10 @@ def backbone_sentences(backbones: Sequence[BladeBackbone]) -> list[str]:
                 parts.append(f"{b.model} has no orbit there ({b.status[-1].replace('_', ' ')})")
                 continue
             change = b.frequency_hz[-1] / b.frequency_hz[0] - 1.0
-            parts.append(f"{b.model} {100 * change:+.3g} %")
+            if change == 0.0:
+                parts.append(f"{b.model} not at all")
+            else:
+                parts.append(f"{b.model} {100 * change:+.3g} %")
             if np.isfinite(b.blade_frequency_hz) and b.blade_frequency_hz > 0:
                 off = b.frequency_hz[0] / b.blade_frequency_hz - 1.0
                 if abs(off) > 1e-6:

@@ -247,13 +247,13 @@ def nmode_frequency(
 ) -> tuple[float, str]:
     """Frequency (Hz) and status of the N-mode held-speed model released from rest.
 
-    The initial shape is basis mode ``mode`` alone (the basis holds the blade's modes
-    at ``rpm``, which are also the N-mode PM/KM linear modes there), scaled to the tip
-    deflection. The frequency is ``(k - 1) / (2 (t_k - t_1))`` over the ``k`` zero
-    crossings of the mode's coordinate in ``periods`` linear periods (crossing times
-    from the dense output). Statuses: ``"ok"``, ``"statically_unstable"`` (a basis mode
-    with ``omega^2 <= 0``), ``"failed"`` (the integrator stopped), ``"not_converged"``
-    (too few crossings).
+    The initial shape is the model's own linear mode that is mostly basis mode ``mode``
+    (for PM and KM that is the basis mode itself: the basis holds the blade's modes at
+    ``rpm``), scaled to the tip deflection; the signal is the tip displacement along
+    that shape's tip direction. The frequency is ``(k - 1) / (2 (t_k - t_1))`` over its
+    ``k`` zero crossings in ``periods`` linear periods (times from the dense output).
+    Statuses: ``"ok"``, ``"statically_unstable"`` (a linear mode with ``omega^2 <= 0``),
+    ``"failed"`` (the integrator stopped), ``"not_converged"`` (too few crossings).
     """
     from scipy.integrate import solve_ivp
     from scipy.linalg import eigh
@@ -264,22 +264,26 @@ def nmode_frequency(
     beta = math.sqrt(m.coefficients.beta_squared)
     lam = rpm * RPM / beta
     mass, stiff = m.linear_matrices(lam)
-    mu2 = eigh(stiff, mass, eigvals_only=True)
-    if mu2[0] <= 0.0:
+    vals, vecs = eigh(stiff, mass)
+    if vals[0] <= 0.0:
         return float("nan"), "statically_unstable"
     j = mode - 1
-    mu = math.sqrt(max(stiff[j, j] / mass[j, j], 1e-300))  # omega / beta of the start shape
+    k = int(np.argmax(np.abs(vecs[j, :])))
+    mu = math.sqrt(vals[k])  # omega / beta of the linear mode
     a = tip_deflection_m / basis.blade.length
-    if a == 0.0:  # the linear eigenvalue whose vector is mostly mode j
-        vals, vecs = eigh(stiff, mass)
-        k = int(np.argmax(np.abs(vecs[j, :])))
-        return math.sqrt(vals[k]) * beta / (2.0 * math.pi), "ok"
-    x0 = np.zeros(2 * n_modes)
-    x0[j] = a
+    if a == 0.0:
+        return mu * beta / (2.0 * math.pi), "ok"
+    tips = basis.shapes.shape(np.array([1.0]), 0)[:n_modes, :, 0]  # (mode, 2): w, v at tip
+    shape = vecs[:, k]
+    tip = shape @ tips
+    shape = shape * (a / float(np.hypot(*tip)))
+    direction = tip / float(np.hypot(*tip))
+    along = tips @ direction  # tip displacement along the shape's direction per coordinate
+    x0 = np.concatenate([shape, np.zeros(n_modes)])
     t_end = periods * 2.0 * math.pi / mu
 
     def crossing(_t: float, y: np.ndarray) -> float:
-        return y[j]
+        return float(y[:n_modes] @ along)
 
     sol = solve_ivp(
         m.held_speed_rhs(lam),

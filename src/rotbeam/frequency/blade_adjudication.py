@@ -58,7 +58,9 @@ class BladeAdjudication:
         shift_error_nmode, trend_exact, trend_single, trend_nmode, status``.
     summary : list of dict
         Per (direction, model, kind): ``max_abs_error``, ``max_abs_shift_error``,
-        ``trend_agreement`` (matching trends / cases), ``n_points``.
+        ``trend_cases`` (points where the exact frequency changes with amplitude),
+        ``trend_agreement`` (of them, where the model changes the same way),
+        ``trend_flat`` (where the model does not change at all), ``n_points``.
     verdicts : list of str
         Sentences generated from :attr:`summary`.
     skipped : list of dict
@@ -203,6 +205,7 @@ def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
                     if r["trend_exact"] not in (None, 0) and r[f"trend_{kind}"] is not None
                 ]
                 agree = sum(r[f"trend_{kind}"] == r["trend_exact"] for r in cases)
+                flat = sum(r[f"trend_{kind}"] == 0 for r in cases)
                 out.append(
                     {
                         "direction": direction,
@@ -213,6 +216,7 @@ def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
                         "max_abs_shift_error": max(shift) if shift else None,
                         "trend_cases": len(cases),
                         "trend_agreement": agree,
+                        "trend_flat": flat,
                     }
                 )
     return out
@@ -230,9 +234,9 @@ def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
     --------
     >>> s = [
     ...     dict(direction="edge", model="PM", kind="single", n_points=2, max_abs_error=0.02,
-    ...          max_abs_shift_error=0.01, trend_cases=2, trend_agreement=0),
+    ...          max_abs_shift_error=0.01, trend_cases=2, trend_agreement=0, trend_flat=0),
     ...     dict(direction="edge", model="KM", kind="single", n_points=2, max_abs_error=0.001,
-    ...          max_abs_shift_error=0.0005, trend_cases=2, trend_agreement=2),
+    ...          max_abs_shift_error=0.0005, trend_cases=2, trend_agreement=2, trend_flat=0),
     ... ]
     >>> print(verdicts(s, ["PM", "KM"])[0])  # doctest: +NORMALIZE_WHITESPACE
     Edgewise, single-mode: KM follows the exact beam best (largest error of the
@@ -269,13 +273,20 @@ def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
                 for s in ranked[1:]
             ]
             out.append(text + (", then " + ", ".join(rest) if rest else "") + ".")
-            wrong = [s for s in sel if s["trend_cases"] and s["trend_agreement"] < s["trend_cases"]]
-            for s in wrong:
-                out.append(
-                    f"{where}, {kind_text}: {s['model']} gets the direction of the amplitude "
-                    f"dependence wrong in {s['trend_cases'] - s['trend_agreement']} of "
-                    f"{s['trend_cases']} cases."
-                )
+            for s in sel:
+                opposite = s["trend_cases"] - s["trend_agreement"] - s["trend_flat"]
+                if opposite:
+                    out.append(
+                        f"{where}, {kind_text}: {s['model']}'s frequency moves the other way "
+                        f"from the exact beam's with amplitude in {opposite} of "
+                        f"{s['trend_cases']} cases."
+                    )
+                if s["trend_flat"]:
+                    out.append(
+                        f"{where}, {kind_text}: {s['model']}'s frequency does not change with "
+                        f"amplitude in {s['trend_flat']} of {s['trend_cases']} cases where the "
+                        "exact beam's does."
+                    )
             sentence = uniform_verdict(summary, direction, kind)
             if sentence:
                 out.append(sentence)
@@ -294,13 +305,14 @@ def uniform_verdict(summary: list[dict], direction: str, kind: str = "single") -
         for s in sel.values()
         if s["max_abs_shift_error"] is not None
     )
-    pm_wrong = pm["trend_cases"] > 0 and pm["trend_agreement"] < pm["trend_cases"]
+    pm_opposite = pm["trend_cases"] - pm["trend_agreement"] - pm["trend_flat"]
+    pm_wrong = pm_opposite > 0
     where = "flapwise" if direction == "flap" else "edgewise"
     holds = km_best and pm_wrong
     parts = [
         f"KM {'has' if km_best else 'does not have'} the smallest amplitude-dependence error "
         f"({_pct(km['max_abs_shift_error'])})",
-        f"PM's trend is wrong in {pm['trend_cases'] - pm['trend_agreement']} of "
+        f"PM's frequency moves the other way from the exact beam's in {pm_opposite} of "
         f"{pm['trend_cases']} cases",
     ]
     return (

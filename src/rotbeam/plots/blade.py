@@ -11,28 +11,44 @@ from .frequency import MODEL_STYLE
 
 
 def plot_blade_backbones(backbones: Sequence, *, title: str | None = None, percent: bool = False):
-    """Frequency (Hz) against tip deflection (m or % of L), one line per model and mode.
+    """Frequency (Hz) against tip deflection (m or % of L), one line per model and mode,
+    and below it each model's change from zero deflection (%): CM and KPM sit far from the
+    others in Hz, so their amplitude dependence is read on the second axis.
 
     The blade's linear (Campbell) frequency of each mode is the thin grey line.
     """
     plt = pyplot()
     modes = list(dict.fromkeys(b.mode for b in backbones))
-    fig, axes = plt.subplots(1, len(modes), figsize=(4.6 * len(modes), 3.8), squeeze=False)
-    for ax, mode in zip(axes[0], modes):
+    fig, axes = plt.subplots(
+        2,
+        len(modes),
+        figsize=(4.6 * len(modes), 6.0),
+        squeeze=False,
+        sharex="col",
+        gridspec_kw={"height_ratios": [3, 2]},
+    )
+    for k, mode in enumerate(modes):
+        top, bottom = axes[0][k], axes[1][k]
         for bb in (b for b in backbones if b.mode == mode):
             color, ls = MODEL_STYLE.get(bb.model, ("gray", "-"))
             x = bb.tip_deflection_percent if percent else bb.tip_deflection_m
             tag = "" if bb.n_modes == 1 else f", N={bb.n_modes}"
             lw = 1.8 if bb.n_modes == 1 else 1.0
-            ax.plot(x, bb.frequency_hz, color=color, ls=ls, lw=lw, label=f"{bb.model}{tag}")
+            marker = None if bb.n_modes == 1 else "o"
+            style = dict(color=color, ls=ls, lw=lw, marker=marker, ms=3)
+            top.plot(x, bb.frequency_hz, label=f"{bb.model}{tag}", **style)
+            if bb.status[0] == "ok":
+                bottom.plot(x, 100.0 * (bb.frequency_hz / bb.frequency_hz[0] - 1.0), **style)
             if np.isfinite(bb.blade_frequency_hz):
-                ax.axhline(bb.blade_frequency_hz, color="0.6", lw=0.6)
-        ax.set_xlabel("tip deflection (% of L)" if percent else "tip deflection (m)")
-        ax.set_ylabel("frequency (Hz)")
-        rpm = backbones[0].rpm
-        ax.set_title(f"{mode} at {rpm:g} rpm (held speed)", fontsize=9)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+                top.axhline(bb.blade_frequency_hz, color="0.6", lw=0.6)
+        bottom.set_xlabel("tip deflection (% of L)" if percent else "tip deflection (m)")
+        top.set_ylabel("frequency (Hz)")
+        bottom.set_ylabel("change from zero deflection (%)")
+        bottom.axhline(0.0, color="0.6", lw=0.6)
+        top.set_title(f"{mode} at {backbones[0].rpm:g} rpm (held speed)", fontsize=9)
+        for ax in (top, bottom):
+            ax.grid(alpha=0.3)
+        top.legend(fontsize=7, ncol=2)
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
