@@ -168,3 +168,15 @@ def test_cli_backbone_blade_files(tmp_path):
     assert {r["model"] for r in rows} == {"CM", "PM", "KM", "KPM"} and len(rows) == 28
     data = json.loads(Path(f"{stem}.json").read_text())
     assert [b["model"] for b in data["backbones"]] == ["CM", "PM", "KM", "KPM"]
+
+
+def test_nmode_linear_limits():
+    """CM has no nonlinear terms: its N-mode frequency does not move with amplitude (the
+    timing's resolution, 1e-8); every model's tends to its linear eigenvalue."""
+    basis = blade_basis(blade_from_beam(TABLE2), 200.0, n_modes=3)
+    cm = blade_backbone(basis, "CM", "1st edge", 200.0, [0.0, 0.02, 0.06], n_modes=3)
+    assert cm.status == ("ok",) * 3
+    assert max(abs(cm.frequency_hz / cm.frequency_hz[0] - 1.0)) < 1e-8
+    km = blade_backbone(basis, "KM", "1st edge", 200.0, [0.0, 4e-5], n_modes=3)
+    assert km.frequency_hz[1] == pytest.approx(km.frequency_hz[0], rel=1e-8)
+    assert km.frequency_hz[0] == pytest.approx(km.blade_frequency_hz, rel=1e-8)

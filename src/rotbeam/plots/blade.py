@@ -35,7 +35,9 @@ def plot_blade_backbones(backbones: Sequence, *, title: str | None = None, perce
             tag = "" if bb.n_modes == 1 else f", N={bb.n_modes}"
             lw = 1.8 if bb.n_modes == 1 else 1.0
             marker = None if bb.n_modes == 1 else "o"
-            style = dict(color=color, ls=ls, lw=lw, marker=marker, ms=3)
+            # KM drawn on top: its curve often lies under KPM's in the lower panel
+            z = 3 if bb.model == "KM" else 2
+            style = dict(color=color, ls=ls, lw=lw, marker=marker, ms=3, zorder=z)
             top.plot(x, bb.frequency_hz, label=f"{bb.model}{tag}", **style)
             if bb.status[0] == "ok":
                 bottom.plot(x, 100.0 * (bb.frequency_hz / bb.frequency_hz[0] - 1.0), **style)
