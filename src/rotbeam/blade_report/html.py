@@ -75,7 +75,7 @@ def _files(study: BladeStudy, out: Path, formats: tuple[str, ...]) -> list[str]:
         study.campbell.save(out, stem="campbell")
     else:
         camp = study.campbell
-        io.write_json(out / "campbell.json", io_clean(camp.to_dict()))
+        io.write_json(out / "campbell.json", _jsonable(camp.to_dict()))
         io.save_figure(camp.plot(), out / "campbell", formats)
     io.save_figure(plot_mode_shapes(study.modes), out / "mode_shapes", formats)
     io.write_json(out / "modes.json", study.modes.to_dict(shapes=True))
@@ -150,7 +150,7 @@ def write_blade_report(
     stems = _files(study, out, formats)
     b, camp = study.blade, study.campbell
     summary = study.summary()
-    io.write_json(out / "summary.json", io_clean(summary))
+    io.write_json(out / "summary.json", _jsonable(summary))
     inputs = [
         ["name", b.name], ["source", b.source or "-"], ["length (m)", b.length],
         ["hub radius (m)", b.hub_radius], ["precone (deg)", b.precone],
@@ -221,16 +221,16 @@ def write_blade_report(
     return [report, out / "summary.json"]
 
 
-def io_clean(payload: Any) -> Any:
+def _jsonable(payload: Any) -> Any:
     """Strict JSON: non-finite floats to ``None``, NumPy scalars to Python."""
     import math
 
     import numpy as np
 
     if isinstance(payload, dict):
-        return {k: io_clean(x) for k, x in payload.items()}
+        return {k: _jsonable(x) for k, x in payload.items()}
     if isinstance(payload, (list, tuple)):
-        return [io_clean(x) for x in payload]
+        return [_jsonable(x) for x in payload]
     if isinstance(payload, np.generic):
         payload = payload.item()
     if isinstance(payload, float) and not math.isfinite(payload):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import click
@@ -71,7 +72,7 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, quick):
     options = BladeStudyOptions.quick(**changes) if quick else BladeStudyOptions(**changes)
     if blade.rotor_speed:
         speeds = _speeds((f"0:{blade.rotor_speed!r}:{options.campbell_count}",), None)
-        options = BladeStudyOptions(**{**options.__dict__, "campbell_rpm": tuple(speeds)})
+        options = dataclasses.replace(options, campbell_rpm=tuple(speeds))
     exact = load_exact_points(exact_file) if exact_file else None
     study = run_blade_study(blade, options, exact=exact)
     paths = write_blade_report(study, out_dir, formats=("png",) if quick else ("png", "svg"))
