@@ -102,3 +102,51 @@ def test_adjudication_grid_is_the_nrel5mw_plan():
     assert {g["label"] for g in grid} == {"1st flap", "2nd flap", "1st edge", "2nd edge"}
     with pytest.raises(InputError, match="rated_rpm"):
         adjudication_grid(BLADE)
+
+
+def _uniform_reference_points() -> list[ExactBeamPoint]:
+    """The shipped geometrically exact results of the paper's beam (in-plane ANCF,
+    rotbeam's uniform adjudication table) as exact-beam points in physical units."""
+    import csv
+    import math
+    from importlib.resources import files
+
+    from rotbeam import coefficients
+    from rotbeam.blade.modes import RPM
+
+    table = files("rotbeam") / "data" / "adjudication_table2.csv"
+    points = []
+    with table.open() as fh:
+        for row in csv.DictReader(fh):
+            mode = int(row["mode"])
+            omega_n = coefficients(mode).omega_n
+            ok = row["reference_status"] == "ok"
+            points.append(
+                ExactBeamPoint(
+                    "edge",
+                    mode,
+                    float(row["speed_ratio"]) * omega_n / RPM,
+                    float(row["tip_amplitude"]) * TABLE2.length,
+                    float(row["reference"]) * omega_n / (2 * math.pi) if ok else None,
+                    row["reference_status"],
+                )
+            )
+    return points
+
+
+def test_uniform_beam_reference_gives_the_known_verdict_through_the_blade_chain():
+    """The paper's beam as a blade, against its shipped exact-beam frequencies: the blade
+    chain (finite-element modes at each held speed, physical units) finds what the uniform
+    adjudication found, KM closest in the amplitude dependence and PM's frequency moving
+    the wrong way (single-mode)."""
+    points = _uniform_reference_points()
+    adj = adjudicate_blade(BLADE, points, n_modes=6, nmode=False)
+    assert len(adj.skipped) == sum(not p.ok for p in points)  # the reference's mixed points
+    summary = {s["model"]: s for s in adj.summary if s["kind"] == "single"}
+    km, pm = summary["KM"], summary["PM"]
+    assert km["max_abs_error"] < 0.005  # the uniform adjudication: KM within 0.4 %
+    assert km["max_abs_error"] < min(s["max_abs_error"] for m, s in summary.items() if m != "KM")
+    opposite = pm["trend_cases"] - pm["trend_agreement"] - pm["trend_flat"]
+    assert opposite > pm["trend_cases"] / 2  # PM hardens where the exact beam softens
+    verdict = next(v for v in adj.verdicts if "edgewise (single-mode)" in v)
+    assert verdict.startswith("The uniform-beam verdict holds edgewise")

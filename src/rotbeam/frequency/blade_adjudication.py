@@ -106,6 +106,7 @@ def adjudicate_blade(
     *,
     models: Sequence[str] = tuple(VARIANTS),
     n_modes: int = 6,
+    nmode: bool = True,
     discretisation: Discretisation = Discretisation(),
 ) -> BladeAdjudication:
     """Each model's error against exact-beam ``points`` (module docstring).
@@ -121,6 +122,9 @@ def adjudicate_blade(
         Variants of Table 1.
     n_modes : int
         Basis modes of the N-mode models (>= the highest mode adjudicated).
+    nmode : bool
+        Also the N-mode models (time integration, the costly part); ``False``: the
+        single-mode models only (N-mode entries ``None``).
     """
     names = tuple(variant(m).name for m in models)
     if not points:
@@ -146,12 +150,20 @@ def adjudicate_blade(
             exact0 = pts[0].frequency_hz
             for model in names:
                 single = blade_backbone(basis, model, label, rpm, tips)
-                multi = blade_backbone(basis, model, label, rpm, tips, n_modes=n_modes)
+                multi = (
+                    blade_backbone(basis, model, label, rpm, tips, n_modes=n_modes)
+                    if nmode
+                    else None
+                )
                 s0 = single.frequency_hz[0] if single.status[0] == "ok" else None
-                m0 = multi.frequency_hz[0] if multi.status[0] == "ok" else None
+                m0 = multi.frequency_hz[0] if multi and multi.status[0] == "ok" else None
                 for k, p in enumerate(pts):
                     fs = float(single.frequency_hz[k]) if single.status[k] == "ok" else None
-                    fm = float(multi.frequency_hz[k]) if multi.status[k] == "ok" else None
+                    fm = (
+                        float(multi.frequency_hz[k])
+                        if multi is not None and multi.status[k] == "ok"
+                        else None
+                    )
                     ex = float(p.frequency_hz)
                     first = k == 0
                     rows.append(
@@ -176,7 +188,7 @@ def adjudicate_blade(
                             "trend_single": None if first else _trend(s0, fs),
                             "trend_nmode": None if first else _trend(m0, fm),
                             "status_single": single.status[k],
-                            "status_nmode": multi.status[k],
+                            "status_nmode": multi.status[k] if multi is not None else "skipped",
                         }
                     )
     summary = _summarise(rows, names)
@@ -212,8 +224,8 @@ def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
                         "model": model,
                         "kind": kind,
                         "n_points": len(err),
-                        "max_abs_error": max(err) if err else None,
-                        "max_abs_shift_error": max(shift) if shift else None,
+                        "max_abs_error": float(max(err)) if err else None,
+                        "max_abs_shift_error": float(max(shift)) if shift else None,
                         "trend_cases": len(cases),
                         "trend_agreement": agree,
                         "trend_flat": flat,
@@ -226,9 +238,18 @@ def _pct(x: float) -> str:
     return f"{100.0 * x:.3g} %"
 
 
+def _both(s: dict) -> str:
+    """The frequency error, then the amplitude-dependence error, of one summary row."""
+    shift = s["max_abs_shift_error"]
+    text = _pct(shift) if shift is not None else "n/a"
+    return f"{_pct(s['max_abs_error'])}; amplitude dependence {text}"
+
+
 def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
     """Sentences from the summary numbers: per direction and kind, the ranking by the
-    largest amplitude-dependence error, and which models get the trend right.
+    largest frequency error (with the amplitude-dependence error beside it), the models
+    whose frequency moves the other way from the exact beam's or not at all, and whether
+    the uniform beam's verdict survives (:func:`uniform_verdict`).
 
     Examples
     --------
@@ -240,7 +261,7 @@ def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
     ... ]
     >>> print(verdicts(s, ["PM", "KM"])[0])  # doctest: +NORMALIZE_WHITESPACE
     Edgewise, single-mode: KM follows the exact beam best (largest error of the
-    amplitude dependence 0.05 %, of the frequency 0.1 %), then PM (1 %).
+    frequency 0.1 %; amplitude dependence 0.05 %), then PM (2 %; amplitude dependence 1 %).
     """
     out = []
     for direction in DIRECTIONS:
@@ -256,22 +277,15 @@ def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
             if not sel:
                 continue
             key = "max_abs_shift_error"
-            ranked = sorted(
-                sel, key=lambda s: (s[key] if s[key] is not None else math.inf, s["max_abs_error"])
-            )
+            ranked = sorted(sel, key=lambda s: (s["max_abs_error"], s[key] or math.inf))
             best = ranked[0]
             where = "Flapwise" if direction == "flap" else "Edgewise"
-            shift = best[key]
+
             text = (
                 f"{where}, {kind_text}: {best['model']} follows the exact beam best (largest "
-                f"error of the amplitude dependence "
-                f"{_pct(shift) if shift is not None else 'n/a'}, of the frequency "
-                f"{_pct(best['max_abs_error'])})"
+                f"error of the frequency {_both(best)})"
             )
-            rest = [
-                f"{s['model']} ({_pct(s[key]) if s[key] is not None else 'n/a'})"
-                for s in ranked[1:]
-            ]
+            rest = [f"{s['model']} ({_both(s)})" for s in ranked[1:]]
             out.append(text + (", then " + ", ".join(rest) if rest else "") + ".")
             for s in sel:
                 opposite = s["trend_cases"] - s["trend_agreement"] - s["trend_flat"]
@@ -297,21 +311,21 @@ def uniform_verdict(summary: list[dict], direction: str, kind: str = "single") -
     """Whether the uniform beam's verdict (KM right; PM's amplitude trend wrong) survives in
     ``direction``: a sentence from the numbers, or ``None`` without KM and PM rows."""
     sel = {s["model"]: s for s in summary if s["direction"] == direction and s["kind"] == kind}
-    if "KM" not in sel or "PM" not in sel or sel["KM"]["max_abs_shift_error"] is None:
+    if "KM" not in sel or "PM" not in sel or sel["KM"]["max_abs_error"] is None:
         return None
     km, pm = sel["KM"], sel["PM"]
     km_best = all(
-        km["max_abs_shift_error"] <= s["max_abs_shift_error"]
+        km["max_abs_error"] <= s["max_abs_error"]
         for s in sel.values()
-        if s["max_abs_shift_error"] is not None
+        if s["max_abs_error"] is not None
     )
     pm_opposite = pm["trend_cases"] - pm["trend_agreement"] - pm["trend_flat"]
     pm_wrong = pm_opposite > 0
     where = "flapwise" if direction == "flap" else "edgewise"
     holds = km_best and pm_wrong
     parts = [
-        f"KM {'has' if km_best else 'does not have'} the smallest amplitude-dependence error "
-        f"({_pct(km['max_abs_shift_error'])})",
+        f"KM {'has' if km_best else 'does not have'} the smallest frequency error "
+        f"({_pct(km['max_abs_error'])})",
         f"PM's frequency moves the other way from the exact beam's in {pm_opposite} of "
         f"{pm['trend_cases']} cases",
     ]
