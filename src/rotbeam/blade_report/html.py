@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import io
+from ..plots.style import line_key
 from .study import BladeStudy
 
 __all__ = ["write_blade_report"]
@@ -121,8 +122,8 @@ def _adjudication_html(study: BladeStudy, out: Path) -> str:
     fig = _figure(
         out,
         "adjudication",
-        f"Frequency error of each model against the exact beam (single-mode thick, "
-        f"{adj.n_modes}-mode thin).",
+        f"Frequency error of each model against the exact beam ({line_key(adj.models)}; "
+        f"single-mode thick, {adj.n_modes}-mode thin).",
         ["adjudication.csv"],
     )
     skipped = ""
@@ -205,7 +206,9 @@ def write_blade_report(
                 out,
                 stem,
                 f"{label}: frequency (Hz) of each model against tip deflection (m) at "
-                f"{study.rpm:g} rpm (held speed); grey: the blade's linear frequency.",
+                f"{study.rpm:g} rpm (held speed), and each model's change from zero "
+                f"deflection ({line_key(study.options.models)}; thin with markers: "
+                "N-mode); grey: the blade's linear frequency.",
                 [f"{stem}.csv"],
             )
         )

@@ -6,8 +6,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import pyplot
-from .frequency import MODEL_STYLE
+from . import new_figure
+from .style import line_kw
 
 
 def plot_blade_backbones(backbones: Sequence, *, title: str | None = None, percent: bool = False):
@@ -17,12 +17,11 @@ def plot_blade_backbones(backbones: Sequence, *, title: str | None = None, perce
 
     The blade's linear (Campbell) frequency of each mode is the thin grey line.
     """
-    plt = pyplot()
     modes = list(dict.fromkeys(b.mode for b in backbones))
-    fig, axes = plt.subplots(
+    fig = new_figure(figsize=(4.6 * len(modes), 6.0))
+    axes = fig.subplots(
         2,
         len(modes),
-        figsize=(4.6 * len(modes), 6.0),
         squeeze=False,
         sharex="col",
         gridspec_kw={"height_ratios": [3, 2]},
@@ -30,14 +29,13 @@ def plot_blade_backbones(backbones: Sequence, *, title: str | None = None, perce
     for k, mode in enumerate(modes):
         top, bottom = axes[0][k], axes[1][k]
         for bb in (b for b in backbones if b.mode == mode):
-            color, ls = MODEL_STYLE.get(bb.model, ("gray", "-"))
             x = bb.tip_deflection_percent if percent else bb.tip_deflection_m
             tag = "" if bb.n_modes == 1 else f", N={bb.n_modes}"
             lw = 1.8 if bb.n_modes == 1 else 1.0
             marker = None if bb.n_modes == 1 else "o"
             # KM drawn on top: its curve often lies under KPM's in the lower panel
             z = 3 if bb.model == "KM" else 2
-            style = dict(color=color, ls=ls, lw=lw, marker=marker, ms=3, zorder=z)
+            style = line_kw(bb.model, lw=lw, marker=marker, ms=3, zorder=z)
             top.plot(x, bb.frequency_hz, label=f"{bb.model}{tag}", **style)
             if bb.status[0] == "ok":
                 bottom.plot(x, 100.0 * (bb.frequency_hz / bb.frequency_hz[0] - 1.0), **style)
@@ -59,11 +57,11 @@ def plot_blade_backbones(backbones: Sequence, *, title: str | None = None, perce
 
 def plot_mode_shapes(modes, *, title: str | None = None):
     """Flapwise ``w`` and edgewise ``v`` of each mode along the span (tip deflection 1)."""
-    plt = pyplot()
     n = modes.n_modes
     cols = min(n, 3)
     rows = -(-n // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(3.8 * cols, 2.8 * rows), squeeze=False)
+    fig = new_figure(figsize=(3.8 * cols, 2.8 * rows))
+    axes = fig.subplots(rows, cols, squeeze=False)
     z = np.linspace(0.0, 1.0, 201)
     shape = modes.shape(z)
     for i in range(rows * cols):
@@ -87,16 +85,15 @@ def plot_mode_shapes(modes, *, title: str | None = None):
 def plot_adjudication_errors(adjudication, *, title: str | None = None):
     """Each model's frequency error (%) against the exact beam, per mode, against tip
     deflection; single-mode solid, N-mode thin, one panel per (mode, rpm)."""
-    plt = pyplot()
     keys = list(dict.fromkeys((r["mode"], r["rpm"]) for r in adjudication.rows))
     cols = min(len(keys), 3) or 1
     rows = max(1, -(-len(keys) // cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    fig = new_figure(figsize=(4.2 * cols, 3.2 * rows))
+    axes = fig.subplots(rows, cols, squeeze=False)
     for k, (mode, rpm) in enumerate(keys):
         ax = axes[k // cols][k % cols]
         sel = [r for r in adjudication.rows if r["mode"] == mode and r["rpm"] == rpm]
         for model in adjudication.models:
-            color, ls = MODEL_STYLE.get(model, ("gray", "-"))
             for kind, lw in (("single", 1.8), ("nmode", 0.9)):
                 pts = [
                     (r["tip_deflection_m"], 100.0 * r[f"error_{kind}"])
@@ -106,7 +103,8 @@ def plot_adjudication_errors(adjudication, *, title: str | None = None):
                 if pts:
                     x, y = zip(*sorted(pts))
                     tag = "" if kind == "single" else f", N={adjudication.n_modes}"
-                    ax.plot(x, y, color=color, ls=ls, lw=lw, marker="o", ms=3, label=model + tag)
+                    style = line_kw(model, lw=lw, marker="o", ms=3)
+                    ax.plot(x, y, label=model + tag, **style)
         ax.axhline(0.0, color="0.6", lw=0.6)
         ax.set_title(f"{mode}, {rpm:g} rpm", fontsize=9)
         ax.set_xlabel("tip deflection (m)")

@@ -4,15 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import pyplot
+from . import new_figure
 
 FAMILY_STYLE = {"flap": "-", "edge": "--"}
 
 
 def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5, 6)):
     """Plot a :class:`rotbeam.campbell.CampbellResult`; crossings with ``h P`` are circled."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4.8))
+    fig = new_figure(figsize=(8, 4.8))
+    ax = fig.subplots()
     rpm = result.rpm
     top = float(np.max(result.frequencies_hz)) * 1.08 if result.frequencies_hz.size else 1.0
     span = np.array([0.0, rpm.max() if rpm.max() > 0 else 1.0])
@@ -27,7 +27,9 @@ def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5,
             xytext=(2, 2),
             textcoords="offset points",
         )
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    from matplotlib import rcParams
+
+    colors = rcParams["axes.prop_cycle"].by_key()["color"]
     for i, label in enumerate(result.labels):
         family = label.split()[-1]
         ax.plot(
@@ -63,8 +65,8 @@ def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5,
 
 def plot_mode_shapes(modes, *, title: str | None = None):
     """``w`` (out of the plane of rotation) and ``v`` (in it) of each mode, unit tip."""
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8), sharey=True)
+    fig = new_figure(figsize=(9, 3.8))
+    axes = fig.subplots(1, 2, sharey=True)
     zeta = np.linspace(0.0, 1.0, 201)
     shapes = modes.shape(zeta)
     for i, label in enumerate(modes.labels):
