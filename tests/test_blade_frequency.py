@@ -146,6 +146,7 @@ def test_cli_frequency_percent_and_numbers():
         (["--tip-deflection", "40"], "tip_deflection: must be <="),
         (["--rpm", "-1"], "rpm: must be >= 0"),
         (["--method", "hb1"], "method:"),
+        (["--beam", "x.toml"], "beam: give either --beam"),
     ],
 )
 def test_cli_frequency_blade_errors(args, needle):

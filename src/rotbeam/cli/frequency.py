@@ -89,12 +89,14 @@ def _int_mode(mode: str) -> int:
     return _validate.integer("mode", value, minimum=1)
 
 
-def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes):
+def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file=None):
     """The blade path of ``frequency`` and ``backbone``: load, resolve, compute."""
     from ..blade import load_blade
     from ..blade.modes import DEFAULT_MODES
     from ..frequency.blade import blade_backbone
 
+    if beam_file is not None:
+        raise InputError("beam: give either --beam (a uniform beam) or --blade, not both")
     blade = load_blade(blade_file)
     blade.warn_ignored()
     if rpm is None:
@@ -169,7 +171,9 @@ def frequency_cmd(
     if blade_file is not None:
         if method != "exact":
             raise InputError("method: with --blade only 'exact' (single mode) is available")
-        bb = _blade_backbone(blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes)
+        bb = _blade_backbone(
+            blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes, beam_file
+        )
         if as_json:
             echo_json(bb.to_dict())
         else:
@@ -266,7 +270,7 @@ def backbone_cmd(
 
     if blade_file is not None:
         _blade_backbone_files(
-            blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes, out_dir
+            blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes, out_dir, beam_file
         )
         return
     model = "PM" if model is None else model
@@ -300,11 +304,13 @@ def backbone_cmd(
     click.echo(f"wrote {stem}.csv, " + ", ".join(str(p) for p in figs))
 
 
-def _blade_backbone_files(blade_file, model, mode, rpm, tips, unit, n_modes, out_dir):
+def _blade_backbone_files(blade_file, model, mode, rpm, tips, unit, n_modes, out_dir, beam_file):
     from ..plots.blade import plot_blade_backbones
 
     names = [m.strip().upper() for m in (model or ",".join(VARIANTS)).split(",") if m.strip()]
-    curves = [_blade_backbone(blade_file, m, mode, rpm, tips, unit, n_modes) for m in names]
+    curves = [
+        _blade_backbone(blade_file, m, mode, rpm, tips, unit, n_modes, beam_file) for m in names
+    ]
     out = Path(out_dir)
     stem = out / f"blade_backbone_{curves[0].mode.replace(' ', '_')}"
     header = ["model", *curves[0].header()]
