@@ -72,7 +72,7 @@ from ..properties import BeamHub
 from ..quadrature import nodes_for_wavenumber
 from .description import Blade
 from .fem import Discretisation
-from .modes import DEFAULT_MODES, BladeModes, blade_modes
+from .modes import DEFAULT_MODES, BladeModes, blade_modes, ordinal
 
 __all__ = [
     "BladeBasis",
@@ -144,14 +144,8 @@ def cantilever_shapes(
         return out
 
     n = points if points is not None else nodes_for_wavenumber(shapes[-1].k)
-    labels = tuple(f"{_ordinal(i)} {direction}" for i in indices)
+    labels = tuple(f"{ordinal(i)} {direction}" for i in indices)
     return ModeShapes(shape, np.array([0.0, 1.0]), n, labels)
-
-
-def _ordinal(n: int) -> str:
-    from .modes import ordinal
-
-    return ordinal(n)
 
 
 def _sym(t: np.ndarray, axes: tuple[int, ...]) -> np.ndarray:
