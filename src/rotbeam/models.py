@@ -276,7 +276,20 @@ class CoefficientSource(Protocol):
     @property
     def scales(self) -> BeamHub: ...
 
-    def coefficients(self, mode: int | str = 1) -> Coefficients: ...
+    def coefficients(self, mode: int | str = 1) -> Coefficients:
+        """beta_1 ... beta_13 of one mode.
+
+        Parameters
+        ----------
+        mode : int or str
+            Mode number (1-based) or the source's label for it.
+
+        Returns
+        -------
+        Coefficients
+            The mode's betas and frequency scales.
+        """
+        ...
 
 
 def hub_beam_model(

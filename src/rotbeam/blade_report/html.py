@@ -142,8 +142,20 @@ def write_blade_report(
 ) -> list[Path]:
     """Write ``report.html``, ``summary.json`` and the figures and data beside them.
 
-    ``formats``: figure files (PNG is always embedded in the page; ``("png",)`` skips
-    the SVG copies and the Campbell NetCDF, for ``--quick``).
+    Parameters
+    ----------
+    study : BladeStudy
+        What to report.
+    out_dir : str or Path
+        Output folder (created).
+    formats : tuple of str
+        Figure files; PNG is always written (and embedded in the page), ``("png",)``
+        skips the SVG copies and the Campbell NetCDF (``--quick``).
+
+    Returns
+    -------
+    list of Path
+        ``report.html`` and ``summary.json``.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

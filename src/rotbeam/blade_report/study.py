@@ -65,7 +65,9 @@ class BladeStudyOptions:
         > 1: add N-mode backbones with this many basis modes (time integration, at
         ``nmode_points`` deflections); 1: single-mode only.
     nmode_points : int
+        Deflections of each N-mode backbone.
     models : tuple of str
+        Variants of Table 1 drawn.
     """
 
     rpm: float | None = None
@@ -90,14 +92,51 @@ class BladeStudyOptions:
 
     @classmethod
     def quick(cls, **changes: Any) -> BladeStudyOptions:
-        """Fewer speeds, modes and points (``--quick``: under 10 s)."""
+        """Fewer speeds, modes and points (``--quick``: under 10 s).
+
+        Parameters
+        ----------
+        **changes
+            Fields to set on top of the quick defaults.
+
+        Returns
+        -------
+        BladeStudyOptions
+            The options.
+        """
         base = dict(campbell_count=5, n_modes=4, backbone_modes=2, tip_points=11)
         return cls(**{**base, **changes})
 
 
 @dataclass(frozen=True, eq=False)
 class BladeStudy:
-    """Everything the blade report shows."""
+    """Everything the blade report shows.
+
+    Parameters
+    ----------
+    blade : Blade
+        The description.
+    options : BladeStudyOptions
+        What was computed.
+    rpm : float
+        Held rotor speed of the backbones (rpm).
+    campbell : CampbellResult
+        The Campbell diagram.
+    modes : BladeModes
+        The modes at ``rpm``.
+    basis : BladeBasis
+        Those modes as the shortening models' basis, with their coefficients.
+    backbones : list of BladeBackbone
+        Frequency against tip deflection per model and mode.
+    sentences : list of str
+        What the backbones show, built from their numbers.
+    adjudication : BladeAdjudication or None
+        Model errors against the exact beam, when exact points were given.
+    adjudication_reason : str or None
+        Why there is no adjudication (``None`` when there is one).
+    timings : dict
+        Wall time per part (s).
+    """
 
     blade: Blade
     options: BladeStudyOptions
@@ -116,7 +155,15 @@ class BladeStudy:
         return [item.to_dict() for item in unused_inputs(self.blade)]
 
     def summary(self) -> dict[str, Any]:
-        """The ``summary.json`` payload."""
+        """The ``summary.json`` payload.
+
+        Returns
+        -------
+        dict
+            ``blade``, ``rpm``, ``campbell`` (as ``rotbeam campbell --json``), ``modes``,
+            ``coefficients``, ``backbones``, ``backbone_sentences``, ``adjudication``
+            (or ``None``), ``adjudication_reason``, ``ignored``, ``timings_s``.
+        """
         b = self.blade
         return {
             "blade": {
@@ -207,7 +254,24 @@ def run_blade_study(
     exact: Sequence[ExactBeamPoint] | None = None,
     discretisation: Discretisation = Discretisation(),
 ) -> BladeStudy:
-    """Compute everything the blade report shows (see :class:`BladeStudyOptions`)."""
+    """Compute everything the blade report shows.
+
+    Parameters
+    ----------
+    blade : Blade
+        The description.
+    options : BladeStudyOptions
+        Speeds, modes, deflections, models.
+    exact : sequence of ExactBeamPoint, optional
+        Exact-beam frequencies; without them the adjudication is ``None`` with the reason.
+    discretisation : Discretisation
+        Finite-element mesh.
+
+    Returns
+    -------
+    BladeStudy
+        The numbers and sentences of the report.
+    """
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     rpm = options.rpm if options.rpm is not None else (blade.rotor_speed or 0.0)
@@ -255,7 +319,18 @@ def run_blade_study(
 
 
 def load_exact_points(path: str | Path) -> list[ExactBeamPoint]:
-    """Read exact-beam points from a JSON file (a list, or ``{"points": [...]}``)."""
+    """Read exact-beam points from a JSON file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A JSON list of :meth:`ExactBeamPoint.to_dict` records, or ``{"points": [...]}``.
+
+    Returns
+    -------
+    list of ExactBeamPoint
+        The points; :class:`InputError` names a missing file, bad JSON or a bad record.
+    """
     import json
 
     from ..errors import InputError
