@@ -62,7 +62,7 @@ def test_nmode_with_one_mode_equals_the_period_integral(model):
     multi = blade_backbone(basis, model, "1st edge", 200.0, tips, n_modes=2)
     one = [
         __import__("rotbeam.frequency.blade", fromlist=["x"]).nmode_frequency(
-            _only(basis, 3), model, 1, 200.0, a, n_modes=1
+            _only(basis, basis.index("2nd edge")), model, 1, 200.0, a, n_modes=1
         )
         for a in tips
     ]
@@ -181,3 +181,27 @@ def test_nmode_linear_limits():
     km = blade_backbone(basis, "KM", "1st edge", 200.0, [0.0, 4e-5], n_modes=3)
     assert km.frequency_hz[1] == pytest.approx(km.frequency_hz[0], rel=1e-8)
     assert km.frequency_hz[0] == pytest.approx(km.blade_frequency_hz, rel=1e-8)
+
+
+@pytest.mark.parametrize("model", ["PM", "KM"])
+def test_nnm_of_one_mode_is_the_period_integral_and_agrees_with_time_integration(model):
+    """The harmonic-balance NNM of a one-mode basis is eq. (38)'s exact orbit (period
+    integral; 9 harmonics give 1e-7 up to a tip deflection of 10 % of L); with four
+    modes the NNM and a free vibration released in the linear mode shape (time
+    integration, not quite on the NNM) agree to 0.1 %."""
+    from rotbeam.frequency.blade import _nnm
+
+    basis = blade_basis(blade_from_beam(TABLE2), 200.0, n_modes=4)
+    tips = np.array([0.0, 0.01, 0.02, 0.04])
+    single = blade_backbone(basis, model, "2nd edge", 200.0, tips)
+    one = _only(basis, basis.index("2nd edge"))
+    c = one.coefficients(1)
+    ratio, status = _nnm(one, model, 1, 1, 200.0 * RPM / c.omega_n, tips / TABLE2.length)
+    assert status == ("ok",) * 4
+    np.testing.assert_allclose(ratio * c.omega_n / (2 * math.pi), single.frequency_hz, rtol=1e-7)
+    nnm = blade_backbone(basis, model, "1st edge", 200.0, tips, n_modes=4)
+    timed = blade_backbone(
+        basis, model, "1st edge", 200.0, tips, n_modes=4, nmode_method="time_integration"
+    )
+    assert nnm.method == "nnm_harmonic_balance" and timed.method == "time_integration"
+    np.testing.assert_allclose(nnm.frequency_hz, timed.frequency_hz, rtol=1e-3)

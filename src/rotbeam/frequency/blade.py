@@ -8,8 +8,12 @@ twice. With ``q`` = tip deflection / ``L`` and ``Omega = theta_dot / omega_n``:
 * single mode: eq. (38) of the mode's coefficients, frequency by the exact period
   integral (:func:`rotbeam.frequency.curves.frequency_ratio`, ``method="exact"``);
 * N modes: the held-speed equations of :mod:`rotbeam.multimode` on the first ``N``
-  basis modes, released from rest in the mode's shape with the given tip deflection,
-  integrated (DOP853) and timed by the tip's zero crossings.
+  basis modes; the frequency of the nonlinear normal mode that continues the linear
+  mode, by harmonic balance (:func:`rotbeam.nnm.nnm_backbone`; the tip deflection at
+  the orbit's turning point), or, as an independent check (``nmode_method=
+  "time_integration"``), released from rest in the linear mode's shape, integrated
+  (DOP853) and timed by the tip's zero crossings (not on the NNM, so it differs from
+  it by the other modes' share of the motion).
 
 Frequencies are in Hz, speeds in rpm, tip deflections in m.
 """
@@ -153,6 +157,7 @@ def blade_backbone(
     *,
     n_modes: int = 1,
     basis_modes: int = DEFAULT_MODES,
+    nmode_method: str = "nnm",
     discretisation: Discretisation = Discretisation(),
 ) -> BladeBackbone:
     """Nonlinear frequency (Hz) of ``model``'s ``mode`` against tip deflection (m).
@@ -170,9 +175,18 @@ def blade_backbone(
         Tip deflections (m), 0 .. ``MAX_TIP_FRACTION L``.
     n_modes : int
         1: the single-mode model and its exact period integral; > 1: the first
-        ``n_modes`` basis modes, integrated in time (the mode must be among them).
+        ``n_modes`` basis modes (the mode must be among them).
     basis_modes : int
         Modes in the basis when ``blade`` is a :class:`Blade`.
+    nmode_method : {"nnm", "time_integration"}
+        N-mode frequency: the NNM by harmonic balance, or a free vibration timed.
+    discretisation : Discretisation
+        Finite-element mesh when ``blade`` is a :class:`Blade`.
+
+    Returns
+    -------
+    BladeBackbone
+        Points with a status each; ``method`` says which way they were computed.
 
     Examples
     --------
@@ -203,11 +217,17 @@ def blade_backbone(
         freq = res.frequency_ratio * c.omega_n / (2.0 * math.pi)
         status = tuple(STATUS[int(s)] for s in res.status)
         method = "period_integral"
-    else:
+    elif nmode_method == "nnm":
+        freq, status = _nnm(basis, var.name, i, n_modes, theta_dot / c.omega_n, amps / L)
+        freq = freq * c.omega_n / (2.0 * math.pi)
+        method = "nnm_harmonic_balance"
+    elif nmode_method == "time_integration":
         pts = [nmode_frequency(basis, var.name, i, rpm, a, n_modes=n_modes) for a in amps]
         freq = np.array([p[0] for p in pts])
         status = tuple(p[1] for p in pts)
         method = "time_integration"
+    else:
+        raise InputError(f"nmode_method: must be 'nnm' or 'time_integration', got {nmode_method!r}")
     ignored = basis.modes.ignored if basis.modes is not None else ()
     return BladeBackbone(
         var.name, label, rpm, L, n_modes, linear, blade_hz, amps, freq, status, method, ignored
@@ -232,6 +252,21 @@ def blade_backbones(
         for mode in modes
         for m in models
     ]
+
+
+def _nnm(
+    basis: BladeBasis, model: str, mode: int, n_modes: int, speed_ratio: float, amps
+) -> tuple[np.ndarray, tuple[str, ...]]:
+    """Frequency ratio and status per amplitude of the NNM continuing basis mode ``mode``."""
+    from ..nnm import nnm_backbone
+
+    r = nnm_backbone(model, mode, n_modes, speed_ratio, amps, beam=basis, stability=False)
+    if r.status == "unstable":
+        return np.full(len(amps), np.nan), ("statically_unstable",) * len(amps)
+    done = np.asarray(r.converged, dtype=bool)
+    # the continuation keeps every converged point; the rest stopped it ("failed")
+    status = tuple("ok" if d else "not_converged" for d in done)
+    return np.where(done, r.frequency_ratio, np.nan), status
 
 
 def nmode_frequency(
