@@ -62,7 +62,7 @@ class BladeStudyOptions:
     tip_points : int
         Points per backbone.
     n_modes_nmode : int
-        > 1: add N-mode backbones with this many basis modes (time integration, at
+        > 1: add N-mode backbones with this many basis modes (nonlinear normal modes, at
         ``nmode_points`` deflections); 1: single-mode only.
     nmode_points : int
         Deflections of each N-mode backbone.

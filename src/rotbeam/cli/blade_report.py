@@ -37,7 +37,7 @@ from ._common import handle_input_errors
     type=click.IntRange(1, 40),
     default=1,
     show_default=True,
-    help="N > 1 adds N-mode backbones (time integration) beside the single-mode ones.",
+    help="N > 1 adds N-mode backbones (nonlinear normal modes) beside the single-mode ones.",
 )
 @click.option(
     "--exact",

@@ -73,7 +73,7 @@ def _blade_options(func):
                 default=1,
                 show_default=True,
                 help="With --blade: 1 = single-mode model (exact period integral); N > 1 = "
-                "the first N blade modes, integrated in time.",
+                "the first N blade modes (nonlinear normal mode by harmonic balance).",
             ),
         ]
     ):

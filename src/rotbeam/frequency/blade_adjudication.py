@@ -4,7 +4,7 @@ geometrically exact blade.
 Given exact-beam frequencies at (direction, mode, rpm, tip deflection)
 (:class:`~rotbeam.frequency.blade_points.ExactBeamPoint`, produced by the reference), every
 model of Table 1 is evaluated at the same points, single-mode (period integral) and
-N-mode (time integration), on the blade's modes at each held speed
+N-mode (nonlinear normal mode by harmonic balance), on the blade's modes at each held speed
 (:mod:`rotbeam.frequency.blade`). Per point:
 
 * ``error = f_model / f_exact - 1``;
@@ -123,7 +123,7 @@ def adjudicate_blade(
     n_modes : int
         Basis modes of the N-mode models (>= the highest mode adjudicated).
     nmode : bool
-        Also the N-mode models (time integration, the costly part); ``False``: the
+        Also the N-mode models (harmonic balance of the NNM); ``False``: the
         single-mode models only (N-mode entries ``None``).
     """
     names = tuple(variant(m).name for m in models)
