@@ -26,7 +26,7 @@ equations give eq. (36) with a *symmetric* mass matrix (errata E5):
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -37,6 +37,7 @@ from .properties import TABLE2, BeamHub
 
 __all__ = [
     "VARIANTS",
+    "CoefficientSource",
     "Variant",
     "HubBeamModel",
     "ConstantSpeedEquation",
@@ -535,8 +536,35 @@ class ConstantSpeedEquation:
         return (force - self.eps3 * q * q_dot**2 - self.k1 * q - self.k3 * q**3) / self.mass(q)
 
 
+class CoefficientSource(Protocol):
+    """Where a model's betas come from when the beam is not the uniform one.
+
+    :class:`rotbeam.blade.coefficients.BladeBasis` is one: a blade's own modes,
+    integrals weighted by ``m(x)`` and ``EI(x)``. ``scales`` is the reference uniform
+    beam whose ``m_b l^2`` and ``beta^2`` the betas are made dimensionless with.
+    """
+
+    @property
+    def scales(self) -> BeamHub: ...
+
+    def coefficients(self, mode: int | str = 1) -> Coefficients:
+        """beta_1 ... beta_13 of one mode.
+
+        Parameters
+        ----------
+        mode : int or str
+            Mode number (1-based) or the source's label for it.
+
+        Returns
+        -------
+        Coefficients
+            The mode's betas and frequency scales.
+        """
+        ...
+
+
 def hub_beam_model(
-    model: str | Variant = "PM", mode: int = 1, beam: BeamHub = TABLE2
+    model: str | Variant = "PM", mode: int | str = 1, beam: BeamHub | CoefficientSource = TABLE2
 ) -> HubBeamModel:
     """The coupled model of eq. (36) for one variant and one mode.
 
@@ -554,6 +582,10 @@ def hub_beam_model(
     HubBeamModel
         The model with its effective coefficients (errata E1-E4 applied).
 
+    ``beam`` is the uniform beam (closed-form cantilever modes) or a
+    :class:`CoefficientSource` such as a blade's modal basis (``mode`` may then be a
+    label, "1st edge"); the model code is the same.
+
     Examples
     --------
     >>> m = hub_beam_model("PM", 1)
@@ -561,11 +593,16 @@ def hub_beam_model(
     1.3897
     """
     var = variant(model)
-    return HubBeamModel(var, effective(coefficients(mode, beam), var), beam)
+    if isinstance(beam, BeamHub):
+        return HubBeamModel(var, effective(coefficients(mode, beam), var), beam)
+    return HubBeamModel(var, effective(beam.coefficients(mode), var), beam.scales)
 
 
 def constant_speed_equation(
-    model: str | Variant = "PM", mode: int = 1, speed_ratio: float = 0.0, beam: BeamHub = TABLE2
+    model: str | Variant = "PM",
+    mode: int | str = 1,
+    speed_ratio: float = 0.0,
+    beam: BeamHub | CoefficientSource = TABLE2,
 ) -> ConstantSpeedEquation:
     """Eq. (38) for one variant, mode and held hub speed.
 
