@@ -103,9 +103,11 @@ def test_public_api_has_numpydoc_docstrings():
         "numpydoc.validate", reason="numpydoc not installed (pip install '.[test]')"
     ).validate
     problems = []
-    for path in sorted(_public()):
+    for path, obj in sorted(_public().items()):
+        # a Protocol has no constructor to document: its signature is (*args, **kwargs)
+        protocol = inspect.isclass(obj) and getattr(obj, "_is_protocol", False)
         for code, message in validate(path)["errors"]:
-            if code in CHECKS:
+            if code in CHECKS and not (protocol and code in ("PR01", "PR02")):
                 problems.append(f"{path}: {code} {message}")
     assert not problems, (
         f"{len(problems)} numpydoc problems in the public API "

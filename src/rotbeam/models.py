@@ -568,23 +568,24 @@ def hub_beam_model(
 ) -> HubBeamModel:
     """The coupled model of eq. (36) for one variant and one mode.
 
+    ``beam`` is the uniform beam (closed-form cantilever modes) or a
+    :class:`CoefficientSource` such as a blade's modal basis (``mode`` may then be a
+    label, "1st edge"); the model code is the same.
+
     Parameters
     ----------
     model : str or Variant
         ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"`` (Table 1).
-    mode : int
-        Clamped-free cantilever mode index, >= 1.
-    beam : BeamHub
-        Beam and hub; default the paper's Table 2.
+    mode : int or str
+        Mode index, >= 1 (clamped-free cantilever mode of the uniform beam), or a
+        coefficient source's label.
+    beam : BeamHub or CoefficientSource
+        Beam and hub (default the paper's Table 2), or a coefficient source.
 
     Returns
     -------
     HubBeamModel
         The model with its effective coefficients (errata E1-E4 applied).
-
-    ``beam`` is the uniform beam (closed-form cantilever modes) or a
-    :class:`CoefficientSource` such as a blade's modal basis (``mode`` may then be a
-    label, "1st edge"); the model code is the same.
 
     Examples
     --------

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 import sympy as sp
@@ -32,6 +33,9 @@ from sympy.physics.mechanics import LagrangesMethod, dynamicsymbols
 from .coefficients import mode_samples
 from .modes import cantilever_mode
 from .properties import TABLE2, BeamHub
+
+if TYPE_CHECKING:
+    from .blade.coefficients import BladeBasis
 from .quadrature import nodes_for_wavenumber
 
 __all__ = ["SymbolicModel", "derive", "derive_blade", "section_curvature"]
@@ -248,7 +252,7 @@ def _blade_density(name: str, precone: float) -> tuple[sp.Expr, sp.Expr]:
     return _truncate(density), _truncate(tip)
 
 
-def derive_blade(name: str, basis, mode: int | str = 1) -> dict:
+def derive_blade(name: str, basis: BladeBasis, mode: int | str = 1) -> dict:
     """Variant ``name``'s single-mode Lagrangian for a blade, derived independently.
 
     The kinematics of a preconed blade point (flap ``w``, edge ``v``, shortening ``u`` from
@@ -258,9 +262,22 @@ def derive_blade(name: str, basis, mode: int | str = 1) -> dict:
     over the span with the basis mode sampled; properties enter through ``mu(zeta)``,
     ``E(zeta)``, ``J(zeta)`` and the tip mass.
 
-    Returns ``{monomial in (theta_dot, q, q_dot): coefficient}`` in units of ``m_b L^2/2``
-    with ``beta^2`` factored out of the bending terms (symbol ``B``, set to 1 here so the
-    coefficients of ``q^2`` and ``q^4`` are ``-beta_5`` and ``-beta_6``), and ``I_H = 0``.
+    Parameters
+    ----------
+    name : str
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    basis : BladeBasis
+        The blade's modal basis (:class:`rotbeam.blade.coefficients.BladeBasis`).
+    mode : int or str
+        Mode number (1-based) or its label.
+
+    Returns
+    -------
+    dict
+        ``{monomial in (theta_dot, q, q_dot): coefficient}`` in units of ``m_b L^2/2``
+        with ``beta^2`` factored out of the bending terms (symbol ``B``, set to 1 here so
+        the coefficients of ``q^2`` and ``q^4`` are ``-beta_5`` and ``-beta_6``), and
+        ``I_H = 0``.
     """
     from .blade.fem import _tension_per_omega2
 

@@ -233,7 +233,8 @@ def _samples(blade: Blade, basis: ModeShapes, ei_ref: float) -> _Samples:
     w_in = (zeta - start)[:, None] * win
     g = np.einsum("iap,jap->ijp", d1, d1)
     elem_int = np.zeros(g.shape[:2] + (le.size,))
-    np.add.at(elem_int, (slice(None), slice(None), element), g * w)
+    # numpy's stub rejects a tuple of slices and an index array here (valid at run time)
+    np.add.at(elem_int, (slice(None), slice(None), element), g * w)  # type: ignore[arg-type]
     before = np.concatenate([np.zeros(g.shape[:2] + (1,)), np.cumsum(elem_int, axis=-1)], axis=-1)
     G = np.einsum("ijpk,pk->ijp", g_in, w_in) + before[..., element]
     stiff = np.array(_rotated(blade, zeta, blade.flap_stiffness, blade.edge_stiffness, blade.twist))

@@ -164,7 +164,7 @@ def write_blade_report(
     b, camp = study.blade, study.campbell
     summary = study.summary()
     io.write_json(out / "summary.json", _jsonable(summary))
-    inputs = [
+    inputs: list[Any] = [
         ["name", b.name], ["source", b.source or "-"], ["length (m)", b.length],
         ["hub radius (m)", b.hub_radius], ["precone (deg)", b.precone],
         ["pitch (deg)", b.pitch], ["tip mass (kg)", b.tip_mass], ["mass (kg)", b.mass],

@@ -10,7 +10,7 @@ import click
 from ._common import handle_input_errors
 
 
-@click.command("blade")
+@click.command("blade", short_help="Report for a blade: Campbell, shapes, nonlinear frequencies.")
 @click.argument("blade_file", type=click.Path(dir_okay=False))
 @click.option(
     "--out",
@@ -51,6 +51,8 @@ from ._common import handle_input_errors
 @handle_input_errors
 def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, quick):
     """Report for a blade: Campbell diagram, mode shapes, each model's nonlinear frequency.
+
+    BLADE_FILE is the blade (BModes .bmi, ElastoDyn main file or TOML).
 
     Example: rotbeam blade blade.bmi --out report/
     """
