@@ -16,7 +16,7 @@ import numpy as np
 from scipy.integrate import quad
 
 from rotbeam import constant_speed_equation
-from rotbeam.frequency import exact_frequency
+from rotbeam.frequency import period_integral_frequency
 
 
 def main() -> None:
@@ -36,7 +36,7 @@ def main() -> None:
     times = []
     for _ in range(args.repeat):
         t0 = time.perf_counter()
-        res = exact_frequency(k1, k3, eq.eps3, amp)
+        res = period_integral_frequency(k1, k3, eq.eps3, amp)
         times.append(time.perf_counter() - t0)
     vec = float(np.median(times))
 

@@ -35,7 +35,7 @@ def exact_spec(points: int) -> SweepSpec:
                 "speed_ratio": {"start": 0.0, "stop": 2.0, "num": n_speed},
                 "amplitude": {"start": 0.0, "stop": 0.3, "num": n_amp},
             },
-            "quantities": {"exact_frequency": {}},
+            "quantities": {"nonlinear_frequency": {}},
         }
     )
 
@@ -87,7 +87,7 @@ def main() -> None:
         folder = Path(tmp)
         spec = exact_spec(args.exact_points)
         n = spec.n_points()
-        chunks = math.ceil(n / spec.quantity("exact_frequency").chunk_size)
+        chunks = math.ceil(n / spec.quantity("nonlinear_frequency").chunk_size)
         print(f"exact frequency sweep: {n} points, {chunks} chunks")
         with ProcessBackend(args.workers) as backend:
             timed(exact_spec(8000), backend, folder, "warm")

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 import rotbeam
-from rotbeam.frequency import exact_frequency
+from rotbeam.frequency import period_integral_frequency
 from rotbeam.response import frequency_response
 
 EQUATION = rotbeam.constant_speed_equation("PM", 1, 1.0)
@@ -27,7 +27,9 @@ PEAK_FREQUENCY = float(_top.frequency[_i])
 """Excitation frequency (over omega_n) of the largest response, strongest forcing."""
 PEAK_AMPLITUDE = float(_top.amplitude[_i])
 BACKBONE_AT_PEAK = float(
-    exact_frequency(EQUATION.k1, EQUATION.k3, EQUATION.eps3, PEAK_AMPLITUDE).frequency_ratio
+    period_integral_frequency(
+        EQUATION.k1, EQUATION.k3, EQUATION.eps3, PEAK_AMPLITUDE
+    ).frequency_ratio
 )
 """The exact free-vibration frequency at the peak amplitude: a damped peak sits near it."""
 

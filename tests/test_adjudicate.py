@@ -6,7 +6,12 @@ import math
 
 import pytest
 
-from rotbeam.adjudicate import MODE1_SLOPE, AdjudicationOptions, adjudicate, amplitude_for_slope
+from rotbeam.reference.adjudicate import (
+    MODE1_SLOPE,
+    AdjudicationOptions,
+    adjudicate,
+    amplitude_for_slope,
+)
 
 
 def test_equal_slope_amplitudes():

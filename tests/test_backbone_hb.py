@@ -9,7 +9,7 @@ import rotbeam
 from rotbeam.response import backbone_hb, single_term_frequency
 
 
-def exact_frequency(eq, A, nodes=512):
+def period_integral_frequency(eq, A, nodes=512):
     """2 pi / T, T = int_0^2pi sqrt((1 + eps3 A^2 cos^2)/(k1 + k3 A^2 (1 + cos^2)/2)) dtau.
 
     Periodic trapezoid rule: exponentially convergent for this analytic integrand.
@@ -31,8 +31,8 @@ AMPS = np.linspace(0.0, 0.3, 16)
 @pytest.mark.parametrize("model", ["PM", "KM", "KPM"])
 def test_converges_to_the_exact_backbone(model):
     eq = rotbeam.constant_speed_equation(model, 1, 1.0)
-    ref = exact_frequency(eq, AMPS)
-    assert np.allclose(ref, exact_frequency(eq, AMPS, 1024), rtol=1e-15)
+    ref = period_integral_frequency(eq, AMPS)
+    assert np.allclose(ref, period_integral_frequency(eq, AMPS, 1024), rtol=1e-15)
     Hs = [1, 3, 5, 7, 9]
     err = []
     for H in Hs:
@@ -49,7 +49,7 @@ def test_converges_to_the_exact_backbone(model):
 def test_mode2_km_softens_and_converges():
     eq = rotbeam.constant_speed_equation("KM", 2, 1.0)
     A = np.linspace(0.0, 0.1, 6)
-    ref = exact_frequency(eq, A)
+    ref = period_integral_frequency(eq, A)
     errs = [np.max(np.abs(backbone_hb(eq, A, harmonics=H).frequency / ref - 1)) for H in (3, 7, 11)]
     assert errs[0] > errs[1] > errs[2] and errs[2] < 1e-6
     assert np.all(np.diff(ref) < 0)  # softening (the paper's Fig. 11)
@@ -74,7 +74,7 @@ def test_amplitude_is_the_turning_point_and_order_is_kept():
     q = r.coefficients @ np.cos(np.outer(ks, tau))
     assert np.allclose(q.max(axis=1), A, atol=1e-12)
     assert np.allclose(q.min(axis=1), -A, atol=1e-12)
-    assert np.allclose(r.frequency, exact_frequency(eq, A), rtol=1e-7)
+    assert np.allclose(r.frequency, period_integral_frequency(eq, A), rtol=1e-7)
 
 
 def test_failure_and_bad_input():

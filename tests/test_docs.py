@@ -48,7 +48,7 @@ def test_docs_build_strict(tmp_path):
     ):
         assert (site / page).is_file(), page
     api = (site / "api" / "index.html").read_text(encoding="utf-8")
-    for name in ("hub_beam_model", "run_paper", "exact_frequency", "frequency_response"):
+    for name in ("hub_beam_model", "run_paper", "period_integral_frequency", "frequency_response"):
         assert name in api, f"{name} missing from the API reference"
     examples = (site / "examples" / "index.html").read_text(encoding="utf-8")
     assert "PM_LINEAR_RATIO" in examples  # the example sources are included, not copied

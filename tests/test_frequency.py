@@ -8,7 +8,11 @@ import pytest
 from scipy.special import ellipk
 
 from rotbeam import VARIANTS, constant_speed_equation
-from rotbeam.frequency import approximate_frequency, exact_frequency, time_domain_frequency
+from rotbeam.frequency import (
+    approximate_frequency,
+    period_integral_frequency,
+    time_domain_frequency,
+)
 from rotbeam.frequency.curves import (
     approximation_errors,
     backbone,
@@ -22,7 +26,7 @@ from rotbeam.frequency.curves import (
 def test_exact_equals_time_domain(name, mode):
     eq = constant_speed_equation(name, mode, speed_ratio=1.0)
     for amp in (0.02, 0.15):
-        exact = exact_frequency(eq.k1, eq.k3, eq.eps3, amp).frequency_ratio
+        exact = period_integral_frequency(eq.k1, eq.k3, eq.eps3, amp).frequency_ratio
         direct = time_domain_frequency(eq, amp).frequency_ratio
         assert float(direct) == pytest.approx(float(exact), rel=1e-8)
 
@@ -31,7 +35,7 @@ def test_exact_equals_time_domain(name, mode):
 def test_small_amplitude_limit_is_linear(name):
     eq = constant_speed_equation(name, 2, speed_ratio=0.6)
     amps = np.array([1e-3, 1e-4, 0.0])
-    f = exact_frequency(eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
+    f = period_integral_frequency(eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
     lin = np.sqrt(eq.k1)
     assert f[2] == pytest.approx(lin, rel=1e-14)
     # The deviation is quadratic in A: two decades of A give four of frequency change.
@@ -48,7 +52,7 @@ def test_duffing_elliptic_closed_form(k3):
     amps = amps[k1 + k3 * amps**2 > 0.05]
     m = k3 * amps**2 / (2 * (k1 + k3 * amps**2))
     closed = np.pi * np.sqrt(k1 + k3 * amps**2) / (2 * ellipk(m))
-    ours = exact_frequency(k1, k3, 0.0, amps).frequency_ratio
+    ours = period_integral_frequency(k1, k3, 0.0, amps).frequency_ratio
     np.testing.assert_allclose(ours, closed, rtol=1e-12)
 
 
@@ -60,18 +64,18 @@ def test_pure_inertia_nonlinearity_closed_form():
     amps = np.linspace(0.01, 0.4, 9)
     e = eps3 * amps**2
     closed = np.sqrt(k1) / ((2 / np.pi) * ellipe(-e))
-    ours = exact_frequency(k1, 0.0, eps3, amps).frequency_ratio
+    ours = period_integral_frequency(k1, 0.0, eps3, amps).frequency_ratio
     np.testing.assert_allclose(ours, closed, rtol=1e-12)
 
 
 def test_statuses_and_no_garbage():
     # CM beyond the critical speed: statically unstable, for every amplitude.
     cm = constant_speed_equation("CM", 1, speed_ratio=1.5)
-    r = exact_frequency(cm.k1, cm.k3, cm.eps3, [0.0, 0.1])
+    r = period_integral_frequency(cm.k1, cm.k3, cm.eps3, [0.0, 0.1])
     assert list(r.status_names()) == ["statically_unstable"] * 2
     assert r.frequency_ratio.shape == (2,)
     # A softening potential: the orbit exists below the barrier A^2 = -k1/k3 only.
-    r = exact_frequency(1.0, -4.0, 0.0, [0.3, 0.49, 0.5, 0.7])
+    r = period_integral_frequency(1.0, -4.0, 0.0, [0.3, 0.49, 0.5, 0.7])
     assert list(r.status_names()) == ["ok", "ok", "no_periodic_orbit", "no_periodic_orbit"]
     assert np.isfinite(r.frequency_ratio[:2]).all()
     assert r.frequency_ratio[1] < r.frequency_ratio[0]  # slows towards the separatrix
@@ -79,7 +83,7 @@ def test_statuses_and_no_garbage():
 
 def test_near_separatrix_converges_or_says_so():
     barrier = 0.5
-    r = exact_frequency(1.0, -4.0, 0.0, barrier * (1 - np.array([1e-3, 1e-12])))
+    r = period_integral_frequency(1.0, -4.0, 0.0, barrier * (1 - np.array([1e-3, 1e-12])))
     assert r.status_names()[0] == "ok"
     assert r.status_names()[1] in ("ok", "not_converged")
 
@@ -87,8 +91,8 @@ def test_near_separatrix_converges_or_says_so():
 def test_vectorised_equals_scalar():
     eq = constant_speed_equation("KPM", 3, speed_ratio=1.0)
     amps = np.linspace(0, 0.2, 7)
-    vec = exact_frequency(eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
-    one = [float(exact_frequency(eq.k1, eq.k3, eq.eps3, a).frequency_ratio) for a in amps]
+    vec = period_integral_frequency(eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
+    one = [float(period_integral_frequency(eq.k1, eq.k3, eq.eps3, a).frequency_ratio) for a in amps]
     np.testing.assert_allclose(vec, one, rtol=1e-14)
 
 
@@ -111,7 +115,7 @@ def test_approximation_orders():
     third-order term <g^3> of its expansion vanishes to O(A^8) (fitted log-log slopes)."""
     eq = constant_speed_equation("KPM", 2, speed_ratio=1.0)
     amps = np.array([0.01, 0.02, 0.04])
-    exact = exact_frequency(eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
+    exact = period_integral_frequency(eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
     for method, order in (("ttm1", 4), ("hb1", 4), ("ttm2", 8)):
         approx = approximate_frequency(method, eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
         slope = np.polyfit(np.log(amps), np.log(np.abs(approx / exact - 1)), 1)[0]

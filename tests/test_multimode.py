@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import rotbeam
+from rotbeam.continuum import continuum_inplane_frequency_ratios
 from rotbeam.multimode import (
     linear_mode_shape,
     multimode_coefficients,
@@ -14,7 +15,6 @@ from rotbeam.multimode import (
     multimode_model,
     single_mode_free_vibration,
 )
-from rotbeam.rotating_beam_exact import exact_inplane_frequency_ratios
 
 
 def test_one_mode_reproduces_betas():
@@ -86,7 +86,7 @@ def test_variants_zero_the_same_names():
 @pytest.mark.parametrize("mode,speed", [(1, 1.0), (2, 1.0), (1, 2.0)])
 def test_linear_frequencies_converge_to_exact(mode, speed):
     """Galerkin with cantilever modes converges algebraically; fit the log-log slope."""
-    exact = np.sqrt(exact_inplane_frequency_ratios(mode, [speed])[0, mode - 1])
+    exact = np.sqrt(continuum_inplane_frequency_ratios(mode, [speed])[0, mode - 1])
     ns = [4, 6, 8, 10]
     err = np.array(
         [
@@ -117,7 +117,7 @@ def test_cm_unstable_flag_not_nan():
 
 def test_cli_point_mode2_8modes():
     r = multimode_linear_frequencies("PM", 8, [1.0], mode=2)
-    exact = np.sqrt(exact_inplane_frequency_ratios(2, [1.0])[0, 1])
+    exact = np.sqrt(continuum_inplane_frequency_ratios(2, [1.0])[0, 1])
     assert r.points()[0]["frequency_ratio"] == pytest.approx(exact, rel=1e-3)
 
 

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
+from rotbeam.continuum import continuum_frequency_ratio
 from rotbeam.reference import ReferenceOptions, reference_frequency
 from rotbeam.reference.signal import measure_frequency
-from rotbeam.rotating_beam_exact import frequency_ratio
 
 SHORT = dict(periods=3.0, steps_per_period=400)
 
@@ -75,7 +75,7 @@ def test_rotating_linear_matches_exact_inplane():
     pytest.importorskip("exudyn")
     r = reference_frequency(1, 1.0, 1e-3, options=ReferenceOptions(elements=8, **SHORT))
     assert r.success, r.message
-    assert r.frequency_ratio == pytest.approx(frequency_ratio(1, 1.0), abs=3e-4)
+    assert r.frequency_ratio == pytest.approx(continuum_frequency_ratio(1, 1.0), abs=3e-4)
 
 
 def test_time_step_convergence_second_order():
@@ -150,9 +150,9 @@ def test_free_hub_small_amplitude_matches_coupled_linearisation():
     held = rotbeam.linear_frequencies(m, [0.5]).frequency_squared_ratio[0]
     free = rotbeam.linear_frequencies(m, [0.5], hub="free").frequency_squared_ratio[0]
     # single-mode PM linearisation, scaled by the exact held-hub value
-    expect = frequency_ratio(1, 0.5) * math.sqrt(free / held)
+    expect = continuum_frequency_ratio(1, 0.5) * math.sqrt(free / held)
     assert r.frequency_ratio == pytest.approx(expect, rel=3e-2)  # measured -1.9% (16 el.)
-    assert r.frequency_ratio > 2.0 * frequency_ratio(1, 0.5)
+    assert r.frequency_ratio > 2.0 * continuum_frequency_ratio(1, 0.5)
 
 
 @pytest.mark.slow

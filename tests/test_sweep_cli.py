@@ -22,7 +22,7 @@ SPEC = """
 model = ["PM", "KM"]
 speed_ratio = { start = 0.0, stop = 2.0, num = 250 }
 amplitude = { start = 0.0, stop = 0.3, num = 800 }
-[quantities.exact_frequency]
+[quantities.nonlinear_frequency]
 chunk_size = 2000
 """
 SMALL = """
@@ -30,7 +30,7 @@ SMALL = """
 model = ["PM", "KM", "KPM"]
 speed_ratio = { start = 0.0, stop = 2.0, num = 11 }
 amplitude = [0.0, 0.1, 0.2]
-[quantities.exact_frequency]
+[quantities.nonlinear_frequency]
 chunk_size = 20
 [quantities.linear_frequency]
 """

@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 import rotbeam
-from rotbeam.frequency import exact_frequency
+from rotbeam.frequency import period_integral_frequency
 from rotbeam.sweep import (
     QUANTITIES,
     DaskBackend,
@@ -33,7 +33,7 @@ GRID = {
         "amplitude": {"start": 0.0, "stop": 0.3, "num": 5},
     },
     "quantities": {
-        "exact_frequency": {"chunk_size": 37},
+        "nonlinear_frequency": {"chunk_size": 37},
         "linear_frequency": {"chunk_size": 10},
         "free_linear_frequency": {"chunk_size": 50},
     },
@@ -71,7 +71,7 @@ def test_dataset_layout(serial, grid_spec):
     assert ds.attrs["sweep_spec"] == grid_spec.canonical()
     assert ds.attrs["rotbeam_version"] == rotbeam.__version__
     flags = ds["frequency_status"].attrs["flag_meanings"].split()
-    assert flags == list(QUANTITIES["exact_frequency"].statuses)
+    assert flags == list(QUANTITIES["nonlinear_frequency"].statuses)
 
 
 def test_values_equal_direct_calls(serial):
@@ -82,7 +82,9 @@ def test_values_equal_direct_calls(serial):
         got = ds["frequency_ratio"].sel(
             model=model, mode=mode, hub_radius_ratio=0.125, speed_ratio=1.5
         )
-        want = exact_frequency(eq.k1, eq.k3, eq.eps3, got["amplitude"].values).frequency_ratio
+        want = period_integral_frequency(
+            eq.k1, eq.k3, eq.eps3, got["amplitude"].values
+        ).frequency_ratio
         np.testing.assert_allclose(got.values, want, rtol=1e-14)
         lin = rotbeam.linear_frequencies(
             rotbeam.hub_beam_model(model, mode, beam), ds["speed_ratio"].values, hub="free"
@@ -149,7 +151,7 @@ def test_run_sweep_file_policy_and_resume(tmp_path, grid_spec, serial):
         run_sweep(grid_spec, out, backend=SerialBackend())
     again = run_sweep(grid_spec, out, backend=SerialBackend(), resume=True)
     assert again.complete and again.computed == () and out.read_bytes() == data
-    other = SweepSpec.from_mapping({**GRID, "quantities": {"exact_frequency": {}}})
+    other = SweepSpec.from_mapping({**GRID, "quantities": {"nonlinear_frequency": {}}})
     with pytest.raises(rotbeam.InputError, match="different sweep"):
         run_sweep(other, out, backend=SerialBackend(), resume=True)
     forced = run_sweep(grid_spec, out, backend=SerialBackend(), force=True)

@@ -15,13 +15,13 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
 def spec(**axes) -> SweepSpec:
-    quantities = axes.pop("quantities", {"exact_frequency": {}})
+    quantities = axes.pop("quantities", {"nonlinear_frequency": {}})
     return SweepSpec.from_mapping({"axes": axes, "quantities": quantities})
 
 
 def test_example_specs_load():
     s = load_spec(EXAMPLES / "sweep_design.toml")
-    assert s.dims("exact_frequency") == (
+    assert s.dims("nonlinear_frequency") == (
         "model",
         "mode",
         "hub_radius_ratio",
@@ -29,7 +29,7 @@ def test_example_specs_load():
         "amplitude",
     )
     assert s.dims("free_linear_frequency")[3] == "hub_mass"  # free hub depends on M_H
-    assert s.shape("exact_frequency") == (3, 3, 4, 41, 31)
+    assert s.shape("nonlinear_frequency") == (3, 3, 4, 41, 31)
     sim = load_spec(EXAMPLES / "sweep_simulation.toml")
     assert sim.dims("forced_response")[-2:] == ("damping", "force")
 
@@ -39,9 +39,11 @@ def test_defaults_fill_missing_axes_and_options():
     assert [a.name for a in s.axes] == ["model", "mode", "hub_radius", "speed_ratio", "amplitude"]
     assert s.axis("model").values == ("PM",) and s.axis("mode").values == (1,)
     assert s.axis("hub_radius").values == (rotbeam.TABLE2.hub_radius,)
-    opts = s.quantity("exact_frequency").option_dict()
-    assert opts == {"tol": 1e-13, "max_nodes": 1 << 16}  # exact_frequency's own defaults
-    assert s.quantity("exact_frequency").chunk_size == QUANTITIES["exact_frequency"].chunk_size
+    opts = s.quantity("nonlinear_frequency").option_dict()
+    assert opts == {"tol": 1e-13, "max_nodes": 1 << 16}  # period_integral_frequency's own defaults
+    assert (
+        s.quantity("nonlinear_frequency").chunk_size == QUANTITIES["nonlinear_frequency"].chunk_size
+    )
 
 
 def test_range_and_list_give_the_same_hash():
@@ -71,7 +73,7 @@ def test_hub_radius_ratio_axis_builds_the_beam():
         ({"axes": {"amplitude": [0.1], "mode": [1.5]}}, "axes.mode[0]: expected an integer"),
         ({"axes": {"amplitude": [0.1], "speed_ratio": [-1.0]}}, "axes.speed_ratio[0]"),
         ({"axes": {"amplitude": [0.1], "hub_mass": [1.0]}}, "axes.hub_mass: not used"),
-        ({"axes": {}}, "axes.amplitude: missing (required by exact_frequency)"),
+        ({"axes": {}}, "axes.amplitude: missing (required by nonlinear_frequency)"),
         (
             {"axes": {"amplitude": [0.1], "hub_radius": [0.1], "hub_radius_ratio": [0.1]}},
             "axes.hub_radius_ratio: give either",
@@ -85,16 +87,19 @@ def test_hub_radius_ratio_axis_builds_the_beam():
             "beam.length",
         ),
         (
-            {"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"tols": 1}}},
-            "quantities.exact_frequency.tols: unknown key",
+            {"axes": {"amplitude": [0.1]}, "quantities": {"nonlinear_frequency": {"tols": 1}}},
+            "quantities.nonlinear_frequency.tols: unknown key",
         ),
         (
-            {"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"tol": "x"}}},
-            "quantities.exact_frequency.tol: expected a number",
+            {"axes": {"amplitude": [0.1]}, "quantities": {"nonlinear_frequency": {"tol": "x"}}},
+            "quantities.nonlinear_frequency.tol: expected a number",
         ),
         (
-            {"axes": {"amplitude": [0.1]}, "quantities": {"exact_frequency": {"chunk_size": 0}}},
-            "quantities.exact_frequency.chunk_size",
+            {
+                "axes": {"amplitude": [0.1]},
+                "quantities": {"nonlinear_frequency": {"chunk_size": 0}},
+            },
+            "quantities.nonlinear_frequency.chunk_size",
         ),
         (
             {"axes": {"amplitude": [0.1]}, "quantities": {"nonsense": {}}},
@@ -114,7 +119,7 @@ def test_hub_radius_ratio_axis_builds_the_beam():
         ),
         ({"axes": {"amplitude": [0.1]}}, "quantities: missing"),
         (
-            {"axes": {"amplitude": [0.1]}, "quantities": ["exact_frequency"], "extra": 1},
+            {"axes": {"amplitude": [0.1]}, "quantities": ["nonlinear_frequency"], "extra": 1},
             "extra: unknown key",
         ),
     ],
@@ -122,7 +127,7 @@ def test_hub_radius_ratio_axis_builds_the_beam():
 def test_validation_errors_name_the_key(data, key):
     data = dict(data)
     if "quantities" not in data and key != "quantities: missing":
-        data["quantities"] = {"exact_frequency": {}}
+        data["quantities"] = {"nonlinear_frequency": {}}
     with pytest.raises(rotbeam.InputError) as info:
         SweepSpec.from_mapping(data)
     assert key in str(info.value)
@@ -159,12 +164,12 @@ def test_plan_covers_every_point_once_whatever_the_chunk_size():
             model=["PM", "KM", "CM"],
             speed_ratio=[0.0, 1.0, 2.0],
             quantities={
-                "exact_frequency": {"chunk_size": chunk},
+                "nonlinear_frequency": {"chunk_size": chunk},
                 "linear_frequency": {"chunk_size": chunk},
             },
         )
         chunks = plan(s)
-        for name in ("exact_frequency", "linear_frequency"):
+        for name in ("nonlinear_frequency", "linear_frequency"):
             mine = [c for c in chunks if c.quantity == name]
             covered = np.concatenate([np.arange(c.start, c.stop) for c in mine])
             assert np.array_equal(covered, np.arange(math.prod(s.shape(name))))

@@ -30,7 +30,7 @@ __version__ = "0.1.0"
 _LAZY = {
     # nonlinear natural frequencies (issue 4)
     "FrequencyResult": "frequency",
-    "exact_frequency": "frequency",
+    "period_integral_frequency": "frequency",
     "approximate_frequency": "frequency",
     "time_domain_frequency": "frequency",
     "backbone": "frequency.curves",

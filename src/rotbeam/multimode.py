@@ -533,10 +533,10 @@ def single_mode_free_vibration(
     Eq. (38) at held speed is a conservative one-degree-of-freedom oscillator, so
     its frequency for the orbit released from ``q = amplitude``, ``q' = 0`` (``A =
     max|q|`` = tip deflection / l, the reference's initial tip deflection) is the
-    energy-integral value :func:`rotbeam.frequency.exact_frequency`; no
+    energy-integral value :func:`rotbeam.frequency.period_integral_frequency`; no
     integration, no measurement error.
     """
-    from .frequency.exact import exact_frequency
+    from .frequency.period import period_integral_frequency
     from .models import hub_beam_model
 
     eq = hub_beam_model(model, mode, beam).constant_speed(speed_ratio)
@@ -550,7 +550,7 @@ def single_mode_free_vibration(
             "unstable",
             "straight configuration statically unstable at this speed",
         )
-    value, status = exact_frequency(eq.k1, eq.k3, eq.eps3, float(amplitude)).scalar()
+    value, status = period_integral_frequency(eq.k1, eq.k3, eq.eps3, float(amplitude)).scalar()
     if value is None:
         return FreeVibration(
             *args,

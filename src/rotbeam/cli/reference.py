@@ -118,8 +118,8 @@ def adjudicate_cmd(
     """Error of CM/PM/KM/KPM (1 and N modes) against the reference: table and figure."""
     _need_exudyn()
     from .. import io
-    from ..adjudicate import AdjudicationOptions, adjudicate
     from ..plots.adjudicate import error_figure
+    from ..reference.adjudicate import AdjudicationOptions, adjudicate
 
     kw: dict = dict(n_modes=n_modes, workers=workers)
     if quick:

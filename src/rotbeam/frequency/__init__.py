@@ -1,6 +1,6 @@
 """Nonlinear natural frequencies of the held-speed equation (38), exact and approximate.
 
-* :func:`exact_frequency` - the exact period integral, vectorised (errata-free; no
+* :func:`period_integral_frequency` - the period integral, vectorised; exact for eq. (38) (no
   approximation beyond round-off).
 * :func:`approximate_frequency` - the paper's time-transformation method (first and
   second order) and single-term harmonic balance, each in closed form.
@@ -13,7 +13,7 @@
 from __future__ import annotations
 
 from .approximate import APPROXIMATIONS, approximate_frequency
-from .exact import STATUS, FrequencyResult, exact_frequency
+from .period import STATUS, FrequencyResult, period_integral_frequency
 from .timedomain import time_domain_frequency
 
 __all__ = [
@@ -21,6 +21,6 @@ __all__ = [
     "STATUS",
     "FrequencyResult",
     "approximate_frequency",
-    "exact_frequency",
+    "period_integral_frequency",
     "time_domain_frequency",
 ]

@@ -1,7 +1,7 @@
 r"""Closed-form approximations of the amplitude-frequency relation of eq. (38).
 
 All start from the same substitution as the exact relation
-(:mod:`rotbeam.frequency.exact`): :math:`q = A\cos\tau`, :math:`\tau'^2 = f(\tau)`,
+(:mod:`rotbeam.frequency.period`): :math:`q = A\cos\tau`, :math:`\tau'^2 = f(\tau)`,
 :math:`\omega/\omega_n = \langle f^{-1/2}\rangle^{-1}`.
 
 * **Time transformation, first order** (``ttm1``): replace :math:`\tau'` by its
@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .exact import NO_ORBIT, OK, FrequencyResult, orbit_status
+from .period import NO_ORBIT, OK, FrequencyResult, orbit_status
 
 __all__ = ["APPROXIMATIONS", "approximate_frequency", "hb1_frequency"]
 

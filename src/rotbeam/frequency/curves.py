@@ -12,7 +12,14 @@ from ..errors import InputError
 from ..models import ConstantSpeedEquation, hub_beam_model, variant
 from ..properties import TABLE2, BeamHub
 from .approximate import APPROXIMATIONS, approximate_frequency
-from .exact import NOT_CONVERGED, OK, STATUS, FrequencyResult, exact_frequency, orbit_status
+from .period import (
+    NOT_CONVERGED,
+    OK,
+    STATUS,
+    FrequencyResult,
+    orbit_status,
+    period_integral_frequency,
+)
 from .timedomain import time_domain_frequency
 
 __all__ = [
@@ -46,7 +53,7 @@ def frequency_ratio(
     """
     k = (equation.k1, equation.k3, equation.eps3)
     if method == "exact":
-        return exact_frequency(*k, amplitude)
+        return period_integral_frequency(*k, amplitude)
     if method in APPROXIMATIONS:
         return approximate_frequency(method, *k, amplitude)
     if method == "hb":
@@ -168,7 +175,7 @@ def frequency_vs_speed(
         k1 = 1.0 - eq.eps1 * omega**2
         k3 = eq.eps4 - eq.eps2 * omega**2
         if method == "exact":
-            results[name] = exact_frequency(k1, k3, eq.eps3, a)
+            results[name] = period_integral_frequency(k1, k3, eq.eps3, a)
         elif method in APPROXIMATIONS:
             results[name] = approximate_frequency(method, k1, k3, eq.eps3, a)
         else:

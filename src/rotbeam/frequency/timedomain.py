@@ -8,7 +8,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..models import ConstantSpeedEquation
-from .exact import OK, FrequencyResult, orbit_status
+from .period import OK, FrequencyResult, orbit_status
 
 __all__ = ["time_domain_frequency"]
 

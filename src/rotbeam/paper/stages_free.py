@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..frequency.curves import backbone, backbone_errors, frequency_vs_speed
-from ..frequency.exact import STATUS
+from ..frequency.period import STATUS
 from ..io import write_csv
 from ..linear import critical_speed_ratio, linear_frequencies
 from ..models import HubBeamModel, hub_beam_model
@@ -412,7 +412,7 @@ def forced_response(ctx: Context) -> StageResult:
             "missing",
             f"rotbeam.response is not available ({exc})",
         )
-    from ..frequency.exact import exact_frequency
+    from ..frequency.period import period_integral_frequency
     from ..io import write_netcdf
 
     cfg = ctx.config
@@ -445,7 +445,7 @@ def forced_response(ctx: Context) -> StageResult:
             kind = (
                 "hardening" if shift > 1e-3 else "softening" if shift < -1e-3 else "nearly constant"
             )
-            ex = exact_frequency(eq.k1, eq.k3, eq.eps3, hb.amplitude).frequency_ratio
+            ex = period_integral_frequency(eq.k1, eq.k3, eq.eps3, hb.amplitude).frequency_ratio
             both = np.isfinite(ex) & np.isfinite(hb.frequency)
             hb_err = (
                 float(np.max(np.abs(hb.frequency[both] / ex[both] - 1))) if both.any() else None

@@ -230,7 +230,7 @@ def reference_frequency(
         the harmonic fit, flagged), ``"solver-failed"``, ``"too-few-crossings"``
         or ``"fit-failed"``.
     """
-    from ..rotating_beam_exact import exact_inplane_frequency_ratios
+    from ..continuum import continuum_inplane_frequency_ratios
     from .initial import initial_state
     from .model import simulate
 
@@ -243,7 +243,7 @@ def reference_frequency(
     hub_speed = speed_ratio * omega_n
     ea_ratio = axial_stiffness_ratio(mode, speed_ratio, options, beam)
     ea = ea_ratio * beam.flexural_rigidity / beam.length**2
-    r2 = exact_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
+    r2 = continuum_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
     lin = math.sqrt(max(r2, 1e-6))
     expect = lin
     if options.free_hub:  # the coupled frequency is higher: size the step with eq. (36)

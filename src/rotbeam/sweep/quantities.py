@@ -191,15 +191,15 @@ def free_linear_kernel(model, points, options):
     return linear_kernel(model, points, options, hub="free", prefix="free_")
 
 
-def exact_kernel(model, points, options):
+def period_integral_kernel(model, points, options):
     """Exact nonlinear frequency of eq. (38): one vectorised period-integral call."""
-    from ..frequency.exact import exact_frequency
+    from ..frequency.period import period_integral_frequency
 
     eq = model.constant_speed()
     om2 = points["speed_ratio"] ** 2
     k1 = 1.0 - eq.eps1 * om2
     k3 = eq.eps4 - eq.eps2 * om2
-    r = exact_frequency(k1, k3, eq.eps3, points["amplitude"], **options)
+    r = period_integral_frequency(k1, k3, eq.eps3, points["amplitude"], **options)
     return {"frequency_ratio": r.frequency_ratio, "frequency_status": r.status.astype(np.int8)}
 
 
@@ -355,15 +355,15 @@ QUANTITIES: dict[str, Quantity] = {
             chunk_size=1 << 18,
         ),
         Quantity(
-            "exact_frequency",
+            "nonlinear_frequency",
             "exact nonlinear frequency of eq. (38), held hub speed",
             _HELD + ("amplitude",),
             (Variable("frequency_ratio", _FR, "exact nonlinear frequency ratio, held hub speed"),),
             "frequency_status",
             ("ok", "no_periodic_orbit", "statically_unstable", "not_converged"),
             frozenset({"ok"}),
-            _M + "exact_kernel",
-            "rotbeam.frequency.exact:exact_frequency",
+            _M + "period_integral_kernel",
+            "rotbeam.frequency.period:period_integral_frequency",
             option_names=("tol", "max_nodes"),
             chunk_size=1 << 16,
         ),

@@ -14,7 +14,7 @@ A specification is data (:class:`SweepSpec`, frozen); :func:`load_spec` and
     speed_ratio = { start = 0.0, stop = 2.0, num = 201 }
     amplitude = [0.0, 0.1, 0.2]
 
-    [quantities.exact_frequency]
+    [quantities.nonlinear_frequency]
     [quantities.spin_up]
     duration = 2.0
 

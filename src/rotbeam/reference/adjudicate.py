@@ -1,4 +1,4 @@
-r"""Adjudication: the frequency error of every reduced model against the exact reference.
+r"""Adjudication: the frequency error of every reduced model against the Exudyn reference.
 
 For each mode, hub speed ratio and tip amplitude the geometrically exact beam
 (:func:`rotbeam.reference.reference_frequency`, held hub speed) is compared with
@@ -6,7 +6,7 @@ CM, PM, KM and KPM, each both as the paper's single-mode model (basis
 ``{phi_mode}``, eq. 38) and as an N-mode model (:mod:`rotbeam.multimode`), all
 started from rest with the same tip deflection. The single-mode models are
 eq. (38) exactly, so their frequency is the energy integral
-(:func:`rotbeam.frequency.exact_frequency`, ``A = max|q|`` = initial tip
+(:func:`rotbeam.frequency.period_integral_frequency`, ``A = max|q|`` = initial tip
 deflection / l); the N-mode models (default N = 6) are integrated (Numba RHS,
 DOP853) and timed by the same harmonic fit as the reference. Reported per point:
 ``error = f_model / f_reference - 1``
@@ -30,11 +30,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .models import VARIANTS
-from .modes import cantilever_mode
-from .multimode import multimode_free_vibration, single_mode_free_vibration
-from .properties import TABLE2, BeamHub
-from .rotating_beam_exact import exact_inplane_frequency_ratios
+from ..continuum import continuum_inplane_frequency_ratios
+from ..models import VARIANTS
+from ..modes import cantilever_mode
+from ..multimode import multimode_free_vibration, single_mode_free_vibration
+from ..properties import TABLE2, BeamHub
 
 __all__ = [
     "AdjudicationOptions",
@@ -109,7 +109,7 @@ class Adjudication:
             "reference_status",
             "reference_mixing",
             "axial_ratio",
-            "exact_linear",
+            "continuum_linear",
         ]
         for m in self.options.models:
             head += [f"{m}_1", f"{m}_1_error", f"{m}_{n}", f"{m}_{n}_error"]
@@ -127,7 +127,7 @@ class Adjudication:
                     "reference_status",
                     "reference_mixing",
                     "axial_ratio",
-                    "exact_linear",
+                    "continuum_linear",
                 )
             ]
             for m in self.options.models:
@@ -141,7 +141,7 @@ class Adjudication:
 
 def _point(args) -> dict:
     """Reference and every reduced model at one grid point (runs in a worker)."""
-    from .reference import ReferenceOptions, reference_frequency
+    from . import ReferenceOptions, reference_frequency
 
     (mode, speed, a1, amp), options, beam = args
     start = time.perf_counter()
@@ -154,7 +154,7 @@ def _point(args) -> dict:
             elements=options.elements, steps_per_period=options.steps_per_period
         ),
     )
-    r2 = exact_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]
+    r2 = continuum_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]
     z = np.linspace(0.0, 1.0, 4001)
     row = {
         "mode": mode,
@@ -168,7 +168,7 @@ def _point(args) -> dict:
         "reference_message": ref.message,
         "axial_ratio": ref.axial_stiffness_ratio,
         "reference_measured_amplitude": ref.tip_amplitude,
-        "exact_linear": math.sqrt(r2) if r2 > 0 else float("nan"),
+        "continuum_linear": math.sqrt(r2) if r2 > 0 else float("nan"),
     }
     for name in options.models:
         one = single_mode_free_vibration(

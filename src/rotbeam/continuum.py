@@ -1,4 +1,4 @@
-r"""Exact linear frequencies of a rotating cantilever by Chebyshev collocation.
+r"""Linear frequencies of the rotating cantilever continuum by Chebyshev collocation.
 
 Independent of the assumed-mode machinery (no cantilever modes, no Galerkin
 integrals): the rotating Euler-Bernoulli beam equation is discretised directly.
@@ -37,11 +37,16 @@ from . import _validate as v
 from .modes import eigenvalue
 from .properties import TABLE2, BeamHub
 
-__all__ = ["ExactFrequencies", "rotating_cantilever_eigenvalues", "exact_inplane_frequency_ratios"]
+__all__ = [
+    "ContinuumFrequencies",
+    "rotating_cantilever_eigenvalues",
+    "continuum_inplane_frequency_ratios",
+    "continuum_frequency_ratio",
+]
 
 
 @dataclass(frozen=True)
-class ExactFrequencies:
+class ContinuumFrequencies:
     """Lowest eigenvalues of the rotating cantilever.
 
     Attributes
@@ -95,7 +100,7 @@ def rotating_cantilever_eigenvalues(
     inplane: bool = True,
     count: int = 6,
     points: int | None = None,
-) -> ExactFrequencies:
+) -> ContinuumFrequencies:
     r"""Lowest ``count`` eigenvalues ``mu^2 = (omega/beta)^2`` of the rotating cantilever.
 
     Parameters
@@ -145,10 +150,10 @@ def rotating_cantilever_eigenvalues(
     w = w[np.isfinite(w)]
     w = w[np.abs(w.imag) < 1e-6 * (1.0 + np.abs(w.real))].real
     w = np.sort(w)[: int(count)]
-    return ExactFrequencies(lam, delta, bool(inplane), w, n + 1)
+    return ContinuumFrequencies(lam, delta, bool(inplane), w, n + 1)
 
 
-def exact_inplane_frequency_ratios(
+def continuum_inplane_frequency_ratios(
     mode: int,
     speed_ratio,
     beam: BeamHub = TABLE2,
@@ -178,7 +183,7 @@ def exact_inplane_frequency_ratios(
     return out
 
 
-def frequency_ratio(mode: int, speed_ratio: float, beam: BeamHub = TABLE2) -> float:
-    """Exact in-plane ``omega_mode / omega_{n,mode}`` at ``Omega = speed_ratio omega_{n,mode}``."""
-    r2 = exact_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
+def continuum_frequency_ratio(mode: int, speed_ratio: float, beam: BeamHub = TABLE2) -> float:
+    """In-plane ``omega_mode / omega_{n,mode}`` at ``Omega = speed_ratio omega_{n,mode}``."""
+    r2 = continuum_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
     return math.sqrt(r2) if r2 > 0 else float("nan")

@@ -1,4 +1,7 @@
-r"""Exact amplitude-frequency relation of eq. (38) from the energy integral.
+r"""The amplitude-frequency relation of eq. (38) by the period (energy) integral.
+
+Exact for eq. (38): no approximation beyond round-off, hence the method label
+``"exact"`` beside the approximations of :mod:`.approximate`.
 
 Eq. (38) at a held speed is conservative with mass :math:`m(q) = 1 + \varepsilon_3 q^2`
 and potential :math:`V = k_1 q^2/2 + k_3 q^4/4`. With :math:`q = A\cos\tau` on an
@@ -26,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["STATUS", "FrequencyResult", "exact_frequency", "orbit_status"]
+__all__ = ["STATUS", "FrequencyResult", "period_integral_frequency", "orbit_status"]
 
 log = logging.getLogger(__name__)
 
@@ -96,7 +99,7 @@ def _mean_inverse_sqrt(k1, k3e, eps3e, nodes: int) -> np.ndarray:
     return np.sqrt(num / den).mean(axis=-1)
 
 
-def exact_frequency(
+def period_integral_frequency(
     k1, k3, eps3, amplitude, *, tol: float = 1e-13, max_nodes: int = 1 << 16
 ) -> FrequencyResult:
     """Exact frequency ratio of eq. (38) for orbits of amplitude ``A`` (vectorised).
@@ -118,7 +121,7 @@ def exact_frequency(
     --------
     >>> from rotbeam import constant_speed_equation
     >>> eq = constant_speed_equation("PM", 1, speed_ratio=1.0)
-    >>> r = exact_frequency(eq.k1, eq.k3, eq.eps3, 0.0)
+    >>> r = period_integral_frequency(eq.k1, eq.k3, eq.eps3, 0.0)
     >>> round(float(r.frequency_ratio[()]), 4)
     1.1789
     """
@@ -148,7 +151,7 @@ def exact_frequency(
     good_idx = np.flatnonzero(good.ravel())
     if pending.size:
         log.warning(
-            "exact_frequency: %d point(s) not converged at %d nodes (near a separatrix)",
+            "period_integral_frequency: %d point(s) not converged at %d nodes (near a separatrix)",
             pending.size,
             nodes,
         )
