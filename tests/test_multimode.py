@@ -10,11 +10,10 @@ from rotbeam.continuum import continuum_inplane_frequency_ratios
 from rotbeam.multimode import (
     linear_mode_shape,
     multimode_coefficients,
-    multimode_free_vibration,
     multimode_linear_frequencies,
     multimode_model,
-    single_mode_free_vibration,
 )
+from rotbeam.reference.free_vibration import multimode_free_vibration, single_mode_free_vibration
 
 
 def test_one_mode_reproduces_betas():
@@ -48,7 +47,7 @@ def test_one_mode_nonlinear_matches_eq38():
 
 def test_single_mode_unstable_is_a_status():
     r = single_mode_free_vibration("CM", mode=1, speed_ratio=1.5, amplitude=0.1)
-    assert r.status == "unstable" and not r.success
+    assert r.status == "statically_unstable" and not r.success
 
 
 def test_numba_rhs_matches_einsum_form():

@@ -159,7 +159,7 @@ def test_free_hub_small_amplitude_matches_coupled_linearisation():
 def test_reference_mode1_amplitude_dependence_matches_km_nmode():
     """16 elements: the exact beam softens slightly at Omega = 1 (docs/reference.md)."""
     pytest.importorskip("exudyn")
-    from rotbeam.multimode import multimode_free_vibration
+    from rotbeam.reference.free_vibration import multimode_free_vibration
 
     f = [reference_frequency(1, 1.0, a).frequency_ratio for a in (0.01, 0.2)]
     km = [

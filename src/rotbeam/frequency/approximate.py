@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..response.harmonic import hb1_frequency
 from .period import NO_ORBIT, OK, FrequencyResult, orbit_status
 
 __all__ = ["APPROXIMATIONS", "approximate_frequency", "hb1_frequency"]
@@ -63,11 +64,6 @@ def _ttm2(k1, k3, eps3, a):
     mean_f, mean_f2 = _means(k1, k3, eps3, a)
     var = mean_f2 / mean_f**2 - 1.0  # <g^2>
     return np.sqrt(mean_f) / (1.0 + 0.375 * var)
-
-
-def hb1_frequency(k1, k3, eps3, a):
-    """Single-term harmonic balance: ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))``."""
-    return np.sqrt((k1 + 0.75 * k3 * a * a) / (1.0 + 0.5 * eps3 * a * a))
 
 
 APPROXIMATIONS = {"ttm1": _ttm1, "ttm2": _ttm2, "hb1": hb1_frequency}

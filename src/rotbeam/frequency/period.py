@@ -29,12 +29,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import status as vocabulary
+
 __all__ = ["STATUS", "FrequencyResult", "period_integral_frequency", "orbit_status"]
 
 log = logging.getLogger(__name__)
 
-STATUS = ("ok", "no_periodic_orbit", "statically_unstable", "not_converged")
-"""Status names; :attr:`FrequencyResult.status` holds indices into this tuple."""
+STATUS = (
+    vocabulary.OK,
+    vocabulary.NO_PERIODIC_ORBIT,
+    vocabulary.STATICALLY_UNSTABLE,
+    vocabulary.NOT_CONVERGED,
+)
+"""Status names (:mod:`rotbeam.status`); :attr:`FrequencyResult.status` holds indices
+into this tuple."""
 OK, NO_ORBIT, UNSTABLE, NOT_CONVERGED = range(4)
 
 

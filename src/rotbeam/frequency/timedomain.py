@@ -8,7 +8,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..models import ConstantSpeedEquation
-from .period import OK, FrequencyResult, orbit_status
+from .period import NOT_CONVERGED, OK, FrequencyResult, orbit_status
 
 __all__ = ["time_domain_frequency"]
 
@@ -49,8 +49,10 @@ def time_domain_frequency(
         dense_output=False,
     )
     times = sol.t_events[0]
-    if times.size < 3:
-        return FrequencyResult(np.asarray(np.nan), np.asarray(3), "time_domain", np.zeros(()))
+    if sol.status != 0 or times.size < 3:  # the integrator stopped, or too few crossings
+        return FrequencyResult(
+            np.asarray(np.nan), np.asarray(NOT_CONVERGED), "time_domain", np.zeros(())
+        )
     n = min(times.size, 2 * periods)
     idx = np.arange(n)
     coef = np.polyfit(idx, times[:n], 1)

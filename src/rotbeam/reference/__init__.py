@@ -30,6 +30,7 @@ from .. import _validate as v
 from ..errors import InputError
 from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
+from ..status import check as check_status
 from .signal import MeasuredFrequency, measure_frequency
 
 __all__ = [
@@ -137,7 +138,7 @@ class ReferenceResult:
     tip_amplitude : float
         Measured ``max |tip deflection| / l`` in the hub frame.
     linear_estimate : float
-        Exact linear in-plane ratio (held hub) used to size the run.
+        Linear in-plane ratio of the continuum (held hub) used to size the run.
     elements, steps : int
     time_step : float
         Finest step used (s).
@@ -170,6 +171,9 @@ class ReferenceResult:
     message: str
     mixing: float = 0.0
     options: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        check_status(self.status)
 
     @property
     def success(self) -> bool:
@@ -227,8 +231,8 @@ def reference_frequency(
     -------
     ReferenceResult
         ``status`` ``"ok"``, ``"mixed"`` (other modes in the record; value from
-        the harmonic fit, flagged), ``"solver-failed"``, ``"too-few-crossings"``
-        or ``"fit-failed"``.
+        the harmonic fit, flagged), ``"solver_failed"``, ``"too_few_crossings"``,
+        ``"fit_failed"`` or ``"not_converged"`` (:mod:`rotbeam.status`).
     """
     from ..continuum import continuum_inplane_frequency_ratios
     from .initial import initial_state

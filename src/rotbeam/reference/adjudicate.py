@@ -33,8 +33,8 @@ import numpy as np
 from ..continuum import continuum_inplane_frequency_ratios
 from ..models import VARIANTS
 from ..modes import cantilever_mode
-from ..multimode import multimode_free_vibration, single_mode_free_vibration
 from ..properties import TABLE2, BeamHub
+from .free_vibration import multimode_free_vibration, single_mode_free_vibration
 
 __all__ = [
     "AdjudicationOptions",

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..properties import BeamHub
+from ..status import SOLVER_FAILED
 from .initial import InitialState
 
 __all__ = ["Run", "simulate"]
@@ -184,13 +185,13 @@ def simulate(
     ss.solution.sensors.writePeriod = end_time / steps
     ss.solution.file.write = False
     start = time.perf_counter()
-    status, message = "solver-failed", ""
+    status, message = SOLVER_FAILED, ""
     for attempt in range(2):  # Newton may stall on round-off: one retry, looser tolerance
         try:
             ok = mbs.SolveDynamic(ss, showHints=False)
-            status, message = ("ok", "completed") if ok is not False else ("solver-failed", "")
+            status, message = ("ok", "completed") if ok is not False else (SOLVER_FAILED, "")
         except Exception as exc:  # Exudyn raises its own SolverError/InternalError types
-            status, message = "solver-failed", f"{type(exc).__name__}: {exc}"
+            status, message = SOLVER_FAILED, f"{type(exc).__name__}: {exc}"
         if status == "ok":
             break
         log.info("Exudyn Newton failed (attempt %d); retrying with 10x tolerance", attempt + 1)

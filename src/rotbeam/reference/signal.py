@@ -20,10 +20,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
+from ..spectra import amplitude_spectrum, spectrum
+from ..status import (
+    FAILED,
+    FIT_FAILED,
+    IRREGULAR,
+    MIXED,
+    NOT_CONVERGED,
+    OK,
+    TOO_FEW_CROSSINGS,
+    check,
+)
+
 __all__ = ["MeasuredFrequency", "measure_frequency"]
+
+nan = float("nan")
+_MAX_NFEV = 200
+"""Cap on the harmonic fit's function evaluations (it converges in < 20)."""
 
 
 @dataclass(frozen=True)
@@ -47,7 +64,8 @@ class MeasuredFrequency:
         ``"ok"``; ``"mixed"`` (other modes in the record, spread above the limit:
         ``omega`` from the harmonic fit, usable but flagged); ``"irregular"``
         (mixed and no expected frequency given: zero-crossing value unreliable);
-        ``"too-few-crossings"``.
+        ``"too_few_crossings"``; ``"fit_failed"``; ``"not_converged"`` (the fit hit its
+        evaluation cap); ``"failed"`` (non-finite samples). See :mod:`rotbeam.status`.
     omega_zero : float
         Zero-crossing value (cross-check).
     mixing : float
@@ -64,45 +82,51 @@ class MeasuredFrequency:
     omega_zero: float = float("nan")
     mixing: float = 0.0
 
+    def __post_init__(self) -> None:
+        check(self.status)
+
     @property
     def success(self) -> bool:
         """A usable value (``"ok"`` or ``"mixed"``)."""
-        return self.status in ("ok", "mixed")
+        return self.status in (OK, MIXED)
 
 
 def _fft_peak(t: np.ndarray, y: np.ndarray) -> float:
-    n = y.size
-    if n < 8:
+    """Angular frequency of the dominant spectral line (:func:`rotbeam.spectra.spectrum`)."""
+    if y.size < 8:
         return float("nan")
-    dt = (t[-1] - t[0]) / (n - 1)
-    pad = 8 * (1 << int(math.ceil(math.log2(n))))
-    spec = np.abs(np.fft.rfft(y * np.hanning(n), pad))
-    i = int(np.argmax(spec[1:])) + 1
-    if 1 <= i < spec.size - 1:
-        a, b, c = spec[i - 1], spec[i], spec[i + 1]
-        den = a - 2 * b + c
-        i = i + (0.5 * (a - c) / den if den != 0 else 0.0)
-    return 2.0 * math.pi * i / (pad * dt)
+    dt = (t[-1] - t[0]) / (y.size - 1)
+    return 2.0 * math.pi * spectrum(y, dt, zero_padding=8).peak_frequency
 
 
-def _harmonic_fit(
-    t: np.ndarray, y: np.ndarray, expected: float, harmonics: int = 3
-) -> tuple[float, float]:
-    """``(omega, mixing)`` of the dominant line near ``expected`` (module docstring)."""
+class _Fit(NamedTuple):
+    omega: float
+    mixing: float
+    status: str
+    message: str
+
+
+def _harmonic_fit(t: np.ndarray, y: np.ndarray, expected: float, harmonics: int = 3) -> _Fit:
+    """``omega`` and ``mixing`` of the dominant line near ``expected`` (module docstring),
+    with status ``ok``, ``fit_failed`` (no line near ``expected``, or a singular
+    fit) or ``not_converged`` (the fit hit its evaluation cap)."""
     from scipy.optimize import least_squares
     from scipy.signal import find_peaks
 
     n = y.size
+    if n < 8:
+        return _Fit(nan, nan, FIT_FAILED, f"only {n} samples; too few for a spectrum")
     dt = (t[-1] - t[0]) / (n - 1)
     tt = t - t[0]
     yc = y - y.mean()
     yc = yc / max(float(np.sqrt(np.mean(yc**2))), 1e-300)  # scale-free tolerances
-    pad = 16 * (1 << int(math.ceil(math.log2(n))))
-    spec = np.abs(np.fft.rfft(yc * np.hanning(n), pad))
-    freq = 2.0 * math.pi * np.fft.rfftfreq(pad, dt)
-    band = (freq > 0.75 * expected) & (freq < 1.25 * expected)
-    if not band.any() or spec[band].max() <= 0.0:
-        return float("nan"), float("nan")
+    freq, spec, _ = amplitude_spectrum(yc, dt, zero_padding=16)
+    freq = 2.0 * math.pi * freq  # rad per unit t
+    band = np.flatnonzero((freq > 0.75 * expected) & (freq < 1.25 * expected))
+    if not band.size or spec[band].max() <= 0.0:
+        return _Fit(nan, nan, FIT_FAILED, "no spectral line near the expected frequency")
+    # The raw bin as the fit's start: with 16x padding it is within 1/32 of a bin, and
+    # the fit (not the interpolation) sets the value.
     w0 = float(freq[band][np.argmax(spec[band])])
     bin_w = 2.0 * math.pi / (tt[-1] + dt)  # one DFT bin (rad per unit t)
     peaks, _ = find_peaks(spec, height=0.03 * spec[band].max())
@@ -127,16 +151,23 @@ def _harmonic_fit(
     p0 = np.array([w0] + others)
     try:
         sol = least_squares(
-            resid, p0, x_scale=bin_w, xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=200
+            resid, p0, x_scale=bin_w, xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=_MAX_NFEV
         )
-    except (ValueError, np.linalg.LinAlgError):
-        return float("nan"), float("nan")
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        return _Fit(nan, nan, FIT_FAILED, f"harmonic fit failed: {exc}")
+    if not sol.success:  # status 0: evaluation cap reached before any tolerance
+        return _Fit(
+            nan,
+            nan,
+            NOT_CONVERGED,
+            f"harmonic fit not converged after {sol.nfev} evaluations ({sol.message})",
+        )
     b = basis(sol.x)
     coef = np.linalg.lstsq(b, yc, rcond=None)[0]
     k = 1 + 2 * harmonics
     other = b[:, k:] @ coef[k:]
     mixing = float(np.sqrt(np.mean(other**2) / max(np.mean(yc**2), 1e-300)))
-    return float(sol.x[0]), mixing
+    return _Fit(float(sol.x[0]), mixing, OK, "harmonic fit")
 
 
 def measure_frequency(
@@ -160,6 +191,8 @@ def measure_frequency(
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))):
+        return MeasuredFrequency(nan, 0, nan, nan, nan, FAILED, "the record is not finite")
     y0 = y - 0.5 * (y.max() + y.min())
     amp = float(np.max(np.abs(y - y.mean()))) if y.size else 0.0
     omega_fft = _fft_peak(t, y - y.mean())
@@ -187,25 +220,18 @@ def measure_frequency(
             float("nan"),
             amp,
             omega_fft,
-            "too-few-crossings",
+            TOO_FEW_CROSSINGS,
             f"only {roots.size} zero crossings; record too short",
         )
     halves = np.diff(roots)
     spread = float((halves.max() - halves.min()) / halves.mean())
     omega0 = math.pi * (roots.size - 1) / (roots[-1] - roots[0])
     if expected is not None:
-        omega, mixing = _harmonic_fit(t, y, float(expected))
-        if not math.isfinite(omega):
+        fit = _harmonic_fit(t, y, float(expected))
+        omega, mixing = fit.omega, fit.mixing
+        if fit.status != OK:
             return MeasuredFrequency(
-                float("nan"),
-                int(roots.size),
-                spread,
-                amp,
-                omega_fft,
-                "fit-failed",
-                "no spectral line near the expected frequency",
-                omega0,
-                float("nan"),
+                nan, int(roots.size), spread, amp, omega_fft, fit.status, fit.message, omega0, nan
             )
         if spread > max_spread:
             return MeasuredFrequency(
@@ -226,7 +252,7 @@ def measure_frequency(
             spread,
             amp,
             omega_fft,
-            "ok",
+            OK,
             f"harmonic fit (other lines {100 * mixing:.1f}% RMS)",
             omega0,
             mixing,
@@ -238,11 +264,11 @@ def measure_frequency(
             spread,
             amp,
             omega_fft,
-            "irregular",
+            IRREGULAR,
             f"half periods spread by {spread:.2f} (> {max_spread}):"
             " other modes mixed in; zero-crossing value unreliable",
             omega0,
         )
     return MeasuredFrequency(
-        omega0, int(roots.size), spread, amp, omega_fft, "ok", "zero crossings", omega0
+        omega0, int(roots.size), spread, amp, omega_fft, OK, "zero crossings", omega0
     )

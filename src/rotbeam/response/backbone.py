@@ -30,9 +30,8 @@ import numpy as np
 
 from .. import _validate
 from ..errors import InputError
-from ..frequency.approximate import hb1_frequency
 from ..models import ConstantSpeedEquation
-from .harmonic import HarmonicBasis, harmonic_basis
+from .harmonic import HarmonicBasis, harmonic_basis, hb1_frequency
 from .results import BackboneResult
 
 __all__ = ["backbone_hb", "single_term_frequency"]

@@ -42,6 +42,7 @@ __all__ = [
     "forced_residual",
     "free_residual",
     "harmonic_basis",
+    "hb1_frequency",
 ]
 
 
@@ -233,3 +234,15 @@ def amplitude(basis: HarmonicBasis, coefficients: np.ndarray) -> np.ndarray:
     refined = np.abs(np.einsum("pn,pn->p", X, v))
     out = np.maximum(refined, np.abs(samples[np.arange(X.shape[0]), i]))
     return out if np.ndim(coefficients) > 1 else out[0]
+
+
+def hb1_frequency(k1, k3, eps3, a):
+    """Single-term harmonic balance of eq. (38): ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))``.
+
+    The balance of ``q = A cos(w t)`` projected on ``cos(w t)``; ``omega / omega_n``
+    (-) for ``k1, k3, eps3`` of :class:`rotbeam.ConstantSpeedEquation` and amplitude
+    ``a`` (-). The one closed form both the backbone's start
+    (:func:`rotbeam.response.backbone_hb`) and the ``hb1`` approximation of
+    :mod:`rotbeam.frequency` use.
+    """
+    return np.sqrt((k1 + 0.75 * k3 * a * a) / (1.0 + 0.5 * eps3 * a * a))

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..io import write_csv, write_netcdf
 from ..models import ConstantSpeedEquation
+from ..status import check as check_status
 
 __all__ = ["BackboneResult", "Fold", "ResponseCurve"]
 
@@ -84,6 +85,9 @@ class ResponseCurve:
     message: str
     newton_calls: int = 0
     freq_range: tuple[float, float] = field(default=(np.nan, np.nan))
+
+    def __post_init__(self) -> None:
+        check_status(self.status)
 
     @property
     def success(self) -> bool:
@@ -229,6 +233,11 @@ class BackboneResult:
     residual: np.ndarray
     status: str
     message: str
+
+    def __post_init__(self) -> None:
+        check_status(self.status)
+        for s in self.point_status:
+            check_status(s)
 
     @property
     def success(self) -> bool:

@@ -10,6 +10,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..spectra import Spectrum, spectrum
+from ..status import check as check_status
 
 __all__ = ["Hub", "SimulationResult", "Status"]
 
@@ -85,6 +86,9 @@ class SimulationResult:
     angular_momentum_drift: float | None
     torque_amplitude: float | None = None
     speed_iterations: int = 1
+
+    def __post_init__(self) -> None:
+        check_status(self.status)
 
     @property
     def success(self) -> bool:

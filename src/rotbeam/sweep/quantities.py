@@ -272,7 +272,15 @@ def forced_kernel(model, points, options):
     }
 
 
-REFERENCE_STATUS = ("ok", "mixed", "solver-failed", "too-few-crossings", "fit-failed")
+REFERENCE_STATUS = (
+    "ok",
+    "mixed",
+    "solver_failed",
+    "too_few_crossings",
+    "fit_failed",
+    "not_converged",
+    "failed",
+)
 """The statuses of :class:`rotbeam.reference.ReferenceResult` (``mixed`` has a value)."""
 
 
@@ -287,7 +295,7 @@ def reference_kernel(model, points, options):
     ref_options = ReferenceOptions(**_from_json(options.get("options", {})))
     n = points["speed_ratio"].size
     freq, tip, spread = (np.full(n, np.nan) for _ in range(3))
-    status = np.full(n, REFERENCE_STATUS.index("solver-failed"), np.int8)
+    status = np.full(n, REFERENCE_STATUS.index("solver_failed"), np.int8)
     for i in range(n):
         r = reference_frequency(
             model.coefficients.mode,

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..io import atomic_path, write_json
+from ..status import describe
 from .chunks import Chunk, variable_names
 from .quantities import QUANTITIES
 from .spec import SweepSpec
@@ -227,6 +228,7 @@ def assemble(spec: SweepSpec, parts: dict[Chunk, dict[str, np.ndarray]]):
                 "flag_values": np.arange(len(q.statuses), dtype=np.int8),
                 "flag_meanings": " ".join(q.statuses),
                 "valued_flags": " ".join(s for s in q.statuses if s in q.valued),
+                "flag_descriptions": "; ".join(f"{s}: {describe(s)}" for s in q.statuses),
             },
         )
     return xr.Dataset(
