@@ -1,0 +1,189 @@
+"""Dependencies run one way: description -> modes -> coefficients -> models -> analyses ->
+studies -> presentation. Read from the source (every import, including the lazy ones
+inside functions), so a cycle held together by a lazy import is caught too."""
+
+from __future__ import annotations
+
+import ast
+import importlib
+from pathlib import Path
+
+import pytest
+
+import rotbeam
+
+PACKAGE = Path(rotbeam.__file__).parent
+
+LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("foundation", ("errors", "limits", "_validate", "quadrature", "status", "io")),
+    (
+        "description",
+        ("properties", "blade"),  # blade descriptions and their readers
+    ),
+    ("modes", ("modes", "continuum", "blade.fem", "blade.modes", "blade.mac")),
+    ("coefficients", ("coefficients", "symbolic")),
+    ("models", ("models", "multimode")),
+    (
+        "analyses",
+        (
+            "linear",
+            "spectra",
+            "simulation",
+            "frequency",
+            "response",
+            "reference",
+            "cascade",
+            "campbell",
+            "nnm",
+        ),
+    ),
+    ("studies", ("sweep",)),
+    ("presentation", ("plots", "paper", "cli", "__main__")),
+)
+"""Layer name and the modules or packages in it (relative to ``rotbeam``); a module
+belongs to the longest listed prefix of its name. A new module must be placed here."""
+
+
+def _modules() -> dict[str, tuple[Path, bool]]:
+    out = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        parts = list(path.relative_to(PACKAGE).with_suffix("").parts)
+        is_package = parts[-1] == "__init__"
+        if is_package:
+            parts = parts[:-1]
+        out[".".join(parts)] = (path, is_package)
+    return out
+
+
+MODULES = _modules()
+
+
+def _imports(name: str) -> set[str]:
+    """The rotbeam modules ``name`` imports (relative to ``rotbeam``; "" is the root)."""
+    path, is_package = MODULES[name]
+    here = ["rotbeam", *name.split(".")] if name else ["rotbeam"]
+    package = here if is_package else here[:-1]
+    found = set()
+
+    def add(target: str) -> bool:
+        rel = target.removeprefix("rotbeam").removeprefix(".")
+        if target.split(".")[0] == "rotbeam" and rel in MODULES:
+            found.add(rel)
+            return True
+        return False
+
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[: len(package) - (node.level - 1)]
+                target = ".".join(base + (node.module.split(".") if node.module else []))
+            else:
+                target = node.module or ""
+            for alias in node.names:
+                # ``from pkg import sub`` imports the submodule when there is one
+                if not add(f"{target}.{alias.name}"):
+                    add(target)
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                add(alias.name)
+    found.discard(name)
+    return found
+
+
+GRAPH = {name: _imports(name) for name in MODULES}
+
+
+def _layer(name: str) -> int | None:
+    best, level = -1, None
+    for i, (_, members) in enumerate(LAYERS):
+        for m in members:
+            if (name == m or name.startswith(m + ".")) and len(m) > best:
+                best, level = len(m), i
+    return level
+
+
+def _unit(name: str) -> str:
+    return name.split(".")[0]
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components with more than one node (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    out: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_every_module_has_a_layer():
+    missing = [m for m in MODULES if m and _layer(m) is None]
+    assert not missing, f"place these modules in LAYERS: {missing}"
+
+
+def test_no_module_imports_a_higher_layer():
+    bad = [
+        f"{m} ({LAYERS[_layer(m)][0]}) imports {d} ({LAYERS[_layer(d)][0]})"
+        for m, deps in GRAPH.items()
+        if m  # the root package is the facade: it re-exports from every layer
+        for d in sorted(deps)
+        if d and _layer(m) is not None and _layer(d) is not None and _layer(d) > _layer(m)
+    ]
+    assert not bad, "\n".join(bad)
+
+
+def test_no_cycles_among_subpackages():
+    units = {}
+    for m, deps in GRAPH.items():
+        if m:
+            units.setdefault(_unit(m), set()).update(_unit(d) for d in deps if d)
+    for u, deps in units.items():
+        deps.discard(u)
+    assert _cycles(units) == []
+
+
+def test_no_cycles_among_modules():
+    """Not even inside a package (a lazy import inside a function counts)."""
+    assert _cycles({m: {d for d in deps if d} for m, deps in GRAPH.items() if m}) == []
+
+
+def test_the_checker_sees_imports():
+    """The parser finds a lazy import, a relative import of a submodule and a package
+    import, so the tests above cannot pass by seeing nothing."""
+    assert "reference.signal" in GRAPH["reference.free_vibration"]
+    assert "simulation._kernel" in GRAPH["simulation.spinup"]  # from . import _kernel
+    assert "response" in GRAPH["frequency.curves"]  # lazy, inside a function
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert _layer("simulation._kernel") == _layer("simulation") > _layer("models")
+
+
+@pytest.mark.parametrize("name", sorted(rotbeam._LAZY))
+def test_lazy_exports_resolve(name):
+    """Every name ``rotbeam`` exports lazily exists where the table says."""
+    module = importlib.import_module(f"rotbeam.{rotbeam._LAZY[name]}")
+    assert hasattr(module, name)
