@@ -21,6 +21,7 @@ from typing import Literal
 
 import numpy as np
 
+from .errors import InputError
 from .models import HubBeamModel
 
 __all__ = ["LinearFrequencies", "linear_frequencies", "critical_speed_ratio"]
@@ -99,7 +100,7 @@ def linear_frequencies(model: HubBeamModel, speed_ratio, *, hub: Hub = "held") -
         reduced_mass = 2.0 * c.beta4 - c.beta3**2 / (2.0 * c.beta1)
         ratio2 = k1 * (2.0 * c.beta4 / reduced_mass)
     else:
-        raise ValueError(f"hub: must be 'held' or 'free', got {hub!r}")
+        raise InputError(f"hub: must be 'held' or 'free', got {hub!r}")
     return LinearFrequencies(
         model.variant.name, model.coefficients.mode, hub, omega, ratio2, critical_speed_ratio(model)
     )

@@ -26,6 +26,7 @@ from functools import cache, lru_cache
 import numpy as np
 
 from . import _validate as v
+from .errors import InputError
 
 __all__ = ["CantileverMode", "cantilever_mode", "eigenvalue"]
 
@@ -95,7 +96,7 @@ class CantileverMode:
         elif derivative == 3:
             raw = odd - s - sg * c
         else:
-            raise ValueError(f"derivative: must be 0..3, got {derivative}")
+            raise InputError(f"derivative: must be 0, 1, 2 or 3, got {derivative!r}")
         return raw * (self._scale * self.k**derivative)
 
     @property

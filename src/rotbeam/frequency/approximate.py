@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from ..response.harmonic import hb1_frequency
 from .period import NO_ORBIT, OK, FrequencyResult, orbit_status
 
@@ -78,7 +79,7 @@ def approximate_frequency(method: str, k1, k3, eps3, amplitude) -> FrequencyResu
     try:
         formula = APPROXIMATIONS[method]
     except KeyError:
-        raise ValueError(
+        raise InputError(
             f"method: must be one of {', '.join(APPROXIMATIONS)}, got {method!r}"
         ) from None
     k1, k3, eps3, a = np.broadcast_arrays(

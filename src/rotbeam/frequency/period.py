@@ -29,7 +29,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import _validate as v
 from .. import status as vocabulary
+from ..errors import InputError
 
 __all__ = ["STATUS", "FrequencyResult", "period_integral_frequency", "orbit_status"]
 
@@ -81,7 +83,9 @@ class FrequencyResult:
     def scalar(self) -> tuple[float | None, str]:
         """``(frequency_ratio or None, status name)`` of a single-point result."""
         if self.frequency_ratio.size != 1:
-            raise ValueError("scalar(): result has more than one point")
+            raise InputError(
+                f"scalar(): needs a one-point result, this one has {self.frequency_ratio.size}"
+            )
         s = int(self.status.ravel()[0])
         return (float(self.frequency_ratio.ravel()[0]) if s == OK else None), STATUS[s]
 
@@ -137,7 +141,12 @@ def period_integral_frequency(
         *(np.asarray(x, dtype=float) for x in (k1, k3, eps3, amplitude))
     )
     if np.any(a < 0) or not np.all(np.isfinite(a)):
-        raise ValueError("amplitude: must be finite and >= 0")
+        raise InputError("amplitude: must be finite and >= 0 (tip deflection / l)")
+    for name, x in (("k1", k1), ("k3", k3), ("eps3", eps3)):
+        if not np.all(np.isfinite(x)):
+            raise InputError(f"{name}: must be finite")
+    tol = v.real("tol", tol, minimum=0.0)
+    max_nodes = v.integer("max_nodes", max_nodes, minimum=16)
     status = orbit_status(k1, k3, eps3, a)
     good = status == OK
     freq = np.full(a.shape, np.nan)

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _validate
+from ..errors import InputError
 from ..models import ConstantSpeedEquation
 
 __all__ = [
@@ -183,7 +184,7 @@ def forced_residual(
     if force != 0.0:
         i_sin = basis.index(1, "sin")
         if i_sin is None:
-            raise ValueError("forced_residual: the harmonic set must contain sin(tau)")
+            raise InputError("harmonics: the forced balance needs sin(tau) in the harmonic set")
         R[i_sin] -= force
     g0 = w2 * e3 * (2.0 * q * q2 + q1 * q1) + k1 + 3.0 * k3 * q * q
     g1 = 2.0 * w2 * e3 * q * q1 + 2.0 * damping * w

@@ -166,7 +166,9 @@ class SweepSpec:
         for a in self.axes:
             if a.name == name:
                 return a
-        raise KeyError(name)
+        raise InputError(
+            f"axis: {name!r} is not an axis of this sweep ({', '.join(a.name for a in self.axes)})"
+        )
 
     @property
     def radius_axis(self) -> str:
@@ -182,7 +184,10 @@ class SweepSpec:
         for q in self.quantities:
             if q.name == name:
                 return q
-        raise KeyError(name)
+        raise InputError(
+            f"quantity: {name!r} is not computed by this sweep "
+            f"({', '.join(q.name for q in self.quantities)})"
+        )
 
     def dims(self, quantity: str) -> tuple[str, ...]:
         """Dimensions of ``quantity``'s grid (canonical order)."""
