@@ -31,7 +31,8 @@ import math
 
 import numpy as np
 from numba import njit
-from scipy.integrate._ivp import dop853_coefficients as _dop
+
+from . import _dop853 as _dop  # Hairer's dop853.f tableau, equal to SciPy's (test_dop853.py)
 
 COUPLED = 0
 PRESCRIBED = 1
