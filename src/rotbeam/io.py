@@ -9,13 +9,50 @@ from __future__ import annotations
 import contextlib
 import csv
 import json
+import math
 import os
 import tempfile
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["atomic_path", "write_text", "write_json", "write_csv", "save_figure", "write_netcdf"]
+__all__ = [
+    "atomic_path",
+    "json_text",
+    "jsonable",
+    "save_figure",
+    "write_csv",
+    "write_json",
+    "write_netcdf",
+    "write_text",
+]
+
+
+def jsonable(value: Any) -> Any:
+    """Strict-JSON copy of ``value``: non-finite floats become ``None`` (``null``).
+
+    The one JSON cleaner of rotbeam (CLI output, result files, ``summary.json``):
+    tuples become lists, numpy arrays and scalars Python values, keys strings, and
+    any other object (a path, an enum) its ``str``.
+    """
+    if isinstance(value, bool) or value is None or isinstance(value, (int, str)):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if hasattr(value, "tolist"):
+        return jsonable(value.tolist())
+    if hasattr(value, "item"):
+        return jsonable(value.item())
+    return str(value)
+
+
+def json_text(payload: Any, *, indent: int | None = None) -> str:
+    """``payload`` as strict JSON text (through :func:`jsonable`; never ``NaN``)."""
+    return json.dumps(jsonable(payload), indent=indent, allow_nan=False)
 
 
 @contextlib.contextmanager
@@ -45,8 +82,8 @@ def write_text(target: str | Path, text: str) -> Path:
 
 
 def write_json(target: str | Path, payload: Any) -> Path:
-    """Write strict JSON (no NaN) atomically, indented."""
-    return write_text(target, json.dumps(payload, indent=2, allow_nan=False) + "\n")
+    """Write strict JSON (non-finite floats as ``null``) atomically, indented."""
+    return write_text(target, json_text(payload, indent=2) + "\n")
 
 
 def write_csv(target: str | Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> Path:

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import functools
-import json
-import math
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -12,6 +10,7 @@ from typing import Any
 import click
 
 from ..errors import InputError
+from ..io import json_text
 from ..models import VARIANTS
 from ..properties import TABLE2, BeamHub, load_beam
 
@@ -74,21 +73,8 @@ def resolve_beam(beam_file: str | None) -> BeamHub:
     return TABLE2 if beam_file is None else load_beam(beam_file)
 
 
-def _clean(value: Any) -> Any:
-    """Make ``value`` strict JSON: non-finite floats become ``null``."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if hasattr(value, "item") and callable(value.item):  # numpy scalar
-        return _clean(value.item())
-    return value
-
-
 def echo_json(payload: dict) -> None:
-    click.echo(json.dumps(_clean(payload), allow_nan=False))
+    click.echo(json_text(payload))
 
 
 def parse_range(text: str, name: str) -> list[float]:

@@ -182,12 +182,9 @@ def simulate_cmd(
 
 
 def _jsonable(payload: dict) -> dict:
-    import math
+    from ..io import jsonable  # the one cleaner (write_json applies it too)
 
-    return {
-        k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-        for k, v in payload.items()
-    }
+    return jsonable(payload)
 
 
 @click.command("cascade")

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import datetime as _dt
 import hashlib
-import math
 import platform
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from ..io import jsonable  # the one JSON cleaner; re-exported here for the paper
 from .captions import PAPER_RESPONSE_TRENDS, PAPER_TRENDS
 from .config import PaperConfig
 from .study import StageResult
@@ -25,23 +25,6 @@ __all__ = ["GENERATOR", "build_summary", "jsonable", "manifest"]
 
 GENERATOR = "rotbeam paper"
 """Value of ``summary.json["generator"]``: marks a folder as a rotbeam paper output."""
-
-
-def jsonable(value: Any) -> Any:
-    """Strict-JSON copy of ``value``: non-finite floats become ``None``, tuples lists."""
-    if isinstance(value, bool) or value is None or isinstance(value, (int, str)):
-        return value
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {str(k): jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [jsonable(v) for v in value]
-    if hasattr(value, "tolist"):
-        return jsonable(value.tolist())
-    if hasattr(value, "item"):
-        return jsonable(value.item())
-    return str(value)
 
 
 def manifest(root: Path) -> list[dict[str, Any]]:
