@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import inspect
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -71,6 +72,24 @@ def json_option(func: Callable) -> Callable:
 
 def resolve_beam(beam_file: str | None) -> BeamHub:
     return TABLE2 if beam_file is None else load_beam(beam_file)
+
+
+def library_default(target: Callable[..., Any], name: str) -> Any:
+    """The default of parameter ``name`` of ``target`` (a function or a dataclass).
+
+    Every CLI default that the library also has is read from the library, so the two
+    cannot drift apart; ``--help`` shows the library's value.
+    """
+    value = inspect.signature(target).parameters[name].default
+    if value is inspect.Parameter.empty:
+        raise LookupError(f"{target.__qualname__}({name}) has no default")
+    return value
+
+
+def range_text(values: Any) -> str:
+    """``START:STOP:COUNT`` of an evenly spaced default grid (see :func:`parse_range`)."""
+    values = [float(x) for x in values]
+    return f"{values[0]:g}:{values[-1]:g}:{len(values)}"
 
 
 def echo_json(payload: dict) -> None:

@@ -14,6 +14,7 @@ from ._common import (
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     model_option,
     resolve_beam,
@@ -58,7 +59,7 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
 @click.option(
     "--hub",
     type=click.Choice(["held", "free"]),
-    default="held",
+    default=library_default(linear_frequencies, "hub"),
     show_default=True,
     help="Hub speed held (eq. 37) or hub free after spin-up (coupled eq. 36).",
 )

@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from .. import _validate
-from ..frequency.curves import METHODS, backbone, frequency_ratio
+from ..frequency.curves import DEFAULT_AMPLITUDES, METHODS, backbone, frequency_ratio
 from ..io import save_figure, write_csv, write_json
 from ..models import hub_beam_model
 from ._common import (
@@ -15,9 +15,11 @@ from ._common import (
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     model_option,
     parse_range,
+    range_text,
     resolve_beam,
 )
 
@@ -56,7 +58,7 @@ def _method(name: str) -> str:
 @click.option(
     "--harmonics",
     type=click.IntRange(1, 99),
-    default=7,
+    default=library_default(frequency_ratio, "harmonics"),
     show_default=True,
     help="Harmonics for --method hb.",
 )
@@ -96,17 +98,21 @@ def frequency_cmd(model, mode, speed_ratio, amplitude, method, harmonics, beam_f
 @model_option
 @mode_option
 @click.option(
-    "--speed-ratio", type=float, default=1.0, show_default=True, help="Held hub speed ratio."
+    "--speed-ratio",
+    type=float,
+    default=library_default(backbone, "speed_ratio"),
+    show_default=True,
+    help="Held hub speed ratio.",
 )
 @click.option(
     "--amplitudes",
-    default="0:0.3:61",
+    default=range_text(DEFAULT_AMPLITUDES),
     show_default=True,
     help="START:STOP:COUNT or a comma list of tip amplitudes.",
 )
 @click.option(
     "--methods",
-    default="exact,ttm1,ttm2,hb1",
+    default=",".join(library_default(backbone, "methods")),
     show_default=True,
     help=f"Comma list from {', '.join(METHODS)}.",
 )

@@ -6,12 +6,15 @@ from pathlib import Path
 
 import click
 
+from ..reference import ReferenceOptions
+from ..reference.adjudicate import AdjudicationOptions
 from ._common import (
     beam_option,
     echo_json,
     fail,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     resolve_beam,
 )
@@ -40,8 +43,18 @@ def _need_exudyn() -> None:
     show_default=True,
     help="Initial tip deflection / l.",
 )
-@click.option("--elements", type=click.IntRange(min=1), default=16, show_default=True)
-@click.option("--steps-per-period", type=click.IntRange(min=8), default=400, show_default=True)
+@click.option(
+    "--elements",
+    type=click.IntRange(min=1),
+    default=library_default(ReferenceOptions, "elements"),
+    show_default=True,
+)
+@click.option(
+    "--steps-per-period",
+    type=click.IntRange(min=8),
+    default=library_default(ReferenceOptions, "steps_per_period"),
+    show_default=True,
+)
 @click.option(
     "--axial-stiffness-ratio",
     type=click.FloatRange(min=0.0, min_open=True),
@@ -108,8 +121,18 @@ def reference_cmd(
     is_flag=True,
     help="Modes 1 and 2, speeds 0 and 1, amplitudes 0.01 and 0.2 (mode-1 slopes), 8 elements.",
 )
-@click.option("--n-modes", type=click.IntRange(min=1, max=20), default=6, show_default=True)
-@click.option("--workers", type=click.IntRange(min=1), default=2, show_default=True)
+@click.option(
+    "--n-modes",
+    type=click.IntRange(min=1, max=20),
+    default=library_default(AdjudicationOptions, "n_modes"),
+    show_default=True,
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=library_default(AdjudicationOptions, "workers"),
+    show_default=True,
+)
 @beam_option
 @handle_input_errors
 def adjudicate_cmd(

@@ -8,11 +8,14 @@ import click
 
 from .. import _validate
 from ..models import constant_speed_equation
+from ..response.continuation import ContinuationOptions
+from ..response.forced import frequency_response
 from ._common import (
     beam_option,
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     model_option,
     resolve_beam,
@@ -40,14 +43,14 @@ from ._common import (
 @click.option(
     "--damping",
     type=float,
-    default=0.01,
+    default=library_default(frequency_response, "damping"),
     show_default=True,
     help="Viscous damping ratio zeta (>= 0; the paper uses 0).",
 )
 @click.option(
     "--harmonics",
     type=int,
-    default=5,
+    default=library_default(frequency_response, "harmonics"),
     show_default=True,
     help="Highest harmonic H (all harmonics 0..H are balanced).",
 )
@@ -57,14 +60,14 @@ from ._common import (
     "freq_range",
     type=float,
     nargs=2,
-    default=(0.8, 2.5),
+    default=library_default(frequency_response, "freq_range"),
     show_default=True,
     help="Excitation frequency range, ratio to omega_n.",
 )
 @click.option(
     "--max-amplitude",
     type=float,
-    default=1.0,
+    default=library_default(ContinuationOptions, "max_amplitude"),
     show_default=True,
     help="Stop a branch when max|q| exceeds this.",
 )
@@ -102,6 +105,7 @@ def response_cmd(
     """Frequency-response curve with stability and folds (paper Figs. 13-15).
 
     Example: rotbeam response --model PM --mode 1 --force 0.005 --damping 0.01 --json
+    (the default damping is the library's, 0: the paper's undamped eq. 40)
     """
     from ..response import ContinuationOptions, backbone_hb, frequency_response
 

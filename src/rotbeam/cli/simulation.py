@@ -8,13 +8,16 @@ from pathlib import Path
 import click
 
 from .. import _validate
+from ..cascade import cascade
 from ..errors import InputError
 from ..models import VARIANTS, hub_beam_model
+from ..simulation import spin_up
 from ._common import (
     beam_option,
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     model_option,
     parse_range,
@@ -74,7 +77,13 @@ def _plot_run(result, stem: Path) -> list[Path]:
     show_default=True,
     help="Hub speed to reach, Omega = theta_dot / omega_n.",
 )
-@click.option("--duration", type=float, default=10.0, show_default=True, help="Simulated time (s).")
+@click.option(
+    "--duration",
+    type=float,
+    default=library_default(spin_up, "duration"),
+    show_default=True,
+    help="Simulated time (s).",
+)
 @click.option(
     "--pulse-duration",
     type=float,
@@ -205,7 +214,11 @@ def _jsonable(payload: dict) -> dict:
     help="START:STOP:COUNT or a comma list of Omega = theta_dot / omega_n.",
 )
 @click.option(
-    "--duration", type=float, default=10.0, show_default=True, help="Simulated time per run (s)."
+    "--duration",
+    type=float,
+    default=library_default(cascade, "duration"),
+    show_default=True,
+    help="Simulated time per run (s).",
 )
 @click.option(
     "--pulse-duration",

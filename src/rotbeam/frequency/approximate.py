@@ -24,7 +24,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..response.harmonic import hb1_frequency
 from .period import NO_ORBIT, OK, FrequencyResult, orbit_status
 
 __all__ = ["APPROXIMATIONS", "approximate_frequency", "hb1_frequency"]
@@ -65,6 +64,15 @@ def _ttm2(k1, k3, eps3, a):
     mean_f, mean_f2 = _means(k1, k3, eps3, a)
     var = mean_f2 / mean_f**2 - 1.0  # <g^2>
     return np.sqrt(mean_f) / (1.0 + 0.375 * var)
+
+
+def hb1_frequency(k1, k3, eps3, a):
+    """Single-term harmonic balance, the closed form of
+    :func:`rotbeam.response.harmonic.hb1_frequency` (imported on use: the harmonic
+    balance package is heavier than these formulas)."""
+    from ..response.harmonic import hb1_frequency as closed_form
+
+    return closed_form(k1, k3, eps3, a)
 
 
 APPROXIMATIONS = {"ttm1": _ttm1, "ttm2": _ttm2, "hb1": hb1_frequency}

@@ -30,11 +30,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..continuum import continuum_inplane_frequency_ratios
 from ..models import VARIANTS
 from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
-from .free_vibration import multimode_free_vibration, single_mode_free_vibration
+from . import ReferenceOptions
 
 __all__ = [
     "AdjudicationOptions",
@@ -70,8 +69,8 @@ class AdjudicationOptions:
     amplitudes: tuple[float, ...] = (0.01, 0.1, 0.2)
     n_modes: int = 6
     models: tuple[str, ...] = tuple(VARIANTS)
-    elements: int = 16
-    steps_per_period: int = 400
+    elements: int = ReferenceOptions.elements
+    steps_per_period: int = ReferenceOptions.steps_per_period
     workers: int = 2
 
     def grid(self) -> list[tuple[int, float, float, float]]:
@@ -141,7 +140,10 @@ class Adjudication:
 
 def _point(args) -> dict:
     """Reference and every reduced model at one grid point (runs in a worker)."""
-    from . import ReferenceOptions, reference_frequency
+    # the heavy parts (Numba N-mode models, SciPy's integrators) load in the worker
+    from ..continuum import continuum_inplane_frequency_ratios
+    from . import reference_frequency
+    from .free_vibration import multimode_free_vibration, single_mode_free_vibration
 
     (mode, speed, a1, amp), options, beam = args
     start = time.perf_counter()
