@@ -41,6 +41,10 @@ __all__ = ["MeasuredFrequency", "measure_frequency"]
 nan = float("nan")
 _MAX_NFEV = 200
 """Cap on the harmonic fit's function evaluations (it converges in < 20)."""
+_LINE_FLOOR = 0.03
+"""Spectral lines below this fraction of the strongest are not fitted (module docstring)."""
+_MAX_LINES = 24
+"""Cap on the other-mode lines fitted besides the harmonics of the mode."""
 
 
 @dataclass(frozen=True)
@@ -123,19 +127,21 @@ def _harmonic_fit(t: np.ndarray, y: np.ndarray, expected: float, harmonics: int 
     freq, spec, _ = amplitude_spectrum(yc, dt, zero_padding=16)
     freq = 2.0 * math.pi * freq  # rad per unit t
     band = np.flatnonzero((freq > 0.75 * expected) & (freq < 1.25 * expected))
-    if not band.size or spec[band].max() <= 0.0:
+    if not band.size or spec[band].max() <= _LINE_FLOOR * spec.max():
         return _Fit(nan, nan, FIT_FAILED, "no spectral line near the expected frequency")
     # The raw bin as the fit's start: with 16x padding it is within 1/32 of a bin, and
     # the fit (not the interpolation) sets the value.
     w0 = float(freq[band][np.argmax(spec[band])])
     bin_w = 2.0 * math.pi / (tt[-1] + dt)  # one DFT bin (rad per unit t)
-    peaks, _ = find_peaks(spec, height=0.03 * spec[band].max())
+    peaks, _ = find_peaks(spec, height=_LINE_FLOOR * spec[band].max())
     others = [
-        float(freq[i])
+        i
         for i in peaks
         if 0.2 * bin_w < freq[i] < (harmonics + 0.5) * w0
         and min(abs(freq[i] - h * w0) for h in range(1, harmonics + 1)) > 1.5 * bin_w
     ]
+    # the strongest lines only: each costs two basis columns and one fitted frequency
+    others = [float(freq[i]) for i in sorted(others, key=lambda i: -spec[i])[:_MAX_LINES]]
 
     def basis(p):
         cols = [np.ones(n)]
