@@ -94,7 +94,7 @@ class Adjudication:
     def table(self) -> tuple[list[str], list[list]]:
         """CSV header and rows; ``<model>_<n>_error = f_model / f_reference - 1``.
 
-        Empty cells (NaN) mean the model has no value: ``unstable`` (CM beyond its
+        Empty cells (NaN) mean the model has no value: ``statically_unstable`` (CM beyond its
         false critical speed) or a failed reference.
         """
         n = self.options.n_modes
