@@ -88,19 +88,33 @@ def multimode_free_vibration(
 ) -> FreeVibration:
     """Release the held-speed N-mode model from rest with tip ``amplitude`` and time it.
 
+    The frequency is measured like the reference's (harmonic fit near the linear
+    frequency, :func:`rotbeam.reference.signal.measure_frequency`).
+
     Parameters
     ----------
+    model : {"CM", "PM", "KM", "KPM"} or Variant
+        Axial-shortening model.
+    n_modes : int
+        Cantilever modes ``N`` in the basis.
+    mode : int, keyword-only
+        Mode released (1..N); its nonrotating frequency measures the speed.
+    speed_ratio : float, keyword-only
+        Held hub speed ``Omega = theta_dot / omega_{n,mode}`` (-).
+    amplitude : float, keyword-only
+        Initial tip deflection / l (-), >= 0.
+    periods : float, keyword-only
+        Record length in linear periods.
+    samples_per_period : int, keyword-only
+        Output samples per linear period.
     shape : {"rotating", "cantilever"}, keyword-only
         Initial shape: linear mode ``mode`` of this basis about steady spin
         (PM's, which equals KM's) or cantilever mode ``mode`` alone. For one
         mode they coincide.
-    periods : float
-        Record length in linear periods.
-    rtol : float
+    rtol : float, keyword-only
         DOP853 relative tolerance (the frequency changes by < 1e-7 from 1e-8 to 1e-10).
-
-    The frequency is measured like the reference's (harmonic fit near the linear
-    frequency, :func:`rotbeam.reference.signal.measure_frequency`).
+    beam : BeamHub, keyword-only
+        Beam and hub (default Table 2).
 
     Returns
     -------
