@@ -59,7 +59,8 @@ class FrequencyResult:
     status : ndarray of int
         Index into :data:`STATUS` per point.
     method : str
-        ``"exact"``, ``"ttm1"``, ``"ttm2"``, ``"hb1"``, ``"time_domain"``, ``"hb"``.
+        ``"exact"`` (the period integral, :func:`period_integral_frequency`),
+        ``"ttm1"``, ``"ttm2"``, ``"hb1"``, ``"time_domain"``, ``"hb"``.
     error_estimate : ndarray
         Estimated relative error (difference of the last two rules for ``exact``).
     nodes : int
