@@ -72,7 +72,15 @@ def _imports(name: str) -> set[str]:
             return True
         return False
 
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    enclosing = {}  # import node -> innermost function around it
+    for func in ast.walk(tree):
+        if isinstance(func, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            for inner in ast.walk(func):
+                enclosing[id(inner)] = func.name
+    for node in ast.walk(tree):
+        if _plots_itself(node, enclosing.get(id(node)), package):
+            continue
         if isinstance(node, ast.ImportFrom):
             if node.level:
                 base = package[: len(package) - (node.level - 1)]
@@ -88,6 +96,23 @@ def _imports(name: str) -> set[str]:
                 add(alias.name)
     found.discard(name)
     return found
+
+
+def _plots_itself(node: ast.AST, function: str | None, package: list[str]) -> bool:
+    """A result's own ``plot`` method importing the figure code on use.
+
+    The one sanctioned upward import: results that plot themselves (as the style
+    guide asks) keep the figure code in ``plots/`` and import it only inside a
+    method named ``plot``, so the analysis never loads Matplotlib.
+    """
+    if function != "plot" or not isinstance(node, ast.ImportFrom):
+        return False
+    if node.level:
+        base = package[: len(package) - (node.level - 1)]
+        target = ".".join(base + (node.module.split(".") if node.module else []))
+    else:
+        target = node.module or ""
+    return target == "rotbeam.plots" or target.startswith("rotbeam.plots.")
 
 
 GRAPH = {name: _imports(name) for name in MODULES}
@@ -180,6 +205,9 @@ def test_the_checker_sees_imports():
     assert "response" in GRAPH["frequency.curves"]  # lazy, inside a function
     assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
     assert _layer("simulation._kernel") == _layer("simulation") > _layer("models")
+    plot_method = ast.parse("def plot(self):\n    from ..plots.x import f\n").body[0].body[0]
+    assert _plots_itself(plot_method, "plot", ["rotbeam", "blade"])
+    assert not _plots_itself(plot_method, "spin_up", ["rotbeam", "blade"])
 
 
 @pytest.mark.parametrize("name", sorted(rotbeam._LAZY))

@@ -26,6 +26,7 @@ __all__ = [
     "STATICALLY_UNSTABLE",
     "STATUSES",
     "TOO_FEW_CROSSINGS",
+    "TRACKING_LOST",
     "UNBOUNDED",
     "USABLE",
     "check",
@@ -46,6 +47,7 @@ MAX_POINTS = "max_points"
 UNBOUNDED = "unbounded"
 SKIPPED = "skipped"
 MISSING = "missing"
+TRACKING_LOST = "tracking_lost"
 
 MEANINGS: dict[str, str] = {
     OK: "computed; the value is valid",
@@ -69,6 +71,8 @@ MEANINGS: dict[str, str] = {
     UNBOUNDED: "the response grew past the amplitude cap (no bounded steady state found)",
     SKIPPED: "not computed, because an earlier point of the same run failed",
     MISSING: "not computed: an optional dependency is not installed",
+    TRACKING_LOST: "mode tracking lost: two speeds' mode shapes match below the MAC "
+    "threshold; sample the speeds more finely",
 }
 """Status name -> one-line meaning."""
 
