@@ -344,6 +344,9 @@ def speed_lambda(mode: int, speed_ratio: float) -> float:
     return float(speed_ratio) * cantilever_mode(mode).k ** 2
 
 
+_lam = speed_lambda  # the short name this module's own formulas use
+
+
 def multimode_linear_frequencies(
     model: str | Variant, n_modes: int, speed_ratios, *, mode: int = 1, beam: BeamHub = TABLE2
 ) -> MultiModeLinear:
@@ -374,7 +377,7 @@ def multimode_linear_frequencies(
     k4 = m.coefficients.k**4
     out = np.empty((speeds.size, m.n_modes))
     for s, om in enumerate(speeds):
-        mass, stiff = m.linear_matrices(speed_lambda(mode, om))
+        mass, stiff = m.linear_matrices(_lam(mode, om))
         out[s] = eigh(stiff, mass, eigvals_only=True) / k4
     return MultiModeLinear(m.variant.name, m.n_modes, mode, speeds, out)
 
@@ -389,7 +392,7 @@ def linear_mode_shape(
     """
     mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
     m = multimode_model(model, n_modes, beam)
-    mass, stiff = m.linear_matrices(speed_lambda(mode, speed_ratio))
+    mass, stiff = m.linear_matrices(_lam(mode, speed_ratio))
     _, vec = eigh(stiff, mass)
     x = vec[:, mode - 1]
     return x / x.sum()
