@@ -5,8 +5,10 @@ from __future__ import annotations
 import inspect
 
 import click
+import numpy as np
 import pytest
 
+import rotbeam
 from rotbeam.cascade import cascade
 from rotbeam.cli import COMMANDS, cli
 from rotbeam.frequency.curves import DEFAULT_AMPLITUDES, backbone, frequency_ratio
@@ -14,6 +16,7 @@ from rotbeam.linear import linear_frequencies
 from rotbeam.reference import ReferenceOptions
 from rotbeam.reference.adjudicate import AdjudicationOptions
 from rotbeam.response import ContinuationOptions, frequency_response
+from rotbeam.response.forced import modal_frequency_response
 from rotbeam.simulation import spin_up
 
 
@@ -33,7 +36,7 @@ PAIRS = [
     ("reference", "steps_per_period", ReferenceOptions, "steps_per_period"),
     ("adjudicate", "n_modes", AdjudicationOptions, "n_modes"),
     ("adjudicate", "workers", AdjudicationOptions, "workers"),
-    ("response", "damping", frequency_response, "damping"),
+    ("response", "damping", modal_frequency_response, "damping"),
     ("response", "harmonics", frequency_response, "harmonics"),
     ("response", "freq_range", frequency_response, "freq_range"),
     ("response", "max_amplitude", ContinuationOptions, "max_amplitude"),
@@ -67,8 +70,16 @@ def test_the_adjudication_discretisation_is_the_references():
 
 def test_undamped_by_default_as_in_the_paper():
     """Decided: eq. (40) is undamped in the paper (Figs. 13-15), so zeta = 0 by default
-    in the library and the CLI alike."""
-    assert _default(frequency_response, "damping") == 0.0 == _cli_default("response", "damping")
+    in the library and the CLI alike (``frequency_response`` takes ``None`` = 0 for
+    eq. 40, since an N-mode system carries its own damping)."""
+    assert _default(modal_frequency_response, "damping") == 0.0
+    assert _cli_default("response", "damping") == 0.0
+    assert _default(frequency_response, "damping") is None
+    eq = rotbeam.constant_speed_equation("PM", 1, speed_ratio=1.0)
+    a = frequency_response(eq, force=0.005, freq_range=(1.1, 1.3))
+    b = frequency_response(eq, force=0.005, damping=0.0, freq_range=(1.1, 1.3))
+    assert a.damping == b.damping == 0.0
+    assert np.array_equal(a.amplitude, b.amplitude)
 
 
 def test_pairs_cover_real_commands():
