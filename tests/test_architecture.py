@@ -21,7 +21,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ("properties", "blade"),  # blade descriptions and their readers
     ),
     ("modes", ("modes", "continuum", "blade.fem", "blade.modes", "blade.mac")),
-    ("coefficients", ("coefficients", "symbolic")),
+    ("coefficients", ("coefficients", "symbolic", "blade.coefficients")),
     ("models", ("models", "multimode")),
     (
         "analyses",
@@ -38,7 +38,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ),
     ),
     ("studies", ("sweep",)),
-    ("presentation", ("plots", "paper", "cli", "__main__")),
+    ("presentation", ("plots", "paper", "blade_report", "cli", "__main__")),
 )
 """Layer name and the modules or packages in it (relative to ``rotbeam``); a module
 belongs to the longest listed prefix of its name. A new module must be placed here."""
