@@ -12,7 +12,6 @@ from ._common import (
     fail,
     handle_input_errors,
     json_option,
-    mode_option,
     resolve_beam,
 )
 
@@ -25,7 +24,14 @@ def _need_exudyn() -> None:
 
 
 @click.command("reference")
-@mode_option
+@click.option(
+    "--mode",
+    "mode_text",
+    default="1",
+    show_default=True,
+    help="Cantilever mode index; with --blade a label of 'rotbeam campbell' "
+    "('1st flap', '2nd edge') or a number (1 = lowest mode at --rpm).",
+)
 @click.option(
     "--speed-ratio",
     type=click.FloatRange(min=0.0),
@@ -50,22 +56,97 @@ def _need_exudyn() -> None:
     "root strain <= 1e-3, at least 1e6].",
 )
 @click.option("--free-hub", is_flag=True, help="Hub free (coupled case) instead of held speed.")
+@click.option(
+    "--blade",
+    "blade_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Blade file (TOML, BModes .bmi or ElastoDyn): the real-blade reference, in rpm and Hz.",
+)
+@click.option(
+    "--rpm",
+    "rpm_text",
+    default=None,
+    help="With --blade: held rotor speed (rpm) [default: the blade file's]; "
+    "a comma list with --table.",
+)
+@click.option(
+    "--tip-deflection",
+    "tip_text",
+    default=None,
+    help="With --blade: initial tip deflection in % of the blade length L "
+    "[default: 1]; a comma list with --table.",
+)
+@click.option(
+    "--axial-stiffness",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    help="With --blade: EA (N) [default: nearly inextensible, root strain <= 1e-5].",
+)
+@click.option(
+    "--table",
+    "table_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="With --blade: run the grid of --mode/--rpm/--tip-deflection lists [default: "
+    "1st/2nd flap and edge, 0/6.05/12.1 rpm, 1/5/10 % of L] and write the exact-beam "
+    "table (JSON) point by point; a rerun resumes it.",
+)
 @beam_option
 @json_option
 @handle_input_errors
 def reference_cmd(
-    mode: int,
+    mode_text: str,
     speed_ratio: float,
     amplitude: float,
     elements: int,
     steps_per_period: int,
     axial_stiffness_ratio: float | None,
     free_hub: bool,
+    blade_file: str | None,
+    rpm_text: str | None,
+    tip_text: str | None,
+    axial_stiffness: float | None,
+    table_file: str | None,
     beam_file: str | None,
     as_json: bool,
 ) -> None:
-    """Free-vibration frequency of the geometrically exact (Exudyn ANCF) beam."""
+    """Free-vibration frequency of the geometrically exact (Exudyn ANCF) beam.
+
+    With --blade: a real blade (per-element sections) at a held rotor speed, edgewise
+    in the rotor plane, flapwise as a spatial cable; frequency in Hz, tip deflection
+    in % of L.
+    """
     _need_exudyn()
+    if blade_file is not None:
+        _blade_reference(
+            click.get_current_context(),
+            blade_file,
+            mode_text,
+            rpm_text,
+            tip_text,
+            axial_stiffness,
+            table_file,
+            elements,
+            steps_per_period,
+            as_json,
+        )
+        return
+    for name, value in (
+        ("--rpm", rpm_text),
+        ("--tip-deflection", tip_text),
+        ("--table", table_file),
+    ):
+        if value is not None:
+            fail(f"{name}: needs --blade")
+    if axial_stiffness is not None:
+        fail("--axial-stiffness: needs --blade (use --axial-stiffness-ratio)")
+    try:
+        mode = int(mode_text)
+    except ValueError:
+        fail(f"--mode: a mode index >= 1 without --blade, got {mode_text!r}")
+    if mode < 1:
+        fail(f"--mode: must be >= 1, got {mode}")
     from ..reference import ReferenceOptions, reference_frequency
 
     opts = ReferenceOptions(
@@ -158,3 +239,119 @@ def markdown_table(head: list[str], rows: list[list]) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(cell(h, x) for h, x in zip(head, r)) + " |" for r in rows]
     return "\n".join(lines) + "\n"
+
+
+def _floats(name: str, text: str) -> list[float]:
+    try:
+        values = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        fail(f"{name}: expected a number or a comma list of numbers, got {text!r}")
+    if not values:
+        fail(f"{name}: expected at least one value")
+    return values
+
+
+def _blade_reference(
+    ctx: click.Context,
+    blade_file: str,
+    mode_text: str,
+    rpm_text: str | None,
+    tip_text: str | None,
+    axial_stiffness: float | None,
+    table_file: str | None,
+    elements: int,
+    steps_per_period: int,
+    as_json: bool,
+) -> None:
+    """``rotbeam reference --blade FILE ...``: one point, or the table with --table."""
+    import dataclasses
+    import shlex
+    import sys
+
+    from click.core import ParameterSource
+
+    from ..blade import load_blade
+    from ..reference.blade import BladeReferenceOptions, blade_reference_frequency
+
+    for name in ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file"):
+        if ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE:
+            fail(f"--{name.replace('_', '-')}: not used with --blade")
+    blade = load_blade(blade_file)
+    given = {
+        name: ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE
+        for name in ("elements", "steps_per_period")
+    }
+    if table_file is not None:
+        from ..reference.blade_table import (
+            TABLE_MODES,
+            TABLE_OPTIONS,
+            TABLE_RPM,
+            TABLE_TIP_DEFLECTIONS,
+            exact_beam_table,
+        )
+
+        changes: dict = {}
+        if given["elements"]:
+            changes["elements"] = elements
+        if given["steps_per_period"]:
+            changes["steps_per_period"] = steps_per_period
+        if axial_stiffness is not None:
+            changes["axial_stiffness"] = axial_stiffness
+        opts = dataclasses.replace(TABLE_OPTIONS, **changes)
+        modes = (
+            tuple(m.strip() for m in mode_text.split(",") if m.strip())
+            if ctx.get_parameter_source("mode_text") == ParameterSource.COMMANDLINE
+            else TABLE_MODES
+        )
+        table = exact_beam_table(
+            blade,
+            modes=modes,
+            rpm=_floats("--rpm", rpm_text) if rpm_text else TABLE_RPM,
+            tip_deflections=_floats("--tip-deflection", tip_text)
+            if tip_text
+            else TABLE_TIP_DEFLECTIONS,
+            options=opts,
+            out=table_file,
+            command="rotbeam " + shlex.join(sys.argv[1:]),
+        )
+        if as_json:
+            echo_json(table)
+            return
+        bad = [r for r in table["runs"] if r["status"] != "ok"]
+        click.echo(
+            f"wrote {table_file}: {len(table['runs'])} points ({len(bad)} not ok), "
+            f"{sum(r['wall_time'] for r in table['runs']):.0f} s of runs"
+        )
+        return
+    defaults = BladeReferenceOptions()
+    opts = dataclasses.replace(
+        defaults,
+        elements=elements if given["elements"] else defaults.elements,
+        steps_per_period=steps_per_period
+        if given["steps_per_period"]
+        else defaults.steps_per_period,
+        axial_stiffness=axial_stiffness,
+    )
+    rpm = None
+    if rpm_text is not None:
+        values = _floats("--rpm", rpm_text)
+        if len(values) != 1:
+            fail("--rpm: one speed without --table")
+        rpm = values[0]
+    tip = 1.0
+    if tip_text is not None:
+        values = _floats("--tip-deflection", tip_text)
+        if len(values) != 1:
+            fail("--tip-deflection: one value without --table")
+        tip = values[0]
+    r = blade_reference_frequency(blade, mode_text, rpm, tip, options=opts)
+    payload = r.to_dict()
+    payload.pop("options")
+    if as_json:
+        echo_json(payload)
+        return
+    click.echo(
+        f"{r.label} at {r.rpm:g} rpm, tip deflection {r.tip_deflection_percent:g} % of L "
+        f"({r.tip_deflection_m:.4g} m): {r.frequency_hz:.6g} Hz (linear "
+        f"{r.linear_frequency_hz:.6g} Hz; {r.status}: {r.message}; {r.wall_time:.1f} s)"
+    )

@@ -1,0 +1,175 @@
+"""The exact-beam table of a blade: reference frequencies on a grid of modes, speeds and
+tip deflections, written point by point, and the NREL 5MW table shipped with rotbeam.
+
+The table is JSON: ``{"version", "command", "blade", "options", "points", "runs"}``.
+``points`` are the records the models' adjudication reads (direction, mode, rpm,
+tip_deflection_m, frequency_hz, status, mixing; see
+:meth:`~rotbeam.reference.blade.BladeReferenceResult.exact_point`); ``runs`` hold every
+point's full result (measured amplitude, linear limits, discretisation, wall time).
+A long run never loses finished points: the file is rewritten (atomically) after each
+one, and a rerun with the same blade and options skips the points already there.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import time
+from collections.abc import Sequence
+from dataclasses import asdict
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from ..blade.description import Blade
+from ..blade.modes import ordinal
+from ..errors import InputError
+from .blade import BladeReferenceOptions, blade_reference_frequency, resolve_blade_mode
+
+__all__ = [
+    "TABLE_MODES",
+    "TABLE_RPM",
+    "TABLE_TIP_DEFLECTIONS",
+    "TABLE_OPTIONS",
+    "NREL5MW_TABLE",
+    "exact_beam_table",
+    "load_exact_table",
+]
+
+log = logging.getLogger(__name__)
+
+TABLE_MODES = ("1st flap", "2nd flap", "1st edge", "2nd edge")
+TABLE_RPM = (0.0, 6.05, 12.1)
+"""0, half and full rated speed of the NREL 5MW rotor (rpm)."""
+TABLE_TIP_DEFLECTIONS = (1.0, 5.0, 10.0)
+"""Tip deflections (% of L)."""
+TABLE_OPTIONS = BladeReferenceOptions(
+    elements=16, steps_per_period=400, periods=6.0, richardson=False
+)
+"""Options of the shipped table (the cost each point may take on a shared machine)."""
+NREL5MW_TABLE = "blade_reference_nrel5mw.json"
+"""The shipped NREL 5MW table (package data in ``rotbeam/data``)."""
+
+
+def _key(label: str, rpm: float, pct: float) -> tuple[str, float, float]:
+    return (label, round(float(rpm), 9), round(float(pct), 9))
+
+
+def _options_dict(options: BladeReferenceOptions) -> dict[str, Any]:
+    return {k: (str(x) if k == "modes_mesh" else x) for k, x in asdict(options).items()}
+
+
+def _write(path: Path, payload: dict[str, Any]) -> None:
+    from ..cli._common import _clean
+
+    tmp = path.with_name(path.name + ".part")
+    try:
+        tmp.write_text(json.dumps(_clean(payload), indent=1) + "\n")
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def exact_beam_table(
+    blade: Blade,
+    *,
+    modes: Sequence[str | int] = TABLE_MODES,
+    rpm: Sequence[float] = TABLE_RPM,
+    tip_deflections: Sequence[float] = TABLE_TIP_DEFLECTIONS,
+    options: BladeReferenceOptions = TABLE_OPTIONS,
+    out: str | Path | None = None,
+    command: str = "",
+) -> dict[str, Any]:
+    """Reference frequencies on the grid ``modes x rpm x tip_deflections`` (module doc).
+
+    Parameters
+    ----------
+    blade : Blade
+    modes : sequence of str or int
+        Labels ("1st flap") or numbers.
+    rpm : sequence of float
+        Held rotor speeds (rpm).
+    tip_deflections : sequence of float
+        Initial tip deflections (% of L).
+    options : BladeReferenceOptions
+    out : path, optional
+        JSON file rewritten after every point; an existing file for the same blade
+        and options is resumed.
+    command : str
+        The command line that produced the table (stored with it).
+
+    Returns
+    -------
+    dict
+        The table (module docstring).
+    """
+    from .. import __version__
+
+    opts = _options_dict(options)
+    payload: dict[str, Any] = {
+        "version": __version__,
+        "command": command,
+        "blade": blade.name,
+        "options": opts,
+        "points": [],
+        "runs": [],
+    }
+    path = Path(out) if out is not None else None
+    done: dict[tuple[str, float, float], dict[str, Any]] = {}
+    if path is not None and path.is_file():
+        try:
+            old = json.loads(path.read_text())
+        except json.JSONDecodeError:
+            raise InputError(f"out: {path} exists and is not a reference table") from None
+        if old.get("blade") == blade.name and old.get("options") == opts:
+            for run in old.get("runs", []):
+                done[_key(run["label"], run["rpm"], run["tip_deflection_percent"])] = run
+            log.info("resuming %s: %d points done", path, len(done))
+    start = time.perf_counter()
+    for speed in rpm:
+        for mode in modes:
+            for pct in tip_deflections:
+                direction, number, _ = resolve_blade_mode(blade, mode, speed)
+                key = _key(f"{ordinal(number)} {direction}", speed, pct)
+                run = done.get(key)
+                if run is None:
+                    r = blade_reference_frequency(blade, mode, speed, pct, options=options)
+                    run = r.to_dict()
+                    run.pop("options")
+                    point = r.exact_point()
+                else:
+                    point = {
+                        k: run[k]
+                        for k in ("direction", "mode", "rpm", "tip_deflection_m", "status")
+                    }
+                    ok = run["status"] == "ok"
+                    point["frequency_hz"] = run["frequency_hz"] if ok else None
+                    point["mixing"] = run["mixing"]
+                payload["runs"].append(run)
+                payload["points"].append(point)
+                if path is not None:
+                    _write(path, payload)
+    payload["wall_time"] = time.perf_counter() - start
+    if path is not None:
+        _write(path, payload)
+    return payload
+
+
+def load_exact_table(path: str | Path | None = None) -> dict[str, Any]:
+    """A table written by :func:`exact_beam_table`; default the shipped NREL 5MW one."""
+    if path is None:
+        text = resources.files("rotbeam").joinpath("data", NREL5MW_TABLE).read_text()
+    else:
+        p = Path(path)
+        if not p.is_file():
+            raise InputError(f"table: no such file {str(p)!r}")
+        text = p.read_text()
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"table: not valid JSON (line {exc.lineno})") from None
+    if not isinstance(data, dict) or "points" not in data:
+        raise InputError("table: expected an object with 'points'")
+    return data
