@@ -478,6 +478,7 @@ def blade_reference_frequency(
     base = int(math.ceil(options.periods * options.steps_per_period))
     runs = [base, 2 * base] if options.richardson else [base]
     freqs: list[float] = []
+    retried = ""
     meas: MeasuredFrequency | None = None
     inplane = 0.0
     status, message = "ok", ""
@@ -501,6 +502,7 @@ def blade_reference_frequency(
         if run.status != "ok":
             status, message = run.status, run.message
             break
+        retried = run.message[run.message.find("(retry") :] if "(retry" in run.message else ""
         meas = measure_frequency(run.t, run.tip, expected=omega_lin)
         if direction == "flap":
             rms = float(np.sqrt(np.mean((run.tip - run.tip.mean()) ** 2)))
@@ -529,6 +531,7 @@ def blade_reference_frequency(
             f"{options.elements} elements, {runs[-1]} steps"
             f"{' + Richardson' if len(freqs) == 2 else ''}"
         )
+        message += f" {retried}" if retried else ""
     out = result(status, message, **kw)
     log.info(
         "blade reference %s %g rpm %g %%L: %.6g Hz, %s (%.1f s)",

@@ -180,17 +180,26 @@ def simulate_blade(
     ss.solution.file.write = False
     start = time.perf_counter()
     status, message = "solver-failed", ""
-    for attempt in range(2):  # Newton may stall on round-off: one retry, looser tolerance
+    # Newton may fail on the start-up solve for the initial accelerations (fine meshes at
+    # speed) or stall on round-off: retry without that solve (zero initial acceleration
+    # in the hub frame's stead; the algorithmic damping removes the start-up transient),
+    # then with a 10x looser tolerance.
+    retries = ("", "zero initial acceleration", "10x Newton tolerance")
+    for attempt, how in enumerate(retries):
+        if attempt == 1:
+            ti.generalizedAlpha.computeInitialAccelerations = False
+        elif attempt == 2:
+            ti.newton.relativeTolerance *= 10.0
+            ti.newton.absoluteTolerance *= 100.0
         try:
             ok = mbs.SolveDynamic(ss, showHints=False)
             status, message = ("ok", "completed") if ok is not False else ("solver-failed", "")
         except Exception as exc:  # Exudyn raises its own SolverError/InternalError types
             status, message = "solver-failed", f"{type(exc).__name__}: {exc}"
         if status == "ok":
+            retry = f" (retry: {how})" if how else ""
             break
-        log.info("Exudyn Newton failed (attempt %d); retrying with 10x tolerance", attempt + 1)
-        ti.newton.relativeTolerance *= 10.0
-        ti.newton.absoluteTolerance *= 100.0
+        log.info("Exudyn Newton failed (attempt %d of %d)", attempt + 1, len(retries))
     wall = time.perf_counter() - start
     if status != "ok":
         log.warning("Exudyn run failed: %s", message)
@@ -202,7 +211,13 @@ def simulate_blade(
     inplane = -np.sin(th) * x + np.cos(th) * y
     along = inplane if dimension == 2 else tip[:, 3]
     return BladeRun(
-        t, along, inplane, int(steps), wall, "ok", f"{steps} steps, {n_el} elements, {wall:.2f} s"
+        t,
+        along,
+        inplane,
+        int(steps),
+        wall,
+        "ok",
+        f"{steps} steps, {n_el} elements, {wall:.2f} s{retry}",
     )
 
 
@@ -238,12 +253,34 @@ def _clamp(dimension: int, r_h: float, speed: float):
         r = np.array(rows, dtype=float)
         return np.hstack([np.zeros_like(r), r])
 
+    def rates(t: float, q: np.ndarray, q_t: np.ndarray) -> np.ndarray:
+        c, s = math.cos(speed * t), math.sin(speed * t)
+        r, r_t = q[nc:], q_t[nc:]
+        w = speed
+        if dimension == 2:
+            return np.array(
+                [
+                    r_t[0] + r_h * w * s,
+                    r_t[1] - r_h * w * c,
+                    -r_t[2] * s + r_t[3] * c - w * (r[2] * c + r[3] * s),
+                ]
+            )
+        return np.array(
+            [
+                r_t[0] + r_h * w * s,
+                r_t[1] - r_h * w * c,
+                r_t[2],
+                -r_t[3] * s + r_t[4] * c - w * (r[3] * c + r[4] * s),
+                r_t[5],
+            ]
+        )
+
     def constraint(mbs, t, item, q, q_t, velocity_level):
         if velocity_level:
-            raise NotImplementedError("index-3 solver expected")
+            return rates(t, np.asarray(q), np.asarray(q_t))
         return values(t, np.asarray(q))
 
     def jacobian(mbs, t, item, q, q_t, velocity_level):
-        return jac(t)
+        return jac(t)  # the same matrix for positions and for velocities
 
     return constraint, jacobian
