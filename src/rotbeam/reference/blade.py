@@ -26,7 +26,9 @@ in-plane motion is only what the nonlinear Coriolis and shortening terms drive.
 Sections: element ``j`` carries the mean mass ``int m ds / h`` (exact mass) and the
 harmonic mean of the stiffness, ``h / int ds/EI`` (the series compliance, so a
 stiffness jump inside an element is not smeared into the stiff side); both converge
-to the station data as ``h -> 0`` (tables in the blade-reference docs).
+to the station data as ``h -> 0``, the frequency as ``h^2`` (tables in the
+blade-reference docs); ``refine_elements=True`` repeats the run on twice the elements
+and extrapolates, ``f = f_{2n} + (f_{2n} - f_n)/3``.
 
 Time-step error: ``O(h^2)`` in the period; ``richardson=True`` repeats the run with
 half the step and extrapolates, ``f = f_{h/2} + (f_{h/2} - f_h)/3``.
@@ -78,6 +80,9 @@ class BladeReferenceOptions:
         Record length in linear periods.
     richardson : bool
         Repeat with half the step and extrapolate in ``h^2``.
+    refine_elements : bool
+        Repeat on ``2 elements`` and extrapolate in the element length squared
+        (piecewise-constant sections converge as ``h^2``).
     axial_stiffness : float or None
         ``EA`` (N). ``None``: nearly inextensible (:func:`default_axial_stiffness`).
         Blade decks often give a stand-in such as 1e16 N for "inextensible"; an
@@ -99,6 +104,7 @@ class BladeReferenceOptions:
     steps_per_period: int = 400
     periods: float = 8.0
     richardson: bool = True
+    refine_elements: bool = False
     axial_stiffness: float | None = None
     axial_ratio: float = 1e4
     root_strain: float = 1e-5
@@ -146,6 +152,7 @@ class BladeReferenceResult:
     measured_tip_m : float
         ``max |tip - mean|`` of the record (m).
     elements, steps : int
+        Finest mesh and its step count.
     time_step : float
         Finest step (s).
     axial_stiffness : float
@@ -160,6 +167,8 @@ class BladeReferenceResult:
         Flapwise runs: RMS in-plane tip motion over the flapwise RMS (-); 0 for edgewise.
     wall_time : float
         Seconds for the whole point (all runs).
+    frequency_hz_meshes : tuple of float
+        The frequency on each mesh (``elements`` and, when refined, ``2 elements``), Hz.
     status, message : str
         ``"ok"``, ``"mixed"`` (value from the harmonic fit, flagged), ``"solver-failed"``,
         ``"too-few-crossings"``, ``"fit-failed"``, ``"statically unstable"``.
@@ -189,6 +198,7 @@ class BladeReferenceResult:
     status: str
     message: str
     options: dict[str, Any] = field(default_factory=dict, repr=False)
+    frequency_hz_meshes: tuple[float, ...] = ()
 
     @property
     def success(self) -> bool:
@@ -434,6 +444,7 @@ def blade_reference_frequency(
             mixing=math.nan,
             spread=math.nan,
             inplane_ratio=math.nan,
+            elements=options.elements,
         )
         base.update(kw)
         return BladeReferenceResult(
@@ -444,7 +455,6 @@ def blade_reference_frequency(
             rpm=float(rpm),
             tip_deflection_percent=pct,
             tip_deflection_m=tip_m,
-            elements=options.elements,
             wall_time=time.perf_counter() - start,
             status=status,
             message=message,
@@ -462,58 +472,70 @@ def blade_reference_frequency(
     omega_lin = math.sqrt(lin2)
     speed = rpm * RPM
     ea = default_axial_stiffness(blade, direction, rpm, options)
-    mass, ei = element_sections(rp, direction, options.elements)
-    coords, vel, root_strain = _initial_state(
-        rp,
-        rp_modes,
-        index,
-        direction,
-        elements=options.elements,
-        tip_deflection=tip_m,
-        speed=speed,
-        axial_stiffness=ea,
-    )
     period = 2.0 * math.pi / omega_lin
     t_end = options.periods * period
     base = int(math.ceil(options.periods * options.steps_per_period))
     runs = [base, 2 * base] if options.richardson else [base]
-    freqs: list[float] = []
+    meshes = (
+        [options.elements, 2 * options.elements] if options.refine_elements else [options.elements]
+    )
+    per_mesh: list[float] = []
+    coarse = math.nan
     retried = ""
     meas: MeasuredFrequency | None = None
-    inplane = 0.0
+    inplane = root_strain = 0.0
     status, message = "ok", ""
-    for steps in runs:
-        run = simulate_blade(
-            dimension=2 if direction == "edge" else 3,
-            coordinates=coords,
-            velocities=vel,
-            element_mass=mass,
-            element_stiffness=ei,
+    for elements in meshes:
+        mass, ei = element_sections(rp, direction, elements)
+        coords, vel, root_strain = _initial_state(
+            rp,
+            rp_modes,
+            index,
+            direction,
+            elements=elements,
+            tip_deflection=tip_m,
+            speed=speed,
             axial_stiffness=ea,
-            length=blade.length,
-            hub_radius=blade.hub_radius,
-            hub_speed=speed,
-            tip_mass=blade.tip_mass,
-            end_time=t_end,
-            steps=steps,
-            spectral_radius=options.spectral_radius,
-            newton_tolerance=options.newton_tolerance,
         )
-        if run.status != "ok":
-            status, message = run.status, run.message
+        freqs: list[float] = []
+        for steps in runs:
+            run = simulate_blade(
+                dimension=2 if direction == "edge" else 3,
+                coordinates=coords,
+                velocities=vel,
+                element_mass=mass,
+                element_stiffness=ei,
+                axial_stiffness=ea,
+                length=blade.length,
+                hub_radius=blade.hub_radius,
+                hub_speed=speed,
+                tip_mass=blade.tip_mass,
+                end_time=t_end,
+                steps=steps,
+                spectral_radius=options.spectral_radius,
+                newton_tolerance=options.newton_tolerance,
+            )
+            if run.status != "ok":
+                status, message = run.status, f"{elements} elements: {run.message}"
+                break
+            if "(retry" in run.message:
+                retried = run.message[run.message.find("(retry") :]
+            meas = measure_frequency(run.t, run.tip, expected=omega_lin)
+            if direction == "flap":
+                rms = float(np.sqrt(np.mean((run.tip - run.tip.mean()) ** 2)))
+                inplane = float(np.sqrt(np.mean((run.tip_inplane - run.tip_inplane.mean()) ** 2)))
+                inplane /= max(rms, 1e-300)
+            if not meas.success:
+                status, message = meas.status, meas.message
+                break
+            freqs.append(meas.omega / (2.0 * math.pi))
+            if meas.status == "mixed":
+                status, message = meas.status, meas.message
+        if status not in ("ok", "mixed"):
             break
-        retried = run.message[run.message.find("(retry") :] if "(retry" in run.message else ""
-        meas = measure_frequency(run.t, run.tip, expected=omega_lin)
-        if direction == "flap":
-            rms = float(np.sqrt(np.mean((run.tip - run.tip.mean()) ** 2)))
-            inplane = float(np.sqrt(np.mean((run.tip_inplane - run.tip_inplane.mean()) ** 2)))
-            inplane /= max(rms, 1e-300)
-        if not meas.success:
-            status, message = meas.status, meas.message
-            break
-        freqs.append(meas.omega / (2.0 * math.pi))
-        if meas.status == "mixed":
-            status, message = meas.status, meas.message
+        if math.isnan(coarse):
+            coarse = freqs[0]
+        per_mesh.append(freqs[-1] + (freqs[-1] - freqs[0]) / 3.0 if len(freqs) == 2 else freqs[0])
     kw: dict[str, Any] = dict(
         linear_frequency_hz=omega_lin / (2.0 * math.pi),
         steps=runs[-1],
@@ -521,15 +543,21 @@ def blade_reference_frequency(
         axial_stiffness=ea,
         root_strain=root_strain,
         inplane_ratio=inplane,
+        elements=meshes[-1],
+        frequency_hz_meshes=tuple(per_mesh),
     )
     if meas is not None:
         kw.update(measured_tip_m=meas.amplitude, mixing=meas.mixing, spread=meas.spread)
-    if status in ("ok", "mixed") and freqs:
-        best = freqs[-1] + (freqs[-1] - freqs[0]) / 3.0 if len(freqs) == 2 else freqs[0]
-        kw.update(frequency_hz=best, frequency_hz_coarse=freqs[0])
+    if status in ("ok", "mixed") and len(per_mesh) == len(meshes):
+        # O(h^2) in the element length (piecewise-constant sections): Richardson on (n, 2n)
+        best = (
+            per_mesh[-1] + (per_mesh[-1] - per_mesh[0]) / 3.0 if len(meshes) == 2 else per_mesh[0]
+        )
+        kw.update(frequency_hz=best, frequency_hz_coarse=coarse)
         message = message or (
-            f"{options.elements} elements, {runs[-1]} steps"
-            f"{' + Richardson' if len(freqs) == 2 else ''}"
+            f"{' and '.join(map(str, meshes))} elements, {runs[-1]} steps"
+            f"{' + Richardson in time' if len(runs) == 2 else ''}"
+            f"{' + Richardson in elements' if len(meshes) == 2 else ''}"
         )
         message += f" {retried}" if retried else ""
     out = result(status, message, **kw)
