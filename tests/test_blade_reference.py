@@ -208,3 +208,75 @@ def test_element_convergence_is_second_order(nrel):
     ]
     order = math.log2(abs(f[1] - f[0]) / abs(f[2] - f[1]))
     assert order == pytest.approx(2.0, abs=0.3)
+
+
+def _fake_result(label: str, rpm: float, pct: float, status: str = "ok"):
+    from rotbeam.reference.blade import BladeReferenceResult
+
+    direction = label.split()[1]
+    return BladeReferenceResult(
+        blade="uniform beam",
+        label=label,
+        direction=direction,
+        mode=int(label[0]),
+        rpm=rpm,
+        tip_deflection_percent=pct,
+        tip_deflection_m=pct / 100 * TABLE2.length,
+        frequency_hz=10.0 + pct,
+        frequency_hz_coarse=10.0 + pct,
+        linear_frequency_hz=10.0,
+        campbell_frequency_hz=10.0,
+        measured_tip_m=pct / 100 * TABLE2.length,
+        elements=8,
+        steps=100,
+        time_step=1e-3,
+        axial_stiffness=1e9,
+        root_strain=0.0,
+        mixing=0.3 if status == "mixed" else 0.0,
+        spread=0.0,
+        inplane_ratio=0.0,
+        wall_time=1.0,
+        status=status,
+        message="",
+    )
+
+
+def test_table_is_written_point_by_point_and_resumed(tmp_path, monkeypatch):
+    """A finished point is on disk before the next starts, and a rerun does not redo it."""
+    import rotbeam.reference.blade_table as bt
+
+    blade = blade_from_beam(TABLE2)
+    out = tmp_path / "table.json"
+    calls: list[tuple] = []
+
+    def fake(blade_, mode, rpm, pct, *, options):
+        if calls and not out.is_file():
+            raise AssertionError("the previous point was not written")
+        calls.append((mode, rpm, pct))
+        if len(calls) == 3:
+            raise KeyboardInterrupt  # killed during the third point
+        return _fake_result(mode, rpm, pct, "mixed" if pct == 2.0 else "ok")
+
+    monkeypatch.setattr(bt, "blade_reference_frequency", fake)
+    grid = dict(modes=("1st edge",), rpm=(0.0,), tip_deflections=(1.0, 2.0, 3.0))
+    with pytest.raises(KeyboardInterrupt):
+        bt.exact_beam_table(blade, out=out, **grid)
+    saved = json.loads(out.read_text())
+    assert len(saved["runs"]) == 2 and not list(tmp_path.glob("*.part"))
+    # the mixed point keeps its status and measure, without a frequency for the models
+    assert saved["points"][1] == {
+        "direction": "edge",
+        "mode": 1,
+        "rpm": 0.0,
+        "tip_deflection_m": pytest.approx(0.02 * TABLE2.length),
+        "frequency_hz": None,
+        "status": "mixed",
+        "mixing": 0.3,
+    }
+    calls.clear()
+    table = bt.exact_beam_table(blade, out=out, **grid)
+    assert calls == [("1st edge", 0.0, 3.0)]  # only the missing point is computed
+    assert [p["tip_deflection_m"] for p in table["points"]] == pytest.approx(
+        [0.01 * TABLE2.length, 0.02 * TABLE2.length, 0.03 * TABLE2.length]
+    )
+    assert table["points"][0]["frequency_hz"] == 11.0
