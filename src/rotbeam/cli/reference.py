@@ -6,6 +6,13 @@ from pathlib import Path
 
 import click
 
+from ..reference.blade import DEFAULT_TIP_DEFLECTION, BladeReferenceOptions
+from ..reference.blade_table import (
+    TABLE_MODES,
+    TABLE_OPTIONS,
+    TABLE_RPM,
+    TABLE_TIP_DEFLECTIONS,
+)
 from ._common import (
     beam_option,
     echo_json,
@@ -14,6 +21,8 @@ from ._common import (
     json_option,
     resolve_beam,
 )
+
+_REF = BladeReferenceOptions()
 
 
 def _need_exudyn() -> None:
@@ -75,13 +84,14 @@ def _need_exudyn() -> None:
     "tip_text",
     default=None,
     help="With --blade: initial tip deflection in % of the blade length L "
-    "[default: 1]; a comma list with --table.",
+    f"[default: {DEFAULT_TIP_DEFLECTION:g}]; a comma list with --table.",
 )
 @click.option(
     "--axial-stiffness",
     type=click.FloatRange(min=0.0, min_open=True),
     default=None,
-    help="With --blade: EA (N) [default: nearly inextensible, root strain <= 1e-5].",
+    help="With --blade: EA (N) [default: nearly inextensible, centrifugal root strain "
+    f"<= {_REF.root_strain:g}]; blade decks' stand-ins such as 1e16 cannot be integrated.",
 )
 @click.option(
     "--table",
@@ -89,7 +99,10 @@ def _need_exudyn() -> None:
     type=click.Path(dir_okay=False),
     default=None,
     help="With --blade: run the grid of --mode/--rpm/--tip-deflection lists [default: "
-    "1st/2nd flap and edge, 0/6.05/12.1 rpm, 1/5/10 % of L] and write the exact-beam "
+    f"{', '.join(TABLE_MODES)}; {', '.join(f'{x:g}' for x in TABLE_RPM)} rpm; "
+    f"{', '.join(f'{x:g}' for x in TABLE_TIP_DEFLECTIONS)} % of L; {TABLE_OPTIONS.elements} "
+    f"elements{' and twice that' if TABLE_OPTIONS.refine_elements else ''}, "
+    f"{TABLE_OPTIONS.steps_per_period} steps per period] and write the exact-beam "
     "table (JSON) point by point; a rerun resumes it.",
 )
 @beam_option
@@ -271,7 +284,7 @@ def _blade_reference(
     from click.core import ParameterSource
 
     from ..blade import load_blade
-    from ..reference.blade import BladeReferenceOptions, blade_reference_frequency
+    from ..reference.blade import blade_reference_frequency
 
     for name in ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file"):
         if ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE:
@@ -282,13 +295,7 @@ def _blade_reference(
         for name in ("elements", "steps_per_period")
     }
     if table_file is not None:
-        from ..reference.blade_table import (
-            TABLE_MODES,
-            TABLE_OPTIONS,
-            TABLE_RPM,
-            TABLE_TIP_DEFLECTIONS,
-            exact_beam_table,
-        )
+        from ..reference.blade_table import exact_beam_table
 
         changes: dict = {}
         if given["elements"]:
@@ -338,7 +345,7 @@ def _blade_reference(
         if len(values) != 1:
             fail("--rpm: one speed without --table")
         rpm = values[0]
-    tip = 1.0
+    tip = DEFAULT_TIP_DEFLECTION
     if tip_text is not None:
         values = _floats("--tip-deflection", tip_text)
         if len(values) != 1:

@@ -64,6 +64,8 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 DIRECTIONS = ("flap", "edge")
+DEFAULT_TIP_DEFLECTION = 1.0
+"""Initial tip deflection of a run when none is given (% of L)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -393,7 +395,7 @@ def blade_reference_frequency(
     blade: Blade,
     mode: str | int = "1st flap",
     rpm: float | None = None,
-    tip_deflection: float = 1.0,
+    tip_deflection: float = DEFAULT_TIP_DEFLECTION,
     *,
     options: BladeReferenceOptions = BladeReferenceOptions(),
 ) -> BladeReferenceResult:
