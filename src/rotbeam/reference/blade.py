@@ -173,7 +173,8 @@ class BladeReferenceResult:
         The frequency on each mesh (``elements`` and, when refined, ``2 elements``), Hz.
     status, message : str
         ``"ok"``, ``"mixed"`` (value from the harmonic fit, flagged), ``"solver-failed"``,
-        ``"too-few-crossings"``, ``"fit-failed"``, ``"statically unstable"``.
+        ``"too-few-crossings"``, ``"fit-failed"``, ``"statically unstable"``,
+        ``"missing-mode"``.
     """
 
     blade: str
@@ -306,17 +307,6 @@ def element_sections(blade: Blade, direction: str, elements: int) -> tuple[np.nd
     return mass, ei
 
 
-def _tension(blade: Blade, speed: float, s: np.ndarray, stretch: np.ndarray) -> np.ndarray:
-    """Centrifugal tension ``T(s)`` (N) on the grid ``s`` (m) of the stretched blade."""
-    from scipy.integrate import cumulative_trapezoid
-
-    m = np.interp(s / blade.length, blade.span, blade.mass_per_length)
-    f = m * (blade.hub_radius + s + stretch)
-    from_root = cumulative_trapezoid(f, s, initial=0.0)
-    tip = blade.tip_mass * (blade.hub_radius + blade.length + stretch[-1])
-    return speed**2 * (from_root[-1] - from_root + tip)
-
-
 def default_axial_stiffness(
     blade: Blade, direction: str, rpm: float, options: BladeReferenceOptions
 ) -> float:
@@ -332,63 +322,10 @@ def default_axial_stiffness(
     stiff = rp.flap_stiffness if direction == "flap" else rp.edge_stiffness
     ei_mean = float(np.trapezoid(stiff, rp.span))
     s = np.linspace(0.0, blade.length, 2001)
-    t_root = float(_tension(blade, rpm * RPM, s, np.zeros_like(s))[0])
+    from .blade_initial import tension
+
+    t_root = float(tension(blade, rpm * RPM, s, np.zeros_like(s))[0])
     return max(options.axial_ratio * ei_mean / blade.length**2, t_root / options.root_strain)
-
-
-def _initial_state(
-    blade: Blade,
-    modes: BladeModes,
-    index: int,
-    direction: str,
-    *,
-    elements: int,
-    tip_deflection: float,
-    speed: float,
-    axial_stiffness: float,
-) -> tuple[np.ndarray, np.ndarray, float]:
-    r"""Nodal coordinates and velocities at release (stretched, deflected, at rest in
-    the rotating frame), and the root strain.
-
-    Deflection ``d(s) = A phi(s/L)`` (``phi`` the mode's component along the direction,
-    tip value 1); ``x(s) = R_H + int_0^s sqrt((1 + eps)^2 - d'^2)`` with the steady strain
-    ``eps = T/EA`` of the straight spinning blade (three fixed-point sweeps), so the
-    deflection adds no stretch and starts no axial vibration.
-    """
-    from scipy.integrate import cumulative_trapezoid
-
-    length = blade.length
-    comp = 0 if direction == "flap" else 1
-    per = 64  # grid points per element for the arc-length integral
-    s = np.linspace(0.0, length, elements * per + 1)
-    stretch = np.zeros_like(s)
-    eps = np.zeros_like(s)
-    if speed > 0.0:
-        for _ in range(3):
-            eps = _tension(blade, speed, s, stretch) / axial_stiffness
-            stretch = cumulative_trapezoid(eps, s, initial=0.0)
-    shape = modes.shape(s / length, 0)[index, comp]
-    slope = modes.shape(s / length, 1)[index, comp] / length
-    scale = tip_deflection / shape[-1]
-    d, dp = scale * shape, scale * slope
-    if np.any(np.abs(dp) >= 1.0 + eps):
-        raise InputError(
-            "tip_deflection: the mode shape's slope would exceed 1 at "
-            f"{tip_deflection:g} m; use a smaller deflection"
-        )
-    dx = np.sqrt((1.0 + eps) ** 2 - dp**2)
-    # Simpson-accurate cumulative arc length on the fine grid
-    x = blade.hub_radius + cumulative_trapezoid(dx, s, initial=0.0)
-    nodes = slice(None, None, per)
-    xn, dn, dxn, dpn = x[nodes], d[nodes], dx[nodes], dp[nodes]
-    zero = np.zeros_like(xn)
-    if direction == "edge":
-        coords = np.column_stack([xn, dn, dxn, dpn])
-        vel = speed * np.column_stack([-dn, xn, -dpn, dxn])
-    else:
-        coords = np.column_stack([xn, zero, dn, dxn, zero, dpn])
-        vel = speed * np.column_stack([zero, xn, zero, zero, dxn, zero])
-    return coords, vel, float(eps[0])
 
 
 def blade_reference_frequency(
@@ -419,6 +356,7 @@ def blade_reference_frequency(
     BladeReferenceResult
         With a status (never an exception for a numerical failure).
     """
+    from .blade_initial import initial_state
     from .blade_model import simulate_blade
 
     start = time.perf_counter()
@@ -466,7 +404,7 @@ def blade_reference_frequency(
         )
 
     if label not in rp_modes.labels:
-        return result("fit-failed", f"the rotor-plane blade has no {label} among its modes")
+        return result("missing-mode", f"the rotor-plane blade has no {label} among its modes")
     index = rp_modes.labels.index(label)
     lin2 = float(rp_modes.frequency_squared[index])
     if lin2 <= 0.0:
@@ -489,7 +427,7 @@ def blade_reference_frequency(
     status, message = "ok", ""
     for elements in meshes:
         mass, ei = element_sections(rp, direction, elements)
-        coords, vel, root_strain = _initial_state(
+        coords, vel, root_strain = initial_state(
             rp,
             rp_modes,
             index,
