@@ -172,11 +172,13 @@ def test_shipped_table_is_complete_and_consistent(nrel):
         else:
             assert point["frequency_hz"] is None
         assert run["wall_time"] > 0.0
-    # the smallest deflection sits at the rotor-plane blade's linear frequency, within the
-    # 16-element discretisation error of piecewise-constant sections (O(h^2), < 1.5 %)
+    # the smallest deflection sits below the rotor-plane blade's linear frequency by the
+    # 16-element discretisation error of piecewise-constant sections (O(h^2)): about 1 %
+    # for the first modes, 2.5 % for the second (docs: convergence)
     for run in runs:
         if run["tip_deflection_percent"] == 1.0 and run["status"] == "ok":
-            assert run["frequency_hz"] == pytest.approx(run["linear_frequency_hz"], rel=0.015)
+            limit = 0.015 if run["mode"] == 1 else 0.03
+            assert 0.0 < 1.0 - run["frequency_hz"] / run["linear_frequency_hz"] < limit
 
 
 @pytest.mark.slow
@@ -195,19 +197,24 @@ def test_shipped_table_regenerates(nrel):
 
 @pytest.mark.slow
 @needs_exudyn
-def test_element_convergence_is_second_order(nrel):
-    """Piecewise-constant sections: the frequency error falls as h^2 (fitted order)."""
-    base = BladeReferenceOptions(elements=8, steps_per_period=400, periods=4.0, richardson=False)
+def test_element_convergence_is_second_order_to_the_linear_limit(nrel):
+    """Piecewise-constant sections: the frequency error falls as h^2 (fitted order), and
+    the extrapolated small-amplitude frequency is the rotor-plane blade's linear one
+    (independent: the finite-element modes); measured 8/16/32 elements, 1st edge."""
     import dataclasses
 
-    f = [
+    base = BladeReferenceOptions(elements=8, steps_per_period=400, periods=4.0, richardson=False)
+    runs = [
         blade_reference_frequency(
             nrel, "1st edge", 12.1, 1.0, options=dataclasses.replace(base, elements=n)
-        ).frequency_hz
+        )
         for n in (8, 16, 32)
     ]
+    f = [r.frequency_hz for r in runs]
     order = math.log2(abs(f[1] - f[0]) / abs(f[2] - f[1]))
     assert order == pytest.approx(2.0, abs=0.3)
+    extrapolated = f[2] + (f[2] - f[1]) / 3.0
+    assert extrapolated == pytest.approx(runs[0].linear_frequency_hz, rel=3e-4)
 
 
 def _fake_result(label: str, rpm: float, pct: float, status: str = "ok"):

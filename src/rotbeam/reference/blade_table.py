@@ -45,7 +45,7 @@ TABLE_RPM = (0.0, 6.05, 12.1)
 TABLE_TIP_DEFLECTIONS = (1.0, 5.0, 10.0)
 """Tip deflections (% of L)."""
 TABLE_OPTIONS = BladeReferenceOptions(
-    elements=16, refine_elements=True, steps_per_period=400, periods=6.0, richardson=False
+    elements=16, steps_per_period=400, periods=6.0, richardson=False
 )
 """Options of the shipped table (the cost each point may take on a shared machine)."""
 NREL5MW_TABLE = "blade_reference_nrel5mw.json"
