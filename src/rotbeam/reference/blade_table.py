@@ -35,6 +35,7 @@ __all__ = [
     "NREL5MW_TABLE",
     "exact_beam_table",
     "load_exact_table",
+    "convergence_study",
 ]
 
 log = logging.getLogger(__name__)
@@ -173,3 +174,35 @@ def load_exact_table(path: str | Path | None = None) -> dict[str, Any]:
     if not isinstance(data, dict) or "points" not in data:
         raise InputError("table: expected an object with 'points'")
     return data
+
+
+def convergence_study(
+    blade: Blade,
+    mode: str | int,
+    rpm: float,
+    tip_deflection: float,
+    *,
+    base: BladeReferenceOptions = TABLE_OPTIONS,
+    elements: Sequence[int] = (8, 24, 32),
+    steps_per_period: Sequence[int] = (200, 800),
+    axial_stiffness: Sequence[float] = (2e10, 2e11, 1e12, 1e16),
+) -> list[dict[str, Any]]:
+    """One point of ``base``, then one parameter varied at a time (the docs' tables).
+
+    Returns one dict per run: ``varied``, ``value``, and the run's
+    :meth:`~rotbeam.reference.blade.BladeReferenceResult.to_dict` fields (without options).
+    """
+    import dataclasses
+
+    cases: list[tuple[str, float | None]] = [("base", None)]
+    cases += [("elements", n) for n in elements]
+    cases += [("steps_per_period", n) for n in steps_per_period]
+    cases += [("axial_stiffness", ea) for ea in axial_stiffness]
+    rows = []
+    for name, value in cases:
+        opts = base if value is None else dataclasses.replace(base, **{name: value})
+        r = blade_reference_frequency(blade, mode, rpm, tip_deflection, options=opts)
+        row = {"varied": name, "value": value, **r.to_dict()}
+        row.pop("options")
+        rows.append(row)
+    return rows
