@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import click
+import numpy as np
 
+from ..errors import InputError
 from ..reference.blade import DEFAULT_TIP_DEFLECTION, BladeReferenceOptions
 from ..reference.blade_table import (
     TABLE_MODES,
@@ -73,13 +76,6 @@ def _need_exudyn() -> None:
     help="Blade file (TOML, BModes .bmi or ElastoDyn): the real-blade reference, in rpm and Hz.",
 )
 @click.option(
-    "--rpm",
-    "rpm_text",
-    default=None,
-    help="With --blade: held rotor speed (rpm) [default: the blade file's]; "
-    "a comma list with --table.",
-)
-@click.option(
     "--tip-deflection",
     "tip_text",
     default=None,
@@ -105,6 +101,30 @@ def _need_exudyn() -> None:
     f"{TABLE_OPTIONS.steps_per_period} steps per period] and write the exact-beam "
     "table (JSON) point by point; a rerun resumes it.",
 )
+@click.option(
+    "--prescribed-spin-up",
+    is_flag=True,
+    help="Instead of a free vibration: spin the straight beam up from rest along "
+    "theta = (W/T_s)[t^2/2 + (T_s/2pi)^2 (cos(2 pi t/T_s) - 1)], then hold W; "
+    "prints the hub-frame tip deflection (Kane, Ryan & Banerjee 1987).",
+)
+@click.option("--ramp-time", type=float, default=None, help="Spin-up: T_s (s).")
+@click.option("--final-speed", type=float, default=None, help="Spin-up: W (rad/s).")
+@click.option(
+    "--rpm",
+    "rpm_text",
+    default=None,
+    help="With --blade: held rotor speed (rpm) [default: the blade file's], a comma list "
+    "with --table. Spin-up: W in rev/min (instead of --final-speed).",
+)
+@click.option("--duration", type=float, default=None, help="Spin-up: simulated time (s).")
+@click.option("--sample-interval", type=float, default=None, help="Spin-up: output interval (s).")
+@click.option(
+    "--time-step",
+    type=float,
+    default=None,
+    help="Spin-up: largest time step (s) [default: SpinUpOptions].",
+)
 @beam_option
 @json_option
 @handle_input_errors
@@ -117,21 +137,33 @@ def reference_cmd(
     axial_stiffness_ratio: float | None,
     free_hub: bool,
     blade_file: str | None,
-    rpm_text: str | None,
     tip_text: str | None,
     axial_stiffness: float | None,
     table_file: str | None,
+    prescribed_spin_up: bool,
+    ramp_time: float | None,
+    final_speed: float | None,
+    rpm_text: str | None,
+    duration: float | None,
+    sample_interval: float | None,
+    time_step: float | None,
     beam_file: str | None,
     as_json: bool,
 ) -> None:
-    """Free-vibration frequency of the geometrically exact (Exudyn ANCF) beam.
+    """Free vibration (frequency) or prescribed spin-up of the exact (Exudyn ANCF) beam.
+
+    Example: rotbeam reference --beam kane.toml --prescribed-spin-up --ramp-time 15
+    --final-speed 6 --duration 20 --sample-interval 0.05 --json
 
     With --blade: a real blade (per-element sections) at a held rotor speed, edgewise
     in the rotor plane, flapwise as a spatial cable; frequency in Hz, tip deflection
-    in % of L.
+    in % of L. Example: rotbeam reference --blade examples/nrel5mw_blade.toml
+    --mode "1st flap" --rpm 12.1 --tip-deflection 3 --json
     """
     _need_exudyn()
     if blade_file is not None:
+        if prescribed_spin_up:
+            fail("--prescribed-spin-up: not used with --blade")
         _blade_reference(
             click.get_current_context(),
             blade_file,
@@ -145,15 +177,45 @@ def reference_cmd(
             as_json,
         )
         return
-    for name, value in (
-        ("--rpm", rpm_text),
-        ("--tip-deflection", tip_text),
-        ("--table", table_file),
-    ):
+    needs_blade = (("--tip-deflection", tip_text), ("--table", table_file))
+    for name, value in needs_blade:
         if value is not None:
             fail(f"{name}: needs --blade")
     if axial_stiffness is not None:
         fail("--axial-stiffness: needs --blade (use --axial-stiffness-ratio)")
+    rpm = None if rpm_text is None else _floats("--rpm", rpm_text)
+    if rpm is not None and len(rpm) != 1:
+        fail("--rpm: one speed")
+    rpm = None if rpm is None else rpm[0]
+    if prescribed_spin_up:
+        _spin_up(
+            elements,
+            axial_stiffness_ratio,
+            free_hub,
+            ramp_time,
+            final_speed,
+            rpm,
+            duration,
+            sample_interval,
+            time_step,
+            resolve_beam(beam_file),
+            as_json,
+        )
+        return
+    spin_only = dict(
+        ramp_time=ramp_time,
+        final_speed=final_speed,
+        rpm=rpm,
+        duration=duration,
+        sample_interval=sample_interval,
+        time_step=time_step,
+    )
+    for name, value in spin_only.items():
+        if value is not None:
+            raise InputError(
+                f"{name.replace('_', '-')}: only with --prescribed-spin-up (the free "
+                f"vibration is sized in periods: --steps-per-period)"
+            )
     try:
         mode = int(mode_text)
     except ValueError:
@@ -195,6 +257,57 @@ def reference_cmd(
     )
 
 
+def _spin_up(
+    elements,
+    axial_stiffness_ratio,
+    free_hub,
+    ramp_time,
+    final_speed,
+    rpm,
+    duration,
+    sample_interval,
+    time_step,
+    beam,
+    as_json,
+) -> None:
+    """``reference --prescribed-spin-up``: the exact beam under the smooth hub spin-up."""
+    from ..reference.prescribed import SpinUpOptions, prescribed_spin_up
+
+    if free_hub:
+        raise InputError("free-hub: the spin-up prescribes the hub motion; drop --free-hub")
+    for name, value in (("ramp-time", ramp_time), ("duration", duration)):
+        if value is None:
+            raise InputError(f"{name}: required with --prescribed-spin-up")
+    if (final_speed is None) == (rpm is None):
+        raise InputError("final-speed: give one of --final-speed (rad/s) and --rpm")
+    speed = final_speed if rpm is None else rpm * 2.0 * math.pi / 60.0
+    kw: dict = {"elements": elements}
+    if time_step is not None:
+        kw["time_step"] = time_step
+    if axial_stiffness_ratio is not None:
+        kw["axial_stiffness"] = axial_stiffness_ratio * beam.flexural_rigidity / beam.length**2
+    extra = {} if sample_interval is None else {"sample_interval": sample_interval}
+    r = prescribed_spin_up(
+        beam,
+        final_speed=speed,
+        ramp_time=ramp_time,
+        duration=duration,
+        options=SpinUpOptions(**kw),
+        **extra,
+    )
+    payload = r.summary()
+    if as_json:
+        echo_json(payload)
+        return
+    click.echo(
+        f"exact beam, spin-up to {r.final_speed:g} rad/s over {r.ramp_time:g} s: {r.status} "
+        f"({r.message})"
+    )
+    if r.success:
+        for t in np.linspace(0.0, r.duration, 9):
+            click.echo(f"  t = {t:7.3f} s  tip deflection = {float(r.at(t)):+.5f} m")
+
+
 @click.command("adjudicate")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
 @click.option(
@@ -230,11 +343,47 @@ def adjudicate_cmd(
         f"(unstable). Wall time {result.wall_time:.0f} s.\n\n"
     )
     io.write_text(out / "adjudication.md", note + markdown_table(head, rows))
+    io.write_json(out / "adjudication.json", provenance(result, quick, beam_file, out))
     io.save_figure(error_figure(result), out / "adjudication_error")
     click.echo(
-        f"wrote {out / 'adjudication.csv'}, adjudication.md, adjudication_error.png/svg "
-        f"({result.wall_time:.0f} s)"
+        f"wrote {out / 'adjudication.csv'}, adjudication.json, adjudication.md, "
+        f"adjudication_error.png/svg ({result.wall_time:.0f} s)"
     )
+
+
+def provenance(result, quick: bool, beam_file: str | None, out: Path) -> dict:
+    """What produced ``adjudication.csv``: version, command, options, beam, digest.
+
+    Written beside the CSV as ``adjudication.json``; ``rotbeam paper`` reports it with
+    the table it ships (``rotbeam/data/adjudication_table2.json``).
+    """
+    import datetime
+    import hashlib
+    from dataclasses import asdict
+
+    from .. import __version__
+    from ..properties import TABLE2
+
+    opts = result.options
+    command = ["rotbeam", "adjudicate", "--out", "DIR"]
+    if quick:
+        command.append("--quick")
+    if opts.n_modes != 6:
+        command += ["--n-modes", str(opts.n_modes)]
+    if beam_file is not None:
+        command += ["--beam", str(beam_file)]
+    beam = TABLE2 if beam_file is None else resolve_beam(beam_file)
+    csv = (out / "adjudication.csv").read_bytes()
+    return {
+        "generator": "rotbeam adjudicate",
+        "rotbeam_version": __version__,
+        "command": " ".join(command),
+        "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "wall_time_s": result.wall_time,
+        "options": {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(opts).items()},
+        "beam": asdict(beam),
+        "csv_sha256": hashlib.sha256(csv).hexdigest(),
+    }
 
 
 def markdown_table(head: list[str], rows: list[list]) -> str:
@@ -245,7 +394,8 @@ def markdown_table(head: list[str], rows: list[list]) -> str:
             if x != x:
                 return "-"
             if name.endswith("_error"):
-                return f"{100 * x:+.2f}%"
+                pct = round(100 * x, 2) + 0.0  # + 0.0: no "-0.00%"
+                return f"{pct:+.2f}%" if pct else "0.00%"
             return f"{x:.3g}" if name in ("reference_mixing", "axial_ratio") else f"{x:.6g}"
         return str(x)
 
@@ -286,7 +436,9 @@ def _blade_reference(
     from ..blade import load_blade
     from ..reference.blade import blade_reference_frequency
 
-    for name in ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file"):
+    unused = ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file")
+    unused += ("ramp_time", "final_speed", "duration", "sample_interval", "time_step")
+    for name in unused:
         if ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE:
             fail(f"--{name.replace('_', '-')}: not used with --blade")
     blade = load_blade(blade_file)
