@@ -147,13 +147,17 @@ def test_cli_blade_bad_input_exit_2(args, field):
     assert field in res.output and len(res.output.strip().splitlines()) == 1
 
 
-def test_cli_rpm_needs_blade():
+@pytest.mark.parametrize(
+    "args, field",
+    [(["--rpm", "12"], "rpm"), (["--tip-deflection", "3"], "--tip-deflection")],
+)
+def test_cli_blade_options_need_blade(args, field):
     from rotbeam.cli import cli as main
 
-    res = CliRunner().invoke(main, ["reference", "--rpm", "12"])
+    res = CliRunner().invoke(main, ["reference", *args])
     if not exudyn_available():
         pytest.skip("exudyn not installed")
-    assert res.exit_code == 2 and "--rpm" in res.output
+    assert res.exit_code == 2 and field in res.output and "--blade" in res.output
 
 
 def test_shipped_table_is_complete_and_consistent(nrel):

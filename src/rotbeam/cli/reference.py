@@ -213,7 +213,8 @@ def reference_cmd(
     for name, value in spin_only.items():
         if value is not None:
             raise InputError(
-                f"{name.replace('_', '-')}: only with --prescribed-spin-up (the free "
+                f"{name.replace('_', '-')}: only with --prescribed-spin-up"
+                f"{' or --blade' if name == 'rpm' else ''} (the free "
                 f"vibration is sized in periods: --steps-per-period)"
             )
     try:
