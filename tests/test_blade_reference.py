@@ -291,3 +291,29 @@ def test_table_is_written_point_by_point_and_resumed(tmp_path, monkeypatch):
         [0.01 * TABLE2.length, 0.02 * TABLE2.length, 0.03 * TABLE2.length]
     )
     assert table["points"][0]["frequency_hz"] == 11.0
+
+
+@needs_exudyn
+def test_axial_stiffness_does_not_matter_once_nearly_inextensible():
+    """A tenfold EA moves the frequency by less than 1e-4 (uniform beam, spatial cable),
+    and the element extrapolation is ``f_2n + (f_2n - f_n)/3``."""
+    import dataclasses
+
+    blade = blade_from_beam(TABLE2)
+    soft = blade_reference_frequency(blade, "1st flap", 120.0, 2.0, options=COARSE)
+    stiff = blade_reference_frequency(
+        blade,
+        "1st flap",
+        120.0,
+        2.0,
+        options=dataclasses.replace(COARSE, axial_stiffness=10 * soft.axial_stiffness),
+    )
+    assert stiff.status == soft.status == "ok"
+    assert abs(stiff.frequency_hz / soft.frequency_hz - 1.0) < 1e-4
+    refined = blade_reference_frequency(
+        blade, "1st edge", 120.0, 0.5, options=dataclasses.replace(COARSE, refine_elements=True)
+    )
+    f1, f2 = refined.frequency_hz_meshes
+    assert refined.elements == 2 * COARSE.elements
+    assert refined.frequency_hz == pytest.approx(f2 + (f2 - f1) / 3.0, rel=1e-14)
+    assert refined.frequency_hz == pytest.approx(refined.linear_frequency_hz, rel=2e-3)
