@@ -176,6 +176,12 @@ def test_shipped_table_is_complete_and_consistent(nrel):
         else:
             assert point["frequency_hz"] is None
         assert run["wall_time"] > 0.0
+    # the models' adjudication reads the points as they are
+    from rotbeam.frequency.blade_adjudication import exact_points_from_json
+
+    read = exact_points_from_json(table)
+    assert [p.label for p in read] == [r["label"] for r in runs]
+    assert all(p.ok for p in read)
     # the smallest deflection sits below the rotor-plane blade's linear frequency by the
     # 16-element discretisation error of piecewise-constant sections (O(h^2)): about 1 %
     # for the first modes, 2.5 % for the second (docs: convergence)
