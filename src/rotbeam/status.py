@@ -18,6 +18,7 @@ __all__ = [
     "MEANINGS",
     "MISSING",
     "MIXED",
+    "MODE_NOT_FOUND",
     "NOT_CONVERGED",
     "NO_PERIODIC_ORBIT",
     "OK",
@@ -48,6 +49,7 @@ UNBOUNDED = "unbounded"
 SKIPPED = "skipped"
 MISSING = "missing"
 TRACKING_LOST = "tracking_lost"
+MODE_NOT_FOUND = "mode_not_found"
 
 MEANINGS: dict[str, str] = {
     OK: "computed; the value is valid",
@@ -73,6 +75,8 @@ MEANINGS: dict[str, str] = {
     MISSING: "not computed: an optional dependency is not installed",
     TRACKING_LOST: "mode tracking lost: two speeds' mode shapes match below the MAC "
     "threshold; sample the speeds more finely",
+    MODE_NOT_FOUND: "the model of the blade has no mode of that name (e.g. the rotor-plane "
+    "reference keeps only one bending direction per run)",
 }
 """Status name -> one-line meaning."""
 

@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
+from .. import status as STATUS
 from ..blade.description import Blade
 from ..blade.fem import Discretisation
 from ..blade.modes import RPM, BladeModes, blade_modes, ordinal
@@ -172,9 +173,9 @@ class BladeReferenceResult:
     frequency_hz_meshes : tuple of float
         The frequency on each mesh (``elements`` and, when refined, ``2 elements``), Hz.
     status, message : str
-        ``"ok"``, ``"mixed"`` (value from the harmonic fit, flagged), ``"solver-failed"``,
-        ``"too-few-crossings"``, ``"fit-failed"``, ``"statically unstable"``,
-        ``"missing-mode"``.
+        A name of :mod:`rotbeam.status`: ``ok``, ``mixed`` (value from the harmonic
+        fit, flagged), ``solver_failed``, ``too_few_crossings``, ``fit_failed``,
+        ``statically_unstable``, ``mode_not_found``.
     """
 
     blade: str
@@ -404,11 +405,13 @@ def blade_reference_frequency(
         )
 
     if label not in rp_modes.labels:
-        return result("missing-mode", f"the rotor-plane blade has no {label} among its modes")
+        return result(
+            STATUS.MODE_NOT_FOUND, f"the rotor-plane blade has no {label} among its modes"
+        )
     index = rp_modes.labels.index(label)
     lin2 = float(rp_modes.frequency_squared[index])
     if lin2 <= 0.0:
-        return result("statically unstable", f"{label} has omega^2 = {lin2:.4g} <= 0")
+        return result(STATUS.STATICALLY_UNSTABLE, f"{label} has omega^2 = {lin2:.4g} <= 0")
     omega_lin = math.sqrt(lin2)
     speed = rpm * RPM
     ea = default_axial_stiffness(blade, direction, rpm, options)

@@ -29,6 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import status as STATUS
+
 __all__ = ["BladeRun", "simulate_blade"]
 
 log = logging.getLogger(__name__)
@@ -179,7 +181,7 @@ def simulate_blade(
     ss.solution.sensors.writePeriod = end_time / steps
     ss.solution.file.write = False
     start = time.perf_counter()
-    status, message = "solver-failed", ""
+    status, message = STATUS.SOLVER_FAILED, ""
     # Newton may fail on the start-up solve for the initial accelerations (fine meshes at
     # speed) or stall on round-off: retry without that solve (zero initial acceleration
     # in the hub frame's stead; the algorithmic damping removes the start-up transient),
@@ -193,9 +195,11 @@ def simulate_blade(
             ti.newton.absoluteTolerance *= 100.0
         try:
             ok = mbs.SolveDynamic(ss, showHints=False)
-            status, message = ("ok", "completed") if ok is not False else ("solver-failed", "")
+            status, message = (
+                (STATUS.OK, "completed") if ok is not False else (STATUS.SOLVER_FAILED, "")
+            )
         except Exception as exc:  # Exudyn raises its own SolverError/InternalError types
-            status, message = "solver-failed", f"{type(exc).__name__}: {exc}"
+            status, message = STATUS.SOLVER_FAILED, f"{type(exc).__name__}: {exc}"
         if status == "ok":
             retry = f" (retry: {how})" if how else ""
             break

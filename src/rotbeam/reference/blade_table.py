@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 import time
 from collections.abc import Sequence
 from dataclasses import asdict
@@ -62,15 +61,9 @@ def _options_dict(options: BladeReferenceOptions) -> dict[str, Any]:
 
 
 def _write(path: Path, payload: dict[str, Any]) -> None:
-    from ..cli._common import _clean
+    from ..io import write_json
 
-    tmp = path.with_name(path.name + ".part")
-    try:
-        tmp.write_text(json.dumps(_clean(payload), indent=1) + "\n")
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    write_json(path, payload)  # atomic: a kill leaves the previous complete table
 
 
 def exact_beam_table(
