@@ -57,7 +57,7 @@ def _compare(new: dict, old: dict, n: int) -> None:
 
 
 def test_provenance_describes_the_shipped_table():
-    from rotbeam.adjudicate import AdjudicationOptions
+    from rotbeam.reference.adjudicate import AdjudicationOptions
 
     prov = adjudication_provenance()
     assert prov["digest_matches"], "the CSV is not the one rotbeam adjudicate wrote"
@@ -78,8 +78,8 @@ def test_adjudicate_writes_its_provenance(tmp_path):
     from types import SimpleNamespace
 
     import rotbeam
-    from rotbeam.adjudicate import AdjudicationOptions
     from rotbeam.cli.reference import provenance
+    from rotbeam.reference.adjudicate import AdjudicationOptions
 
     (tmp_path / "adjudication.csv").write_text("mode\n1\n")
     opts = AdjudicationOptions(n_modes=4)
@@ -93,7 +93,7 @@ def test_adjudicate_writes_its_provenance(tmp_path):
 @pytest.fixture(scope="module")
 def recomputed():
     pytest.importorskip("exudyn")
-    from rotbeam.adjudicate import AdjudicationOptions, adjudicate
+    from rotbeam.reference.adjudicate import AdjudicationOptions, adjudicate
 
     opts = AdjudicationOptions(modes=(1, 2), speed_ratios=(1.0,), amplitudes=(0.01, 0.2))
     return adjudicate(opts)
@@ -122,7 +122,7 @@ def test_pm_hardens_where_the_exact_beam_softens(recomputed):
 @pytest.mark.slow
 def test_the_whole_table_is_reproduced():
     pytest.importorskip("exudyn")
-    from rotbeam.adjudicate import AdjudicationOptions, adjudicate
+    from rotbeam.reference.adjudicate import AdjudicationOptions, adjudicate
 
     result = adjudicate(AdjudicationOptions())
     assert len(result.rows) == len(adjudication_rows()) == 27

@@ -13,11 +13,11 @@ from rotbeam.blade import Blade, blade_from_beam
 from rotbeam.blade.fem import Discretisation
 from rotbeam.blade.mac import mac_matrix
 from rotbeam.blade.modes import RPM, BladeSolver, blade_modes
-from rotbeam.modes import cantilever_mode, eigenvalue
-from rotbeam.rotating_beam_exact import (
-    exact_inplane_frequency_ratios,
+from rotbeam.continuum import (
+    continuum_inplane_frequency_ratios,
     rotating_cantilever_eigenvalues,
 )
+from rotbeam.modes import cantilever_mode, eigenvalue
 
 FINE = Discretisation(max_element=0.01)
 TAPERED = Blade(
@@ -102,7 +102,7 @@ def test_uniform_limit_matches_exact_linear_ratios():
     edge = [i for i, label in enumerate(m.labels) if label.endswith("edge")][:4]
     k4 = np.array([eigenvalue(j) ** 4 for j in range(1, 5)])
     ratios = m.frequency_squared[edge] / beta() ** 2 / k4
-    exact = exact_inplane_frequency_ratios(1, [1.0], count=4)[0]
+    exact = continuum_inplane_frequency_ratios(1, [1.0], count=4)[0]
     assert ratios == pytest.approx(exact, rel=1e-6)  # the FE's accuracy at h = 0.01 (mode 4)
 
 

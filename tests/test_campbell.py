@@ -49,7 +49,7 @@ def test_reduced_basis_equals_full_model(nrel, sweep):
 def test_weak_match_is_reported_as_a_status(nrel):
     """Tracking failure is data: a status and a message naming the mode and speeds."""
     strict = campbell(nrel, [0.0, 6.05, 12.1], n_modes=4, options=CampbellOptions(min_mac=0.999999))
-    assert strict.status == "tracking lost"
+    assert strict.status == "tracking_lost"
     assert "MAC" in strict.message and "rpm" in strict.message
     assert np.all(np.isfinite(strict.frequencies_hz))
 

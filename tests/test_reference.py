@@ -7,9 +7,9 @@ import math
 
 import pytest
 
+from rotbeam.continuum import continuum_frequency_ratio
 from rotbeam.reference import ReferenceOptions, reference_frequency
 from rotbeam.reference.signal import measure_frequency
-from rotbeam.rotating_beam_exact import frequency_ratio
 
 SHORT = dict(periods=3.0, steps_per_period=400)
 
@@ -75,7 +75,7 @@ def test_rotating_linear_matches_exact_inplane():
     pytest.importorskip("exudyn")
     r = reference_frequency(1, 1.0, 1e-3, options=ReferenceOptions(elements=8, **SHORT))
     assert r.success, r.message
-    assert r.frequency_ratio == pytest.approx(frequency_ratio(1, 1.0), abs=3e-4)
+    assert r.frequency_ratio == pytest.approx(continuum_frequency_ratio(1, 1.0), abs=3e-4)
 
 
 def test_time_step_convergence_second_order():
@@ -151,19 +151,19 @@ def test_free_hub_small_amplitude_matches_coupled_linearisation():
     held = rotbeam.linear_frequencies(m, [0.5]).frequency_squared_ratio[0]
     free = rotbeam.linear_frequencies(m, [0.5], hub="free").frequency_squared_ratio[0]
     # single-mode PM linearisation, scaled by the exact held-hub value
-    expect = frequency_ratio(1, 0.5) * math.sqrt(free / held)
+    expect = continuum_frequency_ratio(1, 0.5) * math.sqrt(free / held)
     # measured r / expect - 1 = -1.835 %, -1.843 %, -1.844 % with 4, 8, 16 elements: the
     # exact beam is converged in elements, the -1.84 % is the single-mode model's
     # hub-beam coupling (its free/held factor), not a discretisation error.
     assert r.frequency_ratio / expect - 1.0 == pytest.approx(-0.0184, abs=1e-3)
-    assert r.frequency_ratio > 2.0 * frequency_ratio(1, 0.5)
+    assert r.frequency_ratio > 2.0 * continuum_frequency_ratio(1, 0.5)
 
 
 @pytest.mark.slow
 def test_reference_mode1_amplitude_dependence_matches_km_nmode():
     """16 elements: the exact beam softens slightly at Omega = 1 (docs/reference.md)."""
     pytest.importorskip("exudyn")
-    from rotbeam.multimode import multimode_free_vibration
+    from rotbeam.reference.free_vibration import multimode_free_vibration
 
     f = [reference_frequency(1, 1.0, a).frequency_ratio for a in (0.01, 0.2)]
     km = [

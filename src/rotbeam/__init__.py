@@ -32,7 +32,7 @@ __version__ = "0.1.0"
 _LAZY = {
     # nonlinear natural frequencies of eq. (38)
     "FrequencyResult": "frequency",
-    "exact_frequency": "frequency",
+    "period_integral_frequency": "frequency",
     "approximate_frequency": "frequency",
     "time_domain_frequency": "frequency",
     "backbone": "frequency.curves",

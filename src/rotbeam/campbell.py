@@ -34,6 +34,7 @@ from .blade.fem import Discretisation
 from .blade.mac import track
 from .blade.modes import DEFAULT_MODES, FAMILIES, RPM, BladeSolver, label_modes
 from .errors import InputError
+from .status import STATICALLY_UNSTABLE, TRACKING_LOST
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -103,8 +104,8 @@ class CampbellResult:
     ignored : tuple of IgnoredInput
         Inputs the model does not use.
     status, message : str
-        ``"ok"``, ``"tracking lost"`` (a match below ``min_mac``) or
-        ``"statically unstable"``.
+        ``"ok"``, ``"tracking_lost"`` (a match below ``min_mac``) or
+        ``"statically_unstable"`` (:mod:`rotbeam.status`).
     reduction_error : float
         Relative frequency difference, reduced against full, at the last check speed
         (0 for ``method="full"``).
@@ -426,14 +427,14 @@ def campbell(
     labels = label_modes(first)[:n]
     worst = np.unravel_index(np.argmin(macs), macs.shape)
     if macs[worst] < options.min_mac:
-        status = "tracking lost"
+        status = TRACKING_LOST
         message = (
             f"{labels[worst[0]]}: MAC {macs[worst]:.3f} between {speeds[worst[1] - 1]:g} and "
             f"{speeds[worst[1]]:g} rpm (below {options.min_mac:g}); sample speeds more finely"
         )
     if np.any(lam <= 0.0):
         i, j = np.argwhere(lam <= 0.0)[0]
-        status = "statically unstable"
+        status = STATICALLY_UNSTABLE
         message = f"{labels[i]} has omega^2 <= 0 at {speeds[j]:g} rpm"
     freq = np.sqrt(np.maximum(lam, 0.0)) / (2.0 * math.pi)
     return CampbellResult(

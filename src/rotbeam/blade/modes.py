@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
+from ..status import STATICALLY_UNSTABLE
 from .description import Blade, IgnoredInput
 from .fem import (
     DOF_PER_NODE,
@@ -100,7 +101,7 @@ class BladeModes:
     ignored : tuple of IgnoredInput
         Inputs the model does not use.
     status, message : str
-        ``"ok"`` or ``"statically unstable"`` (a mode with ``omega^2 <= 0``).
+        ``"ok"`` or ``"statically_unstable"`` (a mode with ``omega^2 <= 0``).
     """
 
     rpm: float
@@ -329,7 +330,7 @@ class BladeSolver:
         unstable = np.flatnonzero(lam <= 0.0)
         status, message = "ok", ""
         if unstable.size:
-            status = "statically unstable"
+            status = STATICALLY_UNSTABLE
             message = (
                 f"{labels[unstable[0]]} has omega^2 = {lam[unstable[0]]:.4g} rad^2/s^2 <= 0 "
                 f"at {rpm:g} rpm: the straight blade buckles under the in-plane softening"

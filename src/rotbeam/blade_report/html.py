@@ -237,17 +237,5 @@ def write_blade_report(
 
 
 def _jsonable(payload: Any) -> Any:
-    """Strict JSON: non-finite floats to ``None``, NumPy scalars to Python."""
-    import math
-
-    import numpy as np
-
-    if isinstance(payload, dict):
-        return {k: _jsonable(x) for k, x in payload.items()}
-    if isinstance(payload, (list, tuple)):
-        return [_jsonable(x) for x in payload]
-    if isinstance(payload, np.generic):
-        payload = payload.item()
-    if isinstance(payload, float) and not math.isfinite(payload):
-        return None
-    return payload
+    """Strict JSON through the one cleaner, :func:`rotbeam.io.jsonable`."""
+    return io.jsonable(payload)

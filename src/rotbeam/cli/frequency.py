@@ -8,7 +8,7 @@ import click
 
 from .. import _validate
 from ..errors import InputError
-from ..frequency.curves import METHODS, backbone, frequency_ratio
+from ..frequency.curves import DEFAULT_AMPLITUDES, METHODS, backbone, frequency_ratio
 from ..io import save_figure, write_csv, write_json
 from ..models import VARIANTS, hub_beam_model
 from ..response.harmonic import MAX_HARMONICS
@@ -17,8 +17,10 @@ from ._common import (
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     model_option,
     parse_range,
+    range_text,
     resolve_beam,
 )
 
@@ -142,7 +144,7 @@ def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file
 @click.option(
     "--harmonics",
     type=click.IntRange(1, MAX_HARMONICS),
-    default=7,
+    default=library_default(frequency_ratio, "harmonics"),
     show_default=True,
     help="Highest harmonic H of --method hb.",
 )
@@ -228,17 +230,21 @@ def frequency_cmd(
 )
 @_blade_mode_option
 @click.option(
-    "--speed-ratio", type=float, default=1.0, show_default=True, help="Held hub speed ratio."
+    "--speed-ratio",
+    type=float,
+    default=library_default(backbone, "speed_ratio"),
+    show_default=True,
+    help="Held hub speed ratio.",
 )
 @click.option(
     "--amplitudes",
-    default="0:0.3:61",
+    default=range_text(DEFAULT_AMPLITUDES),
     show_default=True,
     help="START:STOP:COUNT or a comma list of tip amplitudes.",
 )
 @click.option(
     "--methods",
-    default="exact,ttm1,ttm2,hb1",
+    default=",".join(library_default(backbone, "methods")),
     show_default=True,
     help=f"Comma list from {', '.join(METHODS)}.",
 )

@@ -10,8 +10,10 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from .. import _validate
+from ..cascade import cascade
 from ..errors import InputError
 from ..models import VARIANTS, hub_beam_model
+from ..simulation import spin_up
 
 if TYPE_CHECKING:
     from ..simulation import SimulationOptions
@@ -20,6 +22,7 @@ from ._common import (
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     model_option,
     parse_range,
@@ -121,7 +124,13 @@ def _plot_run(result, stem: Path) -> list[Path]:
     "linear frequency]. The JSON then also carries the time series t (s), "
     "tip_deflection_m (m, hub frame) and theta_dot (rad/s).",
 )
-@click.option("--duration", type=float, default=10.0, show_default=True, help="Simulated time (s).")
+@click.option(
+    "--duration",
+    type=float,
+    default=library_default(spin_up, "duration"),
+    show_default=True,
+    help="Simulated time (s).",
+)
 @click.option(
     "--pulse-duration",
     type=float,
@@ -253,12 +262,9 @@ def simulate_cmd(
 
 
 def _jsonable(payload: dict) -> dict:
-    import math
+    from ..io import jsonable  # the one cleaner (write_json applies it too)
 
-    return {
-        k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-        for k, v in payload.items()
-    }
+    return jsonable(payload)
 
 
 @click.command(
@@ -282,7 +288,11 @@ def _jsonable(payload: dict) -> dict:
     help="START:STOP:COUNT or a comma list of Omega = theta_dot / omega_n.",
 )
 @click.option(
-    "--duration", type=float, default=10.0, show_default=True, help="Simulated time per run (s)."
+    "--duration",
+    type=float,
+    default=library_default(cascade, "duration"),
+    show_default=True,
+    help="Simulated time per run (s).",
 )
 @click.option(
     "--pulse-duration",

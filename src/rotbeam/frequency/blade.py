@@ -261,7 +261,7 @@ def _nnm(
     from ..nnm import nnm_backbone
 
     r = nnm_backbone(model, mode, n_modes, speed_ratio, amps, beam=basis, stability=False)
-    if r.status == "unstable":
+    if r.status == "statically_unstable":
         return np.full(len(amps), np.nan), ("statically_unstable",) * len(amps)
     done = np.asarray(r.converged, dtype=bool)
     # the continuation keeps every converged point; the rest stopped it ("failed")

@@ -32,6 +32,7 @@ from ..properties import BeamHub
 from ..response import hbcore
 from ..response.harmonic import HarmonicBasis, harmonic_basis
 from ..response.polynomial import PolynomialSystem, from_multimode
+from ..status import STATICALLY_UNSTABLE
 from .resonance import branch_points, partner_frequencies
 from .results import NNMResult
 
@@ -162,7 +163,7 @@ def nnm_backbone(
     Returns
     -------
     NNMResult
-        Status ``"ok"``, ``"unstable"`` (straight beam statically unstable: no NNM),
+        Status ``"ok"``, ``"statically_unstable"`` (straight beam statically unstable: no NNM),
         or ``"failed"`` (continuation stopped; every converged point is kept).
     """
     n_modes = _validate.integer("n_modes", n_modes, minimum=1, maximum=40)
@@ -185,7 +186,7 @@ def nnm_backbone(
             **meta,
             harmonics=basis.harmonics,
             linear=w_lin,
-            status="unstable",
+            status=STATICALLY_UNSTABLE,
             message="straight configuration statically unstable at this speed: no NNM",
         )
     order = np.argsort(amps, kind="stable")

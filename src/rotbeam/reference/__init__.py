@@ -30,6 +30,7 @@ from .. import _validate as v
 from ..errors import InputError
 from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
+from ..status import check as check_status
 from .signal import MeasuredFrequency, measure_frequency
 
 __all__ = [
@@ -149,7 +150,7 @@ class ReferenceResult:
     tip_amplitude : float
         Measured ``max |tip deflection| / l`` in the hub frame.
     linear_estimate : float
-        Exact linear in-plane ratio (held hub) used to size the run.
+        Linear in-plane ratio of the continuum (held hub) used to size the run.
     elements, steps : int
         ANCF elements and time steps of the finest run.
     time_step : float
@@ -188,6 +189,9 @@ class ReferenceResult:
     message: str
     mixing: float = 0.0
     options: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        check_status(self.status)
 
     @property
     def success(self) -> bool:
@@ -295,10 +299,10 @@ def reference_frequency(
     -------
     ReferenceResult
         ``status`` ``"ok"``, ``"mixed"`` (other modes in the record; value from
-        the harmonic fit, flagged), ``"solver-failed"``, ``"too-few-crossings"``
-        or ``"fit-failed"``.
+        the harmonic fit, flagged), ``"solver_failed"``, ``"too_few_crossings"``,
+        ``"fit_failed"`` or ``"not_converged"`` (:mod:`rotbeam.status`).
     """
-    from ..rotating_beam_exact import exact_inplane_frequency_ratios
+    from ..continuum import continuum_inplane_frequency_ratios
     from .initial import initial_state
     from .model import simulate
 
@@ -311,7 +315,7 @@ def reference_frequency(
     hub_speed = speed_ratio * omega_n
     ea_ratio = axial_stiffness_ratio(mode, speed_ratio, options, beam)
     ea = ea_ratio * beam.flexural_rigidity / beam.length**2
-    r2 = exact_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
+    r2 = continuum_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
     lin = math.sqrt(max(r2, 1e-6))
     expect = lin
     if options.free_hub:  # the coupled frequency is higher: size the step with eq. (36)

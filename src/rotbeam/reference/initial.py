@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import Polynomial
 
+from ..errors import InputError
 from ..modes import cantilever_mode
 from ..properties import BeamHub
 
@@ -160,7 +161,7 @@ def nnm_start(
     amps = np.linspace(0.0, amplitude, max(3, int(np.ceil(amplitude / 0.01)) + 1))
     r = nnm_backbone("KM", mode, n_modes, speed_ratio, amps, stability=False, beam=beam)
     if not r.converged[-1]:
-        raise ValueError(r.message)
+        raise InputError(f"amplitude: the KM NNM backbone does not reach it ({r.message})")
     b = harmonic_basis(r.harmonics)
     X = r.coefficients[-1].reshape(n_modes, b.size)
     omega_n = cantilever_mode(mode).k ** 2 * np.sqrt(beam.beta_squared)

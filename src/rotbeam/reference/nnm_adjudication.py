@@ -1,6 +1,6 @@
 r"""The adjudication rebuilt on nonlinear normal modes.
 
-Same grid and table as :func:`rotbeam.adjudicate.adjudicate`, with two changes that
+Same grid and table as :func:`rotbeam.reference.adjudicate.adjudicate`, with two changes that
 remove the modal mixing of the single-shape release:
 
 * the exact beam starts on the KM NNM at that amplitude (shape and velocity at its
@@ -24,11 +24,11 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from ..adjudicate import Adjudication, AdjudicationOptions
+from ..continuum import continuum_inplane_frequency_ratios
 from ..modes import cantilever_mode
-from ..multimode import single_mode_free_vibration
 from ..properties import TABLE2, BeamHub
-from ..rotating_beam_exact import exact_inplane_frequency_ratios
+from .adjudicate import Adjudication, AdjudicationOptions
+from .free_vibration import single_mode_free_vibration
 
 __all__ = ["adjudicate_nnm"]
 
@@ -92,7 +92,7 @@ def _point(args) -> dict:
             shape="nnm",
         ),
     )
-    r2 = exact_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]
+    r2 = continuum_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]
     z = np.linspace(0.0, 1.0, 4001)
     row = {
         "mode": mode,
@@ -106,7 +106,7 @@ def _point(args) -> dict:
         "reference_message": ref.message,
         "axial_ratio": ref.axial_stiffness_ratio,
         "reference_measured_amplitude": ref.tip_amplitude,
-        "exact_linear": math.sqrt(r2) if r2 > 0 else float("nan"),
+        "continuum_linear": math.sqrt(r2) if r2 > 0 else float("nan"),
     }
     notes: list[str] = []
     even = float("nan")

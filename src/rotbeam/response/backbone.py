@@ -31,9 +31,8 @@ from numpy.typing import ArrayLike
 
 from .. import _validate
 from ..errors import InputError
-from ..frequency.approximate import hb1_frequency
 from ..models import ConstantSpeedEquation
-from .harmonic import HarmonicBasis, harmonic_basis
+from .harmonic import HarmonicBasis, harmonic_basis, hb1_frequency
 from .hbcore import residual
 from .polynomial import PolynomialSystem, from_equation
 from .results import BackboneResult

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _validate
+from ..errors import InputError
 from ..models import ConstantSpeedEquation
 
 __all__ = [
@@ -43,6 +44,7 @@ __all__ = [
     "forced_residual",
     "free_residual",
     "harmonic_basis",
+    "hb1_frequency",
 ]
 
 # Highest harmonic a basis accepts (the library and every CLI command use this one cap);
@@ -221,7 +223,7 @@ def forced_residual(
     if force != 0.0:
         i_sin = basis.index(1, "sin")
         if i_sin is None:
-            raise ValueError("forced_residual: the harmonic set must contain sin(tau)")
+            raise InputError("harmonics: the forced balance needs sin(tau) in the harmonic set")
         R[i_sin] -= force
     g0 = w2 * e3 * (2.0 * q * q2 + q1 * q1) + k1 + 3.0 * k3 * q * q
     g1 = 2.0 * w2 * e3 * q * q1 + 2.0 * damping * w
@@ -272,3 +274,15 @@ def amplitude(basis: HarmonicBasis, coefficients: np.ndarray) -> np.ndarray:
     refined = np.abs(np.einsum("pn,pn->p", X, v))
     out = np.maximum(refined, np.abs(samples[np.arange(X.shape[0]), i]))
     return out if np.ndim(coefficients) > 1 else out[0]
+
+
+def hb1_frequency(k1, k3, eps3, a):
+    """Single-term harmonic balance of eq. (38): ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))``.
+
+    The balance of ``q = A cos(w t)`` projected on ``cos(w t)``; ``omega / omega_n``
+    (-) for ``k1, k3, eps3`` of :class:`rotbeam.ConstantSpeedEquation` and amplitude
+    ``a`` (-). The one closed form both the backbone's start
+    (:func:`rotbeam.response.backbone_hb`) and the ``hb1`` approximation of
+    :mod:`rotbeam.frequency` use.
+    """
+    return np.sqrt((k1 + 0.75 * k3 * a * a) / (1.0 + 0.5 * eps3 * a * a))

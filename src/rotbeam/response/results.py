@@ -14,6 +14,7 @@ import numpy as np
 
 from ..io import write_csv, write_netcdf
 from ..models import ConstantSpeedEquation
+from ..status import check as check_status
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -119,6 +120,9 @@ class ResponseCurve:
     freq_range: tuple[float, float] = field(default=(np.nan, np.nan))
     n_dof: int = 1
     label: str = ""
+
+    def __post_init__(self) -> None:
+        check_status(self.status)
 
     @property
     def success(self) -> bool:
@@ -328,6 +332,11 @@ class BackboneResult:
     residual: np.ndarray
     status: str
     message: str
+
+    def __post_init__(self) -> None:
+        check_status(self.status)
+        for s in self.point_status:
+            check_status(s)
 
     @property
     def success(self) -> bool:

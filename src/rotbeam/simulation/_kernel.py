@@ -42,8 +42,8 @@ import math
 
 import numpy as np
 from numba import njit
-from scipy.integrate._ivp import dop853_coefficients as _dop
 
+from . import _dop853 as _dop  # Hairer's dop853.f tableau, equal to SciPy's (test_dop853.py)
 from ._nmode import H_B1, H_N, H_TS, nmode_invariants, nmode_rhs_into, workspace_size
 from ._single import (  # noqa: F401 (model_parameters, N_PARAMS: the kernel's interface)
     COUPLED,

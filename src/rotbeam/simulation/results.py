@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from ..spectra import Spectrum, spectrum
+from ..status import check as check_status
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -103,6 +104,9 @@ class SimulationResult:
     modal: np.ndarray | None = field(default=None, repr=False)
     work_balance_drift: float | None = None
     length: float | None = None
+
+    def __post_init__(self) -> None:
+        check_status(self.status)
 
     @property
     def success(self) -> bool:

@@ -263,15 +263,15 @@ def free_linear_kernel(model, points, options):
     return linear_kernel(model, points, options, hub="free", prefix="free_")
 
 
-def exact_kernel(model, points, options):
+def period_integral_kernel(model, points, options):
     """Exact nonlinear frequency of eq. (38): one vectorised period-integral call."""
-    from ..frequency.exact import exact_frequency
+    from ..frequency.period import period_integral_frequency
 
     eq = model.constant_speed()
     om2 = points["speed_ratio"] ** 2
     k1 = 1.0 - eq.eps1 * om2
     k3 = eq.eps4 - eq.eps2 * om2
-    r = exact_frequency(k1, k3, eq.eps3, points["amplitude"], **options)
+    r = period_integral_frequency(k1, k3, eq.eps3, points["amplitude"], **options)
     return {"frequency_ratio": r.frequency_ratio, "frequency_status": r.status.astype(np.int8)}
 
 
@@ -344,7 +344,15 @@ def forced_kernel(model, points, options):
     }
 
 
-REFERENCE_STATUS = ("ok", "mixed", "solver-failed", "too-few-crossings", "fit-failed")
+REFERENCE_STATUS = (
+    "ok",
+    "mixed",
+    "solver_failed",
+    "too_few_crossings",
+    "fit_failed",
+    "not_converged",
+    "failed",
+)
 """The statuses of :class:`rotbeam.reference.ReferenceResult` (``mixed`` has a value)."""
 
 
@@ -359,7 +367,7 @@ def reference_kernel(model, points, options):
     ref_options = ReferenceOptions(**_from_json(options.get("options", {})))
     n = points["speed_ratio"].size
     freq, tip, spread = (np.full(n, np.nan) for _ in range(3))
-    status = np.full(n, REFERENCE_STATUS.index("solver-failed"), np.int8)
+    status = np.full(n, REFERENCE_STATUS.index("solver_failed"), np.int8)
     for i in range(n):
         r = reference_frequency(
             model.coefficients.mode,
@@ -452,15 +460,15 @@ QUANTITIES: dict[str, Quantity] = {
             chunk_size=1 << 18,
         ),
         Quantity(
-            "exact_frequency",
+            "nonlinear_frequency",
             "exact nonlinear frequency of eq. (38), held hub speed",
             _HELD + ("amplitude",),
             (Variable("frequency_ratio", _FR, "exact nonlinear frequency ratio, held hub speed"),),
             "frequency_status",
             ("ok", "no_periodic_orbit", "statically_unstable", "not_converged"),
             frozenset({"ok"}),
-            _M + "exact_kernel",
-            "rotbeam.frequency.exact:exact_frequency",
+            _M + "period_integral_kernel",
+            "rotbeam.frequency.period:period_integral_frequency",
             option_names=("tol", "max_nodes"),
             chunk_size=1 << 16,
         ),

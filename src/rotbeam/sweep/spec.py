@@ -14,7 +14,7 @@ A specification is data (:class:`SweepSpec`, frozen); :func:`load_spec` and
     speed_ratio = { start = 0.0, stop = 2.0, num = 201 }
     amplitude = [0.0, 0.1, 0.2]
 
-    [quantities.exact_frequency]
+    [quantities.nonlinear_frequency]
     [quantities.spin_up]
     duration = 2.0
 
@@ -247,7 +247,9 @@ class SweepSpec:
         for a in self.axes:
             if a.name == name:
                 return a
-        raise KeyError(name)
+        raise InputError(
+            f"axis: {name!r} is not an axis of this sweep ({', '.join(a.name for a in self.axes)})"
+        )
 
     @property
     def radius_axis(self) -> str:
@@ -275,7 +277,10 @@ class SweepSpec:
         for q in self.quantities:
             if q.name == name:
                 return q
-        raise KeyError(name)
+        raise InputError(
+            f"quantity: {name!r} is not computed by this sweep "
+            f"({', '.join(q.name for q in self.quantities)})"
+        )
 
     def dims(self, quantity: str) -> tuple[str, ...]:
         """Dimensions of one quantity's grid.

@@ -1,4 +1,7 @@
-r"""Exact amplitude-frequency relation of eq. (38) from the energy integral.
+r"""The amplitude-frequency relation of eq. (38) by the period (energy) integral.
+
+Exact for eq. (38): no approximation beyond round-off, hence the method label
+``"exact"`` beside the approximations of :mod:`.approximate`.
 
 Eq. (38) at a held speed is conservative with mass :math:`m(q) = 1 + \varepsilon_3 q^2`
 and potential :math:`V = k_1 q^2/2 + k_3 q^4/4`. With :math:`q = A\cos\tau` on an
@@ -27,12 +30,22 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["STATUS", "FrequencyResult", "exact_frequency", "orbit_status"]
+from .. import _validate as v
+from .. import status as vocabulary
+from ..errors import InputError
+
+__all__ = ["STATUS", "FrequencyResult", "period_integral_frequency", "orbit_status"]
 
 log = logging.getLogger(__name__)
 
-STATUS = ("ok", "no_periodic_orbit", "statically_unstable", "not_converged")
-"""Status names; :attr:`FrequencyResult.status` holds indices into this tuple."""
+STATUS = (
+    vocabulary.OK,
+    vocabulary.NO_PERIODIC_ORBIT,
+    vocabulary.STATICALLY_UNSTABLE,
+    vocabulary.NOT_CONVERGED,
+)
+"""Status names (:mod:`rotbeam.status`); :attr:`FrequencyResult.status` holds indices
+into this tuple."""
 OK, NO_ORBIT, UNSTABLE, NOT_CONVERGED = range(4)
 
 
@@ -47,7 +60,8 @@ class FrequencyResult:
     status : ndarray of int
         Index into :data:`STATUS` per point.
     method : str
-        ``"exact"``, ``"ttm1"``, ``"ttm2"``, ``"hb1"``, ``"time_domain"``, ``"hb"``.
+        ``"exact"`` (the period integral, :func:`period_integral_frequency`),
+        ``"ttm1"``, ``"ttm2"``, ``"hb1"``, ``"time_domain"``, ``"hb"``.
     error_estimate : ndarray
         Estimated relative error (difference of the last two rules for ``exact``).
     nodes : int
@@ -84,7 +98,9 @@ class FrequencyResult:
             ``"ok"``.
         """
         if self.frequency_ratio.size != 1:
-            raise ValueError("scalar(): result has more than one point")
+            raise InputError(
+                f"scalar(): needs a one-point result, this one has {self.frequency_ratio.size}"
+            )
         s = int(self.status.ravel()[0])
         return (float(self.frequency_ratio.ravel()[0]) if s == OK else None), STATUS[s]
 
@@ -110,7 +126,7 @@ def _mean_inverse_sqrt(k1, k3e, eps3e, nodes: int) -> np.ndarray:
     return np.sqrt(num / den).mean(axis=-1)
 
 
-def exact_frequency(
+def period_integral_frequency(
     k1: ArrayLike,
     k3: ArrayLike,
     eps3: ArrayLike,
@@ -144,7 +160,7 @@ def exact_frequency(
     --------
     >>> from rotbeam import constant_speed_equation
     >>> eq = constant_speed_equation("PM", 1, speed_ratio=1.0)
-    >>> r = exact_frequency(eq.k1, eq.k3, eq.eps3, 0.0)
+    >>> r = period_integral_frequency(eq.k1, eq.k3, eq.eps3, 0.0)
     >>> round(float(r.frequency_ratio[()]), 4)
     1.1789
     """
@@ -152,7 +168,12 @@ def exact_frequency(
         *(np.asarray(x, dtype=float) for x in (k1, k3, eps3, amplitude))
     )
     if np.any(a < 0) or not np.all(np.isfinite(a)):
-        raise ValueError("amplitude: must be finite and >= 0")
+        raise InputError("amplitude: must be finite and >= 0 (tip deflection / l)")
+    for name, x in (("k1", k1), ("k3", k3), ("eps3", eps3)):
+        if not np.all(np.isfinite(x)):
+            raise InputError(f"{name}: must be finite")
+    tol = v.real("tol", tol, minimum=0.0)
+    max_nodes = v.integer("max_nodes", max_nodes, minimum=16)
     status = orbit_status(k1, k3, eps3, a)
     good = status == OK
     freq = np.full(a.shape, np.nan)
@@ -174,7 +195,7 @@ def exact_frequency(
     good_idx = np.flatnonzero(good.ravel())
     if pending.size:
         log.warning(
-            "exact_frequency: %d point(s) not converged at %d nodes (near a separatrix)",
+            "period_integral_frequency: %d point(s) not converged at %d nodes (near a separatrix)",
             pending.size,
             nodes,
         )
