@@ -207,6 +207,21 @@ def continuum_inplane_frequency_ratios(
 
 
 def continuum_frequency_ratio(mode: int, speed_ratio: float, beam: BeamHub = TABLE2) -> float:
-    """In-plane ``omega_mode / omega_{n,mode}`` at ``Omega = speed_ratio omega_{n,mode}``."""
+    """In-plane ``omega_mode / omega_{n,mode}`` at ``Omega = speed_ratio omega_{n,mode}``.
+
+    Parameters
+    ----------
+    mode : int
+        Mode index, >= 1.
+    speed_ratio : float
+        ``Omega / omega_{n,mode}`` (-).
+    beam : BeamHub
+        Beam and hub (only ``delta = R_H / l`` enters).
+
+    Returns
+    -------
+    float
+        The frequency ratio (-); NaN where the straight beam is statically unstable.
+    """
     r2 = continuum_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
     return math.sqrt(r2) if r2 > 0 else float("nan")

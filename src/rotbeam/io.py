@@ -36,6 +36,16 @@ def jsonable(value: Any) -> Any:
     The one JSON cleaner of rotbeam (CLI output, result files, ``summary.json``):
     tuples become lists, numpy arrays and scalars Python values, keys strings, and
     any other object (a path, an enum) its ``str``.
+
+    Parameters
+    ----------
+    value : Any
+        Data to clean.
+
+    Returns
+    -------
+    Any
+        The cleaned copy.
     """
     if isinstance(value, bool) or value is None or isinstance(value, (int, str)):
         return value
@@ -53,7 +63,20 @@ def jsonable(value: Any) -> Any:
 
 
 def json_text(payload: Any, *, indent: int | None = None) -> str:
-    """``payload`` as strict JSON text (through :func:`jsonable`; never ``NaN``)."""
+    """``payload`` as strict JSON text (through :func:`jsonable`; never ``NaN``).
+
+    Parameters
+    ----------
+    payload : Any
+        The data.
+    indent : int, optional
+        Indentation; default one line.
+
+    Returns
+    -------
+    str
+        The JSON text.
+    """
     return json.dumps(jsonable(payload), indent=indent, allow_nan=False)
 
 

@@ -440,7 +440,20 @@ class MultiModeLinear:
 
 
 def speed_lambda(mode: int, speed_ratio: float) -> float:
-    """``lambda = theta_dot / beta = Omega k_mode^2``, with ``Omega`` in ``omega_{n,mode}``."""
+    """``lambda = theta_dot / beta = Omega k_mode^2``, with ``Omega`` in ``omega_{n,mode}``.
+
+    Parameters
+    ----------
+    mode : int
+        The mode whose nonrotating frequency measures the speed.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_{n,mode}`` (-).
+
+    Returns
+    -------
+    float
+        ``lambda`` (-).
+    """
     return float(speed_ratio) * cantilever_mode(mode).k ** 2
 
 

@@ -92,6 +92,16 @@ def check(status: str) -> str:
 
     A status outside :data:`STATUSES` is a programming error in rotbeam, not bad
     user input, hence ``ValueError`` rather than :class:`rotbeam.InputError`.
+
+    Parameters
+    ----------
+    status : str
+        A status name.
+
+    Returns
+    -------
+    str
+        ``status``.
     """
     if status not in MEANINGS:
         raise ValueError(f"status {status!r} is not one of {', '.join(STATUSES)}")
@@ -99,5 +109,16 @@ def check(status: str) -> str:
 
 
 def describe(status: str) -> str:
-    """The one-line meaning of ``status`` (see :data:`MEANINGS`)."""
+    """The one-line meaning of a status.
+
+    Parameters
+    ----------
+    status : str
+        A status name of :data:`STATUSES`.
+
+    Returns
+    -------
+    str
+        Its meaning (:data:`MEANINGS`).
+    """
     return MEANINGS[check(status)]
