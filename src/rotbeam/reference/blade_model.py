@@ -209,7 +209,7 @@ def simulate_blade(
         log.warning("Exudyn run failed: %s", message)
         empty = np.zeros(0)
         return BladeRun(empty, empty, empty, int(steps), wall, status, message)
-    tip = mbs.GetSensorStoredData(s_tip)
+    tip = np.asarray(mbs.GetSensorStoredData(s_tip))
     t, x, y = tip[:, 0], tip[:, 1], tip[:, 2]
     th = hub_speed * t
     inplane = -np.sin(th) * x + np.cos(th) * y
