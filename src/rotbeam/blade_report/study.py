@@ -287,6 +287,8 @@ def run_blade_study(
     t1 = time.perf_counter()
     basis = blade_basis(blade, rpm, n_modes=options.n_modes, discretisation=discretisation)
     modes = basis.modes
+    if modes is None:  # blade_basis always solves the blade's own modes
+        raise RuntimeError("blade_basis returned no modes")
     tips = np.linspace(0.0, options.max_tip_percent / 100.0 * blade.length, options.tip_points)
     backbones = []
     for i in range(1, options.backbone_modes + 1):

@@ -199,10 +199,10 @@ def reference_cmd(
             fail(f"{name}: needs --blade")
     if axial_stiffness is not None:
         fail("--axial-stiffness: needs --blade (use --axial-stiffness-ratio)")
-    rpm = None if rpm_text is None else _floats("--rpm", rpm_text)
-    if rpm is not None and len(rpm) != 1:
+    rpm_list = None if rpm_text is None else _floats("--rpm", rpm_text)
+    if rpm_list is not None and len(rpm_list) != 1:
         fail("--rpm: one speed")
-    rpm = None if rpm is None else rpm[0]
+    rpm = None if rpm_list is None else rpm_list[0]
     if prescribed_spin_up:
         _spin_up(
             elements,
@@ -218,7 +218,7 @@ def reference_cmd(
             as_json,
         )
         return
-    spin_only = dict(
+    spin_only: dict[str, float | None] = dict(
         ramp_time=ramp_time,
         final_speed=final_speed,
         rpm=rpm,
@@ -226,11 +226,11 @@ def reference_cmd(
         sample_interval=sample_interval,
         time_step=time_step,
     )
-    for name, value in spin_only.items():
-        if value is not None:
+    for key, number in spin_only.items():
+        if number is not None:
             raise InputError(
-                f"{name.replace('_', '-')}: only with --prescribed-spin-up"
-                f"{' or --blade' if name == 'rpm' else ''} (the free "
+                f"{key.replace('_', '-')}: only with --prescribed-spin-up"
+                f"{' or --blade' if key == 'rpm' else ''} (the free "
                 f"vibration is sized in periods: --steps-per-period)"
             )
     try:
@@ -473,8 +473,13 @@ def _blade_reference(
     from ..blade import load_blade
     from ..reference.blade import blade_reference_frequency
 
-    unused = ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file")
-    unused += ("ramp_time", "final_speed", "duration", "sample_interval", "time_step")
+    unused = ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file") + (
+        "ramp_time",
+        "final_speed",
+        "duration",
+        "sample_interval",
+        "time_step",
+    )
     for name in unused:
         if ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE:
             fail(f"--{name.replace('_', '-')}: not used with --blade")

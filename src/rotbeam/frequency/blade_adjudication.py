@@ -23,6 +23,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .. import status as STATUS
 from ..blade.description import Blade
 from ..blade.fem import Discretisation
 from ..errors import InputError
@@ -93,6 +94,13 @@ class BladeAdjudication:
         return [list(r.values()) for r in self.rows]
 
 
+def _hz(point: ExactBeamPoint) -> float:
+    """The frequency of a usable point (``ok`` points always carry one)."""
+    if point.frequency_hz is None:
+        raise InputError(f"exact-beam point {point.label} at {point.rpm} rpm: no frequency_hz")
+    return float(point.frequency_hz)
+
+
 def _trend(f0: float | None, f: float | None) -> int | None:
     if f0 is None or f is None:
         return None
@@ -138,7 +146,11 @@ def adjudicate_blade(
         for label in dict.fromkeys(p.label for p in at_speed):
             if label not in basis.labels:
                 skipped += [
-                    {**p.to_dict(), "status": "missing", "reason": f"no {label} among the modes"}
+                    {
+                        **p.to_dict(),
+                        "status": STATUS.MODE_NOT_FOUND,
+                        "reason": f"no {label} among the modes",
+                    }
                     for p in at_speed
                     if p.label == label
                 ]
@@ -147,7 +159,7 @@ def adjudicate_blade(
                 (p for p in at_speed if p.label == label), key=lambda p: p.tip_deflection_m
             )
             tips = [p.tip_deflection_m for p in pts]
-            exact0 = pts[0].frequency_hz
+            exact0 = _hz(pts[0])
             for model in names:
                 single = blade_backbone(basis, model, label, rpm, tips)
                 multi = (
@@ -164,7 +176,7 @@ def adjudicate_blade(
                         if multi is not None and multi.status[k] == "ok"
                         else None
                     )
-                    ex = float(p.frequency_hz)
+                    ex = _hz(p)
                     first = k == 0
                     rows.append(
                         {

@@ -154,7 +154,7 @@ def exact_beam_table(
 def load_exact_table(path: str | Path | None = None) -> dict[str, Any]:
     """A table written by :func:`exact_beam_table`; default the shipped NREL 5MW one."""
     if path is None:
-        text = resources.files("rotbeam").joinpath("data", NREL5MW_TABLE).read_text()
+        text = resources.files("rotbeam").joinpath("data").joinpath(NREL5MW_TABLE).read_text()
     else:
         p = Path(path)
         if not p.is_file():
@@ -193,7 +193,7 @@ def convergence_study(
     cases += [("axial_stiffness", ea) for ea in axial_stiffness]
     rows = []
     for name, value in cases:
-        opts = base if value is None else dataclasses.replace(base, **{name: value})
+        opts = base if value is None else dataclasses.replace(base, **{name: value})  # type: ignore[arg-type]
         r = blade_reference_frequency(blade, mode, rpm, tip_deflection, options=opts)
         row = {"varied": name, "value": value, **r.to_dict()}
         row.pop("options")
