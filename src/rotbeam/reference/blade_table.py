@@ -1,7 +1,9 @@
 """The exact-beam table of a blade: reference frequencies on a grid of modes, speeds and
 tip deflections, written point by point, and the NREL 5MW table shipped with rotbeam.
 
-The table is JSON: ``{"version", "command", "blade", "options", "points", "runs"}``.
+The table is JSON: ``{"version", "command", "blade", "blade_digest", "options", "points",
+"runs"}``; ``blade_digest`` (:func:`blade_digest`) identifies the blade by its content, so a
+report can tell whether a table belongs to the blade it was given.
 ``points`` are the records the models' adjudication reads (direction, mode, rpm,
 tip_deflection_m, frequency_hz, status, mixing; see
 :meth:`~rotbeam.reference.blade.BladeReferenceResult.exact_point`); ``runs`` hold every
@@ -12,6 +14,7 @@ one, and a rerun with the same blade and options skips the points already there.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import time
@@ -32,6 +35,7 @@ __all__ = [
     "TABLE_TIP_DEFLECTIONS",
     "TABLE_OPTIONS",
     "NREL5MW_TABLE",
+    "blade_digest",
     "exact_beam_table",
     "load_exact_table",
     "convergence_study",
@@ -50,6 +54,34 @@ TABLE_OPTIONS = BladeReferenceOptions(
 """Options of the shipped table (the cost each point may take on a shared machine)."""
 NREL5MW_TABLE = "blade_reference_nrel5mw.json"
 """The shipped NREL 5MW table (package data in ``rotbeam/data``)."""
+
+
+DIGEST_EXCLUDED = ("name", "source", "ignored", "rotor_speed")
+"""Blade fields that do not enter the exact beam: labels, provenance, the commands' default
+speed (a table's points carry their own speeds)."""
+
+
+def blade_digest(blade: Blade) -> str:
+    """Content digest of a blade's structural description (the one function used both when
+    a table is written and when a report checks whether a table belongs to a blade).
+
+    Parameters
+    ----------
+    blade : Blade
+
+    Returns
+    -------
+    str
+        ``"sha256:"`` and the hex digest of the canonical JSON of every field except
+        :data:`DIGEST_EXCLUDED` (floats at full precision, defaults made explicit), so the
+        same blade read from a BModes, ElastoDyn or TOML file has the same digest and any
+        changed section property changes it.
+    """
+    data = {k: x for k, x in blade.to_dict().items() if k not in DIGEST_EXCLUDED}
+    if data.get("inertia_twist") is None:  # documented default: the structural twist
+        data["inertia_twist"] = data["twist"]
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=True)
+    return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
 
 def _key(label: str, rpm: float, pct: float) -> tuple[str, float, float]:
@@ -106,6 +138,7 @@ def exact_beam_table(
         "version": __version__,
         "command": command,
         "blade": blade.name,
+        "blade_digest": blade_digest(blade),
         "options": opts,
         "points": [],
         "runs": [],
@@ -117,7 +150,8 @@ def exact_beam_table(
             old = json.loads(path.read_text())
         except json.JSONDecodeError:
             raise InputError(f"out: {path} exists and is not a reference table") from None
-        if old.get("blade") == blade.name and old.get("options") == opts:
+        same_blade = old.get("blade_digest", blade_digest(blade)) == blade_digest(blade)
+        if same_blade and old.get("blade") == blade.name and old.get("options") == opts:
             for run in old.get("runs", []):
                 done[_key(run["label"], run["rpm"], run["tip_deflection_percent"])] = run
             log.info("resuming %s: %d points done", path, len(done))
