@@ -134,7 +134,12 @@ def _adjudication_html(study: BladeStudy, out: Path) -> str:
             ident="adjudication-skipped",
             title="Exact points without a value",
         )
-    return _sentences(adj.verdicts) + table + fig + points + skipped
+    source = ""
+    if study.exact_source is not None:
+        source = (
+            f'<p class="note" id="adjudication-source">{_esc(study.exact_source.sentence())}</p>'
+        )
+    return source + _sentences(adj.verdicts) + table + fig + points + skipped
 
 
 def write_blade_report(

@@ -27,16 +27,16 @@ from ..frequency.blade import BladeBackbone, blade_backbone
 from ..frequency.blade_adjudication import BladeAdjudication, adjudicate_blade
 from ..frequency.blade_points import ExactBeamPoint
 from ..models import VARIANTS
+from .exact import INSTALL_HINT, ExactSource
 
 __all__ = ["BladeStudyOptions", "BladeStudy", "run_blade_study", "backbone_sentences"]
 
 log = logging.getLogger(__name__)
 
 REFERENCE_HINT = (
-    "give --exact FILE: a JSON list of exact-beam points (direction, mode, rpm, "
-    "tip_deflection_m, frequency_hz, status), e.g. gathered from 'rotbeam reference --blade "
-    'FILE --mode "1st flap" --rpm R --tip-deflection D --json\' (needs the reference extra: '
-    "pip install 'rotbeam[reference]')"
+    "run 'rotbeam blade FILE --out DIR' with the reference extra installed "
+    f"({INSTALL_HINT}) to compute exact-beam points, or give --exact FILE: a JSON list of "
+    "exact-beam points (direction, mode, rpm, tip_deflection_m, frequency_hz, status)"
 )
 
 
@@ -68,6 +68,11 @@ class BladeStudyOptions:
         Deflections of each N-mode backbone.
     models : tuple of str
         Variants of Table 1 drawn.
+    adjudication_nmode : bool
+        Adjudicate the N-mode models too (not only the single-mode ones).
+    adjudication_all_speeds : bool
+        Adjudicate at every speed of the exact-beam points; ``False``: only at the one
+        nearest the held speed (one modal solution instead of one per speed).
     """
 
     rpm: float | None = None
@@ -80,6 +85,8 @@ class BladeStudyOptions:
     n_modes_nmode: int = 1
     nmode_points: int = 5
     models: tuple[str, ...] = tuple(VARIANTS)
+    adjudication_nmode: bool = True
+    adjudication_all_speeds: bool = True
 
     def __post_init__(self) -> None:
         v.integer("campbell_count", self.campbell_count, minimum=2, maximum=1000)
@@ -104,7 +111,14 @@ class BladeStudyOptions:
         BladeStudyOptions
             The options.
         """
-        base = dict(campbell_count=5, n_modes=4, backbone_modes=2, tip_points=11)
+        base = dict(
+            campbell_count=5,
+            n_modes=4,
+            backbone_modes=2,
+            tip_points=11,
+            adjudication_nmode=False,
+            adjudication_all_speeds=False,
+        )
         return cls(**{**base, **changes})
 
 
@@ -136,6 +150,8 @@ class BladeStudy:
         Why there is no adjudication (``None`` when there is one).
     timings : dict
         Wall time per part (s).
+    exact_source : ExactSource or None
+        Where the exact-beam points came from.
     """
 
     blade: Blade
@@ -149,6 +165,7 @@ class BladeStudy:
     adjudication: BladeAdjudication | None
     adjudication_reason: str | None
     timings: dict[str, float] = field(default_factory=dict)
+    exact_source: ExactSource | None = None
 
     @property
     def ignored(self) -> list[dict[str, Any]]:
@@ -183,7 +200,12 @@ class BladeStudy:
             "coefficients": self.basis.table,
             "backbones": [bb.to_dict() for bb in self.backbones],
             "backbone_sentences": self.sentences,
-            "adjudication": None if self.adjudication is None else self.adjudication.to_dict(),
+            "adjudication": None
+            if self.adjudication is None
+            else {
+                **self.adjudication.to_dict(),
+                "source": None if self.exact_source is None else self.exact_source.to_dict(),
+            },
             "adjudication_reason": self.adjudication_reason,
             "ignored": self.ignored,
             "timings_s": self.timings,
@@ -230,28 +252,43 @@ def backbone_sentences(backbones: Sequence[BladeBackbone]) -> list[str]:
 
 
 def _adjudication(
-    blade: Blade, exact: Sequence[ExactBeamPoint] | None, options: BladeStudyOptions
+    blade: Blade, source: ExactSource, options: BladeStudyOptions, rpm: float
 ) -> tuple[BladeAdjudication | None, str | None]:
+    exact = source.points
+    if exact is None:
+        return None, f"{source.reason}; {REFERENCE_HINT}"
+    if not exact:
+        return None, "the exact-beam point file holds no points"
+    if not options.adjudication_all_speeds:
+        nearest = min({p.rpm for p in exact}, key=lambda x: abs(x - rpm))
+        exact = [p for p in exact if p.rpm == nearest]
+    top = max(p.mode for p in exact)
+    n = max(options.n_modes, top * 2)
+    adj = adjudicate_blade(
+        blade, exact, models=options.models, n_modes=n, nmode=options.adjudication_nmode
+    )
+    return adj, None
+
+
+def _as_source(exact: Sequence[ExactBeamPoint] | ExactSource | None) -> ExactSource:
+    if isinstance(exact, ExactSource):
+        return exact
     if exact is None:
         has_exudyn = importlib.util.find_spec("exudyn") is not None
         where = (
             "the exact-beam reference (Exudyn) is installed but was not run for this blade"
             if has_exudyn
-            else "the exact-beam reference (Exudyn) is not installed"
+            else f"the exact-beam reference (Exudyn) is not installed ({INSTALL_HINT})"
         )
-        return None, f"{where}; {REFERENCE_HINT}"
-    if not exact:
-        return None, "the exact-beam point file holds no points"
-    top = max(p.mode for p in exact)
-    n = max(options.n_modes, top * 2)
-    return adjudicate_blade(blade, exact, models=options.models, n_modes=n), None
+        return ExactSource(None, "none", where)
+    return ExactSource(list(exact), "file")
 
 
 def run_blade_study(
     blade: Blade,
     options: BladeStudyOptions = BladeStudyOptions(),
     *,
-    exact: Sequence[ExactBeamPoint] | None = None,
+    exact: Sequence[ExactBeamPoint] | ExactSource | None = None,
     discretisation: Discretisation = Discretisation(),
 ) -> BladeStudy:
     """Compute everything the blade report shows.
@@ -262,8 +299,9 @@ def run_blade_study(
         The description.
     options : BladeStudyOptions
         Speeds, modes, deflections, models.
-    exact : sequence of ExactBeamPoint, optional
-        Exact-beam frequencies; without them the adjudication is ``None`` with the reason.
+    exact : sequence of ExactBeamPoint or ExactSource, optional
+        Exact-beam frequencies (:func:`~rotbeam.blade_report.exact.exact_points_for`);
+        without them the adjudication is ``None`` with the reason.
     discretisation : Discretisation
         Finite-element mesh.
 
@@ -303,7 +341,8 @@ def run_blade_study(
                 )
     timings["backbones"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    adjudication, reason = _adjudication(blade, exact, options)
+    source = _as_source(exact)
+    adjudication, reason = _adjudication(blade, source, options, rpm)
     timings["adjudication"] = time.perf_counter() - t2
     return BladeStudy(
         blade,
@@ -317,6 +356,7 @@ def run_blade_study(
         adjudication,
         reason,
         timings,
+        source,
     )
 
 

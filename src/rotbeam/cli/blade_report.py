@@ -7,6 +7,7 @@ import time
 
 import click
 
+from ..blade_report.exact import COMPUTE_MODES, COMPUTE_TIP_PERCENT, INSTALL_HINT, REFERENCE_CHOICES
 from ._common import handle_input_errors
 
 
@@ -45,11 +46,27 @@ from ._common import handle_input_errors
     type=click.Path(dir_okay=False),
     default=None,
     help="JSON list of exact-beam points (direction, mode, rpm, tip_deflection_m, "
-    "frequency_hz, status) to adjudicate the models against.",
+    "frequency_hz, status) to adjudicate the models against (instead of --reference).",
 )
-@click.option("--quick", is_flag=True, help="Fewer speeds, modes and points (under 10 s).")
+@click.option(
+    "--reference",
+    type=click.Choice(REFERENCE_CHOICES),
+    default="auto",
+    show_default=True,
+    help="Exact-beam points of the adjudication. shipped: the table rotbeam ships, when it "
+    "was computed for this blade (same content, any file name); compute: an exact-beam grid "
+    f"for this blade ({', '.join(COMPUTE_MODES)} at the held speed, tip deflections "
+    f"{', '.join(f'{x:g}' for x in COMPUTE_TIP_PERCENT)} % of L; minutes per point; needs "
+    f"{INSTALL_HINT}), written to DIR point by point and resumed by a rerun; auto: shipped, "
+    "else compute when Exudyn is installed and not --quick, else none; none: no adjudication.",
+)
+@click.option(
+    "--quick",
+    is_flag=True,
+    help="Fewer speeds, modes and points (under 10 s); never computes exact-beam points.",
+)
 @handle_input_errors
-def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, quick):
+def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, quick):
     """Report for a blade: Campbell diagram, mode shapes, each model's nonlinear frequency.
 
     BLADE_FILE is the blade (BModes .bmi, ElastoDyn main file or TOML).
@@ -59,6 +76,8 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, quick):
     from ..blade import load_blade
     from ..blade_report import (
         BladeStudyOptions,
+        ExactSource,
+        exact_points_for,
         load_exact_points,
         run_blade_study,
         write_blade_report,
@@ -75,7 +94,11 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, quick):
     if blade.rotor_speed:
         speeds = _speeds((f"0:{blade.rotor_speed!r}:{options.campbell_count}",), None)
         options = dataclasses.replace(options, campbell_rpm=tuple(speeds))
-    exact = load_exact_points(exact_file) if exact_file else None
+    if exact_file:
+        exact = ExactSource(load_exact_points(exact_file), "file", provenance={"path": exact_file})
+    else:
+        held = options.rpm if options.rpm is not None else blade.rotor_speed
+        exact = exact_points_for(blade, reference, out_dir=out_dir, quick=quick, rpm=held)
     study = run_blade_study(blade, options, exact=exact)
     paths = write_blade_report(study, out_dir, formats=("png",) if quick else ("png", "svg"))
     for p in paths:
