@@ -44,14 +44,20 @@ def _exact_file(path: Path) -> Path:
     return path
 
 
-@lru_cache(maxsize=2)
-def report(with_exact: bool) -> Path:
+@lru_cache(maxsize=3)
+def report(with_exact: bool | str) -> Path:
+    """``True``: the stand-in --exact file; ``False``: --reference none; a string: that
+    --reference choice."""
     import tempfile
 
     out = Path(tempfile.mkdtemp(prefix="rotbeam-blade-report-"))
     args = ["blade", NREL5MW, "--out", out / "report", "--quick"]
-    if with_exact:
+    if with_exact is True:
         args += ["--exact", _exact_file(out / "exact.json")]
+    elif with_exact is False:
+        args += ["--reference", "none"]
+    else:
+        args += ["--reference", with_exact]
     result = invoke(*args)
     assert result.exit_code == 0, result.output
     return out / "report"
@@ -158,3 +164,124 @@ def test_report_in_headless_chromium():
         assert sections == ["inputs", "campbell", "modes", "backbones", "adjudication", "ignored"]
     finally:
         driver.quit()
+
+
+# Where the exact-beam points come from (--reference auto/shipped/compute/none).
+
+EXAMPLE_TOML = Path(__file__).parents[1] / "examples" / "nrel5mw_blade.toml"
+
+
+def _other_blade(tmp_path: Path) -> Path:
+    """The NREL 5MW blade with 10 % stiffer sections: no shipped table is for it."""
+    path = tmp_path / "stiffer.toml"
+    path.write_text(load_blade(EXAMPLE_TOML).scaled(stiffness=1.1).to_toml())
+    return path
+
+
+def test_blade_digest_is_content_not_file():
+    from rotbeam.reference.blade_table import blade_digest, load_exact_table
+
+    bmi, toml = load_blade(NREL5MW), load_blade(EXAMPLE_TOML)
+    assert bmi.name != toml.name and blade_digest(bmi) == blade_digest(toml)
+    assert blade_digest(toml.scaled(stiffness=1.0 + 1e-12)) != blade_digest(toml)
+    assert blade_digest(toml.replace(tip_mass=1.0)) != blade_digest(toml)
+    # the shipped table was computed for the example blade, with the same digest function
+    assert load_exact_table()["blade_digest"] == blade_digest(toml)
+
+
+def test_auto_uses_the_shipped_table_for_the_same_blade_in_another_file():
+    out = report("auto")  # the BModes file of the blade the shipped table holds (TOML)
+    summary = json.loads((out / "summary.json").read_text())
+    adj = summary["adjudication"]
+    assert adj is not None and summary["adjudication_reason"] is None
+    source = adj["source"]
+    assert source["kind"] == "shipped" and source["command"].startswith("rotbeam reference")
+    assert source["version"] and source["blade_digest"].startswith("sha256:")
+    # --quick: the shipped points at the held speed only, single-mode
+    assert {r["rpm"] for r in adj["rows"]} == {12.1}
+    assert all(r["nmode_hz"] is None for r in adj["rows"])
+    assert not (out / "exact_points.json").exists()
+    page = (out / "report.html").read_text()
+    assert 'id="adjudication-source"' in page and "shipped with rotbeam" in page
+
+
+def test_without_exudyn_the_reason_says_how_to_get_it(tmp_path, monkeypatch):
+    import rotbeam.blade_report.exact as exact
+
+    monkeypatch.setattr(exact, "exudyn_installed", lambda: False)
+    blade = _other_blade(tmp_path)
+    result = invoke("blade", blade, "--out", tmp_path / "r", "--quick")
+    assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["adjudication"] is None
+    assert "not installed" in summary["adjudication_reason"]
+    assert "pip install 'rotbeam[reference]'" in summary["adjudication_reason"]
+    result = CliRunner().invoke(cli, ["blade", str(blade), "--out", str(tmp_path / "r2"),
+                                      "--reference", "compute"])  # fmt: skip
+    assert result.exit_code == 2 and "pip install 'rotbeam[reference]'" in result.output
+
+
+def test_quick_never_computes_and_shipped_needs_the_same_blade(tmp_path, monkeypatch):
+    import rotbeam.blade_report.exact as exact
+
+    monkeypatch.setattr(exact, "exudyn_installed", lambda: True)
+    blade = load_blade(_other_blade(tmp_path))
+    source = exact.exact_points_for(blade, "auto", out_dir=tmp_path, quick=True)
+    assert source.points is None and "--quick never computes" in source.reason
+    assert not (tmp_path / exact.EXACT_POINTS_FILE).exists()
+    from rotbeam.errors import InputError
+
+    with pytest.raises(InputError, match="not this blade"):
+        exact.exact_points_for(blade, "shipped", out_dir=tmp_path)
+    with pytest.raises(InputError, match="--quick"):
+        exact.exact_points_for(blade, "compute", out_dir=tmp_path, quick=True)
+
+
+def test_compute_writes_each_point_and_resumes(tmp_path, monkeypatch):
+    """A coarse exact-beam grid for a blade without a shipped table: a run killed after
+    its first point keeps it, the rerun computes only the rest, a third run none."""
+    pytest.importorskip("exudyn")
+    import rotbeam.reference.blade_table as table
+    from rotbeam.blade_report import exact
+    from rotbeam.reference.blade import BladeReferenceOptions
+
+    blade = load_blade(_other_blade(tmp_path))
+    coarse = BladeReferenceOptions(elements=6, steps_per_period=80, periods=3.0, richardson=False)
+    grid = dict(out_dir=tmp_path, options=coarse, modes=("1st edge",), tip_percent=(1.0, 10.0))
+    real = table.blade_reference_frequency
+    calls = []
+
+    def once_then_killed(*args, **kwargs):
+        if calls:
+            raise KeyboardInterrupt  # as if the run were killed during its second point
+        calls.append(args)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(table, "blade_reference_frequency", once_then_killed)
+    with pytest.raises(KeyboardInterrupt):
+        exact.exact_points_for(blade, "auto", **grid)
+    saved = json.loads((tmp_path / exact.EXACT_POINTS_FILE).read_text())
+    assert len(saved["points"]) == 1 and saved["blade_digest"] == table.blade_digest(blade)
+
+    def counted(*args, **kwargs):
+        calls.append(args)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(table, "blade_reference_frequency", counted)
+    source = exact.exact_points_for(blade, "compute", **grid)
+    assert len(calls) == 2  # the first point was reused
+    assert source.kind == "computed" and len(source.points) == 2
+    assert all(p.rpm == blade.rotor_speed for p in source.points)
+    ok = [p for p in source.points if p.ok]
+    from rotbeam.blade.modes import blade_modes
+
+    modes = blade_modes(blade, blade.rotor_speed, n_modes=4)
+    linear = float(modes.frequencies_hz[modes.labels.index("1st edge")])
+    assert ok  # coarse (6 elements) but close to the blade's own linear edge frequency
+    for p in ok:
+        assert p.frequency_hz == pytest.approx(linear, rel=0.1)
+    again = exact.exact_points_for(blade, "compute", **grid)
+    assert len(calls) == 2 and [p.to_dict() for p in again.points] == [
+        p.to_dict() for p in source.points
+    ]
+    assert "rotbeam reference --blade" in source.provenance["command"]

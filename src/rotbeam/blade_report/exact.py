@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import importlib.util
+import logging
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -30,6 +31,7 @@ __all__ = [
     "INSTALL_HINT",
     "ExactSource",
     "exact_points_for",
+    "exudyn_installed",
 ]
 
 REFERENCE_CHOICES = ("auto", "shipped", "compute", "none")
@@ -41,6 +43,8 @@ COMPUTE_TIP_PERCENT = (1.0, 10.0)
 EXACT_POINTS_FILE = "exact_points.json"
 """The computed grid in the report folder (rewritten after every point)."""
 INSTALL_HINT = "pip install 'rotbeam[reference]'"
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -107,6 +111,8 @@ def exact_points_for(
     quick: bool = False,
     rpm: float | None = None,
     options: Any = None,
+    modes: tuple[str, ...] = COMPUTE_MODES,
+    tip_percent: tuple[float, ...] = COMPUTE_TIP_PERCENT,
 ) -> ExactSource:
     """The exact-beam points of ``blade`` by the rule of the module docstring.
 
@@ -124,6 +130,8 @@ def exact_points_for(
         Held speed of the computed grid (rpm); default the blade's rotor speed (0 if none).
     options : BladeReferenceOptions, optional
         Exact-beam discretisation of the computed grid; default that of the shipped table.
+    modes, tip_percent : tuple
+        The computed grid: mode labels, tip deflections (% of L).
 
     Returns
     -------
@@ -149,8 +157,7 @@ def exact_points_for(
             f"({shipped.get('blade_digest')}), not this blade ({digest}); use --reference "
             "auto or compute"
         )
-    has_exudyn = importlib.util.find_spec("exudyn") is not None
-    if not has_exudyn:
+    if not exudyn_installed():
         reason = (
             "the exact-beam reference (Exudyn) is not installed and rotbeam ships no exact "
             f"table for this blade; install it with {INSTALL_HINT} and rerun"
@@ -169,30 +176,40 @@ def exact_points_for(
         )
     if out_dir is None:
         raise InputError("out: a folder is needed to compute exact-beam points")
-    return _compute(blade, Path(out_dir), rpm, options)
+    return _compute(blade, Path(out_dir), rpm, options, modes, tip_percent)
 
 
-def _compute(blade: Blade, out_dir: Path, rpm: float | None, options: Any) -> ExactSource:
-    from .. import __version__
+def exudyn_installed() -> bool:
+    """Whether the reference extra (Exudyn) can be imported (without importing it)."""
+    return importlib.util.find_spec("exudyn") is not None
+
+
+def _compute(
+    blade: Blade,
+    out_dir: Path,
+    rpm: float | None,
+    options: Any,
+    modes: tuple[str, ...],
+    tip_percent: tuple[float, ...],
+) -> ExactSource:
     from ..reference.blade_table import TABLE_OPTIONS, exact_beam_table
 
     speed = float(rpm if rpm is not None else (blade.rotor_speed or 0.0))
     opts = TABLE_OPTIONS if options is None else options
     path = out_dir / EXACT_POINTS_FILE
-    modes = ",".join(COMPUTE_MODES)
-    tips = ",".join(f"{t:g}" for t in COMPUTE_TIP_PERCENT)
     command = (
-        f"rotbeam reference --blade {blade.source or 'BLADE'} --mode '{modes}' --rpm {speed:g} "
-        f"--tip-deflection {tips} --table {path}"
+        f'rotbeam reference --blade {blade.source or "BLADE"} --mode "{",".join(modes)}" '
+        f"--rpm {speed:g} --tip-deflection {','.join(f'{t:g}' for t in tip_percent)} "
+        f"--table {path}"
     )
+    log.info("computing %d exact-beam points into %s", len(modes) * len(tip_percent), path)
     table = exact_beam_table(
         blade,
-        modes=COMPUTE_MODES,
+        modes=modes,
         rpm=(speed,),
-        tip_deflections=COMPUTE_TIP_PERCENT,
+        tip_deflections=tip_percent,
         options=opts,
         out=path,
         command=command,
     )
-    table["version"] = table.get("version", __version__)
     return ExactSource(_points(table), "computed", provenance=_provenance(table, str(path)))

@@ -7,7 +7,6 @@ Everything the report says is computed here and kept in :class:`BladeStudy`; the
 
 from __future__ import annotations
 
-import importlib.util
 import logging
 import time
 from collections.abc import Sequence
@@ -27,7 +26,7 @@ from ..frequency.blade import BladeBackbone, blade_backbone
 from ..frequency.blade_adjudication import BladeAdjudication, adjudicate_blade
 from ..frequency.blade_points import ExactBeamPoint
 from ..models import VARIANTS
-from .exact import INSTALL_HINT, ExactSource
+from .exact import INSTALL_HINT, ExactSource, exudyn_installed
 
 __all__ = ["BladeStudyOptions", "BladeStudy", "run_blade_study", "backbone_sentences"]
 
@@ -274,10 +273,9 @@ def _as_source(exact: Sequence[ExactBeamPoint] | ExactSource | None) -> ExactSou
     if isinstance(exact, ExactSource):
         return exact
     if exact is None:
-        has_exudyn = importlib.util.find_spec("exudyn") is not None
         where = (
             "the exact-beam reference (Exudyn) is installed but was not run for this blade"
-            if has_exudyn
+            if exudyn_installed()
             else f"the exact-beam reference (Exudyn) is not installed ({INSTALL_HINT})"
         )
         return ExactSource(None, "none", where)
