@@ -150,3 +150,32 @@ def test_uniform_beam_reference_gives_the_known_verdict_through_the_blade_chain(
     assert opposite > pm["trend_cases"] / 2  # PM hardens where the exact beam softens
     verdict = next(v for v in adj.verdicts if "edgewise (single-mode)" in v)
     assert verdict.startswith("The uniform-beam verdict holds edgewise")
+
+
+def test_docs_adjudication_page_holds_the_generated_numbers_and_verdicts():
+    """docs/blade-adjudication.md is the output of rotbeam.blade_report.docs_page on the
+    shipped exact-beam table: regenerate the section and find it, verbatim, in the page
+    (so the page cannot drift from the numbers); and its verdicts cite the summary."""
+    from pathlib import Path
+
+    from rotbeam.blade import load_blade
+    from rotbeam.blade_report import docs_page
+    from rotbeam.reference.blade_table import load_exact_table
+
+    root = Path(__file__).parents[1]
+    blade = load_blade(root / "examples" / "nrel5mw_blade.toml")
+    table = load_exact_table()
+    adj = docs_page.adjudicate_table(blade, table)
+    section = docs_page.adjudication_section(blade, table, adj)
+    page = (root / "docs" / "blade-adjudication.md").read_text(encoding="utf-8")
+    assert section in page, "regenerate: python -m rotbeam.blade_report.docs_page"
+    assert (root / "docs" / docs_page.FIGURE).is_file()
+    for sentence in adj.verdicts:
+        assert f"- {sentence}" in page
+    # the trend counts the sentences cite are the rows' own
+    for s in adj.summary:
+        rows = [r for r in adj.rows if (r["direction"], r["model"]) == (s["direction"], s["model"])]
+        cases = [r for r in rows if r["trend_exact"] not in (None, 0)]
+        agree = [r for r in cases if r[f"trend_{s['kind']}"] == r["trend_exact"]]
+        assert (s["trend_cases"], s["trend_agreement"]) == (len(cases), len(agree))
+    assert len(adj.rows) == 36 * len(adj.models) and not adj.skipped
