@@ -99,8 +99,13 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, q
     else:
         held = options.rpm if options.rpm is not None else blade.rotor_speed
         exact = exact_points_for(blade, reference, out_dir=out_dir, quick=quick, rpm=held)
-    study = run_blade_study(blade, options, exact=exact)
-    paths = write_blade_report(study, out_dir, formats=("png",) if quick else ("png", "svg"))
+    from ..response.hbcore import serial_blas
+
+    # The modal solutions are small dense problems: BLAS threads only spin on a shared
+    # machine (a 268-dof eigensolution took 1.7 s on two threads, 7 ms on one).
+    with serial_blas():
+        study = run_blade_study(blade, options, exact=exact)
+        paths = write_blade_report(study, out_dir, formats=("png",) if quick else ("png", "svg"))
     for p in paths:
         click.echo(f"wrote {p}")
     click.echo(f"{blade.name}: done in {time.perf_counter() - t0:.1f} s")
