@@ -133,17 +133,19 @@ def campbell_cmd(
     Example: rotbeam campbell blade.bmi --rpm 0 6.05 12.1 --modes 6 --json
     """
     from ..campbell import campbell
+    from ..response.hbcore import serial_blas
 
     blade = _load(blade_file, pitch, stiffness_scale, mass_scale)
     values = (() if rpm_first is None else (rpm_first,)) + rpm_more
     speeds = sorted(_speeds(values, blade.rotor_speed))
-    result = campbell(
-        blade,
-        speeds,
-        n_modes=n_modes,
-        discretisation=_discretisation(max_element),
-        options=CampbellOptions(method="full" if method == "full" else "reduced"),
-    )
+    with serial_blas():  # small dense eigenproblems; as rotbeam blade (same numbers)
+        result = campbell(
+            blade,
+            speeds,
+            n_modes=n_modes,
+            discretisation=_discretisation(max_element),
+            options=CampbellOptions(method="full" if method == "full" else "reduced"),
+        )
     written = result.save(out_dir) if out_dir else []
     if as_json:
         echo_json(result.to_dict())
