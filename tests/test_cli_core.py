@@ -74,7 +74,7 @@ def test_bad_beam_file(tmp_path):
     )
     out = run("linear", "--beam", str(path), "--json")
     assert out.returncode == 2 and out.stderr.strip() == (
-        "rotbeam: error: hub.mass: must be >= 0, got -3"
+        "rotbeam: error: hub.mass: must be in [0, 1e+07] kg, got -3"
     )
 
 

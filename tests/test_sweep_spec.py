@@ -66,7 +66,7 @@ def test_hub_radius_ratio_axis_builds_the_beam():
         ({"axes": {"amplitude": {"start": 0, "stop": 1}}}, "axes.amplitude.num: missing"),
         ({"axes": {"amplitude": {"start": 0, "stop": 1, "num": 0}}}, "axes.amplitude.num"),
         ({"axes": {"amplitude": [0.1], "model": ["PM", "XM"]}}, "axes.model[1]"),
-        ({"axes": {"amplitude": [0.1, 1.5]}}, "axes.amplitude[1]: must be <= 1"),
+        ({"axes": {"amplitude": [0.1, 1.5]}}, "axes.amplitude[1]: must be in [0, 1], got 1.5"),
         ({"axes": {"amplitude": [0.1, 0.1]}}, "axes.amplitude: value 0.1 is repeated"),
         ({"axes": {"amplitude": [0.1], "mode": [1.5]}}, "axes.mode[0]: expected an integer"),
         ({"axes": {"amplitude": [0.1], "speed_ratio": [-1.0]}}, "axes.speed_ratio[0]"),

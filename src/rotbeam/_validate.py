@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InputError
+from .limits import Range
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -33,17 +34,33 @@ def real(
             value = float(value)
         except (TypeError, ValueError):
             raise InputError(f"{name}: expected a number, got {value!r}") from None
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an int beyond double range
+        raise InputError(
+            f"{name}: must be finite, got an integer of {len(str(value))} digits"
+        ) from None
     if not math.isfinite(value):
         raise InputError(f"{name}: must be finite, got {value!r}")
-    if minimum is not None:
-        bad = value <= minimum if strict else value < minimum
-        if bad:
-            op = ">" if strict else ">="
-            raise InputError(f"{name}: must be {op} {minimum:g}, got {value:g}")
-    if maximum is not None and value > maximum:
-        raise InputError(f"{name}: must be <= {maximum:g}, got {value:g}")
+    low_bad = minimum is not None and (value <= minimum if strict else value < minimum)
+    if low_bad or (maximum is not None and value > maximum):
+        if maximum is None:
+            bound = f"{'>' if strict else '>='} {minimum:g}"
+        elif minimum is None:
+            bound = f"<= {maximum:g}"
+        else:
+            bound = f"in {'(' if strict else '['}{minimum:g}, {maximum:g}]"
+        raise InputError(f"{name}: must be {bound}, got {value:g}")
     return value
+
+
+def in_range(name: str, value: Any, bounds: Range) -> float:
+    """Return ``value`` as a finite float inside ``bounds`` (inclusive), or raise
+    :class:`InputError` naming ``name`` and the range."""
+    x = real(name, value)
+    if not bounds.low <= x <= bounds.high:
+        raise InputError(f"{name}: must be in {bounds.text()}, got {x:g}")
+    return x
 
 
 def integer(name: str, value: Any, *, minimum: int = 1, maximum: int | None = None) -> int:
@@ -80,6 +97,11 @@ def read_toml(path: str | Path, what: str) -> dict[str, Any]:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError(f"{what} {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(
+            f"{what} {path}: not UTF-8 text (byte {exc.object[exc.start]:#04x} at offset "
+            f"{exc.start}); TOML files are UTF-8"
+        ) from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -27,6 +27,7 @@ beta_13   int G^2                                      KM, u_dot^2
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from functools import lru_cache
@@ -35,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from . import _validate as v
+from .limits import MAX_MODE
 from .modes import CantileverMode, cantilever_mode
 from .properties import TABLE2, BeamHub
 from .quadrature import gauss_rule, nodes_for_wavenumber
@@ -42,6 +45,11 @@ from .quadrature import gauss_rule, nodes_for_wavenumber
 __all__ = ["BETA_NAMES", "Coefficients", "coefficients", "mode_samples"]
 
 BETA_NAMES = tuple(f"beta{i}" for i in range(1, 14))
+
+MAX_NODES = 4 * nodes_for_wavenumber((MAX_MODE - 0.5) * math.pi)
+"""Cap on ``nodes``: four times the default rule of the highest mode. The nested
+integrals cost ``nodes^2`` memory and time, so this bounds the cost of one mode
+(about 30 MB per array at the cap)."""
 
 # beta_i = int_0^1 integrand(s) d zeta, with s the sampled mode (see mode_samples).
 # beta_1 has no mode dependence and is added in coefficients().
@@ -149,11 +157,12 @@ def coefficients(
     Parameters
     ----------
     mode : int
-        Mode index, >= 1.
+        Mode index, in ``[1, MAX_MODE]`` (:data:`rotbeam.limits.MAX_MODE`).
     beam : BeamHub
         Beam and hub; default the paper's Table 2.
     nodes : int, optional
-        Gauss-Legendre nodes per level; the default converges to ~1e-14.
+        Gauss-Legendre nodes per level, at most :data:`MAX_NODES`; the default
+        converges to ~1e-14 (1e-9 for ``beta_3``, ``beta_12`` of the highest modes).
 
     Examples
     --------
@@ -162,7 +171,11 @@ def coefficients(
     (3.0906, 0.34742, 163.79)
     """
     shape = cantilever_mode(mode)
-    n = nodes if nodes is not None else nodes_for_wavenumber(shape.k)
+    n = (
+        nodes_for_wavenumber(shape.k)
+        if nodes is None
+        else v.integer("nodes", nodes, minimum=2, maximum=MAX_NODES)
+    )
     s, rule = mode_samples(shape, beam.delta, n)
     values = {name: float(rule.integrate(f(s))) for name, f in _INTEGRANDS.items()}
     values["beta1"] = beta1_of(beam)

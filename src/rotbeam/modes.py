@@ -26,8 +26,22 @@ from functools import cache, lru_cache
 import numpy as np
 
 from . import _validate as v
+from .errors import InputError
+from .limits import MAX_MODE
 
-__all__ = ["CantileverMode", "cantilever_mode", "eigenvalue"]
+__all__ = ["CantileverMode", "cantilever_mode", "check_mode", "eigenvalue"]
+
+
+def check_mode(index: object, name: str = "mode") -> int:
+    """``index`` as an int in ``[1, MAX_MODE]``, or an :class:`InputError` saying why."""
+    index = v.integer(name, index, minimum=1)
+    if index > MAX_MODE:
+        raise InputError(
+            f"{name}: must be in [1, {MAX_MODE}], got {index} (higher cantilever modes "
+            "are outside the Euler-Bernoulli model's validity and the coefficients' "
+            "accuracy)"
+        )
+    return index
 
 
 @cache
@@ -35,9 +49,10 @@ def eigenvalue(index: int) -> float:
     """Root ``k_i`` of the clamped-free frequency equation ``1 + cos k cosh k = 0``.
 
     Solved as ``cos k + 1/cosh k = 0``, which is well scaled for every index;
-    the root lies within pi/4 of ``(i - 1/2) pi``.
+    the root lies within pi/4 of ``(i - 1/2) pi``. ``index`` is at most
+    :data:`rotbeam.limits.MAX_MODE` (why: see there).
     """
-    index = v.integer("mode", index, minimum=1)
+    index = check_mode(index)
     centre = (index - 0.5) * math.pi
     lo, hi = (1.5, 2.2) if index == 1 else (centre - 0.25 * math.pi, centre + 0.25 * math.pi)
 

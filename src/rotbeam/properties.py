@@ -15,6 +15,7 @@ from typing import Any
 
 from . import _validate as v
 from .errors import InputError
+from .limits import BEAM_RANGES
 
 __all__ = ["BeamHub", "TABLE2", "load_beam"]
 
@@ -33,18 +34,22 @@ class BeamHub:
     Parameters
     ----------
     length : float
-        Beam length ``l`` (m), > 0.
+        Beam length ``l`` (m), in [1e-3, 1e3].
     flexural_rigidity : float
-        ``EI`` (N m^2), > 0.
+        ``EI`` (N m^2), in [1e-12, 1e13].
     mass_per_length : float
-        ``rho`` (kg/m), > 0.
+        ``rho`` (kg/m), in [1e-9, 1e5].
     hub_radius : float
-        ``R_H`` (m), >= 0 (0 puts the clamp on the axis).
+        ``R_H`` (m), in [0, 1e3] (0 puts the clamp on the axis).
     hub_mass : float
-        ``M_H`` (kg), >= 0.
+        ``M_H`` (kg), in [0, 1e7].
     hub_inertia : float or None
-        ``I_H`` (kg m^2), >= 0; ``None`` means a uniform disc, ``M_H R_H^2 / 2``
+        ``I_H`` (kg m^2), in [0, 1e10]; ``None`` means a uniform disc, ``M_H R_H^2 / 2``
         (paper eq. 4).
+
+    The ranges (:data:`rotbeam.limits.BEAM_RANGES`, with the reason for each) span
+    a millimetre cantilever to a kilometre tether; a value outside is an
+    :class:`InputError` naming the field and its range.
 
     Examples
     --------
@@ -60,18 +65,12 @@ class BeamHub:
     hub_inertia: float | None = field(default=None)
 
     def __post_init__(self) -> None:
-        for name in ("length", "flexural_rigidity", "mass_per_length"):
-            object.__setattr__(self, name, v.real(name, getattr(self, name), minimum=0.0))
-        for name in ("hub_radius", "hub_mass"):
-            object.__setattr__(
-                self, name, v.real(name, getattr(self, name), minimum=0.0, strict=False)
-            )
-        if self.hub_inertia is not None:
-            object.__setattr__(
-                self,
-                "hub_inertia",
-                v.real("hub_inertia", self.hub_inertia, minimum=0.0, strict=False),
-            )
+        # Each field within its documented physical range (rotbeam.limits.BEAM_RANGES),
+        # so no derived scale (beta^2, m_b l^2, omega_n) can overflow or underflow.
+        for name, bounds in BEAM_RANGES.items():
+            value = getattr(self, name)
+            if value is not None:  # hub_inertia None: the uniform disc
+                object.__setattr__(self, name, v.in_range(name, value, bounds))
 
     # Derived quantities (never stored, so they cannot disagree with the inputs).
     @property

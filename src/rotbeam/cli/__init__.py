@@ -55,7 +55,8 @@ def main(argv: list[str] | None = None) -> None:
     try:
         cli.main(args=argv, prog_name="rotbeam", standalone_mode=False)
     except click.exceptions.UsageError as exc:
-        hint = f" (see 'rotbeam {exc.ctx.info_name} --help')" if exc.ctx else ""
+        # command_path is "rotbeam" for the group and "rotbeam linear" for a subcommand
+        hint = f" (see '{exc.ctx.command_path} --help')" if exc.ctx else ""
         click.echo(f"rotbeam: error: {exc.format_message()}{hint}", err=True)
         sys.exit(2)
     except click.exceptions.Abort:

@@ -11,7 +11,9 @@ from typing import Any
 
 import click
 
+from .. import _validate
 from ..errors import InputError
+from ..limits import MAX_MODE, MAX_SPEED_RATIO
 from ..models import VARIANTS
 from ..properties import TABLE2, BeamHub, load_beam
 
@@ -59,11 +61,17 @@ def model_option(func: Callable) -> Callable:
 def mode_option(func: Callable) -> Callable:
     return click.option(
         "--mode",
-        type=click.IntRange(min=1),
+        type=click.IntRange(min=1, max=MAX_MODE),
         default=1,
         show_default=True,
-        help="Cantilever mode index.",
+        help=f"Cantilever mode index, 1 to {MAX_MODE} (higher modes are outside the "
+        "Euler-Bernoulli model and the coefficients' accuracy).",
     )(func)
+
+
+def speed_ratio(value: Any, name: str = "speed-ratio") -> float:
+    """A hub speed ratio ``Omega`` checked against ``[0, MAX_SPEED_RATIO]``."""
+    return _validate.real(name, value, minimum=0.0, strict=False, maximum=MAX_SPEED_RATIO)
 
 
 def json_option(func: Callable) -> Callable:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import click
 
-from .. import _validate
 from ..coefficients import BETA_NAMES, coefficients
 from ..errors import InputError
+from ..limits import MAX_SPEED_RATIO
 from ..linear import linear_frequencies
 from ..models import hub_beam_model
 from ._common import (
@@ -17,6 +17,7 @@ from ._common import (
     mode_option,
     model_option,
     resolve_beam,
+    speed_ratio,
 )
 
 
@@ -48,11 +49,12 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
 @mode_option
 @click.option(
     "--speed-ratio",
-    "speed_ratio",
+    "speed_ratio_",
     type=float,
     multiple=False,
     default=None,
-    help="(use the positional form: --speed-ratio 0 0.5 1)",
+    help=f"Speed ratios Omega in [0, {MAX_SPEED_RATIO:g}]; more follow as arguments: "
+    "--speed-ratio 0 0.5 1.",
 )
 @click.argument("more_speeds", nargs=-1, type=float)
 @click.option(
@@ -75,7 +77,7 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
 def linear_cmd(
     model: str,
     mode: int,
-    speed_ratio: float | None,
+    speed_ratio_: float | None,
     more_speeds: tuple[float, ...],
     hub: str,
     n_modes: int,
@@ -86,10 +88,10 @@ def linear_cmd(
 
     Example: rotbeam linear --model PM --mode 1 --speed-ratio 0 0.5 1 1.5 --json
     """
-    speeds = ([] if speed_ratio is None else [speed_ratio]) + list(more_speeds)
+    speeds = ([] if speed_ratio_ is None else [speed_ratio_]) + list(more_speeds)
     if not speeds:
         speeds = [0.0]
-    speeds = [_validate.real("speed-ratio", s, minimum=0.0, strict=False) for s in speeds]
+    speeds = [speed_ratio(s) for s in speeds]
     beam = resolve_beam(beam_file)
     m = hub_beam_model(model, mode, beam)
     if n_modes > 1:

@@ -38,6 +38,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import InputError
+from ..limits import BEAM_RANGES, MAX_MODE, MAX_SPEED_RATIO
 from ..models import VARIANTS, hub_beam_model
 from ..properties import TABLE2, BeamHub
 
@@ -86,12 +87,40 @@ AXES: dict[str, AxisInfo] = {
         AxisInfo(
             "model", "1", "axial-shortening model (paper Table 1)", str, _HBM["model"].default
         ),
-        AxisInfo("mode", "1", "cantilever mode index", int, _HBM["mode"].default, 1),
-        AxisInfo("hub_radius", "m", "hub radius R_H", float, "beam", 0.0),
-        AxisInfo("hub_radius_ratio", "1", "hub radius ratio delta = R_H / l", float, "beam", 0.0),
-        AxisInfo("hub_mass", "kg", "hub mass M_H", float, "beam", 0.0),
         AxisInfo(
-            "speed_ratio", "1", "hub speed ratio Omega = theta_dot / omega_n", float, 0.0, 0.0
+            "mode", "1", "cantilever mode index", int, _HBM["mode"].default, 1, False, MAX_MODE
+        ),
+        AxisInfo(
+            "hub_radius",
+            "m",
+            "hub radius R_H",
+            float,
+            "beam",
+            0.0,
+            False,
+            BEAM_RANGES["hub_radius"].high,
+        ),
+        # the ratio's upper bound depends on the beam length: checked in from_mapping
+        AxisInfo("hub_radius_ratio", "1", "hub radius ratio delta = R_H / l", float, "beam", 0.0),
+        AxisInfo(
+            "hub_mass",
+            "kg",
+            "hub mass M_H",
+            float,
+            "beam",
+            0.0,
+            False,
+            BEAM_RANGES["hub_mass"].high,
+        ),
+        AxisInfo(
+            "speed_ratio",
+            "1",
+            "hub speed ratio Omega = theta_dot / omega_n",
+            float,
+            0.0,
+            0.0,
+            False,
+            MAX_SPEED_RATIO,
         ),
         AxisInfo(
             "amplitude",
@@ -286,6 +315,12 @@ class SweepSpec:
                 QUANTITIES[qname].check_axis(f"axes.{name}", name, values)
             axes.append(Axis(name, values))
         spec = cls(beam, tuple(axes), requests)
+        if radius_name in raw_axes:  # each hub within BeamHub's ranges (names the axis)
+            for i, r in enumerate(spec.axis(radius_name).values):
+                try:
+                    spec.beam_for(radius=r)
+                except InputError as exc:
+                    raise InputError(f"axes.{radius_name}[{i}]: {exc}") from None
         for req in requests:
             n = spec.n_points(req.name)
             if n > MAX_POINTS:

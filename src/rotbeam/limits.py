@@ -1,0 +1,85 @@
+"""The documented range of every physical input, and why (one source for library, CLI, docs).
+
+A value outside its range is an :class:`~rotbeam.errors.InputError` naming the key
+and the range, never an overflow deep inside an analysis. The ranges are wide --
+from a millimetre cantilever to a kilometre tether, from a small robot arm's hub to
+a multi-megawatt rotor -- and are chosen so that every derived quantity
+(``beta^2 = EI / (rho l^4)``, ``m_b l^2``, ``omega_n``) stays many decades inside
+double precision, whatever the combination.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["BEAM_RANGES", "MAX_MODE", "MAX_SPEED_RATIO", "Range"]
+
+
+@dataclass(frozen=True)
+class Range:
+    """A closed interval ``[low, high]`` of one input, with its unit and its reason."""
+
+    low: float
+    high: float
+    unit: str
+    why: str
+
+    def text(self) -> str:
+        """``"[0.001, 1000] m"``: how error messages and docs quote the range."""
+        unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
+        return f"[{self.low:g}, {self.high:g}]{unit}"
+
+
+BEAM_RANGES: dict[str, Range] = {
+    "length": Range(
+        1e-3,
+        1e3,
+        "m",
+        "a 1 mm cantilever to a 1 km tether; blades and arms lie well inside",
+    ),
+    "flexural_rigidity": Range(
+        1e-12,
+        1e13,
+        "N m^2",
+        "a micrometre strip (~1e-9) to a large wind-turbine blade root (~1e11) with "
+        "margin; a stiffer structure is not a flexible beam",
+    ),
+    "mass_per_length": Range(
+        1e-9,
+        1e5,
+        "kg/m",
+        "a microfabricated strip (~1e-6) to a blade root or steel tower (~1e4)",
+    ),
+    "hub_radius": Range(0.0, 1e3, "m", "0 (clamp on the axis) to the longest beam"),
+    "hub_mass": Range(0.0, 1e7, "kg", "0 to ten times a multi-megawatt rotor's hub and nacelle"),
+    "hub_inertia": Range(
+        0.0, 1e10, "kg m^2", "0 to ten times the largest wind-turbine rotor (~3.5e8)"
+    ),
+}
+"""Range of each :class:`~rotbeam.properties.BeamHub` field (by dataclass field name)."""
+
+MAX_SPEED_RATIO = 20.0
+"""Largest hub speed ratio ``Omega = theta_dot / omega_n``.
+
+Blades and arms run at ``Omega`` below about 3 for their first mode (wind turbines
+0.2-0.5, helicopter flap modes ~1-3). At ``Omega = 20`` the centrifugal stiffening
+already dominates bending by a factor ~400, the stiffened models vibrate tens of
+times faster than ``omega_n`` (so a time integration needs that many more steps)
+and the softening ones are deep in static divergence; beyond it no model here says
+anything physical, and ``Omega^2`` terms reach overflow long before ``1e308``.
+"""
+
+MAX_MODE = 50
+"""Highest cantilever mode index any analysis accepts.
+
+Measured (``nodes`` versus ``3 nodes``, and the exact identities ``beta_2 = 1/4``,
+``beta_5 = k^4/4``): up to mode 50 every beta is converged to better than 1e-9
+relative (the worst, ``beta_12`` and ``beta_3``, lose digits to cancellation as
+``k^2`` times round-off; all others 1e-13), one mode costs a 451-node rule, i.e.
+milliseconds, and the Rayleigh quotients of the shapes equal ``k^4`` to 1e-10. Physically, shear and
+rotary inertia (absent from the Euler-Bernoulli model) shift mode ``i``'s frequency
+by about ``2 (k_i r / l)^2``: at mode 50 (``k = 155.5``) that stays below 1 % only
+for slenderness ``l / r`` above ~2000, so higher modes describe no real beam.
+The cost of a mode grows as its node count squared (the nested integrals of
+eq. 30), so the cap also bounds the cost and memory of one mode.
+"""
