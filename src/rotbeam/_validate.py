@@ -73,8 +73,8 @@ def integer(name: str, value: Any, *, minimum: int = 1, maximum: int | None = No
         raise InputError(f"{name}: expected an integer, got {value!r}")
     value = int(value)
     if value < minimum or (maximum is not None and value > maximum):
-        hi = "inf" if maximum is None else str(maximum)
-        raise InputError(f"{name}: must be in [{minimum}, {hi}], got {value}")
+        bound = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
+        raise InputError(f"{name}: must be {bound}, got {value}")
     return value
 
 

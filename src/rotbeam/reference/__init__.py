@@ -28,6 +28,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import InputError
+from ..limits import MAX_SPEED_RATIO
 from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
 from .signal import MeasuredFrequency, measure_frequency
@@ -235,8 +236,10 @@ def reference_frequency(
     from .model import simulate
 
     mode = v.integer("mode", mode, minimum=1, maximum=20)
-    speed_ratio = v.real("speed_ratio", speed_ratio, minimum=0.0, strict=False)
-    amplitude = v.real("amplitude", amplitude, minimum=0.0)
+    speed_ratio = v.real(
+        "speed_ratio", speed_ratio, minimum=0.0, strict=False, maximum=MAX_SPEED_RATIO
+    )
+    amplitude = v.real("amplitude", amplitude, minimum=0.0, maximum=1.0)  # tip / l
     start = time.perf_counter()
     k2 = cantilever_mode(mode).k ** 2
     omega_n = k2 * math.sqrt(beam.beta_squared)

@@ -16,9 +16,14 @@ slope length, so the root can stretch). Time integration: generalized-alpha
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import logging
 import math
+import os
+import sys
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,7 +31,7 @@ import numpy as np
 from ..properties import BeamHub
 from .initial import InitialState
 
-__all__ = ["Run", "simulate"]
+__all__ = ["Run", "simulate", "solver_output_to_stderr"]
 
 log = logging.getLogger(__name__)
 
@@ -42,6 +47,56 @@ class Run:
     wall_time: float
     status: str
     message: str
+
+
+def _flush_c_stdio() -> None:
+    """Flush the C library's stdio buffers (``fflush(NULL)``), where C++ output waits."""
+    try:
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):  # pragma: no cover - no libc symbols (Windows)
+        pass
+
+
+@contextlib.contextmanager
+def solver_output_to_stderr() -> Iterator[None]:
+    """Send everything written to stdout inside the block to stderr instead.
+
+    Exudyn's C++ core prints warnings and "SOLVER FAILED" banners on file descriptor
+    1, past Python's ``sys.stdout``; a caller that prints JSON on stdout must get
+    the JSON alone. So fd 1 itself is pointed at fd 2 (``os.dup2``) for the block
+    and restored after it, buffers flushed on both sides of each switch; Python-level
+    writes to ``sys.stdout`` (e.g. pybind11's ``py::print``) follow ``sys.stderr``.
+    When stdout is not a real file descriptor (a test's captured stream) only the
+    Python-level redirection applies.
+    """
+    try:
+        fd = sys.__stdout__.fileno() if sys.__stdout__ is not None else 1
+        err_fd = sys.__stderr__.fileno() if sys.__stderr__ is not None else 2
+    except (AttributeError, OSError, ValueError):
+        fd = err_fd = -1
+    saved = -1
+    for stream in (sys.stdout, sys.__stdout__):
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            stream.flush()
+    _flush_c_stdio()
+    if fd >= 0 and err_fd >= 0:
+        try:
+            saved = os.dup(fd)
+            os.dup2(err_fd, fd)
+        except OSError:  # pragma: no cover - closed descriptors
+            saved = -1
+    try:
+        with contextlib.redirect_stdout(sys.stderr):
+            yield
+            with contextlib.suppress(AttributeError, OSError, ValueError):
+                sys.stdout.flush()
+    finally:
+        _flush_c_stdio()
+        if saved >= 0:
+            with contextlib.suppress(AttributeError, OSError, ValueError):
+                sys.__stdout__.flush()
+            os.dup2(saved, fd)
+            os.close(saved)
 
 
 def simulate(
@@ -75,6 +130,34 @@ def simulate(
         Newton relative tolerance; 1e-8 (Exudyn's default) stalls on round-off
         when ``EA l^2/EI`` is large, 1e-6 changes frequencies by < 1e-8.
     """
+    with solver_output_to_stderr():  # Exudyn's C++ messages: stdout stays clean for JSON
+        return _simulate(
+            beam,
+            state,
+            hub_speed=hub_speed,
+            axial_stiffness=axial_stiffness,
+            end_time=end_time,
+            steps=steps,
+            free_hub=free_hub,
+            hub_torque=hub_torque,
+            spectral_radius=spectral_radius,
+            newton_tolerance=newton_tolerance,
+        )
+
+
+def _simulate(
+    beam: BeamHub,
+    state: InitialState,
+    *,
+    hub_speed: float,
+    axial_stiffness: float,
+    end_time: float,
+    steps: int,
+    free_hub: bool,
+    hub_torque: float,
+    spectral_radius: float,
+    newton_tolerance: float,
+) -> Run:
     import exudyn as exu
     from exudyn.itemInterface import (
         LoadTorqueVector,

@@ -24,6 +24,7 @@ from typing import Any
 
 from .. import _validate as v
 from ..errors import InputError
+from . import _watchdog
 
 __all__ = ["DaskBackend", "ProcessBackend", "SerialBackend", "cpu_count", "make_backend"]
 
@@ -62,11 +63,12 @@ class SerialBackend:
             yield task, fn(task)
 
 
-def _worker_init() -> None:
+def _worker_init(parent: int, kernel_signal: bool) -> None:
     # The parent handles interrupts and drains; a forked worker must neither die on the
     # terminal's Ctrl-C nor inherit the parent's graceful SIGTERM handler.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _watchdog.start(parent, kernel_signal=kernel_signal)  # exit if the parent is killed
 
 
 class ProcessBackend:
@@ -88,7 +90,12 @@ class ProcessBackend:
     def __enter__(self) -> ProcessBackend:
         # Re-entrant: an outer ``with`` keeps the warm workers across several sweeps.
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers, initializer=_worker_init)
+            # Linux's parent-death signal fires when the spawning *thread* exits: only
+            # safe when workers are spawned from the main thread (submit() spawns them).
+            main = threading.current_thread() is threading.main_thread()
+            self._pool = ProcessPoolExecutor(
+                self.workers, initializer=_worker_init, initargs=(os.getpid(), main)
+            )
         self._depth += 1
         return self
 
@@ -186,11 +193,18 @@ class DaskBackend:
             # The sampling profiler takes the GIL every 10 ms: measurable on Python-heavy
             # kernels (spin-up), useless for a cluster we start and stop ourselves.
             with dask.config.set({"distributed.worker.profile.enabled": False}):
+                extra = {}
+                if self.processes:  # workers exit when this process dies (even SIGKILL)
+                    extra = {
+                        "preload": [_watchdog.__name__],
+                        "preload_argv": [["--parent-pid", str(os.getpid())]],
+                    }
                 cluster = LocalCluster(
                     n_workers=self.local_workers,
                     threads_per_worker=1,
                     processes=self.processes,
                     dashboard_address=None,
+                    **extra,
                 )
             self._owned.append(cluster)
             self._client = Client(cluster)

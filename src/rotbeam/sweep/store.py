@@ -17,6 +17,7 @@ is written atomically; then the parts folder is removed (unless kept).
 
 from __future__ import annotations
 
+import glob
 import json
 import logging
 import math
@@ -100,6 +101,7 @@ class PartStore:
                     f"{self.out}: exists (the same sweep, complete); use "
                     "--resume to accept it or --force to recompute it"
                 )
+            self._remove_stale_outputs()
             return {c.id for c in chunks}
         elif self.folder.exists():
             manifest = self._manifest()
@@ -128,6 +130,7 @@ class PartStore:
                 },
             )
         self._remove_stale_temporaries()
+        self._remove_stale_outputs()
         return self._committed(chunks)
 
     def discard(self) -> None:
@@ -148,6 +151,18 @@ class PartStore:
     def _remove_stale_temporaries(self) -> None:
         for p in self.folder.glob(".*.part"):  # left by a SIGKILL during a write
             p.unlink(missing_ok=True)
+
+    def _remove_stale_outputs(self) -> None:
+        """Remove half-written outputs beside ``out`` (``.NAME.nc.XXXX.part`` files of
+        :func:`~rotbeam.io.atomic_path`, ``.NAME.zarr.PID.part`` folders) left by a
+        kill during the final write. The output is only ever written by the run that
+        owns its parts folder, so none of them can belong to a live writer."""
+        for p in self.out.parent.glob(f".{glob.escape(self.out.name)}.*.part"):
+            log.info("removing stale temporary %s", p)
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p, ignore_errors=True)
+            else:
+                p.unlink(missing_ok=True)
 
     def _committed(self, chunks: tuple[Chunk, ...]) -> set[str]:
         present = {p.stem for p in self.folder.glob("*.npz")} if self.folder.exists() else set()
