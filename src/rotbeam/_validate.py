@@ -40,16 +40,19 @@ def real(
         raise InputError(
             f"{name}: must be finite, got an integer of {len(str(value))} digits"
         ) from None
+    if maximum is None and minimum is None:
+        bound = ""
+    elif maximum is None:
+        bound = f"{'>' if strict else '>='} {minimum:g}"
+    elif minimum is None:
+        bound = f"<= {maximum:g}"
+    else:
+        bound = f"in {'(' if strict else '['}{minimum:g}, {maximum:g}]"
     if not math.isfinite(value):
-        raise InputError(f"{name}: must be finite, got {value!r}")
+        also = f" and {bound}" if bound else ""
+        raise InputError(f"{name}: must be finite{also}, got {value!r}")
     low_bad = minimum is not None and (value <= minimum if strict else value < minimum)
     if low_bad or (maximum is not None and value > maximum):
-        if maximum is None:
-            bound = f"{'>' if strict else '>='} {minimum:g}"
-        elif minimum is None:
-            bound = f"<= {maximum:g}"
-        else:
-            bound = f"in {'(' if strict else '['}{minimum:g}, {maximum:g}]"
         raise InputError(f"{name}: must be {bound}, got {value:g}")
     return value
 
@@ -57,7 +60,12 @@ def real(
 def in_range(name: str, value: Any, bounds: Range) -> float:
     """Return ``value`` as a finite float inside ``bounds`` (inclusive), or raise
     :class:`InputError` naming ``name`` and the range."""
-    x = real(name, value)
+    try:
+        x = real(name, value)
+    except InputError:
+        raise InputError(
+            f"{name}: must be a finite number in {bounds.text()}, got {value!r}"
+        ) from None
     if not bounds.low <= x <= bounds.high:
         raise InputError(f"{name}: must be in {bounds.text()}, got {x:g}")
     return x

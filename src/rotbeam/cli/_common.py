@@ -99,20 +99,36 @@ def echo_json(payload: dict) -> None:
     click.echo(json.dumps(_clean(payload), allow_nan=False))
 
 
+MAX_RANGE_COUNT = 10_000
+"""Most values a ``START:STOP:COUNT`` or comma list may give (a typo guard: a grid of
+1e4 points per command is already minutes of work for the time-domain analyses)."""
+
+
 def parse_range(text: str, name: str) -> list[float]:
-    """``"start:stop:count"`` (inclusive, like linspace) or a comma list of numbers."""
+    """``"start:stop:count"`` (inclusive, like linspace) or a comma list of finite numbers.
+
+    At most :data:`MAX_RANGE_COUNT` values, checked before any list is built.
+    """
     try:
         if ":" in text:
             start, stop, count = text.split(":")
             n = int(count)
             if n < 1:
                 raise ValueError
+            if n > MAX_RANGE_COUNT:
+                raise InputError(f"{name}: at most {MAX_RANGE_COUNT} values, got {n}")
+            a = _validate.real(f"{name} start", float(start))
+            b = _validate.real(f"{name} stop", float(stop))
             if n == 1:
-                return [float(start)]
-            a, b = float(start), float(stop)
+                return [a]
             return [a + (b - a) * i / (n - 1) for i in range(n)]
-        return [float(x) for x in text.split(",")]
-    except ValueError:
+        items = text.split(",")
+        if len(items) > MAX_RANGE_COUNT:
+            raise InputError(f"{name}: at most {MAX_RANGE_COUNT} values, got {len(items)}")
+        return [_validate.real(name, float(x)) for x in items]
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
         raise InputError(
             f"{name}: expected START:STOP:COUNT (COUNT >= 1) or a comma "
             f"list of numbers, got {text!r}"

@@ -20,6 +20,7 @@ from ._common import (
     parse_range,
     resolve_beam,
 )
+from ._common import speed_ratio as checked_speed_ratio
 
 _CLI_METHODS = ("exact", "ttm", "ttm1", "ttm2", "hb1", "hb", "time_domain")
 
@@ -65,7 +66,7 @@ def _method(name: str) -> str:
 @handle_input_errors
 def frequency_cmd(model, mode, speed_ratio, amplitude, method, harmonics, beam_file, as_json):
     """Nonlinear natural frequency of eq. (38) at a held hub speed (relative to omega_n)."""
-    speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
+    speed_ratio = checked_speed_ratio(speed_ratio)
     amplitude = _validate.real("amplitude", amplitude, minimum=0.0, strict=False, maximum=1.0)
     eq = hub_beam_model(model, mode, resolve_beam(beam_file)).constant_speed(speed_ratio)
     result = frequency_ratio(eq, amplitude, method=_method(method), harmonics=harmonics)
@@ -123,7 +124,7 @@ def backbone_cmd(model, mode, speed_ratio, amplitudes, methods, out_dir, beam_fi
     """Frequency versus tip amplitude (paper Figs. 10-12): data and figure."""
     from ..plots.frequency import plot_backbones
 
-    speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
+    speed_ratio = checked_speed_ratio(speed_ratio)
     amps = parse_range(amplitudes, "amplitudes")
     for a in amps:
         _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)

@@ -17,6 +17,7 @@ from ._common import (
     model_option,
     resolve_beam,
 )
+from ._common import speed_ratio as checked_speed_ratio
 
 
 @click.command("response")
@@ -105,7 +106,7 @@ def response_cmd(
     """
     from ..response import ContinuationOptions, backbone_hb, frequency_response
 
-    speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
+    speed_ratio = checked_speed_ratio(speed_ratio)
     _validate.integer("harmonics", harmonics, minimum=1, maximum=200)
     _validate.real("max-amplitude", max_amplitude, minimum=0.0)
     eq = constant_speed_equation(model, mode, speed_ratio, resolve_beam(beam_file))

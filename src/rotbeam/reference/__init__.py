@@ -109,7 +109,8 @@ class ReferenceOptions:
 
     def __post_init__(self) -> None:
         v.integer("elements", self.elements, minimum=1, maximum=512)
-        v.integer("steps_per_period", self.steps_per_period, minimum=8)
+        # 1e5 steps per period is already 250x the default: beyond it, hours per run
+        v.integer("steps_per_period", self.steps_per_period, minimum=8, maximum=100_000)
         v.real("periods", self.periods, minimum=1.0, strict=False)
         if self.axial_stiffness_ratio is not None:
             v.real("axial_stiffness_ratio", self.axial_stiffness_ratio, minimum=0.0)

@@ -30,6 +30,12 @@ __all__ = ["DaskBackend", "ProcessBackend", "SerialBackend", "cpu_count", "make_
 
 log = logging.getLogger(__name__)
 
+MAX_LOCAL_WORKERS = 256
+"""Most worker processes a local pool or LocalCluster may start: each holds its own
+copy of NumPy, SciPy and the compiled kernels (~100 MB), and beyond the core count
+more workers only add memory; the cap stops a typo (``--workers 100000``) from
+exhausting the machine."""
+
 IN_FLIGHT_PER_WORKER = 2
 """Tasks kept submitted per worker: one running, one queued."""
 
@@ -83,7 +89,11 @@ class ProcessBackend:
     name = "processes"
 
     def __init__(self, workers: int | None = None) -> None:
-        self.workers = cpu_count() if workers is None else v.integer("workers", workers)
+        self.workers = (
+            cpu_count()
+            if workers is None
+            else v.integer("workers", workers, maximum=MAX_LOCAL_WORKERS)
+        )
         self._pool: ProcessPoolExecutor | None = None
         self._depth = 0
 
@@ -162,7 +172,9 @@ class DaskBackend:
             raise InputError("dask: give exactly one of scheduler, local_workers, client")
         self.scheduler = scheduler
         self.local_workers = (
-            None if local_workers is None else v.integer("dask-local", local_workers)
+            None
+            if local_workers is None
+            else v.integer("dask-local", local_workers, maximum=MAX_LOCAL_WORKERS)
         )
         self.processes = processes
         self._client = client
@@ -276,6 +288,6 @@ def make_backend(
         return DaskBackend(scheduler=scheduler)
     if dask_local is not None:
         return DaskBackend(local_workers=dask_local)
-    if workers is not None and v.integer("workers", workers) == 1:
+    if workers is not None and v.integer("workers", workers, maximum=MAX_LOCAL_WORKERS) == 1:
         return SerialBackend()
     return ProcessBackend(workers)
