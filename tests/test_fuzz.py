@@ -16,7 +16,6 @@ import io
 import logging
 import random
 import re
-from pathlib import Path
 
 import pytest
 

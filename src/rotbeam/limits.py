@@ -73,10 +73,10 @@ MAX_MODE = 50
 """Highest cantilever mode index any analysis accepts.
 
 Measured (``nodes`` versus ``3 nodes``, and the exact identities ``beta_2 = 1/4``,
-``beta_5 = k^4/4``): up to mode 50 every beta is converged to better than 1e-9
-relative (the worst, ``beta_12`` and ``beta_3``, lose digits to cancellation as
-``k^2`` times round-off; all others 1e-13), one mode costs a 451-node rule, i.e.
-milliseconds, and the Rayleigh quotients of the shapes equal ``k^4`` to 1e-10. Physically, shear and
+``beta_5 = k^4/4``): up to mode 50 every beta is converged to 1e-12 relative except
+``beta_3`` and ``beta_12``, which lose digits to cancellation as ``k^2`` times
+round-off (2e-9 at mode 50); one mode costs a 451-node rule, i.e. milliseconds; the
+Rayleigh quotients of the shapes equal ``k^4`` to 1e-10. Physically, shear and
 rotary inertia (absent from the Euler-Bernoulli model) shift mode ``i``'s frequency
 by about ``2 (k_i r / l)^2``: at mode 50 (``k = 155.5``) that stays below 1 % only
 for slenderness ``l / r`` above ~2000, so higher modes describe no real beam.
