@@ -51,11 +51,13 @@ def expected_frequency(model: HubBeamModel, speed_ratio: float, *, hub: str = "f
 
 
 def _n_samples(duration: float, dt: float) -> int:
-    n = int(math.floor(duration / dt + 1e-9)) + 1
+    ratio = duration / dt  # may overflow to inf: check it before int()
+    n = int(math.floor(ratio + 1e-9)) + 1 if ratio < 2 * MAX_SAMPLES else math.inf
     if n > MAX_SAMPLES:
         raise InputError(
             f"duration: {duration:g} s at a sample interval of {dt:.3g} s gives "
-            f"{n} samples, more than {MAX_SAMPLES}; shorten it or lower "
+            f"{f'{ratio + 1:.3g}' if math.isfinite(ratio) else 'over 1e308'} samples, more "
+            f"than {MAX_SAMPLES}; shorten it or lower "
             f"sample_rate"
         )
     return n
