@@ -43,7 +43,7 @@ def test_frequency_statuses():
 
 def test_frequency_bad_amplitude():
     out = CliRunner().invoke(cli, ["frequency", "--amplitude", "-0.1"])
-    assert out.exit_code == 2 and "amplitude: must be >= 0" in out.output
+    assert out.exit_code == 2 and "amplitude: must be in [0, 1], got -0.1" in out.output
 
 
 def test_backbone_writes_data_and_figure(tmp_path):

@@ -198,6 +198,8 @@ def test_fd_redirect_catches_c_level_output():
         "import ctypes, os, sys\n"
         "from rotbeam.reference.model import solver_output_to_stderr\n"
         "with solver_output_to_stderr():\n"
+        "    with solver_output_to_stderr():\n"  # nested: one redirection, undone once
+        "        os.write(1, b'nested write\\n')\n"
         "    os.write(1, b'raw fd write\\n')\n"
         "    ctypes.CDLL(None).printf(b'C printf %d\\n', 42)\n"
         "    print('python print')\n"
@@ -206,7 +208,7 @@ def test_fd_redirect_catches_c_level_output():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout) == {"after": 1}  # stdout holds the JSON alone, restored
-    for text in ("raw fd write", "C printf 42", "python print"):
+    for text in ("nested write", "raw fd write", "C printf 42", "python print"):
         assert text in r.stderr
 
 

@@ -22,6 +22,7 @@ import logging
 import math
 import os
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -57,6 +58,10 @@ def _flush_c_stdio() -> None:
         pass
 
 
+_redirect_lock = threading.Lock()
+_redirect_state = {"depth": 0, "saved": -1}  # fd 1 is process-wide: one redirection
+
+
 @contextlib.contextmanager
 def solver_output_to_stderr() -> Iterator[None]:
     """Send everything written to stdout inside the block to stderr instead.
@@ -64,39 +69,51 @@ def solver_output_to_stderr() -> Iterator[None]:
     Exudyn's C++ core prints warnings and "SOLVER FAILED" banners on file descriptor
     1, past Python's ``sys.stdout``; a caller that prints JSON on stdout must get
     the JSON alone. So fd 1 itself is pointed at fd 2 (``os.dup2``) for the block
-    and restored after it, buffers flushed on both sides of each switch; Python-level
-    writes to ``sys.stdout`` (e.g. pybind11's ``py::print``) follow ``sys.stderr``.
-    When stdout is not a real file descriptor (a test's captured stream) only the
-    Python-level redirection applies.
+    and restored after it, with the C and Python buffers flushed at each switch;
+    Python-level writes to ``sys.stdout`` follow ``sys.stderr``. File descriptors
+    are shared by all threads, so nested or concurrent blocks (threaded sweep
+    workers) share one redirection, undone when the last block exits. When stdout
+    has no file descriptor (a captured stream) only the Python-level redirection
+    applies.
     """
-    try:
-        fd = sys.__stdout__.fileno() if sys.__stdout__ is not None else 1
-        err_fd = sys.__stderr__.fileno() if sys.__stderr__ is not None else 2
-    except (AttributeError, OSError, ValueError):
-        fd = err_fd = -1
-    saved = -1
-    for stream in (sys.stdout, sys.__stdout__):
-        with contextlib.suppress(AttributeError, OSError, ValueError):
-            stream.flush()
-    _flush_c_stdio()
-    if fd >= 0 and err_fd >= 0:
-        try:
-            saved = os.dup(fd)
-            os.dup2(err_fd, fd)
-        except OSError:  # pragma: no cover - closed descriptors
-            saved = -1
+    with _redirect_lock:
+        if _redirect_state["depth"] == 0:
+            _redirect_state["saved"] = _point_stdout_at_stderr()
+        _redirect_state["depth"] += 1
     try:
         with contextlib.redirect_stdout(sys.stderr):
             yield
             with contextlib.suppress(AttributeError, OSError, ValueError):
                 sys.stdout.flush()
     finally:
-        _flush_c_stdio()
-        if saved >= 0:
-            with contextlib.suppress(AttributeError, OSError, ValueError):
-                sys.__stdout__.flush()
-            os.dup2(saved, fd)
-            os.close(saved)
+        with _redirect_lock:
+            _redirect_state["depth"] -= 1
+            if _redirect_state["depth"] == 0:
+                _restore_stdout(_redirect_state["saved"])
+                _redirect_state["saved"] = -1
+
+
+def _point_stdout_at_stderr() -> int:
+    """``dup2(2, 1)``; return a duplicate of the old fd 1 (-1 if there is none)."""
+    for stream in (sys.stdout, sys.__stdout__):
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            stream.flush()
+    _flush_c_stdio()
+    try:
+        saved = os.dup(1)
+        os.dup2(2, 1)
+    except OSError:  # no fd 1 or 2 (a daemon with closed descriptors)
+        return -1
+    return saved
+
+
+def _restore_stdout(saved: int) -> None:
+    _flush_c_stdio()
+    with contextlib.suppress(AttributeError, OSError, ValueError):
+        sys.__stdout__.flush()
+    if saved >= 0:
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def simulate(
