@@ -19,7 +19,7 @@ import rotbeam
 from rotbeam import InputError, coefficients, load_beam
 from rotbeam.cli import cli
 from rotbeam.coefficients import MAX_NODES
-from rotbeam.limits import BEAM_RANGES, MAX_MODE, MAX_SPEED_RATIO
+from rotbeam.limits import BEAM_RANGES, EXCITATION_RANGE, MAX_MODE, MAX_SPEED_RATIO
 from rotbeam.quadrature import nodes_for_wavenumber
 from rotbeam.sweep import SerialBackend, load_spec, parts_dir, run_sweep
 
@@ -181,6 +181,7 @@ def test_mode_limit_documented_from_the_one_constant():
     for key, bounds in BEAM_RANGES.items():
         assert bounds.text() in readme, key
     assert f"[0, {MAX_SPEED_RATIO:g}]" in readme
+    assert EXCITATION_RANGE.text() in readme
 
 
 # --- usage hints -----------------------------------------------------------------------

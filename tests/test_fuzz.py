@@ -272,6 +272,7 @@ def test_fuzz_numeric_arguments(tmp_path):
         ["linear", "--mode", "500"],
         ["backbone", "--amplitudes", "0:0.3:100000000", "--out", "bb"],
         ["simulate", "--target-speed-ratio", "1e308"],
+        ["response", "--freq-range", "1e-300", "1e-299"],  # was a ZeroDivisionError
     ],
 )
 def test_out_of_range_is_one_line(argv, tmp_path, monkeypatch):

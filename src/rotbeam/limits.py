@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["BEAM_RANGES", "MAX_MODE", "MAX_SPEED_RATIO", "Range"]
+__all__ = ["BEAM_RANGES", "EXCITATION_RANGE", "MAX_MODE", "MAX_SPEED_RATIO", "Range"]
 
 
 @dataclass(frozen=True)
@@ -83,3 +83,14 @@ for slenderness ``l / r`` above ~2000, so higher modes describe no real beam.
 The cost of a mode grows as its node count squared (the nested integrals of
 eq. 30), so the cap also bounds the cost and memory of one mode.
 """
+
+EXCITATION_RANGE = Range(
+    1e-2,
+    1e2,
+    "",
+    "excitation frequency w / omega_n: below 1/100 the response is quasi-static and one "
+    "forcing period spans a hundred free periods, which the fixed-step Floquet "
+    "integration no longer resolves; above 100 the response is mass-dominated "
+    "(amplitude ~ F / w^2) and no resonance of the model lies there",
+)
+"""Range of forced-response excitation frequencies ``w / omega_n`` (eq. 40)."""

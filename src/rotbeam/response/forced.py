@@ -28,6 +28,7 @@ import numpy as np
 
 from .. import _validate
 from ..errors import InputError
+from ..limits import EXCITATION_RANGE
 from ..models import ConstantSpeedEquation
 from .continuation import Branch, ContinuationOptions, Correction, continue_branch
 from .harmonic import HarmonicBasis, amplitude, harmonic_basis
@@ -227,7 +228,8 @@ def frequency_response(
         lo, hi = (float(v) for v in freq_range)
     except (TypeError, ValueError):
         raise InputError(f"freq_range: expected two numbers, got {freq_range!r}") from None
-    _validate.real("freq_range[0]", lo, minimum=0.0)
+    for i, x in enumerate((lo, hi)):  # the Floquet step count is per forcing period
+        _validate.in_range(f"freq_range[{i}]", x, EXCITATION_RANGE)
     if not hi > lo:
         raise InputError(f"freq_range: need 0 < low < high, got ({lo:g}, {hi:g})")
     basis = harmonic_basis(harmonics, odd_only=odd_only)
