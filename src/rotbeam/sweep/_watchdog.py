@@ -11,8 +11,9 @@ pipes to close would hang). Every worker therefore watches its parent itself:
   :data:`POLL_INTERVAL` seconds and exits the process when the parent's pid is no
   longer its parent (the worker was re-parented to init or a subreaper).
 
-:func:`start` is the process pool's initializer hook; :func:`dask_setup` is a Dask
-worker preload (``distributed`` imports this module in each worker it starts).
+:func:`start` is the process pool's initializer hook. Dask's LocalCluster needs
+none: its nannies give each worker a "parent alive" pipe and the worker exits when
+it closes.
 """
 
 from __future__ import annotations
@@ -25,9 +26,7 @@ import signal
 import sys
 import threading
 
-import click
-
-__all__ = ["POLL_INTERVAL", "dask_setup", "start"]
+__all__ = ["POLL_INTERVAL", "start"]
 
 log = logging.getLogger(__name__)
 
@@ -77,14 +76,3 @@ def start(parent: int, *, kernel_signal: bool = True) -> None:
     threading.Thread(
         target=_watch, args=(parent,), name="rotbeam-parent-watch", daemon=True
     ).start()
-
-
-@click.command()
-@click.option("--parent-pid", type=int, required=True)
-def dask_setup(worker: object, parent_pid: int) -> None:
-    """Dask worker preload: watch the process that hosts the worker's nanny.
-
-    Dask's nannies live in the sweep's process and spawn the workers from their
-    event-loop thread, so only the polling watchdog is used here.
-    """
-    start(parent_pid, kernel_signal=False)

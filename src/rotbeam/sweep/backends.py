@@ -205,18 +205,14 @@ class DaskBackend:
             # The sampling profiler takes the GIL every 10 ms: measurable on Python-heavy
             # kernels (spin-up), useless for a cluster we start and stop ourselves.
             with dask.config.set({"distributed.worker.profile.enabled": False}):
-                extra = {}
-                if self.processes:  # workers exit when this process dies (even SIGKILL)
-                    extra = {
-                        "preload": [_watchdog.__name__],
-                        "preload_argv": [["--parent-pid", str(os.getpid())]],
-                    }
+                # No watchdog needed here: distributed's nannies start each worker with
+                # a "parent alive" pipe and the worker exits at once when it closes, so
+                # the workers also go when this process is SIGKILLed (tested).
                 cluster = LocalCluster(
                     n_workers=self.local_workers,
                     threads_per_worker=1,
                     processes=self.processes,
                     dashboard_address=None,
-                    **extra,
                 )
             self._owned.append(cluster)
             self._client = Client(cluster)
