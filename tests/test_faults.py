@@ -354,9 +354,10 @@ def test_watchdog_exits_an_orphan():
     code = (
         "import os, sys, time\n"
         "from rotbeam.sweep import _watchdog\n"
+        "parent = os.getpid()\n"
         "pid = os.fork()\n"
         "if pid == 0:\n"
-        "    _watchdog.start(os.getppid(), kernel_signal=False)\n"
+        "    _watchdog.start(parent, kernel_signal=False)\n"
         "    time.sleep(60)\n"
         "    os._exit(0)\n"
         "print(pid, flush=True)\n"
