@@ -376,3 +376,19 @@ def test_watchdog_exits_an_orphan():
     if alive:
         os.kill(child, signal.SIGKILL)
     assert not alive
+
+
+def test_bad_outputs_and_results_are_one_line(tmp_path):
+    spec_file = tmp_path / "tiny.toml"
+    spec_file.write_text(TINY)
+    runner = CliRunner()
+    for out in (tmp_path, tmp_path / "results.txt"):  # a folder; not .nc / .zarr
+        r = runner.invoke(cli, ["sweep", str(spec_file), "--out", str(out), "--force"])
+        assert r.exit_code == 2 and "out: expected a .nc or .zarr" in r.output
+    (tmp_path / "folder.nc").mkdir()
+    r = runner.invoke(cli, ["sweep", str(spec_file), "--out", str(tmp_path / "folder.nc")])
+    assert r.exit_code == 2 and "is a directory" in r.output
+    # HDF5 explains a folder over several lines: the error stays one line
+    r = _rotbeam("plot", str(tmp_path), "--x", "speed_ratio", "--y", "frequency_ratio")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1
+    assert "not a readable results file" in r.stderr

@@ -20,7 +20,8 @@ from ..properties import TABLE2, BeamHub, load_beam
 
 def fail(message: str) -> None:
     """Print one error line and exit with status 2 (bad input)."""
-    click.echo(f"rotbeam: error: {message}", err=True)
+    one_line = " ".join(str(message).split())  # one line, whatever the message holds
+    click.echo(f"rotbeam: error: {one_line}", err=True)
     sys.exit(2)
 
 

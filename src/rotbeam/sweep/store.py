@@ -86,6 +86,10 @@ class PartStore:
         different specification is always refused.
         """
         h = self.spec.hash
+        if self.out.suffix not in (".nc", ".zarr"):
+            raise InputError(f"out: expected a .nc or .zarr file name, got {self.out}")
+        if self.out.suffix == ".nc" and self.out.is_dir():
+            raise InputError(f"out: {self.out} is a directory, not a results file")
         if force:
             self.discard()
         elif self.out.exists():
@@ -320,4 +324,5 @@ def open_results(path: str | Path):
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             return ds.load()
     except (OSError, ValueError) as exc:
-        raise InputError(f"{path}: not a readable results file ({exc})") from None
+        reason = " ".join(str(exc).split())  # HDF5 messages span several lines
+        raise InputError(f"{path}: not a readable results file ({reason})") from None
