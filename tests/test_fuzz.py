@@ -230,6 +230,18 @@ NUMERIC_COMMANDS = [
         {"--duration": "0.3", "--target-speed-ratio": "0.5", "--rtol": "1e-6", "--atol": "1e-9"},
         ["--json"],
     ),
+    (
+        "response",
+        {
+            "--speed-ratio": "1",
+            "--force": "0.005",
+            "--damping": "0.01",
+            "--harmonics": "1",
+            "--max-amplitude": "1",
+            "--freq-range": "0.9 1.0",
+        },
+        ["--no-backbone", "--json"],
+    ),
     ("sweep", {"--workers": "1"}, ["--no-progress"]),
     ("sweep", {"--dask-local": "-1"}, ["--no-progress"]),
 ]
@@ -240,13 +252,15 @@ def test_fuzz_numeric_arguments(tmp_path):
     spec = tmp_path / "spec.toml"
     spec.write_text(SPEC)
     codes = []
-    for i in range(200):
+    for i in range(220):
         name, options, extra = rng.choice(NUMERIC_COMMANDS)
         opts = dict(options)
         key = rng.choice(sorted(opts))
         value = rng.choice(NUMBERS)
         if key == "--amplitudes" and rng.random() < 0.5:
             value = rng.choice(("0:", "0:1:", f"0:{value}:3", f"{value}:0.1:2", f"0.1,{value}"))
+        if key == "--freq-range":  # two values
+            value = rng.choice((f"0.9 {value}", f"{value} 1.0", f"{value} {value}"))
         opts[key] = value
         argv = [name]
         if name == "sweep":
@@ -254,9 +268,9 @@ def test_fuzz_numeric_arguments(tmp_path):
         elif name == "backbone":
             argv += ["--out", str(tmp_path / f"bb{i}")]
         for k, v in opts.items():
-            argv += [f"{k}={v}"]
+            argv += [k, *v.split(" ")] if k == "--freq-range" else [f"{k}={v}"]
         codes.append(_check(argv + extra))
-    assert len(codes) == 200 and codes.count(2) > 150
+    assert len(codes) == 220 and codes.count(2) > 150
 
 
 @pytest.mark.parametrize(
