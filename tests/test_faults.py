@@ -392,3 +392,14 @@ def test_bad_outputs_and_results_are_one_line(tmp_path):
     r = _rotbeam("plot", str(tmp_path), "--x", "speed_ratio", "--y", "frequency_ratio")
     assert r.returncode == 2 and r.stderr.count("\n") == 1
     assert "not a readable results file" in r.stderr
+
+
+def test_library_speed_ratio_range():
+    model = rotbeam.hub_beam_model("PM", 1)
+    for bad in (1e308, -0.1, math.nan, math.inf):
+        with pytest.raises(
+            InputError, match=rf"speed_ratio: must be in \[0, {MAX_SPEED_RATIO:g}\]"
+        ):
+            rotbeam.linear_frequencies(model, [0.5, bad])
+    top = rotbeam.linear_frequencies(model, [MAX_SPEED_RATIO])
+    assert math.isfinite(top.frequency_squared_ratio[0])

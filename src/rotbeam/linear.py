@@ -21,6 +21,8 @@ from typing import Literal
 
 import numpy as np
 
+from .errors import InputError
+from .limits import MAX_SPEED_RATIO
 from .models import HubBeamModel
 
 __all__ = ["LinearFrequencies", "linear_frequencies", "critical_speed_ratio"]
@@ -85,12 +87,16 @@ def linear_frequencies(model: HubBeamModel, speed_ratio, *, hub: Hub = "held") -
     model : HubBeamModel
         From :func:`rotbeam.hub_beam_model`.
     speed_ratio : array_like
-        ``Omega = theta_dot / omega_n`` (-).
+        ``Omega = theta_dot / omega_n`` (-), in ``[0, MAX_SPEED_RATIO]``
+        (:data:`rotbeam.limits.MAX_SPEED_RATIO`).
     hub : {"held", "free"}
         ``"held"``: hub speed prescribed (eq. 37); ``"free"``: hub free after the
         spin-up, angular momentum conserved (PAPER-NOTES, "free hub").
     """
     omega = np.atleast_1d(np.asarray(speed_ratio, dtype=float))
+    bad = ~((omega >= 0.0) & (omega <= MAX_SPEED_RATIO))  # also catches NaN
+    if bad.any():
+        raise InputError(f"speed_ratio: must be in [0, {MAX_SPEED_RATIO:g}], got {omega[bad][0]:g}")
     k1 = 1.0 - model.constant_speed().eps1 * omega**2
     if hub == "held":
         ratio2 = k1
