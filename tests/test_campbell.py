@@ -180,7 +180,7 @@ def test_cli_modes_json(run):
     [
         (("campbell", "missing.bmi"), "no such file"),
         (("campbell", str(BMI), "--rpm", "0:x:3"), "rpm: expected"),
-        (("campbell", str(BMI), "--rpm", "-5"), "rpm: must be >= 0"),
+        (("campbell", str(BMI), "--rpm", "-5"), "rpm: must be in [0, 1e+06] rpm"),
         (("modes", str(BMI), "--rpm", "-1"), "--rpm"),
     ],
 )

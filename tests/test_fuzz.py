@@ -16,6 +16,7 @@ import io
 import logging
 import random
 import re
+from pathlib import Path
 
 import pytest
 
@@ -298,3 +299,35 @@ def test_out_of_range_is_one_line(argv, tmp_path, monkeypatch):
     key = argv[1].lstrip("-")
     assert key in err or key.replace("-", "_") in err
     assert re.search(r"[\[(][^\])]+[\])]|at most \d+", err), err  # the allowed range
+
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def test_fuzz_blade_files(tmp_path):
+    """Mutated blade TOML files and section tables, and fuzzed blade options."""
+    rng = random.Random(SEED + 3)
+    blade = (EXAMPLES / "nrel5mw_blade.toml").read_text(encoding="utf-8")
+    table = (EXAMPLES / "nrel5mw_blade_sections.csv").read_text(encoding="utf-8")
+    codes = []
+    for i in range(100):
+        folder = tmp_path / f"case{i}"
+        folder.mkdir()
+        (folder / "nrel5mw_blade_sections.csv").write_text(table)
+        path = folder / "blade.toml"
+        if i % 3:  # the TOML file
+            path.write_bytes(_mutate_toml(blade, rng))
+        else:  # one cell of the section table
+            path.write_text(blade)
+            lines = table.splitlines()
+            j = rng.randrange(3, len(lines))
+            cells = lines[j].split(",")
+            cells[rng.randrange(len(cells))] = rng.choice(NUMBERS + ["1e30", "-5"])
+            lines[j] = ",".join(cells)
+            (folder / "nrel5mw_blade_sections.csv").write_text("\n".join(lines) + "\n")
+        argv = ["modes", str(path), "--modes", "2", "--json"]
+        if rng.random() < 0.3:
+            option = rng.choice(("--rpm", "--pitch", "--stiffness-scale", "--mass-scale"))
+            argv.append(f"{option}={rng.choice(NUMBERS)}")
+        codes.append(_check(argv))
+    assert codes.count(2) > 40 and codes.count(0) >= 5

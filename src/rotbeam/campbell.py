@@ -34,6 +34,7 @@ from .blade.fem import Discretisation
 from .blade.mac import track
 from .blade.modes import DEFAULT_MODES, FAMILIES, RPM, BladeSolver, label_modes
 from .errors import InputError
+from .limits import BLADE_RANGES
 
 __all__ = ["CampbellOptions", "CampbellResult", "campbell"]
 
@@ -321,7 +322,9 @@ def campbell(
         Frequencies, participation and MAC per mode and speed, crossings with the
         1P..6P lines and a status.
     """
-    speeds = np.array([v.real("rpm", r, minimum=0.0, strict=False) for r in np.atleast_1d(rpm)])
+    speeds = np.array(
+        [v.in_range("rpm", r, BLADE_RANGES["rotor_speed"]) for r in np.atleast_1d(rpm)]
+    )
     if speeds.size == 0:
         raise InputError("rpm: give at least one rotor speed")
     if np.any(np.diff(speeds) <= 0.0):

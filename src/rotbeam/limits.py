@@ -12,7 +12,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["BEAM_RANGES", "EXCITATION_RANGE", "MAX_MODE", "MAX_SPEED_RATIO", "Range"]
+__all__ = [
+    "BEAM_RANGES",
+    "BLADE_RANGES",
+    "EXCITATION_RANGE",
+    "MAX_MODE",
+    "MAX_SPEED_RATIO",
+    "Range",
+]
 
 
 @dataclass(frozen=True)
@@ -57,6 +64,26 @@ BEAM_RANGES: dict[str, Range] = {
     ),
 }
 """Range of each :class:`~rotbeam.properties.BeamHub` field (by dataclass field name)."""
+
+_ANGLE = Range(-360.0, 360.0, "deg", "one turn either way")
+BLADE_RANGES: dict[str, Range] = {
+    "length": BEAM_RANGES["length"],
+    "hub_radius": BEAM_RANGES["hub_radius"],
+    "mass_per_length": BEAM_RANGES["mass_per_length"],
+    "flap_stiffness": BEAM_RANGES["flexural_rigidity"],
+    "edge_stiffness": BEAM_RANGES["flexural_rigidity"],
+    "torsion_stiffness": BEAM_RANGES["flexural_rigidity"],
+    "flap_inertia": Range(0.0, 1e6, "kg m", "section mass moment of inertia per length"),
+    "edge_inertia": Range(0.0, 1e6, "kg m", "section mass moment of inertia per length"),
+    "twist": _ANGLE,
+    "inertia_twist": _ANGLE,
+    "pitch": _ANGLE,
+    "tip_mass": Range(0.0, 1e6, "kg", "up to ten times the heaviest blades"),
+    "tip_flap_inertia": BEAM_RANGES["hub_inertia"],
+    "tip_edge_inertia": BEAM_RANGES["hub_inertia"],
+    "rotor_speed": Range(0.0, 1e6, "rpm", "beyond the fastest ultracentrifuge (~1.5e5 rpm)"),
+}
+"""Range of each :class:`~rotbeam.blade.Blade` field: the beam's, where they share one."""
 
 MAX_SPEED_RATIO = 20.0
 """Largest hub speed ratio ``Omega = theta_dot / omega_n``.

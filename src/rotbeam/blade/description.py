@@ -25,6 +25,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import InputError
+from ..limits import BLADE_RANGES
 from ..properties import BeamHub
 
 __all__ = ["Blade", "IgnoredInput", "blade_from_beam"]
@@ -191,26 +192,30 @@ class Blade:
             angle = name in ("twist", "inertia_twist")
             positive = name in ("mass_per_length", "flap_stiffness", "edge_stiffness")
             a = _array(name, value, minimum=None if angle else 0.0, strict=positive)
+            bounds = BLADE_RANGES.get(name)
+            out = ~((a >= bounds.low) & (a <= bounds.high)) if bounds else np.zeros(0, bool)
+            if out.any():  # e.g. EI = 1e308 would overflow the stiffness matrices
+                i = int(np.flatnonzero(out)[0])
+                raise InputError(f"{name}[{i}]: must be in {bounds.text()}, got {a[i]:g}")
             if a.size != s.size:
                 raise InputError(
                     f"{name}: expected {s.size} values (one per station), got {a.size}"
                 )
             object.__setattr__(self, name, a)
-        object.__setattr__(self, "length", v.real("length", self.length, minimum=0.0))
-        for name in ("hub_radius", "tip_mass", "tip_flap_inertia", "tip_edge_inertia"):
+        for name in ("length", "hub_radius", "tip_mass", "tip_flap_inertia", "tip_edge_inertia"):
             object.__setattr__(
-                self, name, v.real(name, getattr(self, name), minimum=0.0, strict=False)
+                self, name, v.in_range(name, getattr(self, name), BLADE_RANGES[name])
             )
         precone = v.real("precone", self.precone, minimum=-90.0, maximum=90.0)
         if abs(precone) >= 90.0:
             raise InputError(f"precone: must be in (-90, 90) deg, got {precone:g}")
         object.__setattr__(self, "precone", precone)
-        object.__setattr__(self, "pitch", v.real("pitch", self.pitch))
+        object.__setattr__(self, "pitch", v.in_range("pitch", self.pitch, BLADE_RANGES["pitch"]))
         if self.rotor_speed is not None:
             object.__setattr__(
                 self,
                 "rotor_speed",
-                v.real("rotor_speed", self.rotor_speed, minimum=0.0, strict=False),
+                v.in_range("rotor_speed", self.rotor_speed, BLADE_RANGES["rotor_speed"]),
             )
         object.__setattr__(self, "ignored", tuple(self.ignored))
 

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
+from ..limits import BLADE_RANGES
 from .description import Blade, IgnoredInput
 from .fem import (
     DOF_PER_NODE,
@@ -254,7 +255,7 @@ class BladeSolver:
 
     def stiffness(self, rpm: float) -> np.ndarray:
         """``K(Omega) = K_E + Omega^2 (K_G - K_S)`` (free dofs)."""
-        omega = v.real("rpm", rpm, minimum=0.0, strict=False) * RPM
+        omega = v.in_range("rpm", rpm, BLADE_RANGES["rotor_speed"]) * RPM
         mat = self.matrices
         return mat.stiffness + (omega * omega) * (mat.geometric - mat.softening)
 

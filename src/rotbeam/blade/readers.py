@@ -9,6 +9,7 @@ key or line at fault.
 from __future__ import annotations
 
 import csv
+import math
 from pathlib import Path
 from typing import Any
 
@@ -198,9 +199,12 @@ def _read_csv(path: Path) -> dict[str, list[float]]:
             )
         for h, cell in zip(header, row):
             try:
-                columns[h].append(float(cell))
+                value = float(cell)
             except ValueError:
                 raise InputError(
                     f"stations.table {path} line {line}: {h} is not a number ({cell.strip()!r})"
                 ) from None
+            if not math.isfinite(value):
+                raise InputError(f"stations.table {path} line {line}: {h} must be finite")
+            columns[h].append(value)
     return columns
