@@ -403,3 +403,11 @@ def test_library_speed_ratio_range():
             rotbeam.linear_frequencies(model, [0.5, bad])
     top = rotbeam.linear_frequencies(model, [MAX_SPEED_RATIO])
     assert math.isfinite(top.frequency_squared_ratio[0])
+
+
+def test_blade_ranges_documented():
+    from rotbeam.limits import BLADE_RANGES
+
+    text = " ".join((ROOT / "docs" / "blade.md").read_text(encoding="utf-8").split())
+    for name, bounds in BLADE_RANGES.items():
+        assert bounds.text() in text, name
