@@ -46,10 +46,10 @@ BEAM_RANGES: dict[str, Range] = {
     ),
     "flexural_rigidity": Range(
         1e-12,
-        1e13,
+        1e15,
         "N m^2",
-        "a micrometre strip (~1e-9) to a large wind-turbine blade root (~1e11) with "
-        "margin; a stiffer structure is not a flexible beam",
+        "a micrometre strip (~1e-9) to 100 times the stiffest blade root (IEA 15 MW: "
+        "~1e11 in bending, 1.5e13 in torsion); a stiffer structure is not a flexible beam",
     ),
     "mass_per_length": Range(
         1e-9,

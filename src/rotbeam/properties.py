@@ -36,7 +36,7 @@ class BeamHub:
     length : float
         Beam length ``l`` (m), in [1e-3, 1e3].
     flexural_rigidity : float
-        ``EI`` (N m^2), in [1e-12, 1e13].
+        ``EI`` (N m^2), in [1e-12, 1e15].
     mass_per_length : float
         ``rho`` (kg/m), in [1e-9, 1e5].
     hub_radius : float
