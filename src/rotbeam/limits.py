@@ -57,6 +57,9 @@ BEAM_RANGES: dict[str, Range] = {
         "kg/m",
         "a microfabricated strip (~1e-6) to a blade root or steel tower (~1e4)",
     ),
+    "axial_stiffness": Range(
+        1e-3, 1e17, "N", "EA of a micrometre strip (~1e2) to 1e6 times a blade root's"
+    ),
     "hub_radius": Range(0.0, 1e3, "m", "0 (clamp on the axis) to the longest beam"),
     "hub_mass": Range(0.0, 1e7, "kg", "0 to ten times a multi-megawatt rotor's hub and nacelle"),
     "hub_inertia": Range(

@@ -1,0 +1,262 @@
+r"""Harmonic balance of the N-DOF polynomial oscillator: residual, Newton, Floquet.
+
+Every coordinate is the truncated series of :mod:`.harmonic` in the phase
+:math:`\theta = w t^*`; the unknowns are stacked DOF-major,
+``x = [x_1 (nb), x_2 (nb), ..., x_N (nb)]``. The residual is balanced by AFT with
+``4H+1`` samples, exact for these cubic polynomials (the argument of :mod:`.harmonic`
+holds term by term), and the Jacobian is exact: it is assembled from the analytic
+partial derivatives of the time-domain residual (:func:`._nkernels.terms`).
+
+Stability: a perturbation obeys :math:`A_a\delta'' + A_p\delta' + A_q\delta = 0` with
+the same partial derivatives evaluated along the orbit; its fundamental matrix over one
+period (RK4, rescaled to Liouville's determinant) is the monodromy matrix, whose
+eigenvalues are the Floquet multipliers (see :func:`._nkernels.rk4_monodromy` for
+the determinant).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from .harmonic import HarmonicBasis
+from .polynomial import PolynomialSystem
+
+__all__ = [
+    "FLOQUET_STEPS_PER_CYCLE",
+    "serial_blas",
+    "with_serial_blas",
+    "floquet_steps",
+    "monodromy",
+    "multipliers",
+    "residual",
+    "split",
+]
+
+FLOQUET_STEPS_PER_CYCLE = 40
+"""RK4 steps per cycle of the fastest linear mode (at least 400 per period): its
+multiplier modulus is then within 1e-5 per cycle, always on the damped side."""
+
+
+def serial_blas():
+    """Context manager: one BLAS thread while HB solves its small dense systems.
+
+    The matrices (a few hundred rows at most) are far below the size where threads pay;
+    on a shared or loaded machine OpenBLAS's spinning threads made a 100-point NNM
+    backbone 10x slower. The caller's thread settings are restored on exit.
+    """
+    return _controller().limit(limits=1, user_api="blas")
+
+
+@functools.lru_cache(maxsize=1)
+def _controller():
+    """The BLAS libraries loaded in this process (found once: the scan costs ms)."""
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
+def with_serial_blas(func):
+    """Decorator: run ``func`` under :func:`serial_blas` (signature and docs kept)."""
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        with serial_blas():
+            return func(*args, **kwargs)
+
+    return wrapper
+
+
+def split(basis: HarmonicBasis, n_dof: int, x: np.ndarray) -> np.ndarray:
+    """Flat unknowns ``(N nb,)`` -> coefficient array ``(N, nb)``."""
+    return np.asarray(x, dtype=float).reshape(n_dof, basis.size)
+
+
+def residual(
+    system: PolynomialSystem,
+    basis: HarmonicBasis,
+    x: np.ndarray,
+    w: float,
+    *,
+    gamma: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """HB residual and exact Jacobian ``[R_x R_w R_gamma]`` of ``system`` at ``(x, w)``.
+
+    Parameters
+    ----------
+    system : PolynomialSystem
+    basis : HarmonicBasis
+        Retained harmonics (forcing needs the ``sin`` term).
+    x : numpy.ndarray
+        ``(N nb,)`` Fourier coefficients, DOF-major.
+    w : float
+        Frequency over omega_{n,m}.
+    gamma : float
+        Artificial damping ``gamma M0 q_dot`` (free continuation only; 0 on a solution).
+    """
+    from ._nkernels import hb_system
+
+    i_sin = basis.index(1, "sin")
+    return hb_system(
+        basis.value,
+        basis.d1,
+        basis.d2,
+        basis.project,
+        np.ascontiguousarray(split(basis, system.n_dof, x)),
+        float(w),
+        float(gamma),
+        *system.arrays,
+        np.ascontiguousarray(system.force, dtype=float),
+        -1 if i_sin is None else int(i_sin),
+    )
+
+
+def floquet_steps(system: PolynomialSystem, w: float) -> int:
+    """RK4 steps per period: :data:`FLOQUET_STEPS_PER_CYCLE` per cycle of the fastest mode.
+
+    ``w`` is the lowest orbit frequency the steps must serve (rounded up to 64s).
+    """
+    lam = system.linear_eigenvalues()
+    fastest = math.sqrt(max(float(np.max(np.abs(lam))), 1e-30)) / max(abs(w), 1e-12)
+    steps = max(400, math.ceil(FLOQUET_STEPS_PER_CYCLE * fastest))
+    return int(64 * math.ceil(steps / 64))  # a few distinct values: cached node matrices
+
+
+@functools.lru_cache(maxsize=32)
+def _interpolation(harmonics: int, steps: int) -> np.ndarray:
+    """Samples at the ``4H+1`` AFT phases -> values at the RK4 nodes ``k pi / steps``.
+
+    The partial derivatives are quadratic in ``q`` and so contain harmonics up to ``2H``,
+    which ``4H+1`` equispaced samples determine exactly (trigonometric interpolation).
+    """
+    n_s = 4 * harmonics + 1
+    theta = 2.0 * np.pi * np.arange(n_s) / n_s
+    nodes = np.pi / steps * np.arange(2 * steps + 1)
+    k = np.arange(1, 2 * harmonics + 1)
+    # Dirichlet kernel: (1 + 2 sum_k cos k(theta - theta_s)) / n_s, cos of a difference
+    c = np.cos(np.outer(nodes, k)) @ np.cos(np.outer(k, theta))
+    c += np.sin(np.outer(nodes, k)) @ np.sin(np.outer(k, theta))
+    return (1.0 + 2.0 * c) / n_s
+
+
+def monodromy(
+    system: PolynomialSystem,
+    basis: HarmonicBasis,
+    x: np.ndarray,
+    w: float,
+    *,
+    steps: int | None = None,
+) -> np.ndarray:
+    """Monodromy matrix ``(2N, 2N)`` of the HB orbit ``(x, w)`` (state ``[delta, delta']``).
+
+    The variational equation's coefficients are evaluated at the AFT samples (exactly
+    as in the Jacobian) and interpolated exactly to the RK4 nodes.
+    """
+    from ._nkernels import rk4_monodromy, sampled_derivatives, state_matrices
+
+    n = int(steps) if steps is not None else floquet_steps(system, w)
+    N = system.n_dof
+    A3 = sampled_derivatives(
+        basis.value,
+        basis.d1,
+        basis.d2,
+        np.ascontiguousarray(split(basis, N, x)),
+        float(w),
+        *system.arrays,
+    )
+    E = _interpolation(basis.harmonics, n)
+    S = A3.shape[1]
+    Aq, Ap, Aa = ((E @ A3[k].reshape(S, N * N)).reshape(-1, N, N) for k in range(3))
+    L, tr = state_matrices(Aq, Ap, Aa)
+    return rk4_monodromy(L, tr, n)
+
+
+def monodromies(
+    system: PolynomialSystem,
+    basis: HarmonicBasis,
+    X: np.ndarray,
+    w: np.ndarray,
+    *,
+    steps: int | None = None,
+    min_steps: int = 0,
+) -> np.ndarray:
+    """Monodromy matrices ``(P, 2N, 2N)`` of many orbits, batched by step count.
+
+    ``steps=None``: :func:`floquet_steps` for each orbit's frequency, at least
+    ``min_steps`` (rounded to 64s, so a branch needs only a few batches).
+    """
+    from ._nkernels import monodromy_many, sampled_derivatives_many, state_matrices
+
+    N = system.n_dof
+    X = np.ascontiguousarray(np.atleast_2d(X), dtype=float).reshape(-1, N, basis.size)
+    w = np.ascontiguousarray(np.atleast_1d(w), dtype=float)
+    P = X.shape[0]
+    n_steps = np.array(
+        [steps if steps is not None else max(min_steps, floquet_steps(system, f)) for f in w]
+    )
+    A3 = sampled_derivatives_many(basis.value, basis.d1, basis.d2, X, w, *system.arrays)
+    S = A3.shape[1]
+    out = np.empty((P, 2 * N, 2 * N))
+    for n in np.unique(n_steps):
+        sel = np.flatnonzero(n_steps == n)
+        E = _interpolation(basis.harmonics, int(n))
+        nodes = E.shape[0]
+        parts = [
+            (E @ A3[k][:, sel].reshape(S, -1)).reshape(nodes, sel.size, N, N).transpose(1, 0, 2, 3)
+            for k in range(3)
+        ]
+        flat = [np.ascontiguousarray(q.reshape(-1, N, N)) for q in parts]
+        L, tr = state_matrices(*flat)
+        out[sel] = monodromy_many(
+            L.reshape(sel.size, nodes, N, 2 * N), tr.reshape(sel.size, nodes), int(n)
+        )
+    return out
+
+
+def multipliers(
+    system: PolynomialSystem,
+    basis: HarmonicBasis,
+    X: np.ndarray,
+    w: np.ndarray,
+    *,
+    steps: int | None = None,
+    min_steps: int = 0,
+) -> np.ndarray:
+    """Floquet multipliers ``(P, 2N)`` (complex, by decreasing modulus) of many orbits."""
+    phi = monodromies(system, basis, X, w, steps=steps, min_steps=min_steps)
+    mu = np.linalg.eigvals(phi)
+    order = np.argsort(-np.abs(mu), axis=1, kind="stable")
+    return np.take_along_axis(mu, order, axis=1)
+
+
+def newton(
+    fun,
+    y: np.ndarray,
+    *,
+    tolerance: float,
+    max_iterations: int,
+) -> tuple[np.ndarray, np.ndarray, float, int, bool]:
+    """Newton on a square system ``fun(y) -> (F, dF/dy)``; stops on residual and update.
+
+    Returns ``(y, jacobian at y, residual max-norm, iterations, converged)``.
+    """
+    y = np.array(y, dtype=float)
+    F, J = fun(y)
+    res = float(np.max(np.abs(F)))
+    floor = max(tolerance, 1e-9)
+    for it in range(1, max_iterations + 1):
+        try:
+            dy = np.linalg.solve(J, -F)
+        except np.linalg.LinAlgError:
+            return y, J, res, it, False
+        y = y + dy
+        F, J = fun(y)
+        res = float(np.max(np.abs(F)))
+        step = float(np.max(np.abs(dy)))
+        if not (math.isfinite(res) and math.isfinite(step)):
+            return y, J, res, it, False
+        if res < tolerance and step < floor:
+            return y, J, res, it, True
+    return y, J, res, max_iterations, False
