@@ -67,6 +67,7 @@ def _beam_toml(**changes: float) -> str:
         ("hub", "radius"): 0.05,
         ("hub", "mass"): 3.18,
         ("hub", "inertia"): 0.004,
+        ("beam", "axial_stiffness"): 1e7,
     }
     for key, value in changes.items():
         section, name = key.split("__")
@@ -79,6 +80,7 @@ def _beam_toml(**changes: float) -> str:
 
 
 TOML_KEYS = {
+    "axial_stiffness": "beam__axial_stiffness",
     "length": "beam__length",
     "flexural_rigidity": "beam__flexural_rigidity",
     "mass_per_length": "beam__mass_per_length",
