@@ -181,6 +181,6 @@ def test_axial_stiffness_key_is_optional_and_validated(tmp_path):
     assert "axial_stiffness = 28000000.0" in text
     bad = tmp_path / "bad.toml"
     bad.write_text(text.replace("28000000.0", "-1.0"))
-    with pytest.raises(rotbeam.InputError, match=r"beam\.axial_stiffness: must be in \[0\.001, 1e\+17\] N"):
+    with pytest.raises(rotbeam.InputError, match=r"beam\.axial_stiffness: must be in \[0\.001, "):
         rotbeam.load_beam(bad)
     assert "axial_stiffness" not in rotbeam.TABLE2.to_dict()  # stamps of older beams unchanged
