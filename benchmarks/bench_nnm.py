@@ -1,7 +1,7 @@
 """NNM backbone speed: a 100-point backbone of the 6-mode KM model (target < 1 s).
 
 Baseline, measured in the same run: the time-integration measurement of the same
-backbone points (:func:`rotbeam.multimode.multimode_free_vibration`: release from the
+backbone points (:func:`rotbeam.reference.free_vibration.multimode_free_vibration`: release from the
 linear mode shape, DOP853, harmonic fit), per point, on a few amplitudes. The NNM
 computation includes the Floquet stability of every point and the internal-resonance
 search. Times are warm (after compilation), best of ``--repeat``; wall clock and CPU
@@ -18,8 +18,8 @@ import time
 
 import numpy as np
 
-from rotbeam.multimode import multimode_free_vibration
 from rotbeam.nnm import nnm_backbone
+from rotbeam.reference.free_vibration import multimode_free_vibration
 
 MODEL, MODE, N_MODES, SPEED = "KM", 2, 6, 1.0
 

@@ -6,15 +6,14 @@ import numpy as np
 import pytest
 
 import rotbeam
+from rotbeam.continuum import continuum_inplane_frequency_ratios
 from rotbeam.multimode import (
     linear_mode_shape,
     multimode_coefficients,
-    multimode_free_vibration,
     multimode_linear_frequencies,
     multimode_model,
-    single_mode_free_vibration,
 )
-from rotbeam.rotating_beam_exact import exact_inplane_frequency_ratios
+from rotbeam.reference.free_vibration import multimode_free_vibration, single_mode_free_vibration
 
 
 def test_one_mode_reproduces_betas():
@@ -48,7 +47,7 @@ def test_one_mode_nonlinear_matches_eq38():
 
 def test_single_mode_unstable_is_a_status():
     r = single_mode_free_vibration("CM", mode=1, speed_ratio=1.5, amplitude=0.1)
-    assert r.status == "unstable" and not r.success
+    assert r.status == "statically_unstable" and not r.success
 
 
 def test_numba_rhs_matches_einsum_form():
@@ -86,7 +85,7 @@ def test_variants_zero_the_same_names():
 @pytest.mark.parametrize("mode,speed", [(1, 1.0), (2, 1.0), (1, 2.0)])
 def test_linear_frequencies_converge_to_exact(mode, speed):
     """Galerkin with cantilever modes converges algebraically; fit the log-log slope."""
-    exact = np.sqrt(exact_inplane_frequency_ratios(mode, [speed])[0, mode - 1])
+    exact = np.sqrt(continuum_inplane_frequency_ratios(mode, [speed])[0, mode - 1])
     ns = [4, 6, 8, 10]
     err = np.array(
         [
@@ -117,18 +116,18 @@ def test_cm_unstable_flag_not_nan():
 
 def test_cli_point_mode2_8modes():
     r = multimode_linear_frequencies("PM", 8, [1.0], mode=2)
-    exact = np.sqrt(exact_inplane_frequency_ratios(2, [1.0])[0, 1])
+    exact = np.sqrt(continuum_inplane_frequency_ratios(2, [1.0])[0, 1])
     assert r.points()[0]["frequency_ratio"] == pytest.approx(exact, rel=1e-3)
 
 
 def test_rotating_shape_is_the_eigenvector_with_unit_tip():
     from rotbeam.modes import cantilever_mode
-    from rotbeam.multimode import _lam, multimode_model
+    from rotbeam.multimode import multimode_model, speed_lambda
 
     x = linear_mode_shape("PM", 6, 2, 1.0)
     # it solves the linear eigenproblem with the second eigenvalue of the same model
     m = multimode_model("PM", 6)
-    mass, stiff = m.linear_matrices(_lam(2, 1.0))
+    mass, stiff = m.linear_matrices(speed_lambda(2, 1.0))
     r2 = multimode_linear_frequencies("PM", 6, [1.0], mode=2).frequency_squared_ratio[0, 1]
     lam = r2 * m.coefficients.k[1] ** 4
     assert np.abs(stiff @ x - lam * mass @ x).max() < 1e-9 * np.abs(stiff @ x).max()

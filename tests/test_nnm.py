@@ -10,7 +10,7 @@ from click.testing import CliRunner
 from scipy.optimize import brentq
 
 from rotbeam.cli import cli
-from rotbeam.frequency.exact import exact_frequency
+from rotbeam.frequency.period import period_integral_frequency
 from rotbeam.models import constant_speed_equation
 from rotbeam.multimode import multimode_model
 from rotbeam.nnm import nnm_backbone
@@ -30,7 +30,7 @@ def test_single_mode_limit_is_the_period_integral(model, speed):
     amps = np.array([0.05, 0.1, 0.2])
     r = nnm_backbone(model, 1, 1, speed, amps, harmonics=25)
     eq = constant_speed_equation(model, 1, speed)
-    exact = exact_frequency(eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
+    exact = period_integral_frequency(eq.k1, eq.k3, eq.eps3, amps).frequency_ratio
     assert r.status == "ok"
     np.testing.assert_allclose(r.frequency_ratio, exact, rtol=0, atol=1e-10)
 
@@ -147,7 +147,7 @@ def test_branch_point_at_the_commensurate_amplitude():
     assert r.status == "ok" and all(r.stable)
 
     def wd(a):
-        return float(exact_frequency(1.0, 1.0, 0.0, a).frequency_ratio) - 1.1
+        return float(period_integral_frequency(1.0, 1.0, 0.0, a).frequency_ratio) - 1.1
 
     a_star = brentq(wd, 0.1, 0.8, xtol=1e-14)
     (bp,) = r.branch_points
@@ -158,7 +158,7 @@ def test_branch_point_at_the_commensurate_amplitude():
 
 def test_statically_unstable_speed_is_a_status():
     r = nnm_backbone("CM", 1, 3, 1.5, [0.0, 0.1])
-    assert r.status == "unstable" and r.points() == []
+    assert r.status == "statically_unstable" and r.points() == []
 
 
 def test_cli_nnm_json_and_files(tmp_path):

@@ -6,7 +6,9 @@ Heavy or optional parts (plots, simulation kernels, the Exudyn reference, Dask)
 are imported from their own modules on use.
 """
 
-from __future__ import annotations
+# No ``from __future__ import annotations`` here: it would bind ``annotations`` in the
+# package namespace (``dir(rotbeam)``, ``rotbeam.annotations``).
+from typing import Any as _Any
 
 from .coefficients import BETA_NAMES, Coefficients, coefficients
 from .errors import InputError
@@ -28,16 +30,16 @@ __version__ = "0.1.0"
 # Analyses with heavy imports (Numba, SciPy's integrators, Matplotlib) load on first
 # use: ``rotbeam.spin_up`` imports ``rotbeam.simulation`` then. name -> module.
 _LAZY = {
-    # nonlinear natural frequencies (issue 4)
+    # nonlinear natural frequencies of eq. (38)
     "FrequencyResult": "frequency",
-    "exact_frequency": "frequency",
+    "period_integral_frequency": "frequency",
     "approximate_frequency": "frequency",
     "time_domain_frequency": "frequency",
     "backbone": "frequency.curves",
     "frequency_vs_speed": "frequency.curves",
     "frequency_ratio": "frequency.curves",
     "approximation_errors": "frequency.curves",
-    # time simulation (issue 3)
+    # time simulation of eq. (36), spectra and cascades (Figs. 3-6)
     "SimulationOptions": "simulation",
     "SimulationResult": "simulation",
     "SineSquaredPulse": "simulation",
@@ -57,7 +59,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> _Any:
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'rotbeam' has no attribute {name!r}")

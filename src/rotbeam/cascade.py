@@ -15,18 +15,22 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import _validate as v
 from .errors import InputError
-from .linear import linear_frequencies
-from .models import hub_beam_model, variant
-from .multimode import multimode_linear_frequencies, multimode_model
+from .linear import Hub, linear_frequencies
+from .models import HubBeamModel, hub_beam_model, variant
+from .multimode import MultiModeModel, multimode_linear_frequencies, multimode_model
 from .properties import TABLE2, BeamHub
 from .simulation import SimulationOptions, spin_up_many
 from .simulation.system import system
 from .spectra import amplitude_spectrum, refine_peaks
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["Cascade", "cascade"]
 
@@ -35,7 +39,7 @@ __all__ = ["Cascade", "cascade"]
 class Cascade:
     """Spectra of spin-up runs over models and preset speeds.
 
-    Attributes
+    Parameters
     ----------
     models : tuple of str
         Variant names (first axis).
@@ -90,14 +94,32 @@ class Cascade:
     n_modes: int = 1
 
     def index(self, model: str) -> int:
-        """Position of ``model`` on the first axis."""
+        """Position of ``model`` on the first axis.
+
+        Parameters
+        ----------
+        model : str
+            Variant name (case-insensitive).
+
+        Returns
+        -------
+        int
+            Index along the ``model`` axis of the arrays.
+        """
         name = variant(model).name
         if name not in self.models:
             raise InputError(f"model: {name} is not in this cascade ({', '.join(self.models)})")
         return self.models.index(name)
 
-    def to_dataset(self):
-        """``xarray.Dataset`` with dims model x speed_ratio x frequency (units in attrs)."""
+    def to_dataset(self) -> xr.Dataset:
+        """The cascade as labelled arrays (units in each variable's attrs).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dims ``model`` x ``speed_ratio`` x ``frequency``: the spectra, and per run
+            the status, peak, final speed, invariant drifts and linear frequencies.
+        """
         import xarray as xr
 
         ms = ("model", "speed_ratio")
@@ -205,6 +227,12 @@ def cascade(
         1: the single-mode model of ``mode`` (eq. 36); more: the N-mode models
         (:func:`rotbeam.multimode.multimode_model`), speeds and frequencies in
         ``omega_n`` of ``mode``.
+
+    Returns
+    -------
+    Cascade
+        Spectra, peaks, final speeds and invariants' drifts per model and speed; a run
+        that failed or diverged keeps its status and no spectrum.
     """
     names = [models] if isinstance(models, str) else list(models)
     if not names:
@@ -216,6 +244,7 @@ def cascade(
     if speeds.size == 0:
         raise InputError("speed_ratios: give at least one speed ratio")
     n_modes = v.integer("n_modes", n_modes, minimum=1, maximum=40)
+    hbm: list[HubBeamModel | MultiModeModel]
     if n_modes == 1:
         hbm = [hub_beam_model(n, mode, beam) for n in names]
         ref_mode = None
@@ -267,7 +296,7 @@ def cascade(
     amp = np.zeros((M * S, int(keep.sum())))
     amp[ok] = amp_ok[:, keep]
 
-    def linear(m, hub: str) -> np.ndarray:
+    def linear(m, hub: Hub) -> np.ndarray:
         if n_modes == 1:
             return linear_frequencies(m, speeds, hub=hub).frequency_squared_ratio
         lin = multimode_linear_frequencies(

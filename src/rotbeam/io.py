@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import csv
 import json
+import math
 import os
 import tempfile
 from collections.abc import Iterable, Iterator, Sequence
@@ -17,12 +18,82 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["atomic_path", "write_text", "write_json", "write_csv", "save_figure", "write_netcdf"]
+__all__ = [
+    "atomic_path",
+    "json_text",
+    "jsonable",
+    "save_figure",
+    "write_csv",
+    "write_json",
+    "write_netcdf",
+    "write_text",
+]
+
+
+def jsonable(value: Any) -> Any:
+    """Strict-JSON copy of ``value``: non-finite floats become ``None`` (``null``).
+
+    The one JSON cleaner of rotbeam (CLI output, result files, ``summary.json``):
+    tuples become lists, numpy arrays and scalars Python values, keys strings, and
+    any other object (a path, an enum) its ``str``.
+
+    Parameters
+    ----------
+    value : Any
+        Data to clean.
+
+    Returns
+    -------
+    Any
+        The cleaned copy.
+    """
+    if isinstance(value, bool) or value is None or isinstance(value, (int, str)):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if hasattr(value, "tolist"):
+        return jsonable(value.tolist())
+    if hasattr(value, "item"):
+        return jsonable(value.item())
+    return str(value)
+
+
+def json_text(payload: Any, *, indent: int | None = None) -> str:
+    """``payload`` as strict JSON text (through :func:`jsonable`; never ``NaN``).
+
+    Parameters
+    ----------
+    payload : Any
+        The data.
+    indent : int, optional
+        Indentation; default one line.
+
+    Returns
+    -------
+    str
+        The JSON text.
+    """
+    return json.dumps(jsonable(payload), indent=indent, allow_nan=False)
 
 
 @contextlib.contextmanager
 def atomic_path(target: str | Path) -> Iterator[Path]:
-    """Yield a temporary path beside ``target``; on success move it onto ``target``."""
+    """Yield a temporary path beside ``target``; on success move it onto ``target``.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+
+    Yields
+    ------
+    Path
+        A temporary file in the same folder; removed if the block raises.
+    """
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
@@ -40,15 +111,41 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
 
 
 def write_text(target: str | Path, text: str) -> Path:
-    """Write ``text`` (UTF-8) atomically."""
+    """Write ``text`` (UTF-8) atomically.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    text : str
+        The content.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(target)
 
 
 def write_json(target: str | Path, payload: Any) -> Path:
-    """Write strict JSON (no NaN) atomically, indented."""
-    return write_text(target, json.dumps(payload, indent=2, allow_nan=False) + "\n")
+    """Write strict JSON (non-finite floats as ``null``) atomically, indented.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    payload : Any
+        JSON-ready data (:func:`jsonable` cleans it).
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
+    return write_text(target, json_text(payload, indent=2) + "\n")
 
 
 CSV_FLOAT = "{:.15g}"
@@ -65,7 +162,22 @@ def _csv_cell(x: Any) -> Any:
 
 
 def write_csv(target: str | Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> Path:
-    """Write a CSV table atomically; floats with :data:`CSV_FLOAT` (15 significant digits)."""
+    """Write a CSV table atomically; floats with :data:`CSV_FLOAT` (15 significant digits).
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    header : sequence of str
+        Column names.
+    rows : iterable of sequence
+        One sequence of cells per row.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     with atomic_path(target) as tmp, open(tmp, "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
         writer.writerow(header)
@@ -83,6 +195,22 @@ def save_figure(
     without touching pyplot or the user's backend; a pyplot figure is closed afterwards.
     The tight bounding box is computed once for all formats: ``bbox_inches="tight"``
     would cost a full extra draw per format.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    stem : str or Path
+        Path without extension.
+    formats : sequence of str
+        File extensions, one file each.
+    dpi : int
+        Resolution of raster formats.
+
+    Returns
+    -------
+    list of Path
+        The files written.
     """
     import sys
 
@@ -108,7 +236,20 @@ def save_figure(
 
 
 def write_netcdf(target: str | Path, dataset: Any) -> Path:
-    """Write an ``xarray.Dataset`` to NetCDF-4 (h5netcdf engine) atomically."""
+    """Write an ``xarray.Dataset`` to NetCDF-4 (h5netcdf engine) atomically.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    dataset : xarray.Dataset
+        The data.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     with atomic_path(target) as tmp:
         dataset.to_netcdf(tmp, engine="h5netcdf")
     return Path(target)

@@ -112,6 +112,11 @@ class BeamHub:
 
         ``axial_stiffness`` appears only when set, so stamps and hashes of beams
         without it are those of the beam description before the key existed.
+
+        Returns
+        -------
+        dict
+            The fields by name (SI units).
         """
         out = asdict(self)
         if out["axial_stiffness"] is None:
@@ -119,7 +124,13 @@ class BeamHub:
         return out
 
     def to_toml(self) -> str:
-        """TOML text that :func:`load_beam` reads back to an equal object."""
+        """TOML text that :func:`load_beam` reads back to an equal object.
+
+        Returns
+        -------
+        str
+            ``[beam]`` and ``[hub]`` tables, the keys of the beam-file format.
+        """
         lines = ["[beam]"]
         lines += [
             f"{key} = {getattr(self, attr)!r}"
@@ -140,6 +151,18 @@ class BeamHub:
         Every key of ``[beam]`` and ``[hub]`` except ``beam.axial_stiffness`` and
         ``hub.inertia`` is required;
         unknown sections or keys are an :class:`InputError` naming them.
+
+        Parameters
+        ----------
+        data : dict
+            The parsed TOML: ``beam.length`` (m), ``beam.flexural_rigidity`` (N m^2),
+            ``beam.mass_per_length`` (kg/m), ``hub.radius`` (m), ``hub.mass`` (kg) and
+            optionally ``hub.inertia`` (kg m^2).
+
+        Returns
+        -------
+        BeamHub
+            The validated beam and hub.
         """
         v.no_unknown_keys("", data, ("beam", "hub"))
         kwargs: dict[str, Any] = {}
@@ -180,6 +203,16 @@ def _toml_name(message: str) -> str:
 
 def load_beam(path: str | Path) -> BeamHub:
     """Read a beam-hub TOML file (layout in the README) and validate it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file (keys as in :meth:`BeamHub.from_mapping`).
+
+    Returns
+    -------
+    BeamHub
+        The validated beam and hub.
 
     Raises
     ------

@@ -20,6 +20,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..limits import BLADE_RANGES
+from ..status import STATICALLY_UNSTABLE
 from .description import Blade, IgnoredInput
 from .fem import (
     DOF_PER_NODE,
@@ -101,7 +102,7 @@ class BladeModes:
     ignored : tuple of IgnoredInput
         Inputs the model does not use.
     status, message : str
-        ``"ok"`` or ``"statically unstable"`` (a mode with ``omega^2 <= 0``).
+        ``"ok"`` or ``"statically_unstable"`` (a mode with ``omega^2 <= 0``).
     """
 
     rpm: float
@@ -330,7 +331,7 @@ class BladeSolver:
         unstable = np.flatnonzero(lam <= 0.0)
         status, message = "ok", ""
         if unstable.size:
-            status = "statically unstable"
+            status = STATICALLY_UNSTABLE
             message = (
                 f"{labels[unstable[0]]} has omega^2 = {lam[unstable[0]]:.4g} rad^2/s^2 <= 0 "
                 f"at {rpm:g} rpm: the straight blade buckles under the in-plane softening"
@@ -379,6 +380,11 @@ def blade_modes(
         Modes to return (ascending frequency).
     discretisation : Discretisation
         Finite-element mesh.
+
+    Returns
+    -------
+    BladeModes
+        Frequencies (Hz), shapes and flap/edge labels of the lowest ``n_modes`` modes.
 
     Examples
     --------

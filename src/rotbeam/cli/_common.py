@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import functools
-import json
-import math
+import inspect
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -13,6 +12,7 @@ import click
 
 from .. import _validate
 from ..errors import InputError
+from ..io import json_text
 from ..limits import MAX_MODE, MAX_SPEED_RATIO
 from ..models import VARIANTS
 from ..properties import TABLE2, BeamHub, load_beam
@@ -83,21 +83,26 @@ def resolve_beam(beam_file: str | None) -> BeamHub:
     return TABLE2 if beam_file is None else load_beam(beam_file)
 
 
-def _clean(value: Any) -> Any:
-    """Make ``value`` strict JSON: non-finite floats become ``null``."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if hasattr(value, "item") and callable(value.item):  # numpy scalar
-        return _clean(value.item())
+def library_default(target: Callable[..., Any], name: str) -> Any:
+    """The default of parameter ``name`` of ``target`` (a function or a dataclass).
+
+    Every CLI default that the library also has is read from the library, so the two
+    cannot drift apart; ``--help`` shows the library's value.
+    """
+    value = inspect.signature(target).parameters[name].default
+    if value is inspect.Parameter.empty:
+        raise LookupError(f"{target.__qualname__}({name}) has no default")
     return value
 
 
+def range_text(values: Any) -> str:
+    """``START:STOP:COUNT`` of an evenly spaced default grid (see :func:`parse_range`)."""
+    values = [float(x) for x in values]
+    return f"{values[0]:g}:{values[-1]:g}:{len(values)}"
+
+
 def echo_json(payload: dict) -> None:
-    click.echo(json.dumps(_clean(payload), allow_nan=False))
+    click.echo(json_text(payload))
 
 
 MAX_RANGE_COUNT = 10_000

@@ -9,15 +9,26 @@ import click
 import numpy as np
 
 from ..errors import InputError
+from ..reference import ReferenceOptions
+from ..reference.adjudicate import AdjudicationOptions
+from ..reference.blade import DEFAULT_TIP_DEFLECTION, BladeReferenceOptions
+from ..reference.blade_table import (
+    TABLE_MODES,
+    TABLE_OPTIONS,
+    TABLE_RPM,
+    TABLE_TIP_DEFLECTIONS,
+)
 from ._common import (
     beam_option,
     echo_json,
     fail,
     handle_input_errors,
     json_option,
-    mode_option,
+    library_default,
     resolve_beam,
 )
+
+_REF = BladeReferenceOptions()
 
 
 def _need_exudyn() -> None:
@@ -27,8 +38,15 @@ def _need_exudyn() -> None:
         fail("exudyn is not installed: pip install 'rotbeam[reference]'")
 
 
-@click.command("reference")
-@mode_option
+@click.command("reference", short_help="Free-vibration frequency of the exact beam (Exudyn ANCF).")
+@click.option(
+    "--mode",
+    "mode_text",
+    default="1",
+    show_default=True,
+    help="Cantilever mode index; with --blade a label of 'rotbeam campbell' "
+    "('1st flap', '2nd edge') or a number (1 = lowest mode at --rpm).",
+)
 @click.option(
     "--speed-ratio",
     type=click.FloatRange(min=0.0),
@@ -43,8 +61,21 @@ def _need_exudyn() -> None:
     show_default=True,
     help="Initial tip deflection / l.",
 )
-@click.option("--elements", type=click.IntRange(min=1), default=16, show_default=True)
-@click.option("--steps-per-period", type=click.IntRange(min=8), default=400, show_default=True)
+@click.option(
+    "--elements",
+    type=click.IntRange(min=1),
+    default=library_default(ReferenceOptions, "elements"),
+    show_default=True,
+    help="ANCF cable elements along the beam (equal length).",
+)
+@click.option(
+    "--steps-per-period",
+    type=click.IntRange(min=8),
+    default=library_default(ReferenceOptions, "steps_per_period"),
+    show_default=True,
+    help="Time steps per linear period of the mode (the coarse run; a second run at "
+    "half the step is Richardson-extrapolated).",
+)
 @click.option(
     "--axial-stiffness-ratio",
     type=click.FloatRange(min=0.0, min_open=True),
@@ -54,6 +85,39 @@ def _need_exudyn() -> None:
 )
 @click.option("--free-hub", is_flag=True, help="Hub free (coupled case) instead of held speed.")
 @click.option(
+    "--blade",
+    "blade_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Blade file (TOML, BModes .bmi or ElastoDyn): the real-blade reference, in rpm and Hz.",
+)
+@click.option(
+    "--tip-deflection",
+    "tip_text",
+    default=None,
+    help="With --blade: initial tip deflection in % of the blade length L "
+    f"[default: {DEFAULT_TIP_DEFLECTION:g}]; a comma list with --table.",
+)
+@click.option(
+    "--axial-stiffness",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    help="With --blade: EA (N) [default: nearly inextensible, centrifugal root strain "
+    f"<= {_REF.root_strain:g}]; blade decks' stand-ins such as 1e16 cannot be integrated.",
+)
+@click.option(
+    "--table",
+    "table_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="With --blade: run the grid of --mode/--rpm/--tip-deflection lists [default: "
+    f"{', '.join(TABLE_MODES)}; {', '.join(f'{x:g}' for x in TABLE_RPM)} rpm; "
+    f"{', '.join(f'{x:g}' for x in TABLE_TIP_DEFLECTIONS)} % of L; {TABLE_OPTIONS.elements} "
+    f"elements{' and twice that' if TABLE_OPTIONS.refine_elements else ''}, "
+    f"{TABLE_OPTIONS.steps_per_period} steps per period] and write the exact-beam "
+    "table (JSON) point by point; a rerun resumes it.",
+)
+@click.option(
     "--prescribed-spin-up",
     is_flag=True,
     help="Instead of a free vibration: spin the straight beam up from rest along "
@@ -62,7 +126,13 @@ def _need_exudyn() -> None:
 )
 @click.option("--ramp-time", type=float, default=None, help="Spin-up: T_s (s).")
 @click.option("--final-speed", type=float, default=None, help="Spin-up: W (rad/s).")
-@click.option("--rpm", type=float, default=None, help="Spin-up: W in rev/min (instead).")
+@click.option(
+    "--rpm",
+    "rpm_text",
+    default=None,
+    help="With --blade: held rotor speed (rpm) [default: the blade file's], a comma list "
+    "with --table. Spin-up: W in rev/min (instead of --final-speed).",
+)
 @click.option("--duration", type=float, default=None, help="Spin-up: simulated time (s).")
 @click.option("--sample-interval", type=float, default=None, help="Spin-up: output interval (s).")
 @click.option(
@@ -75,17 +145,21 @@ def _need_exudyn() -> None:
 @json_option
 @handle_input_errors
 def reference_cmd(
-    mode: int,
+    mode_text: str,
     speed_ratio: float,
     amplitude: float,
     elements: int,
     steps_per_period: int,
     axial_stiffness_ratio: float | None,
     free_hub: bool,
+    blade_file: str | None,
+    tip_text: str | None,
+    axial_stiffness: float | None,
+    table_file: str | None,
     prescribed_spin_up: bool,
     ramp_time: float | None,
     final_speed: float | None,
-    rpm: float | None,
+    rpm_text: str | None,
     duration: float | None,
     sample_interval: float | None,
     time_step: float | None,
@@ -96,8 +170,39 @@ def reference_cmd(
 
     Example: rotbeam reference --beam kane.toml --prescribed-spin-up --ramp-time 15
     --final-speed 6 --duration 20 --sample-interval 0.05 --json
+
+    With --blade: a real blade (per-element sections) at a held rotor speed, edgewise
+    in the rotor plane, flapwise as a spatial cable; frequency in Hz, tip deflection
+    in % of L. Example: rotbeam reference --blade examples/nrel5mw_blade.toml
+    --mode "1st flap" --rpm 12.1 --tip-deflection 3 --json
     """
     _need_exudyn()
+    if blade_file is not None:
+        if prescribed_spin_up:
+            fail("--prescribed-spin-up: not used with --blade")
+        _blade_reference(
+            click.get_current_context(),
+            blade_file,
+            mode_text,
+            rpm_text,
+            tip_text,
+            axial_stiffness,
+            table_file,
+            elements,
+            steps_per_period,
+            as_json,
+        )
+        return
+    needs_blade = (("--tip-deflection", tip_text), ("--table", table_file))
+    for name, value in needs_blade:
+        if value is not None:
+            fail(f"{name}: needs --blade")
+    if axial_stiffness is not None:
+        fail("--axial-stiffness: needs --blade (use --axial-stiffness-ratio)")
+    rpm = None if rpm_text is None else _floats("--rpm", rpm_text)
+    if rpm is not None and len(rpm) != 1:
+        fail("--rpm: one speed")
+    rpm = None if rpm is None else rpm[0]
     if prescribed_spin_up:
         _spin_up(
             elements,
@@ -124,9 +229,16 @@ def reference_cmd(
     for name, value in spin_only.items():
         if value is not None:
             raise InputError(
-                f"{name.replace('_', '-')}: only with --prescribed-spin-up (the free "
+                f"{name.replace('_', '-')}: only with --prescribed-spin-up"
+                f"{' or --blade' if name == 'rpm' else ''} (the free "
                 f"vibration is sized in periods: --steps-per-period)"
             )
+    try:
+        mode = int(mode_text)
+    except ValueError:
+        fail(f"--mode: a mode index >= 1 without --blade, got {mode_text!r}")
+    if mode < 1:
+        fail(f"--mode: must be >= 1, got {mode}")
     from ..reference import ReferenceOptions, reference_frequency
 
     opts = ReferenceOptions(
@@ -213,15 +325,35 @@ def _spin_up(
             click.echo(f"  t = {t:7.3f} s  tip deflection = {float(r.at(t)):+.5f} m")
 
 
-@click.command("adjudicate")
-@click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
+@click.command(
+    "adjudicate", short_help="Error of each model against the exact beam: table and figure."
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    required=True,
+    help="Output folder for adjudication.csv, adjudication.md and adjudication_error.png/.svg.",
+)
 @click.option(
     "--quick",
     is_flag=True,
     help="Modes 1 and 2, speeds 0 and 1, amplitudes 0.01 and 0.2 (mode-1 slopes), 8 elements.",
 )
-@click.option("--n-modes", type=click.IntRange(min=1, max=20), default=6, show_default=True)
-@click.option("--workers", type=click.IntRange(min=1), default=2, show_default=True)
+@click.option(
+    "--n-modes",
+    type=click.IntRange(min=1, max=20),
+    default=library_default(AdjudicationOptions, "n_modes"),
+    show_default=True,
+    help="Cantilever modes N of the N-mode models compared beside the single-mode ones.",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=library_default(AdjudicationOptions, "workers"),
+    show_default=True,
+    help="Parallel processes, one reference run (grid point) each.",
+)
 @beam_option
 @handle_input_errors
 def adjudicate_cmd(
@@ -230,8 +362,8 @@ def adjudicate_cmd(
     """Error of CM/PM/KM/KPM (1 and N modes) against the reference: table and figure."""
     _need_exudyn()
     from .. import io
-    from ..adjudicate import AdjudicationOptions, adjudicate
     from ..plots.adjudicate import error_figure
+    from ..reference.adjudicate import AdjudicationOptions, adjudicate
 
     kw: dict = dict(n_modes=n_modes, workers=workers)
     if quick:
@@ -307,3 +439,115 @@ def markdown_table(head: list[str], rows: list[list]) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(cell(h, x) for h, x in zip(head, r)) + " |" for r in rows]
     return "\n".join(lines) + "\n"
+
+
+def _floats(name: str, text: str) -> list[float]:
+    try:
+        values = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        fail(f"{name}: expected a number or a comma list of numbers, got {text!r}")
+    if not values:
+        fail(f"{name}: expected at least one value")
+    return values
+
+
+def _blade_reference(
+    ctx: click.Context,
+    blade_file: str,
+    mode_text: str,
+    rpm_text: str | None,
+    tip_text: str | None,
+    axial_stiffness: float | None,
+    table_file: str | None,
+    elements: int,
+    steps_per_period: int,
+    as_json: bool,
+) -> None:
+    """``rotbeam reference --blade FILE ...``: one point, or the table with --table."""
+    import dataclasses
+    import shlex
+    import sys
+
+    from click.core import ParameterSource
+
+    from ..blade import load_blade
+    from ..reference.blade import blade_reference_frequency
+
+    unused = ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file")
+    unused += ("ramp_time", "final_speed", "duration", "sample_interval", "time_step")
+    for name in unused:
+        if ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE:
+            fail(f"--{name.replace('_', '-')}: not used with --blade")
+    blade = load_blade(blade_file)
+    given = {
+        name: ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE
+        for name in ("elements", "steps_per_period")
+    }
+    if table_file is not None:
+        from ..reference.blade_table import exact_beam_table
+
+        changes: dict = {}
+        if given["elements"]:
+            changes["elements"] = elements
+        if given["steps_per_period"]:
+            changes["steps_per_period"] = steps_per_period
+        if axial_stiffness is not None:
+            changes["axial_stiffness"] = axial_stiffness
+        opts = dataclasses.replace(TABLE_OPTIONS, **changes)
+        modes = (
+            tuple(m.strip() for m in mode_text.split(",") if m.strip())
+            if ctx.get_parameter_source("mode_text") == ParameterSource.COMMANDLINE
+            else TABLE_MODES
+        )
+        table = exact_beam_table(
+            blade,
+            modes=modes,
+            rpm=_floats("--rpm", rpm_text) if rpm_text else TABLE_RPM,
+            tip_deflections=_floats("--tip-deflection", tip_text)
+            if tip_text
+            else TABLE_TIP_DEFLECTIONS,
+            options=opts,
+            out=table_file,
+            command="rotbeam " + shlex.join(sys.argv[1:]),
+        )
+        if as_json:
+            echo_json(table)
+            return
+        bad = [r for r in table["runs"] if r["status"] != "ok"]
+        click.echo(
+            f"wrote {table_file}: {len(table['runs'])} points ({len(bad)} not ok), "
+            f"{sum(r['wall_time'] for r in table['runs']):.0f} s of runs"
+        )
+        return
+    defaults = BladeReferenceOptions()
+    opts = dataclasses.replace(
+        defaults,
+        elements=elements if given["elements"] else defaults.elements,
+        steps_per_period=steps_per_period
+        if given["steps_per_period"]
+        else defaults.steps_per_period,
+        axial_stiffness=axial_stiffness,
+    )
+    rpm = None
+    if rpm_text is not None:
+        values = _floats("--rpm", rpm_text)
+        if len(values) != 1:
+            fail("--rpm: one speed without --table")
+        rpm = values[0]
+    tip = DEFAULT_TIP_DEFLECTION
+    if tip_text is not None:
+        values = _floats("--tip-deflection", tip_text)
+        if len(values) != 1:
+            fail("--tip-deflection: one value without --table")
+        tip = values[0]
+    r = blade_reference_frequency(blade, mode_text, rpm, tip, options=opts)
+    payload = r.to_dict()
+    payload.pop("options")
+    if as_json:
+        echo_json(payload)
+        return
+    click.echo(
+        f"{r.label} at {r.rpm:g} rpm, tip deflection {r.tip_deflection_percent:g} % of L "
+        f"({r.tip_deflection_m:.4g} m): {r.frequency_hz:.6g} Hz (linear "
+        f"{r.linear_frequency_hz:.6g} Hz; {r.status}: {r.message}; {r.wall_time:.1f} s)"
+    )

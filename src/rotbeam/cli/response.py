@@ -3,18 +3,22 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import click
 
 from .. import _validate
 from ..models import constant_speed_equation
 from ..response.continuation import ContinuationOptions
+from ..response.forced import frequency_response, modal_frequency_response
+from ..response.harmonic import MAX_HARMONICS
 from ..response.polynomial import LOADS
 from ._common import (
     beam_option,
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     model_option,
     resolve_beam,
@@ -22,7 +26,7 @@ from ._common import (
 from ._common import speed_ratio as checked_speed_ratio
 
 
-@click.command("response")
+@click.command("response", short_help="Forced response with stability and folds (Figs. 13-15).")
 @model_option
 @mode_option
 @click.option(
@@ -43,16 +47,16 @@ from ._common import speed_ratio as checked_speed_ratio
 @click.option(
     "--damping",
     type=float,
-    default=0.01,
+    default=library_default(modal_frequency_response, "damping"),
     show_default=True,
     help="Viscous damping ratio zeta (>= 0; the paper uses 0).",
 )
 @click.option(
     "--harmonics",
     type=int,
-    default=5,
+    default=library_default(frequency_response, "harmonics"),
     show_default=True,
-    help="Highest harmonic H (all harmonics 0..H are balanced).",
+    help=f"Highest harmonic H, 1 to {MAX_HARMONICS} (all harmonics 0..H are balanced).",
 )
 @click.option("--odd-only", is_flag=True, help="Balance odd harmonics only.")
 @click.option(
@@ -60,7 +64,7 @@ from ._common import speed_ratio as checked_speed_ratio
     "freq_range",
     type=float,
     nargs=2,
-    default=(0.8, 2.5),
+    default=library_default(frequency_response, "freq_range"),
     show_default=True,
     help="Excitation frequency range, ratio to omega_n.",
 )
@@ -97,7 +101,7 @@ from ._common import speed_ratio as checked_speed_ratio
 @click.option(
     "--max-amplitude",
     type=float,
-    default=1.0,
+    default=library_default(ContinuationOptions, "max_amplitude"),
     show_default=True,
     help="Stop a branch when max|q| exceeds this.",
 )
@@ -142,6 +146,7 @@ def response_cmd(
     modal damping --damping on each); the amplitude is the tip deflection / l.
 
     Example: rotbeam response --model PM --mode 1 --force 0.005 --damping 0.01 --json
+    (the default damping is the library's, 0: the paper's undamped eq. 40)
     """
     from ..response import (
         backbone_hb,
@@ -151,7 +156,7 @@ def response_cmd(
     )
 
     speed_ratio = checked_speed_ratio(speed_ratio)
-    _validate.integer("harmonics", harmonics, minimum=1, maximum=200)
+    _validate.integer("harmonics", harmonics, minimum=1, maximum=MAX_HARMONICS)
     _validate.real("max-amplitude", max_amplitude, minimum=0.0)
     n_modes = _validate.integer("n-modes", n_modes, minimum=1, maximum=40)
     _validate.real("max-step", max_step, minimum=0.0, maximum=1.0)
@@ -222,7 +227,7 @@ def response_cmd(
 
         out = Path(out_dir)
         top = min(float(np.max(curve.amplitude, initial=0.1)), 1.0)
-        bb = None
+        bb: Any = None  # a BackboneResult, or the NNM backbone's two arrays
         if backbone and n_modes == 1:
             bb = backbone_hb(eq, np.linspace(0.0, top, 60), harmonics=harmonics)
         elif backbone:

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ..frequency.curves import backbone, backbone_errors, frequency_vs_speed
-from ..frequency.exact import STATUS
+from ..frequency.period import STATUS
 from ..io import write_csv
 from ..linear import critical_speed_ratio, linear_frequencies
 from ..models import hub_beam_model
@@ -380,7 +380,7 @@ def forced_response(ctx: Context) -> StageResult:
             "missing",
             f"rotbeam.response is not available ({exc})",
         )
-    from ..frequency.exact import exact_frequency
+    from ..frequency.period import period_integral_frequency
     from ..io import write_netcdf
 
     cfg = ctx.config
@@ -405,6 +405,7 @@ def forced_response(ctx: Context) -> StageResult:
             hb = fig_data.backbones[name]
             data.append(ctx.rel(hb.to_csv(ctx.path("data", f"{base}_backbone_hb.csv"))))
             eq = c.equation
+            assert eq is not None  # Figs. 13-15 solve eq. (40), a single-mode equation
             lin = math.sqrt(eq.k1) if eq.k1 > 0 else math.nan
             j = int(np.nanargmax(c.amplitude)) if len(c) else 0
             w_top, a_top = (
@@ -414,7 +415,7 @@ def forced_response(ctx: Context) -> StageResult:
             kind = (
                 "hardening" if shift > 1e-3 else "softening" if shift < -1e-3 else "nearly constant"
             )
-            ex = exact_frequency(eq.k1, eq.k3, eq.eps3, hb.amplitude).frequency_ratio
+            ex = period_integral_frequency(eq.k1, eq.k3, eq.eps3, hb.amplitude).frequency_ratio
             both = np.isfinite(ex) & np.isfinite(hb.frequency)
             hb_err = (
                 float(np.max(np.abs(hb.frequency[both] / ex[both] - 1))) if both.any() else None
@@ -449,7 +450,7 @@ def forced_response(ctx: Context) -> StageResult:
         )
         kpm = fig_data.curves.get("KPM")
         text = "; ".join(parts) + "."
-        if mode == 1 and kpm is not None and kpm.equation.k1 > 0:
+        if mode == 1 and kpm is not None and kpm.equation is not None and kpm.equation.k1 > 0:
             r = math.sqrt(kpm.equation.k1)
             text += (
                 f" The KPM backbone starts at {fmt(r)} times the nonrotating frequency "

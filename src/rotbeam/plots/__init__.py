@@ -16,7 +16,18 @@ __all__ = ["new_figure"]
 
 
 def new_figure(**kwargs: Any) -> Any:
-    """A ``matplotlib.figure.Figure(**kwargs)`` outside pyplot (no backend involved)."""
+    """A Matplotlib figure outside pyplot (no backend involved).
+
+    Parameters
+    ----------
+    **kwargs
+        Passed to ``matplotlib.figure.Figure`` (e.g. ``figsize`` in inches).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The new figure.
+    """
     from matplotlib.figure import Figure
 
     return Figure(**kwargs)

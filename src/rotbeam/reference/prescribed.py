@@ -26,6 +26,7 @@ import numpy as np
 from .. import _validate as v
 from ..errors import InputError
 from ..properties import BeamHub
+from ..status import SOLVER_FAILED
 
 __all__ = ["SpinUpOptions", "SpinUpReference", "prescribed_spin_up"]
 
@@ -97,7 +98,7 @@ class SpinUpReference:
     wall_time : float
         Seconds.
     status, message : str
-        ``"ok"`` or ``"solver-failed"`` (then the arrays are empty).
+        ``"ok"`` or ``"solver_failed"`` (then the arrays are empty).
     """
 
     t: np.ndarray = field(repr=False)
@@ -164,7 +165,7 @@ def prescribed_spin_up(
     Returns
     -------
     SpinUpReference
-        ``status`` ``"ok"`` or ``"solver-failed"`` (Newton failed twice), never NaN.
+        ``status`` ``"ok"`` or ``"solver_failed"`` (Newton failed twice), never NaN.
     """
     from ..simulation.prescribed import smooth_spin_up_angle
     from .initial import initial_state
@@ -211,7 +212,7 @@ def prescribed_spin_up(
         newton_settings={"absoluteTolerance": options.newton_absolute_tolerance},
     )
     wall = time.perf_counter() - start
-    args = dict(
+    args: dict[str, Any] = dict(
         final_speed=w,
         ramp_time=ts,
         duration=duration,
@@ -233,7 +234,7 @@ def prescribed_spin_up(
             empty,
             empty,
             empty,
-            status="solver-failed",
+            status=SOLVER_FAILED,
             message=f"the record has {run.t.size} of {steps + 1} steps",
             **args,
         )

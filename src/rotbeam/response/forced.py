@@ -23,13 +23,16 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import _validate
 from ..errors import InputError
 from ..limits import EXCITATION_RANGE
 from ..models import ConstantSpeedEquation
+from ..properties import BeamHub
 from . import hbcore
 from .continuation import Branch, ContinuationOptions, Correction, continue_branch
 from .harmonic import HarmonicBasis, amplitude, harmonic_basis
@@ -102,9 +105,35 @@ def solve_at_frequency(
     guess: np.ndarray | None = None,
     options: ContinuationOptions = ContinuationOptions(),
 ) -> tuple[np.ndarray, float, bool]:
-    """HB solution at one frequency by Newton from ``guess`` (default: linear solution).
+    """Harmonic-balance solution of eq. (40) at one excitation frequency, by Newton.
 
-    Returns ``(coefficients, residual max-norm, converged)``.
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Eq. (38) at its held speed.
+    w : float
+        Excitation frequency over omega_n (-).
+    force : float
+        Forcing amplitude ``F`` of eq. (40) (dimensionless).
+    damping : float
+        Viscous damping ratio ``zeta`` (-).
+    harmonics : int
+        Highest harmonic ``H``.
+    odd_only : bool
+        Keep only odd harmonics.
+    guess : ndarray, optional
+        Starting Fourier coefficients ``[a0, a1, b1, ...]``; default the linear solution.
+    options : ContinuationOptions
+        Newton tolerance and iteration cap (4 x ``max_iterations``).
+
+    Returns
+    -------
+    coefficients : ndarray
+        Fourier coefficients of ``q(tau)``.
+    residual : float
+        Max-norm of the HB residual (force units).
+    converged : bool
+        Whether Newton met the tolerance.
     """
     basis = harmonic_basis(harmonics, odd_only=odd_only)
     system = _HBSystem(_as_system(equation, force, damping), basis)
@@ -135,6 +164,7 @@ class _HBSystem:
 
         b = self.basis
         i_sin = b.index(1, "sin")
+        assert i_sin is not None  # every forced basis holds sin(tau)
         try:
             y, J, res, it, ok = hb_newton(
                 b.value,
@@ -291,14 +321,15 @@ def modal_frequency_response(
     force: float,
     damping: float = 0.0,
     load: str | int = "mode",
-    beam=None,
-    **kwargs,
+    beam: BeamHub | None = None,
+    **kwargs: Any,
 ) -> ResponseCurve:
     """Forced response of the N-mode held-speed model (:mod:`rotbeam.multimode`).
 
     Parameters
     ----------
     model : {"CM", "PM", "KM", "KPM"}
+        The axial-shortening model.
     mode : int
         Reference mode ``m``: frequencies are ratios to ``omega_{n,m}``, the speed is
         ``Omega = theta_dot / omega_{n,m}``.
@@ -314,8 +345,15 @@ def modal_frequency_response(
     load : {"mode", "uniform", "linear", "tip"} or int
         Spanwise load shape projected on the modes
         (:func:`rotbeam.response.polynomial.load_vector`); an integer forces that mode.
+    beam : BeamHub, optional
+        Beam and hub; default the paper's Table 2.
     **kwargs
         Passed to :func:`frequency_response` (harmonics, freq_range, options, ...).
+
+    Returns
+    -------
+    ResponseCurve
+        The branches with stability and folds; the amplitude is the tip deflection / l.
     """
     from .polynomial import from_multimode, load_vector
 
@@ -427,7 +465,7 @@ def _assemble(
 
 def solutions_at(
     curve: ResponseCurve,
-    frequencies,
+    frequencies: ArrayLike,
     *,
     system: PolynomialSystem | None = None,
     options: ContinuationOptions = ContinuationOptions(),
@@ -436,10 +474,27 @@ def solutions_at(
     """Every coexisting periodic solution of ``curve`` at each of ``frequencies``.
 
     Each crossing of ``w = W`` by a branch (including the far side of folds) is refined
-    by Newton at ``W`` from the interpolated neighbours; duplicates are merged. Returns
-    one ``{"frequency", "solutions": [{"amplitude", "stable", "branch"}, ...]}`` per
-    requested frequency, solutions by increasing amplitude. ``system`` defaults to
-    eq. (40) of the curve's equation.
+    by Newton at ``W`` from the interpolated neighbours; duplicates are merged.
+
+    Parameters
+    ----------
+    curve : ResponseCurve
+        A computed response curve.
+    frequencies : array_like
+        Excitation frequencies ``W`` over omega_n (-).
+    system : PolynomialSystem, optional
+        The equations of the curve; default eq. (40) of the curve's equation
+        (required for an N-mode curve).
+    options : ContinuationOptions
+        Newton tolerance and iteration cap.
+    stability_tolerance : float
+        Unstable when ``max |mu| > 1 + stability_tolerance``.
+
+    Returns
+    -------
+    list of dict
+        Per requested frequency ``{"frequency", "solutions": [{"amplitude", "stable",
+        "branch"}, ...]}``, solutions by increasing amplitude.
     """
     sys_ = system
     if sys_ is None:

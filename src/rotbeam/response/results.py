@@ -8,11 +8,16 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..io import write_csv, write_netcdf
 from ..models import ConstantSpeedEquation
+from ..status import check as check_status
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["BackboneResult", "Fold", "ResponseCurve"]
 
@@ -21,8 +26,17 @@ __all__ = ["BackboneResult", "Fold", "ResponseCurve"]
 class Fold:
     """A fold (saddle-node turning point) of a response branch.
 
-    ``frequency`` and ``amplitude`` come from a parabola through the three points
-    around the sign change of ``dw/ds``; ``index`` is the point just before it.
+    Parameters
+    ----------
+    frequency : float
+        Excitation frequency of the fold over omega_n (-), from a parabola through the
+        three points around the sign change of ``dw/ds``.
+    amplitude : float
+        ``max|q|`` at the fold (tip deflection / l).
+    branch : int
+        Branch number.
+    index : int
+        Index of the curve point just before the fold.
     """
 
     frequency: float
@@ -30,7 +44,14 @@ class Fold:
     branch: int
     index: int
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """The fold as a plain dict.
+
+        Returns
+        -------
+        dict
+            ``frequency``, ``amplitude``, ``branch``, ``index``.
+        """
         return asdict(self)
 
 
@@ -38,7 +59,7 @@ class Fold:
 class ResponseCurve:
     """Forced periodic response of eq. (40) along one or more continued branches.
 
-    Attributes
+    Parameters
     ----------
     equation : ConstantSpeedEquation or None
         The reduced equation solved (eq. 38-40); ``None`` for an N-mode system.
@@ -46,7 +67,9 @@ class ResponseCurve:
         Forcing amplitude ``F`` (largest generalised force for N modes) and damping
         ratio ``zeta`` (time ``t* = omega_n t``).
     harmonics : int
-        Highest harmonic ``H``; ``odd_only`` says whether even ones were dropped.
+        Highest harmonic ``H``.
+    odd_only : bool
+        Whether the even harmonics were dropped.
     frequency : numpy.ndarray
         Excitation frequency over omega_n, per point, in continuation order.
     amplitude : numpy.ndarray
@@ -63,10 +86,15 @@ class ResponseCurve:
     branch : numpy.ndarray
         Branch number of each point (0, 1, ...).
     folds : tuple of Fold
+        The turning points found along the branches.
     status : str
         ``"ok"``, ``"failed"`` or ``"max_points"``.
     message : str
         Why each branch stopped.
+    newton_calls : int
+        Corrector solves used.
+    freq_range : tuple of float
+        The excitation range requested (over omega_n).
     n_dof : int
         Modal coordinates (1 for eq. 40).
     label : str
@@ -93,6 +121,9 @@ class ResponseCurve:
     n_dof: int = 1
     label: str = ""
 
+    def __post_init__(self) -> None:
+        check_status(self.status)
+
     @property
     def success(self) -> bool:
         return self.status == "ok"
@@ -101,19 +132,38 @@ class ResponseCurve:
         return int(self.frequency.size)
 
     def branches(self) -> list[np.ndarray]:
-        """Index arrays of the points of each branch, in order."""
+        """The points of each branch.
+
+        Returns
+        -------
+        list of ndarray
+            Per branch, the indices of its points, in continuation order.
+        """
         return [np.flatnonzero(self.branch == b) for b in np.unique(self.branch)]
 
     def points(self) -> list[dict]:
-        """One dict per point: frequency, amplitude, stable, branch."""
+        """One JSON-ready record per point.
+
+        Returns
+        -------
+        list of dict
+            ``frequency`` (over omega_n), ``amplitude`` (max|q|), ``stable``, ``branch``.
+        """
         return [
             {"frequency": float(f), "amplitude": float(a), "stable": bool(s), "branch": int(b)}
             for f, a, s, b in zip(self.frequency, self.amplitude, self.stable, self.branch)
         ]
 
     # --- persistence ------------------------------------------------------------------
-    def to_dataset(self):
-        """An ``xarray.Dataset`` (complex multipliers stored as real and imaginary parts)."""
+    def to_dataset(self) -> xr.Dataset:
+        """The curve as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            Per point and per fold; complex multipliers stored as real and imaginary
+            parts, the equation and options as attributes.
+        """
         import xarray as xr
 
         mu = np.asarray(self.multipliers)
@@ -153,12 +203,34 @@ class ResponseCurve:
         return ds
 
     def save(self, path: str | Path) -> Path:
-        """Write NetCDF-4 (atomically)."""
+        """Write NetCDF-4 (atomically).
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file (``.nc``).
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         return write_netcdf(path, self.to_dataset())
 
     @classmethod
     def load(cls, path: str | Path) -> ResponseCurve:
-        """Read a file written by :meth:`save`."""
+        """Read a file written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or Path
+            The NetCDF file.
+
+        Returns
+        -------
+        ResponseCurve
+            The curve as saved.
+        """
         import xarray as xr
 
         with xr.open_dataset(path, engine="h5netcdf") as ds:
@@ -199,7 +271,18 @@ class ResponseCurve:
         )
 
     def to_csv(self, path: str | Path) -> Path:
-        """Write one row per point: frequency, amplitude, stable, branch, residual."""
+        """Write one CSV row per point: frequency, amplitude, stable, branch, residual.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target CSV file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         rows = [
             (float(f), float(a), int(s), int(b), float(r))
             for f, a, s, b, r in zip(
@@ -215,11 +298,14 @@ class ResponseCurve:
 class BackboneResult:
     """Free-vibration frequency versus amplitude by harmonic balance.
 
-    Attributes
+    Parameters
     ----------
     equation : ConstantSpeedEquation
+        The reduced equation (eq. 38).
     harmonics : int
         Highest harmonic ``H`` of the cosine series.
+    odd_only : bool
+        Whether only odd harmonics were kept.
     amplitude : numpy.ndarray
         Requested amplitudes ``A`` (tip deflection / l), in the caller's order;
         ``q`` oscillates between ``-A`` and ``A`` (``A = q(0)``, the turning point).
@@ -247,11 +333,28 @@ class BackboneResult:
     status: str
     message: str
 
+    def __post_init__(self) -> None:
+        check_status(self.status)
+        for s in self.point_status:
+            check_status(s)
+
     @property
     def success(self) -> bool:
         return self.status == "ok"
 
     def to_csv(self, path: str | Path) -> Path:
+        """Write one CSV row per amplitude: amplitude, frequency ratio, status, residual.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target CSV file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         rows = [
             (float(a), float(f), s, float(r))
             for a, f, s, r in zip(self.amplitude, self.frequency, self.point_status, self.residual)

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..models import hub_beam_model
+from ..blade.description import Blade
+from ..models import HubBeamModel, hub_beam_model
 from .quantities import QUANTITIES, kernel_of
 from .spec import BEAM_AXES, SweepSpec
 
@@ -30,7 +31,17 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True, order=True)
 class Chunk:
-    """Flat indices ``[start, stop)`` of one quantity's grid."""
+    """Flat indices ``[start, stop)`` of one quantity's grid.
+
+    Parameters
+    ----------
+    quantity : str
+        Quantity name.
+    start : int
+        First flat index (C order over the quantity's dims).
+    stop : int
+        One past the last.
+    """
 
     quantity: str
     start: int
@@ -55,7 +66,18 @@ class ChunkTask:
 
 
 def plan(spec: SweepSpec) -> tuple[Chunk, ...]:
-    """All chunks of the sweep, quantity by quantity in specification order."""
+    """All chunks of the sweep, quantity by quantity in specification order.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+
+    Returns
+    -------
+    tuple of Chunk
+        Contiguous chunks of each quantity's ``chunk_size`` points (the last shorter).
+    """
     chunks = []
     for req in spec.quantities:
         n = math.prod(spec.shape(req.name))
@@ -101,6 +123,7 @@ def compute_chunk(task: ChunkTask) -> dict[str, np.ndarray]:
     out = empty_arrays(spec, chunk.quantity, chunk.size)
     for lo, hi in itertools.pairwise(bounds):
         at = {dims[i]: values[dims[i]][index[i][lo]] for i in outer}
+        model: Blade | HubBeamModel
         if q.subject == "blade":  # blade quantities: the kernel gets the varied blade
             model = spec.blade_for(at.get("pitch"), at.get("stiffness_scale"), at.get("mass_scale"))
         else:

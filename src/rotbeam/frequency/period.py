@@ -1,4 +1,7 @@
-r"""Exact amplitude-frequency relation of eq. (38) from the energy integral.
+r"""The amplitude-frequency relation of eq. (38) by the period (energy) integral.
+
+Exact for eq. (38): no approximation beyond round-off, hence the method label
+``"exact"`` beside the approximations of :mod:`.approximate`.
 
 Eq. (38) at a held speed is conservative with mass :math:`m(q) = 1 + \varepsilon_3 q^2`
 and potential :math:`V = k_1 q^2/2 + k_3 q^4/4`. With :math:`q = A\cos\tau` on an
@@ -25,13 +28,24 @@ import logging
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-__all__ = ["STATUS", "FrequencyResult", "exact_frequency", "orbit_status"]
+from .. import _validate as v
+from .. import status as vocabulary
+from ..errors import InputError
+
+__all__ = ["STATUS", "FrequencyResult", "period_integral_frequency", "orbit_status"]
 
 log = logging.getLogger(__name__)
 
-STATUS = ("ok", "no_periodic_orbit", "statically_unstable", "not_converged")
-"""Status names; :attr:`FrequencyResult.status` holds indices into this tuple."""
+STATUS = (
+    vocabulary.OK,
+    vocabulary.NO_PERIODIC_ORBIT,
+    vocabulary.STATICALLY_UNSTABLE,
+    vocabulary.NOT_CONVERGED,
+)
+"""Status names (:mod:`rotbeam.status`); :attr:`FrequencyResult.status` holds indices
+into this tuple."""
 OK, NO_ORBIT, UNSTABLE, NOT_CONVERGED = range(4)
 
 
@@ -39,14 +53,15 @@ OK, NO_ORBIT, UNSTABLE, NOT_CONVERGED = range(4)
 class FrequencyResult:
     """Nonlinear frequency ratios ``omega / omega_n`` with a status per point.
 
-    Attributes
+    Parameters
     ----------
     frequency_ratio : ndarray
         ``omega / omega_n`` (-); NaN exactly where ``status != 0`` (no value exists).
     status : ndarray of int
         Index into :data:`STATUS` per point.
     method : str
-        ``"exact"``, ``"ttm1"``, ``"ttm2"``, ``"hb1"``, ``"time_domain"``, ``"hb"``.
+        ``"exact"`` (the period integral, :func:`period_integral_frequency`),
+        ``"ttm1"``, ``"ttm2"``, ``"hb1"``, ``"time_domain"``, ``"hb"``.
     error_estimate : ndarray
         Estimated relative error (difference of the last two rules for ``exact``).
     nodes : int
@@ -60,7 +75,13 @@ class FrequencyResult:
     nodes: int = 0
 
     def status_names(self) -> np.ndarray:
-        """Status per point as strings."""
+        """Status per point as strings.
+
+        Returns
+        -------
+        ndarray of str
+            :data:`STATUS` names, shaped like :attr:`frequency_ratio`.
+        """
         return np.asarray(STATUS, dtype=object)[self.status]
 
     @property
@@ -68,9 +89,18 @@ class FrequencyResult:
         return self.status == OK
 
     def scalar(self) -> tuple[float | None, str]:
-        """``(frequency_ratio or None, status name)`` of a single-point result."""
+        """The value and status of a single-point result.
+
+        Returns
+        -------
+        tuple
+            ``(frequency_ratio or None, status name)``; ``None`` unless the status is
+            ``"ok"``.
+        """
         if self.frequency_ratio.size != 1:
-            raise ValueError("scalar(): result has more than one point")
+            raise InputError(
+                f"scalar(): needs a one-point result, this one has {self.frequency_ratio.size}"
+            )
         s = int(self.status.ravel()[0])
         return (float(self.frequency_ratio.ravel()[0]) if s == OK else None), STATUS[s]
 
@@ -96,8 +126,14 @@ def _mean_inverse_sqrt(k1, k3e, eps3e, nodes: int) -> np.ndarray:
     return np.sqrt(num / den).mean(axis=-1)
 
 
-def exact_frequency(
-    k1, k3, eps3, amplitude, *, tol: float = 1e-13, max_nodes: int = 1 << 16
+def period_integral_frequency(
+    k1: ArrayLike,
+    k3: ArrayLike,
+    eps3: ArrayLike,
+    amplitude: ArrayLike,
+    *,
+    tol: float = 1e-13,
+    max_nodes: int = 1 << 16,
 ) -> FrequencyResult:
     """Exact frequency ratio of eq. (38) for orbits of amplitude ``A`` (vectorised).
 
@@ -114,11 +150,17 @@ def exact_frequency(
         Cap on the nodes per half period; points not converged by then get status
         ``"not_converged"`` (they lie within ~1e-6 of a separatrix).
 
+    Returns
+    -------
+    FrequencyResult
+        ``omega / omega_n`` per point with its status and the difference of the last
+        two rules as error estimate.
+
     Examples
     --------
     >>> from rotbeam import constant_speed_equation
     >>> eq = constant_speed_equation("PM", 1, speed_ratio=1.0)
-    >>> r = exact_frequency(eq.k1, eq.k3, eq.eps3, 0.0)
+    >>> r = period_integral_frequency(eq.k1, eq.k3, eq.eps3, 0.0)
     >>> round(float(r.frequency_ratio[()]), 4)
     1.1789
     """
@@ -126,7 +168,12 @@ def exact_frequency(
         *(np.asarray(x, dtype=float) for x in (k1, k3, eps3, amplitude))
     )
     if np.any(a < 0) or not np.all(np.isfinite(a)):
-        raise ValueError("amplitude: must be finite and >= 0")
+        raise InputError("amplitude: must be finite and >= 0 (tip deflection / l)")
+    for name, x in (("k1", k1), ("k3", k3), ("eps3", eps3)):
+        if not np.all(np.isfinite(x)):
+            raise InputError(f"{name}: must be finite")
+    tol = v.real("tol", tol, minimum=0.0)
+    max_nodes = v.integer("max_nodes", max_nodes, minimum=16)
     status = orbit_status(k1, k3, eps3, a)
     good = status == OK
     freq = np.full(a.shape, np.nan)
@@ -148,7 +195,7 @@ def exact_frequency(
     good_idx = np.flatnonzero(good.ravel())
     if pending.size:
         log.warning(
-            "exact_frequency: %d point(s) not converged at %d nodes (near a separatrix)",
+            "period_integral_frequency: %d point(s) not converged at %d nodes (near a separatrix)",
             pending.size,
             nodes,
         )
