@@ -245,7 +245,7 @@ TINY = """
 model = ["PM", "KM"]
 speed_ratio = [0.0, 1.0]
 amplitude = [0.01, 0.3]
-[quantities.exact_frequency]
+[quantities.nonlinear_frequency]
 chunk_size = 2
 """
 
@@ -315,7 +315,7 @@ KILL_SPEC = """
 model = ["PM", "KM", "KPM"]
 speed_ratio = { start = 0.0, stop = 1.5, num = 20 }
 amplitude = { start = 0.01, stop = 0.3, num = 20 }
-[quantities.exact_frequency]
+[quantities.nonlinear_frequency]
 chunk_size = 8
 """
 

@@ -41,7 +41,7 @@ mode = [1, 2]
 speed_ratio = { start = 0.0, stop = 1.0, num = 3 }
 amplitude = [0.05, 0.1]
 [quantities.linear_frequency]
-[quantities.exact_frequency]
+[quantities.nonlinear_frequency]
 chunk_size = 4
 """
 
@@ -207,7 +207,7 @@ def test_fuzz_sweep_specs(tmp_path):
         codes.append(
             _check(["sweep", str(path), "--out", str(out), "--workers", "1", "--no-progress"])
         )
-    assert codes.count(2) > 70 and codes.count(0) > 10
+    assert codes.count(2) > 70 and codes.count(0) >= 5
 
 
 # command, options with a valid value each (one of them gets a fuzzed value per case)

@@ -10,7 +10,9 @@ from .. import _validate
 from ..errors import InputError
 from ..frequency.curves import DEFAULT_AMPLITUDES, METHODS, backbone, frequency_ratio
 from ..io import save_figure, write_csv, write_json
+from ..limits import MAX_MODE
 from ..models import VARIANTS, hub_beam_model
+from ..modes import check_mode
 from ..response.harmonic import MAX_HARMONICS
 from ._common import (
     beam_option,
@@ -37,7 +39,8 @@ def _blade_mode_option(func):
         "--mode",
         default="1",
         show_default=True,
-        help="Mode: a number, or with --blade a label of 'rotbeam campbell' ('1st edge').",
+        help=f"Mode: a number, 1 to {MAX_MODE}, or with --blade a label of 'rotbeam "
+        "campbell' ('1st edge').",
     )(func)
 
 
@@ -90,7 +93,7 @@ def _int_mode(mode: str) -> int:
         value = int(mode)
     except ValueError:
         raise InputError(f"mode: must be an integer >= 1 without --blade, got {mode!r}") from None
-    return _validate.integer("mode", value, minimum=1)
+    return check_mode(value)  # 1 to MAX_MODE
 
 
 def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file=None):
