@@ -238,7 +238,7 @@ def simulate_cmd(
         out = Path(out_dir)
         basis = "" if result.n_modes == 1 else f"_{result.n_modes}modes"
         stem = f"simulate_{result.model}_mode{result.mode}{basis}_{result.hub}"
-        write_json(out / f"{stem}.json", _jsonable(payload))
+        write_json(out / f"{stem}.json", payload)  # write_json cleans non-finite values
         write_netcdf(out / f"{stem}.nc", result.to_dataset())
         _plot_run(result, out / stem)
         payload["out"] = str(out)
@@ -259,12 +259,6 @@ def simulate_cmd(
         click.echo(f"  vibration freq ratio  {f:.6f}  (omega / omega_n)")
         click.echo(f"  tip amplitude         {payload['tip_amplitude']:.6g}  (q = tip / l)")
     click.echo(f"  energy drift          {result.energy_drift:.3g}")
-
-
-def _jsonable(payload: dict) -> dict:
-    from ..io import jsonable  # the one cleaner (write_json applies it too)
-
-    return jsonable(payload)
 
 
 @click.command(

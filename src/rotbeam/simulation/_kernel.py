@@ -4,8 +4,9 @@ The whole integration (step loop, error control, dense output, invariant
 monitoring, divergence detection and the spin-up secant) runs compiled. The
 Runge-Kutta tableau, error estimator, step-size controller and initial-step
 selection are those of :class:`scipy.integrate.DOP853` (Hairer, Norsett & Wanner,
-*Solving ODEs I*, Sec. II.5); the tableau is read from SciPy so both take the
-same steps.
+*Solving ODEs I*, Sec. II.5); the tableau is rotbeam's own copy of Hairer's
+``dop853.f`` constants (:mod:`._dop853`), bit-equal to SciPy's, so both take the same
+steps.
 
 A model enters only as the parameter vector built by
 :func:`._single.model_parameters` (a :class:`~rotbeam.HubBeamModel`) or
@@ -67,7 +68,7 @@ PRESCRIBED_N = 3
 OK, UNSTABLE, STEP_TOO_SMALL, TOO_MANY_STEPS, NOT_FINITE, SINGULAR = 0, 1, 2, 3, 4, 5
 MIN_DET_RATIO = 1e-3  # det M(q) / det M(0) below this: the model has broken down
 
-# --- the DOP853 tableau (SciPy's, so the steps are identical) ----------------------
+# --- the DOP853 tableau (Hairer's, equal to SciPy's: identical steps) ----------------------
 N_STAGES = _dop.N_STAGES  # 12
 A = np.ascontiguousarray(_dop.A, dtype=np.float64)  # (16, 16), extra stages in rows 13-15
 B = np.ascontiguousarray(_dop.B, dtype=np.float64)
