@@ -24,7 +24,17 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Range:
-    """A closed interval ``[low, high]`` of one input, with its unit and its reason."""
+    """A closed interval ``[low, high]`` of one input, with its unit and its reason.
+
+    Parameters
+    ----------
+    low, high : float
+        The bounds, in ``unit``.
+    unit : str
+        The unit as the docs print it (``"1"`` for a dimensionless ratio).
+    why : str
+        Why the bounds are where they are (quoted in the docs).
+    """
 
     low: float
     high: float
@@ -32,7 +42,13 @@ class Range:
     why: str
 
     def text(self) -> str:
-        """``"[0.001, 1000] m"``: how error messages and docs quote the range."""
+        """How error messages and docs quote the range.
+
+        Returns
+        -------
+        str
+            E.g. ``"[0.001, 1000] m"``.
+        """
         unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
         return f"[{self.low:g}, {self.high:g}]{unit}"
 
@@ -113,6 +129,15 @@ for slenderness ``l / r`` above ~2000, so higher modes describe no real beam.
 The cost of a mode grows as its node count squared (the nested integrals of
 eq. 30), so the cap also bounds the cost and memory of one mode.
 """
+
+MAX_REFERENCE_MODE = 20
+"""Highest mode the geometrically exact reference releases.
+
+Its ANCF cable needs several elements per half-wave for a clean single line; at the
+default 16 elements mode 20 already has fewer than two, and a release from a
+higher cantilever shape rings in many beam modes at once (status ``mixed``).
+"""
+
 
 EXCITATION_RANGE = Range(
     1e-2,

@@ -34,7 +34,20 @@ __all__ = ["CantileverMode", "cantilever_mode", "check_mode", "eigenvalue"]
 
 
 def check_mode(index: object, name: str = "mode") -> int:
-    """``index`` as an int in ``[1, MAX_MODE]``, or an :class:`InputError` saying why."""
+    """``index`` as an int in ``[1, MAX_MODE]``, or an :class:`InputError` saying why.
+
+    Parameters
+    ----------
+    index : object
+        The mode number as given (int, or a string from a file or the command line).
+    name : str
+        The field name the error message quotes.
+
+    Returns
+    -------
+    int
+        The validated mode number.
+    """
     index = v.integer(name, index, minimum=1)
     if index > MAX_MODE:
         raise InputError(

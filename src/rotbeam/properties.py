@@ -53,6 +53,8 @@ class BeamHub:
         models are inextensible); ``None``: the reference picks a nearly
         inextensible value.
 
+    Notes
+    -----
     The ranges (:data:`rotbeam.limits.BEAM_RANGES`, with the reason for each) span
     a millimetre cantilever to a kilometre tether; a value outside is an
     :class:`InputError` naming the field and its range.

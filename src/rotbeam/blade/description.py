@@ -201,7 +201,7 @@ class Blade:
             a = _array(name, value, minimum=None if angle else 0.0, strict=positive)
             bounds = BLADE_RANGES.get(name)
             out = ~((a >= bounds.low) & (a <= bounds.high)) if bounds else np.zeros(0, bool)
-            if out.any():  # e.g. EI = 1e308 would overflow the stiffness matrices
+            if bounds is not None and out.any():  # e.g. EI = 1e308 overflows the matrices
                 i = int(np.flatnonzero(out)[0])
                 raise InputError(f"{name}[{i}]: must be in {bounds.text()}, got {a[i]:g}")
             if a.size != s.size:

@@ -9,6 +9,7 @@ import click
 import numpy as np
 
 from ..errors import InputError
+from ..limits import MAX_REFERENCE_MODE
 from ..reference import ReferenceOptions
 from ..reference.adjudicate import AdjudicationOptions
 from ..reference.blade import DEFAULT_TIP_DEFLECTION, BladeReferenceOptions
@@ -44,7 +45,8 @@ def _need_exudyn() -> None:
     "mode_text",
     default="1",
     show_default=True,
-    help="Cantilever mode index; with --blade a label of 'rotbeam campbell' "
+    help=f"Cantilever mode index, 1 to {MAX_REFERENCE_MODE}; with --blade a label of "
+    "'rotbeam campbell' "
     "('1st flap', '2nd edge') or a number (1 = lowest mode at --rpm).",
 )
 @click.option(

@@ -28,7 +28,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import InputError
-from ..limits import MAX_SPEED_RATIO
+from ..limits import MAX_REFERENCE_MODE, MAX_SPEED_RATIO
 from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
 from ..status import check as check_status
@@ -308,7 +308,7 @@ def reference_frequency(
     from .initial import initial_state
     from .model import simulate
 
-    mode = v.integer("mode", mode, minimum=1, maximum=20)
+    mode = v.integer("mode", mode, minimum=1, maximum=MAX_REFERENCE_MODE)
     speed_ratio = v.real(
         "speed_ratio", speed_ratio, minimum=0.0, strict=False, maximum=MAX_SPEED_RATIO
     )

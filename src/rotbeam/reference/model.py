@@ -97,8 +97,9 @@ def solver_output_to_stderr() -> Iterator[None]:
 def _point_stdout_at_stderr() -> int:
     """``dup2(2, 1)``; return a duplicate of the old fd 1 (-1 if there is none)."""
     for stream in (sys.stdout, sys.__stdout__):
-        with contextlib.suppress(AttributeError, OSError, ValueError):
-            stream.flush()
+        if stream is not None:
+            with contextlib.suppress(AttributeError, OSError, ValueError):
+                stream.flush()
     _flush_c_stdio()
     try:
         saved = os.dup(1)
@@ -110,8 +111,9 @@ def _point_stdout_at_stderr() -> int:
 
 def _restore_stdout(saved: int) -> None:
     _flush_c_stdio()
-    with contextlib.suppress(AttributeError, OSError, ValueError):
-        sys.__stdout__.flush()
+    if sys.__stdout__ is not None:
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            sys.__stdout__.flush()
     if saved >= 0:
         os.dup2(saved, 1)
         os.close(saved)

@@ -68,7 +68,9 @@ class SimulationOptions:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         set_(self, "rtol", v.real("rtol", self.rtol, minimum=1e-15, strict=False, maximum=1e-2))
-        set_(self, "atol", v.real("atol", self.atol, minimum=0.0))
+        # q is tip / l (order 1) and rates are order omega q: an absolute tolerance above
+        # 1e-3 would let the error control accept steps that are wrong in the 3rd digit.
+        set_(self, "atol", v.real("atol", self.atol, minimum=0.0, maximum=1e-3))
         if not (isinstance(self.max_step, (int, float)) and self.max_step == math.inf):
             set_(self, "max_step", v.real("max_step", self.max_step, minimum=0.0))
         set_(

@@ -81,8 +81,8 @@ def expected_frequency(
 def _n_samples(duration: float, dt: float, state_size: int = k.NY) -> int:
     ratio = duration / dt  # may overflow to inf: check it before int()
     big = ratio * state_size >= 2 * MAX_SAMPLES * k.NY
-    n = math.inf if big else int(math.floor(ratio + 1e-9)) + 1
-    if n * state_size > MAX_SAMPLES * k.NY:
+    n = 0 if big else int(math.floor(ratio + 1e-9)) + 1
+    if big or n * state_size > MAX_SAMPLES * k.NY:
         count = f"{ratio + 1:.3g}" if math.isfinite(ratio) else "over 1e308"
         raise InputError(
             f"duration: {duration:g} s at a sample interval of {dt:.3g} s gives "
