@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InputError
+from .limits import Range
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -33,17 +34,41 @@ def real(
             value = float(value)
         except (TypeError, ValueError):
             raise InputError(f"{name}: expected a number, got {value!r}") from None
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an int beyond double range
+        raise InputError(
+            f"{name}: must be finite, got an integer of {len(str(value))} digits"
+        ) from None
+    if maximum is None and minimum is None:
+        bound = ""
+    elif maximum is None:
+        bound = f"{'>' if strict else '>='} {minimum:g}"
+    elif minimum is None:
+        bound = f"<= {maximum:g}"
+    else:
+        bound = f"in {'(' if strict else '['}{minimum:g}, {maximum:g}]"
     if not math.isfinite(value):
-        raise InputError(f"{name}: must be finite, got {value!r}")
-    if minimum is not None:
-        bad = value <= minimum if strict else value < minimum
-        if bad:
-            op = ">" if strict else ">="
-            raise InputError(f"{name}: must be {op} {minimum:g}, got {value:g}")
-    if maximum is not None and value > maximum:
-        raise InputError(f"{name}: must be <= {maximum:g}, got {value:g}")
+        also = f" and {bound}" if bound else ""
+        raise InputError(f"{name}: must be finite{also}, got {value!r}")
+    low_bad = minimum is not None and (value <= minimum if strict else value < minimum)
+    if low_bad or (maximum is not None and value > maximum):
+        raise InputError(f"{name}: must be {bound}, got {value:g}")
     return value
+
+
+def in_range(name: str, value: Any, bounds: Range) -> float:
+    """Return ``value`` as a finite float inside ``bounds`` (inclusive), or raise
+    :class:`InputError` naming ``name`` and the range."""
+    try:
+        x = real(name, value)
+    except InputError:
+        raise InputError(
+            f"{name}: must be a finite number in {bounds.text()}, got {value!r}"
+        ) from None
+    if not bounds.low <= x <= bounds.high:
+        raise InputError(f"{name}: must be in {bounds.text()}, got {x:g}")
+    return x
 
 
 def integer(name: str, value: Any, *, minimum: int = 1, maximum: int | None = None) -> int:
@@ -56,8 +81,8 @@ def integer(name: str, value: Any, *, minimum: int = 1, maximum: int | None = No
         raise InputError(f"{name}: expected an integer, got {value!r}")
     value = int(value)
     if value < minimum or (maximum is not None and value > maximum):
-        hi = "inf" if maximum is None else str(maximum)
-        raise InputError(f"{name}: must be in [{minimum}, {hi}], got {value}")
+        bound = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
+        raise InputError(f"{name}: must be {bound}, got {value}")
     return value
 
 
@@ -80,6 +105,11 @@ def read_toml(path: str | Path, what: str) -> dict[str, Any]:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError(f"{what} {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(
+            f"{what} {path}: not UTF-8 text (byte {exc.object[exc.start]:#04x} at offset "
+            f"{exc.start}); TOML files are UTF-8"
+        ) from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

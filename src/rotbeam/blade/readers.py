@@ -9,6 +9,7 @@ key or line at fault.
 from __future__ import annotations
 
 import csv
+import math
 from pathlib import Path
 from typing import Any
 
@@ -189,6 +190,8 @@ def _read_csv(path: Path) -> dict[str, list[float]]:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError(f"stations.table {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"stations.table {path}: not UTF-8 text (offset {exc.start})") from None
     rows = list(csv.reader(line for line in text.splitlines() if not line.startswith("#")))
     if not rows:
         raise InputError(f"stations.table {path}: empty file")
@@ -211,9 +214,12 @@ def _read_csv(path: Path) -> dict[str, list[float]]:
             )
         for h, cell in zip(header, row):
             try:
-                columns[h].append(float(cell))
+                value = float(cell)
             except ValueError:
                 raise InputError(
                     f"stations.table {path} line {line}: {h} is not a number ({cell.strip()!r})"
                 ) from None
+            if not math.isfinite(value):
+                raise InputError(f"stations.table {path} line {line}: {h} must be finite")
+            columns[h].append(value)
     return columns

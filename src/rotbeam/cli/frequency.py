@@ -10,7 +10,9 @@ from .. import _validate
 from ..errors import InputError
 from ..frequency.curves import DEFAULT_AMPLITUDES, METHODS, backbone, frequency_ratio
 from ..io import save_figure, write_csv, write_json
+from ..limits import MAX_MODE
 from ..models import VARIANTS, hub_beam_model
+from ..modes import check_mode
 from ..response.harmonic import MAX_HARMONICS
 from ._common import (
     beam_option,
@@ -23,6 +25,7 @@ from ._common import (
     range_text,
     resolve_beam,
 )
+from ._common import speed_ratio as checked_speed_ratio
 
 _CLI_METHODS = ("exact", "ttm", "ttm1", "ttm2", "hb1", "hb", "time_domain")
 
@@ -36,7 +39,8 @@ def _blade_mode_option(func):
         "--mode",
         default="1",
         show_default=True,
-        help="Mode: a number, or with --blade a label of 'rotbeam campbell' ('1st edge').",
+        help=f"Mode: a number, 1 to {MAX_MODE}, or with --blade a label of 'rotbeam "
+        "campbell' ('1st edge').",
     )(func)
 
 
@@ -89,7 +93,7 @@ def _int_mode(mode: str) -> int:
         value = int(mode)
     except ValueError:
         raise InputError(f"mode: must be an integer >= 1 without --blade, got {mode!r}") from None
-    return _validate.integer("mode", value, minimum=1)
+    return check_mode(value)  # 1 to MAX_MODE
 
 
 def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file=None):
@@ -193,7 +197,7 @@ def frequency_cmd(
                 click.echo(f"  tip {a:9.4g} m ({100 * a / bb.length:6.3g} % L): {value}")
         return
     mode = _int_mode(mode)
-    speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
+    speed_ratio = checked_speed_ratio(speed_ratio)
     amplitude = _validate.real("amplitude", amplitude, minimum=0.0, strict=False, maximum=1.0)
     eq = hub_beam_model(model, mode, resolve_beam(beam_file)).constant_speed(speed_ratio)
     result = frequency_ratio(eq, amplitude, method=_method(method), harmonics=harmonics)
@@ -290,7 +294,7 @@ def backbone_cmd(
         raise InputError(f"model: must be one of {', '.join(VARIANTS)}, got {model!r}")
     mode = _int_mode(mode)
 
-    speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
+    speed_ratio = checked_speed_ratio(speed_ratio)
     amps = parse_range(amplitudes, "amplitudes")
     for a in amps:
         _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)

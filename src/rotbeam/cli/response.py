@@ -23,6 +23,7 @@ from ._common import (
     model_option,
     resolve_beam,
 )
+from ._common import speed_ratio as checked_speed_ratio
 
 
 @click.command("response", short_help="Forced response with stability and folds (Figs. 13-15).")
@@ -154,7 +155,7 @@ def response_cmd(
         solutions_at,
     )
 
-    speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False)
+    speed_ratio = checked_speed_ratio(speed_ratio)
     _validate.integer("harmonics", harmonics, minimum=1, maximum=MAX_HARMONICS)
     _validate.real("max-amplitude", max_amplitude, minimum=0.0)
     n_modes = _validate.integer("n-modes", n_modes, minimum=1, maximum=40)

@@ -16,9 +16,15 @@ slope length, so the root can stretch). Time integration: generalized-alpha
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import logging
 import math
+import os
+import sys
+import threading
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,7 +33,7 @@ from ..properties import BeamHub
 from ..status import SOLVER_FAILED
 from .initial import InitialState
 
-__all__ = ["Run", "simulate"]
+__all__ = ["Run", "simulate", "solver_output_to_stderr"]
 
 log = logging.getLogger(__name__)
 
@@ -43,6 +49,74 @@ class Run:
     wall_time: float
     status: str
     message: str
+
+
+def _flush_c_stdio() -> None:
+    """Flush the C library's stdio buffers (``fflush(NULL)``), where C++ output waits."""
+    try:
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):  # pragma: no cover - no libc symbols (Windows)
+        pass
+
+
+_redirect_lock = threading.Lock()
+_redirect_state = {"depth": 0, "saved": -1}  # fd 1 is process-wide: one redirection
+
+
+@contextlib.contextmanager
+def solver_output_to_stderr() -> Iterator[None]:
+    """Send everything written to stdout inside the block to stderr instead.
+
+    Exudyn's C++ core prints warnings and "SOLVER FAILED" banners on file descriptor
+    1, past Python's ``sys.stdout``; a caller that prints JSON on stdout must get
+    the JSON alone. So fd 1 itself is pointed at fd 2 (``os.dup2``) for the block
+    and restored after it, with the C and Python buffers flushed at each switch;
+    Python-level writes to ``sys.stdout`` follow ``sys.stderr``. File descriptors
+    are shared by all threads, so nested or concurrent blocks (threaded sweep
+    workers) share one redirection, undone when the last block exits. When stdout
+    has no file descriptor (a captured stream) only the Python-level redirection
+    applies.
+    """
+    with _redirect_lock:
+        if _redirect_state["depth"] == 0:
+            _redirect_state["saved"] = _point_stdout_at_stderr()
+        _redirect_state["depth"] += 1
+    try:
+        with contextlib.redirect_stdout(sys.stderr):
+            yield
+            with contextlib.suppress(AttributeError, OSError, ValueError):
+                sys.stdout.flush()
+    finally:
+        with _redirect_lock:
+            _redirect_state["depth"] -= 1
+            if _redirect_state["depth"] == 0:
+                _restore_stdout(_redirect_state["saved"])
+                _redirect_state["saved"] = -1
+
+
+def _point_stdout_at_stderr() -> int:
+    """``dup2(2, 1)``; return a duplicate of the old fd 1 (-1 if there is none)."""
+    for stream in (sys.stdout, sys.__stdout__):
+        if stream is not None:
+            with contextlib.suppress(AttributeError, OSError, ValueError):
+                stream.flush()
+    _flush_c_stdio()
+    try:
+        saved = os.dup(1)
+        os.dup2(2, 1)
+    except OSError:  # no fd 1 or 2 (a daemon with closed descriptors)
+        return -1
+    return saved
+
+
+def _restore_stdout(saved: int) -> None:
+    _flush_c_stdio()
+    if sys.__stdout__ is not None:
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            sys.__stdout__.flush()
+    if saved >= 0:
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def simulate(
@@ -84,6 +158,38 @@ def simulate(
         Further Exudyn ``timeIntegration.newton`` settings by name (e.g.
         ``absoluteTolerance``), applied after the defaults above.
     """
+    with solver_output_to_stderr():  # Exudyn's C++ messages: stdout stays clean for JSON
+        return _simulate(
+            beam,
+            state,
+            hub_speed=hub_speed,
+            axial_stiffness=axial_stiffness,
+            end_time=end_time,
+            steps=steps,
+            free_hub=free_hub,
+            hub_torque=hub_torque,
+            spectral_radius=spectral_radius,
+            newton_tolerance=newton_tolerance,
+            hub_angle=hub_angle,
+            newton_settings=newton_settings,
+        )
+
+
+def _simulate(
+    beam: BeamHub,
+    state: InitialState,
+    *,
+    hub_speed: float,
+    axial_stiffness: float,
+    end_time: float,
+    steps: int,
+    free_hub: bool,
+    hub_torque: float,
+    spectral_radius: float,
+    newton_tolerance: float,
+    hub_angle,
+    newton_settings: dict | None,
+) -> Run:
     import exudyn as exu
     from exudyn.itemInterface import (
         LoadTorqueVector,

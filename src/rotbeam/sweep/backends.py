@@ -24,10 +24,17 @@ from typing import Any
 
 from .. import _validate as v
 from ..errors import InputError
+from . import _watchdog
 
 __all__ = ["DaskBackend", "ProcessBackend", "SerialBackend", "cpu_count", "make_backend"]
 
 log = logging.getLogger(__name__)
+
+MAX_LOCAL_WORKERS = 256
+"""Most worker processes a local pool or LocalCluster may start: each holds its own
+copy of NumPy, SciPy and the compiled kernels (~100 MB), and beyond the core count
+more workers only add memory; the cap stops a typo (``--workers 100000``) from
+exhausting the machine."""
 
 IN_FLIGHT_PER_WORKER = 2
 """Tasks kept submitted per worker: one running, one queued."""
@@ -78,11 +85,12 @@ class SerialBackend:
             yield task, fn(task)
 
 
-def _worker_init() -> None:
+def _worker_init(parent: int, kernel_signal: bool) -> None:
     # The parent handles interrupts and drains; a forked worker must neither die on the
     # terminal's Ctrl-C nor inherit the parent's graceful SIGTERM handler.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _watchdog.start(parent, kernel_signal=kernel_signal)  # exit if the parent is killed
 
 
 class ProcessBackend:
@@ -97,14 +105,23 @@ class ProcessBackend:
     name = "processes"
 
     def __init__(self, workers: int | None = None) -> None:
-        self.workers = cpu_count() if workers is None else v.integer("workers", workers)
+        self.workers = (
+            cpu_count()
+            if workers is None
+            else v.integer("workers", workers, maximum=MAX_LOCAL_WORKERS)
+        )
         self._pool: ProcessPoolExecutor | None = None
         self._depth = 0
 
     def __enter__(self) -> ProcessBackend:
         # Re-entrant: an outer ``with`` keeps the warm workers across several sweeps.
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers, initializer=_worker_init)
+            # Linux's parent-death signal fires when the spawning *thread* exits: only
+            # safe when workers are spawned from the main thread (submit() spawns them).
+            main = threading.current_thread() is threading.main_thread()
+            self._pool = ProcessPoolExecutor(
+                self.workers, initializer=_worker_init, initargs=(os.getpid(), main)
+            )
         self._depth += 1
         return self
 
@@ -188,7 +205,9 @@ class DaskBackend:
             raise InputError("dask: give exactly one of scheduler, local_workers, client")
         self.scheduler = scheduler
         self.local_workers = (
-            None if local_workers is None else v.integer("dask-local", local_workers)
+            None
+            if local_workers is None
+            else v.integer("dask-local", local_workers, maximum=MAX_LOCAL_WORKERS)
         )
         self.processes = processes
         self._client = client
@@ -219,6 +238,9 @@ class DaskBackend:
             # The sampling profiler takes the GIL every 10 ms: measurable on Python-heavy
             # kernels (spin-up), useless for a cluster we start and stop ourselves.
             with dask.config.set({"distributed.worker.profile.enabled": False}):
+                # No watchdog needed here: distributed's nannies start each worker with
+                # a "parent alive" pipe and the worker exits at once when it closes, so
+                # the workers also go when this process is SIGKILLed (tested).
                 cluster = LocalCluster(
                     n_workers=self.local_workers,
                     threads_per_worker=1,
@@ -323,6 +345,6 @@ def make_backend(
         return DaskBackend(scheduler=scheduler)
     if dask_local is not None:
         return DaskBackend(local_workers=dask_local)
-    if workers is not None and v.integer("workers", workers) == 1:
+    if workers is not None and v.integer("workers", workers, maximum=MAX_LOCAL_WORKERS) == 1:
         return SerialBackend()
     return ProcessBackend(workers)

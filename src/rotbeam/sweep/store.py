@@ -17,6 +17,7 @@ is written atomically; then the parts folder is removed (unless kept).
 
 from __future__ import annotations
 
+import glob
 import json
 import logging
 import math
@@ -100,6 +101,10 @@ class PartStore:
         different specification is always refused.
         """
         h = self.spec.hash
+        if self.out.suffix not in (".nc", ".zarr"):
+            raise InputError(f"out: expected a .nc or .zarr file name, got {self.out}")
+        if self.out.suffix == ".nc" and self.out.is_dir():
+            raise InputError(f"out: {self.out} is a directory, not a results file")
         if force:
             self.discard()
         elif self.out.exists():
@@ -115,6 +120,7 @@ class PartStore:
                     f"{self.out}: exists (the same sweep, complete); use "
                     "--resume to accept it or --force to recompute it"
                 )
+            self._remove_stale_outputs()
             return {c.id for c in chunks}
         elif self.folder.exists():
             manifest = self._manifest()
@@ -143,6 +149,7 @@ class PartStore:
                 },
             )
         self._remove_stale_temporaries()
+        self._remove_stale_outputs()
         return self._committed(chunks)
 
     def discard(self) -> None:
@@ -163,6 +170,18 @@ class PartStore:
     def _remove_stale_temporaries(self) -> None:
         for p in self.folder.glob(".*.part"):  # left by a SIGKILL during a write
             p.unlink(missing_ok=True)
+
+    def _remove_stale_outputs(self) -> None:
+        """Remove half-written outputs beside ``out`` (``.NAME.nc.XXXX.part`` files of
+        :func:`~rotbeam.io.atomic_path`, ``.NAME.zarr.PID.part`` folders) left by a
+        kill during the final write. The output is only ever written by the run that
+        owns its parts folder, so none of them can belong to a live writer."""
+        for p in self.out.parent.glob(f".{glob.escape(self.out.name)}.*.part"):
+            log.info("removing stale temporary %s", p)
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p, ignore_errors=True)
+            else:
+                p.unlink(missing_ok=True)
 
     def _committed(self, chunks: tuple[Chunk, ...]) -> set[str]:
         present = {p.stem for p in self.folder.glob("*.npz")} if self.folder.exists() else set()
@@ -333,4 +352,5 @@ def open_results(path: str | Path) -> xr.Dataset:
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             return ds.load()
     except (OSError, ValueError) as exc:
-        raise InputError(f"{path}: not a readable results file ({exc})") from None
+        reason = " ".join(str(exc).split())  # HDF5 messages span several lines
+        raise InputError(f"{path}: not a readable results file ({reason})") from None
