@@ -51,7 +51,7 @@ log = logging.getLogger(__name__)
 class ExactSource:
     """Exact-beam points and where they came from.
 
-    Attributes
+    Parameters
     ----------
     points : list of ExactBeamPoint or None
         ``None``: no adjudication (see ``reason``).
@@ -69,11 +69,24 @@ class ExactSource:
     provenance: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        """The ``adjudication.source`` of ``summary.json``.
+
+        Returns
+        -------
+        dict
+            ``kind``, ``n_points`` and the provenance fields.
+        """
         n = None if self.points is None else len(self.points)
         return {"kind": self.kind, "n_points": n, **self.provenance}
 
     def sentence(self) -> str:
-        """One line for the report on where the points come from."""
+        """Where the points come from, for the report.
+
+        Returns
+        -------
+        str
+            One sentence citing the table's version and command, or the reason.
+        """
         p = self.provenance
         if self.kind == "shipped":
             return (
@@ -119,6 +132,7 @@ def exact_points_for(
     Parameters
     ----------
     blade : Blade
+        The blade of the report.
     reference : {"auto", "shipped", "compute", "none"}
         ``shipped`` / ``compute`` force that source (an :class:`InputError` if it is not
         available); ``none`` skips the adjudication.
@@ -136,6 +150,7 @@ def exact_points_for(
     Returns
     -------
     ExactSource
+        The points (or ``None`` with the reason) and their provenance.
     """
     if reference not in REFERENCE_CHOICES:
         raise InputError(f"reference: must be one of {', '.join(REFERENCE_CHOICES)}")
