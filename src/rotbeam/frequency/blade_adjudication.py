@@ -321,7 +321,12 @@ def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
 
 def uniform_verdict(summary: list[dict], direction: str, kind: str = "single") -> str | None:
     """Whether the uniform beam's verdict (KM right; PM's amplitude trend wrong) survives in
-    ``direction``: a sentence from the numbers, or ``None`` without KM and PM rows."""
+    ``direction``: a sentence from the numbers, or ``None`` without KM and PM rows.
+
+    It holds when KM has the smallest frequency error and PM's frequency moves the other
+    way from the exact beam's in at least one case; the sentence also names the model with
+    the smallest amplitude-dependence error, which the exact beam's own linear offset does
+    not enter."""
     sel = {s["model"]: s for s in summary if s["direction"] == direction and s["kind"] == kind}
     if "KM" not in sel or "PM" not in sel or sel["KM"]["max_abs_error"] is None:
         return None
@@ -330,6 +335,10 @@ def uniform_verdict(summary: list[dict], direction: str, kind: str = "single") -
         km["max_abs_error"] <= s["max_abs_error"]
         for s in sel.values()
         if s["max_abs_error"] is not None
+    )
+    shifts = {m: x["max_abs_shift_error"] for m, x in sel.items()}
+    shift_best = min(
+        (m for m in shifts if shifts[m] is not None), key=lambda m: shifts[m], default=None
     )
     pm_opposite = pm["trend_cases"] - pm["trend_agreement"] - pm["trend_flat"]
     pm_wrong = pm_opposite > 0
@@ -341,6 +350,16 @@ def uniform_verdict(summary: list[dict], direction: str, kind: str = "single") -
         f"PM's frequency moves the other way from the exact beam's in {pm_opposite} of "
         f"{pm['trend_cases']} cases",
     ]
+    if shift_best is not None and km["max_abs_shift_error"] is not None:
+        parts.append(
+            "the smallest amplitude-dependence error is "
+            + (
+                f"KM's ({_pct(km['max_abs_shift_error'])})"
+                if shift_best == "KM"
+                else f"{shift_best}'s ({_pct(shifts[shift_best])}; KM "
+                f"{_pct(km['max_abs_shift_error'])})"
+            )
+        )
     return (
         f"The uniform-beam verdict {'holds' if holds else 'does not hold'} {where} "
         f"({kind.replace('nmode', 'N-mode').replace('single', 'single-mode')}): "
