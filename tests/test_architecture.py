@@ -15,7 +15,7 @@ import rotbeam
 PACKAGE = Path(rotbeam.__file__).parent
 
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("foundation", ("errors", "limits", "_validate", "quadrature", "status", "io")),
+    ("foundation", ("errors", "limits", "_validate", "_typing", "quadrature", "status", "io")),
     (
         "description",
         ("properties", "blade"),  # blade descriptions and their readers

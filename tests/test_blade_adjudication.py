@@ -84,7 +84,7 @@ def test_missing_modes_and_bad_input_are_reported():
     pts = [ExactBeamPoint("edge", 9, RPM, 0.0, 100.0), ExactBeamPoint("flap", 1, RPM, 0.0, 30.0)]
     adj = adjudicate_blade(BLADE, pts, n_modes=3, models=("KM",))
     assert [p["label"] for p in adj.skipped] == ["9th edge"]
-    assert adj.skipped[0]["status"] == "missing"
+    assert adj.skipped[0]["status"] == "mode_not_found"
     with pytest.raises(InputError, match="points"):
         adjudicate_blade(BLADE, [])
 

@@ -48,9 +48,11 @@ def test_cli_json_of_an_unstable_point_is_strict():
     assert out["frequency_ratio"] is None
 
 
-def test_the_paper_and_the_cli_use_the_same_cleaner():
-    from rotbeam.cli import simulation
+def test_the_paper_and_the_cli_use_the_same_cleaner(tmp_path):
+    from rotbeam.cli import _common
     from rotbeam.paper import summary
 
     assert summary.jsonable is jsonable
-    assert simulation._jsonable({"x": math.nan}) == {"x": None}
+    assert _common.json_text is json_text  # --json prints through the same cleaner
+    write_json(tmp_path / "x.json", {"x": math.nan})  # what simulate --out writes through
+    assert json.loads((tmp_path / "x.json").read_text()) == {"x": None}
