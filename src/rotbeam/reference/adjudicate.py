@@ -115,6 +115,21 @@ class AdjudicationOptions:
         ]
 
 
+_POINT_COLUMNS = (
+    "mode",
+    "speed_ratio",
+    "mode1_amplitude",
+    "tip_amplitude",
+    "max_slope",
+    "reference",
+    "reference_status",
+    "reference_mixing",
+    "axial_ratio",
+    "continuum_linear",
+)
+"""Per-point columns of :meth:`Adjudication.table`, before the per-model ones."""
+
+
 @dataclass(frozen=True)
 class Adjudication:
     """The result of :func:`adjudicate`.
@@ -147,37 +162,12 @@ class Adjudication:
             One row per grid point.
         """
         n = self.options.n_modes
-        head = [
-            "mode",
-            "speed_ratio",
-            "mode1_amplitude",
-            "tip_amplitude",
-            "max_slope",
-            "reference",
-            "reference_status",
-            "reference_mixing",
-            "axial_ratio",
-            "continuum_linear",
-        ]
+        head = list(_POINT_COLUMNS)
         for m in self.options.models:
             head += [f"{m}_1", f"{m}_1_error", f"{m}_{n}", f"{m}_{n}_error"]
         out = []
         for r in self.rows:
-            line = [
-                r[k]
-                for k in (
-                    "mode",
-                    "speed_ratio",
-                    "mode1_amplitude",
-                    "tip_amplitude",
-                    "max_slope",
-                    "reference",
-                    "reference_status",
-                    "reference_mixing",
-                    "axial_ratio",
-                    "continuum_linear",
-                )
-            ]
+            line = [r[k] for k in _POINT_COLUMNS]
             for m in self.options.models:
                 for key in (f"{m}_1", f"{m}_N"):
                     f = r[key]
