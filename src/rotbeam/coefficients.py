@@ -27,6 +27,7 @@ beta_13   int G^2                                      KM, u_dot^2
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -159,6 +160,18 @@ class Coefficients:
             Field name -> value.
         """
         return asdict(self)
+
+
+def _sym(t: np.ndarray, axes: tuple[int, ...]) -> np.ndarray:
+    """Average of ``t`` over all permutations of ``axes`` (a tensor's symmetric part)."""
+    perms = list(itertools.permutations(axes))
+    out = np.zeros_like(t)
+    for p in perms:
+        order = list(range(t.ndim))
+        for src, dst in zip(axes, p):
+            order[src] = dst
+        out += np.transpose(t, order)
+    return out / len(perms)
 
 
 def beta1_of(beam: BeamHub) -> float:

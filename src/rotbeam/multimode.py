@@ -48,7 +48,6 @@ linearised: :math:`\beta_4\ddot q + (\beta_5 - \lambda^2 C^{(2)})q = 0`.
 
 from __future__ import annotations
 
-import itertools
 import logging
 import math
 from collections.abc import Callable, Sequence
@@ -61,7 +60,7 @@ from numba import njit
 from scipy.linalg import eigh
 
 from . import _validate as v
-from .coefficients import axial_force, beta1_of
+from .coefficients import _sym, axial_force, beta1_of
 from .errors import InputError
 from .models import Variant, variant
 from .modes import cantilever_mode
@@ -80,18 +79,6 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
-
-
-def _sym(t: np.ndarray, axes: tuple[int, ...]) -> np.ndarray:
-    """Average of ``t`` over all permutations of ``axes``."""
-    perms = list(itertools.permutations(axes))
-    out = np.zeros_like(t)
-    for p in perms:
-        order = list(range(t.ndim))
-        for src, dst in zip(axes, p):
-            order[src] = dst
-        out += np.transpose(t, order)
-    return out / len(perms)
 
 
 @dataclass(frozen=True)

@@ -56,7 +56,6 @@ its cubic companion), and in the N-mode tensors the precone's Coriolis coupling
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -65,7 +64,7 @@ from functools import cached_property
 import numpy as np
 
 from .. import _validate as v
-from ..coefficients import BETA_NAMES, Coefficients
+from ..coefficients import BETA_NAMES, Coefficients, _sym
 from ..errors import InputError
 from ..modes import cantilever_mode
 from ..properties import BeamHub
@@ -146,17 +145,6 @@ def cantilever_shapes(
     n = points if points is not None else nodes_for_wavenumber(shapes[-1].k)
     labels = tuple(f"{ordinal(i)} {direction}" for i in indices)
     return ModeShapes(shape, np.array([0.0, 1.0]), n, labels)
-
-
-def _sym(t: np.ndarray, axes: tuple[int, ...]) -> np.ndarray:
-    perms = list(itertools.permutations(axes))
-    out = np.zeros_like(t)
-    for p in perms:
-        order = list(range(t.ndim))
-        for src, dst in zip(axes, p):
-            order[src] = dst
-        out += np.transpose(t, order)
-    return out / len(perms)
 
 
 def _rotated(blade: Blade, zeta: np.ndarray, flap: np.ndarray, edge: np.ndarray, twist):
