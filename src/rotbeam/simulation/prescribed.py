@@ -33,7 +33,7 @@ from ..errors import InputError
 from . import _kernel as k
 from .options import SimulationOptions
 from .results import SimulationResult
-from .spinup import _n_samples, _result
+from .spinup import _integrate, _n_samples, _result
 from .system import system
 
 if TYPE_CHECKING:
@@ -153,22 +153,8 @@ def prescribed_motion(
         y0[sys_.mode] = q0
         y0[1 + n] = w if ramp == 0.0 else 0.0
         y0[1 + n + sys_.mode] = qd0
-    samples = np.empty((ns, sys_.state_size))
-    stats = k.integrate(
-        sys_.prescribed,
-        y0,
-        duration,
-        ramp,
-        sys_.params,
-        np.array([w, ramp]),
-        options.rtol,
-        options.atol,
-        options.max_step,
-        dt,
-        ns,
-        options.deflection_limit,
-        options.max_steps,
-        samples,
+    stats, samples = _integrate(
+        sys_, sys_.prescribed, y0, duration, ramp, np.array([w, ramp]), dt, ns, options
     )
     return _result(
         sys_,

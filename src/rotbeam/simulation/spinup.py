@@ -178,6 +178,41 @@ def _result(
     )
 
 
+def _integrate(
+    sys_: System,
+    kind: int,
+    y0: np.ndarray,
+    duration: float,
+    t_break: float,
+    drive: np.ndarray,
+    dt: float,
+    ns: int,
+    options: SimulationOptions,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One compiled run (:func:`_kernel.integrate`) with the options' tolerances and caps.
+
+    Returns the kernel's ``stats`` and the ``(ns, state)`` samples it filled.
+    """
+    samples = np.empty((ns, sys_.state_size))
+    stats = k.integrate(
+        kind,
+        y0,
+        duration,
+        t_break,
+        sys_.params,
+        drive,
+        options.rtol,
+        options.atol,
+        options.max_step,
+        dt,
+        ns,
+        options.deflection_limit,
+        options.max_steps,
+        samples,
+    )
+    return stats, samples
+
+
 def _validate_run(duration: float, pulse_duration: float) -> tuple[float, float]:
     pulse_duration = v.real("pulse_duration", pulse_duration, minimum=0.0)
     duration = v.real("duration", duration, minimum=0.0)
@@ -460,22 +495,16 @@ def simulate(
     dt = options.sample_interval(sys_.expected_frequency(rigid))
     ns = _n_samples(duration, dt, sys_.state_size)
     if isinstance(torque, SineSquaredPulse):
-        samples = np.empty((ns, sys_.state_size))
-        stats = k.integrate(
+        stats, samples = _integrate(
+            sys_,
             sys_.coupled,
             np.zeros(sys_.state_size),
             duration,
             tau,
-            sys_.params,
             np.array([torque.amplitude, tau]),
-            options.rtol,
-            options.atol,
-            options.max_step,
             dt,
             ns,
-            options.deflection_limit,
-            options.max_steps,
-            samples,
+            options,
         )
         return _result(
             sys_,
