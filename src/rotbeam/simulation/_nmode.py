@@ -123,24 +123,12 @@ def _offsets(n):
     return o_c2, o_c4, o_b3, o_b12, o_m4, o_m13, o_k5, o_k6
 
 
-@njit(cache=True)
-def workspace_size(n):
-    """Scratch doubles the right-hand side needs for ``n`` modes."""
-    m = n + 1
-    return 8 + n * n * n + m * m + 8 * m + 2 * n * n
-
-
 # workspace layout: [0] det of the last solve, then U (n^3), the matrix (m^2),
 # rhs, grad a, grad V, b, J q', J^T q', cubic a, cubic V (m each), J^T (n^2),
 # w = U q' (n^2)
-
-
-@njit(cache=True)
-def _terms(n, q, qd, p, ws):
-    """Fill the workspace with ``U, M, grad a, grad V, b, J q', J^T q'``; return
-    ``(a, V, q'^T J q', q'^T M q')``; M goes into the matrix block at
-    rows/columns 1..n (scaled by 2)."""
-    o_c2, o_c4, o_b3, o_b12, o_m4, o_m13, o_k5, o_k6 = _offsets(n)
+@njit(cache=True, inline="always")
+def _ws_offsets(n):
+    """Start of each workspace block (layout above), then the total size."""
     m = n + 1
     o_u = 8
     o_mat = o_u + n * n * n
@@ -153,6 +141,24 @@ def _terms(n, q, qd, p, ws):
     o_ca = o_jtq + m
     o_cv = o_ca + m
     o_jt = o_cv + m
+    o_w = o_jt + n * n
+    return o_u, o_mat, o_rhs, o_ga, o_gv, o_b, o_jq, o_jtq, o_ca, o_cv, o_jt, o_w, o_w + n * n
+
+
+@njit(cache=True)
+def workspace_size(n):
+    """Scratch doubles the right-hand side needs for ``n`` modes."""
+    return _ws_offsets(n)[12]
+
+
+@njit(cache=True)
+def _terms(n, q, qd, p, ws):
+    """Fill the workspace with ``U, M, grad a, grad V, b, J q', J^T q'``; return
+    ``(a, V, q'^T J q', q'^T M q')``; M goes into the matrix block at
+    rows/columns 1..n (scaled by 2)."""
+    o_c2, o_c4, o_b3, o_b12, o_m4, o_m13, o_k5, o_k6 = _offsets(n)
+    m = n + 1
+    o_u, o_mat, o_rhs, o_ga, o_gv, o_b, o_jq, o_jtq, o_ca, o_cv, o_jt, _, _ = _ws_offsets(n)
     # cubic parts: c4_ijkl q_j q_k q_l over the triples j <= k <= l (compressed)
     for i in range(n):
         ws[o_ca + i] = 0.0
@@ -287,20 +293,12 @@ def nmode_rhs_into(prescribed, t, y, p, th_d_given, th_dd_given, torque, K, row,
     qd = y[2 + n : 2 + 2 * n]
     th_d = th_d_given if prescribed else y[1 + n]
     a, vpot, qjq, qmq = _terms(n, q, qd, p, ws)
-    o_u = 8
-    o_mat = o_u + n * n * n
-    o_rhs = o_mat + m * m
-    o_ga = o_rhs + m
-    o_gv = o_ga + m
-    o_b = o_gv + m
-    o_jq = o_b + m
-    o_jtq = o_jq + m
+    o_u, o_mat, o_rhs, o_ga, o_gv, o_b, o_jq, o_jtq, _, _, _, o_w, _ = _ws_offsets(n)
     ga_qd = 0.0
     for i in range(n):
         ga_qd += ws[o_ga + i] * qd[i]
     # q rows: r_q = -th'(J - J^T) q' - Q + th'^2 grad a - grad V
     # Q_i = 2 sum_jk U_kji q'_j q'_k: first w_ji = sum_k U_kji q'_k (contiguous blocks)
-    o_w = o_jtq + 3 * m + n * n
     nn = n * n
     for x in range(nn):
         ws[o_w + x] = 0.0
@@ -360,12 +358,11 @@ def nmode_invariants(prescribed, y, p, th_d_given, ws):
     momentum ``2 a th' + b.q'`` and the held-speed Jacobi integral
     ``q'Mq' + V - a th'^2`` (units ``m_b l^2/2``)."""
     n = int(p[H_N])
-    m = n + 1
     q = y[1 : 1 + n]
     qd = y[2 + n : 2 + 2 * n]
     th_d = th_d_given if prescribed else y[1 + n]
     a, vpot, _, qmq = _terms(n, q, qd, p, ws)
-    o_b = 8 + n * n * n + m * m + 3 * m
+    o_b = _ws_offsets(n)[5]
     bqd = 0.0
     for i in range(n):
         bqd += ws[o_b + i] * qd[i]
