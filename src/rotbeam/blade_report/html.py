@@ -10,24 +10,17 @@ from pathlib import Path
 from typing import Any
 
 from .. import io
-from ..plots.style import line_key
+from ..plots.style import REPORT_CSS, line_key
 from .study import BladeStudy
 
 __all__ = ["write_blade_report"]
 
-_CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1100px;
-margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
-h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
-table{border-collapse:collapse;margin:1em 0;font-size:.85em}
-td,th{border:1px solid #ccc;padding:.2em .5em;text-align:left;vertical-align:top}
-th{background:#f3f3f3}figure{margin:1.5em 0;padding:1em;border:1px solid #ddd;
-border-radius:6px}figure img{max-width:100%;height:auto;display:block;margin:auto}
-.cmp{background:#f6f8fa;border-left:4px solid #4a7;padding:.4em .8em}
-.note{background:#fff6e0;border-left:4px solid #e0a000;padding:.4em .8em}
-.warn{color:#a30}code{background:#f3f3f3;padding:0 .2em}small{color:#666}
-.scroll{max-height:28em;overflow:auto}
+_CSS = (
+    REPORT_CSS
+    + """
+.warn{color:#a30}.scroll{max-height:28em;overflow:auto}
 """
+)
 
 
 def _esc(x: Any) -> str:

@@ -15,28 +15,22 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from ..plots.style import REPORT_CSS
 from ..properties import TABLE2
 from .stage import COMPUTED, Figure, StageResult
 from .tables import Table
 
 __all__ = ["render_report"]
 
-_CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1100px;
-margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
-h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
-table{border-collapse:collapse;margin:1em 0;font-size:.85em}
-td,th{border:1px solid #ccc;padding:.2em .5em;text-align:left;vertical-align:top}
-th{background:#f3f3f3}figure{margin:1.5em 0;padding:1em;border:1px solid #ddd;
-border-radius:6px}figure img{max-width:100%;height:auto;display:block;margin:auto}
+_CSS = (
+    REPORT_CSS
+    + """
 figcaption{margin-top:.6em}.paper{font-weight:600}.hub{color:#555;font-style:italic}
-.cmp{background:#f6f8fa;border-left:4px solid #4a7;padding:.4em .8em}
-.note{background:#fff6e0;border-left:4px solid #e0a000;padding:.4em .8em}
 .fail{background:#fdecea;border-left:4px solid #c33;padding:.4em .8em}
-.agree{color:#176}.differ{color:#a30}code{background:#f3f3f3;padding:0 .2em}
-nav ul{columns:2}small{color:#666}.scroll{overflow-x:auto;max-width:100%}
+.agree{color:#176}.differ{color:#a30}nav ul{columns:2}.scroll{overflow-x:auto;max-width:100%}
 .src{color:#555;font-size:.9em}
 """
+)
 
 
 def _esc(x: Any) -> str:
