@@ -25,10 +25,10 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
 import math  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+from _timing import median_time  # noqa: E402
 
 from rotbeam.blade import load_blade  # noqa: E402
 from rotbeam.blade.coefficients import BladeBasis, blade_basis, mode_shapes  # noqa: E402
@@ -45,15 +45,6 @@ NREL5MW = (
 RATED = 12.1
 
 
-def _median(func, repeat: int):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = func()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times)), out
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
@@ -62,12 +53,12 @@ def main() -> None:
     blade_basis(blade, RATED).tensors()  # warm-up (imports, caches of the mesh)
 
     modes = blade_modes(blade, RATED, n_modes=6)
-    t_from, basis = _median(
+    t_from, basis = median_time(
         lambda: BladeBasis(blade, mode_shapes(modes), modes).tensors(), args.repeat
     )
-    t_with, _ = _median(lambda: blade_basis(blade, RATED, n_modes=6).tensors(), args.repeat)
-    t_modes, _ = _median(lambda: blade_modes(blade, RATED, n_modes=6), args.repeat)
-    t_uniform, _ = _median(lambda: multimode_coefficients.__wrapped__(6), args.repeat)
+    t_with, _ = median_time(lambda: blade_basis(blade, RATED, n_modes=6).tensors(), args.repeat)
+    t_modes, _ = median_time(lambda: blade_modes(blade, RATED, n_modes=6), args.repeat)
+    t_uniform, _ = median_time(lambda: multimode_coefficients.__wrapped__(6), args.repeat)
     fine = BladeBasis(blade, mode_shapes(modes, points=12), modes).tensors()
     acc = max(float(np.max(np.abs(basis[k] - fine[k])) / np.max(np.abs(fine[k]))) for k in fine)
     print("coefficients of 6 modes, NREL 5MW at 12.1 rpm (all 12 tensors and the betas)")
@@ -82,10 +73,12 @@ def main() -> None:
 
     b = blade_basis(blade, RATED, n_modes=6)
     tips = np.linspace(0.0, 6.0, 31)
-    t_bb, bb = _median(lambda: blade_backbone(b, "KM", "1st edge", RATED, tips), args.repeat)
+    t_bb, bb = median_time(lambda: blade_backbone(b, "KM", "1st edge", RATED, tips), args.repeat)
     model = hub_beam_model("KM", "1st edge", b)
     eq = model.constant_speed(RATED * RPM / model.coefficients.omega_n)
-    t_td, td = _median(lambda: frequency_ratio(eq, tips / blade.length, method="time_domain"), 1)
+    t_td, td = median_time(
+        lambda: frequency_ratio(eq, tips / blade.length, method="time_domain"), 1
+    )
     hz_td = td.frequency_ratio * model.coefficients.omega_n / (2 * math.pi)
     diff = float(np.nanmax(np.abs(hz_td[1:] / bb.frequency_hz[1:] - 1.0)))
     print("backbone, KM 1st edge, 31 tip deflections 0..6 m at 12.1 rpm")

@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
-import time
 import warnings
 from pathlib import Path
 
 import numpy as np
+from _timing import median_time
 
 from rotbeam.blade import load_blade
 from rotbeam.blade.fem import Discretisation
@@ -26,15 +26,6 @@ from rotbeam.campbell import campbell
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK = (0, 15, 30)  # indices of 0, 6.05 and 12.1 rpm in the sweep
-
-
-def _median_time(func, repeat: int):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = func()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times)), out
 
 
 def main() -> None:
@@ -55,11 +46,11 @@ def main() -> None:
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        t_pb, pb = _median_time(lambda: campbell_sweep(deck, rpm, n_blade_modes=8), args.repeat)
-    t_rb, rb = _median_time(
+        t_pb, pb = median_time(lambda: campbell_sweep(deck, rpm, n_blade_modes=8), args.repeat)
+    t_rb, rb = median_time(
         lambda: campbell(blade, rpm, n_modes=8, discretisation=mesh), args.repeat
     )
-    t_rb_default, _ = _median_time(lambda: campbell(blade, rpm, n_modes=8), args.repeat)
+    t_rb_default, _ = median_time(lambda: campbell(blade, rpm, n_modes=8), args.repeat)
 
     fine = BladeSolver(blade, Discretisation(max_element=1.0, refine=8))
     make.N_MODES = 8
