@@ -73,6 +73,18 @@ class FreeVibration:
         return self.status == OK
 
 
+def _statically_unstable(args: tuple) -> FreeVibration:
+    """The result at a speed where the straight beam diverges: nothing to measure."""
+    return FreeVibration(
+        *args,
+        float("nan"),
+        0.0,
+        float("nan"),
+        STATICALLY_UNSTABLE,
+        "straight configuration statically unstable at this speed",
+    )
+
+
 def multimode_free_vibration(
     model: str | Variant = "PM",
     n_modes: int = 1,
@@ -130,14 +142,7 @@ def multimode_free_vibration(
     r2 = float(lin.frequency_squared_ratio[0, mode - 1])
     args = (m.variant.name, n_modes, mode, float(speed_ratio), amplitude)
     if not lin.stable[0].all() or r2 < 1e-4:  # any divergent (or ~critical) mode
-        return FreeVibration(
-            *args,
-            float("nan"),
-            0.0,
-            float("nan"),
-            STATICALLY_UNSTABLE,
-            "straight configuration statically unstable at this speed",
-        )
+        return _statically_unstable(args)
     if shape == "rotating":
         x0 = linear_mode_shape("PM", n_modes, mode, speed_ratio, beam)
     elif shape == "cantilever":
@@ -193,14 +198,7 @@ def single_mode_free_vibration(
     eq = hub_beam_model(model, mode, beam).constant_speed(speed_ratio)
     args = (variant(model).name, 1, int(mode), float(speed_ratio), float(amplitude))
     if eq.k1 <= 0:
-        return FreeVibration(
-            *args,
-            float("nan"),
-            0.0,
-            float("nan"),
-            STATICALLY_UNSTABLE,
-            "straight configuration statically unstable at this speed",
-        )
+        return _statically_unstable(args)
     value, status = period_integral_frequency(eq.k1, eq.k3, eq.eps3, float(amplitude)).scalar()
     if value is None:
         return FreeVibration(
