@@ -222,10 +222,19 @@ def _spin_up(
 )
 @click.option("--n-modes", type=click.IntRange(min=1, max=20), default=6, show_default=True)
 @click.option("--workers", type=click.IntRange(min=1), default=2, show_default=True)
+@click.option(
+    "--start",
+    type=click.Choice(["mode", "nnm"]),
+    default="mode",
+    show_default=True,
+    help="mode: the exact beam is released from the single-mode shape and the N-mode "
+    "models are timed from it; nnm: the exact beam starts on the KM NNM (12 modes) and "
+    "each N-mode model's value is its own NNM frequency at that amplitude.",
+)
 @beam_option
 @handle_input_errors
 def adjudicate_cmd(
-    out_dir: str, quick: bool, n_modes: int, workers: int, beam_file: str | None
+    out_dir: str, quick: bool, n_modes: int, workers: int, start: str, beam_file: str | None
 ) -> None:
     """Error of CM/PM/KM/KPM (1 and N modes) against the reference: table and figure."""
     _need_exudyn()
@@ -236,19 +245,31 @@ def adjudicate_cmd(
     kw: dict = dict(n_modes=n_modes, workers=workers)
     if quick:
         kw.update(modes=(1, 2), speed_ratios=(0.0, 1.0), amplitudes=(0.01, 0.2), elements=8)
-    result = adjudicate(AdjudicationOptions(**kw), beam=resolve_beam(beam_file))
+    if start == "nnm":
+        from ..reference.nnm_adjudication import adjudicate_nnm, nnm_table
+
+        result = adjudicate_nnm(AdjudicationOptions(**kw), beam=resolve_beam(beam_file))
+        head, rows = nnm_table(result)
+    else:
+        result = adjudicate(AdjudicationOptions(**kw), beam=resolve_beam(beam_file))
+        head, rows = result.table()
     out = Path(out_dir)
-    head, rows = result.table()
     io.write_csv(out / "adjudication.csv", head, rows)
+    started = (
+        "the exact beam and the N-mode models on the KM NNM (12 modes) / their own NNMs"
+        if start == "nnm"
+        else "released from the single-mode shape"
+    )
     note = (
-        f"Held hub speed. Reference: Exudyn ANCF, {result.options.elements} elements, "
+        f"Held hub speed, {started}. "
+        f"Reference: Exudyn ANCF, {result.options.elements} elements, "
         f"{result.options.steps_per_period} steps/period + Richardson; N = "
         f"{result.options.n_modes}. Modes 2-3: tip amplitude with the maximum slope of "
         "mode 1 at mode1_amplitude. Errors = f_model/f_reference - 1; '-' = no value "
         f"(unstable). Wall time {result.wall_time:.0f} s.\n\n"
     )
     io.write_text(out / "adjudication.md", note + markdown_table(head, rows))
-    io.write_json(out / "adjudication.json", provenance(result, quick, beam_file, out))
+    io.write_json(out / "adjudication.json", provenance(result, quick, beam_file, out, start))
     io.save_figure(error_figure(result), out / "adjudication_error")
     click.echo(
         f"wrote {out / 'adjudication.csv'}, adjudication.json, adjudication.md, "
@@ -256,7 +277,7 @@ def adjudicate_cmd(
     )
 
 
-def provenance(result, quick: bool, beam_file: str | None, out: Path) -> dict:
+def provenance(result, quick: bool, beam_file: str | None, out: Path, start: str = "mode") -> dict:
     """What produced ``adjudication.csv``: version, command, options, beam, digest.
 
     Written beside the CSV as ``adjudication.json``; ``rotbeam paper`` reports it with
@@ -275,6 +296,8 @@ def provenance(result, quick: bool, beam_file: str | None, out: Path) -> dict:
         command.append("--quick")
     if opts.n_modes != 6:
         command += ["--n-modes", str(opts.n_modes)]
+    if start != "mode":
+        command += ["--start", start]
     if beam_file is not None:
         command += ["--beam", str(beam_file)]
     beam = TABLE2 if beam_file is None else resolve_beam(beam_file)

@@ -195,10 +195,9 @@ def nnm_backbone(
     w = y_sol[:, n * nb]
     mu = np.full((amps.size, 2 * n), np.nan + 0j)
     if stability and done.any():
-        steps = hbcore.floquet_steps(sys_, float(np.min(w[done])))
         orbit = done & (amps > 0.0)
         if orbit.any():
-            mu[orbit] = hbcore.multipliers(sys_, basis, X[orbit], w[orbit], steps=steps)
+            mu[orbit] = hbcore.multipliers(sys_, basis, X[orbit], w[orbit])
         mu[done & (amps == 0.0)] = np.exp(2j * np.pi * np.concatenate([w_lin, -w_lin]) / w0)
     energy = np.full(amps.size, np.nan)
     shape0 = np.full((amps.size, n), np.nan)

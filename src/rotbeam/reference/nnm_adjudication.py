@@ -30,7 +30,10 @@ from ..multimode import single_mode_free_vibration
 from ..properties import TABLE2, BeamHub
 from ..rotating_beam_exact import exact_inplane_frequency_ratios
 
-__all__ = ["adjudicate_nnm"]
+__all__ = ["adjudicate_nnm", "nnm_table", "NNM_COLUMNS"]
+
+NNM_COLUMNS = ("KM_N_status", "nnm_branch_points", "nnm_even_harmonics", "reference_note")
+"""Columns the NNM table adds to :meth:`rotbeam.adjudicate.Adjudication.table`'s."""
 
 log = logging.getLogger(__name__)
 
@@ -165,3 +168,15 @@ def adjudicate_nnm(
     else:
         rows = [_point(j) for j in jobs]
     return Adjudication(rows, options, time.perf_counter() - start)
+
+
+def nnm_table(result: Adjudication) -> tuple[list[str], list[list]]:
+    """CSV header and rows of an NNM adjudication: the usual columns and ``NNM_COLUMNS``.
+
+    ``KM_N_status`` is written as ``KM_<N>_status`` (the KM NNM continuation's status).
+    """
+    head, rows = result.table()
+    n = result.options.n_modes
+    head = head + [c.replace("_N_", f"_{n}_") for c in NNM_COLUMNS]
+    rows = [line + [r.get(c, "") for c in NNM_COLUMNS] for line, r in zip(rows, result.rows)]
+    return head, rows

@@ -344,3 +344,97 @@ def hb_newton(
         if res < tol and step < floor:
             return y, J[:, : m + 1].copy(), res, it, True
     return y, J[:, : m + 1].copy(), res, max_it, False
+
+
+@njit(cache=True)
+def _matmul(A, B, out):  # pragma: no cover - compiled
+    """``out = A @ B`` for small square matrices (no allocation, no BLAS call)."""
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += A[i, k] * B[k, j]
+            out[i, j] = acc
+
+
+@njit(cache=True)
+def _expm_small(A, out, work):  # pragma: no cover - compiled
+    """``out = exp(A)`` of a small matrix: scaling and squaring of the degree-8 Taylor
+    polynomial (Horner), scaled to 1-norm <= 1/8 (truncation 4e-14 relative).
+    ``A`` is overwritten; ``work`` is a scratch matrix of the same shape."""
+    n = A.shape[0]
+    norm = 0.0
+    for j in range(n):
+        col = 0.0
+        for i in range(n):
+            col += abs(A[i, j])
+        norm = max(norm, col)
+    s = 0
+    while norm > 0.125 and s < 60:
+        norm *= 0.5
+        s += 1
+    f = 0.5**s
+    for i in range(n):
+        for j in range(n):
+            A[i, j] *= f
+            out[i, j] = 1.0 if i == j else 0.0
+    for k in range(8, 0, -1):
+        _matmul(A, out, work)
+        inv = 1.0 / k
+        for i in range(n):
+            for j in range(n):
+                out[i, j] = work[i, j] * inv + (1.0 if i == j else 0.0)
+    for _ in range(s):
+        _matmul(out, out, work)
+        out[:, :] = work
+
+
+@njit(cache=True)
+def magnus_monodromy(L, steps):  # pragma: no cover - compiled
+    """Fundamental matrix over ``theta in [0, 2 pi]`` by the fourth-order Magnus method.
+
+    ``L`` holds the lower blocks at the two Gauss-Legendre nodes of each of ``steps``
+    equal steps (``(2 steps, N, 2N)``). Per step ``exp(h/2 (A1 + A2) + sqrt(3)/12 h^2
+    [A2, A1])``: the matrix exponential carries the fast linear oscillation exactly,
+    so the steps need only follow the variation of the coefficients, not the period
+    of the fastest mode as an explicit method must.
+    """
+    N = L.shape[1]
+    n = 2 * N
+    h = 2.0 * np.pi / steps
+    c = np.sqrt(3.0) / 12.0 * h * h
+    A1 = np.zeros((n, n))
+    A2 = np.zeros((n, n))
+    for i in range(N):
+        A1[i, N + i] = 1.0
+        A2[i, N + i] = 1.0
+    Y = np.eye(n)
+    E = np.empty((n, n))
+    Om = np.empty((n, n))
+    C1 = np.empty((n, n))
+    C2 = np.empty((n, n))
+    for k in range(steps):
+        for i in range(N):
+            for j in range(n):
+                A1[N + i, j] = L[2 * k, i, j]
+                A2[N + i, j] = L[2 * k + 1, i, j]
+        _matmul(A2, A1, C1)
+        _matmul(A1, A2, C2)
+        for i in range(n):
+            for j in range(n):
+                Om[i, j] = 0.5 * h * (A1[i, j] + A2[i, j]) + c * (C1[i, j] - C2[i, j])
+        _expm_small(Om, E, C1)
+        _matmul(E, Y, C2)
+        Y[:, :] = C2
+    return Y
+
+
+@njit(cache=True)
+def magnus_many(L, steps):  # pragma: no cover - compiled
+    """:func:`magnus_monodromy` for ``L (P, 2 steps, N, 2N)``: ``(P, 2N, 2N)``."""
+    P, _, N, _ = L.shape
+    out = np.empty((P, 2 * N, 2 * N))
+    for p in range(P):
+        out[p] = magnus_monodromy(L[p], steps)
+    return out

@@ -9,9 +9,14 @@ partial derivatives of the time-domain residual (:func:`._nkernels.terms`).
 
 Stability: a perturbation obeys :math:`A_a\delta'' + A_p\delta' + A_q\delta = 0` with
 the same partial derivatives evaluated along the orbit; its fundamental matrix over one
-period (RK4, rescaled to Liouville's determinant) is the monodromy matrix, whose
-eigenvalues are the Floquet multipliers (see :func:`._nkernels.rk4_monodromy` for
-the determinant).
+period is the monodromy matrix, whose eigenvalues are the Floquet multipliers. With
+several degrees of freedom it is integrated by the fourth-order Magnus method
+(:func:`._nkernels.magnus_monodromy`): the matrix exponential of each step carries the
+fast modes' oscillation exactly, so the step count follows the variation of the
+coefficients (:func:`magnus_steps`), not the period of the fastest mode as RK4 must
+(about 10x fewer steps with N = 3). Hill's method (:mod:`.hill`) is the independent
+check in the tests. One degree of freedom keeps RK4 rescaled to Liouville's determinant
+(see :func:`._nkernels.rk4_monodromy`), exact in volume and cheap for a 2x2 system.
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ __all__ = [
     "serial_blas",
     "with_serial_blas",
     "floquet_steps",
+    "magnus_steps",
     "monodromy",
     "multipliers",
     "residual",
@@ -38,6 +44,15 @@ __all__ = [
 FLOQUET_STEPS_PER_CYCLE = 40
 """RK4 steps per cycle of the fastest linear mode (at least 400 per period): its
 multiplier modulus is then within 1e-5 per cycle, always on the damped side."""
+
+MAGNUS_STEP_PHASE = 1.0
+"""Phase (rad) of the fastest linear mode per Magnus step. The error falls as the
+fourth power of the step: along the 3-mode forced branch of the benchmark, 1.0 rad
+puts the multipliers within about 1e-7 of Hill's method (64 steps: 1.3e-6, 256:
+5e-9)."""
+
+MAGNUS_MIN_STEPS = 32
+"""Fewest Magnus steps per period: the coefficients hold harmonics up to ``2H``."""
 
 
 def serial_blas():
@@ -124,6 +139,36 @@ def floquet_steps(system: PolynomialSystem, w: float) -> int:
     return int(64 * math.ceil(steps / 64))  # a few distinct values: cached node matrices
 
 
+def magnus_steps(system: PolynomialSystem, w: float, harmonics: int = 0) -> int:
+    """Magnus steps per period: :data:`MAGNUS_STEP_PHASE` of the fastest mode per step.
+
+    At least :data:`MAGNUS_MIN_STEPS` and ``8 H`` (four steps per period of the
+    coefficients' highest harmonic ``2H``); rounded up to 16s (few distinct values).
+    """
+    lam = system.linear_eigenvalues()
+    fastest = math.sqrt(max(float(np.max(np.abs(lam))), 1e-30)) / max(abs(w), 1e-12)
+    steps = max(MAGNUS_MIN_STEPS, 8 * int(harmonics), math.ceil(2.0 * np.pi * fastest))
+    steps = math.ceil(steps / MAGNUS_STEP_PHASE)
+    return int(16 * math.ceil(steps / 16))
+
+
+@functools.lru_cache(maxsize=32)
+def _gauss_interpolation(harmonics: int, steps: int) -> np.ndarray:
+    """Samples at the ``4H+1`` AFT phases -> values at the two Gauss nodes of each step."""
+    h = 2.0 * np.pi / steps
+    g = np.array([0.5 - math.sqrt(3.0) / 6.0, 0.5 + math.sqrt(3.0) / 6.0])
+    return _interpolation_at(harmonics, (h * (np.arange(steps)[:, None] + g)).ravel())
+
+
+def _interpolation_at(harmonics: int, nodes: np.ndarray) -> np.ndarray:
+    n_s = 4 * harmonics + 1
+    theta = 2.0 * np.pi * np.arange(n_s) / n_s
+    k = np.arange(1, 2 * harmonics + 1)
+    c = np.cos(np.outer(nodes, k)) @ np.cos(np.outer(k, theta))
+    c += np.sin(np.outer(nodes, k)) @ np.sin(np.outer(k, theta))
+    return (1.0 + 2.0 * c) / n_s
+
+
 @functools.lru_cache(maxsize=32)
 def _interpolation(harmonics: int, steps: int) -> np.ndarray:
     """Samples at the ``4H+1`` AFT phases -> values at the RK4 nodes ``k pi / steps``.
@@ -131,14 +176,8 @@ def _interpolation(harmonics: int, steps: int) -> np.ndarray:
     The partial derivatives are quadratic in ``q`` and so contain harmonics up to ``2H``,
     which ``4H+1`` equispaced samples determine exactly (trigonometric interpolation).
     """
-    n_s = 4 * harmonics + 1
-    theta = 2.0 * np.pi * np.arange(n_s) / n_s
-    nodes = np.pi / steps * np.arange(2 * steps + 1)
-    k = np.arange(1, 2 * harmonics + 1)
     # Dirichlet kernel: (1 + 2 sum_k cos k(theta - theta_s)) / n_s, cos of a difference
-    c = np.cos(np.outer(nodes, k)) @ np.cos(np.outer(k, theta))
-    c += np.sin(np.outer(nodes, k)) @ np.sin(np.outer(k, theta))
-    return (1.0 + 2.0 * c) / n_s
+    return _interpolation_at(harmonics, np.pi / steps * np.arange(2 * steps + 1))
 
 
 def monodromy(
@@ -152,25 +191,9 @@ def monodromy(
     """Monodromy matrix ``(2N, 2N)`` of the HB orbit ``(x, w)`` (state ``[delta, delta']``).
 
     The variational equation's coefficients are evaluated at the AFT samples (exactly
-    as in the Jacobian) and interpolated exactly to the RK4 nodes.
+    as in the Jacobian) and interpolated exactly to the integrator's nodes.
     """
-    from ._nkernels import rk4_monodromy, sampled_derivatives, state_matrices
-
-    n = int(steps) if steps is not None else floquet_steps(system, w)
-    N = system.n_dof
-    A3 = sampled_derivatives(
-        basis.value,
-        basis.d1,
-        basis.d2,
-        np.ascontiguousarray(split(basis, N, x)),
-        float(w),
-        *system.arrays,
-    )
-    E = _interpolation(basis.harmonics, n)
-    S = A3.shape[1]
-    Aq, Ap, Aa = ((E @ A3[k].reshape(S, N * N)).reshape(-1, N, N) for k in range(3))
-    L, tr = state_matrices(Aq, Ap, Aa)
-    return rk4_monodromy(L, tr, n)
+    return monodromies(system, basis, np.atleast_2d(x), np.atleast_1d(w), steps=steps)[0]
 
 
 def monodromies(
@@ -184,24 +207,31 @@ def monodromies(
 ) -> np.ndarray:
     """Monodromy matrices ``(P, 2N, 2N)`` of many orbits, batched by step count.
 
-    ``steps=None``: :func:`floquet_steps` for each orbit's frequency, at least
-    ``min_steps`` (rounded to 64s, so a branch needs only a few batches).
+    N > 1: Magnus steps, ``steps=None``: :func:`magnus_steps` of each orbit's
+    frequency. N = 1: RK4 steps, ``steps=None``: :func:`floquet_steps`, at least
+    ``min_steps``. Step counts are rounded, so a branch needs only a few batches.
     """
-    from ._nkernels import monodromy_many, sampled_derivatives_many, state_matrices
+    from ._nkernels import magnus_many, monodromy_many, sampled_derivatives_many, state_matrices
 
     N = system.n_dof
     X = np.ascontiguousarray(np.atleast_2d(X), dtype=float).reshape(-1, N, basis.size)
     w = np.ascontiguousarray(np.atleast_1d(w), dtype=float)
     P = X.shape[0]
-    n_steps = np.array(
-        [steps if steps is not None else max(min_steps, floquet_steps(system, f)) for f in w]
-    )
+    magnus = N > 1
+    if magnus:
+        n_steps = np.array(
+            [steps if steps is not None else magnus_steps(system, f, basis.harmonics) for f in w]
+        )
+    else:
+        n_steps = np.array(
+            [steps if steps is not None else max(min_steps, floquet_steps(system, f)) for f in w]
+        )
     A3 = sampled_derivatives_many(basis.value, basis.d1, basis.d2, X, w, *system.arrays)
     S = A3.shape[1]
     out = np.empty((P, 2 * N, 2 * N))
     for n in np.unique(n_steps):
         sel = np.flatnonzero(n_steps == n)
-        E = _interpolation(basis.harmonics, int(n))
+        E = (_gauss_interpolation if magnus else _interpolation)(basis.harmonics, int(n))
         nodes = E.shape[0]
         parts = [
             (E @ A3[k][:, sel].reshape(S, -1)).reshape(nodes, sel.size, N, N).transpose(1, 0, 2, 3)
@@ -209,9 +239,12 @@ def monodromies(
         ]
         flat = [np.ascontiguousarray(q.reshape(-1, N, N)) for q in parts]
         L, tr = state_matrices(*flat)
-        out[sel] = monodromy_many(
-            L.reshape(sel.size, nodes, N, 2 * N), tr.reshape(sel.size, nodes), int(n)
-        )
+        if magnus:
+            out[sel] = magnus_many(L.reshape(sel.size, nodes, N, 2 * N), int(n))
+        else:
+            out[sel] = monodromy_many(
+                L.reshape(sel.size, nodes, N, 2 * N), tr.reshape(sel.size, nodes), int(n)
+            )
     return out
 
 
