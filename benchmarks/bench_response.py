@@ -8,7 +8,8 @@ Three modes: the linear part of the 3-mode PM model at Omega = 1 (coupled stiffn
 matrix, modal damping) with the diagonal of its cubic tensor as grounded cubic springs,
 which is what pyHarm's matrix substructure and CubicSpring connectors express; both codes
 solve exactly that system (force on mode 1), same H and range. rotbeam also computes the
-Floquet stability of every point; pyHarm does not.
+Floquet stability of every point (fourth-order Magnus monodromy; Hill's method timed
+beside it); pyHarm does not.
 
 All times are warm (after JIT compilation of both codes), best of ``--repeat`` runs,
 measured in this process, wall clock and CPU time of this process (the CPU time is the
@@ -33,10 +34,12 @@ from rotbeam.response import (
     ContinuationOptions,
     frequency_response,
     harmonic_basis,
+    hbcore,
     solve_at_frequency,
     sweep,
 )
 from rotbeam.response.harmonic import amplitude
+from rotbeam.response.hill import hill_multipliers
 
 FORCE, DAMPING, H, RANGE = 0.005, 0.01, 5, (0.8, 2.5)
 
@@ -161,6 +164,18 @@ def bench_three_modes(repeat):
         f"{t_ours * 1e3:.1f} ms wall / {c_ours * 1e3:.1f} ms CPU with Floquet stability, "
         f"{t_nostab * 1e3:.1f} / {c_nostab * 1e3:.1f} ms without"
     )
+    basis = harmonic_basis(H)
+    X, w = curve.coefficients, curve.frequency
+    with hbcore.serial_blas():
+        (mu_m, _, c_m), (mu_h, _, c_h) = (
+            best_cpu(lambda: hbcore.multipliers(system, basis, X, w), repeat),
+            best_cpu(lambda: hill_multipliers(system, basis, X, w), repeat),
+        )
+    print(
+        f"Floquet : Magnus monodromy (default) {c_m * 1e3:.1f} ms CPU, Hill's method "
+        f"{c_h * 1e3:.1f} ms CPU for the {len(w)} points; max |mu| difference "
+        f"{np.max(np.abs(np.abs(mu_m) - np.abs(mu_h))):.1e}"
+    )
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -271,19 +286,19 @@ def main() -> None:
         )
 
     ours(True)  # JIT compile / load cache
-    curve, t_ours = best(lambda: ours(True), args.repeat)
-    _, t_ours_nostab = best(lambda: ours(False), args.repeat)
+    curve, t_ours, c_ours = best_cpu(lambda: ours(True), args.repeat)
+    _, t_ours_nostab, c_ours_nostab = best_cpu(lambda: ours(False), args.repeat)
     print(
         f"rotbeam : {len(curve)} points, {len(curve.folds)} folds, status {curve.status}; "
-        f"{t_ours * 1e3:.1f} ms with Floquet stability, {t_ours_nostab * 1e3:.1f} ms "
-        f"without"
+        f"{t_ours * 1e3:.1f} ms wall / {c_ours * 1e3:.1f} ms CPU with Floquet stability, "
+        f"{t_ours_nostab * 1e3:.1f} / {c_ours_nostab * 1e3:.1f} ms without"
     )
 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             pyharm_run(eq)  # numba compile inside pyHarm
-            ph, t_ph = best(lambda: pyharm_run(eq), args.repeat)
+            ph, t_ph, c_ph = best_cpu(lambda: pyharm_run(eq), args.repeat)
     except Exception as exc:  # pragma: no cover - optional
         print(
             f"pyHarm  : unavailable ({type(exc).__name__}: {exc}); "
@@ -306,10 +321,15 @@ def main() -> None:
             )
             rel.append(abs(amplitude(basis, y) / a - 1.0) if ok else np.inf)
         rel = np.array(rel)
-        print(f"pyHarm  : {len(ph)} points, {t_ph * 1e3:.1f} ms (no stability computed)")
         print(
-            f"ratio pyHarm / rotbeam: {t_ph / t_ours:.1f}x (rotbeam with stability), "
-            f"{t_ph / t_ours_nostab:.1f}x (without)"
+            f"pyHarm  : {len(ph)} points, {t_ph * 1e3:.1f} ms wall / {c_ph * 1e3:.1f} ms CPU "
+            "(no stability computed)"
+        )
+        print(
+            f"ratio pyHarm / rotbeam (1 mode, CPU): {c_ph / c_ours:.1f}x with stability, "
+            f"{c_ph / c_ours_nostab:.1f}x without (wall: {t_ph / t_ours:.1f}x, "
+            f"{t_ph / t_ours_nostab:.1f}x); per point with stability: "
+            f"{(c_ph / len(ph)) / (c_ours / len(curve)):.1f}x"
         )
         print(
             f"amplitude agreement at pyHarm's {len(ph)} frequencies: max relative "
