@@ -191,14 +191,44 @@ def nnm_backbone(
         residuals[idx] = float(np.max(np.abs(_extended(sys_, basis, A)(history[-1][1])[0])))
         del history[:-2]
     done = np.isfinite(residuals)
+    return assemble(
+        sys_, basis, meta, amps, y_sol, residuals, done, stability, stability_tolerance,
+        status, message,
+    )  # fmt: skip
+
+
+def assemble(
+    sys_: PolynomialSystem,
+    basis,
+    meta: dict,
+    amps: np.ndarray,
+    y_sol: np.ndarray,
+    residuals: np.ndarray,
+    done: np.ndarray,
+    stability: bool,
+    stability_tolerance: float,
+    status: str,
+    message: str,
+    order: np.ndarray | None = None,
+) -> NNMResult:
+    """Multipliers, energy, shapes, partners and branch points of solved orbits.
+
+    ``y_sol`` ``(P, N nb + 2)`` holds ``[x, w, gamma]``; ``order`` the points' order
+    along the branch (default: by amplitude), used to follow the partner frequencies.
+    """
+    n, nb = sys_.n_dof, basis.size
+    mode = meta["mode"]
+    w_lin, _ = sys_.linear_modes()
+    w0 = float(w_lin[mode - 1])
     X = y_sol[:, : n * nb]
     w = y_sol[:, n * nb]
     mu = np.full((amps.size, 2 * n), np.nan + 0j)
     if stability and done.any():
-        orbit = done & (amps > 0.0)
+        trivial = done & ~np.any(np.nan_to_num(X) != 0.0, axis=1)  # the linear limit
+        orbit = done & ~trivial
         if orbit.any():
             mu[orbit] = hbcore.multipliers(sys_, basis, X[orbit], w[orbit])
-        mu[done & (amps == 0.0)] = np.exp(2j * np.pi * np.concatenate([w_lin, -w_lin]) / w0)
+        mu[trivial] = np.exp(2j * np.pi * np.concatenate([w_lin, -w_lin]) / w0)
     energy = np.full(amps.size, np.nan)
     shape0 = np.full((amps.size, n), np.nan)
     for i in np.flatnonzero(done):
@@ -209,9 +239,9 @@ def nnm_backbone(
         shape0[i] = q0
     stable = partners = None
     if stability:
-        partners, modulus = partner_frequencies(amps, w, mu, w_lin, mode, done)
+        partners, modulus = partner_frequencies(amps, w, mu, w_lin, mode, done, order=order)
         stable = modulus <= 1.0 + stability_tolerance
-    bps = branch_points(amps, w, partners, mode, done) if stability else ()
+    bps = branch_points(amps, w, partners, mode, done, order=order) if stability else ()
     return NNMResult(
         **meta,
         harmonics=basis.harmonics,

@@ -54,6 +54,8 @@ def partner_frequencies(
     linear: np.ndarray,
     mode: int,
     converged: np.ndarray,
+    *,
+    order: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Floquet frequencies ``nu_j`` ``(P, N)`` of every mode (``nu_m = w``) and stability.
 
@@ -61,12 +63,14 @@ def partner_frequencies(
     non-trivial multipliers. The trivial pair (the orbit's own direction and its energy
     neighbour, a Jordan block at +1) is excluded: it splits by the square root of any
     truncation error and says nothing about stability. NaN where not converged.
+    ``order``: the points' order along the branch (default: by amplitude; a branch
+    continued past a fold in amplitude gives its arc-length order).
     """
     P, N = multipliers.shape[0], linear.size
     out = np.full((P, N), np.nan)
     modulus = np.full(P, np.nan)
     pred = np.array(linear, dtype=float)
-    for i in np.argsort(amplitude, kind="stable"):
+    for i in _order(amplitude, order):
         if not converged[i]:
             continue
         w = float(frequency[i])
@@ -94,15 +98,22 @@ def partner_frequencies(
     return out, modulus
 
 
+def _order(amplitude: np.ndarray, order: np.ndarray | None) -> np.ndarray:
+    return np.argsort(amplitude, kind="stable") if order is None else np.asarray(order)
+
+
 def branch_points(
     amplitude: np.ndarray,
     frequency: np.ndarray,
     partners: np.ndarray,
     mode: int,
     converged: np.ndarray,
+    *,
+    order: np.ndarray | None = None,
 ) -> list[BranchPoint]:
-    """Integer crossings of ``nu_j / w`` (or ``w / nu_j``) between consecutive points."""
-    idx = [int(i) for i in np.argsort(amplitude, kind="stable") if converged[i]]
+    """Integer crossings of ``nu_j / w`` (or ``w / nu_j``) between consecutive points
+    (consecutive in ``order``, default by amplitude)."""
+    idx = [int(i) for i in _order(amplitude, order) if converged[i]]
     out: list[BranchPoint] = []
     for a, b in zip(idx[:-1], idx[1:]):
         for j in range(partners.shape[1]):
