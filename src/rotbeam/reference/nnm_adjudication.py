@@ -17,10 +17,12 @@ internal resonances (branch points) the KM NNM passes below that amplitude.
 
 from __future__ import annotations
 
+import csv
 import logging
 import math
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
 
@@ -30,7 +32,15 @@ from ..multimode import single_mode_free_vibration
 from ..properties import TABLE2, BeamHub
 from ..rotating_beam_exact import exact_inplane_frequency_ratios
 
-__all__ = ["adjudicate_nnm", "nnm_table", "NNM_COLUMNS"]
+__all__ = [
+    "NNM_COLUMNS",
+    "NNM_PROVENANCE",
+    "NNM_TABLE",
+    "adjudicate_nnm",
+    "nnm_markdown",
+    "nnm_table",
+    "table_rows",
+]
 
 NNM_COLUMNS = ("KM_N_status", "nnm_branch_points", "nnm_even_harmonics", "reference_note")
 """Columns the NNM table adds to :meth:`rotbeam.adjudicate.Adjudication.table`'s."""
@@ -180,3 +190,140 @@ def nnm_table(result: Adjudication) -> tuple[list[str], list[list]]:
     head = head + [c.replace("_N_", f"_{n}_") for c in NNM_COLUMNS]
     rows = [line + [r.get(c, "") for c in NNM_COLUMNS] for line, r in zip(rows, result.rows)]
     return head, rows
+
+
+_DATA = Path(__file__).resolve().parents[1] / "data"
+NNM_TABLE = _DATA / "adjudication_nnm_table2.csv"
+"""``rotbeam adjudicate --start nnm`` on the full Table 2 grid, shipped with rotbeam."""
+NNM_PROVENANCE = _DATA / "adjudication_nnm_table2.json"
+"""What produced :data:`NNM_TABLE` (version, command, options, beam, SHA-256)."""
+MODE_TABLE = _DATA / "adjudication_table2.csv"
+"""The same grid with the single-shape release (``rotbeam adjudicate``)."""
+
+
+def table_rows(path: Path = NNM_TABLE) -> list[dict]:
+    """Rows of an ``adjudication.csv``: numbers as floats (NaN for empty), text kept."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    out = []
+    for r in rows:
+        d: dict = {}
+        for k, x in r.items():
+            try:
+                d[k] = float(x) if x not in ("", "nan") else math.nan
+            except ValueError:
+                d[k] = x
+        for k in ("reference_status", "nnm_branch_points", "reference_note"):
+            if k in d and not isinstance(d[k], str):
+                d[k] = ""
+        d["mode"] = int(d["mode"])
+        out.append(d)
+    return out
+
+
+def _key(r: dict) -> tuple:
+    return (r["mode"], r["speed_ratio"], r["mode1_amplitude"])
+
+
+def _pct(x: float) -> str:
+    return "-" if not math.isfinite(x) else f"{100 * x:+.2f} %"
+
+
+def nnm_markdown(rows: list[dict] | None = None, single: list[dict] | None = None) -> str:
+    """The NNM adjudication as markdown: table, then verdicts computed from its numbers.
+
+    ``rows``: the NNM table (default the shipped one); ``single``: the single-shape
+    release of the same grid (default the shipped one), for the mixing comparison.
+    """
+    rows = table_rows() if rows is None else rows
+    single = table_rows(MODE_TABLE) if single is None else single
+    old = {_key(r): r for r in single}
+    n = next(int(k.split("_")[1]) for k in rows[0] if k.startswith("KM_") and k.endswith("_status"))
+    models = ("CM", "PM", "KM", "KPM")
+    head = (
+        "| mode | Omega | tip A | reference (NNM start) | single-shape release | "
+        + " | ".join(f"{m} 1 / {n}" for m in models)
+        + " | KM NNM internal resonances below A |"
+    )
+    lines = [head, "|" + "---|" * (6 + len(models))]
+    for r in rows:
+        o = old.get(_key(r), {})
+        ref = f"{r['reference']:.6f} ({r['reference_status']}, {100 * r['reference_mixing']:.1f} %)"
+        rel = (
+            f"{o['reference']:.6f} ({o['reference_status']}, {100 * o['reference_mixing']:.1f} %)"
+            if o
+            else "-"
+        )
+        errs = [f"{_pct(r[f'{m}_1_error'])} / {_pct(r[f'{m}_{n}_error'])}" for m in models]
+        lines.append(
+            f"| {r['mode']} | {r['speed_ratio']:g} | {r['tip_amplitude']:.4f} | {ref} | {rel} | "
+            + " | ".join(errs)
+            + f" | {r['nnm_branch_points'] or '-'} |"
+        )
+    verdicts = _verdicts(rows, old, n, models)
+    return "\n".join(lines) + "\n\n" + "\n".join(f"* {v}" for v in verdicts) + "\n"
+
+
+def _verdicts(rows, old, n, models) -> list[str]:
+    total = len(rows)
+    status = [r["reference_status"] for r in rows]
+    mixed_new = [r for r in rows if r["reference_status"] == "mixed"]
+    mixed_old = [k for k, o in old.items() if o["reference_status"] == "mixed"]
+    out = [
+        f"{status.count('ok')} of {total} NNM-started references are `ok` and "
+        f"{len(mixed_new)} `mixed`; the single-shape release flags {len(mixed_old)} of the "
+        f"same {len(old)} points `mixed`. The largest share of other spectral lines is "
+        f"{100 * max(r['reference_mixing'] for r in rows):.1f} % with the NNM start, "
+        f"{100 * max(o['reference_mixing'] for o in old.values()):.1f} % with the release."
+    ]
+    for r in mixed_new:
+        out.append(
+            f"Mode {r['mode']}, Omega = {r['speed_ratio']:g}, A = {r['tip_amplitude']:.4f} "
+            f"stays `mixed`: {r['reference_note']}."
+        )
+    best = {m: 0 for m in models}
+    worst = {}
+    for r in rows:
+        errs = {m: abs(r[f"{m}_{n}_error"]) for m in models if math.isfinite(r[f"{m}_{n}_error"])}
+        if errs:
+            best[min(errs, key=errs.get)] += 1
+        for m, e in errs.items():
+            if e > worst.get(m, (-1.0, None))[0]:
+                worst[m] = (e, r)
+    ranked = sorted(models, key=lambda m: -best[m])
+    out.append(
+        f"Among the {n}-mode NNM values, the smallest |error| against the exact beam is "
+        + ", ".join(f"{m}'s in {best[m]}" for m in ranked if best[m])
+        + f" of {total} rows."
+    )
+    for m in models:
+        if m in worst:
+            e, r = worst[m]
+            valid = sum(math.isfinite(x[f"{m}_{n}_error"]) for x in rows)
+            out.append(
+                f"{m} ({n} modes): largest |error| {100 * e:.2f} % (mode {r['mode']}, "
+                f"Omega = {r['speed_ratio']:g}, A = {r['tip_amplitude']:.4f}); a value in "
+                f"{valid} of {total} rows."
+            )
+    # amplitude dependence: sign of f(A_max)/f(A_min) - 1, reference vs PM 1-mode vs KM N
+    groups: dict = {}
+    for r in rows:
+        groups.setdefault((r["mode"], r["speed_ratio"]), []).append(r)
+    agree = {"PM_1": 0, f"KM_{n}": 0}
+    counted = 0
+    for g in groups.values():
+        g = sorted(g, key=lambda r: r["tip_amplitude"])
+        lo, hi = g[0], g[-1]
+        d_ref = hi["reference"] / lo["reference"] - 1.0
+        if not math.isfinite(d_ref):
+            continue
+        counted += 1
+        for col in agree:
+            d = hi[col] / lo[col] - 1.0
+            agree[col] += bool(math.isfinite(d) and np.sign(d) == np.sign(d_ref))
+    out.append(
+        f"Frequency change from the smallest to the largest amplitude: the {n}-mode KM NNM "
+        f"has the exact beam's sign in {agree[f'KM_{n}']} of {counted} (mode, Omega) "
+        f"groups, the paper's single-mode PM in {agree['PM_1']}."
+    )
+    return out
