@@ -72,3 +72,28 @@ def test_past_the_fold_the_orbit_is_locked_at_3_to_1(tongue):
 def test_bad_max_amplitude():
     with pytest.raises(InputError, match="max_amplitude"):
         nnm_branch("KM", 1, 3, 1.0, 1.5)
+
+
+def test_arclength_meets_the_backbone_and_the_cli():
+    """Without a fold both continuations give the same orbits: KM mode 2 at
+    theta_dot = omega_2 (6 modes), through its 1:5 internal resonance with mode 1."""
+    import json
+
+    from click.testing import CliRunner
+
+    from rotbeam.cli import cli
+
+    b = nnm_branch("KM", 2, 6, 1.0, 0.2)
+    r = nnm_backbone("KM", 2, 6, 1.0, b.amplitude)
+    assert b.status == r.status == "ok"
+    np.testing.assert_allclose(b.frequency_ratio, r.frequency_ratio, rtol=1e-9)
+    assert [(p.partner_mode, p.ratio) for p in b.branch_points] == [
+        (p.partner_mode, p.ratio) for p in r.branch_points
+    ]
+    args = ["nnm", "--model", "KM", "--mode", "2", "--amplitudes", "0:0.2:3", "--arclength"]
+    out = CliRunner().invoke(cli, [*args, "--json"])
+    assert out.exit_code == 0, out.output
+    data = json.loads(out.output)
+    assert data["status"] == "ok" and len(data["points"]) == b.amplitude.size
+    bad = CliRunner().invoke(cli, ["nnm", "--amplitudes", "0:0:1", "--arclength"])
+    assert bad.exit_code == 2 and "amplitudes" in bad.output

@@ -53,6 +53,13 @@ _DEFAULT_AMPLITUDES = "0:0.2:41"
     help="Highest harmonic H of the HB series (default: the library's).",
 )
 @click.option(
+    "--arclength",
+    is_flag=True,
+    help="Pseudo-arclength continuation from the linear mode to the largest of "
+    "--amplitudes, past folds in amplitude (internal-resonance tongues); the points are "
+    "where the step control puts them.",
+)
+@click.option(
     "--out",
     "out_dir",
     type=click.Path(file_okay=False),
@@ -69,6 +76,7 @@ def nnm_cmd(
     speed_ratio: float,
     amplitudes: str,
     harmonics: int | None,
+    arclength: bool,
     out_dir: str | None,
     beam_file: str | None,
     as_json: bool,
@@ -81,7 +89,7 @@ def nnm_cmd(
 
     Example: rotbeam nnm --model KM --mode 2 --n-modes 6 --speed-ratio 1 --json
     """
-    from ..nnm import DEFAULT_HARMONICS, nnm_backbone
+    from ..nnm import DEFAULT_HARMONICS, nnm_backbone, nnm_branch
 
     n_modes = _validate.integer("n-modes", n_modes, minimum=1, maximum=40)
     _validate.integer("mode", mode, minimum=1, maximum=n_modes)
@@ -91,9 +99,12 @@ def nnm_cmd(
     amps = parse_range(amplitudes, "amplitudes")
     for a in amps:
         _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
-    result = nnm_backbone(
-        model, mode, n_modes, speed_ratio, amps, harmonics=H, beam=resolve_beam(beam_file)
-    )
+    beam = resolve_beam(beam_file)
+    if arclength:
+        _validate.real("amplitudes", max(amps), minimum=0.0)  # the branch's end, > 0
+        result = nnm_branch(model, mode, n_modes, speed_ratio, max(amps), harmonics=H, beam=beam)
+    else:
+        result = nnm_backbone(model, mode, n_modes, speed_ratio, amps, harmonics=H, beam=beam)
     payload = {
         "model": result.model,
         "mode": mode,
