@@ -404,11 +404,19 @@ def magnus_monodromy(L, steps):  # pragma: no cover - compiled
     n = 2 * N
     h = 2.0 * np.pi / steps
     c = np.sqrt(3.0) / 12.0 * h * h
+    # balanced state z = [delta, delta'/f], f ~ the fastest frequency: the blocks of A
+    # are then all O(f), so the exponential needs few squarings
+    big = 0.0
+    for k in range(L.shape[0]):
+        for i in range(N):
+            for j in range(N):
+                big = max(big, abs(L[k, i, j]))
+    f = max(np.sqrt(big), 1.0)
     A1 = np.zeros((n, n))
     A2 = np.zeros((n, n))
     for i in range(N):
-        A1[i, N + i] = 1.0
-        A2[i, N + i] = 1.0
+        A1[i, N + i] = f
+        A2[i, N + i] = f
     Y = np.eye(n)
     E = np.empty((n, n))
     Om = np.empty((n, n))
@@ -416,9 +424,11 @@ def magnus_monodromy(L, steps):  # pragma: no cover - compiled
     C2 = np.empty((n, n))
     for k in range(steps):
         for i in range(N):
-            for j in range(n):
-                A1[N + i, j] = L[2 * k, i, j]
-                A2[N + i, j] = L[2 * k + 1, i, j]
+            for j in range(N):
+                A1[N + i, j] = L[2 * k, i, j] / f
+                A2[N + i, j] = L[2 * k + 1, i, j] / f
+                A1[N + i, N + j] = L[2 * k, i, N + j]
+                A2[N + i, N + j] = L[2 * k + 1, i, N + j]
         _matmul(A2, A1, C1)
         _matmul(A1, A2, C2)
         for i in range(n):
@@ -427,6 +437,11 @@ def magnus_monodromy(L, steps):  # pragma: no cover - compiled
         _expm_small(Om, E, C1)
         _matmul(E, Y, C2)
         Y[:, :] = C2
+    # back to [delta, delta']: Y = D^-1 Y_z D with D = diag(I, I/f)
+    for i in range(N):
+        for j in range(N):
+            Y[i, N + j] /= f
+            Y[N + i, j] *= f
     return Y
 
 

@@ -225,8 +225,9 @@ def frequency_response(
     stability : bool
         Compute Floquet multipliers (otherwise ``stable`` is all True, multipliers NaN).
     floquet_steps : int
-        RK4 steps per period for the monodromy matrix (raised for N modes to resolve
-        the fastest one, :func:`rotbeam.response.hbcore.floquet_steps`).
+        One mode: RK4 steps per period for the monodromy matrix (at least this many,
+        :func:`rotbeam.response.hbcore.floquet_steps`). N modes: the fourth-order
+        Magnus method with :func:`rotbeam.response.hbcore.magnus_steps` steps.
     stability_tolerance : float
         Unstable when ``max|mu| > 1 + stability_tolerance``.
 
