@@ -18,8 +18,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from rotbeam.adjudicate import AdjudicationOptions
 from rotbeam.properties import TABLE2
+from rotbeam.reference.adjudicate import AdjudicationOptions
 from rotbeam.reference.nnm_adjudication import (
     NNM_PROVENANCE,
     NNM_TABLE,

@@ -1,4 +1,4 @@
-r"""N assumed modes: tensor coefficients, linear and nonlinear held-speed vibration.
+r"""N assumed modes: tensor coefficients, the held-speed equations and their linear modes.
 
 With :math:`v = l\sum_i \phi_i(\zeta) q_i` and the shortening
 :math:`u/l = \tfrac12 q_iq_jG_{ij} + \tfrac18 q_iq_jq_kq_lH_{ijkl}`,
@@ -51,12 +51,13 @@ from __future__ import annotations
 import itertools
 import logging
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from numba import njit
-from scipy.integrate import solve_ivp
 from scipy.linalg import eigh
 
 from . import _validate as v
@@ -68,16 +69,14 @@ from .properties import TABLE2, BeamHub
 from .quadrature import gauss_rule, nodes_for_wavenumber
 
 __all__ = [
-    "FreeVibration",
     "MultiModeCoefficients",
     "MultiModeLinear",
     "MultiModeModel",
     "linear_mode_shape",
     "multimode_coefficients",
-    "multimode_free_vibration",
     "multimode_linear_frequencies",
     "multimode_model",
-    "single_mode_free_vibration",
+    "speed_lambda",
 ]
 
 log = logging.getLogger(__name__)
@@ -99,9 +98,10 @@ def _sym(t: np.ndarray, axes: tuple[int, ...]) -> np.ndarray:
 class MultiModeCoefficients:
     """Tensor coefficients of ``n_modes`` cantilever modes (module docstring).
 
-    Attributes
+    Parameters
     ----------
     n_modes : int
+        Cantilever modes in the basis.
     k : ndarray
         Clamped-free eigenvalues ``k_i`` (-).
     delta, beta_squared, beta1 : float
@@ -174,10 +174,20 @@ def multimode_coefficients(
 
 @dataclass(frozen=True)
 class MultiModeModel:
-    """One variant of Table 1 with ``n_modes`` modes: the tensors it keeps."""
+    """One variant of Table 1 with ``n_modes`` modes: the tensors it keeps.
+
+    Parameters
+    ----------
+    variant : Variant
+        The axial-shortening model.
+    coefficients : MultiModeCoefficients
+        The effective tensors: those the variant drops are zero.
+    beam : BeamHub
+        Beam and hub.
+    """
 
     variant: Variant
-    coefficients: MultiModeCoefficients  # effective: vanishing tensors are zero
+    coefficients: MultiModeCoefficients
     beam: BeamHub
 
     @property
@@ -203,6 +213,20 @@ class MultiModeModel:
         ``2 beta1 dtheta_dot + beta3 . q_dot = 0`` eliminates the hub): mass
         ``beta4 - beta3 beta3^T / (4 beta1)``, the N-mode form of
         :func:`rotbeam.linear_frequencies` with ``hub="free"``.
+
+        Parameters
+        ----------
+        lam : float
+            ``lambda = theta_dot / beta`` (-).
+        hub : {"held", "free"}
+            Hub speed held or hub free.
+
+        Returns
+        -------
+        mass : ndarray
+            Shape ``(n, n)``.
+        stiffness : ndarray
+            ``beta5 - lambda^2 C2``, shape ``(n, n)``.
         """
         c = self.coefficients
         stiff = c["beta5"] - lam**2 * self.c2
@@ -213,8 +237,20 @@ class MultiModeModel:
             return c["beta4"] - np.outer(b3, b3) / (4.0 * c.beta1), stiff
         raise InputError(f"hub: must be 'held' or 'free', got {hub!r}")
 
-    def held_speed_rhs(self, lam: float):
-        """``f(tau, [q, q'])`` of the held-speed equations (module docstring; Numba kernel)."""
+    def held_speed_rhs(self, lam: float) -> Callable[[float, np.ndarray], np.ndarray]:
+        """The right-hand side of the held-speed equations (module docstring; Numba kernel).
+
+        Parameters
+        ----------
+        lam : float
+            ``lambda = theta_dot / beta`` (-).
+
+        Returns
+        -------
+        callable
+            ``f(tau, y)`` with ``y = [q, q']`` (time ``tau = beta t``), for
+            :func:`scipy.integrate.solve_ivp`.
+        """
         c = self.coefficients
         args = tuple(
             np.ascontiguousarray(a, dtype=float)
@@ -290,9 +326,28 @@ def _held_speed_kernel(y, lam, m4, m13, b12, k5, k6, c2, c4):  # pragma: no cove
 
 
 def multimode_model(
-    model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub = TABLE2
+    model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub | Any = TABLE2
 ) -> MultiModeModel:
     """The ``n_modes`` model of variant ``model``, Table 1 applied to the tensors.
+
+    ``beam`` is the uniform beam (cantilever modes) or a coefficient source
+    (:class:`rotbeam.models.CoefficientSource`, e.g. a blade's modal basis) whose
+    ``tensors(n_modes)`` are the tensors by name and ``coefficients(i)`` mode ``i``'s
+    betas (for ``k_i`` and ``beta_1``).
+
+    Parameters
+    ----------
+    model : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    n_modes : int
+        Modes in the basis.
+    beam : BeamHub or CoefficientSource
+        The uniform beam and hub (default the paper's Table 2), or a coefficient source.
+
+    Returns
+    -------
+    MultiModeModel
+        The model with its effective tensors.
 
     Examples
     --------
@@ -301,7 +356,20 @@ def multimode_model(
     -0.09742
     """
     var = variant(model)
-    c = multimode_coefficients(n_modes, beam)
+    if isinstance(beam, BeamHub):
+        c = multimode_coefficients(n_modes, beam)
+    else:
+        single = [beam.coefficients(i) for i in range(1, n_modes + 1)]
+        scales = beam.scales
+        c = MultiModeCoefficients(
+            n_modes,
+            np.array([x.k for x in single]),
+            scales.delta,
+            scales.beta_squared,
+            single[0].beta1,
+            beam.tensors(n_modes),
+        )
+        beam = scales
     tensors = {
         name: (np.zeros_like(t) if name in var.vanishing else t) for name, t in c.tensors.items()
     }
@@ -313,9 +381,10 @@ def multimode_model(
 class MultiModeLinear:
     """Linear frequencies of an N-mode model about steady spin (held hub speed).
 
-    Attributes
+    Parameters
     ----------
     model : str
+        Variant name.
     n_modes, mode : int
         Modes in the basis; the mode whose ``omega_n`` measures the speed.
     speed_ratio : ndarray
@@ -346,7 +415,19 @@ class MultiModeLinear:
         return np.sqrt(np.maximum(self.frequency_squared_ratio, 0.0))
 
     def points(self, mode: int | None = None) -> list[dict]:
-        """JSON-ready per-speed records for ``mode`` (default: :attr:`mode`)."""
+        """JSON-ready per-speed records of one mode.
+
+        Parameters
+        ----------
+        mode : int, optional
+            Which eigenvalue (1-based); default :attr:`mode`.
+
+        Returns
+        -------
+        list of dict
+            ``{"speed_ratio", "frequency_ratio", "stable"}`` per speed; the ratio is
+            ``None`` where unstable.
+        """
         j = (self.mode if mode is None else mode) - 1
         return [
             {
@@ -358,14 +439,31 @@ class MultiModeLinear:
         ]
 
 
-def _lam(mode: int, speed_ratio: float) -> float:
+def speed_lambda(mode: int, speed_ratio: float) -> float:
+    """``lambda = theta_dot / beta = Omega k_mode^2``, with ``Omega`` in ``omega_{n,mode}``.
+
+    Parameters
+    ----------
+    mode : int
+        The mode whose nonrotating frequency measures the speed.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_{n,mode}`` (-).
+
+    Returns
+    -------
+    float
+        ``lambda`` (-).
+    """
     return float(speed_ratio) * cantilever_mode(mode).k ** 2
+
+
+_lam = speed_lambda  # the short name this module's own formulas use
 
 
 def multimode_linear_frequencies(
     model: str | Variant,
     n_modes: int,
-    speed_ratios,
+    speed_ratios: Sequence[float] | np.ndarray,
     *,
     mode: int = 1,
     beam: BeamHub = TABLE2,
@@ -382,14 +480,22 @@ def multimode_linear_frequencies(
     Parameters
     ----------
     model : {"CM", "PM", "KM", "KPM"}
+        The axial-shortening model.
     n_modes : int
         Cantilever modes in the basis.
     speed_ratios : array_like
         ``Omega = theta_dot / omega_{n,mode}`` (-).
     mode : int, keyword-only
         Mode whose nonrotating frequency measures the speed (the CLI's ``--mode``).
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
     hub : {"held", "free"}, keyword-only
         Hub speed held, or hub free (angular momentum conserved).
+
+    Returns
+    -------
+    MultiModeLinear
+        ``(omega_j / omega_{n,j})^2`` per speed and eigenvalue.
 
     Examples
     --------
@@ -414,7 +520,25 @@ def linear_mode_shape(
     """Modal coordinates of linear mode ``mode`` about steady spin, tip value 1.
 
     Since every ``phi_i(1) = 1``, the tip deflection is ``sum(x)``; the vector is
-    scaled so that it is 1. ``Omega`` is measured in ``omega_{n,mode}``.
+    scaled so that it is 1.
+
+    Parameters
+    ----------
+    model : str or Variant
+        ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
+    n_modes : int
+        Cantilever modes in the basis.
+    mode : int
+        Which linear mode (1-based, ascending frequency).
+    speed_ratio : float
+        Held hub speed ``Omega = theta_dot / omega_{n,mode}`` (-).
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+
+    Returns
+    -------
+    ndarray, shape (n_modes,)
+        Modal coordinates, summing to 1.
     """
     mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
     m = multimode_model(model, n_modes, beam)
@@ -422,171 +546,3 @@ def linear_mode_shape(
     _, vec = eigh(stiff, mass)
     x = vec[:, mode - 1]
     return x / x.sum()
-
-
-@dataclass(frozen=True)
-class FreeVibration:
-    """Free vibration of a reduced model at held hub speed.
-
-    Attributes
-    ----------
-    model : str
-    n_modes, mode : int
-    speed_ratio, amplitude : float
-        ``Omega`` (-) and initial tip deflection / l (-).
-    frequency_ratio : float
-        Measured ``omega / omega_{n,mode}`` (NaN unless ``status == "ok"``).
-    linear_frequency_ratio : float
-        Linear value of the same model (0 if unstable).
-    tip_amplitude : float
-        Measured ``max |tip| / l``.
-    status, message : str
-    """
-
-    model: str
-    n_modes: int
-    mode: int
-    speed_ratio: float
-    amplitude: float
-    frequency_ratio: float
-    linear_frequency_ratio: float
-    tip_amplitude: float
-    status: str
-    message: str
-
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
-
-
-def multimode_free_vibration(
-    model: str | Variant = "PM",
-    n_modes: int = 1,
-    *,
-    mode: int = 1,
-    speed_ratio: float = 1.0,
-    amplitude: float = 0.1,
-    periods: float = 8.0,
-    samples_per_period: int = 100,
-    shape: str = "rotating",
-    rtol: float = 1e-8,
-    beam: BeamHub = TABLE2,
-) -> FreeVibration:
-    """Release the held-speed N-mode model from rest with tip ``amplitude`` and time it.
-
-    Parameters
-    ----------
-    shape : {"rotating", "cantilever"}, keyword-only
-        Initial shape: linear mode ``mode`` of this basis about steady spin
-        (PM's, which equals KM's) or cantilever mode ``mode`` alone. For one
-        mode they coincide.
-    periods : float
-        Record length in linear periods.
-    rtol : float
-        DOP853 relative tolerance (the frequency changes by < 1e-7 from 1e-8 to 1e-10).
-
-    The frequency is measured like the reference's (harmonic fit near the linear
-    frequency, :func:`rotbeam.reference.signal.measure_frequency`).
-
-    Returns
-    -------
-    FreeVibration
-        Status ``"unstable"`` when the straight beam is statically unstable,
-        ``"integration-failed"`` / frequency-measurement statuses otherwise.
-    """
-    from .reference.signal import measure_frequency
-
-    mode = v.integer("mode", mode, minimum=1, maximum=n_modes)
-    amplitude = v.real("amplitude", amplitude, minimum=0.0)
-    m = multimode_model(model, n_modes, beam)
-    lin = multimode_linear_frequencies(m.variant, n_modes, [speed_ratio], mode=mode, beam=beam)
-    r2 = float(lin.frequency_squared_ratio[0, mode - 1])
-    args = (m.variant.name, n_modes, mode, float(speed_ratio), amplitude)
-    if not lin.stable[0].all() or r2 < 1e-4:  # any divergent (or ~critical) mode
-        return FreeVibration(
-            *args,
-            float("nan"),
-            0.0,
-            float("nan"),
-            "unstable",
-            "straight configuration statically unstable at this speed",
-        )
-    if shape == "rotating":
-        x0 = linear_mode_shape("PM", n_modes, mode, speed_ratio, beam)
-    elif shape == "cantilever":
-        x0 = np.eye(n_modes)[mode - 1]
-    else:
-        raise ValueError(f"shape: must be 'rotating' or 'cantilever', got {shape!r}")
-    k2 = cantilever_mode(mode).k ** 2
-    mu = math.sqrt(r2) * m.coefficients.k[mode - 1] ** 2  # omega / beta
-    t_end = periods * 2.0 * math.pi / mu
-    t_eval = np.linspace(0.0, t_end, int(periods * samples_per_period) + 1)
-    sol = solve_ivp(
-        m.held_speed_rhs(_lam(mode, speed_ratio)),
-        (0.0, t_end),
-        np.concatenate([amplitude * x0, np.zeros(n_modes)]),
-        method="DOP853",
-        t_eval=t_eval,
-        rtol=rtol,
-        atol=1e-12 * max(amplitude, 1e-6),
-    )
-    if sol.status != 0:
-        return FreeVibration(
-            *args, float("nan"), math.sqrt(r2), float("nan"), "integration-failed", sol.message
-        )
-    tip = sol.y[:n_modes].sum(axis=0)
-    meas = measure_frequency(sol.t, tip, expected=mu)
-    log.debug("%s N=%d mode %d Omega=%g A=%g: %s", *args, meas.message)
-    return FreeVibration(
-        *args,
-        meas.omega / k2 if meas.success else float("nan"),
-        math.sqrt(r2),
-        meas.amplitude,
-        meas.status,
-        meas.message,
-    )
-
-
-def single_mode_free_vibration(
-    model: str | Variant = "PM",
-    *,
-    mode: int = 1,
-    speed_ratio: float = 1.0,
-    amplitude: float = 0.1,
-    beam: BeamHub = TABLE2,
-) -> FreeVibration:
-    """The paper's single-mode model (basis ``{phi_mode}``), eq. (38), exactly.
-
-    Eq. (38) at held speed is a conservative one-degree-of-freedom oscillator, so
-    its frequency for the orbit released from ``q = amplitude``, ``q' = 0`` (``A =
-    max|q|`` = tip deflection / l, the reference's initial tip deflection) is the
-    energy-integral value :func:`rotbeam.frequency.exact_frequency`; no
-    integration, no measurement error.
-    """
-    from .frequency.exact import exact_frequency
-    from .models import hub_beam_model
-
-    eq = hub_beam_model(model, mode, beam).constant_speed(speed_ratio)
-    args = (variant(model).name, 1, int(mode), float(speed_ratio), float(amplitude))
-    if eq.k1 <= 0:
-        return FreeVibration(
-            *args,
-            float("nan"),
-            0.0,
-            float("nan"),
-            "unstable",
-            "straight configuration statically unstable at this speed",
-        )
-    value, status = exact_frequency(eq.k1, eq.k3, eq.eps3, float(amplitude)).scalar()
-    if value is None:
-        return FreeVibration(
-            *args,
-            float("nan"),
-            math.sqrt(eq.k1),
-            float("nan"),
-            status,
-            f"eq. (38) has no orbit of this amplitude ({status})",
-        )
-    return FreeVibration(
-        *args, value, math.sqrt(eq.k1), float(amplitude), "ok", "energy integral of eq. (38)"
-    )

@@ -12,15 +12,17 @@ padding, biased by well under 1e-3 of a raw bin ``1 / (N dt)``.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import InputError
 
 __all__ = ["WINDOWS", "Peak", "Spectrum", "amplitude_spectrum", "refine_peaks", "spectrum"]
 
-WINDOWS = {
+WINDOWS: dict[str, Callable[[int], np.ndarray]] = {
     "hann": np.hanning,
     "blackman": np.blackman,
     "hamming": np.hamming,
@@ -31,7 +33,15 @@ WINDOWS = {
 
 @dataclass(frozen=True)
 class Peak:
-    """A refined spectral peak: frequency (Hz) and amplitude (signal units)."""
+    """A refined spectral peak.
+
+    Parameters
+    ----------
+    frequency : float
+        Peak frequency (Hz).
+    amplitude : float
+        Peak amplitude (signal units).
+    """
 
     frequency: float
     amplitude: float
@@ -41,7 +51,7 @@ class Peak:
 class Spectrum:
     """One-sided amplitude spectrum of a real signal.
 
-    Attributes
+    Parameters
     ----------
     frequency : ndarray
         Bin frequencies (Hz), zero padded grid.
@@ -94,7 +104,7 @@ def _check(signal: np.ndarray, sample_interval: float, window: str, zero_padding
 
 
 def amplitude_spectrum(
-    signal, sample_interval: float, *, window: str = "hann", zero_padding: int = 4
+    signal: ArrayLike, sample_interval: float, *, window: str = "hann", zero_padding: int = 4
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """Windowed, zero-padded one-sided amplitude spectrum of ``signal`` (last axis).
 
@@ -111,7 +121,12 @@ def amplitude_spectrum(
 
     Returns
     -------
-    frequency : ndarray (Hz), amplitude : ndarray (..., M), resolution : float (Hz)
+    frequency : ndarray
+        Bin frequencies of the padded grid (Hz).
+    amplitude : ndarray, shape (..., M)
+        Amplitude per bin (signal units; a pure sine of amplitude ``a`` peaks at ``a``).
+    resolution : float
+        Raw resolution ``1 / (N dt)`` before padding (Hz).
     """
     x = np.asarray(signal, dtype=float)
     _check(x, sample_interval, window, zero_padding)
@@ -129,8 +144,24 @@ def refine_peaks(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Refined ``(frequency, amplitude)`` of the largest bin of each row.
 
-    ``df`` is the bin spacing (Hz); bins below ``min_bin`` (near DC) are ignored.
-    A peak at the edge of the searched range is returned unrefined.
+    A Gaussian (log-parabola) through the largest bin and its neighbours refines
+    each peak; one at the edge of the searched range is returned unrefined.
+
+    Parameters
+    ----------
+    amplitude : ndarray, shape (M,) or (R, M)
+        Amplitude spectra, one per row.
+    df : float
+        Bin spacing (Hz).
+    min_bin : int
+        Bins below it (near DC) are ignored.
+
+    Returns
+    -------
+    frequency : ndarray, shape (R,)
+        Refined peak frequency per row (Hz).
+    amplitude : ndarray, shape (R,)
+        Refined peak amplitude per row.
     """
     amp = np.atleast_2d(amplitude)
     rows = amp.shape[0]
@@ -155,7 +186,7 @@ def refine_peaks(
 
 
 def spectrum(
-    signal,
+    signal: ArrayLike,
     sample_interval: float,
     *,
     window: str = "hann",
@@ -178,6 +209,11 @@ def spectrum(
     min_frequency : float
         Peaks below this frequency (Hz) are ignored; at least two raw bins are
         always skipped so the removed mean cannot win.
+
+    Returns
+    -------
+    Spectrum
+        Frequencies (Hz), amplitudes, the refined dominant peak and the resolution.
 
     Examples
     --------

@@ -6,20 +6,21 @@ import click
 
 from .. import _validate
 from ..coefficients import BETA_NAMES, coefficients
-from ..linear import linear_frequencies
+from ..linear import Hub, linear_frequencies
 from ..models import hub_beam_model
 from ._common import (
     beam_option,
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     model_option,
     resolve_beam,
 )
 
 
-@click.command("coefficients")
+@click.command("coefficients", short_help="Corrected beta_1 to beta_13, k and omega_n of one mode.")
 @mode_option
 @beam_option
 @json_option
@@ -42,7 +43,7 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
         click.echo(f"  beta_{i:<3d} {c.beta(i): .12g}")
 
 
-@click.command("linear")
+@click.command("linear", short_help="Linear frequency ratio versus hub speed, hub held or free.")
 @model_option
 @mode_option
 @click.option(
@@ -51,13 +52,14 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
     type=float,
     multiple=False,
     default=None,
-    help="(use the positional form: --speed-ratio 0 0.5 1)",
+    help="Hub speed ratio Omega = theta_dot / omega_n (>= 0); more speeds may follow "
+    "as MORE_SPEEDS: --speed-ratio 0 0.5 1 [default: 0].",
 )
 @click.argument("more_speeds", nargs=-1, type=float)
 @click.option(
     "--hub",
     type=click.Choice(["held", "free"]),
-    default="held",
+    default=library_default(linear_frequencies, "hub"),
     show_default=True,
     help="Hub speed held (eq. 37) or hub free after spin-up (coupled eq. 36).",
 )
@@ -76,12 +78,14 @@ def linear_cmd(
     mode: int,
     speed_ratio: float | None,
     more_speeds: tuple[float, ...],
-    hub: str,
+    hub: Hub,
     n_modes: int,
     beam_file: str | None,
     as_json: bool,
 ) -> None:
     """Linear frequency ratio omega/omega_n versus speed ratio Omega = theta_dot/omega_n.
+
+    The speeds are --speed-ratio and the MORE_SPEEDS after it.
 
     Example: rotbeam linear --model PM --mode 1 --speed-ratio 0 0.5 1 1.5 --json
     """

@@ -1,21 +1,28 @@
-"""``rotbeam simulate`` and ``rotbeam cascade`` (issue 3)."""
+"""``rotbeam simulate`` and ``rotbeam cascade``: spin-up simulations of eq. (36), Figs. 3-6."""
 
 from __future__ import annotations
 
 import math
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import click
 
 from .. import _validate
+from ..cascade import cascade
 from ..errors import InputError
 from ..models import VARIANTS, hub_beam_model
+from ..simulation import spin_up
+
+if TYPE_CHECKING:
+    from ..simulation import SimulationOptions
 from ._common import (
     beam_option,
     echo_json,
     handle_input_errors,
     json_option,
+    library_default,
     mode_option,
     model_option,
     parse_range,
@@ -26,10 +33,12 @@ DEFAULT_TARGET_SPEED_RATIO = 0.5
 """``simulate``'s hub speed when neither a ratio nor a physical speed is given."""
 
 
-def _options(rtol: float | None, atol: float | None, sample_interval: float | None = None):
+def _options(
+    rtol: float | None, atol: float | None, sample_interval: float | None = None
+) -> SimulationOptions:
     from ..simulation import SimulationOptions
 
-    kw = {}
+    kw: dict[str, Any] = {}
     if rtol is not None:
         kw["rtol"] = rtol
     if atol is not None:
@@ -89,7 +98,7 @@ def _plot_run(result, stem: Path) -> list[Path]:
     return save_figure(plot_run(result), stem)
 
 
-@click.command("simulate")
+@click.command("simulate", short_help="Spin-up or prescribed-motion simulation; FFT of q(t).")
 @model_option
 @mode_option
 @_n_modes_option
@@ -115,7 +124,13 @@ def _plot_run(result, stem: Path) -> list[Path]:
     "linear frequency]. The JSON then also carries the time series t (s), "
     "tip_deflection_m (m, hub frame) and theta_dot (rad/s).",
 )
-@click.option("--duration", type=float, default=10.0, show_default=True, help="Simulated time (s).")
+@click.option(
+    "--duration",
+    type=float,
+    default=library_default(spin_up, "duration"),
+    show_default=True,
+    help="Simulated time (s).",
+)
 @click.option(
     "--pulse-duration",
     type=float,
@@ -223,7 +238,7 @@ def simulate_cmd(
         out = Path(out_dir)
         basis = "" if result.n_modes == 1 else f"_{result.n_modes}modes"
         stem = f"simulate_{result.model}_mode{result.mode}{basis}_{result.hub}"
-        write_json(out / f"{stem}.json", _jsonable(payload))
+        write_json(out / f"{stem}.json", payload)  # write_json cleans non-finite values
         write_netcdf(out / f"{stem}.nc", result.to_dataset())
         _plot_run(result, out / stem)
         payload["out"] = str(out)
@@ -246,16 +261,9 @@ def simulate_cmd(
     click.echo(f"  energy drift          {result.energy_drift:.3g}")
 
 
-def _jsonable(payload: dict) -> dict:
-    import math
-
-    return {
-        k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-        for k, v in payload.items()
-    }
-
-
-@click.command("cascade")
+@click.command(
+    "cascade", short_help="Spin-up spectra over preset speeds as a waterfall (Figs. 3-6)."
+)
 @click.option(
     "--model",
     "models",
@@ -274,7 +282,11 @@ def _jsonable(payload: dict) -> dict:
     help="START:STOP:COUNT or a comma list of Omega = theta_dot / omega_n.",
 )
 @click.option(
-    "--duration", type=float, default=10.0, show_default=True, help="Simulated time per run (s)."
+    "--duration",
+    type=float,
+    default=library_default(cascade, "duration"),
+    show_default=True,
+    help="Simulated time per run (s).",
 )
 @click.option(
     "--pulse-duration",

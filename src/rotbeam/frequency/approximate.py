@@ -1,7 +1,7 @@
 r"""Closed-form approximations of the amplitude-frequency relation of eq. (38).
 
 All start from the same substitution as the exact relation
-(:mod:`rotbeam.frequency.exact`): :math:`q = A\cos\tau`, :math:`\tau'^2 = f(\tau)`,
+(:mod:`rotbeam.frequency.period`): :math:`q = A\cos\tau`, :math:`\tau'^2 = f(\tau)`,
 :math:`\omega/\omega_n = \langle f^{-1/2}\rangle^{-1}`.
 
 * **Time transformation, first order** (``ttm1``): replace :math:`\tau'` by its
@@ -22,8 +22,10 @@ computed in closed form (``_mean_f``) so no quadrature is involved.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .exact import NO_ORBIT, OK, FrequencyResult, orbit_status
+from ..errors import InputError
+from .period import NO_ORBIT, OK, FrequencyResult, orbit_status
 
 __all__ = ["APPROXIMATIONS", "approximate_frequency", "hb1_frequency"]
 
@@ -66,23 +68,50 @@ def _ttm2(k1, k3, eps3, a):
 
 
 def hb1_frequency(k1, k3, eps3, a):
-    """Single-term harmonic balance: ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))``."""
-    return np.sqrt((k1 + 0.75 * k3 * a * a) / (1.0 + 0.5 * eps3 * a * a))
+    """Single-term harmonic balance, the closed form of
+    :func:`rotbeam.response.harmonic.hb1_frequency` (imported on use: the harmonic
+    balance package is heavier than these formulas)."""
+    from ..response.harmonic import hb1_frequency as closed_form
+
+    return closed_form(k1, k3, eps3, a)
 
 
 APPROXIMATIONS = {"ttm1": _ttm1, "ttm2": _ttm2, "hb1": hb1_frequency}
 """Closed-form approximations by name."""
 
 
-def approximate_frequency(method: str, k1, k3, eps3, amplitude) -> FrequencyResult:
+def approximate_frequency(
+    method: str, k1: ArrayLike, k3: ArrayLike, eps3: ArrayLike, amplitude: ArrayLike
+) -> FrequencyResult:
     """Frequency ratio by ``method`` in :data:`APPROXIMATIONS` (vectorised).
 
     Points without a periodic orbit get the same statuses as the exact relation.
+
+    Parameters
+    ----------
+    method : {"ttm1", "ttm2", "hb1"}
+        First- or second-order time transformation, or one-term harmonic balance
+        (module docstring; docs/theory.md, "The approximations").
+    k1 : float or array_like
+        Linear stiffness ``1 - eps_1 Omega^2`` of eq. (39) (-).
+    k3 : float or array_like
+        Cubic stiffness ``eps_4 - eps_2 Omega^2`` of eq. (39) (-).
+    eps3 : float or array_like
+        Nonlinear inertia ``beta_13 / beta_4`` (-).
+    amplitude : float or array_like
+        Tip amplitude ``A = max|q|`` = tip deflection / l (-). All four broadcast.
+
+    Returns
+    -------
+    FrequencyResult
+        ``omega / omega_n`` per point with its status; ``error_estimate`` is zero
+        (an approximation has no internal error estimate; compare with
+        :func:`rotbeam.exact_frequency`).
     """
     try:
         formula = APPROXIMATIONS[method]
     except KeyError:
-        raise ValueError(
+        raise InputError(
             f"method: must be one of {', '.join(APPROXIMATIONS)}, got {method!r}"
         ) from None
     k1, k3, eps3, a = np.broadcast_arrays(

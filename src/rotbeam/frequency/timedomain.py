@@ -8,7 +8,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..models import ConstantSpeedEquation
-from .exact import OK, FrequencyResult, orbit_status
+from .period import NOT_CONVERGED, OK, FrequencyResult, orbit_status
 
 __all__ = ["time_domain_frequency"]
 
@@ -21,6 +21,22 @@ def time_domain_frequency(
     Starts at ``q = A``, ``q' = 0``; the crossing times are located by the solver's
     event root finding on its dense output, and the period is the least-squares
     slope of crossing time against half-period index.
+
+    Parameters
+    ----------
+    equation : ConstantSpeedEquation
+        Eq. (38) at its held speed.
+    amplitude : float
+        Tip amplitude ``A = q(0)`` (-).
+    periods : int
+        Periods integrated (their half-period crossings enter the fit).
+    rtol : float
+        Relative tolerance of the integrator; the absolute one is ``rtol * A``.
+
+    Returns
+    -------
+    FrequencyResult
+        Zero-dimensional result: ``omega / omega_n`` and its status.
     """
     status = orbit_status(equation.k1, equation.k3, equation.eps3, amplitude)
     if int(status) != OK or amplitude == 0.0:
@@ -49,8 +65,10 @@ def time_domain_frequency(
         dense_output=False,
     )
     times = sol.t_events[0]
-    if times.size < 3:
-        return FrequencyResult(np.asarray(np.nan), np.asarray(3), "time_domain", np.zeros(()))
+    if sol.status != 0 or times.size < 3:  # the integrator stopped, or too few crossings
+        return FrequencyResult(
+            np.asarray(np.nan), np.asarray(NOT_CONVERGED), "time_domain", np.zeros(())
+        )
     n = min(times.size, 2 * periods)
     idx = np.arange(n)
     coef = np.polyfit(idx, times[:n], 1)

@@ -25,6 +25,7 @@ from ..response import hbcore
 from ..response.continuation import ContinuationOptions, Correction, continue_branch
 from ..response.harmonic import harmonic_basis
 from ..response.polynomial import PolynomialSystem, from_multimode
+from ..status import STATICALLY_UNSTABLE
 from .backbone import (
     _TOLERANCE,
     DEFAULT_HARMONICS,
@@ -114,7 +115,7 @@ def nnm_branch(
     NNMResult
         Points in arc-length order (``A`` may repeat past a fold). Status ``"ok"``
         (reached ``max_amplitude`` or returned to ``A = 0``), ``"max_points"``,
-        ``"unstable"`` (no NNM at this speed) or ``"failed"`` (corrector failed at the
+        ``"statically_unstable"`` (no NNM at this speed) or ``"failed"`` (corrector failed at the
         minimum step; every converged point is kept).
     """
     n_modes = _validate.integer("n_modes", n_modes, minimum=1, maximum=40)
@@ -136,7 +137,7 @@ def nnm_branch(
             **meta,
             harmonics=basis.harmonics,
             linear=w_lin,
-            status="unstable",
+            status=STATICALLY_UNSTABLE,
             message="straight configuration statically unstable at this speed: no NNM",
         )
     # start on the linear mode at a small amplitude (A = 0 itself is singular: w and

@@ -23,7 +23,7 @@ __all__ = ["PaperConfig"]
 class PaperConfig:
     """Grids and options of the paper reproduction (defaults: the full run).
 
-    Attributes
+    Parameters
     ----------
     beam : BeamHub
         Beam and hub (default: the paper's Table 2).
@@ -87,7 +87,20 @@ class PaperConfig:
 
     @classmethod
     def preset(cls, *, quick: bool = False, beam: BeamHub = TABLE2) -> PaperConfig:
-        """The full study, or with ``quick`` the coarse one (runs in seconds)."""
+        """The full study, or with ``quick`` the coarse one (runs in seconds).
+
+        Parameters
+        ----------
+        quick : bool
+            The coarse preset.
+        beam : BeamHub
+            Beam and hub.
+
+        Returns
+        -------
+        PaperConfig
+            The preset.
+        """
         full = cls(beam=beam)
         if not quick:
             return full
@@ -109,7 +122,13 @@ class PaperConfig:
         real("cascade_periods", self.cascade_periods, minimum=3.0, strict=False, maximum=1e4)
 
     def cascade_duration(self) -> float:
-        """Time simulated per spin-up (s): ``cascade_periods`` periods of mode ``min(modes)``."""
+        """Time simulated per spin-up, pulse included.
+
+        Returns
+        -------
+        float
+            ``cascade_periods`` nonrotating periods of mode ``min(modes)`` (s).
+        """
         from ..coefficients import coefficients
 
         return (
@@ -117,12 +136,29 @@ class PaperConfig:
         )
 
     def as_dict(self) -> dict:
-        """JSON-ready inputs (the beam as its parameters)."""
+        """JSON-ready inputs (the beam as its parameters).
+
+        Returns
+        -------
+        dict
+            Field name -> value.
+        """
         d = asdict(self)
         d["beam"] = asdict(self.beam)
         return d
 
     def digest(self, version: str) -> str:
-        """SHA-256 of the inputs and the rotbeam version (stamped in summary.json)."""
+        """SHA-256 of the inputs and the rotbeam version (stamped in summary.json).
+
+        Parameters
+        ----------
+        version : str
+            rotbeam's version.
+
+        Returns
+        -------
+        str
+            Hex digest.
+        """
         text = json.dumps({"inputs": self.as_dict(), "version": version}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()

@@ -52,7 +52,13 @@ def _stages() -> tuple[Stage, ...]:
 
 
 def stage_names() -> tuple[str, ...]:
-    """Names of the stages, in run order."""
+    """Names of the stages, in run order.
+
+    Returns
+    -------
+    tuple of str
+        Stage ids, as ``rotbeam paper`` runs them.
+    """
     return tuple(s.name for s in _stages())
 
 

@@ -16,7 +16,7 @@ BASIS: dict[str, dict[str, Any]] = {"1": {"lw": 0.9, "mfc": "white"}, "N": {"lw"
 
 
 def error_figure(result: Any) -> Any:
-    """Figure of an :class:`~rotbeam.adjudicate.Adjudication` (see error_figure_from_rows)."""
+    """Figure of a :class:`~rotbeam.reference.adjudicate.Adjudication` (error_figure_from_rows)."""
     o = result.options
     return error_figure_from_rows(
         result.rows, modes=o.modes, speed_ratios=o.speed_ratios, n_modes=o.n_modes, models=o.models

@@ -30,6 +30,7 @@ from .. import _validate as v
 from ..errors import InputError
 from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
+from ..status import check as check_status
 from .signal import MeasuredFrequency, measure_frequency
 
 __all__ = [
@@ -44,7 +45,13 @@ log = logging.getLogger(__name__)
 
 
 def exudyn_available() -> bool:
-    """True if the optional dependency ``exudyn`` can be imported."""
+    """Whether the optional dependency ``exudyn`` can be imported.
+
+    Returns
+    -------
+    bool
+        True if ``rotbeam[reference]`` is installed.
+    """
     import importlib.util
 
     return importlib.util.find_spec("exudyn") is not None
@@ -128,9 +135,10 @@ class ReferenceOptions:
 class ReferenceResult:
     """Frequency of the reference beam's free vibration.
 
-    Attributes
+    Parameters
     ----------
     mode : int
+        Mode index.
     speed_ratio : float
         ``Omega = theta_dot(0) / omega_n`` (-).
     amplitude : float
@@ -142,19 +150,25 @@ class ReferenceResult:
     tip_amplitude : float
         Measured ``max |tip deflection| / l`` in the hub frame.
     linear_estimate : float
-        Exact linear in-plane ratio (held hub) used to size the run.
+        Linear in-plane ratio of the continuum (held hub) used to size the run.
     elements, steps : int
+        ANCF elements and time steps of the finest run.
     time_step : float
         Finest step used (s).
     axial_stiffness_ratio : float
+        ``EA l^2 / EI`` used (-).
     hub : {"held", "free"}
+        Hub speed held or hub free.
     wall_time : float
         Seconds (all runs).
     spread : float
         Half-period spread of the record (mode mixing indicator).
+    status, message : str
+        Outcome (:func:`reference_frequency` lists the statuses) and what happened.
     mixing : float
         RMS of the other modes' lines over the record's RMS (-).
-    status, message : str
+    options : dict
+        The :class:`ReferenceOptions` of the run, as a dict.
     """
 
     mode: int
@@ -176,20 +190,47 @@ class ReferenceResult:
     mixing: float = 0.0
     options: dict[str, Any] = field(default_factory=dict, repr=False)
 
+    def __post_init__(self) -> None:
+        check_status(self.status)
+
     @property
     def success(self) -> bool:
         """A usable value: ``"ok"`` or ``"mixed"`` (other modes in the record, flagged)."""
         return self.status in ("ok", "mixed")
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (NaN left for the caller's cleaner)."""
+        """All fields as a dict.
+
+        Returns
+        -------
+        dict
+            JSON-ready apart from NaN (left for the caller's cleaner).
+        """
         return asdict(self)
 
 
 def axial_stiffness_ratio(
     mode: int, speed_ratio: float, options: ReferenceOptions, beam: BeamHub = TABLE2
 ) -> float:
-    """``EA l^2/EI`` of a run: the option, or the nearly-inextensible default (see options)."""
+    """The axial stiffness ratio of a run.
+
+    Parameters
+    ----------
+    mode : int
+        Mode index.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_n`` (-).
+    options : ReferenceOptions
+        Its ``axial_stiffness_ratio`` wins if given, else ``root_strain`` sets it.
+    beam : BeamHub
+        Beam and hub.
+
+    Returns
+    -------
+    float
+        ``EA l^2 / EI`` (-): the option, or the nearly inextensible default
+        ``max(1e6, lambda^2 (delta + 1/2) / root_strain)``.
+    """
     if options.axial_stiffness_ratio is not None:
         return float(options.axial_stiffness_ratio)
     lam = speed_ratio * cantilever_mode(mode).k ** 2
@@ -250,16 +291,18 @@ def reference_frequency(
     amplitude : float
         Initial tip deflection / l (-), > 0.
     options : ReferenceOptions
+        Discretisation and run options.
     beam : BeamHub
+        Beam and hub; default the paper's Table 2.
 
     Returns
     -------
     ReferenceResult
         ``status`` ``"ok"``, ``"mixed"`` (other modes in the record; value from
-        the harmonic fit, flagged), ``"solver-failed"``, ``"too-few-crossings"``
-        or ``"fit-failed"``.
+        the harmonic fit, flagged), ``"solver_failed"``, ``"too_few_crossings"``,
+        ``"fit_failed"`` or ``"not_converged"`` (:mod:`rotbeam.status`).
     """
-    from ..rotating_beam_exact import exact_inplane_frequency_ratios
+    from ..continuum import continuum_inplane_frequency_ratios
     from .initial import initial_state
     from .model import simulate
 
@@ -272,7 +315,7 @@ def reference_frequency(
     hub_speed = speed_ratio * omega_n
     ea_ratio = axial_stiffness_ratio(mode, speed_ratio, options, beam)
     ea = ea_ratio * beam.flexural_rigidity / beam.length**2
-    r2 = exact_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
+    r2 = continuum_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
     lin = math.sqrt(max(r2, 1e-6))
     expect = lin
     if options.free_hub:  # the coupled frequency is higher: size the step with eq. (36)

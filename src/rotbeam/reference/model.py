@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..properties import BeamHub
+from ..status import SOLVER_FAILED
 from .initial import InitialState
 
 __all__ = ["Run", "simulate"]
@@ -195,13 +196,13 @@ def simulate(
     ss.solution.sensors.writePeriod = end_time / steps
     ss.solution.file.write = False
     start = time.perf_counter()
-    status, message = "solver-failed", ""
+    status, message = SOLVER_FAILED, ""
     for attempt in range(2):  # Newton may stall on round-off: one retry, looser tolerance
         try:
             ok = mbs.SolveDynamic(ss, showHints=False)
-            status, message = ("ok", "completed") if ok is not False else ("solver-failed", "")
+            status, message = ("ok", "completed") if ok is not False else (SOLVER_FAILED, "")
         except Exception as exc:  # Exudyn raises its own SolverError/InternalError types
-            status, message = "solver-failed", f"{type(exc).__name__}: {exc}"
+            status, message = SOLVER_FAILED, f"{type(exc).__name__}: {exc}"
         if status == "ok":
             break
         log.info("Exudyn Newton failed (attempt %d); retrying with 10x tolerance", attempt + 1)
@@ -212,9 +213,9 @@ def simulate(
         log.warning("Exudyn run failed: %s", message)
         empty = np.zeros(0)
         return Run(empty, empty, empty, int(steps), wall, status, message)
-    tip = mbs.GetSensorStoredData(s_tip)
-    rot = mbs.GetSensorStoredData(s_rot)
-    vel = mbs.GetSensorStoredData(s_vel)
+    tip = np.asarray(mbs.GetSensorStoredData(s_tip))
+    rot = np.asarray(mbs.GetSensorStoredData(s_rot))
+    vel = np.asarray(mbs.GetSensorStoredData(s_vel))
     n = min(len(tip), len(rot), len(vel))
     t, x, y, th = tip[:n, 0], tip[:n, 1], tip[:n, 2], rot[:n, 3]
     tip_y = -np.sin(th) * x + np.cos(th) * y

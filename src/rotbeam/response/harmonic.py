@@ -33,23 +33,30 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _validate
+from ..errors import InputError
 from ..models import ConstantSpeedEquation
 
 __all__ = [
+    "MAX_HARMONICS",
     "HarmonicBasis",
     "amplitude",
     "evaluate",
     "forced_residual",
     "free_residual",
     "harmonic_basis",
+    "hb1_frequency",
 ]
+
+# Highest harmonic a basis accepts (the library and every CLI command use this one cap);
+# its AFT matrices grow as H^2 and the cubic eq. (38) converges with far fewer harmonics.
+MAX_HARMONICS = 200
 
 
 @dataclass(frozen=True)
 class HarmonicBasis:
     """A set of retained harmonics and its AFT matrices (built by :func:`harmonic_basis`).
 
-    Attributes
+    Parameters
     ----------
     harmonics : int
         Highest harmonic ``H``.
@@ -61,6 +68,11 @@ class HarmonicBasis:
         Harmonic number and kind (0 constant, 1 cosine, 2 sine) of each unknown.
     samples : int
         Number of time samples ``N = 4 H + 1`` per period (exact, see module notes).
+    value, d1, d2 : numpy.ndarray
+        ``(N, n)`` matrices: ``q``, ``dq/dtau`` and ``d2q/dtau2`` at the samples per
+        unit coefficient.
+    project : numpy.ndarray
+        ``(n, N)`` projection of samples onto the coefficients.
     """
 
     harmonics: int
@@ -69,10 +81,10 @@ class HarmonicBasis:
     orders: np.ndarray = field(repr=False)
     kinds: np.ndarray = field(repr=False)
     samples: int
-    value: np.ndarray = field(repr=False)  # (N, n): q at the samples
-    d1: np.ndarray = field(repr=False)  # (N, n): dq/dtau
-    d2: np.ndarray = field(repr=False)  # (N, n): d2q/dtau2
-    project: np.ndarray = field(repr=False)  # (n, N): samples -> coefficients
+    value: np.ndarray = field(repr=False)
+    d1: np.ndarray = field(repr=False)
+    d2: np.ndarray = field(repr=False)
+    project: np.ndarray = field(repr=False)
 
     @property
     def size(self) -> int:
@@ -80,13 +92,37 @@ class HarmonicBasis:
         return int(self.orders.size)
 
     def index(self, order: int, kind: str) -> int | None:
-        """Position of the ``"cos"``/``"sin"``/``"const"`` term of ``order`` (or ``None``)."""
+        """Position of one Fourier term among the unknowns.
+
+        Parameters
+        ----------
+        order : int
+            Harmonic number.
+        kind : {"const", "cos", "sin"}
+            Kind of term.
+
+        Returns
+        -------
+        int or None
+            Its index in the coefficient vector, ``None`` if not retained.
+        """
         code = {"const": 0, "cos": 1, "sin": 2}[kind]
         hit = np.flatnonzero((self.orders == order) & (self.kinds == code))
         return int(hit[0]) if hit.size else None
 
     def matrices_at(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(value, d/dtau, d2/dtau2)`` matrices of shape ``(len(tau), n)`` at phases ``tau``."""
+        """The basis and its derivatives at arbitrary phases.
+
+        Parameters
+        ----------
+        tau : ndarray
+            Phases ``tau = w t*`` (rad).
+
+        Returns
+        -------
+        tuple of ndarray
+            ``(value, d/dtau, d2/dtau2)`` matrices of shape ``(len(tau), n)``.
+        """
         return _matrices(np.asarray(tau, dtype=float), self.orders, self.kinds)
 
 
@@ -109,7 +145,7 @@ def harmonic_basis(
     Parameters
     ----------
     harmonics : int
-        Highest harmonic ``H >= 1``.
+        Highest harmonic ``1 <= H <= MAX_HARMONICS`` (200).
     odd_only : bool
         Keep only odd harmonics. The reduced equation is odd in ``q`` so its symmetric
         solutions have only odd harmonics, but this is an *option*, never assumed:
@@ -117,8 +153,13 @@ def harmonic_basis(
         breaking would show.
     cosine_only : bool
         Keep only the constant and cosine terms (free vibration, ``q'(0) = 0``).
+
+    Returns
+    -------
+    HarmonicBasis
+        The retained terms and their AFT matrices on ``4 H + 1`` samples.
     """
-    H = _validate.integer("harmonics", harmonics, minimum=1, maximum=200)
+    H = _validate.integer("harmonics", harmonics, minimum=1, maximum=MAX_HARMONICS)
     orders, kinds = [], []
     if not odd_only:
         orders.append(0)
@@ -182,7 +223,7 @@ def forced_residual(
     if force != 0.0:
         i_sin = basis.index(1, "sin")
         if i_sin is None:
-            raise ValueError("forced_residual: the harmonic set must contain sin(tau)")
+            raise InputError("harmonics: the forced balance needs sin(tau) in the harmonic set")
         R[i_sin] -= force
     g0 = w2 * e3 * (2.0 * q * q2 + q1 * q1) + k1 + 3.0 * k3 * q * q
     g1 = 2.0 * w2 * e3 * q * q1 + 2.0 * damping * w
@@ -233,3 +274,15 @@ def amplitude(basis: HarmonicBasis, coefficients: np.ndarray) -> np.ndarray:
     refined = np.abs(np.einsum("pn,pn->p", X, v))
     out = np.maximum(refined, np.abs(samples[np.arange(X.shape[0]), i]))
     return out if np.ndim(coefficients) > 1 else out[0]
+
+
+def hb1_frequency(k1, k3, eps3, a):
+    """Single-term harmonic balance of eq. (38): ``sqrt((k1 + 3 k3 A^2/4) / (1 + eps3 A^2/2))``.
+
+    The balance of ``q = A cos(w t)`` projected on ``cos(w t)``; ``omega / omega_n``
+    (-) for ``k1, k3, eps3`` of :class:`rotbeam.ConstantSpeedEquation` and amplitude
+    ``a`` (-). The one closed form both the backbone's start
+    (:func:`rotbeam.response.backbone_hb`) and the ``hb1`` approximation of
+    :mod:`rotbeam.frequency` use.
+    """
+    return np.sqrt((k1 + 0.75 * k3 * a * a) / (1.0 + 0.5 * eps3 * a * a))

@@ -5,11 +5,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from ..spectra import Spectrum, spectrum
+from ..status import check as check_status
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["Hub", "SimulationResult", "Status"]
 
@@ -21,7 +25,7 @@ Hub = Literal["free", "prescribed"]
 class SimulationResult:
     """One run of eq. (36) (free hub) or of its q row (prescribed hub motion).
 
-    Attributes
+    Parameters
     ----------
     model, mode : str, int
         Variant and mode.
@@ -101,6 +105,9 @@ class SimulationResult:
     work_balance_drift: float | None = None
     length: float | None = None
 
+    def __post_init__(self) -> None:
+        check_status(self.status)
+
     @property
     def success(self) -> bool:
         """True when ``status == "ok"``."""
@@ -131,8 +138,13 @@ class SimulationResult:
         return self.q * self.length
 
     def series(self) -> dict[str, list[float]]:
-        """JSON-ready time series: ``t`` (s), ``tip_deflection_m`` (m), ``theta_dot``
-        (rad/s)."""
+        """JSON-ready time series.
+
+        Returns
+        -------
+        dict
+            ``t`` (s), ``tip_deflection_m`` (m) and ``theta_dot`` (rad/s), as lists.
+        """
         out = {"t": self.time.tolist(), "tip_deflection_m": self.tip_deflection_m.tolist()}
         out["theta_dot"] = self.theta_dot.tolist()
         return out
@@ -144,7 +156,20 @@ class SimulationResult:
         return float(np.max(np.abs(q))) if q.size else 0.0
 
     def spectrum(self, *, window: str = "hann", zero_padding: int = 4) -> Spectrum | None:
-        """Amplitude spectrum of ``q(t)`` after the pulse; None unless status is ok."""
+        """Amplitude spectrum of ``q(t)`` after the pulse.
+
+        Parameters
+        ----------
+        window : str
+            Window name (:func:`rotbeam.spectra.amplitude_spectrum`).
+        zero_padding : int
+            Zero-padding factor of the FFT.
+
+        Returns
+        -------
+        Spectrum or None
+            The spectrum and its refined peak; ``None`` unless ``status`` is ``"ok"``.
+        """
         if self.status != "ok":
             return None
         if (window, zero_padding) == ("hann", 4):  # summary, dataset and plot share it
@@ -165,7 +190,15 @@ class SimulationResult:
         )
 
     def summary(self) -> dict[str, Any]:
-        """JSON-ready summary (the ``rotbeam simulate --json`` payload)."""
+        """JSON-ready summary (the ``rotbeam simulate --json`` payload).
+
+        Returns
+        -------
+        dict
+            Model, mode, hub, status and message, target and final speed ratios, the
+            vibration frequency ratio and tip amplitude of the spectrum's peak (``None``
+            unless ok), the invariants' drifts and the solver's counters.
+        """
         spec = self.spectrum()
         return {
             "model": self.model,
@@ -192,8 +225,15 @@ class SimulationResult:
             "work_balance_drift": self.work_balance_drift,
         }
 
-    def to_dataset(self):
-        """The time series as an ``xarray.Dataset`` (units in attrs)."""
+    def to_dataset(self) -> xr.Dataset:
+        """The time series as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            ``theta`` (rad), ``q`` (-), their rates (rad/s, 1/s) over ``time`` (s); the
+            :meth:`summary` as global attributes.
+        """
         import xarray as xr
 
         attrs = {
@@ -201,13 +241,13 @@ class SimulationResult:
             for k, val in self.summary().items()
             if not (isinstance(val, float) and not math.isfinite(val))
         }
-        data = {
+        data: dict[str, Any] = {
             "theta": ("time", self.theta, {"units": "rad", "long_name": "hub angle"}),
             "q": ("time", self.q, {"units": "1", "long_name": "tip deflection / l"}),
             "theta_dot": ("time", self.theta_dot, {"units": "rad/s", "long_name": "hub speed"}),
             "q_dot": ("time", self.q_dot, {"units": "1/s"}),
         }
-        coords = {"time": ("time", self.time, {"units": "s"})}
+        coords: dict[str, Any] = {"time": ("time", self.time, {"units": "s"})}
         if self.modal is not None:
             data["modal_q"] = (
                 ("time", "basis_mode"),

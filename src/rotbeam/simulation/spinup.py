@@ -3,8 +3,8 @@ r"""Torque-driven spin-up of the coupled (theta, q) system, eq. (36).
 The system starts at rest (``q = q_dot = theta_dot = 0``). A torque pulse
 (:mod:`~rotbeam.simulation.torque`) spins the hub up and vanishes at ``tau``; the
 hub is then free, energy (Jacobi integral) and angular momentum are invariants,
-and the beam keeps vibrating at the coupled free-hub frequency (PAPER-NOTES,
-"free hub"; :func:`rotbeam.linear_frequencies` with ``hub="free"``).
+and the beam keeps vibrating at the coupled free-hub frequency (docs/theory.md,
+"Free hub versus held speed"; :func:`rotbeam.linear_frequencies` with ``hub="free"``).
 
 :func:`spin_up` finds the pulse amplitude so that the mean hub speed after the
 pulse is ``Omega omega_n``: first from the angular impulse
@@ -19,18 +19,23 @@ import math
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from scipy.integrate import quad
 
 from .. import _validate as v
 from ..errors import InputError
+from ..linear import Hub as LinearHub
 from ..models import HubBeamModel
 from . import _kernel as k
 from ._python import integrate_python
 from .options import SimulationOptions
-from .results import SimulationResult
+from .results import Hub, SimulationResult, Status
 from .system import System, system
+
+if TYPE_CHECKING:
+    from ..multimode import MultiModeModel
 from .torque import SineSquaredPulse, TorqueFunction, default_pulse_duration
 
 __all__ = ["MAX_SAMPLES", "expected_frequency", "simulate", "spin_up", "spin_up_many"]
@@ -45,11 +50,31 @@ Progress = Callable[[int, int], None]
 
 
 def expected_frequency(
-    model, speed_ratio: float, *, hub: str = "free", mode: int | None = None
+    model: HubBeamModel | MultiModeModel,
+    speed_ratio: float,
+    *,
+    hub: LinearHub = "free",
+    mode: int | None = None,
 ) -> float:
-    """Highest linear frequency (rad/s) expected at ``speed_ratio`` (``hub`` free or
-    held, see :func:`rotbeam.linear_frequencies`), at least omega_n (of the highest
-    mode of an N-mode basis; ``mode`` measures the speed)."""
+    """Highest linear vibration frequency expected at a hub speed (sets the sampling).
+
+    Parameters
+    ----------
+    model : HubBeamModel or MultiModeModel
+        The model.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_n`` (-).
+    hub : {"free", "held"}
+        Hub free after the spin-up or held (:func:`rotbeam.linear_frequencies`).
+    mode : int, optional
+        N-mode models: the mode whose ``omega_n`` measures the speed.
+
+    Returns
+    -------
+    float
+        The linear frequency (rad/s), at least ``omega_n`` (of the highest mode of an
+        N-mode basis).
+    """
     return system(model, mode).expected_frequency(speed_ratio, hub=hub)
 
 
@@ -64,7 +89,7 @@ def _n_samples(duration: float, dt: float, state_size: int = k.NY) -> int:
     return n
 
 
-def _message(code: int, t: float, options: SimulationOptions) -> tuple[str, str]:
+def _message(code: int, t: float, options: SimulationOptions) -> tuple[Status, str]:
     if code == k.OK:
         return "ok", f"integrated to t = {t:.6g} s"
     if code == k.UNSTABLE:
@@ -99,7 +124,7 @@ def _result(
     runs: int,
     nfev: int,
     converged: bool = True,
-    hub: str = "free",
+    hub: Hub = "free",
 ) -> SimulationResult:
     code = int(stats[0])
     t_reached = float(stats[1])
@@ -161,7 +186,7 @@ def _validate_run(duration: float, pulse_duration: float) -> tuple[float, float]
 
 
 def spin_up(
-    model,
+    model: HubBeamModel | MultiModeModel,
     target_speed_ratio: float,
     *,
     mode: int | None = None,
@@ -296,11 +321,36 @@ def spin_up_many(
 ) -> list[SimulationResult]:
     """Many spin-ups at once: the batch path (compiled runs on ``workers`` threads).
 
-    ``models[i]`` (single- or N-mode) is spun up to ``target_speed_ratios[i]``;
-    ``mode`` measures the speed of N-mode models (default 1). All runs share one sample
-    interval (default: the finest any run needs), so equal modes give equal
-    spectral grids. ``progress(done, total)`` is called after each run, in order.
-    ``workers`` defaults to the number of CPUs.
+    ``models[i]`` (single- or N-mode) is spun up to ``target_speed_ratios[i]``, as
+    :func:`spin_up` does with the default sin^2 pulse.
+
+    Parameters
+    ----------
+    models : sequence of HubBeamModel or MultiModeModel
+        One model per run.
+    target_speed_ratios : sequence of float
+        ``Omega = theta_dot / omega_n`` per run (-), in (0, 20].
+    duration : float
+        Simulated time per run (s), pulse included.
+    pulse_duration : float, optional
+        ``tau`` (s) for every run; default per run
+        :data:`~rotbeam.simulation.DEFAULT_PULSE_PERIODS` nonrotating periods.
+    sample_interval : float, optional
+        Output interval shared by all runs (s), so equal modes give equal spectral
+        grids; default the finest any run needs.
+    options : SimulationOptions
+        Tolerances, sampling, limits.
+    progress : callable, optional
+        ``progress(done, total)``, called after each run, in order.
+    workers : int, optional
+        Threads running the compiled kernel; default the number of CPUs.
+    mode : int, optional
+        N-mode models: the mode whose ``omega_n`` measures the speed (default 1).
+
+    Returns
+    -------
+    list of SimulationResult
+        One per run, in input order; a numerical failure is a status, never raised.
     """
     if len(models) != len(target_speed_ratios):
         raise InputError(
@@ -345,7 +395,7 @@ def spin_up_many(
 
 
 def simulate(
-    model,
+    model: HubBeamModel | MultiModeModel,
     torque: SineSquaredPulse | TorqueFunction,
     *,
     duration: float = 10.0,
@@ -358,13 +408,23 @@ def simulate(
     Parameters
     ----------
     model : HubBeamModel or MultiModeModel
+        From :func:`rotbeam.hub_beam_model` or :func:`rotbeam.multimode.multimode_model`.
     torque : SineSquaredPulse or callable
         A :class:`SineSquaredPulse` (compiled kernel) or ``torque(t) -> N m``, zero
         from ``torque_end`` on (SciPy path, single-mode models only).
+    duration : float
+        Simulated time (s).
     torque_end : float
         End of the torque (s); required for a callable, the pulse duration otherwise.
+    options : SimulationOptions
+        Tolerances, sampling, limits.
     mode : int, optional
         N-mode models: the mode whose ``omega_n`` measures speeds (default 1).
+
+    Returns
+    -------
+    SimulationResult
+        The time series, status and invariants' drifts (free hub after the torque).
     """
     sys_ = system(model, mode)
     if isinstance(torque, SineSquaredPulse):
@@ -428,7 +488,12 @@ def simulate(
             nfev=int(stats[2]),
         )
     out = integrate_python(
-        sys_.model, torque, duration=duration, torque_end=tau, sample_interval=dt, options=options
+        cast(HubBeamModel, sys_.model),  # the SciPy path is single-mode only
+        torque,
+        duration=duration,
+        torque_end=tau,
+        sample_interval=dt,
+        options=options,
     )
     return _result(
         sys_,
@@ -496,9 +561,13 @@ def _spin_up_python(
     # max_speed_iterations runs, a ratio update first, then secant steps.
     for runs in range(1, options.max_speed_iterations + 1):  # noqa: B007 (used after)
         amp = x
+
+        def pulse(t: float, a: float = amp) -> float:
+            return a * shape(t)
+
         out = integrate_python(
-            model,
-            lambda t, a=amp: a * shape(t),
+            cast(HubBeamModel, model),  # the SciPy path is single-mode only
+            pulse,
             duration=duration,
             torque_end=tau,
             sample_interval=dt,

@@ -24,9 +24,12 @@ import inspect
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from ..linear import Hub
 
 from .. import _validate as v
 from ..errors import InputError
@@ -38,7 +41,17 @@ Kernel = Callable[[Any, Mapping[str, np.ndarray], Mapping[str, Any]], dict[str, 
 
 @dataclass(frozen=True)
 class Variable:
-    """One output variable: name, units and a long name (NetCDF attributes)."""
+    """One output variable: name, units and a long name (NetCDF attributes).
+
+    Parameters
+    ----------
+    name : str
+        Variable name in the results.
+    units : str
+        UDUNITS string (``"1"`` for dimensionless).
+    long_name : str
+        What it is, in words.
+    """
 
     name: str
     units: str
@@ -55,9 +68,10 @@ def _resolve(target: str) -> Any:
 class Quantity:
     """A computable quantity (see the module docstring for the kernel contract).
 
-    Attributes
+    Parameters
     ----------
     name, description : str
+        Registry name and one line saying what it computes.
     dims : tuple of str
         Axes it depends on, in canonical order (``hub_radius`` stands for the radius
         axis either way it is given).
@@ -66,12 +80,13 @@ class Quantity:
     status : str
         Name of the status variable (int8 index into ``statuses``).
     statuses : tuple of str
+        The status vocabulary of the status variable.
     valued : frozenset of str
         Statuses whose points carry values.
     kernel : str
         ``"module:function"`` of the kernel (imported in the worker).
-    function : tuple of str
-        ``"module:attr"`` candidates of the wrapped analysis: its keyword defaults
+    function : str
+        ``"module:attr"`` of the wrapped analysis: its keyword defaults
         are the option defaults, and its absence makes the quantity unavailable.
     option_names : tuple of str
         Keyword parameters of ``function`` exposed as options.
@@ -109,22 +124,75 @@ class Quantity:
     subject: str = "beam"
 
     def dims_for(self, options: dict) -> tuple[str, ...]:
+        """The dimensions for resolved options.
+
+        Parameters
+        ----------
+        options : dict
+            Resolved options (:meth:`parse_options`).
+
+        Returns
+        -------
+        tuple of str
+            Axis names the quantity depends on, canonical order.
+        """
         return self.dims_option(options) if self.dims_option else self.dims
 
     def check_available(self, where: str) -> None:
+        """Refuse the quantity if its optional dependency is missing.
+
+        Parameters
+        ----------
+        where : str
+            Where the value comes from, for error messages (e.g. ``"quantities.linear"``).
+
+        Raises
+        ------
+        InputError
+            Naming the missing package.
+        """
         if self.extra is not None and importlib.util.find_spec(self.extra) is None:
             raise InputError(
                 f"{where}: needs the optional package {self.extra!r}, which is not installed"
             )
 
     def check_axis(self, where: str, axis: str, values: tuple) -> None:
+        """Check an axis's values against this quantity's extra bounds.
+
+        Parameters
+        ----------
+        where : str
+            Where the value comes from, for error messages (e.g. ``"quantities.linear"``).
+        axis : str
+            Axis name.
+        values : tuple
+            Its values.
+
+        Raises
+        ------
+        InputError
+            Naming the first value out of range.
+        """
         if axis in self.bounds:
             lo, strict, hi = self.bounds[axis]
             for i, x in enumerate(values):
                 v.real(f"{where}[{i}] (for {self.name})", x, minimum=lo, strict=strict, maximum=hi)
 
     def parse_options(self, where: str, table: dict) -> dict[str, Any]:
-        """Validate ``table`` and return every option resolved (defaults filled in)."""
+        """Validate an options table and resolve every option.
+
+        Parameters
+        ----------
+        where : str
+            Where the value comes from, for error messages (e.g. ``"quantities.linear"``).
+        table : dict
+            The quantity's table of the specification.
+
+        Returns
+        -------
+        dict
+            Every option, defaults (those of the wrapped function) filled in.
+        """
         allowed = set(self.option_names) | {n for n, _ in self.nested}
         v.no_unknown_keys(where, table, allowed | {"chunk_size"})
         params = inspect.signature(_resolve(self.function)).parameters
@@ -175,7 +243,7 @@ def _from_json(d: Mapping[str, Any]) -> dict[str, Any]:
 
 
 # --- kernels ---------------------------------------------------------------------------
-def linear_kernel(model, points, options, *, hub: str = "held", prefix: str = ""):
+def linear_kernel(model, points, options, *, hub: Hub = "held", prefix: str = ""):
     """Linear frequency of eq. (37) (held) or of the linearised eq. (36) (free hub)."""
     from ..linear import linear_frequencies
 
@@ -195,15 +263,15 @@ def free_linear_kernel(model, points, options):
     return linear_kernel(model, points, options, hub="free", prefix="free_")
 
 
-def exact_kernel(model, points, options):
+def period_integral_kernel(model, points, options):
     """Exact nonlinear frequency of eq. (38): one vectorised period-integral call."""
-    from ..frequency.exact import exact_frequency
+    from ..frequency.period import period_integral_frequency
 
     eq = model.constant_speed()
     om2 = points["speed_ratio"] ** 2
     k1 = 1.0 - eq.eps1 * om2
     k3 = eq.eps4 - eq.eps2 * om2
-    r = exact_frequency(k1, k3, eq.eps3, points["amplitude"], **options)
+    r = period_integral_frequency(k1, k3, eq.eps3, points["amplitude"], **options)
     return {"frequency_ratio": r.frequency_ratio, "frequency_status": r.status.astype(np.int8)}
 
 
@@ -276,7 +344,15 @@ def forced_kernel(model, points, options):
     }
 
 
-REFERENCE_STATUS = ("ok", "mixed", "solver-failed", "too-few-crossings", "fit-failed")
+REFERENCE_STATUS = (
+    "ok",
+    "mixed",
+    "solver_failed",
+    "too_few_crossings",
+    "fit_failed",
+    "not_converged",
+    "failed",
+)
 """The statuses of :class:`rotbeam.reference.ReferenceResult` (``mixed`` has a value)."""
 
 
@@ -291,7 +367,7 @@ def reference_kernel(model, points, options):
     ref_options = ReferenceOptions(**_from_json(options.get("options", {})))
     n = points["speed_ratio"].size
     freq, tip, spread = (np.full(n, np.nan) for _ in range(3))
-    status = np.full(n, REFERENCE_STATUS.index("solver-failed"), np.int8)
+    status = np.full(n, REFERENCE_STATUS.index("solver_failed"), np.int8)
     for i in range(n):
         r = reference_frequency(
             model.coefficients.mode,
@@ -384,15 +460,15 @@ QUANTITIES: dict[str, Quantity] = {
             chunk_size=1 << 18,
         ),
         Quantity(
-            "exact_frequency",
+            "nonlinear_frequency",
             "exact nonlinear frequency of eq. (38), held hub speed",
             _HELD + ("amplitude",),
             (Variable("frequency_ratio", _FR, "exact nonlinear frequency ratio, held hub speed"),),
             "frequency_status",
             ("ok", "no_periodic_orbit", "statically_unstable", "not_converged"),
             frozenset({"ok"}),
-            _M + "exact_kernel",
-            "rotbeam.frequency.exact:exact_frequency",
+            _M + "period_integral_kernel",
+            "rotbeam.frequency.period:period_integral_frequency",
             option_names=("tol", "max_nodes"),
             chunk_size=1 << 16,
         ),

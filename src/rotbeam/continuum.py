@@ -1,4 +1,4 @@
-r"""Exact linear frequencies of a rotating cantilever by Chebyshev collocation.
+r"""Linear frequencies of the rotating cantilever continuum by Chebyshev collocation.
 
 Independent of the assumed-mode machinery (no cantilever modes, no Galerkin
 integrals): the rotating Euler-Bernoulli beam equation is discretised directly.
@@ -31,20 +31,26 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.linalg import eig
 
 from . import _validate as v
 from .modes import eigenvalue
 from .properties import TABLE2, BeamHub
 
-__all__ = ["ExactFrequencies", "rotating_cantilever_eigenvalues", "exact_inplane_frequency_ratios"]
+__all__ = [
+    "ContinuumFrequencies",
+    "rotating_cantilever_eigenvalues",
+    "continuum_inplane_frequency_ratios",
+    "continuum_frequency_ratio",
+]
 
 
 @dataclass(frozen=True)
-class ExactFrequencies:
+class ContinuumFrequencies:
     """Lowest eigenvalues of the rotating cantilever.
 
-    Attributes
+    Parameters
     ----------
     lam : float
         ``lambda = Omega / beta`` (-).
@@ -95,7 +101,7 @@ def rotating_cantilever_eigenvalues(
     inplane: bool = True,
     count: int = 6,
     points: int | None = None,
-) -> ExactFrequencies:
+) -> ContinuumFrequencies:
     r"""Lowest ``count`` eigenvalues ``mu^2 = (omega/beta)^2`` of the rotating cantilever.
 
     Parameters
@@ -114,6 +120,11 @@ def rotating_cantilever_eigenvalues(
         48 for the nonrotating beam); the default ``max(24, 16 + 0.35 lambda +
         2 count)`` (capped at 96) keeps the first modes near 1e-8 and adds points
         for the boundary layer of the tension term at high speed.
+
+    Returns
+    -------
+    ExactFrequencies
+        ``mu^2`` ascending, with the inputs and the points used.
 
     Examples
     --------
@@ -145,12 +156,12 @@ def rotating_cantilever_eigenvalues(
     w = w[np.isfinite(w)]
     w = w[np.abs(w.imag) < 1e-6 * (1.0 + np.abs(w.real))].real
     w = np.sort(w)[: int(count)]
-    return ExactFrequencies(lam, delta, bool(inplane), w, n + 1)
+    return ContinuumFrequencies(lam, delta, bool(inplane), w, n + 1)
 
 
-def exact_inplane_frequency_ratios(
+def continuum_inplane_frequency_ratios(
     mode: int,
-    speed_ratio,
+    speed_ratio: ArrayLike,
     beam: BeamHub = TABLE2,
     *,
     count: int | None = None,
@@ -161,8 +172,25 @@ def exact_inplane_frequency_ratios(
 
     The hub speed is measured in the nonrotating frequency of ``mode``
     (``lambda = speed_ratio k_mode^2``); each frequency ``j`` is divided by its
-    own nonrotating value ``k_j^2 beta``. Returned **squared** (negative =
-    unstable), shape ``(n_speeds, count)``, ``count`` defaulting to ``mode + 3``.
+    own nonrotating value ``k_j^2 beta``.
+
+    Parameters
+    ----------
+    mode : int
+        Mode whose nonrotating frequency scales the hub speed, >= 1.
+    speed_ratio : float or array_like
+        ``Omega / omega_{n,mode}`` (-).
+    beam : BeamHub
+        Beam and hub (only ``delta = R_H / l`` enters).
+    count : int, optional
+        Frequencies per speed; default ``mode + 3``.
+    points : int, optional
+        Chebyshev points (:func:`rotating_cantilever_eigenvalues`).
+
+    Returns
+    -------
+    ndarray, shape (n_speeds, count)
+        ``(omega_j / omega_{n,j})^2``, **squared**: negative means statically unstable.
     """
     mode = v.integer("mode", mode, minimum=1)
     count = mode + 3 if count is None else count
@@ -178,7 +206,22 @@ def exact_inplane_frequency_ratios(
     return out
 
 
-def frequency_ratio(mode: int, speed_ratio: float, beam: BeamHub = TABLE2) -> float:
-    """Exact in-plane ``omega_mode / omega_{n,mode}`` at ``Omega = speed_ratio omega_{n,mode}``."""
-    r2 = exact_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
+def continuum_frequency_ratio(mode: int, speed_ratio: float, beam: BeamHub = TABLE2) -> float:
+    """In-plane ``omega_mode / omega_{n,mode}`` at ``Omega = speed_ratio omega_{n,mode}``.
+
+    Parameters
+    ----------
+    mode : int
+        Mode index, >= 1.
+    speed_ratio : float
+        ``Omega / omega_{n,mode}`` (-).
+    beam : BeamHub
+        Beam and hub (only ``delta = R_H / l`` enters).
+
+    Returns
+    -------
+    float
+        The frequency ratio (-); NaN where the straight beam is statically unstable.
+    """
+    r2 = continuum_inplane_frequency_ratios(mode, [speed_ratio], beam)[0, mode - 1]
     return math.sqrt(r2) if r2 > 0 else float("nan")
