@@ -16,14 +16,16 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .. import _validate
 from ..errors import InputError
+from ..properties import BeamHub
 from ..response import hbcore
 from ..response.continuation import ContinuationOptions, Correction, continue_branch
-from ..response.harmonic import harmonic_basis
+from ..response.harmonic import HarmonicBasis, harmonic_basis
 from ..response.polynomial import PolynomialSystem, from_multimode
 from ..status import STATICALLY_UNSTABLE
 from .backbone import (
@@ -51,7 +53,7 @@ class _Arc:
     """The extended NNM system with the amplitude as last unknown (continuation System)."""
 
     system: PolynomialSystem
-    basis: object
+    basis: HarmonicBasis
 
     def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         F, J = _extended(self.system, self.basis, float(y[-1]))(y[:-1])
@@ -97,18 +99,36 @@ def nnm_branch(
     options: ContinuationOptions = ARC_OPTIONS,
     stability: bool = True,
     stability_tolerance: float = STABILITY_TOLERANCE,
-    beam=None,
+    beam: BeamHub | None = None,
     system: PolynomialSystem | None = None,
 ) -> NNMResult:
     """NNM ``mode`` from the linear limit until the tip amplitude leaves ``[0, max_amplitude]``.
 
-    Parameters are those of :func:`.backbone.nnm_backbone`, except
-
+    Parameters
+    ----------
+    model : {"CM", "PM", "KM", "KPM"}
+    mode : int
+        Linear mode the NNM continues (``1..n_modes``); its nonrotating frequency
+        ``omega_{n,mode}`` measures the speed and the frequency.
+    n_modes : int
+        Cantilever modes in the basis.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_{n,mode}`` (-).
     max_amplitude : float
         The branch ends where ``A`` reaches this value (tip deflection / l, ``0 < A <= 1``)
         or comes back to 0.
+    harmonics : int, keyword-only
+        Highest harmonic ``H``.
     options : ContinuationOptions
         Step control (:data:`ARC_OPTIONS`); ``max_points`` caps the branch.
+    stability : bool
+        Compute Floquet multipliers (needed for ``stable`` and the branch points).
+    stability_tolerance : float
+        Unstable when ``max |mu| > 1 + stability_tolerance``.
+    beam : BeamHub, optional
+        Beam and hub properties (default: the paper's Table 2).
+    system : PolynomialSystem, optional
+        Solve this system instead of the model (``model`` etc. then only label it).
 
     Returns
     -------
@@ -130,7 +150,9 @@ def nnm_branch(
         else from_multimode(model, n_modes, mode, speed_ratio, beam=beam)
     )
     n, nb = sys_.n_dof, basis.size
-    meta = dict(model=str(model).upper(), mode=mode, n_modes=n, speed_ratio=float(speed_ratio))
+    meta: dict[str, Any] = dict(
+        model=str(model).upper(), mode=mode, n_modes=n, speed_ratio=float(speed_ratio)
+    )
     w_lin, shapes = sys_.linear_modes()
     if np.min(sys_.linear_eigenvalues()) <= 1e-10:
         return NNMResult.empty(

@@ -282,13 +282,13 @@ def _verdicts(rows, old, n, models) -> list[str]:
             f"stays `mixed`: {r['reference_note']}."
         )
     best = {m: 0 for m in models}
-    worst = {}
+    worst: dict[str, tuple[float, dict]] = {}
     for r in rows:
         errs = {m: abs(r[f"{m}_{n}_error"]) for m in models if math.isfinite(r[f"{m}_{n}_error"])}
         if errs:
-            best[min(errs, key=errs.get)] += 1
+            best[min(errs, key=lambda m: errs[m])] += 1
         for m, e in errs.items():
-            if e > worst.get(m, (-1.0, None))[0]:
+            if m not in worst or e > worst[m][0]:
                 worst[m] = (e, r)
     ranked = sorted(models, key=lambda m: -best[m])
     out.append(
