@@ -53,7 +53,20 @@ def _compare(new: dict, old: dict, n: int) -> None:
             else:
                 assert new[key] == pytest.approx(old[col], rel=MODEL_RTOL), (where, key)
     assert new["KM_N_status"] == old[f"KM_{n}_status"], where
-    assert new["nnm_branch_points"] == old["nnm_branch_points"], where
+    _same_branch_points(new["nnm_branch_points"], old["nnm_branch_points"], where)
+
+
+def _same_branch_points(new: str, old: str, where) -> None:
+    """Same internal resonances (ratio, partner) at amplitudes equal to the 4 digits
+    written: the amplitude is interpolated between backbone points and depends on the
+    fastest mode's multiplier phase, not reproducible to more than that."""
+    a, b = (
+        [x.split(" at A = ") for x in new.split("; ") if x],
+        [x.split(" at A = ") for x in old.split("; ") if x],
+    )
+    assert [x[0] for x in a] == [x[0] for x in b], where
+    for (_, x), (_, y) in zip(a, b):
+        assert float(x) == pytest.approx(float(y), rel=2e-3), where
 
 
 def test_provenance_describes_the_shipped_table():
