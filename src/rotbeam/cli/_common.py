@@ -10,15 +10,18 @@ from typing import Any
 
 import click
 
+from .. import _validate
 from ..errors import InputError
 from ..io import json_text
+from ..limits import MAX_MODE, MAX_SPEED_RATIO
 from ..models import VARIANTS
 from ..properties import TABLE2, BeamHub, load_beam
 
 
 def fail(message: str) -> None:
     """Print one error line and exit with status 2 (bad input)."""
-    click.echo(f"rotbeam: error: {message}", err=True)
+    one_line = " ".join(str(message).split())  # one line, whatever the message holds
+    click.echo(f"rotbeam: error: {one_line}", err=True)
     sys.exit(2)
 
 
@@ -59,11 +62,17 @@ def model_option(func: Callable) -> Callable:
 def mode_option(func: Callable) -> Callable:
     return click.option(
         "--mode",
-        type=click.IntRange(min=1),
+        type=click.IntRange(min=1, max=MAX_MODE),
         default=1,
         show_default=True,
-        help="Cantilever mode index.",
+        help=f"Cantilever mode index, 1 to {MAX_MODE} (higher modes are outside the "
+        "Euler-Bernoulli model and the coefficients' accuracy).",
     )(func)
+
+
+def speed_ratio(value: Any, name: str = "speed-ratio") -> float:
+    """A hub speed ratio ``Omega`` checked against ``[0, MAX_SPEED_RATIO]``."""
+    return _validate.real(name, value, minimum=0.0, strict=False, maximum=MAX_SPEED_RATIO)
 
 
 def json_option(func: Callable) -> Callable:
@@ -96,20 +105,36 @@ def echo_json(payload: dict) -> None:
     click.echo(json_text(payload))
 
 
+MAX_RANGE_COUNT = 10_000
+"""Most values a ``START:STOP:COUNT`` or comma list may give (a typo guard: a grid of
+1e4 points per command is already minutes of work for the time-domain analyses)."""
+
+
 def parse_range(text: str, name: str) -> list[float]:
-    """``"start:stop:count"`` (inclusive, like linspace) or a comma list of numbers."""
+    """``"start:stop:count"`` (inclusive, like linspace) or a comma list of finite numbers.
+
+    At most :data:`MAX_RANGE_COUNT` values, checked before any list is built.
+    """
     try:
         if ":" in text:
             start, stop, count = text.split(":")
             n = int(count)
             if n < 1:
                 raise ValueError
+            if n > MAX_RANGE_COUNT:
+                raise InputError(f"{name}: at most {MAX_RANGE_COUNT} values, got {n}")
+            a = _validate.real(f"{name} start", float(start))
+            b = _validate.real(f"{name} stop", float(stop))
             if n == 1:
-                return [float(start)]
-            a, b = float(start), float(stop)
+                return [a]
             return [a + (b - a) * i / (n - 1) for i in range(n)]
-        return [float(x) for x in text.split(",")]
-    except ValueError:
+        items = text.split(",")
+        if len(items) > MAX_RANGE_COUNT:
+            raise InputError(f"{name}: at most {MAX_RANGE_COUNT} values, got {len(items)}")
+        return [_validate.real(name, float(x)) for x in items]
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
         raise InputError(
             f"{name}: expected START:STOP:COUNT (COUNT >= 1) or a comma "
             f"list of numbers, got {text!r}"

@@ -28,6 +28,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import InputError
+from ..limits import MAX_REFERENCE_MODE, MAX_SPEED_RATIO
 from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
 from ..status import check as check_status
@@ -118,7 +119,8 @@ class ReferenceOptions:
 
     def __post_init__(self) -> None:
         v.integer("elements", self.elements, minimum=1, maximum=512)
-        v.integer("steps_per_period", self.steps_per_period, minimum=8)
+        # 1e5 steps per period is already 250x the default: beyond it, hours per run
+        v.integer("steps_per_period", self.steps_per_period, minimum=8, maximum=100_000)
         v.real("periods", self.periods, minimum=1.0, strict=False)
         if self.axial_stiffness_ratio is not None:
             v.real("axial_stiffness_ratio", self.axial_stiffness_ratio, minimum=0.0)
@@ -306,9 +308,11 @@ def reference_frequency(
     from .initial import initial_state
     from .model import simulate
 
-    mode = v.integer("mode", mode, minimum=1, maximum=20)
-    speed_ratio = v.real("speed_ratio", speed_ratio, minimum=0.0, strict=False)
-    amplitude = v.real("amplitude", amplitude, minimum=0.0)
+    mode = v.integer("mode", mode, minimum=1, maximum=MAX_REFERENCE_MODE)
+    speed_ratio = v.real(
+        "speed_ratio", speed_ratio, minimum=0.0, strict=False, maximum=MAX_SPEED_RATIO
+    )
+    amplitude = v.real("amplitude", amplitude, minimum=0.0, maximum=1.0)  # tip / l
     start = time.perf_counter()
     k2 = cantilever_mode(mode).k ** 2
     omega_n = k2 * math.sqrt(beam.beta_squared)

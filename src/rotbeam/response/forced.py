@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike
 
 from .. import _validate
 from ..errors import InputError
+from ..limits import EXCITATION_RANGE
 from ..models import ConstantSpeedEquation
 from ..properties import BeamHub
 from . import hbcore
@@ -280,7 +281,8 @@ def frequency_response(
         lo, hi = (float(v) for v in freq_range)
     except (TypeError, ValueError):
         raise InputError(f"freq_range: expected two numbers, got {freq_range!r}") from None
-    _validate.real("freq_range[0]", lo, minimum=0.0)
+    for i, x in enumerate((lo, hi)):  # the Floquet step count is per forcing period
+        _validate.in_range(f"freq_range[{i}]", x, EXCITATION_RANGE)
     if not hi > lo:
         raise InputError(f"freq_range: need 0 < low < high, got ({lo:g}, {hi:g})")
     basis = harmonic_basis(harmonics, odd_only=odd_only)
