@@ -143,7 +143,7 @@ def test_cli_frequency_percent_and_numbers():
     ("args", "needle"),
     [
         (["--mode", "9th edge"], "mode: must be one of"),
-        (["--tip-deflection", "40"], "tip_deflection: must be <="),
+        (["--tip-deflection", "40"], "tip_deflection: must be in [0, "),
         (["--rpm", "-1"], "rpm: must be >= 0"),
         (["--method", "hb1"], "method:"),
         (["--beam", "x.toml"], "beam: give either --beam"),
