@@ -73,7 +73,7 @@ class FreeVibration:
         return self.status == OK
 
 
-def _statically_unstable(args: tuple) -> FreeVibration:
+def _statically_unstable(args: tuple[str, int, int, float, float]) -> FreeVibration:
     """The result at a speed where the straight beam diverges: nothing to measure."""
     return FreeVibration(
         *args,
