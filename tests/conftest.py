@@ -1,7 +1,8 @@
 """Shared fixtures and the ``slow`` marker.
 
 Tests marked ``slow`` are exhaustive versions of checks that also run in a reduced,
-unmarked form; they are skipped unless ``ROTBEAM_FULL=1`` (CI runs the reduced forms).
+unmarked form; they are skipped unless ``ROTBEAM_FULL=1``, which CI sets (the slow
+set adds about 4 minutes on two cores).
 """
 
 from __future__ import annotations

@@ -7,10 +7,9 @@ uses and compared; the slow set regenerates the whole table.
 The default run also checks, on the recomputed rows, the claim behind "PM hardens the
 wrong way": at a held speed the exact beam softens with amplitude while the paper's
 PM hardens, and the 6-mode KM follows the exact beam's amplitude dependence. This is
-the reduced form of the slow set's check, so CI (which does not set ``ROTBEAM_FULL``)
-checks the claim on every run; the slow set adds the full 27-point regeneration
-(about 2 minutes on two cores), which would double CI's test time for no claim
-that the reduced form leaves unchecked.
+the reduced form of the slow set's check, so a plain ``python -m pytest`` checks the
+claim on every run; the slow set (which CI runs too, with ``ROTBEAM_FULL=1``) adds the
+full 27-point regeneration (about 2 minutes on two cores).
 """
 
 from __future__ import annotations
