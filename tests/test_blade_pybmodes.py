@@ -67,5 +67,9 @@ def test_reference_file_is_reproducible():
         for case in deck["cases"]:
             f1 = make.run(name, case["rpm"], make.SPLITS[0])[0]
             f2, labels, _ = make.run(name, case["rpm"], make.SPLITS[1])
-            assert (4 * f2 - f1) / 3 == pytest.approx(case["frequencies_hz"], rel=1e-7)  # round-off
+            # Round-off of pyBmodes' refined (ill-conditioned) eigenproblems differs between
+            # BLAS builds and thread counts: 2.5e-7 relative measured on mode 6 in a fresh
+            # environment. The reference serves comparisons at 2e-5 and 3e-3.
+            extrapolated = (4 * f2 - f1) / 3
+            assert extrapolated == pytest.approx(case["frequencies_hz"], rel=1e-6)
             assert labels == case["labels"]
