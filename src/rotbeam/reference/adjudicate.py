@@ -25,8 +25,10 @@ from __future__ import annotations
 import logging
 import math
 import time
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -251,12 +253,22 @@ def adjudicate(
     Adjudication
         Reference and model frequencies and errors per grid point.
     """
+    return _run_grid(_point, options, beam)
+
+
+def _run_grid(
+    point: Callable[[tuple[Any, AdjudicationOptions, BeamHub]], dict],
+    options: AdjudicationOptions,
+    beam: BeamHub,
+) -> Adjudication:
+    """``point`` (a module-level function, so it pickles) at every grid point, in
+    ``options.workers`` processes; the one grid runner of both adjudications."""
     start = time.perf_counter()
     jobs = [(g, options, beam) for g in options.grid()]
     if options.workers > 1 and len(jobs) > 1:
         # longest (mode 1: stiffest N-mode integrations) first for load balance
         with ProcessPoolExecutor(max_workers=options.workers) as pool:
-            rows = list(pool.map(_point, jobs))
+            rows = list(pool.map(point, jobs))
     else:
-        rows = [_point(j) for j in jobs]
+        rows = [point(j) for j in jobs]
     return Adjudication(rows, options, time.perf_counter() - start)

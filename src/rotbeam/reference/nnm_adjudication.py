@@ -21,7 +21,6 @@ import csv
 import logging
 import math
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +28,7 @@ import numpy as np
 from ..continuum import continuum_inplane_frequency_ratios
 from ..modes import cantilever_mode
 from ..properties import TABLE2, BeamHub
-from .adjudicate import Adjudication, AdjudicationOptions
+from .adjudicate import Adjudication, AdjudicationOptions, _run_grid
 from .free_vibration import single_mode_free_vibration
 
 __all__ = [
@@ -170,14 +169,7 @@ def adjudicate_nnm(
     Adjudication
         Its rows carry ``nnm_branch_points`` besides the usual columns.
     """
-    start = time.perf_counter()
-    jobs = [(g, options, beam) for g in options.grid()]
-    if options.workers > 1 and len(jobs) > 1:
-        with ProcessPoolExecutor(max_workers=options.workers) as pool:
-            rows = list(pool.map(_point, jobs))
-    else:
-        rows = [_point(j) for j in jobs]
-    return Adjudication(rows, options, time.perf_counter() - start)
+    return _run_grid(_point, options, beam)
 
 
 def nnm_table(result: Adjudication) -> tuple[list[str], list[list]]:
