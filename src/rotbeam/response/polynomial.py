@@ -32,12 +32,12 @@ The conserved energy of the undamped, unforced system (the Jacobi integral, in u
 from __future__ import annotations
 
 import functools
-import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import _validate
+from ..coefficients import _sym  # a tensor's symmetric part, defined once
 from ..errors import InputError
 from ..models import ConstantSpeedEquation
 
@@ -45,17 +45,6 @@ __all__ = ["LOADS", "PolynomialSystem", "from_equation", "from_multimode", "load
 
 LOADS = ("mode", "uniform", "linear", "tip")
 """Spanwise load shapes for :func:`load_vector`."""
-
-
-def _sym(t: np.ndarray, axes: tuple[int, ...]) -> np.ndarray:
-    perms = list(itertools.permutations(axes))
-    out = np.zeros_like(t)
-    for p in perms:
-        order = list(range(t.ndim))
-        for src, dst in zip(axes, p):
-            order[src] = dst
-        out += np.transpose(t, order)
-    return out / len(perms)
 
 
 @dataclass(frozen=True, eq=False)
