@@ -44,6 +44,35 @@ from rotbeam.response.hill import hill_multipliers
 FORCE, DAMPING, H, RANGE = 0.005, 0.01, 5, (0.8, 2.5)
 
 
+def _pyharm_study(nti: int) -> dict:
+    """pyHarm's analysis and system blocks, the same for the 1- and 3-mode runs: a
+    frequency sweep over RANGE by arc length with H harmonics and nti time samples."""
+    return {
+        "analysis": {
+            "frf": {
+                "study": "frf",
+                "puls_inf": RANGE[0],
+                "puls_sup": RANGE[1],
+                "ds0": 1e-2,
+                "ds_min": 1e-8,
+                "ds_max": 5e-2,
+                "sign_ds": 1,
+                "verbose": False,
+                "stepsizer": "acceptance",
+                "predictor": "tangent",
+                "corrector": "arc_length",
+                "stopper": "bounds",
+            }
+        },
+        "system": {
+            "type": "Base",
+            "nh": H,
+            "nti": nti,
+            "adim": {"status": False, "lc": 1.0, "wc": 1.0},
+        },
+    }
+
+
 def best(fn, repeat):
     out, times = None, []
     for _ in range(repeat):
@@ -85,28 +114,7 @@ def pyharm_run_n(system, nti=64):
 
     n = system.n_dof
     data = {
-        "analysis": {
-            "frf": {
-                "study": "frf",
-                "puls_inf": RANGE[0],
-                "puls_sup": RANGE[1],
-                "ds0": 1e-2,
-                "ds_min": 1e-8,
-                "ds_max": 5e-2,
-                "sign_ds": 1,
-                "verbose": False,
-                "stepsizer": "acceptance",
-                "predictor": "tangent",
-                "corrector": "arc_length",
-                "stopper": "bounds",
-            }
-        },
-        "system": {
-            "type": "Base",
-            "nh": H,
-            "nti": nti,
-            "adim": {"status": False, "lc": 1.0, "wc": 1.0},
-        },
+        **_pyharm_study(nti),
         "substructures": {
             "beam": {
                 "matrix": {"M": system.M0, "C": system.D, "K": system.K, "G": np.zeros((n, n))},
@@ -207,28 +215,7 @@ def pyharm_run(eq, nti=64):
     from pyHarm.Maestro import Maestro
 
     data = {
-        "analysis": {
-            "frf": {
-                "study": "frf",
-                "puls_inf": RANGE[0],
-                "puls_sup": RANGE[1],
-                "ds0": 1e-2,
-                "ds_min": 1e-8,
-                "ds_max": 5e-2,
-                "sign_ds": 1,
-                "verbose": False,
-                "stepsizer": "acceptance",
-                "predictor": "tangent",
-                "corrector": "arc_length",
-                "stopper": "bounds",
-            }
-        },
-        "system": {
-            "type": "Base",
-            "nh": H,
-            "nti": nti,
-            "adim": {"status": False, "lc": 1.0, "wc": 1.0},
-        },
+        **_pyharm_study(nti),
         "substructures": {
             "beam": {
                 "matrix": {
