@@ -200,10 +200,16 @@ def bench_three_modes(repeat):
         a_us = amplitude(basis, y.reshape(3, -1).sum(axis=0))
         rel.append(abs(a_us / a_ph - 1.0) if ok else np.inf)
     print(f"pyHarm  : {len(ph)} points, {t_ph * 1e3:.1f} ms wall / {c_ph * 1e3:.1f} ms CPU")
+    per_point = (c_ph / len(ph)) / (c_ours / len(curve))
     print(
         f"ratio pyHarm / rotbeam (3 modes, CPU): {c_ph / c_ours:.1f}x with stability, "
         f"{c_ph / c_nostab:.1f}x without (wall: {t_ph / t_ours:.1f}x, {t_ph / t_nostab:.1f}x); "
-        f"per point with stability: {(c_ph / len(ph)) / (c_ours / len(curve)):.1f}x"
+        f"per point with stability: {per_point:.1f}x"
+    )
+    print(
+        f"target >= 10x with stability: per point (the two codes place {len(curve)} and "
+        f"{len(ph)} points) {'met' if per_point >= 10 else 'NOT met'}, whole curve "
+        f"{'met' if c_ph / c_ours >= 10 else 'NOT met'}"
     )
     print(
         f"tip-amplitude agreement at pyHarm's {len(ph)} points: max relative difference "

@@ -76,7 +76,7 @@ def figure(results):
     """Left: tip deflection versus time, every variant with its largest basis and the
     exact beam. Right: difference from the exact beam, KM with each basis and PM."""
     from rotbeam.plots import new_figure
-    from rotbeam.plots.style import line_kw
+    from rotbeam.plots.style import line_kw, shaded_line_kw
 
     fig = new_figure(figsize=(11, 4.2))
     ax1, ax2 = fig.subplots(1, 2)
@@ -88,8 +88,9 @@ def figure(results):
             ax1.plot(r.time, r.tip_deflection_m, label=f"{name}, N={n}", **line_kw(name, lw=1.3))
         if name == "KM" or (name == "PM" and n == n_max):
             diff = 1e3 * (r.tip_deflection_m - np.interp(r.time, ref.t, ref.tip_deflection_m))
-            kw = {"color": f"C{n_modes_seen(results, n) + 1}"} if name == "KM" else line_kw(name)
-            ax2.plot(r.time, diff, lw=1.0, label=f"{name}, N={n}", **kw)
+            sizes = sorted({key[1] for key in results if key != "exact"})
+            kw = shaded_line_kw(name, sizes.index(n), len(sizes)) if name == "KM" else line_kw(name)
+            ax2.plot(r.time, diff, lw=1.2, label=f"{name}, N={n}", **kw)
     ax1.set_ylim(-1.0, 0.4)
     ax1.set_ylabel("tip deflection in the hub frame (m)")
     ax1.set_title(f"all variants, {n_max} modes (CM diverges)")
@@ -105,11 +106,6 @@ def figure(results):
     )
     fig.tight_layout()
     return fig
-
-
-def n_modes_seen(results, n: int) -> int:
-    """Position of basis size ``n`` among the runs (a colour index for the KM lines)."""
-    return sorted({key[1] for key in results if key != "exact"}).index(n)
 
 
 def main(out: str | Path = "kane-output", **kwargs) -> dict:

@@ -176,7 +176,7 @@ def test_softening_branch_returns_to_the_low_end():
 
 def test_failure_is_a_result_and_keeps_converged_points():
     opts = ContinuationOptions(
-        max_iterations=2, min_step=0.004, initial_step=0.01, max_step=0.05, tolerance=1e-13
+        max_iterations=1, min_step=0.004, initial_step=0.01, max_step=0.05, tolerance=1e-13
     )
     c = frequency_response(
         KM1, force=0.02, damping=0.02, harmonics=5, freq_range=(0.9, 1.6), options=opts

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -104,13 +105,17 @@ def test_amplitude_is_the_true_maximum():
 
 @pytest.mark.parametrize("damping", [0.0, 0.02])
 def test_single_harmonic_duffing_closed_form(damping):
-    """eps3 = 0, H = 1: [(k1 - w^2) A + 3 k3 A^3 / 4]^2 + (2 zeta w A)^2 = F^2 at every point."""
+    """eps3 = 0, H = 1: [(k1 - w^2) A + 3 k3 A^3 / 4]^2 + (2 zeta w A)^2 = F^2 at every point.
+
+    The left side is the squared force balance of the cos and sin terms, so it meets F to
+    within the norm of the HB residual (at most sqrt(3) times its max-norm, three terms)."""
     F = 0.01
     c = frequency_response(PM1, force=F, damping=damping, harmonics=1, freq_range=(0.8, 2.0))
     assert PM1.eps3 == 0.0 and c.status == "ok" and len(c) > 20
     w, A = c.frequency, c.amplitude
     lhs = ((PM1.k1 - w**2) * A + 0.75 * PM1.k3 * A**3) ** 2 + (2 * damping * w * A) ** 2
-    assert np.max(np.abs(np.sqrt(lhs) - F)) < 1e-12
+    assert np.all(np.abs(np.sqrt(lhs) - F) <= math.sqrt(3.0) * c.residual + 1e-16)
+    assert np.max(c.residual) < 1e-11  # the corrector's tolerance
 
 
 def test_odd_only_agrees_with_all_harmonics():

@@ -4,8 +4,9 @@ The line styles are the paper's (Figs. 7-15: CM solid, PM dashed, KM dotted, KPM
 dash-dot); every plotting function of rotbeam takes its model styles from
 :data:`MODEL_STYLES`, and the report's captions describe the lines with
 :func:`line_key`, so a caption always names the styles that are drawn. Other
-distinctions (approximation method, basis size, hub held or free, stability) use
-markers and line widths, never a model's colour or dash.
+distinctions (approximation method, hub held or free, stability) use markers and line
+widths, and a model's growing bases shades of its own colour (:func:`shaded_line_kw`),
+never another model's colour or dash.
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
+
+import numpy as np
 
 __all__ = [
     "APPROX_MARKERS",
@@ -24,6 +27,7 @@ __all__ = [
     "line_key",
     "line_kw",
     "marker_key",
+    "shaded_line_kw",
     "model_style",
 ]
 
@@ -83,6 +87,16 @@ def line_kw(name: str, **overrides: Any) -> dict[str, Any]:
     """``color`` and ``linestyle`` keyword arguments of model ``name`` for ``ax.plot``."""
     s = model_style(name)
     return {"color": s.color, "linestyle": s.linestyle, **overrides}
+
+
+def shaded_line_kw(name: str, index: int, count: int, **overrides: Any) -> dict[str, Any]:
+    """:func:`line_kw` for line ``index`` of ``count`` of one model (e.g. growing bases):
+    the model's dash, its colour from light (first) to full (last)."""
+    from matplotlib.colors import to_rgb
+
+    rgb = np.array(to_rgb(model_style(name).color))
+    weight = 1.0 if count <= 1 else 0.3 + 0.7 * index / (count - 1)
+    return line_kw(name, color=tuple(1.0 - weight * (1.0 - rgb)), **overrides)
 
 
 def line_key(models: Iterable[str]) -> str:

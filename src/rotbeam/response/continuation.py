@@ -21,6 +21,7 @@ is data: the returned :class:`Branch` keeps every converged point and says why i
 from __future__ import annotations
 
 import logging
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
@@ -84,7 +85,9 @@ class ContinuationOptions:
     max_iterations : int
         Newton cap per corrector call.
     tolerance : float
-        Newton stops when both the residual (force units) and the update are below it.
+        Newton stops when the residual (force units) is below it and the iterate's error
+        is below ``max(tolerance, 1e-9)``: the last update, or the next one that
+        quadratic convergence predicts (:func:`._nkernels.newton_converged`).
     max_points : int
         Cap on points per branch.
     max_amplitude : float
@@ -95,7 +98,7 @@ class ContinuationOptions:
     min_step: float = 1e-7
     max_step: float = 0.05
     max_turn: float = 0.35
-    target_iterations: int = 4
+    target_iterations: int = 3
     max_iterations: int = 12
     tolerance: float = 1e-11
     max_points: int = 3000
@@ -175,13 +178,15 @@ def predict(y: np.ndarray, t: np.ndarray, h: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Correction:
-    """Outcome of one corrector call."""
+    """Outcome of one corrector call; ``tangent``: the unit tangent at ``y`` oriented
+    like the predictor's, when the corrector computed it (else :func:`tangent` does)."""
 
     y: np.ndarray
     J: np.ndarray
     residual: float
     iterations: int
     converged: bool
+    tangent: np.ndarray | None = None
 
 
 def adapt_step(h: float, iterations: int, options: ContinuationOptions) -> float:
@@ -191,7 +196,7 @@ def adapt_step(h: float, iterations: int, options: ContinuationOptions) -> float
 
 
 def _turn(t0: np.ndarray, t1: np.ndarray) -> float:
-    return float(np.arccos(np.clip(t0 @ t1, -1.0, 1.0)))
+    return math.acos(min(1.0, max(-1.0, float(t0 @ t1))))
 
 
 def continue_branch(
@@ -254,7 +259,10 @@ def continue_branch(
                 y_pred, t, tolerance=opts.tolerance, max_iterations=opts.max_iterations
             )
         calls += 1
-        t_new = tangent(c.J, t) if c.converged else t
+        if not c.converged:
+            t_new = t
+        else:
+            t_new = c.tangent if c.tangent is not None else tangent(c.J, t)
         if not c.converged or _turn(t, t_new) > opts.max_turn:
             if h <= opts.min_step * (1.0 + 1e-12):
                 reason = "step_too_small"

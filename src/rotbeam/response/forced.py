@@ -21,6 +21,7 @@ the range or on exceeding ``max_amplitude``.
 
 from __future__ import annotations
 
+import functools
 import logging
 from dataclasses import dataclass
 from typing import Any
@@ -159,21 +160,21 @@ class _HBSystem:
         R, J = hbcore.residual(self.system, self.basis, y[:-1], float(y[-1]))
         return R, J[:, :-1]
 
-    def _newton(self, y_pred, t, fixed, tolerance, max_iterations) -> Correction:
-        from ._nkernels import hb_newton
-
+    @functools.cached_property
+    def _kernel_arguments(self) -> tuple:
+        """The fixed arguments of the compiled corrector (built once per branch set)."""
         b = self.basis
         i_sin = b.index(1, "sin")
         assert i_sin is not None  # every forced basis holds sin(tau)
+        force = np.ascontiguousarray(self.system.force, dtype=float)
+        return (b.value, b.d1, b.d2, b.project, *self.system.arrays, force, int(i_sin))
+
+    def _newton(self, y_pred, t, fixed, tolerance, max_iterations) -> Correction:
+        from ._nkernels import hb_newton
+
         try:
-            y, J, res, it, ok = hb_newton(
-                b.value,
-                b.d1,
-                b.d2,
-                b.project,
-                *self.system.arrays,
-                np.ascontiguousarray(self.system.force, dtype=float),
-                int(i_sin),
+            y, J, res, it, ok, tau = hb_newton(
+                *self._kernel_arguments,
                 np.ascontiguousarray(y_pred, dtype=float),
                 np.ascontiguousarray(t, dtype=float),
                 bool(fixed),
@@ -183,7 +184,7 @@ class _HBSystem:
         except np.linalg.LinAlgError:
             y = np.asarray(y_pred, dtype=float)
             return Correction(y, self(y)[1], np.inf, max_iterations, False)
-        return Correction(y, J, float(res), int(it), bool(ok))
+        return Correction(y, J, float(res), int(it), bool(ok), tau if tau.any() else None)
 
     def correct(self, y_pred, t, *, tolerance, max_iterations) -> Correction:
         """Newton on the pseudo-arclength system ``R = 0, t.(y - y_pred) = 0``."""
@@ -372,11 +373,11 @@ def modal_frequency_response(
 
 
 def _tip_amplitude(system: PolynomialSystem, basis: HarmonicBasis):
-    n = system.n_dof
+    # the tip is the sum of the modal coordinates: one matrix maps y to its samples
+    tip_samples = np.tile(basis.value, (1, system.n_dof))
 
     def amp(y: np.ndarray) -> float:
-        tip = y[:-1].reshape(n, basis.size).sum(axis=0)
-        return float(np.max(np.abs(basis.value @ tip)))
+        return float(np.abs(tip_samples @ y[:-1]).max())
 
     return amp
 

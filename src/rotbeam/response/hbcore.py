@@ -14,9 +14,11 @@ several degrees of freedom it is integrated by the fourth-order Magnus method
 (:func:`._nkernels.magnus_monodromy`): the matrix exponential of each step carries the
 fast modes' oscillation exactly, so the step count follows the variation of the
 coefficients (:func:`magnus_steps`), not the period of the fastest mode as RK4 must
-(about 10x fewer steps with N = 3). Hill's method (:mod:`.hill`) is the independent
-check in the tests. One degree of freedom keeps RK4 rescaled to Liouville's determinant
-(see :func:`._nkernels.rk4_monodromy`), exact in volume and cheap for a 2x2 system.
+(about 10x fewer steps with N = 3). An orbit whose coefficients have period ``pi``
+(half-wave symmetric, :func:`_pi_periodic`) is integrated over half the period and the
+map squared. Hill's method (:mod:`.hill`) is the independent check in the tests. One
+degree of freedom keeps RK4 rescaled to Liouville's determinant (see
+:func:`._nkernels.rk4_monodromy`), exact in volume and cheap for a 2x2 system.
 """
 
 from __future__ import annotations
@@ -48,8 +50,8 @@ multiplier modulus is then within 1e-5 per cycle, always on the damped side."""
 MAGNUS_STEP_PHASE = 1.0
 """Phase (rad) of the fastest linear mode per Magnus step. The error falls as the
 fourth power of the step: along the 3-mode forced branch of the benchmark, 1.0 rad
-puts the multipliers within about 1e-7 of Hill's method (64 steps: 1.3e-6, 256:
-5e-9)."""
+puts the multipliers' moduli within 5e-7 of Hill's method (64 steps everywhere:
+1.7e-6, 128: 1.2e-7)."""
 
 MAGNUS_MIN_STEPS = 32
 """Fewest Magnus steps per period: the coefficients hold harmonics up to ``2H``."""
@@ -128,28 +130,34 @@ def residual(
     )
 
 
+def _fastest(system: PolynomialSystem, w: float | np.ndarray) -> np.ndarray:
+    """Fastest linear frequency of ``system`` per orbit frequency ``w`` (cycles per period)."""
+    lam = system.linear_eigenvalues()
+    top = math.sqrt(max(float(np.max(np.abs(lam))), 1e-30))
+    return top / np.maximum(np.abs(np.asarray(w, dtype=float)), 1e-12)
+
+
 def floquet_steps(system: PolynomialSystem, w: float) -> int:
     """RK4 steps per period: :data:`FLOQUET_STEPS_PER_CYCLE` per cycle of the fastest mode.
 
     ``w`` is the lowest orbit frequency the steps must serve (rounded up to 64s).
     """
-    lam = system.linear_eigenvalues()
-    fastest = math.sqrt(max(float(np.max(np.abs(lam))), 1e-30)) / max(abs(w), 1e-12)
-    steps = max(400, math.ceil(FLOQUET_STEPS_PER_CYCLE * fastest))
+    steps = max(400, math.ceil(FLOQUET_STEPS_PER_CYCLE * float(_fastest(system, w))))
     return int(64 * math.ceil(steps / 64))  # a few distinct values: cached node matrices
 
 
-def magnus_steps(system: PolynomialSystem, w: float, harmonics: int = 0) -> int:
+def magnus_steps(system: PolynomialSystem, w: float | np.ndarray, harmonics: int = 0):
     """Magnus steps per period: :data:`MAGNUS_STEP_PHASE` of the fastest mode per step.
 
     At least :data:`MAGNUS_MIN_STEPS` and ``8 H`` (four steps per period of the
     coefficients' highest harmonic ``2H``); rounded up to 16s (few distinct values).
+    ``w`` may be an array of orbit frequencies (then an integer array is returned).
     """
-    lam = system.linear_eigenvalues()
-    fastest = math.sqrt(max(float(np.max(np.abs(lam))), 1e-30)) / max(abs(w), 1e-12)
-    steps = max(MAGNUS_MIN_STEPS, 8 * int(harmonics), math.ceil(2.0 * np.pi * fastest))
-    steps = math.ceil(steps / MAGNUS_STEP_PHASE)
-    return int(16 * math.ceil(steps / 16))
+    cycles = 2.0 * np.pi * _fastest(system, w)
+    floor = max(MAGNUS_MIN_STEPS, 8 * int(harmonics))
+    steps = np.ceil(np.maximum(floor, np.ceil(cycles)) / MAGNUS_STEP_PHASE)
+    steps = (16 * np.ceil(steps / 16)).astype(int)
+    return int(steps) if steps.ndim == 0 else steps
 
 
 @functools.lru_cache(maxsize=32)
@@ -211,41 +219,67 @@ def monodromies(
     frequency. N = 1: RK4 steps, ``steps=None``: :func:`floquet_steps`, at least
     ``min_steps``. Step counts are rounded, so a branch needs only a few batches.
     """
-    from ._nkernels import magnus_many, monodromy_many, sampled_derivatives_many, state_matrices
+    from ._nkernels import magnus_many, monodromy_many, sampled_derivatives_many
 
     N = system.n_dof
     X = np.ascontiguousarray(np.atleast_2d(X), dtype=float).reshape(-1, N, basis.size)
     w = np.ascontiguousarray(np.atleast_1d(w), dtype=float)
     P = X.shape[0]
     magnus = N > 1
-    if magnus:
-        n_steps = np.array(
-            [steps if steps is not None else magnus_steps(system, f, basis.harmonics) for f in w]
-        )
+    if steps is not None:
+        n_steps = np.full(P, int(steps))
+    elif magnus:
+        n_steps = np.atleast_1d(magnus_steps(system, w, basis.harmonics))
     else:
-        n_steps = np.array(
-            [steps if steps is not None else max(min_steps, floquet_steps(system, f)) for f in w]
-        )
+        n_steps = np.array([max(min_steps, floquet_steps(system, f)) for f in w])
+    # (S, 3, P, N, N): the partial derivatives at the AFT samples
     A3 = sampled_derivatives_many(basis.value, basis.d1, basis.d2, X, w, *system.arrays)
-    S = A3.shape[1]
+    S = A3.shape[0]
+    half = _pi_periodic(A3, basis.harmonics) if magnus else np.zeros(P, dtype=bool)
     out = np.empty((P, 2 * N, 2 * N))
     for n in np.unique(n_steps):
-        sel = np.flatnonzero(n_steps == n)
-        E = (_gauss_interpolation if magnus else _interpolation)(basis.harmonics, int(n))
-        nodes = E.shape[0]
-        parts = [
-            (E @ A3[k][:, sel].reshape(S, -1)).reshape(nodes, sel.size, N, N).transpose(1, 0, 2, 3)
-            for k in range(3)
-        ]
-        flat = [np.ascontiguousarray(q.reshape(-1, N, N)) for q in parts]
-        L, tr = state_matrices(*flat)
-        if magnus:
-            out[sel] = magnus_many(L.reshape(sel.size, nodes, N, 2 * N), int(n))
-        else:
-            out[sel] = monodromy_many(
-                L.reshape(sel.size, nodes, N, 2 * N), tr.reshape(sel.size, nodes), int(n)
-            )
+        for sym in (False, True):
+            sel = np.flatnonzero((n_steps == n) & (half == sym))
+            if not sel.size:
+                continue
+            E = (_gauss_interpolation if magnus else _interpolation)(basis.harmonics, int(n))
+            if sym:  # the nodes of the first half period (n is a multiple of 16)
+                E = E[: int(n)]
+            # exact trigonometric interpolation to the integrator's nodes, all kinds at
+            # once: (nodes, 3, |sel|, N, N), read in place by the kernels
+            part = A3 if sel.size == P else A3[:, :, sel]
+            at_nodes = (E @ part.reshape(S, -1)).reshape(E.shape[0], 3, sel.size, N, N)
+            if magnus:
+                out[sel] = magnus_many(at_nodes, 2.0 * np.pi / int(n), sym)
+            else:
+                out[sel] = monodromy_many(at_nodes, int(n))
     return out
+
+
+PI_PERIODIC_TOLERANCE = 1e-12
+"""Odd-harmonic content of the variational coefficients, relative to their size, below
+which an orbit counts as half-wave symmetric (its monodromy is the half-period map
+squared)."""
+
+
+def _pi_periodic(A3: np.ndarray, harmonics: int) -> np.ndarray:
+    """Which orbits have variational coefficients of period ``pi``: ``(P,)`` bool.
+
+    An orbit with only odd harmonics (``q(theta + pi) = -q(theta)``, e.g. a cubic
+    oscillator forced by ``sin``) makes every term even in the state, such as ``K3 q q``
+    and ``T p p``, ``pi``-periodic; a quadratic term (``G``) does not. Tested
+    numerically, not assumed: the coefficients are trigonometric polynomials of degree
+    ``2H``, which the ``4H+1`` samples determine, so their odd harmonics are computed
+    exactly. Then ``Phi(2 pi) = Phi(pi)^2`` and the Magnus steps are halved.
+    """
+    S, _, P = A3.shape[:3]
+    theta = 2.0 * np.pi * np.arange(S) / S
+    k = np.arange(1, 2 * harmonics + 1, 2)
+    F = np.vstack([np.cos(np.outer(k, theta)), np.sin(np.outer(k, theta))]) * (2.0 / S)
+    per_point = np.moveaxis(A3, 2, 1).reshape(S, P, -1)  # (S, P, 3 N N)
+    odd = np.abs(np.tensordot(F, per_point, axes=(1, 0))).max(axis=(0, 2))
+    size = np.abs(per_point).max(axis=(0, 2))
+    return odd <= PI_PERIODIC_TOLERANCE * np.maximum(size, 1e-300)
 
 
 def multipliers(
@@ -271,14 +305,18 @@ def newton(
     tolerance: float,
     max_iterations: int,
 ) -> tuple[np.ndarray, np.ndarray, float, int, bool]:
-    """Newton on a square system ``fun(y) -> (F, dF/dy)``; stops on residual and update.
+    """Newton on a square system ``fun(y) -> (F, dF/dy)``; stops on residual and update
+    (:func:`._nkernels.newton_converged`, the rule of every corrector).
 
     Returns ``(y, jacobian at y, residual max-norm, iterations, converged)``.
     """
+    from ._nkernels import newton_converged
+
     y = np.array(y, dtype=float)
     F, J = fun(y)
     res = float(np.max(np.abs(F)))
     floor = max(tolerance, 1e-9)
+    previous = 0.0
     for it in range(1, max_iterations + 1):
         try:
             dy = np.linalg.solve(J, -F)
@@ -290,6 +328,7 @@ def newton(
         step = float(np.max(np.abs(dy)))
         if not (math.isfinite(res) and math.isfinite(step)):
             return y, J, res, it, False
-        if res < tolerance and step < floor:
+        if newton_converged(res, tolerance, step, previous, floor):
             return y, J, res, it, True
+        previous = step
     return y, J, res, max_iterations, False

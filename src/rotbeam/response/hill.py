@@ -61,7 +61,8 @@ def hill_matrices(
     w = np.ascontiguousarray(np.atleast_1d(w), dtype=float)
     full = _full(basis.harmonics)
     # same 4H+1 phases for every basis of this H, so the samples serve the full basis
-    Aq, Ap, Aa = sampled_derivatives_many(basis.value, basis.d1, basis.d2, X, w, *system.arrays)
+    A3 = sampled_derivatives_many(basis.value, basis.d1, basis.d2, X, w, *system.arrays)
+    Aq, Ap, Aa = (A3[:, k] for k in range(3))
     V, D1, D2, Pr = full.value, full.d1, full.d2, full.project
     P, nf = X.shape[0], full.size
 

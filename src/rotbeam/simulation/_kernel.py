@@ -45,7 +45,15 @@ import numpy as np
 from numba import njit
 
 from . import _dop853 as _dop  # Hairer's dop853.f tableau, equal to SciPy's (test_dop853.py)
-from ._nmode import H_B1, H_N, H_TS, nmode_invariants, nmode_rhs_into, workspace_size
+from ._nmode import (
+    H_B1,
+    H_N,
+    H_TS,
+    nmode_invariants,
+    nmode_rhs_into,
+    stored_invariants,
+    workspace_size,
+)
 from ._single import (  # noqa: F401 (model_parameters, N_PARAMS: the kernel's interface)
     COUPLED,
     N_PARAMS,
@@ -216,6 +224,7 @@ def integrate(
         samples[0, :] = y
         k_sample = 1
     det_new = 1.0
+    terms_new = np.zeros(4)
     while t < t_end:
         if steps >= max_steps:
             status = TOO_MANY_STEPS
@@ -251,8 +260,10 @@ def integrate(
                     acc += B[j] * K[j, i]
                 y_new[i] = y[i] + h * acc
             _eval(kind, t_new, y_new, p, p_arr, drive, K, N_STAGES, ws)
-            if nmode:
+            if nmode:  # the invariants at y_new from this evaluation, before dense output
                 det_new = ws[0]
+                for i in range(4):
+                    terms_new[i] = ws[1 + i]
             nfev += N_STAGES
             finite = True
             for i in range(n):
@@ -349,9 +360,10 @@ def integrate(
         e = 0.0
         pt = 0.0
         if nmode:  # one evaluation serves the energy balance and the invariants
-            e_full, p_full, jacobi = nmode_invariants(
-                kind == PRESCRIBED_N, y, p_arr, hub_motion(t, drive)[0], ws
-            )
+            for i in range(4):
+                ws[1 + i] = terms_new[i]
+            th_d_new = hub_motion(t, drive)[0] if kind == PRESCRIBED_N else y[1 + n_q]
+            e_full, p_full, jacobi = stored_invariants(th_d_new, ws)
             e_max = max(e_max, abs(e_full))
             balance_dev = max(balance_dev, abs(e_full - y[n - 1] - balance0))
             if kind == COUPLED_N:

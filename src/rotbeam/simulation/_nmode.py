@@ -47,102 +47,134 @@ def nmode_state_size(n_modes: int) -> int:
     return 2 * n_modes + 3
 
 
+def _pairs(n: int) -> list[tuple[int, int]]:
+    """Index pairs ``j <= k`` in loop order (the order of :func:`_pair`)."""
+    return [(j, k) for j in range(n) for k in range(j, n)]
+
+
+def _triples(n: int) -> list[tuple[int, int, int]]:
+    return [(j, k, l) for j in range(n) for k in range(j, n) for l in range(k, n)]
+
+
+def _symmetrise(t: np.ndarray) -> np.ndarray:
+    """Mean over all index permutations: the part a fully contracted form sees."""
+    perms = list(itertools.permutations(range(t.ndim)))
+    return np.mean([np.transpose(t, pm) for pm in perms], axis=0)
+
+
 def nmode_parameters(model) -> np.ndarray:
     """Flat parameter vector of a :class:`~rotbeam.multimode.MultiModeModel`.
 
-    ``(N, beta1, 2/(m_b l^2), det M_full(0), det 2 beta4, c2, c4, beta3, beta12,
-    beta4, beta13, beta^2 beta5, beta^2 beta6)``, the tensors C-ordered; the only
-    place a model becomes numbers for the kernel. The fully symmetric ``c4`` and
-    ``beta6`` are stored compressed (:func:`_compress`), ``beta13`` as ``(i, j, l, k)``.
+    The only place a model becomes numbers for the kernel. Every polynomial of the
+    Lagrangian becomes a matrix acting on a vector of monomials (``q_j q_l`` and
+    ``q_j q_k q_l`` with ``j <= k <= l``, ``q'_j q'_k``), so the right-hand side is
+    four matrix-vector products with long rows:
+
+    - ``LIN`` (stored by column ``c``): ``beta12_ijc``, ``c2_ic``, ``beta^2 beta5_ic``;
+    - ``CUB``: ``c4`` and ``beta^2 beta6`` on the cubic monomials (grad a, grad V);
+    - ``MQ``: ``M_ik - beta4_ik = beta13_ijkl q_j q_l`` on the quadratic monomials;
+    - ``QV``: ``Y_il = beta13_iljk q'_j q'_k``, from which ``Q_i = 2 Y_il q_l``.
+
+    The forms of ``a, b, V`` only see the symmetric parts of ``c2, c4, beta12, beta5,
+    beta6``, so those are symmetrised first; ``Q`` uses ``beta13 = int G G`` with ``G``
+    symmetric (module docstring).
     """
     c = model.coefficients
     n = c.n_modes
-    b1 = c.beta1
+    pairs, triples = _pairs(n), _triples(n)
+    n_p, n_t = len(pairs), len(triples)
     b3 = np.asarray(c["beta3"], dtype=float)
     m4 = np.asarray(c["beta4"], dtype=float)
     full = np.zeros((n + 1, n + 1))
-    full[0, 0] = 2.0 * b1
+    full[0, 0] = 2.0 * c.beta1
     full[0, 1:] = full[1:, 0] = b3
     full[1:, 1:] = 2.0 * m4
-    k6 = c["beta6"]
+    c2 = 0.5 * (model.c2 + model.c2.T)
+    k5 = c.beta_squared * np.asarray(c["beta5"], dtype=float)
+    k5 = 0.5 * (k5 + k5.T)
+    b12 = np.asarray(c["beta12"], dtype=float)
+    b12 = 0.5 * (b12 + np.transpose(b12, (0, 2, 1)))
+    m13 = np.asarray(c["beta13"], dtype=float)
+
+    lin = np.zeros((n, n * n + 2 * n))
+    for col in range(n):
+        lin[col, : n * n] = b12[:, :, col].ravel()
+        lin[col, n * n : n * n + n] = c2[:, col]
+        lin[col, n * n + n :] = k5[:, col]
+    cub = np.zeros((2 * n, n_t))
+    c4s = _symmetrise(np.asarray(model.c4, dtype=float))
+    k6s = _symmetrise(c.beta_squared * np.asarray(c["beta6"], dtype=float))
+    for r, (j, k, l) in enumerate(triples):
+        mult = len(set(itertools.permutations((j, k, l))))
+        cub[:n, r] = mult * c4s[:, j, k, l]
+        cub[n:, r] = mult * k6s[:, j, k, l]
+    mq = np.zeros((n_p, n_p))
+    qv = np.zeros((n_p, n_p))
+    for row, (i, k) in enumerate(pairs):
+        g = 0.5 * (m13[i, k] + m13[k, i])  # (j, k') block of Y_ik, symmetric in i, k
+        for col, (j, l) in enumerate(pairs):
+            if j < l:
+                mq[row, col] = m13[i, j, k, l] + m13[i, l, k, j]
+                qv[row, col] = g[j, l] + g[l, j]
+            else:
+                mq[row, col] = m13[i, j, k, j]
+                qv[row, col] = g[j, j]
+    m4p = np.array([m4[i, k] for i, k in pairs])
     head = [
         float(n),
-        b1,
+        c.beta1,
         2.0 / model.beam.inertia_scale,
         float(np.linalg.det(full)),
         float(np.linalg.det(2.0 * m4)),
     ]
-    parts = [
-        np.asarray(head),
-        model.c2,
-        _compress(model.c4),
-        b3,
-        c["beta12"],
-        m4,
-        np.transpose(c["beta13"], (0, 1, 3, 2)),
-        c.beta_squared * c["beta5"],
-        _compress(c.beta_squared * k6),
-    ]
+    parts = [np.asarray(head), b3, m4p, lin, cub, mq, qv]
     return np.ascontiguousarray(np.concatenate([np.ravel(x) for x in parts]), dtype=np.float64)
 
 
-def _compress(t: np.ndarray) -> np.ndarray:
-    """A fully symmetric ``t_ijkl`` as ``(triple, i)``: the triples ``j <= k <= l`` in
-    loop order, each times its number of distinct permutations, so that
-    ``sum_r out[r, i] q_j q_k q_l = sum_jkl t_ijkl q_j q_k q_l`` with about a sixth
-    of the products."""
-    n = t.shape[0]
-    rows = []
-    for j in range(n):
-        for k in range(j, n):
-            for l in range(k, n):
-                mult = len(set(itertools.permutations((j, k, l))))
-                rows.append(mult * t[:, j, k, l])
-    return np.array(rows)
-
-
 @njit(cache=True, inline="always")
-def _triples(n):
-    return n * (n + 1) * (n + 2) // 6
+def _pair(i, k, n):
+    """Position of the pair ``i <= k`` in :func:`_pairs`' order."""
+    return i * (2 * n - i - 1) // 2 + k
 
 
 @njit(cache=True, inline="always")
 def _offsets(n):
-    n2 = n * n
-    n3 = n2 * n
-    n4 = n3 * n
-    nt = _triples(n) * n
-    o_c2 = HEADER
-    o_c4 = o_c2 + n2
-    o_b3 = o_c4 + nt
-    o_b12 = o_b3 + n
-    o_m4 = o_b12 + n3
-    o_m13 = o_m4 + n2
-    o_k5 = o_m13 + n4
-    o_k6 = o_k5 + n2
-    return o_c2, o_c4, o_b3, o_b12, o_m4, o_m13, o_k5, o_k6
+    """Start of each parameter block: beta3, beta4 (pairs), LIN, CUB, MQ, QV."""
+    n_p = n * (n + 1) // 2
+    n_t = n * (n + 1) * (n + 2) // 6
+    o_b3 = HEADER
+    o_m4 = o_b3 + n
+    o_lin = o_m4 + n_p
+    o_cub = o_lin + n * (n * n + 2 * n)
+    o_mq = o_cub + 2 * n * n_t
+    o_qv = o_mq + n_p * n_p
+    return o_b3, o_m4, o_lin, o_cub, o_mq, o_qv
 
 
-# workspace layout: [0] det of the last solve, then U (n^3), the matrix (m^2),
-# rhs, grad a, grad V, b, J q', J^T q', cubic a, cubic V (m each), J^T (n^2),
-# w = U q' (n^2)
+# workspace: [0] det of the last solve over its value at q = 0, [1:5] a, V, q'Mq', b.q'
+# of the last evaluation (the invariants at the end of a step come free), then the
+# monomials w2 = q q, a2 = q' q', w3 = q q q, the products LIN q, CUB w3, MQ w2, QV a2,
+# the matrix and right-hand side of the solve, and b, J q', J^T q'
 @njit(cache=True, inline="always")
 def _ws_offsets(n):
     """Start of each workspace block (layout above), then the total size."""
     m = n + 1
-    o_u = 8
-    o_mat = o_u + n * n * n
+    n_p = n * (n + 1) // 2
+    n_t = n * (n + 1) * (n + 2) // 6
+    o_w2 = 8
+    o_a2 = o_w2 + n_p
+    o_w3 = o_a2 + n_p
+    o_lin = o_w3 + n_t
+    o_cub = o_lin + n * n + 2 * n
+    o_mv = o_cub + 2 * n
+    o_yv = o_mv + n_p
+    o_mat = o_yv + n_p
     o_rhs = o_mat + m * m
-    o_ga = o_rhs + m
-    o_gv = o_ga + m
-    o_b = o_gv + m
-    o_jq = o_b + m
-    o_jtq = o_jq + m
-    o_ca = o_jtq + m
-    o_cv = o_ca + m
-    o_jt = o_cv + m
-    o_w = o_jt + n * n
-    return o_u, o_mat, o_rhs, o_ga, o_gv, o_b, o_jq, o_jtq, o_ca, o_cv, o_jt, o_w, o_w + n * n
+    o_b = o_rhs + m
+    o_jq = o_b + n
+    o_jtq = o_jq + n
+    return (o_w2, o_a2, o_w3, o_lin, o_cub, o_mv, o_yv, o_mat, o_rhs, o_b, o_jq, o_jtq,
+            o_jtq + n)  # fmt: skip
 
 
 @njit(cache=True)
@@ -151,102 +183,88 @@ def workspace_size(n):
     return _ws_offsets(n)[12]
 
 
+@njit(cache=True, inline="always")
+def _matvec(p, o_mat, rows, cols, ws, o_x, o_out):
+    """``ws[o_out + r] = sum_c p[o_mat + r cols + c] ws[o_x + c]`` (rows contiguous)."""
+    for r in range(rows):
+        base = o_mat + r * cols
+        acc = 0.0
+        for c in range(cols):
+            acc += p[base + c] * ws[o_x + c]
+        ws[o_out + r] = acc
+
+
 @njit(cache=True)
 def _terms(n, q, qd, p, ws):
-    """Fill the workspace with ``U, M, grad a, grad V, b, J q', J^T q'``; return
-    ``(a, V, q'^T J q', q'^T M q')``; M goes into the matrix block at
-    rows/columns 1..n (scaled by 2)."""
-    o_c2, o_c4, o_b3, o_b12, o_m4, o_m13, o_k5, o_k6 = _offsets(n)
+    """Fill the workspace (layout above) at ``(q, q')``; return ``(a, V, q'^T J q',
+    q'^T M q', b.q')``; ``2 M`` goes into rows/columns 1..n of the matrix block."""
+    o_b3, o_m4, o_lin, o_cub, o_mq, o_qv = _offsets(n)
+    o_w2, o_a2, o_w3, o_l, o_c, o_mv, o_yv, o_mat, _, o_b, o_jq, o_jtq, _ = _ws_offsets(n)
     m = n + 1
-    o_u, o_mat, o_rhs, o_ga, o_gv, o_b, o_jq, o_jtq, o_ca, o_cv, o_jt, _, _ = _ws_offsets(n)
-    # cubic parts: c4_ijkl q_j q_k q_l over the triples j <= k <= l (compressed)
-    for i in range(n):
-        ws[o_ca + i] = 0.0
-        ws[o_cv + i] = 0.0
+    n_p = n * (n + 1) // 2
+    n_t = n * (n + 1) * (n + 2) // 6
     r = 0
+    t = 0
     for j in range(n):
         for k in range(j, n):
             qjk = q[j] * q[k]
+            ws[o_w2 + r] = qjk
+            ws[o_a2 + r] = qd[j] * qd[k]
+            r += 1
             for l in range(k, n):
-                t = qjk * q[l]
-                base = r * n
-                for i in range(n):
-                    ws[o_ca + i] += p[o_c4 + base + i] * t
-                    ws[o_cv + i] += p[o_k6 + base + i] * t
-                r += 1
-    # U_ijk = beta13_ijkl q_l, symmetric in i, j (beta13 = int G_ij G_kl); beta13 is
-    # stored as (i, j, l, k), so the innermost loop runs over contiguous k
-    for i in range(n):
-        for j in range(i, n):
-            ub = o_u + (i * n + j) * n
-            for k in range(n):
-                ws[ub + k] = 0.0
-            for l in range(n):
-                ql = q[l]
-                base = o_m13 + ((i * n + j) * n + l) * n
-                for k in range(n):
-                    ws[ub + k] += p[base + k] * ql
-            if j > i:
-                um = o_u + (j * n + i) * n
-                for k in range(n):
-                    ws[um + k] = ws[ub + k]
+                ws[o_w3 + t] = qjk * q[l]
+                t += 1
+    # LIN q, column by column (the columns are long, q is short)
+    n_lin = n * n + 2 * n
+    for x in range(n_lin):
+        ws[o_l + x] = 0.0
+    for col in range(n):
+        qc = q[col]
+        base = o_lin + col * n_lin
+        for x in range(n_lin):
+            ws[o_l + x] += p[base + x] * qc
+    _matvec(p, o_cub, 2 * n, n_t, ws, o_w3, o_c)
+    _matvec(p, o_mq, n_p, n_p, ws, o_w2, o_mv)
+    _matvec(p, o_qv, n_p, n_p, ws, o_a2, o_yv)
     a = p[H_B1]
     vpot = 0.0
-    for i in range(n):
-        ca = ws[o_ca + i]
-        cv = ws[o_cv + i]
-        la = 0.0
-        lv = 0.0
-        for j in range(n):
-            la += p[o_c2 + i * n + j] * q[j]
-            lv += p[o_k5 + i * n + j] * q[j]
-        ws[o_ga + i] = 2.0 * la + 4.0 * ca
-        ws[o_gv + i] = 2.0 * lv + 4.0 * cv
-        # a and V (q . c2 q + q . c4 qqq, the same for V)
-        a += q[i] * (la + ca)
-        vpot += q[i] * (lv + cv)
-    # J_ij = 2 beta12_ijk q_k (kept transposed), b_i = beta3_i + beta12_ijk q_j q_k,
-    # J q' and J^T q'
-    for i in range(n):
-        bi = p[o_b3 + i]
-        jq = 0.0
-        for j in range(n):
-            acc = 0.0
-            base = o_b12 + (i * n + j) * n
-            for k in range(n):
-                acc += p[base + k] * q[k]
-            bi += acc * q[j]
-            jq += 2.0 * acc * qd[j]
-            ws[o_jt + j * n + i] = 2.0 * acc  # J^T
-        ws[o_b + i] = bi
-        ws[o_jq + i] = jq
-    for i in range(n):
-        acc = 0.0
-        for j in range(n):
-            acc += ws[o_jt + i * n + j] * qd[j]
-        ws[o_jtq + i] = acc
-    # M_ik = beta4_ik + U_ijk q_j (into the matrix block, times 2) ; q' M q'
-    for i in range(n):
-        row = o_mat + (i + 1) * m + 1
-        for k in range(i, n):  # M is symmetric: the upper triangle, then mirrored
-            ws[row + k] = p[o_m4 + i * n + k]
-        for j in range(n):
-            qj = q[j]
-            base = o_u + (i * n + j) * n
-            for k in range(i, n):
-                ws[row + k] += ws[base + k] * qj
-    qmq = 0.0
-    for i in range(n):
-        row = o_mat + (i + 1) * m + 1
-        for k in range(i, n):
-            acc = ws[row + k]
-            qmq += (2.0 if k > i else 1.0) * qd[i] * acc * qd[k]
-            ws[row + k] = 2.0 * acc
-            ws[o_mat + (k + 1) * m + (i + 1)] = 2.0 * acc
+    bqd = 0.0
     qjq = 0.0
     for i in range(n):
-        qjq += qd[i] * ws[o_jq + i]
-    return a, vpot, qjq, qmq
+        la = ws[o_l + n * n + i]
+        lv = ws[o_l + n * n + n + i]
+        ca = ws[o_c + i]
+        cv = ws[o_c + n + i]
+        a += q[i] * (la + ca)
+        vpot += q[i] * (lv + cv)
+        # b_i = beta3_i + A_ij q_j, J = 2 A with A_ij = beta12_ijk q_k
+        bi = p[o_b3 + i]
+        jq = 0.0
+        jtq = 0.0
+        for j in range(n):
+            bi += ws[o_l + i * n + j] * q[j]
+            jq += ws[o_l + i * n + j] * qd[j]
+            jtq += ws[o_l + j * n + i] * qd[j]
+        ws[o_b + i] = bi
+        ws[o_jq + i] = 2.0 * jq
+        ws[o_jtq + i] = 2.0 * jtq
+        bqd += bi * qd[i]
+        qjq += 2.0 * jq * qd[i]
+    # M = beta4 + MQ w2 into the matrix block (times 2); q' M q' on the monomials q' q'
+    qmq = 0.0
+    r = 0
+    for i in range(n):
+        for k in range(i, n):
+            mik = p[o_m4 + r] + ws[o_mv + r]
+            qmq += (2.0 if k > i else 1.0) * mik * ws[o_a2 + r]
+            ws[o_mat + (i + 1) * m + (k + 1)] = 2.0 * mik
+            ws[o_mat + (k + 1) * m + (i + 1)] = 2.0 * mik
+            r += 1
+    ws[1] = a
+    ws[2] = vpot
+    ws[3] = qmq
+    ws[4] = bqd
+    return a, vpot, qjq, qmq, bqd
 
 
 @njit(cache=True)
@@ -292,30 +310,30 @@ def nmode_rhs_into(prescribed, t, y, p, th_d_given, th_dd_given, torque, K, row,
     q = y[1 : 1 + n]
     qd = y[2 + n : 2 + 2 * n]
     th_d = th_d_given if prescribed else y[1 + n]
-    a, vpot, qjq, qmq = _terms(n, q, qd, p, ws)
-    o_u, o_mat, o_rhs, o_ga, o_gv, o_b, o_jq, o_jtq, _, _, _, o_w, _ = _ws_offsets(n)
+    a, vpot, qjq, qmq, bqd = _terms(n, q, qd, p, ws)
+    o_l = _ws_offsets(n)[3]
+    o_c = _ws_offsets(n)[4]
+    o_yv = _ws_offsets(n)[6]
+    o_mat, o_rhs, o_b, o_jq, o_jtq = _ws_offsets(n)[7:12]
+    # q rows: r_q = -th'(J - J^T) q' - Q + th'^2 grad a - grad V, Q_i = 2 Y_il q_l,
+    # grad a = 2 c2 q + 4 c4 qqq, grad V likewise
+    for i in range(n):
+        ws[o_rhs + 1 + i] = 0.0
+    r = 0
+    for i in range(n):  # Q / 2 = Y q over the upper triangle of the symmetric Y
+        for k in range(i, n):
+            y_ik = ws[o_yv + r]
+            ws[o_rhs + 1 + i] += y_ik * q[k]
+            if k > i:
+                ws[o_rhs + 1 + k] += y_ik * q[i]
+            r += 1
     ga_qd = 0.0
     for i in range(n):
-        ga_qd += ws[o_ga + i] * qd[i]
-    # q rows: r_q = -th'(J - J^T) q' - Q + th'^2 grad a - grad V
-    # Q_i = 2 sum_jk U_kji q'_j q'_k: first w_ji = sum_k U_kji q'_k (contiguous blocks)
-    nn = n * n
-    for x in range(nn):
-        ws[o_w + x] = 0.0
-    for k in range(n):
-        qk = qd[k]
-        base = o_u + k * nn
-        for x in range(nn):
-            ws[o_w + x] += ws[base + x] * qk
-    for i in range(n):
-        quad = 0.0
-        for j in range(n):
-            quad += ws[o_w + j * n + i] * qd[j]
+        ga = 2.0 * ws[o_l + n * n + i] + 4.0 * ws[o_c + i]
+        gv = 2.0 * ws[o_l + n * n + n + i] + 4.0 * ws[o_c + n + i]
+        ga_qd += ga * qd[i]
         ws[o_rhs + 1 + i] = (
-            -th_d * (ws[o_jq + i] - ws[o_jtq + i])
-            - 2.0 * quad
-            + th_d * th_d * ws[o_ga + i]
-            - ws[o_gv + i]
+            -th_d * (ws[o_jq + i] - ws[o_jtq + i]) - 2.0 * ws[o_rhs + 1 + i] + th_d * th_d * ga - gv
         )
     if prescribed:
         for i in range(n):
@@ -353,6 +371,15 @@ def nmode_rhs_into(prescribed, t, y, p, th_d_given, th_dd_given, torque, K, row,
 
 
 @njit(cache=True)
+def stored_invariants(th_d, ws):
+    """:func:`nmode_invariants` at the state of the last right-hand side evaluation,
+    from what it left in the workspace (``th_d``: the hub speed it used)."""
+    a, vpot, qmq, bqd = ws[1], ws[2], ws[3], ws[4]
+    energy = a * th_d * th_d + th_d * bqd + qmq + vpot
+    return energy, 2.0 * a * th_d + bqd, qmq + vpot - a * th_d * th_d
+
+
+@njit(cache=True)
 def nmode_invariants(prescribed, y, p, th_d_given, ws):
     """``(E, p_theta, h)``: energy ``a th'^2 + th' b.q' + q'Mq' + V``, angular
     momentum ``2 a th' + b.q'`` and the held-speed Jacobi integral
@@ -361,10 +388,5 @@ def nmode_invariants(prescribed, y, p, th_d_given, ws):
     q = y[1 : 1 + n]
     qd = y[2 + n : 2 + 2 * n]
     th_d = th_d_given if prescribed else y[1 + n]
-    a, vpot, _, qmq = _terms(n, q, qd, p, ws)
-    o_b = _ws_offsets(n)[5]
-    bqd = 0.0
-    for i in range(n):
-        bqd += ws[o_b + i] * qd[i]
-    energy = a * th_d * th_d + th_d * bqd + qmq + vpot
-    return energy, 2.0 * a * th_d + bqd, qmq + vpot - a * th_d * th_d
+    _terms(n, q, qd, p, ws)
+    return stored_invariants(th_d, ws)
