@@ -195,12 +195,21 @@ class _HBSystem:
         return self._newton(y_pred, np.zeros(len(y_pred)), True, tolerance, max_iterations)
 
 
+def _parabola(s: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
+    """``(c2, c1, c0)`` of the parabola through three points (divided differences)."""
+    d01 = (y[1] - y[0]) / (s[1] - s[0])
+    d12 = (y[2] - y[1]) / (s[2] - s[1])
+    c2 = (d12 - d01) / (s[2] - s[0])
+    c1 = d01 - c2 * (s[0] + s[1])
+    return float(c2), float(c1), float(y[0] - (c2 * s[0] + c1) * s[0])
+
+
 def _locate_fold(s: np.ndarray, w: np.ndarray, a: np.ndarray) -> tuple[float, float]:
     """Vertex of the parabola ``w(s)`` through three points, and ``a`` there."""
-    cw = np.polyfit(s, w, 2)
-    ca = np.polyfit(s, a, 2)
-    s_star = -cw[1] / (2.0 * cw[0]) if cw[0] != 0.0 else s[1]
-    s_star = float(np.clip(s_star, s[0], s[-1]))
+    cw = _parabola(s, w)
+    ca = _parabola(s, a)
+    s_star = -cw[1] / (2.0 * cw[0]) if cw[0] != 0.0 else float(s[1])
+    s_star = min(max(s_star, float(s[0])), float(s[-1]))
     return float(np.polyval(cw, s_star)), float(np.polyval(ca, s_star))
 
 
