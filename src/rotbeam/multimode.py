@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
@@ -81,6 +81,55 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 
+class LazyTensors(Mapping):
+    """Tensors by name, the expensive group computed on first use, then kept.
+
+    The quartic tensors (``beta6, beta8, beta10, beta11, beta12, beta13``) cost
+    ``O(N^4)`` memory and ``O(N^4 n^2)`` work in ``n`` quadrature nodes (about 7 s for
+    40 modes); a linear analysis never reads them. ``eager`` holds the cheap ones,
+    ``lazy()`` returns the rest.
+    """
+
+    def __init__(self, eager: Mapping[str, np.ndarray], lazy: Callable[[], Mapping], names):
+        self._eager = dict(eager)
+        self._lazy = lazy
+        self._names = tuple(names)
+        self._rest: dict[str, np.ndarray] | None = None
+
+    def _load(self) -> dict[str, np.ndarray]:
+        if self._rest is None:
+            self._rest = dict(self._lazy())
+        return self._rest
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name in self._eager:
+            return self._eager[name]
+        if name in self._names:
+            return self._load()[name]
+        raise KeyError(name)
+
+    def __iter__(self) -> Iterator[str]:
+        yield from self._eager
+        yield from self._names
+
+    def __len__(self) -> int:
+        return len(self._eager) + len(self._names)
+
+    def map(self, fn: Callable[[str, np.ndarray], np.ndarray]) -> LazyTensors:
+        """``fn(name, tensor)`` of every tensor, the lazy group still computed on use."""
+        return LazyTensors(
+            {k: fn(k, t) for k, t in self._eager.items()},
+            lambda: {k: fn(k, t) for k, t in self._load().items()},
+            self._names,
+        )
+
+
+def _map_tensors(tensors: Mapping, fn: Callable[[str, np.ndarray], np.ndarray]) -> Mapping:
+    if isinstance(tensors, LazyTensors):
+        return tensors.map(fn)
+    return {name: fn(name, t) for name, t in tensors.items()}
+
+
 @dataclass(frozen=True)
 class MultiModeCoefficients:
     """Tensor coefficients of ``n_modes`` cantilever modes (module docstring).
@@ -93,8 +142,8 @@ class MultiModeCoefficients:
         Clamped-free eigenvalues ``k_i`` (-).
     delta, beta_squared, beta1 : float
         ``R_H/l`` (-), ``EI/(rho l^4)`` (s^-2), rigid inertia (-).
-    tensors : dict
-        ``"beta2" ... "beta13"`` -> ndarray.
+    tensors : Mapping
+        ``"beta2" ... "beta13"`` -> ndarray (a :class:`LazyTensors` for the uniform beam).
     """
 
     n_modes: int
@@ -102,7 +151,7 @@ class MultiModeCoefficients:
     delta: float
     beta_squared: float
     beta1: float
-    tensors: dict[str, np.ndarray] = field(repr=False)
+    tensors: Mapping[str, np.ndarray] = field(repr=False)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.tensors[name]
@@ -128,34 +177,45 @@ def multimode_coefficients(
     d2 = np.array([s(z, 2) for s in shapes])
     inner = np.multiply.outer(z, z)
     d1in = np.array([s(inner, 1) for s in shapes])  # (mode, outer node, inner node)
-    pair_in = np.einsum("iab,jab->ijab", d1in, d1in)
-    G = np.einsum("ijab,b->ija", pair_in, w) * z  # G_ij(zeta_a)
+    # G_ij(zeta_a) = zeta_a sum_b w_b phi_i'(zeta_a z_b) phi_j'(zeta_a z_b): one batched
+    # product over the outer nodes
+    by_node = np.ascontiguousarray(d1in.transpose(1, 0, 2))  # (a, mode, b)
+    G = np.einsum("aib,ajb->ija", by_node * w, by_node, optimize=True) * z
     F = axial_force(z, d)
     r = z + d
-    # int (zeta + delta) H_ijkl = sum_a w_a r_a z_a sum_b w_b P_ij(a,b) P_kl(a,b)
-    wa = w * r * z
-    y = (pair_in * np.sqrt(wa)[:, None] * np.sqrt(w)[None, :]).reshape(n_modes**2, -1)
-    H_r = (y @ y.T).reshape((n_modes,) * 4)  # one GEMM: weights are positive
     t: dict[str, np.ndarray] = {}
     t["beta2"] = np.einsum("ia,ja,a->ij", phi, phi, w)
     t["beta3"] = 2.0 * np.einsum("ia,a,a->i", phi, r, w)
     t["beta4"] = t["beta2"].copy()
     t["beta5"] = np.einsum("ia,ja,a->ij", d2, d2, w)
-    t["beta6"] = _sym(
-        np.einsum("ia,ja,ka,la,a->ijkl", d1, d1, d2, d2, w, optimize=True), (0, 1, 2, 3)
-    )
     t["beta7"] = np.einsum("ia,ja,a,a->ij", d1, d1, F, w)
-    t["beta8"] = 0.25 * np.einsum("ia,ja,ka,la,a,a->ijkl", d1, d1, d1, d1, F, w, optimize=True)
     t["beta9"] = np.einsum("ija,a,a->ij", G, r, w)
-    t["beta10"] = _sym(0.25 * np.einsum("ija,kla,a->ijkl", G, G, w), (0, 1, 2, 3))
-    t["beta11"] = _sym(0.25 * H_r, (0, 1, 2, 3))
-    b12 = 2.0 * np.einsum("ija,ka,a->ijk", G, phi, w) - np.einsum("ia,jka,a->ijk", phi, G, w)
-    t["beta12"] = 0.5 * (b12 + b12.transpose(0, 2, 1))
-    t["beta13"] = np.einsum("ija,kla,a->ijkl", G, G, w)
+
+    def quartic() -> dict[str, np.ndarray]:
+        q: dict[str, np.ndarray] = {}
+        q["beta6"] = _sym(
+            np.einsum("ia,ja,ka,la,a->ijkl", d1, d1, d2, d2, w, optimize=True), (0, 1, 2, 3)
+        )
+        q["beta8"] = 0.25 * np.einsum("ia,ja,ka,la,a,a->ijkl", d1, d1, d1, d1, F, w, optimize=True)
+        q["beta10"] = _sym(0.25 * np.einsum("ija,kla,a->ijkl", G, G, w), (0, 1, 2, 3))
+        # int (zeta + delta) H_ijkl = sum_a w_a r_a z_a sum_b w_b P_ij(a,b) P_kl(a,b),
+        # P_ij = phi_i' phi_j' at the inner nodes: one GEMM (the weights are positive)
+        wa = w * r * z
+        pair_in = np.einsum("iab,jab->ijab", d1in, d1in)
+        y = (pair_in * np.sqrt(wa)[:, None] * np.sqrt(w)[None, :]).reshape(n_modes**2, -1)
+        q["beta11"] = _sym(0.25 * (y @ y.T).reshape((n_modes,) * 4), (0, 1, 2, 3))
+        b12 = 2.0 * np.einsum("ija,ka,a->ijk", G, phi, w) - np.einsum("ia,jka,a->ijk", phi, G, w)
+        q["beta12"] = 0.5 * (b12 + b12.transpose(0, 2, 1))
+        q["beta13"] = np.einsum("ija,kla,a->ijkl", G, G, w)
+        for arr in q.values():
+            arr.flags.writeable = False
+        return q
+
     for arr in t.values():
         arr.flags.writeable = False
+    tensors = LazyTensors(t, quartic, ("beta6", "beta8", "beta10", "beta11", "beta12", "beta13"))
     return MultiModeCoefficients(
-        n_modes, np.array([s.k for s in shapes]), d, beam.beta_squared, beta1_of(beam), t
+        n_modes, np.array([s.k for s in shapes]), d, beam.beta_squared, beta1_of(beam), tensors
     )
 
 
@@ -357,9 +417,9 @@ def multimode_model(
             beam.tensors(n_modes),
         )
         beam = scales
-    tensors = {
-        name: (np.zeros_like(t) if name in var.vanishing else t) for name, t in c.tensors.items()
-    }
+    tensors = _map_tensors(
+        c.tensors, lambda name, t: np.zeros_like(t) if name in var.vanishing else t
+    )
     eff = MultiModeCoefficients(c.n_modes, c.k, c.delta, c.beta_squared, c.beta1, tensors)
     return MultiModeModel(var, eff, beam)
 
