@@ -266,11 +266,25 @@ def test_time_integration_all_models(model, mode):
     c = frequency_response(eq, force=F, damping=0.03, harmonics=11, freq_range=(0.8 * w0, 1.4 * w0))
     assert c.status == "ok"
     _assert_residual_everywhere(c, 1e-9)
+    checked = 0
     for w in np.linspace(0.85, 1.35, 6) * w0:
-        idx = np.flatnonzero(c.stable)
-        i = idx[np.argmin(np.abs(c.frequency[idx] - w))]
-        fw = [f.frequency for f in c.folds]
-        if fw and min(fw) - 0.02 <= c.frequency[i] <= max(fw) + 0.02:
-            continue  # several stable solutions: start from rest is ambiguous
+        crossings = _stable_crossings(c, w)
+        if len(crossings) != 1:
+            continue  # several stable solutions (or a fold): start from rest is ambiguous
+        i = crossings[0]
         s = steady_state(eq, float(c.frequency[i]), force=F, damping=0.03, decay=1e-9)
         assert abs(s.amplitude / c.amplitude[i] - 1.0) < 1e-5
+        checked += 1
+    assert checked >= 3
+
+
+def _stable_crossings(c, w: float) -> list[int]:
+    """Points of ``c`` nearest to each place where a stable part of a branch crosses
+    frequency ``w`` (the upper and lower branches of a bent peak both count)."""
+    out = []
+    for b in c.branches():
+        f = c.frequency[b]
+        for j in range(len(b) - 1):
+            if (f[j] - w) * (f[j + 1] - w) <= 0.0 and c.stable[b[j]] and c.stable[b[j + 1]]:
+                out.append(int(b[j] if abs(f[j] - w) <= abs(f[j + 1] - w) else b[j + 1]))
+    return sorted(set(out))

@@ -102,11 +102,9 @@ class LazyTensors(Mapping):
         return self._rest
 
     def __getitem__(self, name: str) -> np.ndarray:
-        if name in self._eager:
-            return self._eager[name]
         if name in self._names:
             return self._load()[name]
-        raise KeyError(name)
+        return self._eager[name]  # an unknown name: KeyError, as a Mapping must
 
     def __iter__(self) -> Iterator[str]:
         yield from self._eager
