@@ -188,9 +188,31 @@ def test_free_hub_linearisation_matches_the_exact_beam():
     assert abs(one / r.frequency_ratio - 1) > 5 * abs(n_mode / r.frequency_ratio - 1)
 
 
-def test_user_torque_with_n_modes_is_an_input_error():
+def test_user_torque_with_n_modes_runs_on_scipy_and_matches_the_kernel():
+    """A user torque shape equal to the default sin^2 pulse: SciPy's DOP853 on the
+    SciPy path lands on the kernel's result (same target speed, same invariants)."""
+    model = multimode_model("KM", 3)
+    ref = spin_up(model, 0.5, duration=3.0)
+    tau = ref.pulse_end
+    user = spin_up(
+        model,
+        0.5,
+        duration=3.0,
+        torque_shape=lambda t: math.sin(math.pi * t / tau) ** 2 if t < tau else 0.0,
+    )
+    assert ref.status == user.status == "ok", user.message
+    assert user.n_modes == 3 and user.modal.shape == ref.modal.shape
+    assert abs(user.speed_error) < 1e-4
+    assert user.final_speed_ratio == pytest.approx(ref.final_speed_ratio, rel=1e-6)
+    scale = np.max(np.abs(ref.q))
+    assert np.max(np.abs(user.q - ref.q)) < 1e-5 * scale
+    assert user.energy_drift < 1e-7 and user.angular_momentum_drift < 1e-7
+    assert user.work_balance_drift < 1e-7
+
+
+def test_n_mode_bad_mode_and_torque_shape_are_input_errors():
     with pytest.raises(rotbeam.InputError, match="torque_shape"):
-        spin_up(multimode_model("PM", 2), 0.5, duration=1.0, torque_shape=lambda t: 1.0)
+        spin_up(multimode_model("PM", 2), 0.5, duration=1.0, torque_shape=3.0)
     with pytest.raises(rotbeam.InputError, match="mode"):
         spin_up(multimode_model("PM", 2), 0.5, mode=3)
 

@@ -19,7 +19,7 @@ import math
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.integrate import quad
@@ -254,8 +254,7 @@ def spin_up(
     torque_shape : callable, optional
         ``f(t)`` (dimensionless shape, zero from ``pulse_duration`` on); the torque is
         ``A f(t)`` with ``A`` (N m) found as for the default sin^2 pulse. Runs on the
-        slower SciPy path (single-mode models only). Default: ``sin^2(pi t / tau)``
-        in the compiled kernel.
+        slower SciPy path. Default: ``sin^2(pi t / tau)`` in the compiled kernel.
     options : SimulationOptions
         Tolerances, sampling, limits.
 
@@ -280,11 +279,6 @@ def spin_up(
     dt = options.sample_interval(sys_.expected_frequency(target))
     ns = _n_samples(duration, dt, sys_.state_size)
     if torque_shape is not None:
-        if sys_.n_modes > 1:
-            raise InputError(
-                "torque_shape: a user torque shape runs on the SciPy path, which has the "
-                "single-mode model only; use the default sin^2 pulse with N modes"
-            )
         return _spin_up_python(
             sys_, target, torque_shape, duration=duration, tau=tau, dt=dt, options=options
         )
@@ -449,7 +443,7 @@ def simulate(
         From :func:`rotbeam.hub_beam_model` or :func:`rotbeam.multimode.multimode_model`.
     torque : SineSquaredPulse or callable
         A :class:`SineSquaredPulse` (compiled kernel) or ``torque(t) -> N m``, zero
-        from ``torque_end`` on (SciPy path, single-mode models only).
+        from ``torque_end`` on (SciPy path).
     duration : float
         Simulated time (s).
     torque_end : float
@@ -479,11 +473,6 @@ def simulate(
             f"torque: expected a SineSquaredPulse or a callable, got {type(torque).__name__}"
         )
     duration, tau = _validate_run(duration, tau)
-    if sys_.n_modes > 1 and not isinstance(torque, SineSquaredPulse):
-        raise InputError(
-            "torque: a torque callable runs on the SciPy path, which has the single-mode "
-            "model only; give a SineSquaredPulse with N modes"
-        )
     wn = sys_.omega_n
     # the speed the pulse gives a rigid system: sets the sampling
     impulse = (
@@ -520,7 +509,7 @@ def simulate(
             nfev=int(stats[2]),
         )
     out = integrate_python(
-        cast(HubBeamModel, sys_.model),  # the SciPy path is single-mode only
+        sys_,
         torque,
         duration=duration,
         torque_end=tau,
@@ -556,7 +545,7 @@ def _stats(out: dict) -> np.ndarray:
             out["momentum_drift"],
             out["theta_break"],
             out["theta_end"],
-            -1.0,
+            out["work_balance_drift"],
         ],
         dtype=float,
     )
@@ -575,7 +564,6 @@ def _spin_up_python(
     """:func:`spin_up` with a user torque shape on the SciPy path (same secant)."""
     if not callable(shape):
         raise InputError(f"torque_shape: expected a callable f(t), got {type(shape).__name__}")
-    model = sys_.model
     wn = sys_.omega_n
     w_target = target * wn
     impulse = quad(lambda t: float(shape(t)), 0.0, tau, limit=200)[0]
@@ -583,7 +571,7 @@ def _spin_up_python(
         raise InputError(
             f"torque_shape: its integral over [0, pulse_duration] must be > 0, got {impulse:g}"
         )
-    x = model.beam.inertia_scale * model.coefficients.beta1 * w_target / impulse
+    x = sys_.beam.inertia_scale * sys_.beta1 * w_target / impulse
     x_prev = f_prev = None
     nfev = 0
     out: dict = {}
@@ -598,7 +586,7 @@ def _spin_up_python(
             return a * shape(t)
 
         out = integrate_python(
-            cast(HubBeamModel, model),  # the SciPy path is single-mode only
+            sys_,
             pulse,
             duration=duration,
             torque_end=tau,
