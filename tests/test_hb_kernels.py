@@ -109,6 +109,24 @@ def test_half_period_map_squared_is_the_full_period_map(pm_branch, monkeypatch):
     assert np.max(np.abs(half - full)) < 1e-12 * np.abs(full).max()
 
 
+@pytest.mark.parametrize("name", ["PM", "KM"])
+def test_half_period_map_one_mode(name, monkeypatch):
+    """Eq. (40) is odd in q (KM's eps3 terms too): its orbits are half-wave symmetric,
+    and the RK4 half-period map squared (Liouville-scaled) equals the full-period one."""
+    import rotbeam
+    from rotbeam.response.polynomial import from_equation
+
+    eq = rotbeam.constant_speed_equation(name, 1, 1.0)
+    system = from_equation(eq, force=0.01, damping=0.02)
+    curve = frequency_response(system, harmonics=5, freq_range=(0.9, 1.6), stability=False)
+    basis = harmonic_basis(5)
+    X, w = curve.coefficients[::5], curve.frequency[::5]
+    half = hbcore.monodromies(system, basis, X, w)
+    monkeypatch.setattr(hbcore, "_pi_periodic", lambda A3, h: np.zeros(A3.shape[2], bool))
+    full = hbcore.monodromies(system, basis, X, w)
+    assert np.max(np.abs(half - full)) < 1e-10 * np.abs(full).max()
+
+
 def test_quadratic_terms_break_half_wave_symmetry():
     """KM has the Coriolis term G(q) q', even in the harmonics it feeds: its orbits are
     not half-wave symmetric and take the whole period."""

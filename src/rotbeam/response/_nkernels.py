@@ -263,14 +263,17 @@ def sampled_derivatives_many(value, d1, d2, X, w, M0, M2, T, G, D, K, K3):  # pr
 
 
 @njit(cache=True)
-def monodromy_many(at_nodes, steps):  # pragma: no cover - compiled
+def monodromy_many(at_nodes, h, square):  # pragma: no cover - compiled
     """:func:`rk4_monodromy` of every orbit in ``at_nodes`` ``(nodes, 3, P, N, N)``
-    (``dr/dq, dr/dp, dr/da`` at the RK4 nodes): ``(P, 2N, 2N)``."""
+    (``dr/dq, dr/dp, dr/da`` at the RK4 nodes), steps of length ``h``: ``(P, 2N, 2N)``.
+    ``square``: the nodes span half the period (coefficients of period ``pi``), and the
+    result is that half-period map squared."""
     _, _, P, N, _ = at_nodes.shape
     out = np.empty((P, 2 * N, 2 * N))
     for p in range(P):
         L, tr = state_matrices(at_nodes[:, 0, p], at_nodes[:, 1, p], at_nodes[:, 2, p])
-        out[p] = rk4_monodromy(L, tr, steps)
+        phi = rk4_monodromy(L, tr, h)
+        out[p] = phi @ phi if square else phi
     return out
 
 
@@ -373,19 +376,20 @@ def _apply(L, Y, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def rk4_monodromy(L, tr, steps):  # pragma: no cover - compiled
-    """Fundamental matrix over ``theta in [0, 2 pi]`` by RK4 on the nodes of ``L``.
+def rk4_monodromy(L, tr, h):  # pragma: no cover - compiled
+    """Fundamental matrix over ``(L.shape[0] - 1) / 2`` RK4 steps of length ``h`` (one
+    period: ``h = 2 pi / steps``).
 
-    ``L`` holds the lower blocks at ``2 steps + 1`` nodes ``theta = k pi / steps``. With
+    ``L`` holds the lower blocks at ``2 steps + 1`` nodes ``theta = k h / 2``. With
     one degree of freedom the result is rescaled to Liouville's determinant
-    ``exp(int tr A)`` (periodic trapezoid rule), which removes RK4's volume error
-    exactly. With several it is not: the volume error sits in the fastest modes (RK4
-    damps them slightly, which cannot fake an instability), and spreading it over all
-    multipliers could.
+    ``exp(int tr A)`` (trapezoid rule, spectrally exact over a period of ``tr``), which
+    removes RK4's volume error exactly. With several it is not: the volume error sits in
+    the fastest modes (RK4 damps them slightly, which cannot fake an instability), and
+    spreading it over all multipliers could.
     """
     N = L.shape[1]
     n = 2 * N
-    h = 2.0 * np.pi / steps
+    steps = (L.shape[0] - 1) // 2
     Y = np.eye(n)
     k1 = np.empty((n, n))
     k2 = np.empty((n, n))

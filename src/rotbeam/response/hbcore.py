@@ -16,8 +16,8 @@ fast modes' oscillation exactly, so the step count follows the variation of the
 coefficients (:func:`magnus_steps`), not the period of the fastest mode as RK4 must
 (about 10x fewer steps with N = 3). An orbit whose coefficients have period ``pi``
 (half-wave symmetric, :func:`_pi_periodic`) is integrated over half the period and the
-map squared. Hill's method (:mod:`.hill`) is the independent check in the tests. One
-degree of freedom keeps RK4 rescaled to Liouville's determinant (see
+map squared (both integrators). Hill's method (:mod:`.hill`) is the independent check in
+the tests. One degree of freedom keeps RK4 rescaled to Liouville's determinant (see
 :func:`._nkernels.rk4_monodromy`), exact in volume and cheap for a 2x2 system.
 """
 
@@ -235,7 +235,7 @@ def monodromies(
     # (S, 3, P, N, N): the partial derivatives at the AFT samples
     A3 = sampled_derivatives_many(basis.value, basis.d1, basis.d2, X, w, *system.arrays)
     S = A3.shape[0]
-    half = _pi_periodic(A3, basis.harmonics) if magnus else np.zeros(P, dtype=bool)
+    half = _pi_periodic(A3, basis.harmonics) & (n_steps % 2 == 0)
     out = np.empty((P, 2 * N, 2 * N))
     for n in np.unique(n_steps):
         for sym in (False, True):
@@ -243,16 +243,14 @@ def monodromies(
             if not sel.size:
                 continue
             E = (_gauss_interpolation if magnus else _interpolation)(basis.harmonics, int(n))
-            if sym:  # the nodes of the first half period (n is a multiple of 16)
-                E = E[: int(n)]
+            if sym:  # the nodes of the first half period: n/2 steps
+                E = E[: int(n)] if magnus else E[: int(n) + 1]
             # exact trigonometric interpolation to the integrator's nodes, all kinds at
             # once: (nodes, 3, |sel|, N, N), read in place by the kernels
             part = A3 if sel.size == P else A3[:, :, sel]
             at_nodes = (E @ part.reshape(S, -1)).reshape(E.shape[0], 3, sel.size, N, N)
-            if magnus:
-                out[sel] = magnus_many(at_nodes, 2.0 * np.pi / int(n), sym)
-            else:
-                out[sel] = monodromy_many(at_nodes, int(n))
+            many = magnus_many if magnus else monodromy_many
+            out[sel] = many(at_nodes, 2.0 * np.pi / int(n), sym)
     return out
 
 
