@@ -303,17 +303,12 @@ def state_matrices(Aq, Ap, Aa):  # pragma: no cover - compiled
 
     Gaussian elimination with partial pivoting in place: these are tiny systems at
     thousands of nodes, where a LAPACK call per node costs more than the arithmetic.
-    One to four degrees of freedom get a copy compiled for their size.
+    One degree of freedom (RK4 path) gets a copy compiled for its size; the Magnus
+    kernels compile their own for theirs (:func:`magnus_many`).
     """
     N = Aq.shape[1]
     if N == 1:
         return _state_matrices(Aq, Ap, Aa, 1)
-    if N == 2:
-        return _state_matrices(Aq, Ap, Aa, 2)
-    if N == 3:
-        return _state_matrices(Aq, Ap, Aa, 3)
-    if N == 4:
-        return _state_matrices(Aq, Ap, Aa, 4)
     return _state_matrices(Aq, Ap, Aa, N)
 
 
@@ -554,7 +549,8 @@ def _expm_n(A, out, work, a2, x, n):  # pragma: no cover - compiled
         for j in range(n):
             out[i, j] = c[10] * A[i, j] + c[11] * a2[i, j] + c[12] * x[i, j]
         out[i, i] += c[9]
-    for blk in (6, 3, 0):
+    for b in range(3):  # a loop, not a tuple: one copy of the product in the code
+        blk = 6 - 3 * b
         _matmul_n(out, x, work, n)
         for i in range(n):
             for j in range(n):
@@ -587,17 +583,9 @@ def magnus_monodromy(L, h):  # pragma: no cover - compiled
     equal steps (``(2 steps, N, 2N)``). Per step ``exp(h/2 (A1 + A2) + sqrt(3)/12 h^2
     [A2, A1])``: the matrix exponential carries the fast linear oscillation exactly,
     so the steps need only follow the variation of the coefficients, not the period
-    of the fastest mode as an explicit method must. Two to four degrees of freedom get
-    a copy compiled for their size, whose small loops LLVM unrolls (about 1.6x faster).
+    of the fastest mode as an explicit method must.
     """
-    N = L.shape[1]
-    if N == 2:
-        return _magnus(L, h, 2)
-    if N == 3:
-        return _magnus(L, h, 3)
-    if N == 4:
-        return _magnus(L, h, 4)
-    return _magnus(L, h, N)
+    return _magnus(L, h, L.shape[1])
 
 
 @njit(cache=True, inline="always")
@@ -646,12 +634,10 @@ def _magnus(L, h, N):  # pragma: no cover - compiled
             for j in range(n):
                 Om[i, j] = 0.5 * h * (A1[i, j] + A2[i, j]) + c * C1[i, j]
         _expm_n(Om, E, C1, S1, S2, n)
-        if k % 2 == 0:  # Y <- E Y, alternating between two buffers
-            _matmul_n(E, Y, Y2, n)
-        else:
-            _matmul_n(E, Y2, Y, n)
+        _matmul_n(E, Y, Y2, n)  # Y <- E Y, swapping the two buffers
+        Y, Y2 = Y2, Y
     # back to [delta, delta']: Y = D^-1 Y_z D with D = diag(I, I/f)
-    out = Y2.copy() if steps % 2 == 1 else Y.copy()
+    out = Y.copy()
     for i in range(N):
         for j in range(N):
             out[i, N + j] /= f
@@ -659,16 +645,49 @@ def _magnus(L, h, N):  # pragma: no cover - compiled
     return out
 
 
+@njit(cache=True, inline="always")
+def _magnus_many(at_nodes, h, square, N):  # pragma: no cover - compiled
+    P = at_nodes.shape[2]
+    out = np.empty((P, 2 * N, 2 * N))
+    for p in range(P):
+        L, _ = _state_matrices(at_nodes[:, 0, p], at_nodes[:, 1, p], at_nodes[:, 2, p], N)
+        phi = _magnus(L, h, N)
+        out[p] = phi @ phi if square else phi
+    return out
+
+
 @njit(cache=True)
-def magnus_many(at_nodes, h, square):  # pragma: no cover - compiled
+def _magnus_many_2(at_nodes, h, square):  # pragma: no cover - compiled
+    return _magnus_many(at_nodes, h, square, 2)
+
+
+@njit(cache=True)
+def _magnus_many_3(at_nodes, h, square):  # pragma: no cover - compiled
+    return _magnus_many(at_nodes, h, square, 3)
+
+
+@njit(cache=True)
+def _magnus_many_4(at_nodes, h, square):  # pragma: no cover - compiled
+    return _magnus_many(at_nodes, h, square, 4)
+
+
+@njit(cache=True)
+def _magnus_many_any(at_nodes, h, square):  # pragma: no cover - compiled
+    return _magnus_many(at_nodes, h, square, at_nodes.shape[3])
+
+
+_MAGNUS_BY_SIZE = {2: _magnus_many_2, 3: _magnus_many_3, 4: _magnus_many_4}
+
+
+def magnus_many(at_nodes: np.ndarray, h: float, square: bool) -> np.ndarray:
     """:func:`magnus_monodromy` of every orbit in ``at_nodes`` ``(2 steps, 3, P, N, N)``
     (``dr/dq, dr/dp, dr/da`` at the Gauss nodes), steps of length ``h``: ``(P, 2N, 2N)``.
     ``square``: the nodes span half the period of orbits whose coefficients have period
-    ``pi``, and the result is that half-period map squared."""
-    _, _, P, N, _ = at_nodes.shape
-    out = np.empty((P, 2 * N, 2 * N))
-    for p in range(P):
-        L, _ = state_matrices(at_nodes[:, 0, p], at_nodes[:, 1, p], at_nodes[:, 2, p])
-        phi = magnus_monodromy(L, h)
-        out[p] = phi @ phi if square else phi
-    return out
+    ``pi``, and the result is that half-period map squared.
+
+    Two to four degrees of freedom run a copy compiled for their size, whose small loops
+    LLVM unrolls (about 1.5x faster); each copy is compiled on the first use of its size
+    only, so a run pays for the sizes it uses.
+    """
+    kernel = _MAGNUS_BY_SIZE.get(at_nodes.shape[3], _magnus_many_any)
+    return kernel(at_nodes, float(h), bool(square))
