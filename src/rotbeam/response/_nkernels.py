@@ -467,7 +467,8 @@ def hb_newton(
     previous = 0.0
     for it in range(1, max_it + 1):
         if fixed:
-            dx = np.linalg.solve(np.ascontiguousarray(J[:, :m]), -R)
+            # a 2-D right-hand side, as below: one LAPACK instantiation to compile
+            dx = np.linalg.solve(np.ascontiguousarray(J[:, :m]), -R.reshape(m, 1))[:, 0]
             step = np.max(np.abs(dx))
             y[:m] += dx
         else:
