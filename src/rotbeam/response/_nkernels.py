@@ -444,8 +444,9 @@ def hb_newton(
     pseudo-arclength system ``R = 0, t.(y - y_pred) = 0``, and on convergence the unit
     tangent of the branch, oriented like ``t`` (the predictor's), from the last
     iteration's factorisation. Returns
-    ``(y, [R_x R_w], residual max-norm, iterations, converged, tangent)``; the tangent
-    is zero when it was not computed (fixed frequency, no convergence, singular). When
+    ``(y, [R_x R_w], residual max-norm, iterations, converged, tangent, has_tangent)``;
+    the tangent is not computed at a fixed frequency, without convergence or when the
+    bordered matrix is singular. When
     the tangent is returned, the Jacobian is the last iterate's (the point's own ``R_x``
     is not assembled: nothing needs it).
     """
@@ -495,16 +496,16 @@ def hb_newton(
             _hb_jacobian_x(value, d1, d2, project, Aq_s, Ap_s, Aa_s, J_new)
             J = J_new
         if not (np.isfinite(res) and np.isfinite(step)):
-            return y, J[:, : m + 1].copy(), res, it, False, none
+            return y, J[:, : m + 1].copy(), res, it, False, none, False
         if done:
             if fixed:
-                return y, J[:, : m + 1].copy(), res, it, True, none
+                return y, J[:, : m + 1].copy(), res, it, True, none, False
             norm = np.sqrt(np.dot(tau, tau))
             if not (np.isfinite(norm) and norm > 0.0):
-                return y, J[:, : m + 1].copy(), res, it, True, none
+                return y, J[:, : m + 1].copy(), res, it, True, none, False
             tau = tau / (norm if np.dot(tau, t) >= 0.0 else -norm)
-            return y, J[:, : m + 1].copy(), res, it, True, tau
-    return y, J[:, : m + 1].copy(), res, max_it, False, none
+            return y, J[:, : m + 1].copy(), res, it, True, tau, True
+    return y, J[:, : m + 1].copy(), res, max_it, False, none, False
 
 
 @njit(cache=True, inline="always")

@@ -169,11 +169,15 @@ class _HBSystem:
         force = np.ascontiguousarray(self.system.force, dtype=float)
         return (b.value, b.d1, b.d2, b.project, *self.system.arrays, force, int(i_sin))
 
-    def _newton(self, y_pred, t, fixed, tolerance, max_iterations) -> Correction:
-        from ._nkernels import hb_newton
+    @functools.cached_property
+    def _corrector(self):
+        from ._nkernels import hb_newton  # compiled on first use
 
+        return hb_newton
+
+    def _newton(self, y_pred, t, fixed, tolerance, max_iterations) -> Correction:
         try:
-            y, J, res, it, ok, tau = hb_newton(
+            y, J, res, it, ok, tau, has_tangent = self._corrector(
                 *self._kernel_arguments,
                 np.ascontiguousarray(y_pred, dtype=float),
                 np.ascontiguousarray(t, dtype=float),
@@ -184,7 +188,7 @@ class _HBSystem:
         except np.linalg.LinAlgError:
             y = np.asarray(y_pred, dtype=float)
             return Correction(y, self(y)[1], np.inf, max_iterations, False)
-        return Correction(y, J, float(res), int(it), bool(ok), tau if tau.any() else None)
+        return Correction(y, J, float(res), int(it), bool(ok), tau if has_tangent else None)
 
     def correct(self, y_pred, t, *, tolerance, max_iterations) -> Correction:
         """Newton on the pseudo-arclength system ``R = 0, t.(y - y_pred) = 0``."""

@@ -28,6 +28,7 @@ harmonic set leaves out are simply absent); this is also pyHarm's ordering.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -109,6 +110,13 @@ class HarmonicBasis:
         code = {"const": 0, "cos": 1, "sin": 2}[kind]
         hit = np.flatnonzero((self.orders == order) & (self.kinds == code))
         return int(hit[0]) if hit.size else None
+
+    @functools.cached_property
+    def _dense(self) -> tuple[np.ndarray, np.ndarray]:
+        """``32 (H + 1)`` equispaced phases and the basis there (:func:`amplitude`)."""
+        m = 32 * (self.harmonics + 1)
+        tau = 2.0 * np.pi * np.arange(m) / m
+        return tau, self.matrices_at(tau)[0]
 
     def matrices_at(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The basis and its derivatives at arbitrary phases.
@@ -258,9 +266,7 @@ def amplitude(basis: HarmonicBasis, coefficients: np.ndarray) -> np.ndarray:
     A dense sample locates the maximum; four Newton steps on ``q'(tau) = 0`` refine it.
     """
     X = np.atleast_2d(np.asarray(coefficients, dtype=float))
-    m = 32 * (basis.harmonics + 1)
-    tau = 2.0 * np.pi * np.arange(m) / m
-    V = basis.matrices_at(tau)[0]
+    tau, V = basis._dense
     samples = X @ V.T
     i = np.argmax(np.abs(samples), axis=1)
     t = tau[i]
