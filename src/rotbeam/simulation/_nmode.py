@@ -35,6 +35,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ..coefficients import _sym  # a tensor's symmetric part, defined once
+
 __all__ = ["nmode_parameters", "nmode_state_size"]
 
 # header of the flat parameter vector
@@ -48,18 +50,12 @@ def nmode_state_size(n_modes: int) -> int:
 
 
 def _pairs(n: int) -> list[tuple[int, int]]:
-    """Index pairs ``j <= k`` in loop order (the order of :func:`_pair`)."""
+    """Index pairs ``j <= k`` in the kernel's loop order."""
     return [(j, k) for j in range(n) for k in range(j, n)]
 
 
 def _triples(n: int) -> list[tuple[int, int, int]]:
     return [(j, k, l) for j in range(n) for k in range(j, n) for l in range(k, n)]
-
-
-def _symmetrise(t: np.ndarray) -> np.ndarray:
-    """Mean over all index permutations: the part a fully contracted form sees."""
-    perms = list(itertools.permutations(range(t.ndim)))
-    return np.mean([np.transpose(t, pm) for pm in perms], axis=0)
 
 
 def nmode_parameters(model) -> np.ndarray:
@@ -89,11 +85,9 @@ def nmode_parameters(model) -> np.ndarray:
     full[0, 0] = 2.0 * c.beta1
     full[0, 1:] = full[1:, 0] = b3
     full[1:, 1:] = 2.0 * m4
-    c2 = 0.5 * (model.c2 + model.c2.T)
-    k5 = c.beta_squared * np.asarray(c["beta5"], dtype=float)
-    k5 = 0.5 * (k5 + k5.T)
-    b12 = np.asarray(c["beta12"], dtype=float)
-    b12 = 0.5 * (b12 + np.transpose(b12, (0, 2, 1)))
+    c2 = _sym(np.asarray(model.c2, dtype=float), (0, 1))
+    k5 = _sym(c.beta_squared * np.asarray(c["beta5"], dtype=float), (0, 1))
+    b12 = _sym(np.asarray(c["beta12"], dtype=float), (1, 2))
     m13 = np.asarray(c["beta13"], dtype=float)
 
     lin = np.zeros((n, n * n + 2 * n))
@@ -102,8 +96,8 @@ def nmode_parameters(model) -> np.ndarray:
         lin[col, n * n : n * n + n] = c2[:, col]
         lin[col, n * n + n :] = k5[:, col]
     cub = np.zeros((2 * n, n_t))
-    c4s = _symmetrise(np.asarray(model.c4, dtype=float))
-    k6s = _symmetrise(c.beta_squared * np.asarray(c["beta6"], dtype=float))
+    c4s = _sym(np.asarray(model.c4, dtype=float), (0, 1, 2, 3))
+    k6s = _sym(c.beta_squared * np.asarray(c["beta6"], dtype=float), (0, 1, 2, 3))
     for r, (j, k, l) in enumerate(triples):
         mult = len(set(itertools.permutations((j, k, l))))
         cub[:n, r] = mult * c4s[:, j, k, l]
@@ -129,12 +123,6 @@ def nmode_parameters(model) -> np.ndarray:
     ]
     parts = [np.asarray(head), b3, m4p, lin, cub, mq, qv]
     return np.ascontiguousarray(np.concatenate([np.ravel(x) for x in parts]), dtype=np.float64)
-
-
-@njit(cache=True, inline="always")
-def _pair(i, k, n):
-    """Position of the pair ``i <= k`` in :func:`_pairs`' order."""
-    return i * (2 * n - i - 1) // 2 + k
 
 
 @njit(cache=True, inline="always")
