@@ -20,9 +20,9 @@ import numpy as np
 from _timing import median_time
 
 from rotbeam.blade import load_blade
-from rotbeam.blade.fem import Discretisation
-from rotbeam.blade.modes import BladeSolver
-from rotbeam.campbell import campbell
+from rotbeam.modes.campbell import campbell
+from rotbeam.modes.fem import Discretisation
+from rotbeam.modes.rotating import BladeSolver
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK = (0, 15, 30)  # indices of 0, 6.05 and 12.1 rpm in the sweep
@@ -72,11 +72,12 @@ def main() -> None:
         f"max discretisation error {err_pb:.2e}"
     )
     print(
-        f"  rotbeam.campbell ({rb.options['elements']} elements, {rb.full_solves} full solves): "
+        f"  rotbeam.modes.campbell ({rb.options['elements']} elements, "
+        f"{rb.full_solves} full solves): "
         f"{t_rb * 1e3:8.1f} ms, max discretisation error {err_rb:.2e} "
         f"(reduced basis check {rb.reduction_error:.1e})"
     )
-    print(f"  rotbeam.campbell (default mesh): {t_rb_default * 1e3:8.1f} ms")
+    print(f"  rotbeam.modes.campbell (default mesh): {t_rb_default * 1e3:8.1f} ms")
     print(f"  speed-up: {t_pb / t_rb:.1f}x with {err_pb / err_rb:.0f}x smaller error")
 
 

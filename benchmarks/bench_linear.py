@@ -20,7 +20,8 @@ import tracemalloc
 import numpy as np
 from _timing import median_time
 
-from rotbeam.multimode import multimode_coefficients, multimode_linear_frequencies
+from rotbeam.coefficients.tensors import multimode_coefficients
+from rotbeam.models.linear import multimode_linear_frequencies
 
 
 def _linear(n: int, speeds: np.ndarray):

@@ -28,8 +28,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import rotbeam
-from rotbeam.cascade import cascade
-from rotbeam.multimode import multimode_model
+from rotbeam.models.nmode import multimode_model
 from rotbeam.simulation import (
     SimulationOptions,
     SineSquaredPulse,
@@ -38,6 +37,7 @@ from rotbeam.simulation import (
     smooth_spin_up_angle,
     spin_up,
 )
+from rotbeam.simulation.cascade import cascade
 
 KANE = Path(__file__).resolve().parents[1] / "examples" / "kane.toml"
 
@@ -111,7 +111,7 @@ def numpy_rhs(model, final_speed: float, ramp_time: float):
     """``f(t, y)`` of the N-mode q rows under the smooth hub spin-up, in plain NumPy.
 
     ``2M q'' = -b th'' - th'(J - J^T) q' - Q + th'^2 grad a - grad V`` (the
-    :mod:`rotbeam.multimode` Lagrangian), state ``(q, q')``.
+    :mod:`rotbeam.models.nmode` Lagrangian), state ``(q, q')``.
     """
     c = model.coefficients
     n = model.n_modes

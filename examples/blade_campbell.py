@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from rotbeam.blade import load_blade
-from rotbeam.blade.modes import blade_modes
-from rotbeam.campbell import campbell
+from rotbeam.modes.campbell import campbell
+from rotbeam.modes.rotating import blade_modes
 
 BLADE = load_blade(Path(__file__).with_name("nrel5mw_blade.toml"))
 MODES = blade_modes(BLADE, BLADE.rotor_speed, n_modes=6)

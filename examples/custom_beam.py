@@ -16,7 +16,7 @@ import rotbeam
 from rotbeam.frequency.curves import backbone
 
 BEAM = rotbeam.load_beam(Path(__file__).with_name("custom_beam.toml"))
-COEFFS = rotbeam.coefficients(1, BEAM)
+COEFFS = rotbeam.mode_coefficients(1, BEAM)
 MODELS = {name: rotbeam.hub_beam_model(name, 1, BEAM) for name in rotbeam.VARIANTS}
 LINEAR = {
     name: {

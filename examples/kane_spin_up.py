@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 import rotbeam
-from rotbeam.multimode import multimode_model
+from rotbeam.models.nmode import multimode_model
 from rotbeam.simulation import SimulationOptions, prescribed_motion
 
 BEAM = rotbeam.load_beam(Path(__file__).with_name("kane.toml"))

@@ -12,7 +12,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from rotbeam.paper import run_paper
+from rotbeam.studies.paper import run_paper
 
 
 def main(out: str | Path | None = None) -> dict:

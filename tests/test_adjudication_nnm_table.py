@@ -18,7 +18,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from rotbeam.properties import TABLE2
+from rotbeam.blade.beam import TABLE2
 from rotbeam.reference.adjudicate import AdjudicationOptions
 from rotbeam.reference.nnm_adjudication import (
     NNM_PROVENANCE,

@@ -19,7 +19,7 @@ from dataclasses import asdict
 
 import pytest
 
-from rotbeam.paper.stages_sim import (
+from rotbeam.studies.paper.stages_sim import (
     ADJUDICATION_PROVENANCE,
     ADJUDICATION_TABLE,
     adjudication_provenance,

@@ -89,8 +89,8 @@ def test_package_namespace_is_the_public_surface():
 def test_public_set_is_complete():
     public = _public()
     for path in (
-        "rotbeam.models.hub_beam_model",
-        "rotbeam.models.HubBeamModel.accelerations",
+        "rotbeam.models.single.hub_beam_model",
+        "rotbeam.models.single.HubBeamModel.accelerations",
         "rotbeam.simulation.spinup.spin_up_many",
         "rotbeam.response.forced.frequency_response",
     ):

@@ -1,6 +1,7 @@
 """Dependencies run one way: description -> modes -> coefficients -> models -> analyses ->
-studies -> presentation. Read from the source (every import, including the lazy ones
-inside functions), so a cycle held together by a lazy import is caught too."""
+sweeps -> figures -> studies -> command line. Read from the source (every import,
+including the lazy ones inside functions), so a cycle held together by a lazy import is
+caught too."""
 
 from __future__ import annotations
 
@@ -16,29 +17,15 @@ PACKAGE = Path(rotbeam.__file__).parent
 
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("foundation", ("errors", "limits", "_validate", "_typing", "quadrature", "status", "io")),
-    (
-        "description",
-        ("properties", "blade"),  # blade descriptions and their readers
-    ),
-    ("modes", ("modes", "continuum", "blade.fem", "blade.modes", "blade.mac")),
-    ("coefficients", ("coefficients", "symbolic", "blade.coefficients")),
-    ("models", ("models", "multimode")),
-    (
-        "analyses",
-        (
-            "linear",
-            "spectra",
-            "simulation",
-            "frequency",
-            "response",
-            "reference",
-            "cascade",
-            "campbell",
-            "nnm",
-        ),
-    ),
-    ("studies", ("sweep",)),
-    ("presentation", ("plots", "paper", "blade_report", "cli", "__main__")),
+    ("description", ("blade",)),  # beam and blade descriptions and their readers
+    ("modes", ("modes",)),  # closed-form and finite-element modes, MAC, Campbell
+    ("coefficients", ("coefficients",)),  # betas and tensors from any modal basis
+    ("models", ("models",)),  # Table 1 as data, the generalized model, linear frequencies
+    ("analyses", ("simulation", "frequency", "response", "nnm", "reference")),
+    ("sweeps", ("sweep",)),  # many analyses over a grid, labelled results
+    ("figures", ("plots",)),
+    ("studies", ("studies",)),  # the paper and a blade: compute, draw, report
+    ("command line", ("cli", "__main__")),
 )
 """Layer name and the modules or packages in it (relative to ``rotbeam``); a module
 belongs to the longest listed prefix of its name. A new module must be placed here."""
@@ -215,3 +202,93 @@ def test_lazy_exports_resolve(name):
     """Every name ``rotbeam`` exports lazily exists where the table says."""
     module = importlib.import_module(f"rotbeam.{rotbeam._LAZY[name]}")
     assert hasattr(module, name)
+
+
+ANALYSES = ("simulation", "frequency", "response", "nnm", "reference")
+
+ANALYSIS_USES: dict[tuple[str, str], str] = {
+    ("frequency", "response"): "the 'hb' backbone of eq. (38) is the harmonic balance's",
+    ("frequency", "nnm"): "a blade's N-mode nonlinear frequency is its nonlinear normal mode",
+    ("nnm", "response"): "NNMs are solved with the harmonic balance, continuation and Floquet "
+    "machinery of the forced response (one implementation)",
+    ("reference", "simulation"): "the exact beam is timed like the models (spectra) and driven "
+    "by the same prescribed spin-up",
+    ("reference", "frequency"): "the adjudication compares the exact beam with the models' "
+    "nonlinear frequencies",
+    ("reference", "nnm"): "the adjudication on nonlinear normal modes starts the exact beam on "
+    "the models' NNM",
+    ("reference", "response"): "the initial state of the exact beam takes the HB orbit's shape",
+}
+"""The only places one analysis package builds on another, each with its reason; any other
+import between analyses is a layering error."""
+
+
+def test_analyses_stack_only_where_a_reason_is_written():
+    found = set()
+    for m, deps in GRAPH.items():
+        if _unit(m) in ANALYSES:
+            for d in deps:
+                if d and _unit(d) in ANALYSES and _unit(d) != _unit(m):
+                    found.add((_unit(m), _unit(d)))
+    unexplained = sorted(found - set(ANALYSIS_USES))
+    assert not unexplained, f"analysis imports without a written reason: {unexplained}"
+    stale = sorted(set(ANALYSIS_USES) - found)
+    assert not stale, f"reasons for imports that no longer exist: {stale}"
+
+
+def _private_imports() -> list[str]:
+    """``from rotbeam.x import _name`` where ``_name`` is not a module: a private name
+    reached from another module."""
+    out = []
+    for name, (path, is_package) in MODULES.items():
+        here = ["rotbeam", *name.split(".")] if name else ["rotbeam"]
+        package = here if is_package else here[:-1]
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if not isinstance(node, ast.ImportFrom):
+                continue
+            if node.level:
+                base = package[: len(package) - (node.level - 1)]
+                target = ".".join(base + (node.module.split(".") if node.module else []))
+            else:
+                target = node.module or ""
+            if target.split(".")[0] != "rotbeam":
+                continue
+            rel = target.removeprefix("rotbeam").removeprefix(".")
+            for alias in node.names:
+                sub = f"{rel}.{alias.name}" if rel else alias.name
+                if alias.name.startswith("_") and not alias.name.startswith("__"):
+                    if sub not in MODULES:
+                        out.append(f"{name} imports {alias.name} from {rel}")
+    return out
+
+
+def test_no_private_name_is_imported_across_modules():
+    assert _private_imports() == []
+
+
+@pytest.mark.parametrize("name", sorted(m for m in MODULES if m and m != "__main__"))
+def test_every_module_imports_by_its_own_name(name):
+    """``import rotbeam.x.y`` gives that module, and ``rotbeam.x`` keeps the submodule
+    ``y`` under its own name (no function or class bound over a submodule)."""
+    module = importlib.import_module(f"rotbeam.{name}")
+    assert module.__name__ == f"rotbeam.{name}"
+    parent_name, _, last = f"rotbeam.{name}".rpartition(".")
+    parent = importlib.import_module(parent_name)
+    assert getattr(parent, last) is module
+
+
+def test_models_layer_imports_without_numba():
+    """``import rotbeam`` and every module up to the models layer load no Numba (compiled
+    code belongs to the analyses), so the description-to-models pipeline starts fast."""
+    import subprocess
+    import sys
+
+    light = [m for m in MODULES if m and _layer(m) <= _layer("models")]
+    code = (
+        "import sys, importlib\n"
+        f"for m in {light!r}: importlib.import_module('rotbeam.' + m)\n"
+        "import rotbeam\n"
+        "print('numba' in sys.modules, 'matplotlib' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "False"], out.stdout + out.stderr

@@ -7,7 +7,7 @@ import pytest
 
 from rotbeam import TABLE2
 from rotbeam.blade import blade_from_beam
-from rotbeam.blade.coefficients import blade_basis
+from rotbeam.coefficients.basis import blade_basis
 from rotbeam.errors import InputError
 from rotbeam.frequency.blade import blade_backbone
 from rotbeam.frequency.blade_adjudication import adjudicate_blade, exact_points_from_json
@@ -111,15 +111,15 @@ def _uniform_reference_points() -> list[ExactBeamPoint]:
     import math
     from importlib.resources import files
 
-    from rotbeam import coefficients
-    from rotbeam.blade.modes import RPM
+    from rotbeam import mode_coefficients
+    from rotbeam.modes.rotating import RPM
 
     table = files("rotbeam") / "data" / "adjudication_table2.csv"
     points = []
     with table.open() as fh:
         for row in csv.DictReader(fh):
             mode = int(row["mode"])
-            omega_n = coefficients(mode).omega_n
+            omega_n = mode_coefficients(mode).omega_n
             ok = row["reference_status"] == "ok"
             points.append(
                 ExactBeamPoint(
@@ -153,14 +153,14 @@ def test_uniform_beam_reference_gives_the_known_verdict_through_the_blade_chain(
 
 
 def test_docs_adjudication_page_holds_the_generated_numbers_and_verdicts():
-    """docs/blade-adjudication.md is the output of rotbeam.blade_report.docs_page on the
+    """docs/blade-adjudication.md is the output of rotbeam.studies.blade.docs_page on the
     shipped exact-beam table: regenerate the section and find it, verbatim, in the page
     (so the page cannot drift from the numbers); and its verdicts cite the summary."""
     from pathlib import Path
 
     from rotbeam.blade import load_blade
-    from rotbeam.blade_report import docs_page
     from rotbeam.reference.blade_table import load_exact_table
+    from rotbeam.studies.blade import docs_page
 
     root = Path(__file__).parents[1]
     blade = load_blade(root / "examples" / "nrel5mw_blade.toml")
@@ -168,7 +168,7 @@ def test_docs_adjudication_page_holds_the_generated_numbers_and_verdicts():
     adj = docs_page.adjudicate_table(blade, table)
     section = docs_page.adjudication_section(blade, table, adj)
     page = (root / "docs" / "blade-adjudication.md").read_text(encoding="utf-8")
-    assert section in page, "regenerate: python -m rotbeam.blade_report.docs_page"
+    assert section in page, "regenerate: python -m rotbeam.studies.blade.docs_page"
     assert (root / "docs" / docs_page.FIGURE).is_file()
     for sentence in adj.verdicts:
         assert f"- {sentence}" in page

@@ -13,13 +13,14 @@ from scipy.integrate import quad
 
 from rotbeam import TABLE2, BeamHub, coefficients, hub_beam_model
 from rotbeam.blade import Blade, blade_from_beam, load_blade
-from rotbeam.blade.coefficients import BladeBasis, blade_basis, cantilever_shapes
-from rotbeam.blade.fem import Discretisation
-from rotbeam.blade.modes import RPM
-from rotbeam.coefficients import BETA_NAMES
+from rotbeam.coefficients.basis import BladeBasis, blade_basis, cantilever_shapes
+from rotbeam.coefficients.betas import BETA_NAMES
+from rotbeam.coefficients.tensors import multimode_coefficients, symmetric_part
 from rotbeam.errors import InputError
-from rotbeam.modes import cantilever_mode
-from rotbeam.multimode import _sym, multimode_coefficients, multimode_model
+from rotbeam.models.nmode import multimode_model
+from rotbeam.modes.cantilever import cantilever_mode
+from rotbeam.modes.fem import Discretisation
+from rotbeam.modes.rotating import RPM
 
 NREL5MW = (
     Path(__import__("pybmodes").__file__).parent
@@ -110,7 +111,7 @@ def test_swapped_nested_integrals(source):
     tension on one side, nested shortening integrals on the other (tip mass included)."""
     blade = FEATURED if source == "featured" else load_blade(NREL5MW)
     t = blade_basis(blade, 0.0, n_modes=4).tensors()
-    beta8 = _sym(t["beta8"], (0, 1, 2, 3))  # beta_11 is stored symmetrised
+    beta8 = symmetric_part(t["beta8"], (0, 1, 2, 3))  # beta_11 is stored symmetrised
     for a, b in ((t["beta7"], t["beta9"]), (beta8, t["beta11"])):
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-11 * np.max(np.abs(a)))
 

@@ -207,7 +207,7 @@ def test_elastodyn_and_bmodes_decks_give_the_same_blade():
     """Same stations and stiffness (to the decks' rounding); ElastoDyn's AdjBlMs = 1.04536
     scales the mass, so frequencies at rest scale by 1/sqrt(1.04536)."""
     pytest.importorskip("openfast_io")
-    from rotbeam.blade.modes import blade_modes
+    from rotbeam.modes.rotating import blade_modes
 
     e = blade_modes(load_blade(ED), 0.0, n_modes=6).frequencies_hz
     b = blade_modes(load_blade(BMI), 0.0, n_modes=6).frequencies_hz

@@ -12,14 +12,14 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from rotbeam import TABLE2, coefficients
+from rotbeam import TABLE2, mode_coefficients
 from rotbeam.blade import blade_from_beam
-from rotbeam.blade.coefficients import BladeBasis, blade_basis, cantilever_shapes
-from rotbeam.blade.modes import RPM
 from rotbeam.cli import cli
+from rotbeam.coefficients.basis import BladeBasis, blade_basis, cantilever_shapes
 from rotbeam.errors import InputError
 from rotbeam.frequency.blade import blade_backbone
 from rotbeam.frequency.curves import backbone
+from rotbeam.modes.rotating import RPM
 
 NREL5MW = (
     Path(__import__("pybmodes").__file__).parent
@@ -33,7 +33,7 @@ def test_uniform_blade_in_hz_is_the_paper_backbone(model):
     is the paper's ratio backbone (Figs. 10-12) times omega_n, tip deflection = A l."""
     blade = blade_from_beam(TABLE2)
     shapes = dataclasses.replace(cantilever_shapes([1, 2], "edge"), rpm=0.0)
-    omega_n = coefficients(1).omega_n
+    omega_n = mode_coefficients(1).omega_n
     rpm = omega_n / RPM  # Omega = theta_dot / omega_n = 1
     basis = BladeBasis(blade, dataclasses.replace(shapes, rpm=rpm))
     amps = np.linspace(0.0, 0.3, 7)

@@ -10,14 +10,14 @@ from scipy.optimize import brentq
 
 from rotbeam import TABLE2
 from rotbeam.blade import Blade, blade_from_beam
-from rotbeam.blade.fem import Discretisation
-from rotbeam.blade.mac import mac_matrix
-from rotbeam.blade.modes import RPM, BladeSolver, blade_modes
-from rotbeam.continuum import (
+from rotbeam.modes.cantilever import cantilever_mode, eigenvalue
+from rotbeam.modes.continuum import (
     continuum_inplane_frequency_ratios,
     rotating_cantilever_eigenvalues,
 )
-from rotbeam.modes import cantilever_mode, eigenvalue
+from rotbeam.modes.fem import Discretisation
+from rotbeam.modes.mac import mac_matrix
+from rotbeam.modes.rotating import RPM, BladeSolver, blade_modes
 
 FINE = Discretisation(max_element=0.01)
 TAPERED = Blade(

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from rotbeam.blade import load_blade
-from rotbeam.blade.mac import mac_matrix
-from rotbeam.blade.modes import blade_modes
+from rotbeam.modes.mac import mac_matrix
+from rotbeam.modes.rotating import blade_modes
 
 pybmodes = pytest.importorskip("pybmodes")
 DATA = Path(__file__).parent / "data"

@@ -19,8 +19,8 @@ from click.testing import CliRunner
 
 from rotbeam import TABLE2
 from rotbeam.blade import blade_from_beam, load_blade
-from rotbeam.blade.modes import RPM
 from rotbeam.errors import InputError
+from rotbeam.modes.rotating import RPM
 from rotbeam.reference import exudyn_available
 from rotbeam.reference.blade import (
     BladeReferenceOptions,

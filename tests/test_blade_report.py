@@ -206,7 +206,7 @@ def test_auto_uses_the_shipped_table_for_the_same_blade_in_another_file():
 
 
 def test_without_exudyn_the_reason_says_how_to_get_it(tmp_path, monkeypatch):
-    import rotbeam.blade_report.exact as exact
+    import rotbeam.studies.blade.exact as exact
 
     monkeypatch.setattr(exact, "exudyn_installed", lambda: False)
     blade = _other_blade(tmp_path)
@@ -222,7 +222,7 @@ def test_without_exudyn_the_reason_says_how_to_get_it(tmp_path, monkeypatch):
 
 
 def test_quick_never_computes_and_shipped_needs_the_same_blade(tmp_path, monkeypatch):
-    import rotbeam.blade_report.exact as exact
+    import rotbeam.studies.blade.exact as exact
 
     monkeypatch.setattr(exact, "exudyn_installed", lambda: True)
     blade = load_blade(_other_blade(tmp_path))
@@ -242,8 +242,8 @@ def test_compute_writes_each_point_and_resumes(tmp_path, monkeypatch):
     its first point keeps it, the rerun computes only the rest, a third run none."""
     pytest.importorskip("exudyn")
     import rotbeam.reference.blade_table as table
-    from rotbeam.blade_report import exact
     from rotbeam.reference.blade import BladeReferenceOptions
+    from rotbeam.studies.blade import exact
 
     blade = load_blade(_other_blade(tmp_path))
     coarse = BladeReferenceOptions(elements=6, steps_per_period=80, periods=3.0, richardson=False)
@@ -273,7 +273,7 @@ def test_compute_writes_each_point_and_resumes(tmp_path, monkeypatch):
     assert source.kind == "computed" and len(source.points) == 2
     assert all(p.rpm == blade.rotor_speed for p in source.points)
     ok = [p for p in source.points if p.ok]
-    from rotbeam.blade.modes import blade_modes
+    from rotbeam.modes.rotating import blade_modes
 
     modes = blade_modes(blade, blade.rotor_speed, n_modes=4)
     linear = float(modes.frequencies_hz[modes.labels.index("1st edge")])

@@ -16,8 +16,8 @@ from scipy.optimize import brentq
 
 from rotbeam import TABLE2
 from rotbeam.blade import blade_from_beam, load_blade
-from rotbeam.blade.modes import blade_modes
-from rotbeam.campbell import CampbellOptions, campbell
+from rotbeam.modes.campbell import CampbellOptions, campbell
+from rotbeam.modes.rotating import blade_modes
 
 pybmodes = pytest.importorskip("pybmodes")
 BMI = (

@@ -10,10 +10,10 @@ import xarray as xr
 from click.testing import CliRunner
 
 import rotbeam
-from rotbeam.cascade import cascade
 from rotbeam.cli import cli
 from rotbeam.io import save_figure, write_netcdf
 from rotbeam.plots.cascade import waterfall
+from rotbeam.simulation.cascade import cascade
 
 
 @pytest.fixture(scope="module")

@@ -9,15 +9,15 @@ import numpy as np
 import pytest
 
 import rotbeam
-from rotbeam.cascade import cascade
 from rotbeam.cli import COMMANDS, cli
 from rotbeam.frequency.curves import DEFAULT_AMPLITUDES, backbone, frequency_ratio
-from rotbeam.linear import linear_frequencies
+from rotbeam.models.linear import linear_frequencies
 from rotbeam.reference import ReferenceOptions
 from rotbeam.reference.adjudicate import AdjudicationOptions
 from rotbeam.response import ContinuationOptions, frequency_response
 from rotbeam.response.forced import modal_frequency_response
 from rotbeam.simulation import spin_up
+from rotbeam.simulation.cascade import cascade
 
 
 def _default(target, name):

@@ -80,7 +80,7 @@ def test_converged_to_1e12(mode):
 def test_high_mode_converged_to_roundoff():
     """Mode 10: beta_12 = int phi G is O(1) while phi G is O(k^2); the default rule
     agrees with a doubled one to round-off of the integrand's magnitude."""
-    from rotbeam.coefficients import _INTEGRANDS, mode_samples
+    from rotbeam.coefficients.betas import _INTEGRANDS, mode_samples
 
     a = coefficients(10).to_dict()
     b = coefficients(10, nodes=401).to_dict()

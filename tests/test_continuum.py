@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rotbeam.continuum import rotating_cantilever_eigenvalues
-from rotbeam.modes import eigenvalue
+from rotbeam.modes.cantilever import eigenvalue
+from rotbeam.modes.continuum import rotating_cantilever_eigenvalues
 
 # Flapwise omega/beta of a uniform cantilever, R = 0 (Wright, Smith, Thresher & Wang,
 # J. Appl. Mech. 49 (1982) 197-202, Table 1; same values in Hodges & Rutkowski,

@@ -16,9 +16,9 @@ import pytest
 from click.testing import CliRunner
 
 import rotbeam
-from rotbeam import InputError, coefficients, load_beam
+from rotbeam import InputError, load_beam, mode_coefficients
 from rotbeam.cli import cli
-from rotbeam.coefficients import MAX_NODES
+from rotbeam.coefficients.betas import MAX_NODES
 from rotbeam.limits import BEAM_RANGES, EXCITATION_RANGE, MAX_MODE, MAX_SPEED_RATIO
 from rotbeam.quadrature import nodes_for_wavenumber
 from rotbeam.sweep import SerialBackend, load_spec, parts_dir, run_sweep
@@ -130,7 +130,7 @@ def test_extreme_beams_inside_the_ranges_give_finite_scales():
                     hub_mass=hub["hub_mass"],
                     hub_inertia=hub["hub_inertia"],
                 )
-                c = coefficients(1, beam)
+                c = mode_coefficients(1, beam)
                 assert all(math.isfinite(x) and x > 0 for x in (c.beta_squared, c.omega_n))
                 assert math.isfinite(c.beta1) and c.beta1 >= 1.0 / 3.0
 
@@ -148,9 +148,9 @@ def test_mode_limit_is_accurate_at_the_limit():
     """The claim behind MAX_MODE: every beta of the highest mode converged to 2e-9
     (default rule against a 2x finer one; beta_3 and beta_12 lose digits to
     cancellation, the others agree to 1e-12) and the exact identities to 1e-12."""
-    c = coefficients(MAX_MODE)
+    c = mode_coefficients(MAX_MODE)
     n = nodes_for_wavenumber(c.k)
-    fine = coefficients(MAX_MODE, nodes=2 * n)
+    fine = mode_coefficients(MAX_MODE, nodes=2 * n)
     for i in range(2, 14):
         rel = 2e-9 if i in (3, 12) else 1e-12
         assert c.beta(i) == pytest.approx(fine.beta(i), rel=rel), i
@@ -160,11 +160,11 @@ def test_mode_limit_is_accurate_at_the_limit():
 
 def test_mode_beyond_the_limit_refused():
     with pytest.raises(InputError, match=rf"mode: must be in \[1, {MAX_MODE}\]"):
-        coefficients(MAX_MODE + 1)
+        mode_coefficients(MAX_MODE + 1)
     with pytest.raises(InputError, match=rf"mode: must be in \[1, {MAX_MODE}\]"):
         rotbeam.cantilever_mode(100000)
     with pytest.raises(InputError, match=rf"nodes: must be in \[2, {MAX_NODES}\]"):
-        coefficients(1, nodes=10**6)  # would allocate nodes^2 arrays
+        mode_coefficients(1, nodes=10**6)  # would allocate nodes^2 arrays
     for argv in (
         ["coefficients", "--mode", "100000"],
         ["coefficients", "--mode", "3000"],

@@ -10,7 +10,7 @@ import pytest
 import rotbeam
 from rotbeam import InputError
 from rotbeam.frequency import approximate_frequency, period_integral_frequency
-from rotbeam.multimode import multimode_linear_frequencies
+from rotbeam.models.linear import multimode_linear_frequencies
 from rotbeam.reference.free_vibration import multimode_free_vibration
 from rotbeam.sweep import SweepSpec
 

@@ -50,7 +50,7 @@ def test_cli_json_of_an_unstable_point_is_strict():
 
 def test_the_paper_and_the_cli_use_the_same_cleaner(tmp_path):
     from rotbeam.cli import _common
-    from rotbeam.paper import summary
+    from rotbeam.studies.paper import summary
 
     assert summary.jsonable is jsonable
     assert _common.json_text is json_text  # --json prints through the same cleaner

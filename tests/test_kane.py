@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import rotbeam
-from rotbeam.multimode import multimode_model
+from rotbeam.models.nmode import multimode_model
 from rotbeam.simulation import SimulationOptions, prescribed_motion
 
 KANE = rotbeam.load_beam(Path(__file__).resolve().parents[1] / "examples" / "kane.toml")

@@ -7,7 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from rotbeam import VARIANTS, coefficients, critical_speed_ratio, hub_beam_model, linear_frequencies
+from rotbeam import (
+    VARIANTS,
+    critical_speed_ratio,
+    hub_beam_model,
+    linear_frequencies,
+    mode_coefficients,
+)
 
 
 def test_paper_headline_ratios():
@@ -81,4 +87,4 @@ def test_heavy_hub_limit():
     free = linear_frequencies(m, [0.8], hub="free").frequency_ratio[0]
     held = linear_frequencies(m, [0.8], hub="held").frequency_ratio[0]
     assert free == pytest.approx(held, rel=1e-6)
-    assert coefficients(1, beam).beta1 > 1e6
+    assert mode_coefficients(1, beam).beta1 > 1e6

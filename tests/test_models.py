@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rotbeam import VARIANTS, InputError, coefficients, constant_speed_equation, hub_beam_model
+from rotbeam import VARIANTS, InputError, constant_speed_equation, hub_beam_model, mode_coefficients
 
 TABLE1 = {"CM": range(6, 14), "PM": range(9, 14), "KM": (7, 8), "KPM": ()}
 
@@ -15,7 +15,7 @@ TABLE1 = {"CM": range(6, 14), "PM": range(9, 14), "KM": (7, 8), "KPM": ()}
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_table1_vanishing(name):
     m = hub_beam_model(name, 2)
-    full = coefficients(2)
+    full = mode_coefficients(2)
     for i in range(1, 14):
         expected = 0.0 if i in TABLE1[name] else full.beta(i)
         assert m.coefficients.beta(i) == expected
@@ -84,7 +84,7 @@ def test_accelerations_solve_mass_matrix():
 
 def test_constant_speed_eps_definitions():
     """eq. (39) with the corrected betas; CM has eps_1 = 1 (docs/theory.md)."""
-    c = coefficients(1)
+    c = mode_coefficients(1)
     cm = constant_speed_equation("CM", 1)
     assert cm.eps1 == pytest.approx(1.0, rel=1e-14) and cm.eps2 == cm.eps3 == cm.eps4 == 0
     kpm = constant_speed_equation("KPM", 1, speed_ratio=1.0)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from rotbeam import cantilever_mode
-from rotbeam.modes import eigenvalue
+from rotbeam.modes.cantilever import eigenvalue
 from rotbeam.quadrature import gauss_rule
 
 # Blevins, Formulas for Natural Frequency and Mode Shape, Table 8-1 (clamped-free).

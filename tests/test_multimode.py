@@ -6,19 +6,16 @@ import numpy as np
 import pytest
 
 import rotbeam
-from rotbeam.continuum import continuum_inplane_frequency_ratios
-from rotbeam.multimode import (
-    linear_mode_shape,
-    multimode_coefficients,
-    multimode_linear_frequencies,
-    multimode_model,
-)
+from rotbeam.coefficients.tensors import multimode_coefficients
+from rotbeam.models.linear import linear_mode_shape, multimode_linear_frequencies
+from rotbeam.models.nmode import multimode_model
+from rotbeam.modes.continuum import continuum_inplane_frequency_ratios
 from rotbeam.reference.free_vibration import multimode_free_vibration, single_mode_free_vibration
 
 
 def test_one_mode_reproduces_betas():
     c1 = multimode_coefficients(1)
-    c = rotbeam.coefficients(1)
+    c = rotbeam.mode_coefficients(1)
     for i in range(2, 14):
         assert float(np.ravel(c1[f"beta{i}"])[0]) == pytest.approx(c.beta(i), rel=1e-12, abs=1e-14)
     assert c1.beta1 == pytest.approx(c.beta1, rel=1e-15)
@@ -121,8 +118,8 @@ def test_cli_point_mode2_8modes():
 
 
 def test_rotating_shape_is_the_eigenvector_with_unit_tip():
-    from rotbeam.modes import cantilever_mode
-    from rotbeam.multimode import multimode_model, speed_lambda
+    from rotbeam.models.nmode import multimode_model, speed_lambda
+    from rotbeam.modes.cantilever import cantilever_mode
 
     x = linear_mode_shape("PM", 6, 2, 1.0)
     # it solves the linear eigenproblem with the second eigenvalue of the same model

@@ -11,8 +11,8 @@ from scipy.optimize import brentq
 
 from rotbeam.cli import cli
 from rotbeam.frequency.period import period_integral_frequency
-from rotbeam.models import constant_speed_equation
-from rotbeam.multimode import multimode_model
+from rotbeam.models.nmode import multimode_model
+from rotbeam.models.single import constant_speed_equation
 from rotbeam.nnm import nnm_backbone
 from rotbeam.nnm.shooting import shoot_orbit
 from rotbeam.response import hbcore
@@ -99,7 +99,7 @@ def test_orbit_conserves_energy():
 
 
 def test_polynomial_system_is_the_multimode_model():
-    """Accelerations of the polynomial form = :mod:`rotbeam.multimode`'s own kernel."""
+    """Accelerations of the polynomial form = :mod:`rotbeam.models.nmode`'s own kernel."""
     n, mode, omega = 4, 2, 1.3
     sys_ = from_multimode("KPM", n, mode, omega)
     m = multimode_model("KPM", n)

@@ -7,7 +7,7 @@ import pytest
 
 from rotbeam.errors import InputError
 from rotbeam.nnm import nnm_backbone, nnm_branch
-from rotbeam.nnm.backbone import _extended
+from rotbeam.nnm.backbone import extended_system
 from rotbeam.response.harmonic import harmonic_basis
 from rotbeam.response.polynomial import PolynomialSystem
 
@@ -52,7 +52,7 @@ def test_arclength_branch_passes_the_fold_with_zero_residual(tongue):
     n = 2 * basis.size
     for i in range(1, a.size):
         y = np.concatenate([b.coefficients[i], [w[i], 0.0]])
-        F, _ = _extended(_coupled_pair(), basis, float(a[i]))(y)
+        F, _ = extended_system(_coupled_pair(), basis, float(a[i]))(y)
         assert np.max(np.abs(F)) < 1e-10, i
     assert np.all(b.residual < 1e-10) and b.coefficients.shape[1] == n
 

@@ -15,12 +15,12 @@ import pytest
 
 import rotbeam
 from rotbeam.cli import main
-from rotbeam.paper import PaperConfig, StageResult, run_paper, table1, table2
-from rotbeam.paper import output as paper_output
+from rotbeam.studies.paper import PaperConfig, StageResult, run_paper, table1, table2
+from rotbeam.studies.paper import output as paper_output
 
 
 @functools.lru_cache(maxsize=1)
-def quick_paper_output() -> rotbeam.paper.PaperRun:
+def quick_paper_output() -> rotbeam.studies.paper.PaperRun:
     """One quick run per test session (shared with test_report_browser.py)."""
     base = Path(tempfile.mkdtemp(prefix="rotbeam-paper-test-"))
     atexit.register(shutil.rmtree, base, True)
@@ -288,7 +288,7 @@ def test_report_tables_keep_their_columns_and_print_no_minus_zero(run):
 def test_report_and_summary_say_where_the_numbers_come_from(run):
     import hashlib as _h
 
-    from rotbeam.paper.stages_sim import ADJUDICATION_PROVENANCE, ADJUDICATION_TABLE
+    from rotbeam.studies.paper.stages_sim import ADJUDICATION_PROVENANCE, ADJUDICATION_TABLE
 
     prov = json.loads(ADJUDICATION_PROVENANCE.read_text())
     assert prov["csv_sha256"] == _h.sha256(ADJUDICATION_TABLE.read_bytes()).hexdigest()
@@ -338,8 +338,8 @@ LONG_BEAM = "[beam]\nlength = 2.0\nflexural_rigidity = 75\nmass_per_length = 1.3
 def test_cascades_follow_the_beams_own_periods(tmp_path):
     """A 2 m beam (omega_n 25 times lower than Table 2's): the spin-ups last as many
     periods as Table 2's, so the cascades stage runs and finds the free-hub frequency."""
-    from rotbeam.paper import run_study
-    from rotbeam.properties import load_beam
+    from rotbeam.blade.beam import load_beam
+    from rotbeam.studies.paper import run_study
 
     path = tmp_path / "long.toml"
     path.write_text(LONG_BEAM)
@@ -355,13 +355,13 @@ def test_cascades_follow_the_beams_own_periods(tmp_path):
 
 
 def test_a_failed_stage_is_reported_and_exits_non_zero(tmp_path, monkeypatch, capsys):
-    import rotbeam.cascade
+    import rotbeam.simulation.cascade
 
     def broken(*args, **kwargs):
         raise ValueError("duration: must exceed the pulse duration 1.9 s, got 1 s")
 
-    monkeypatch.setattr(rotbeam.cascade, "cascade", broken)
-    from rotbeam.paper import study
+    monkeypatch.setattr(rotbeam.simulation.cascade, "cascade", broken)
+    from rotbeam.studies.paper import study
 
     real = study.run_study
 
@@ -399,7 +399,7 @@ def test_paper_modules_depend_one_way():
         "report",
         "output",
     ]
-    root = Path(rotbeam.paper.__file__).parent
+    root = Path(rotbeam.studies.paper.__file__).parent
     for i, name in enumerate(order):
         tree = ast.parse((root / f"{name}.py").read_text())
         imported = {
@@ -421,7 +421,7 @@ def test_full_run_reference_stage_draws_the_error_figure_and_names_its_sources(
     tmp_path, monkeypatch
 ):
     """The full (not quick) reference stage: figure, finding, and which point was live."""
-    from rotbeam.paper import run_study, stages_sim
+    from rotbeam.studies.paper import run_study, stages_sim
 
     calls = []
 

@@ -1,6 +1,6 @@
 """The finding sentences of ``rotbeam paper`` turn with their numbers.
 
-Each builder of :mod:`rotbeam.paper.findings` is called with the numbers rotbeam
+Each builder of :mod:`rotbeam.studies.paper.findings` is called with the numbers rotbeam
 computes and with fabricated ones that reverse the verdict; the sentence must follow.
 The real numbers come from the library (or the shipped adjudication table), so the
 first half of each test also checks what the report says today.
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import rotbeam
-from rotbeam.paper import findings as fd
-from rotbeam.paper.stages_sim import adjudication_rows
+from rotbeam.studies.paper import findings as fd
+from rotbeam.studies.paper.stages_sim import adjudication_rows
 
 
 def _linear(**over):

@@ -36,7 +36,7 @@ def test_import_does_not_touch_the_users_backend():
         "import matplotlib; matplotlib.use('pdf'); import sys\n"
         "import rotbeam.plots, rotbeam.plots.frequency, rotbeam.plots.cascade, "
         "rotbeam.plots.adjudicate, rotbeam.plots.response, rotbeam.plots.sweep, "
-        "rotbeam.plots.simulation, rotbeam.paper.plots\n"
+        "rotbeam.plots.simulation, rotbeam.studies.paper.plots\n"
         "from rotbeam.frequency.curves import frequency_vs_speed\n"
         "from rotbeam.plots.frequency import plot_frequency_vs_speed\n"
         "from rotbeam.io import save_figure\n"
@@ -77,10 +77,10 @@ def test_split_panels():
 
 
 def test_response_and_adjudication_figures_use_the_style_table():
-    from rotbeam.paper.forced_figures import paper_figure
-    from rotbeam.paper.plots import plot_paper_figure
-    from rotbeam.paper.stages_sim import adjudication_rows
     from rotbeam.plots.adjudicate import error_figure_from_rows
+    from rotbeam.studies.paper.forced_figures import paper_figure
+    from rotbeam.studies.paper.plots import plot_paper_figure
+    from rotbeam.studies.paper.stages_sim import adjudication_rows
 
     data = paper_figure(1, harmonics=1, backbone_points=5, max_amplitude=0.2)
     assert _check_model_lines(plot_paper_figure(data), MODEL_STYLES) >= 3

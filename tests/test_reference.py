@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from rotbeam.continuum import continuum_frequency_ratio
+from rotbeam.modes.continuum import continuum_frequency_ratio
 from rotbeam.reference import ReferenceOptions, reference_frequency
 from rotbeam.reference.signal import measure_frequency
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rotbeam.modes import cantilever_mode
-from rotbeam.properties import TABLE2
+from rotbeam.blade.beam import TABLE2
+from rotbeam.modes.cantilever import cantilever_mode
 from rotbeam.reference.initial import initial_state, nnm_start
 
 

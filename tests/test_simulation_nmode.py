@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import rotbeam
-from rotbeam.multimode import multimode_linear_frequencies, multimode_model
+from rotbeam.models.linear import multimode_linear_frequencies
+from rotbeam.models.nmode import multimode_model
 from rotbeam.simulation import prescribed_motion, spin_up
 from rotbeam.simulation._nmode import nmode_parameters, nmode_rhs_into, workspace_size
 
@@ -86,7 +87,7 @@ def test_coupled_rhs_is_lagrange_equations_by_finite_differences():
 
 @pytest.mark.parametrize("name", ["PM", "KM"])
 def test_prescribed_constant_speed_rhs_is_the_held_speed_form(name):
-    """The q rows at held speed against the einsum form of rotbeam.multimode."""
+    """The q rows at held speed against the einsum form of rotbeam.models.nmode."""
     model = multimode_model(name, 4)
     beta = math.sqrt(model.beam.beta_squared)
     lam = 3.0

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rotbeam import InputError
-from rotbeam.spectra import WINDOWS, amplitude_spectrum, spectrum
+from rotbeam.simulation.spectra import WINDOWS, amplitude_spectrum, spectrum
 
 
 @pytest.mark.parametrize("f0", [71.3, 71.337, 12.05])

@@ -9,7 +9,7 @@ import pytest
 
 from rotbeam import InputError
 from rotbeam.blade import load_blade
-from rotbeam.blade.modes import blade_modes
+from rotbeam.modes.rotating import blade_modes
 from rotbeam.sweep.spec import SweepSpec, load_spec
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

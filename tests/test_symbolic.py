@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 from rotbeam import VARIANTS, BeamHub, hub_beam_model
-from rotbeam.symbolic import derive, shortening_series
+from rotbeam.coefficients.symbolic import derive, shortening_series
 
 BEAMS = [
     BeamHub(),
@@ -81,8 +81,8 @@ def test_equations_of_motion(name):
 # --- Real blades: variable properties, flap and edge, precone, tip mass --------------------
 
 from rotbeam.blade import Blade  # noqa: E402
-from rotbeam.blade.coefficients import blade_basis  # noqa: E402
-from rotbeam.symbolic import derive_blade, section_curvature  # noqa: E402
+from rotbeam.coefficients.basis import blade_basis  # noqa: E402
+from rotbeam.coefficients.symbolic import derive_blade, section_curvature  # noqa: E402
 
 BLADE = Blade(
     span=[0.0, 0.3, 1.0],

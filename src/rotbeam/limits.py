@@ -82,7 +82,7 @@ BEAM_RANGES: dict[str, Range] = {
         0.0, 1e10, "kg m^2", "0 to ten times the largest wind-turbine rotor (~3.5e8)"
     ),
 }
-"""Range of each :class:`~rotbeam.properties.BeamHub` field (by dataclass field name)."""
+"""Range of each :class:`~rotbeam.blade.beam.BeamHub` field (by dataclass field name)."""
 
 _ANGLE = Range(-360.0, 360.0, "deg", "one turn either way")
 BLADE_RANGES: dict[str, Range] = {

@@ -1,14 +1,24 @@
-"""Real blades: the description, its readers, rotating modes, MAC and tracking.
+"""Beam and blade descriptions and their readers.
 
-Layers, one way: :mod:`.description` (one frozen :class:`Blade`) and its readers
-(:mod:`.readers`, :mod:`.bmodes`, :mod:`.elastodyn`) -> :mod:`.fem` (finite-element
-matrices) -> :mod:`.modes` (rotating modes, labels, shapes) -> :mod:`.mac`.
-The Campbell diagram is :mod:`rotbeam.campbell`.
+:mod:`.description` holds the one frozen :class:`Blade` (section properties at
+stations, hub, precone, pitch, tip mass); :mod:`.beam` the paper's uniform beam on its
+hub; :mod:`.readers` reads TOML, BModes (:mod:`.bmodes`) and ElastoDyn
+(:mod:`.elastodyn`) inputs.
 """
 
 from __future__ import annotations
 
+from .beam import TABLE2, BeamHub, load_beam
 from .description import Blade, IgnoredInput, blade_from_beam
 from .readers import load_blade, read_blade_toml
 
-__all__ = ["Blade", "IgnoredInput", "blade_from_beam", "load_blade", "read_blade_toml"]
+__all__ = [
+    "TABLE2",
+    "BeamHub",
+    "Blade",
+    "IgnoredInput",
+    "blade_from_beam",
+    "load_beam",
+    "load_blade",
+    "read_blade_toml",
+]

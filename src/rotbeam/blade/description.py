@@ -26,7 +26,7 @@ import numpy as np
 from .. import _validate as v
 from ..errors import InputError
 from ..limits import BLADE_RANGES
-from ..properties import BeamHub
+from .beam import BeamHub
 
 __all__ = ["Blade", "IgnoredInput", "blade_from_beam"]
 

@@ -11,11 +11,11 @@ from typing import Any
 import click
 
 from .. import _validate
+from ..blade.beam import TABLE2, BeamHub, load_beam
 from ..errors import InputError
 from ..io import json_text
 from ..limits import MAX_MODE, MAX_SPEED_RATIO
-from ..models import VARIANTS
-from ..properties import TABLE2, BeamHub, load_beam
+from ..models.variants import VARIANTS
 
 
 def fail(message: str) -> None:

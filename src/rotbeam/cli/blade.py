@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import click
 
-from ..blade.modes import DEFAULT_MODES
-from ..campbell import CampbellOptions
 from ..errors import InputError
+from ..modes.campbell import CampbellOptions
+from ..modes.rotating import DEFAULT_MODES
 from ._common import echo_json, handle_input_errors, json_option, parse_range
 
 _FILE = click.Path(dir_okay=False)
@@ -14,7 +14,7 @@ _DEFAULT_COUNT = 11  # speeds from 0 to the file's rotor speed when --rpm is not
 
 
 def _discretisation(max_element: float | None):
-    from ..blade.fem import Discretisation
+    from ..modes.fem import Discretisation
 
     return Discretisation() if max_element is None else Discretisation(max_element=max_element)
 
@@ -30,7 +30,7 @@ def _load(blade_file: str, pitch: float | None, stiffness: float, mass: float):
     return blade
 
 
-def _speeds(values: tuple[str, ...], default: float | None) -> list[float]:
+def parse_speeds(values: tuple[str, ...], default: float | None) -> list[float]:
     if not values:
         if not default:
             raise InputError("rpm: the blade file names no rotor speed; give --rpm")
@@ -132,12 +132,12 @@ def campbell_cmd(
 
     Example: rotbeam campbell blade.bmi --rpm 0 6.05 12.1 --modes 6 --json
     """
-    from ..campbell import campbell
+    from ..modes.campbell import campbell
     from ..response.hbcore import serial_blas
 
     blade = _load(blade_file, pitch, stiffness_scale, mass_scale)
     values = (() if rpm_first is None else (rpm_first,)) + rpm_more
-    speeds = sorted(_speeds(values, blade.rotor_speed))
+    speeds = sorted(parse_speeds(values, blade.rotor_speed))
     with serial_blas():  # small dense eigenproblems; as rotbeam blade (same numbers)
         result = campbell(
             blade,
@@ -209,7 +209,7 @@ def modes_cmd(
 
     Example: rotbeam modes blade.bmi --rpm 12.1 --json
     """
-    from ..blade.modes import blade_modes
+    from ..modes.rotating import blade_modes
 
     blade = _load(blade_file, pitch, stiffness_scale, mass_scale)
     result = blade_modes(blade, rpm, n_modes=n_modes, discretisation=_discretisation(max_element))

@@ -7,7 +7,12 @@ import time
 
 import click
 
-from ..blade_report.exact import COMPUTE_MODES, COMPUTE_TIP_PERCENT, INSTALL_HINT, REFERENCE_CHOICES
+from ..studies.blade.exact import (
+    COMPUTE_MODES,
+    COMPUTE_TIP_PERCENT,
+    INSTALL_HINT,
+    REFERENCE_CHOICES,
+)
 from ._common import handle_input_errors
 
 
@@ -74,7 +79,7 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, q
     Example: rotbeam blade blade.bmi --out report/
     """
     from ..blade import load_blade
-    from ..blade_report import (
+    from ..studies.blade import (
         BladeStudyOptions,
         ExactSource,
         exact_points_for,
@@ -82,7 +87,7 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, q
         run_blade_study,
         write_blade_report,
     )
-    from .blade import _speeds
+    from .blade import parse_speeds
 
     t0 = time.perf_counter()
     blade = load_blade(blade_file)
@@ -92,7 +97,7 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, q
         changes["max_tip_percent"] = max_tip
     options = BladeStudyOptions.quick(**changes) if quick else BladeStudyOptions(**changes)
     if blade.rotor_speed:
-        speeds = _speeds((f"0:{blade.rotor_speed!r}:{options.campbell_count}",), None)
+        speeds = parse_speeds((f"0:{blade.rotor_speed!r}:{options.campbell_count}",), None)
         options = dataclasses.replace(options, campbell_rpm=tuple(speeds))
     if exact_file:
         exact = ExactSource(load_exact_points(exact_file), "file", provenance={"path": exact_file})

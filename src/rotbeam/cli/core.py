@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import click
 
-from ..coefficients import BETA_NAMES, coefficients
+from ..coefficients.betas import BETA_NAMES, mode_coefficients
 from ..limits import MAX_SPEED_RATIO
-from ..linear import Hub, linear_frequencies
-from ..models import hub_beam_model
+from ..models.linear import Hub, linear_frequencies
+from ..models.single import hub_beam_model
 from ._common import (
     beam_option,
     echo_json,
@@ -28,7 +28,7 @@ from ._common import (
 @handle_input_errors
 def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
     """beta_1 ... beta_13, k and omega_n of one mode (corrected definitions)."""
-    c = coefficients(mode, resolve_beam(beam_file))
+    c = mode_coefficients(mode, resolve_beam(beam_file))
     payload = {name: getattr(c, name) for name in BETA_NAMES}
     payload.update(
         k=c.k, omega_n=c.omega_n, mode=c.mode, delta=c.delta, beta_squared=c.beta_squared
@@ -97,7 +97,7 @@ def linear_cmd(
     beam = resolve_beam(beam_file)
     m = hub_beam_model(model, mode, beam)
     if n_modes > 1:
-        from ..multimode import multimode_linear_frequencies
+        from ..models.linear import multimode_linear_frequencies
 
         points = multimode_linear_frequencies(
             model, n_modes, speeds, mode=mode, beam=beam, hub=hub

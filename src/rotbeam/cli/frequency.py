@@ -11,8 +11,9 @@ from ..errors import InputError
 from ..frequency.curves import DEFAULT_AMPLITUDES, METHODS, backbone, frequency_ratio
 from ..io import save_figure, write_csv, write_json
 from ..limits import MAX_MODE
-from ..models import VARIANTS, hub_beam_model
-from ..modes import check_mode
+from ..models.single import hub_beam_model
+from ..models.variants import VARIANTS
+from ..modes.cantilever import check_mode
 from ..response.harmonic import MAX_HARMONICS
 from ._common import (
     beam_option,
@@ -99,8 +100,8 @@ def _int_mode(mode: str) -> int:
 def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file=None):
     """The blade path of ``frequency`` and ``backbone``: load, resolve, compute."""
     from ..blade import load_blade
-    from ..blade.modes import DEFAULT_MODES
     from ..frequency.blade import blade_backbone
+    from ..modes.rotating import DEFAULT_MODES
 
     if beam_file is not None:
         raise InputError("beam: give either --beam (a uniform beam) or --blade, not both")

@@ -60,7 +60,7 @@ def paper_cmd(out_dir: str, quick: bool, force: bool, beam_file: str | None) -> 
     """
     from pathlib import Path
 
-    from ..paper import check_output_folder, run_paper
+    from ..studies.paper import check_output_folder, run_paper
 
     check_output_folder(Path(out_dir), force=force)  # fail before any work
     beam = resolve_beam(beam_file)

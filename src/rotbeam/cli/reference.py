@@ -13,12 +13,7 @@ from ..limits import MAX_REFERENCE_MODE
 from ..reference import ReferenceOptions
 from ..reference.adjudicate import AdjudicationOptions
 from ..reference.blade import DEFAULT_TIP_DEFLECTION, BladeReferenceOptions
-from ..reference.blade_table import (
-    TABLE_MODES,
-    TABLE_OPTIONS,
-    TABLE_RPM,
-    TABLE_TIP_DEFLECTIONS,
-)
+from ..reference.blade_table import TABLE_MODES, TABLE_OPTIONS, TABLE_RPM, TABLE_TIP_DEFLECTIONS
 from ._common import (
     beam_option,
     echo_json,
@@ -422,7 +417,7 @@ def provenance(result, quick: bool, beam_file: str | None, out: Path, start: str
     from dataclasses import asdict
 
     from .. import __version__
-    from ..properties import TABLE2
+    from ..blade.beam import TABLE2
 
     opts = result.options
     command = ["rotbeam", "adjudicate", "--out", "DIR"]

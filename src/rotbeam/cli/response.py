@@ -8,7 +8,7 @@ from typing import Any
 import click
 
 from .. import _validate
-from ..models import constant_speed_equation
+from ..models.single import constant_speed_equation
 from ..response.continuation import ContinuationOptions
 from ..response.forced import frequency_response, modal_frequency_response
 from ..response.harmonic import MAX_HARMONICS
@@ -148,12 +148,7 @@ def response_cmd(
     Example: rotbeam response --model PM --mode 1 --force 0.005 --damping 0.01 --json
     (the default damping is the library's, 0: the paper's undamped eq. 40)
     """
-    from ..response import (
-        backbone_hb,
-        frequency_response,
-        modal_frequency_response,
-        solutions_at,
-    )
+    from ..response import backbone_hb, frequency_response, modal_frequency_response, solutions_at
 
     speed_ratio = checked_speed_ratio(speed_ratio)
     _validate.integer("harmonics", harmonics, minimum=1, maximum=MAX_HARMONICS)

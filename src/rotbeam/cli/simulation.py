@@ -10,10 +10,11 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from .. import _validate
-from ..cascade import cascade
 from ..errors import InputError
-from ..models import VARIANTS, hub_beam_model
+from ..models.single import hub_beam_model
+from ..models.variants import VARIANTS
 from ..simulation import spin_up
+from ..simulation.cascade import cascade
 
 if TYPE_CHECKING:
     from ..simulation import SimulationOptions
@@ -52,7 +53,7 @@ def _model(name: str, mode: int, n_modes: int, beam):
     """The single-mode model of ``mode`` (``n_modes = 1``) or the N-mode model."""
     if n_modes == 1:
         return hub_beam_model(name, mode, beam)
-    from ..multimode import multimode_model
+    from ..models.nmode import multimode_model
 
     if mode > n_modes:
         raise InputError(f"mode: must be <= --n-modes {n_modes}, got {mode}")
@@ -329,9 +330,9 @@ def cascade_cmd(
 
     Example: rotbeam cascade --model PM --mode 1 --speed-ratios 0.1:1.5:15 --duration 10 --out DIR
     """
-    from ..cascade import cascade
     from ..io import save_figure, write_csv, write_netcdf
     from ..plots.cascade import waterfall
+    from ..simulation.cascade import cascade
 
     names = (
         list(VARIANTS)

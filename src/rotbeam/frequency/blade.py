@@ -1,13 +1,13 @@
 r"""Nonlinear natural frequencies of a real blade at a held rotor speed, in physical units.
 
 The basis is the blade's own linear modes at the held speed
-(:func:`rotbeam.blade.coefficients.blade_basis`), so at zero amplitude PM and KM give the
+(:func:`rotbeam.coefficients.basis.blade_basis`), so at zero amplitude PM and KM give the
 blade's Campbell frequency; CM leaves out the centrifugal stiffening and KPM counts it
 twice. With ``q`` = tip deflection / ``L`` and ``Omega = theta_dot / omega_n``:
 
 * single mode: eq. (38) of the mode's coefficients, frequency by the exact period
   integral (:func:`rotbeam.frequency.curves.frequency_ratio`, ``method="exact"``);
-* N modes: the held-speed equations of :mod:`rotbeam.multimode` on the first ``N``
+* N modes: the held-speed equations of :mod:`rotbeam.models.nmode` on the first ``N``
   basis modes; the frequency of the nonlinear normal mode that continues the linear
   mode, by harmonic balance (:func:`rotbeam.nnm.nnm_backbone`; the tip deflection at
   the orbit's turning point), or, as an independent check (``nmode_method=
@@ -29,12 +29,13 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
-from ..blade.coefficients import BladeBasis, blade_basis
 from ..blade.description import Blade
-from ..blade.fem import Discretisation
-from ..blade.modes import DEFAULT_MODES, RPM
+from ..coefficients.basis import BladeBasis, blade_basis
 from ..errors import InputError
-from ..models import hub_beam_model, variant
+from ..models.single import hub_beam_model
+from ..models.variants import variant
+from ..modes.fem import Discretisation
+from ..modes.rotating import DEFAULT_MODES, RPM
 from . import STATUS  # the package exports it whatever module defines it
 from .curves import frequency_ratio
 
@@ -135,7 +136,7 @@ def _deflections(basis: BladeBasis, tip_deflection_m) -> np.ndarray:
     return a
 
 
-def _basis(
+def basis_at(
     blade: Blade | BladeBasis, rpm: float, n_modes: int, discretisation: Discretisation
 ) -> BladeBasis:
     if isinstance(blade, BladeBasis):
@@ -198,7 +199,7 @@ def blade_backbone(
     """
     rpm = v.real("rpm", rpm, minimum=0.0, strict=False)
     var = variant(model)
-    basis = _basis(blade, rpm, max(basis_modes, n_modes), discretisation)
+    basis = basis_at(blade, rpm, max(basis_modes, n_modes), discretisation)
     i = basis.index(mode)
     label = basis.labels[i - 1]
     n_modes = v.integer("n_modes", n_modes, minimum=1, maximum=len(basis.labels))
@@ -246,7 +247,7 @@ def blade_backbones(
     discretisation: Discretisation = Discretisation(),
 ) -> list[BladeBackbone]:
     """:func:`blade_backbone` for every model and mode on one basis (built once)."""
-    basis = _basis(blade, float(rpm), max(basis_modes, n_modes), discretisation)
+    basis = basis_at(blade, float(rpm), max(basis_modes, n_modes), discretisation)
     return [
         blade_backbone(basis, m, mode, rpm, tip_deflection_m, n_modes=n_modes)
         for mode in modes
@@ -293,7 +294,7 @@ def nmode_frequency(
     from scipy.integrate import solve_ivp
     from scipy.linalg import eigh
 
-    from ..multimode import multimode_model  # Numba: loaded only for N-mode models
+    from ..models.nmode import multimode_model  # Numba: loaded only for N-mode models
 
     m = multimode_model(model, n_modes, basis)
     beta = math.sqrt(m.coefficients.beta_squared)

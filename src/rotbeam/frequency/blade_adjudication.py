@@ -25,10 +25,10 @@ from typing import Any
 
 from .. import status as STATUS
 from ..blade.description import Blade
-from ..blade.fem import Discretisation
 from ..errors import InputError
-from ..models import VARIANTS, variant
-from .blade import _basis, blade_backbone
+from ..models.variants import VARIANTS, variant
+from ..modes.fem import Discretisation
+from .blade import basis_at, blade_backbone
 from .blade_points import DIRECTIONS, ExactBeamPoint
 
 __all__ = [
@@ -141,7 +141,7 @@ def adjudicate_blade(
     good = [p for p in points if p.ok]
     rows: list[dict[str, Any]] = []
     for rpm in sorted({p.rpm for p in good}):
-        basis = _basis(blade, rpm, n_modes, discretisation)
+        basis = basis_at(blade, rpm, n_modes, discretisation)
         at_speed = [p for p in good if p.rpm == rpm]
         for label in dict.fromkeys(p.label for p in at_speed):
             if label not in basis.labels:

@@ -74,7 +74,7 @@ class ExactBeamPoint:
     @property
     def label(self) -> str:
         """The mode's label, as ``rotbeam campbell`` names it ("1st edge")."""
-        from ..blade.modes import ordinal
+        from ..modes.rotating import ordinal
 
         return f"{ordinal(self.mode)} {self.direction}"
 
@@ -118,7 +118,7 @@ def adjudication_grid(
     rated = v.real("rated_rpm", rated, minimum=0.0, strict=False)
     for f in tip_fractions:
         v.real("tip_fractions", f, minimum=0.0, maximum=0.5, strict=False)
-    from ..blade.modes import ordinal
+    from ..modes.rotating import ordinal
 
     return [
         {

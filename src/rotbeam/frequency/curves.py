@@ -9,9 +9,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..blade.beam import TABLE2, BeamHub
 from ..errors import InputError
-from ..models import ConstantSpeedEquation, hub_beam_model, variant
-from ..properties import TABLE2, BeamHub
+from ..models.single import ConstantSpeedEquation, hub_beam_model
+from ..models.variants import variant
 from .approximate import APPROXIMATIONS, approximate_frequency
 from .period import (
     NOT_CONVERGED,

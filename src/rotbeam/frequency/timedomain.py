@@ -7,7 +7,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..models import ConstantSpeedEquation
+from ..models.single import ConstantSpeedEquation
 from .period import NOT_CONVERGED, OK, FrequencyResult, orbit_status
 
 __all__ = ["time_domain_frequency"]

@@ -21,19 +21,19 @@ from typing import Any
 import numpy as np
 
 from .. import _validate
+from ..blade.beam import BeamHub
 from ..errors import InputError
-from ..properties import BeamHub
 from ..response import hbcore
 from ..response.continuation import ContinuationOptions, Correction, continue_branch
 from ..response.harmonic import HarmonicBasis, harmonic_basis
 from ..response.polynomial import PolynomialSystem, from_multimode
 from ..status import STATICALLY_UNSTABLE
 from .backbone import (
-    _TOLERANCE,
     DEFAULT_HARMONICS,
+    NEWTON_TOLERANCE,
     STABILITY_TOLERANCE,
-    _extended,
     assemble,
+    extended_system,
     solve_orbit,
 )
 from .results import NNMResult
@@ -43,7 +43,7 @@ __all__ = ["ARC_OPTIONS", "nnm_branch"]
 log = logging.getLogger(__name__)
 
 ARC_OPTIONS = ContinuationOptions(
-    initial_step=1e-3, min_step=1e-9, max_step=0.01, tolerance=_TOLERANCE, max_points=2000
+    initial_step=1e-3, min_step=1e-9, max_step=0.01, tolerance=NEWTON_TOLERANCE, max_points=2000
 )
 """Step control of NNM branches (arc length in the ``(x, w, gamma, A)`` space)."""
 
@@ -56,7 +56,7 @@ class _Arc:
     basis: HarmonicBasis
 
     def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        F, J = _extended(self.system, self.basis, float(y[-1]))(y[:-1])
+        F, J = extended_system(self.system, self.basis, float(y[-1]))(y[:-1])
         dA = np.zeros((F.size, 1))
         dA[-1, 0] = -1.0  # amplitude row: tip(0) - A
         return F, np.hstack([J, dA])

@@ -27,8 +27,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate
+from ..blade.beam import BeamHub
 from ..errors import InputError
-from ..properties import BeamHub
 from ..response import hbcore
 from ..response.harmonic import HarmonicBasis, harmonic_basis
 from ..response.polynomial import PolynomialSystem, from_multimode
@@ -44,12 +44,12 @@ DEFAULT_HARMONICS = 9
 """Highest harmonic of the NNM series (the frequency converges geometrically in H)."""
 STABILITY_TOLERANCE = 1e-6
 """An orbit is unstable when a Floquet multiplier's modulus exceeds ``1 + this``."""
-_TOLERANCE = 1e-12
+NEWTON_TOLERANCE = 1e-12
 _MAX_ITERATIONS = 30
 _MAX_HALVINGS = 12
 
 
-def _extended(system: PolynomialSystem, basis, amplitude: float):
+def extended_system(system: PolynomialSystem, basis, amplitude: float):
     """``y = [x, w, gamma] -> (F, dF/dy)``: HB + phase + amplitude conditions."""
     n, nb = system.n_dof, basis.size
     phase_row = np.tile(basis.d1[0], n)
@@ -73,7 +73,7 @@ def solve_orbit(
     amplitude: float,
     guess: np.ndarray,
     *,
-    tolerance: float = _TOLERANCE,
+    tolerance: float = NEWTON_TOLERANCE,
     max_iterations: int = _MAX_ITERATIONS,
 ) -> tuple[np.ndarray, float, bool]:
     """One NNM orbit of tip amplitude ``A`` by Newton from ``guess = [x, w, gamma]``.
@@ -104,7 +104,7 @@ def solve_orbit(
         Whether Newton met the tolerance.
     """
     y, _, res, _, ok = hbcore.newton(
-        _extended(system, basis, amplitude),
+        extended_system(system, basis, amplitude),
         guess,
         tolerance=tolerance,
         max_iterations=max_iterations,
@@ -218,7 +218,7 @@ def nnm_backbone(
             log.warning(message)
             break
         y_sol[idx] = history[-1][1]
-        residuals[idx] = float(np.max(np.abs(_extended(sys_, basis, A)(history[-1][1])[0])))
+        residuals[idx] = float(np.max(np.abs(extended_system(sys_, basis, A)(history[-1][1])[0])))
         del history[:-2]
     done = np.isfinite(residuals)
     return assemble(

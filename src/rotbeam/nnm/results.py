@@ -180,7 +180,7 @@ class NNMResult:
         ndarray, shape (P, len(zeta))
             ``v(zeta) / l``.
         """
-        from ..modes import cantilever_mode
+        from ..modes.cantilever import cantilever_mode
 
         z = np.atleast_1d(np.asarray(zeta, dtype=float))
         phi = np.array([cantilever_mode(i)(z) for i in range(1, self.n_modes + 1)])

@@ -1,7 +1,7 @@
 r"""NNM orbits by shooting: the independent check of the harmonic balance.
 
 The orbit is found in the state space of the N-mode held-speed equations exactly as
-:mod:`rotbeam.multimode` integrates them (its own compiled right-hand side, in the time
+:mod:`rotbeam.models.nmode` integrates them (its own compiled right-hand side, in the time
 :math:`\tau = \beta t`, DOP853 through :func:`scipy.integrate.solve_ivp`): unknowns the
 initial state :math:`(q_0, q'_0)` and the period :math:`T`; equations periodicity
 :math:`y(T) = y_0`, the phase condition :math:`\sum_i q'_{0,i} = 0` and the amplitude
@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..modes import cantilever_mode
-from ..multimode import multimode_model
+from ..models.nmode import multimode_model
+from ..modes.cantilever import cantilever_mode
 
 __all__ = ["ShootingOrbit", "shoot_orbit"]
 
@@ -91,7 +91,7 @@ def shoot_orbit(
     tolerance : float
         Stop when the defect and the update are below this.
     """
-    from ..properties import TABLE2
+    from ..blade.beam import TABLE2
 
     m = multimode_model(model, n_modes, TABLE2 if beam is None else beam)
     km2 = cantilever_mode(mode).k ** 2

@@ -10,7 +10,7 @@ FAMILY_STYLE = {"flap": "-", "edge": "--"}
 
 
 def plot_campbell(result, *, title: str | None = None, harmonics=(1, 2, 3, 4, 5, 6)):
-    """Plot a :class:`rotbeam.campbell.CampbellResult`; crossings with ``h P`` are circled."""
+    """Plot a :class:`rotbeam.modes.campbell.CampbellResult`; crossings with ``h P`` are circled."""
     fig = new_figure(figsize=(8, 4.8))
     ax = fig.subplots()
     rpm = result.rpm

@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
+from ..blade.beam import TABLE2, BeamHub
 from ..errors import InputError
 from ..limits import MAX_REFERENCE_MODE, MAX_SPEED_RATIO
-from ..modes import cantilever_mode
-from ..properties import TABLE2, BeamHub
+from ..modes.cantilever import cantilever_mode
 from ..status import check as check_status
 from .signal import MeasuredFrequency, measure_frequency
 
@@ -268,7 +268,7 @@ def _shape_coeffs(
 ) -> np.ndarray:
     if opts.shape == "cantilever" or (speed_ratio == 0.0 and opts.shape != "nnm"):
         return np.eye(max(mode, 1))[mode - 1]
-    from ..multimode import linear_mode_shape
+    from ..models.linear import linear_mode_shape
 
     return linear_mode_shape("PM", max(opts.shape_modes, mode), mode, speed_ratio, beam)
 
@@ -304,7 +304,7 @@ def reference_frequency(
         the harmonic fit, flagged), ``"solver_failed"``, ``"too_few_crossings"``,
         ``"fit_failed"`` or ``"not_converged"`` (:mod:`rotbeam.status`).
     """
-    from ..continuum import continuum_inplane_frequency_ratios
+    from ..modes.continuum import continuum_inplane_frequency_ratios
     from .initial import initial_state
     from .model import simulate
 
@@ -323,8 +323,8 @@ def reference_frequency(
     lin = math.sqrt(max(r2, 1e-6))
     expect = lin
     if options.free_hub:  # the coupled frequency is higher: size the step with eq. (36)
-        from ..linear import linear_frequencies
-        from ..models import hub_beam_model
+        from ..models.linear import linear_frequencies
+        from ..models.single import hub_beam_model
 
         m = hub_beam_model("PM", mode, beam)
         held = linear_frequencies(m, [speed_ratio]).frequency_squared_ratio[0]

@@ -3,7 +3,7 @@ r"""Adjudication: the frequency error of every reduced model against the Exudyn 
 For each mode, hub speed ratio and tip amplitude the geometrically exact beam
 (:func:`rotbeam.reference.reference_frequency`, held hub speed) is compared with
 CM, PM, KM and KPM, each both as the paper's single-mode model (basis
-``{phi_mode}``, eq. 38) and as an N-mode model (:mod:`rotbeam.multimode`), all
+``{phi_mode}``, eq. 38) and as an N-mode model (:mod:`rotbeam.models.nmode`), all
 started from rest with the same tip deflection. The single-mode models are
 eq. (38) exactly, so their frequency is the energy integral
 (:func:`rotbeam.frequency.period_integral_frequency`, ``A = max|q|`` = initial tip
@@ -32,9 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from ..models import VARIANTS
-from ..modes import cantilever_mode
-from ..properties import TABLE2, BeamHub
+from ..blade.beam import TABLE2, BeamHub
+from ..models.variants import VARIANTS
+from ..modes.cantilever import cantilever_mode
 from . import ReferenceOptions
 
 __all__ = [
@@ -182,7 +182,7 @@ class Adjudication:
 def _point(args) -> dict:
     """Reference and every reduced model at one grid point (runs in a worker)."""
     # the heavy parts (Numba N-mode models, SciPy's integrators) load in the worker
-    from ..continuum import continuum_inplane_frequency_ratios
+    from ..modes.continuum import continuum_inplane_frequency_ratios
     from . import reference_frequency
     from .free_vibration import multimode_free_vibration, single_mode_free_vibration
 
@@ -253,10 +253,10 @@ def adjudicate(
     Adjudication
         Reference and model frequencies and errors per grid point.
     """
-    return _run_grid(_point, options, beam)
+    return run_grid(_point, options, beam)
 
 
-def _run_grid(
+def run_grid(
     point: Callable[[tuple[Any, AdjudicationOptions, BeamHub]], dict],
     options: AdjudicationOptions,
     beam: BeamHub,

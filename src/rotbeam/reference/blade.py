@@ -18,7 +18,7 @@ is kept only on its diagonal, ``EI_ww = EI_f cos^2 + EI_e sin^2`` for bending ou
 the rotor plane and ``EI_vv = EI_f sin^2 + EI_e cos^2`` in it (the stiffness of the
 direction with the other one held straight), at each station, linear between
 stations; no twist, pitch, precone or section rotary inertia. Its linear modes
-(:func:`rotbeam.blade.modes.blade_modes`) are the reference's exact small-amplitude
+(:func:`rotbeam.modes.rotating.blade_modes`) are the reference's exact small-amplitude
 limit and give the release shape, so the release excites one clean mode. The
 spatial (flapwise) cable uses ``EI_ww`` in both bending directions (isotropic): its
 in-plane motion is only what the nonlinear Coriolis and shortening terms drive.
@@ -47,9 +47,9 @@ import numpy as np
 from .. import _validate as v
 from .. import status as STATUS
 from ..blade.description import Blade
-from ..blade.fem import Discretisation
-from ..blade.modes import RPM, BladeModes, blade_modes, ordinal
 from ..errors import InputError
+from ..modes.fem import Discretisation
+from ..modes.rotating import RPM, BladeModes, blade_modes, ordinal
 from .signal import MeasuredFrequency, measure_frequency
 
 __all__ = [

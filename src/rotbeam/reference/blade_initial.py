@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..blade.description import Blade
-from ..blade.modes import BladeModes
 from ..errors import InputError
+from ..modes.rotating import BladeModes
 
 __all__ = ["initial_state", "tension"]
 

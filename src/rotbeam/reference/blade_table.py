@@ -25,8 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from ..blade.description import Blade
-from ..blade.modes import ordinal
 from ..errors import InputError
+from ..modes.rotating import ordinal
 from .blade import BladeReferenceOptions, blade_reference_frequency, resolve_blade_mode
 
 __all__ = [

@@ -16,17 +16,14 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .. import _validate as v
+from ..blade.beam import TABLE2, BeamHub
 from ..errors import InputError
 from ..frequency.period import period_integral_frequency
-from ..models import Variant, hub_beam_model, variant
-from ..modes import cantilever_mode
-from ..multimode import (
-    linear_mode_shape,
-    multimode_linear_frequencies,
-    multimode_model,
-    speed_lambda,
-)
-from ..properties import TABLE2, BeamHub
+from ..models.linear import linear_mode_shape, multimode_linear_frequencies
+from ..models.nmode import multimode_model, speed_lambda
+from ..models.single import hub_beam_model
+from ..models.variants import Variant, variant
+from ..modes.cantilever import cantilever_mode
 from ..status import OK, SOLVER_FAILED, STATICALLY_UNSTABLE, check
 from .signal import measure_frequency
 

@@ -34,9 +34,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import Polynomial
 
+from ..blade.beam import BeamHub
 from ..errors import InputError
-from ..modes import cantilever_mode
-from ..properties import BeamHub
+from ..modes.cantilever import cantilever_mode
 
 __all__ = ["InitialState", "NNMStart", "initial_state", "nnm_start"]
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..properties import BeamHub
+from ..blade.beam import BeamHub
 from ..status import SOLVER_FAILED
 from .initial import InitialState
 

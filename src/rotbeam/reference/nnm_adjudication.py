@@ -25,10 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..continuum import continuum_inplane_frequency_ratios
-from ..modes import cantilever_mode
-from ..properties import TABLE2, BeamHub
-from .adjudicate import Adjudication, AdjudicationOptions, _run_grid
+from ..blade.beam import TABLE2, BeamHub
+from ..modes.cantilever import cantilever_mode
+from ..modes.continuum import continuum_inplane_frequency_ratios
+from .adjudicate import Adjudication, AdjudicationOptions, run_grid
 from .free_vibration import single_mode_free_vibration
 
 __all__ = [
@@ -169,7 +169,7 @@ def adjudicate_nnm(
     Adjudication
         Its rows carry ``nnm_branch_points`` besides the usual columns.
     """
-    return _run_grid(_point, options, beam)
+    return run_grid(_point, options, beam)
 
 
 def nnm_table(result: Adjudication) -> tuple[list[str], list[list]]:

@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
+from ..blade.beam import BeamHub
 from ..errors import InputError
-from ..properties import BeamHub
 from ..status import SOLVER_FAILED
 
 __all__ = ["SpinUpOptions", "SpinUpReference", "prescribed_spin_up"]

@@ -24,7 +24,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..spectra import amplitude_spectrum, spectrum
+from ..simulation.spectra import amplitude_spectrum, spectrum
 from ..status import (
     FAILED,
     FIT_FAILED,
@@ -96,7 +96,7 @@ class MeasuredFrequency:
 
 
 def _fft_peak(t: np.ndarray, y: np.ndarray) -> float:
-    """Angular frequency of the dominant spectral line (:func:`rotbeam.spectra.spectrum`)."""
+    """Angular frequency of the dominant spectral line (the simulation spectra's peak)."""
     if y.size < 8:
         return float("nan")
     dt = (t[-1] - t[0]) / (y.size - 1)

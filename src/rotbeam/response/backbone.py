@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike
 
 from .. import _validate
 from ..errors import InputError
-from ..models import ConstantSpeedEquation
+from ..models.single import ConstantSpeedEquation
 from .harmonic import HarmonicBasis, harmonic_basis, hb1_frequency
 from .hbcore import residual
 from .polynomial import PolynomialSystem, from_equation

@@ -30,10 +30,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate
+from ..blade.beam import BeamHub
 from ..errors import InputError
 from ..limits import EXCITATION_RANGE
-from ..models import ConstantSpeedEquation
-from ..properties import BeamHub
+from ..models.single import ConstantSpeedEquation
 from . import hbcore
 from .continuation import Branch, ContinuationOptions, Correction, continue_branch
 from .harmonic import HarmonicBasis, amplitude, harmonic_basis
@@ -339,7 +339,7 @@ def modal_frequency_response(
     beam: BeamHub | None = None,
     **kwargs: Any,
 ) -> ResponseCurve:
-    """Forced response of the N-mode held-speed model (:mod:`rotbeam.multimode`).
+    """Forced response of the N-mode held-speed model (:mod:`rotbeam.models.nmode`).
 
     Parameters
     ----------

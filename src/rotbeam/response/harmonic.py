@@ -35,7 +35,7 @@ import numpy as np
 
 from .. import _validate
 from ..errors import InputError
-from ..models import ConstantSpeedEquation
+from ..models.single import ConstantSpeedEquation
 
 __all__ = [
     "MAX_HARMONICS",

@@ -1,7 +1,7 @@
 r"""The N-degree-of-freedom polynomial oscillator that every harmonic-balance analysis solves.
 
 Both the paper's single-mode eq. (40) and the N-mode held-speed models of
-:mod:`rotbeam.multimode` are instances of
+:mod:`rotbeam.models.nmode` are instances of
 
 .. math::
     M(q)\ddot q + T(q,\dot q,\dot q) + G(q)\dot q + D\dot q + Kq + K_3(q,q,q) = f\sin wt^*,
@@ -15,7 +15,7 @@ each cantilever mode, so the tip deflection is :math:`\sum_i q_i`). ``T`` is sym
 its last two indices, ``K_3`` in its last three and ``M^2`` in ``(j, l)``.
 
 For the N-mode model (held speed ``theta_dot = lambda beta``, module docstring of
-:mod:`rotbeam.multimode`) the equations are divided by :math:`2\beta_{4,11}k_m^4`
+:mod:`rotbeam.models.nmode`) the equations are divided by :math:`2\beta_{4,11}k_m^4`
 (:math:`\beta_{4,ii} = 1/4` for tip-normalised cantilever modes, so :math:`M^0 = I`):
 :math:`M^2 = \beta_{13}/\beta_{4,11}`, :math:`T_{iljk}` from
 :math:`2\partial_jM_{ik} - \partial_iM_{jk}`, :math:`G_{ijk} = 2(\beta_{12,ijk} -
@@ -37,9 +37,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _validate
-from ..coefficients import _sym  # a tensor's symmetric part, defined once
+from ..coefficients.tensors import symmetric_part
 from ..errors import InputError
-from ..models import ConstantSpeedEquation
+from ..models.single import ConstantSpeedEquation
 
 __all__ = ["LOADS", "PolynomialSystem", "from_equation", "from_multimode", "load_vector"]
 
@@ -177,7 +177,7 @@ def load_vector(n_modes: int, load: str | int, *, mode: int) -> np.ndarray:
     (orthogonality), as eq. (40) does for one mode. ``"uniform"``: ``g = 1``;
     ``"linear"``: ``g = zeta``; ``"tip"``: a point load at the tip.
     """
-    from ..modes import cantilever_mode
+    from ..modes.cantilever import cantilever_mode
     from ..quadrature import gauss_rule, nodes_for_wavenumber
 
     if isinstance(load, int) and not isinstance(load, bool):
@@ -207,7 +207,7 @@ def from_multimode(
     damping: float = 0.0,
     beam=None,
 ) -> PolynomialSystem:
-    """The N-mode held-speed model (:mod:`rotbeam.multimode`) as a :class:`PolynomialSystem`.
+    """The N-mode held-speed model (:mod:`rotbeam.models.nmode`) as a :class:`PolynomialSystem`.
 
     Parameters
     ----------
@@ -226,8 +226,8 @@ def from_multimode(
     beam : BeamHub, optional
         Default: the paper's Table 2.
     """
-    from ..multimode import multimode_model
-    from ..properties import TABLE2
+    from ..blade.beam import TABLE2
+    from ..models.nmode import multimode_model
 
     mode = _validate.integer("mode", mode, minimum=1, maximum=n_modes)
     omega = _validate.real("speed_ratio", speed_ratio, minimum=0.0, strict=False)
@@ -249,7 +249,7 @@ def from_multimode(
     b12 = np.asarray(c["beta12"])
     G = 2.0 * (b12 - b12.transpose(1, 0, 2)) * lam / (2.0 * scale * km2)
     K = (np.asarray(c["beta5"]) - lam**2 * mm.c2) / unit
-    K3 = _sym(2.0 * (np.asarray(c["beta6"]) - lam**2 * mm.c4) / unit, (1, 2, 3))
+    K3 = symmetric_part(2.0 * (np.asarray(c["beta6"]) - lam**2 * mm.c4) / unit, (1, 2, 3))
     if np.ndim(force) == 0:
         f = float(force) * np.eye(n_modes)[mode - 1]
     else:

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..io import write_csv, write_netcdf
-from ..models import ConstantSpeedEquation
+from ..models.single import ConstantSpeedEquation
 from ..status import check as check_status
 
 if TYPE_CHECKING:

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..models import ConstantSpeedEquation
+from ..models.single import ConstantSpeedEquation
 from . import hbcore
 from .harmonic import HarmonicBasis
 from .polynomial import from_equation

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..models import ConstantSpeedEquation
+from ..models.single import ConstantSpeedEquation
 
 __all__ = ["SteadyState", "steady_state", "sweep"]
 

@@ -54,18 +54,15 @@ from ._nmode import (
     stored_invariants,
     workspace_size,
 )
-from ._single import (  # noqa: F401 (model_parameters, N_PARAMS: the kernel's interface)
+from ._single import (
     COUPLED,
-    N_PARAMS,
     NY,
     P_B1,
     P_TS,
-    PRESCRIBED,
-    _det_ratio,
-    _invariants,
-    _rhs_into,
+    det_ratio,
     hub_motion,
-    model_parameters,
+    invariants,
+    rhs_into,
     sin2_torque,
 )
 
@@ -99,7 +96,7 @@ def _eval(kind, t, y, p, p_arr, drive, K, row, ws):
         th_d, th_dd = hub_motion(t, drive)
         nmode_rhs_into(True, t, y, p_arr, th_d, th_dd, 0.0, K, row, ws)
     else:
-        _rhs_into(kind, t, y, p, drive, K, row)
+        rhs_into(kind, t, y, p, drive, K, row)
 
 
 @njit(cache=True)
@@ -307,7 +304,7 @@ def integrate(
             if nmode:
                 if det_new < 10.0 * MIN_DET_RATIO:
                     status = SINGULAR
-            elif kind == COUPLED and _det_ratio(y[1], p) < 10.0 * MIN_DET_RATIO:
+            elif kind == COUPLED and det_ratio(y[1], p) < 10.0 * MIN_DET_RATIO:
                 status = SINGULAR
             break
         steps += 1
@@ -354,7 +351,7 @@ def integrate(
             if det_new < MIN_DET_RATIO:
                 status = SINGULAR
                 break
-        elif kind == COUPLED and _det_ratio(y[1], p) < MIN_DET_RATIO:
+        elif kind == COUPLED and det_ratio(y[1], p) < MIN_DET_RATIO:
             status = SINGULAR
             break
         e = 0.0
@@ -372,7 +369,7 @@ def integrate(
                 e = jacobi
         if t >= t_break:
             if not nmode:
-                e, pt = _invariants(kind, t, y[1], y[2], y[3], p, drive)
+                e, pt = invariants(kind, t, y[1], y[2], y[3], p, drive)
             if not have_ref:
                 e0, p0 = e, pt
                 have_ref = True
@@ -407,7 +404,7 @@ def _reference(kind, t, y, p, p_arr, drive, ws):
     if kind == PRESCRIBED_N:
         _, _, h = nmode_invariants(True, y, p_arr, hub_motion(t, drive)[0], ws)
         return h, 0.0
-    return _invariants(kind, t, y[1], y[2], y[3], p, drive)
+    return invariants(kind, t, y[1], y[2], y[3], p, drive)
 
 
 @njit(cache=True)

@@ -1,6 +1,6 @@
 r"""The N-mode hub-beam system inside the compiled integrator: parameters and right-hand side.
 
-The N-mode Lagrangian of :mod:`rotbeam.multimode` (units ``m_b l^2 / 2``),
+The N-mode Lagrangian of :mod:`rotbeam.models.nmode` (units ``m_b l^2 / 2``),
 ``L = a(q) th'^2 + th' b_i(q) q_i' + q_i' M_ik(q) q_k' - V(q)``, gives with
 ``x = (theta, q_1 .. q_N)`` the symmetric mass matrix ``[[2a, b^T], [b, 2M]]`` and
 
@@ -35,7 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..coefficients import _sym  # a tensor's symmetric part, defined once
+from ..coefficients.tensors import symmetric_part
 
 __all__ = ["nmode_parameters", "nmode_state_size"]
 
@@ -59,7 +59,7 @@ def _triples(n: int) -> list[tuple[int, int, int]]:
 
 
 def nmode_parameters(model) -> np.ndarray:
-    """Flat parameter vector of a :class:`~rotbeam.multimode.MultiModeModel`.
+    """Flat parameter vector of a :class:`~rotbeam.models.nmode.MultiModeModel`.
 
     The only place a model becomes numbers for the kernel. Every polynomial of the
     Lagrangian becomes a matrix acting on a vector of monomials (``q_j q_l`` and
@@ -85,9 +85,9 @@ def nmode_parameters(model) -> np.ndarray:
     full[0, 0] = 2.0 * c.beta1
     full[0, 1:] = full[1:, 0] = b3
     full[1:, 1:] = 2.0 * m4
-    c2 = _sym(np.asarray(model.c2, dtype=float), (0, 1))
-    k5 = _sym(c.beta_squared * np.asarray(c["beta5"], dtype=float), (0, 1))
-    b12 = _sym(np.asarray(c["beta12"], dtype=float), (1, 2))
+    c2 = symmetric_part(np.asarray(model.c2, dtype=float), (0, 1))
+    k5 = symmetric_part(c.beta_squared * np.asarray(c["beta5"], dtype=float), (0, 1))
+    b12 = symmetric_part(np.asarray(c["beta12"], dtype=float), (1, 2))
     m13 = np.asarray(c["beta13"], dtype=float)
 
     lin = np.zeros((n, n * n + 2 * n))
@@ -96,8 +96,8 @@ def nmode_parameters(model) -> np.ndarray:
         lin[col, n * n : n * n + n] = c2[:, col]
         lin[col, n * n + n :] = k5[:, col]
     cub = np.zeros((2 * n, n_t))
-    c4s = _sym(np.asarray(model.c4, dtype=float), (0, 1, 2, 3))
-    k6s = _sym(c.beta_squared * np.asarray(c["beta6"], dtype=float), (0, 1, 2, 3))
+    c4s = symmetric_part(np.asarray(model.c4, dtype=float), (0, 1, 2, 3))
+    k6s = symmetric_part(c.beta_squared * np.asarray(c["beta6"], dtype=float), (0, 1, 2, 3))
     for r, (j, k, l) in enumerate(triples):
         mult = len(set(itertools.permutations((j, k, l))))
         cub[:n, r] = mult * c4s[:, j, k, l]

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, cast
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..models import HubBeamModel
+from ..models.single import HubBeamModel
 from .options import SimulationOptions
 
 if TYPE_CHECKING:

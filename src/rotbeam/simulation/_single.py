@@ -95,7 +95,7 @@ def _rhs(kind, t, y1, y2, y3, p, drive):
 
 
 @njit(cache=True, inline="always")
-def _rhs_into(kind, t, y, p, drive, K, row):
+def rhs_into(kind, t, y, p, drive, K, row):
     f0, f1, f2, f3 = _rhs(kind, t, y[1], y[2], y[3], p, drive)
     K[row, 0] = f0
     K[row, 1] = f1
@@ -104,7 +104,7 @@ def _rhs_into(kind, t, y, p, drive, K, row):
 
 
 @njit(cache=True)
-def _invariants(kind, t, y1, y2, y3, p, drive):
+def invariants(kind, t, y1, y2, y3, p, drive):
     """``(energy, angular momentum)`` in units of ``m_b l^2 / 2`` (see models.py).
 
     COUPLED: the Jacobi integral ``a th'^2 + b th' q' + m q'^2 + V`` and
@@ -125,7 +125,7 @@ def _invariants(kind, t, y1, y2, y3, p, drive):
 
 
 @njit(cache=True)
-def _det_ratio(q, p):
+def det_ratio(q, p):
     """``det M(q) / det M(0)`` of the 2x2 mass matrix of eq. (36), ``4 a m - b^2``."""
     q2 = q * q
     a = p[P_B1] + p[P_C2] * q2 + p[P_C4] * q2 * q2

@@ -15,7 +15,7 @@ Jacobi integral :math:`m\dot q^2 + V - a\dot\theta^2` is invariant, and small
 vibrations have the constant-speed frequency of eq. (37)
 (:func:`rotbeam.linear_frequencies` with ``hub="held"``).
 
-N-mode models (:func:`rotbeam.multimode.multimode_model`) solve the N q rows
+N-mode models (:func:`rotbeam.models.nmode.multimode_model`) solve the N q rows
 (:mod:`._nmode`) and also integrate the work ``W`` of the hub torque the motion
 needs, so the energy balance ``E - W`` is checked over the ramp too.
 """
@@ -33,12 +33,12 @@ from ..errors import InputError
 from . import _kernel as k
 from .options import SimulationOptions
 from .results import SimulationResult
-from .spinup import _integrate, _n_samples, _result
+from .spinup import integrate_system, sample_count, simulation_result
 from .system import system
 
 if TYPE_CHECKING:
-    from ..models import HubBeamModel
-    from ..multimode import MultiModeModel
+    from ..models.nmode import MultiModeModel
+    from ..models.single import HubBeamModel
 
 __all__ = ["prescribed_motion", "smooth_spin_up_angle"]
 
@@ -92,7 +92,7 @@ def prescribed_motion(
     Parameters
     ----------
     model : HubBeamModel or MultiModeModel
-        From :func:`rotbeam.hub_beam_model` or :func:`rotbeam.multimode.multimode_model`.
+        From :func:`rotbeam.hub_beam_model` or :func:`rotbeam.models.nmode.multimode_model`.
     speed_ratio : float
         Final hub speed ``Omega_s / omega_n`` (-), in [0, 20].
     final_speed : float, keyword-only
@@ -144,7 +144,7 @@ def prescribed_motion(
     wn = sys_.omega_n
     w = omega * wn
     dt = options.sample_interval(sys_.expected_frequency(omega, hub="held"))
-    ns = _n_samples(duration, dt, sys_.state_size)
+    ns = sample_count(duration, dt, sys_.state_size)
     y0 = np.zeros(sys_.state_size)
     n = sys_.n_modes
     if sys_.state_size == k.NY:
@@ -153,10 +153,10 @@ def prescribed_motion(
         y0[sys_.mode] = q0
         y0[1 + n] = w if ramp == 0.0 else 0.0
         y0[1 + n + sys_.mode] = qd0
-    stats, samples = _integrate(
+    stats, samples = integrate_system(
         sys_, sys_.prescribed, y0, duration, ramp, np.array([w, ramp]), dt, ns, options
     )
-    return _result(
+    return simulation_result(
         sys_,
         stats,
         samples,

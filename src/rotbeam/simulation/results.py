@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
-from ..spectra import Spectrum, spectrum
 from ..status import check as check_status
+from .spectra import Spectrum, spectrum
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -161,7 +161,7 @@ class SimulationResult:
         Parameters
         ----------
         window : str
-            Window name (:func:`rotbeam.spectra.amplitude_spectrum`).
+            Window name (:func:`rotbeam.simulation.spectra.amplitude_spectrum`).
         zero_padding : int
             Zero-padding factor of the FFT.
 

@@ -26,8 +26,8 @@ from scipy.integrate import quad
 
 from .. import _validate as v
 from ..errors import InputError
-from ..linear import Hub as LinearHub
-from ..models import HubBeamModel
+from ..models.linear import Hub as LinearHub
+from ..models.single import HubBeamModel
 from . import _kernel as k
 from ._python import integrate_python
 from .options import SimulationOptions
@@ -35,7 +35,7 @@ from .results import Hub, SimulationResult, Status
 from .system import System, system
 
 if TYPE_CHECKING:
-    from ..multimode import MultiModeModel
+    from ..models.nmode import MultiModeModel
 from .torque import SineSquaredPulse, TorqueFunction, default_pulse_duration
 
 __all__ = ["MAX_SAMPLES", "expected_frequency", "simulate", "spin_up", "spin_up_many"]
@@ -78,7 +78,7 @@ def expected_frequency(
     return system(model, mode).expected_frequency(speed_ratio, hub=hub)
 
 
-def _n_samples(duration: float, dt: float, state_size: int = k.NY) -> int:
+def sample_count(duration: float, dt: float, state_size: int = k.NY) -> int:
     ratio = duration / dt  # may overflow to inf: check it before int()
     big = ratio * state_size >= 2 * MAX_SAMPLES * k.NY
     n = 0 if big else int(math.floor(ratio + 1e-9)) + 1
@@ -113,7 +113,7 @@ def _message(code: int, t: float, options: SimulationOptions) -> tuple[Status, s
     return "failed", f"non-finite state at t = {t:.6g} s"
 
 
-def _result(
+def simulation_result(
     sys_: System,
     stats: np.ndarray,
     samples: np.ndarray,
@@ -178,7 +178,7 @@ def _result(
     )
 
 
-def _integrate(
+def integrate_system(
     sys_: System,
     kind: int,
     y0: np.ndarray,
@@ -239,7 +239,7 @@ def spin_up(
     ----------
     model : HubBeamModel or MultiModeModel
         From :func:`rotbeam.hub_beam_model` (any variant, any mode, eq. 36) or
-        :func:`rotbeam.multimode.multimode_model` (N modes, any variant).
+        :func:`rotbeam.models.nmode.multimode_model` (N modes, any variant).
     target_speed_ratio : float
         ``Omega = theta_dot / omega_n`` to reach as the mean hub speed after the pulse
         (-), in (0, 20].
@@ -277,7 +277,7 @@ def spin_up(
     tau = default_pulse_duration(wn) if pulse_duration is None else pulse_duration
     duration, tau = _validate_run(duration, tau)
     dt = options.sample_interval(sys_.expected_frequency(target))
-    ns = _n_samples(duration, dt, sys_.state_size)
+    ns = sample_count(duration, dt, sys_.state_size)
     if torque_shape is not None:
         return _spin_up_python(
             sys_, target, torque_shape, duration=duration, tau=tau, dt=dt, options=options
@@ -323,7 +323,7 @@ def _compiled_spin_up(
         runs,
         info[0],
     )
-    return _result(
+    return simulation_result(
         sys_,
         stats,
         samples,
@@ -408,7 +408,7 @@ def spin_up_many(
         fmax = max(sy.expected_frequency(s) for sy, s in zip(systems, targets))
         sample_interval = options.sample_interval(fmax)
     dt = v.real("sample_interval", sample_interval, minimum=0.0)
-    ns = _n_samples(duration, dt, max(s.state_size for s in systems))
+    ns = sample_count(duration, dt, max(s.state_size for s in systems))
     total = targets.size
 
     def run(r: int) -> SimulationResult:
@@ -440,7 +440,7 @@ def simulate(
     Parameters
     ----------
     model : HubBeamModel or MultiModeModel
-        From :func:`rotbeam.hub_beam_model` or :func:`rotbeam.multimode.multimode_model`.
+        From :func:`rotbeam.hub_beam_model` or :func:`rotbeam.models.nmode.multimode_model`.
     torque : SineSquaredPulse or callable
         A :class:`SineSquaredPulse` (compiled kernel) or ``torque(t) -> N m``, zero
         from ``torque_end`` on (SciPy path).
@@ -482,9 +482,9 @@ def simulate(
     )
     rigid = abs(impulse) / (sys_.beam.inertia_scale * sys_.beta1 * wn)
     dt = options.sample_interval(sys_.expected_frequency(rigid))
-    ns = _n_samples(duration, dt, sys_.state_size)
+    ns = sample_count(duration, dt, sys_.state_size)
     if isinstance(torque, SineSquaredPulse):
-        stats, samples = _integrate(
+        stats, samples = integrate_system(
             sys_,
             sys_.coupled,
             np.zeros(sys_.state_size),
@@ -495,7 +495,7 @@ def simulate(
             ns,
             options,
         )
-        return _result(
+        return simulation_result(
             sys_,
             stats,
             samples,
@@ -516,7 +516,7 @@ def simulate(
         sample_interval=dt,
         options=options,
     )
-    return _result(
+    return simulation_result(
         sys_,
         _stats(out),
         out["samples"],
@@ -608,7 +608,7 @@ def _spin_up_python(
         else:
             x_next = x - fx * (x - x_prev) / (fx - f_prev)
         x_prev, f_prev, x = x, fx, x_next
-    return _result(
+    return simulation_result(
         sys_,
         _stats(out),
         out["samples"],

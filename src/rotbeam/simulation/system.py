@@ -1,7 +1,7 @@
 """What the integrator needs from a model, for one mode or N modes alike.
 
 :func:`system` turns a :class:`~rotbeam.HubBeamModel` (one mode, eq. 36) or a
-:class:`~rotbeam.multimode.MultiModeModel` (N modes) into a :class:`System`: the
+:class:`~rotbeam.models.nmode.MultiModeModel` (N modes) into a :class:`System`: the
 kernel's parameter vector and system codes, the state size, and the mode whose
 nonrotating frequency ``omega_n`` measures speeds (``Omega = theta_dot /
 omega_n``) and frequencies. Nothing downstream asks which kind of model it was.
@@ -15,11 +15,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _validate as v
+from ..blade.beam import BeamHub
 from ..errors import InputError
-from ..linear import Hub, linear_frequencies
-from ..models import HubBeamModel
-from ..multimode import MultiModeModel, multimode_linear_frequencies
-from ..properties import BeamHub
+from ..models.linear import Hub, linear_frequencies, multimode_linear_frequencies
+from ..models.nmode import MultiModeModel
+from ..models.single import HubBeamModel
 from . import _kernel as k
 from ._nmode import nmode_parameters, nmode_state_size
 
@@ -142,5 +142,5 @@ def system(model, mode: int | None = None) -> System:
         )
     raise InputError(
         "model: expected a HubBeamModel (rotbeam.hub_beam_model) or a MultiModeModel "
-        f"(rotbeam.multimode.multimode_model), got {type(model).__name__}"
+        f"(rotbeam.models.nmode.multimode_model), got {type(model).__name__}"
     )

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..blade.description import Blade
-from ..models import HubBeamModel, hub_beam_model
+from ..models.single import HubBeamModel, hub_beam_model
 from .quantities import QUANTITIES, kernel_of
 from .spec import BEAM_AXES, SweepSpec
 

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from ..linear import Hub
+    from ..models.linear import Hub
 
 from .. import _validate as v
 from ..errors import InputError
@@ -245,7 +245,7 @@ def _from_json(d: Mapping[str, Any]) -> dict[str, Any]:
 # --- kernels ---------------------------------------------------------------------------
 def linear_kernel(model, points, options, *, hub: Hub = "held", prefix: str = ""):
     """Linear frequency of eq. (37) (held) or of the linearised eq. (36) (free hub)."""
-    from ..linear import linear_frequencies
+    from ..models.linear import linear_frequencies
 
     r2 = linear_frequencies(model, points["speed_ratio"], hub=hub).frequency_squared_ratio
     stable = r2 > 0.0
@@ -393,8 +393,8 @@ BLADE_STATUS = ("ok", "statically_unstable")
 def blade_frequency_kernel(blade, points, options):
     """Frequency (Hz) and flapwise energy share of blade mode ``blade_mode`` at ``rpm``
     (modes in ascending frequency at each speed; one assembly per blade)."""
-    from ..blade.fem import Discretisation
-    from ..blade.modes import BladeSolver
+    from ..modes.fem import Discretisation
+    from ..modes.rotating import BladeSolver
 
     solver = BladeSolver(blade, Discretisation(**options["discretisation"]))
     rpm, mode = points["rpm"], points["blade_mode"].astype(int)
@@ -441,7 +441,7 @@ QUANTITIES: dict[str, Quantity] = {
             ("ok", "statically_unstable"),
             frozenset({"ok"}),
             _M + "linear_kernel",
-            "rotbeam.linear:linear_frequencies",
+            "rotbeam.models.linear:linear_frequencies",
             chunk_size=1 << 18,
         ),
         Quantity(
@@ -456,7 +456,7 @@ QUANTITIES: dict[str, Quantity] = {
             ("ok", "statically_unstable"),
             frozenset({"ok"}),
             _M + "free_linear_kernel",
-            "rotbeam.linear:linear_frequencies",
+            "rotbeam.models.linear:linear_frequencies",
             chunk_size=1 << 18,
         ),
         Quantity(
@@ -567,8 +567,8 @@ QUANTITIES: dict[str, Quantity] = {
             BLADE_STATUS,
             frozenset({"ok"}),
             _M + "blade_frequency_kernel",
-            "rotbeam.blade.modes:blade_modes",
-            nested=(("discretisation", "rotbeam.blade.fem:Discretisation"),),
+            "rotbeam.modes.rotating:blade_modes",
+            nested=(("discretisation", "rotbeam.modes.fem:Discretisation"),),
             chunk_size=256,
             subject="blade",
         ),

@@ -37,11 +37,12 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
+from ..blade.beam import TABLE2, BeamHub
 from ..blade.description import Blade
 from ..errors import InputError
 from ..limits import BEAM_RANGES, MAX_MODE, MAX_SPEED_RATIO
-from ..models import VARIANTS, hub_beam_model
-from ..properties import TABLE2, BeamHub
+from ..models.single import hub_beam_model
+from ..models.variants import VARIANTS
 
 __all__ = [
     "AXES",

@@ -1,0 +1,252 @@
+r"""The coefficients beta_1 ... beta_13 of the single-mode Lagrangians.
+
+All Lagrangians (paper eqs. 8, 23, 29, 33) are written in units of ``m_b l^2 / 2``
+with ``v = l phi(zeta) q``. The definitions below are the corrected ones of
+``docs/errata.md`` (E1-E4); each is stated once, in ``_INTEGRANDS``.
+
+With ``delta = R_H / l``, ``F(zeta) = delta (1 - zeta) + (1 - zeta^2)/2`` the
+dimensionless centrifugal axial force (eq. 17), ``G = int_0^zeta phi'^2`` and
+``H = int_0^zeta phi'^4`` (the shortening ``u/l = q^2 G/2 + q^4 H/8``, eq. 14):
+
+========  ==========================================  ======================
+beta_1    1/3 + delta + delta^2 + I_H / (m_b l^2)      rigid inertia (E1)
+beta_2    int phi^2                                    theta_dot^2 v^2
+beta_3    2 int phi (zeta + delta)                     theta_dot v_dot
+beta_4    int phi^2                                    v_dot^2
+beta_5    int phi''^2                                  linear bending
+beta_6    int phi'^2 phi''^2                           nonlinear bending (E2)
+beta_7    int phi'^2 F                                 PM, q^2 (E3)
+beta_8    1/4 int phi'^4 F                             PM, q^4 (E3)
+beta_9    int (zeta + delta) G                         KM, q^2
+beta_10   1/4 int G^2                                  KM, u^2 theta_dot^2
+beta_11   1/4 int (zeta + delta) H                     KM, q^4
+beta_12   int phi G                                    KM, theta_dot q^2 q_dot
+beta_13   int G^2                                      KM, u_dot^2
+========  ==========================================  ======================
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from functools import lru_cache
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+
+from .. import _validate as v
+from ..blade.beam import TABLE2, BeamHub
+from ..limits import MAX_MODE
+from ..modes.cantilever import CantileverMode, cantilever_mode
+from ..quadrature import gauss_rule, nodes_for_wavenumber
+
+__all__ = ["BETA_NAMES", "Coefficients", "mode_coefficients", "mode_samples"]
+
+BETA_NAMES = tuple(f"beta{i}" for i in range(1, 14))
+
+MAX_NODES = 4 * nodes_for_wavenumber((MAX_MODE - 0.5) * math.pi)
+"""Cap on ``nodes``: four times the default rule of the highest mode. The nested
+integrals cost ``nodes^2`` memory and time, so this bounds the cost of one mode
+(about 30 MB per array at the cap)."""
+
+# beta_i = int_0^1 integrand(s) d zeta, with s the sampled mode (see mode_samples).
+# beta_1 has no mode dependence and is added in mode_coefficients().
+_INTEGRANDS: dict[str, Callable[[SimpleNamespace], np.ndarray]] = {
+    "beta2": lambda s: s.phi**2,
+    "beta3": lambda s: 2.0 * s.phi * (s.zeta + s.delta),
+    "beta4": lambda s: s.phi**2,
+    "beta5": lambda s: s.d2**2,
+    "beta6": lambda s: s.d1**2 * s.d2**2,
+    "beta7": lambda s: s.d1**2 * s.F,
+    "beta8": lambda s: 0.25 * s.d1**4 * s.F,
+    "beta9": lambda s: (s.zeta + s.delta) * s.G,
+    "beta10": lambda s: 0.25 * s.G**2,
+    "beta11": lambda s: 0.25 * (s.zeta + s.delta) * s.H,
+    "beta12": lambda s: s.phi * s.G,
+    "beta13": lambda s: s.G**2,
+}
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """beta_1 ... beta_13 of one mode on one beam, with the frequency scales.
+
+    All betas are dimensionless integrals over ``zeta = s / l`` of the tip-normalised
+    mode ``phi`` (module docstring; docs/theory.md lists them with their terms).
+
+    Parameters
+    ----------
+    mode : int
+        Mode index (1-based).
+    k : float
+        Clamped-free eigenvalue ``k_i`` (-).
+    delta : float
+        ``R_H / l`` (-).
+    beta_squared : float
+        ``EI / (rho l^4)`` (s^-2).
+    omega_n : float
+        Nonrotating natural frequency ``k_i^2 beta`` (rad/s).
+    beta1 : float
+        Rigid inertia ``1/3 + delta + delta^2 + I_H/(m_b l^2)`` (eq. 11, errata E1).
+    beta2 : float
+        ``int phi^2``: the ``theta_dot^2 v^2`` term.
+    beta3 : float
+        ``2 int phi (zeta + delta)``: the ``theta_dot v_dot`` coupling.
+    beta4 : float
+        ``int phi^2``: the beam's kinetic energy ``v_dot^2``.
+    beta5 : float
+        ``int phi''^2``: linear bending.
+    beta6 : float
+        ``int phi'^2 phi''^2``: nonlinear bending (eq. 24, errata E2).
+    beta7 : float
+        ``int phi'^2 F``: PM's centrifugal ``q^2`` term (errata E3).
+    beta8 : float
+        ``1/4 int phi'^4 F``: PM's centrifugal ``q^4`` term (errata E3).
+    beta9 : float
+        ``int (zeta + delta) G``: KM's ``q^2`` term (eq. 30).
+    beta10 : float
+        ``1/4 int G^2``: KM's ``u^2 theta_dot^2`` term.
+    beta11 : float
+        ``1/4 int (zeta + delta) H``: KM's ``q^4`` term.
+    beta12 : float
+        ``int phi G``: KM's ``theta_dot q^2 q_dot`` term (errata E4).
+    beta13 : float
+        ``int G^2``: KM's axial kinetic energy ``u_dot^2``.
+    """
+
+    mode: int
+    k: float
+    delta: float
+    beta_squared: float
+    omega_n: float
+    beta1: float
+    beta2: float
+    beta3: float
+    beta4: float
+    beta5: float
+    beta6: float
+    beta7: float
+    beta8: float
+    beta9: float
+    beta10: float
+    beta11: float
+    beta12: float
+    beta13: float
+
+    def beta(self, i: int) -> float:
+        """``beta_i`` by index.
+
+        Parameters
+        ----------
+        i : int
+            Index 1..13.
+
+        Returns
+        -------
+        float
+            The coefficient (-).
+        """
+        return getattr(self, f"beta{i}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """All fields as a plain dict (JSON-ready).
+
+        Returns
+        -------
+        dict
+            Field name -> value.
+        """
+        return asdict(self)
+
+
+def beta1_of(beam: BeamHub) -> float:
+    """``beta_1 = 1/3 + delta + delta^2 + I_H/(m_b l^2)``: rigid inertia over ``m_b l^2`` (E1)."""
+    d = beam.delta
+    return 1.0 / 3.0 + d + d * d + beam.hub_inertia_value / beam.inertia_scale
+
+
+def axial_force(zeta: np.ndarray, delta: float) -> np.ndarray:
+    """Dimensionless centrifugal axial force ``F = delta (1 - zeta) + (1 - zeta^2)/2`` (eq. 17)."""
+    return delta * (1.0 - zeta) + 0.5 * (1.0 - zeta**2)
+
+
+def mode_samples(mode: CantileverMode, delta: float, n: int) -> tuple[SimpleNamespace, Any]:
+    """The mode and its nested integrals at the nodes of an ``n``-point rule.
+
+    Parameters
+    ----------
+    mode : CantileverMode
+        The mode shape.
+    delta : float
+        ``R_H / l`` (-).
+    n : int
+        Gauss-Legendre nodes.
+
+    Returns
+    -------
+    samples : types.SimpleNamespace
+        ``zeta, phi, d1, d2, F, G, H, delta`` at the nodes (eqs. 14, 17).
+    rule : Rule
+        The quadrature rule on [0, 1].
+    """
+    rule = gauss_rule(n)
+    z = rule.x
+    s = SimpleNamespace(
+        zeta=z,
+        delta=delta,
+        phi=mode(z),
+        d1=mode(z, 1),
+        d2=mode(z, 2),
+        F=axial_force(z, delta),
+        G=rule.running(lambda x: mode(x, 1) ** 2),
+        H=rule.running(lambda x: mode(x, 1) ** 4),
+    )
+    return s, rule
+
+
+@lru_cache(maxsize=512)
+def mode_coefficients(
+    mode: int = 1, beam: BeamHub = TABLE2, *, nodes: int | None = None
+) -> Coefficients:
+    """beta_1 ... beta_13 for mode ``mode`` of ``beam`` (errata E1-E4 applied).
+
+    Parameters
+    ----------
+    mode : int
+        Mode index, in ``[1, MAX_MODE]`` (:data:`rotbeam.limits.MAX_MODE`).
+    beam : BeamHub
+        Beam and hub; default the paper's Table 2.
+    nodes : int, optional
+        Gauss-Legendre nodes per level, at most :data:`MAX_NODES`; the default
+        converges to ~1e-14 (1e-9 for ``beta_3``, ``beta_12`` of the highest modes).
+
+    Returns
+    -------
+    Coefficients
+        beta_1 ... beta_13 with ``k``, ``delta``, ``beta^2`` and ``omega_n``.
+
+    Examples
+    --------
+    >>> c = mode_coefficients(1)
+    >>> round(c.beta5, 4), round(c.beta7, 5), round(c.omega_n, 2)
+    (3.0906, 0.34742, 163.79)
+    """
+    shape = cantilever_mode(mode)
+    n = (
+        nodes_for_wavenumber(shape.k)
+        if nodes is None
+        else v.integer("nodes", nodes, minimum=2, maximum=MAX_NODES)
+    )
+    s, rule = mode_samples(shape, beam.delta, n)
+    values = {name: float(rule.integrate(f(s))) for name, f in _INTEGRANDS.items()}
+    values["beta1"] = beta1_of(beam)
+    return Coefficients(
+        mode=shape.index,
+        k=shape.k,
+        delta=beam.delta,
+        beta_squared=beam.beta_squared,
+        omega_n=shape.k**2 * beam.beta_squared**0.5,
+        **values,
+    )

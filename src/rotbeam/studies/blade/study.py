@@ -1,0 +1,385 @@
+"""The blade study behind ``rotbeam blade``: Campbell diagram, modes, backbones per model,
+the adjudication when exact-beam points are available, the ignored inputs.
+
+Everything the report says is computed here and kept in :class:`BladeStudy`; the page
+(:mod:`.html`) only formats it. Every sentence is built from the numbers it cites.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ... import _validate as v
+from ...blade.description import Blade
+from ...coefficients.basis import BladeBasis, blade_basis
+from ...frequency.blade import BladeBackbone, blade_backbone
+from ...frequency.blade_adjudication import BladeAdjudication, adjudicate_blade
+from ...frequency.blade_points import ExactBeamPoint
+from ...models.variants import VARIANTS
+from ...modes.campbell import CampbellResult, campbell
+from ...modes.fem import Discretisation
+from ...modes.rotating import DEFAULT_MODES, BladeModes, unused_inputs
+from .exact import INSTALL_HINT, ExactSource, exudyn_installed
+
+__all__ = ["BladeStudyOptions", "BladeStudy", "run_blade_study", "backbone_sentences"]
+
+log = logging.getLogger(__name__)
+
+REFERENCE_HINT = (
+    "run 'rotbeam blade FILE --out DIR' with the reference extra installed "
+    f"({INSTALL_HINT}) to compute exact-beam points, or give --exact FILE: a JSON list of "
+    "exact-beam points (direction, mode, rpm, tip_deflection_m, frequency_hz, status)"
+)
+
+
+@dataclass(frozen=True, kw_only=True)
+class BladeStudyOptions:
+    """What ``rotbeam blade`` computes (the single source of its defaults).
+
+    Parameters
+    ----------
+    rpm : float or None
+        Held rotor speed of the backbones (rpm); ``None``: the file's (0 if none).
+    campbell_rpm : tuple of float or None
+        Speeds of the Campbell diagram; ``None``: 0 to the file's speed in
+        ``campbell_count`` steps (as ``rotbeam campbell``).
+    campbell_count : int
+        Speeds of the default Campbell range.
+    n_modes : int
+        Modes of the Campbell diagram, the mode shapes and the basis.
+    backbone_modes : int
+        The lowest modes with backbones.
+    max_tip_percent : float
+        Largest tip deflection of the backbones (% of L).
+    tip_points : int
+        Points per backbone.
+    n_modes_nmode : int
+        > 1: add N-mode backbones with this many basis modes (nonlinear normal modes, at
+        ``nmode_points`` deflections); 1: single-mode only.
+    nmode_points : int
+        Deflections of each N-mode backbone.
+    models : tuple of str
+        Variants of Table 1 drawn.
+    adjudication_nmode : bool
+        Adjudicate the N-mode models too (not only the single-mode ones).
+    adjudication_all_speeds : bool
+        Adjudicate at every speed of the exact-beam points; ``False``: only at the one
+        nearest the held speed (one modal solution instead of one per speed).
+    """
+
+    rpm: float | None = None
+    campbell_rpm: tuple[float, ...] | None = None
+    campbell_count: int = 11
+    n_modes: int = DEFAULT_MODES
+    backbone_modes: int = 4
+    max_tip_percent: float = 10.0
+    tip_points: int = 21
+    n_modes_nmode: int = 1
+    nmode_points: int = 5
+    models: tuple[str, ...] = tuple(VARIANTS)
+    adjudication_nmode: bool = True
+    adjudication_all_speeds: bool = True
+
+    def __post_init__(self) -> None:
+        v.integer("campbell_count", self.campbell_count, minimum=2, maximum=1000)
+        v.integer("n_modes", self.n_modes, minimum=1, maximum=40)
+        v.integer("backbone_modes", self.backbone_modes, minimum=1, maximum=self.n_modes)
+        v.real("max_tip_percent", self.max_tip_percent, minimum=0.0, maximum=50.0)
+        v.integer("tip_points", self.tip_points, minimum=2, maximum=10000)
+        v.integer("n_modes_nmode", self.n_modes_nmode, minimum=1, maximum=self.n_modes)
+        v.integer("nmode_points", self.nmode_points, minimum=2, maximum=100)
+
+    @classmethod
+    def quick(cls, **changes: Any) -> BladeStudyOptions:
+        """Fewer speeds, modes and points (``--quick``: under 10 s).
+
+        Parameters
+        ----------
+        **changes
+            Fields to set on top of the quick defaults.
+
+        Returns
+        -------
+        BladeStudyOptions
+            The options.
+        """
+        base = dict(
+            campbell_count=5,
+            n_modes=4,
+            backbone_modes=2,
+            tip_points=11,
+            adjudication_nmode=False,
+            adjudication_all_speeds=False,
+        )
+        return cls(**{**base, **changes})
+
+
+@dataclass(frozen=True, eq=False)
+class BladeStudy:
+    """Everything the blade report shows.
+
+    Parameters
+    ----------
+    blade : Blade
+        The description.
+    options : BladeStudyOptions
+        What was computed.
+    rpm : float
+        Held rotor speed of the backbones (rpm).
+    campbell : CampbellResult
+        The Campbell diagram.
+    modes : BladeModes
+        The modes at ``rpm``.
+    basis : BladeBasis
+        Those modes as the shortening models' basis, with their coefficients.
+    backbones : list of BladeBackbone
+        Frequency against tip deflection per model and mode.
+    sentences : list of str
+        What the backbones show, built from their numbers.
+    adjudication : BladeAdjudication or None
+        Model errors against the exact beam, when exact points were given.
+    adjudication_reason : str or None
+        Why there is no adjudication (``None`` when there is one).
+    timings : dict
+        Wall time per part (s).
+    exact_source : ExactSource or None
+        Where the exact-beam points came from.
+    """
+
+    blade: Blade
+    options: BladeStudyOptions
+    rpm: float
+    campbell: CampbellResult
+    modes: BladeModes
+    basis: BladeBasis
+    backbones: list[BladeBackbone]
+    sentences: list[str]
+    adjudication: BladeAdjudication | None
+    adjudication_reason: str | None
+    timings: dict[str, float] = field(default_factory=dict)
+    exact_source: ExactSource | None = None
+
+    @property
+    def ignored(self) -> list[dict[str, Any]]:
+        return [item.to_dict() for item in unused_inputs(self.blade)]
+
+    def summary(self) -> dict[str, Any]:
+        """The ``summary.json`` payload.
+
+        Returns
+        -------
+        dict
+            ``blade``, ``rpm``, ``campbell`` (as ``rotbeam campbell --json``), ``modes``,
+            ``coefficients``, ``backbones``, ``backbone_sentences``, ``adjudication``
+            (or ``None``), ``adjudication_reason``, ``ignored``, ``timings_s``.
+        """
+        b = self.blade
+        return {
+            "blade": {
+                "name": b.name,
+                "source": b.source,
+                "length_m": b.length,
+                "hub_radius_m": b.hub_radius,
+                "precone_deg": b.precone,
+                "pitch_deg": b.pitch,
+                "tip_mass_kg": b.tip_mass,
+                "mass_kg": b.mass,
+                "stations": b.n_stations,
+            },
+            "rpm": self.rpm,
+            "campbell": self.campbell.to_dict(),
+            "modes": self.modes.summary(),
+            "coefficients": self.basis.table,
+            "backbones": [bb.to_dict() for bb in self.backbones],
+            "backbone_sentences": self.sentences,
+            "adjudication": None
+            if self.adjudication is None
+            else {
+                **self.adjudication.to_dict(),
+                "source": None if self.exact_source is None else self.exact_source.to_dict(),
+            },
+            "adjudication_reason": self.adjudication_reason,
+            "ignored": self.ignored,
+            "timings_s": self.timings,
+        }
+
+
+def backbone_sentences(backbones: Sequence[BladeBackbone]) -> list[str]:
+    """Per mode and kind: how much each model's frequency changes from zero to the
+    largest deflection, and how far its linear value is from the blade's."""
+    out = []
+    keys = list(dict.fromkeys((b.mode, b.n_modes) for b in backbones))
+    for mode, n in keys:
+        sel = [b for b in backbones if b.mode == mode and b.n_modes == n]
+        first = sel[0]
+        top = float(first.tip_deflection_m[-1])
+        pct = 100.0 * top / first.length
+        parts, offsets = [], []
+        for b in sel:
+            ok = b.ok
+            if not ok[0] or not ok[-1]:
+                parts.append(f"{b.model} has no orbit there ({b.status[-1].replace('_', ' ')})")
+                continue
+            change = b.frequency_hz[-1] / b.frequency_hz[0] - 1.0
+            if change == 0.0:
+                parts.append(f"{b.model} not at all")
+            else:
+                parts.append(f"{b.model} {100 * change:+.3g} %")
+            if np.isfinite(b.blade_frequency_hz) and b.blade_frequency_hz > 0:
+                off = b.frequency_hz[0] / b.blade_frequency_hz - 1.0
+                if abs(off) > 1e-6:
+                    offsets.append(f"{b.model} {100 * off:+.3g} %")
+        kind = "single-mode" if n == 1 else f"{n}-mode"
+        text = (
+            f"{mode} at {first.rpm:g} rpm ({kind}): from zero to a tip deflection of "
+            f"{top:.3g} m ({pct:.3g} % of L) the frequency changes by " + ", ".join(parts) + "."
+        )
+        if offsets:
+            text += (
+                f" At zero deflection, against the blade's linear {first.blade_frequency_hz:.4g}"
+                " Hz: " + ", ".join(offsets) + "."
+            )
+        out.append(text)
+    return out
+
+
+def _adjudication(
+    blade: Blade, source: ExactSource, options: BladeStudyOptions, rpm: float
+) -> tuple[BladeAdjudication | None, str | None]:
+    exact = source.points
+    if exact is None:
+        return None, f"{source.reason}; {REFERENCE_HINT}"
+    if not exact:
+        return None, "the exact-beam point file holds no points"
+    if not options.adjudication_all_speeds:
+        nearest = min({p.rpm for p in exact}, key=lambda x: abs(x - rpm))
+        exact = [p for p in exact if p.rpm == nearest]
+    top = max(p.mode for p in exact)
+    n = max(options.n_modes, top * 2)
+    adj = adjudicate_blade(
+        blade, exact, models=options.models, n_modes=n, nmode=options.adjudication_nmode
+    )
+    return adj, None
+
+
+def _as_source(exact: Sequence[ExactBeamPoint] | ExactSource | None) -> ExactSource:
+    if isinstance(exact, ExactSource):
+        return exact
+    if exact is None:
+        where = (
+            "the exact-beam reference (Exudyn) is installed but was not run for this blade"
+            if exudyn_installed()
+            else f"the exact-beam reference (Exudyn) is not installed ({INSTALL_HINT})"
+        )
+        return ExactSource(None, "none", where)
+    return ExactSource(list(exact), "file")
+
+
+def run_blade_study(
+    blade: Blade,
+    options: BladeStudyOptions = BladeStudyOptions(),
+    *,
+    exact: Sequence[ExactBeamPoint] | ExactSource | None = None,
+    discretisation: Discretisation = Discretisation(),
+) -> BladeStudy:
+    """Compute everything the blade report shows.
+
+    Parameters
+    ----------
+    blade : Blade
+        The description.
+    options : BladeStudyOptions
+        Speeds, modes, deflections, models.
+    exact : sequence of ExactBeamPoint or ExactSource, optional
+        Exact-beam frequencies (:func:`~rotbeam.studies.blade.exact.exact_points_for`);
+        without them the adjudication is ``None`` with the reason.
+    discretisation : Discretisation
+        Finite-element mesh.
+
+    Returns
+    -------
+    BladeStudy
+        The numbers and sentences of the report.
+    """
+    timings: dict[str, float] = {}
+    t0 = time.perf_counter()
+    rpm = options.rpm if options.rpm is not None else (blade.rotor_speed or 0.0)
+    rpm = v.real("rpm", rpm, minimum=0.0, strict=False)
+    if options.campbell_rpm is not None:
+        speeds = sorted(float(x) for x in options.campbell_rpm)
+    else:
+        top = blade.rotor_speed or rpm or 0.0
+        n = options.campbell_count  # as rotbeam campbell's default range
+        speeds = [top * i / (n - 1) for i in range(n)] if top > 0 else [0.0]
+    camp = campbell(blade, speeds, n_modes=options.n_modes, discretisation=discretisation)
+    timings["campbell"] = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    basis = blade_basis(blade, rpm, n_modes=options.n_modes, discretisation=discretisation)
+    modes = basis.modes
+    if modes is None:  # blade_basis always solves the blade's own modes
+        raise RuntimeError("blade_basis returned no modes")
+    tips = np.linspace(0.0, options.max_tip_percent / 100.0 * blade.length, options.tip_points)
+    backbones = []
+    for i in range(1, options.backbone_modes + 1):
+        for model in options.models:
+            backbones.append(blade_backbone(basis, model, i, rpm, tips))
+    if options.n_modes_nmode > 1:
+        coarse = np.linspace(0.0, tips[-1], options.nmode_points)
+        for i in range(1, min(options.backbone_modes, options.n_modes_nmode) + 1):
+            for model in options.models:
+                backbones.append(
+                    blade_backbone(basis, model, i, rpm, coarse, n_modes=options.n_modes_nmode)
+                )
+    timings["backbones"] = time.perf_counter() - t1
+    t2 = time.perf_counter()
+    source = _as_source(exact)
+    adjudication, reason = _adjudication(blade, source, options, rpm)
+    timings["adjudication"] = time.perf_counter() - t2
+    return BladeStudy(
+        blade,
+        options,
+        rpm,
+        camp,
+        modes,
+        basis,
+        backbones,
+        backbone_sentences(backbones),
+        adjudication,
+        reason,
+        timings,
+        source,
+    )
+
+
+def load_exact_points(path: str | Path) -> list[ExactBeamPoint]:
+    """Read exact-beam points from a JSON file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A JSON list of :meth:`ExactBeamPoint.to_dict` records, or ``{"points": [...]}``.
+
+    Returns
+    -------
+    list of ExactBeamPoint
+        The points; :class:`InputError` names a missing file, bad JSON or a bad record.
+    """
+    import json
+
+    from ...errors import InputError
+    from ...frequency.blade_adjudication import exact_points_from_json
+
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError(f"exact: no such file {str(path)!r}") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"exact: {path}: not valid JSON (line {exc.lineno})") from None
+    return exact_points_from_json(data)
