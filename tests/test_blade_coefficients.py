@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from rotbeam import TABLE2, BeamHub, coefficients, hub_beam_model
+from rotbeam import TABLE2, BeamHub, hub_beam_model, mode_coefficients
 from rotbeam.blade import Blade, blade_from_beam, load_blade
 from rotbeam.coefficients.basis import BladeBasis, blade_basis, cantilever_shapes
 from rotbeam.coefficients.betas import BETA_NAMES
@@ -59,7 +59,7 @@ def closed_form(beam: BeamHub, direction: str, modes=(1, 2, 3), **blade) -> Blad
 def test_uniform_edgewise_reproduces_the_paper_coefficients(beam, mode):
     """A uniform blade bending in plane is the paper's beam: every beta to 1e-10."""
     got = closed_form(beam, "edge").coefficients(mode)
-    ref = coefficients(mode, beam)
+    ref = mode_coefficients(mode, beam)
     for name in (*BETA_NAMES, "k", "omega_n", "delta", "beta_squared"):
         assert getattr(got, name) == pytest.approx(getattr(ref, name), rel=1e-10, abs=1e-13), name
 
@@ -93,7 +93,7 @@ def test_flapwise_has_no_hub_coupling_and_shortening_against_the_tension(precone
 def test_finite_element_basis_converges_to_the_closed_form_at_fourth_order():
     """The FE modes of the uniform blade give the closed-form betas, error ~ h^4."""
     blade = blade_from_beam(TABLE2)
-    ref = coefficients(2, TABLE2)
+    ref = mode_coefficients(2, TABLE2)
     errors = []
     sizes = (0.2, 0.1, 0.05)
     for h in sizes:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from rotbeam import TABLE2, BeamHub, cantilever_mode, coefficients
+from rotbeam import TABLE2, BeamHub, cantilever_mode, mode_coefficients
 
 # Independent values (5 significant figures), docs/theory.md "Reference values for
 # Table 2". beta_8 of mode 1 is checked separately against two independent quadratures
@@ -46,14 +46,14 @@ NOTES = {
 
 @pytest.mark.parametrize("mode", [1, 2, 3])
 def test_table2_values(mode):
-    c = coefficients(mode)
+    c = mode_coefficients(mode)
     for name, ref in NOTES[mode].items():
         digits = len(f"{ref:.5g}".replace(".", "").lstrip("0"))
         assert getattr(c, name) == pytest.approx(ref, rel=0.6 * 10.0 ** (1 - digits)), name
 
 
 def test_frequency_scales():
-    c = coefficients(1)
+    c = mode_coefficients(1)
     assert c.omega_n == pytest.approx(163.79, abs=0.005)  # docs/theory.md, Table 2 values
     assert c.omega_n / np.sqrt(c.beta_squared) == pytest.approx(3.51602, abs=1e-5)
 
@@ -61,7 +61,7 @@ def test_frequency_scales():
 @pytest.mark.parametrize("mode", [1, 2, 3, 8, 20])
 def test_identities(mode):
     """The identities of docs/theory.md; beta_7 = beta_9 swaps the order of nested integrals."""
-    c = coefficients(mode)
+    c = mode_coefficients(mode)
     assert c.beta2 == pytest.approx(c.beta4, rel=1e-14)
     assert c.beta7 == pytest.approx(c.beta9, rel=1e-12)
     assert c.beta8 == pytest.approx(c.beta11, rel=1e-12)
@@ -71,8 +71,8 @@ def test_identities(mode):
 
 @pytest.mark.parametrize("mode", [1, 2, 3])
 def test_converged_to_1e12(mode):
-    a = coefficients(mode).to_dict()
-    b = coefficients(mode, nodes=307).to_dict()
+    a = mode_coefficients(mode).to_dict()
+    b = mode_coefficients(mode, nodes=307).to_dict()
     for key in (f"beta{i}" for i in range(1, 14)):
         assert a[key] == pytest.approx(b[key], rel=1e-12), key
 
@@ -82,8 +82,8 @@ def test_high_mode_converged_to_roundoff():
     agrees with a doubled one to round-off of the integrand's magnitude."""
     from rotbeam.coefficients.betas import _INTEGRANDS, mode_samples
 
-    a = coefficients(10).to_dict()
-    b = coefficients(10, nodes=401).to_dict()
+    a = mode_coefficients(10).to_dict()
+    b = mode_coefficients(10, nodes=401).to_dict()
     s, rule = mode_samples(cantilever_mode(10), TABLE2.delta, 401)
     for key, f in _INTEGRANDS.items():
         scale = float(rule.integrate(np.abs(f(s))))
@@ -97,7 +97,7 @@ def _G(mode, z, power=2):
 def test_nested_integrals_against_adaptive_quadrature():
     """beta_9, beta_12, beta_13 by nested adaptive quadrature (an independent method)."""
     m = cantilever_mode(2)
-    c = coefficients(2)
+    c = mode_coefficients(2)
     d = TABLE2.delta
     opts = dict(epsabs=1e-13, epsrel=1e-12, limit=200)
     b9 = quad(lambda z: (z + d) * _G(m, z), 0, 1, **opts)[0]
@@ -112,7 +112,7 @@ def test_beta8_mode1_independent():
     m = cantilever_mode(1)
     F = lambda z: TABLE2.delta * (1 - z) + 0.5 * (1 - z * z)  # noqa: E731
     ref = quad(lambda z: 0.25 * m(z, 1) ** 4 * F(z), 0, 1, epsabs=1e-14, epsrel=1e-13)[0]
-    assert coefficients(1).beta8 == pytest.approx(ref, rel=1e-12)
+    assert mode_coefficients(1).beta8 == pytest.approx(ref, rel=1e-12)
     assert round(ref, 6) == 0.116558
 
 
@@ -121,13 +121,13 @@ def test_beta1_rigid_inertia():
     beam = BeamHub(
         length=0.7, flexural_rigidity=10, mass_per_length=2.0, hub_radius=0.2, hub_mass=5.0
     )
-    c = coefficients(1, beam)
+    c = mode_coefficients(1, beam)
     rho, l, r = 2.0, 0.7, 0.2
     beam_inertia = rho * ((r + l) ** 3 - r**3) / 3
     assert c.beta1 * rho * l * l**2 == pytest.approx(beam_inertia + 0.5 * 5.0 * r**2, rel=1e-14)
 
 
 def test_hub_radius_zero():
-    c = coefficients(1, BeamHub(hub_radius=0.0, hub_mass=0.0))
+    c = mode_coefficients(1, BeamHub(hub_radius=0.0, hub_mass=0.0))
     assert c.beta1 == pytest.approx(1 / 3)
     assert c.beta3 == pytest.approx(2 * quad(lambda z: z * cantilever_mode(1)(z), 0, 1)[0])

@@ -350,14 +350,16 @@ class BladeBasis:
 
     A coefficient source (:class:`rotbeam.models.single.CoefficientSource`) for
     :func:`rotbeam.hub_beam_model` and :func:`rotbeam.models.nmode.multimode_model`:
-    ``mode_coefficients(i)`` gives mode ``i``'s betas, ``tensors(n)`` the N-mode tensors,
+    ``coefficients(i)`` gives mode ``i``'s betas, ``tensors(n)`` the N-mode tensors,
     ``scales`` the reference beam whose ``m_b L^2``, ``EI_ref / (m_bar L^4)`` and
     ``R_H / L`` the betas are made with.
 
-    Attributes
+    Parameters
     ----------
     blade : Blade
+        The description.
     shapes : ModeShapes
+        The modal basis.
     modes : BladeModes or None
         The finite-element modes (``None`` for a closed-form basis).
     hub_inertia : float
@@ -378,7 +380,18 @@ class BladeBasis:
         return self.shapes.rpm
 
     def index(self, mode: int | str) -> int:
-        """1-based index of ``mode``: a label ("1st edge", as ``rotbeam campbell``) or number."""
+        """1-based index of a basis mode.
+
+        Parameters
+        ----------
+        mode : int or str
+            A label ("1st edge", as ``rotbeam campbell`` prints it) or a number.
+
+        Returns
+        -------
+        int
+            The index, 1-based.
+        """
         if isinstance(mode, str):
             text = mode.strip()
             if text.isdigit():
@@ -394,7 +407,18 @@ class BladeBasis:
         return v.integer("mode", mode, minimum=1, maximum=len(self.labels))
 
     def family(self, mode: int | str) -> str:
-        """``"flap"`` or ``"edge"``: the family that names the mode."""
+        """The family that names a basis mode.
+
+        Parameters
+        ----------
+        mode : int or str
+            Label or 1-based number.
+
+        Returns
+        -------
+        str
+            ``"flap"`` or ``"edge"``.
+        """
         return self.labels[self.index(mode) - 1].split()[-1]
 
     @property
@@ -422,9 +446,21 @@ class BladeBasis:
     def _all(self) -> dict[str, np.ndarray]:
         return _tensors(self.blade, self.shapes, self.reference_stiffness)
 
-    def mode_coefficients(self, mode: int | str = 1) -> Coefficients:
+    def coefficients(self, mode: int | str = 1) -> Coefficients:
         """beta_1 ... beta_13 of one basis mode (the diagonal of the tensors).
 
+        Parameters
+        ----------
+        mode : int or str
+            Label or 1-based number.
+
+        Returns
+        -------
+        Coefficients
+            The mode's betas and frequency scales.
+
+        Notes
+        -----
         ``omega_n = sqrt(beta^2 beta_5 / beta_4)`` is the mode's nonrotating Rayleigh
         frequency (rad/s); ``k = (beta_5 / beta_4)^(1/4)``, both as for the uniform
         beam (where they are the clamped-free ``k_i`` and ``k_i^2 beta``).
@@ -447,7 +483,18 @@ class BladeBasis:
         )
 
     def tensors(self, n_modes: int | None = None) -> dict[str, np.ndarray]:
-        """``"beta2" ... "beta13"`` over the first ``n_modes`` basis modes (all by default)."""
+        """The tensors ``"beta2" ... "beta13"`` over the first basis modes.
+
+        Parameters
+        ----------
+        n_modes : int or None
+            Modes (all by default).
+
+        Returns
+        -------
+        dict
+            Name -> ndarray.
+        """
         n = (
             len(self.labels)
             if n_modes is None
@@ -489,6 +536,11 @@ def blade_basis(
         The finite-element mesh.
     hub_inertia : float
         ``I_H`` (kg m^2), >= 0, for ``beta_1``.
+
+    Returns
+    -------
+    BladeBasis
+        The basis and its coefficients (computed on first use).
 
     Examples
     --------

@@ -455,7 +455,7 @@ class CoefficientSource(Protocol):
     @property
     def scales(self) -> BeamHub: ...
 
-    def mode_coefficients(self, mode: int | str = 1) -> Coefficients:
+    def coefficients(self, mode: int | str = 1) -> Coefficients:
         """beta_1 ... beta_13 of one mode.
 
         Parameters

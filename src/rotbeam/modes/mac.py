@@ -16,7 +16,20 @@ __all__ = ["mac_matrix", "track"]
 
 
 def mac_matrix(a: np.ndarray, b: np.ndarray, weight: np.ndarray | None = None) -> np.ndarray:
-    """MAC between the rows of ``a`` ``(m, n)`` and of ``b`` ``(k, n)``: an ``(m, k)`` array.
+    """MAC between the rows of ``a`` ``(m, n)`` and of ``b`` ``(k, n)``.
+
+    Parameters
+    ----------
+    a, b : ndarray
+        Shapes as rows, ``(m, n)`` and ``(k, n)``.
+    weight : ndarray or None
+        ``(n, n)`` symmetric inner-product matrix (the mass matrix), or ``None`` for the
+        identity (sampled shapes).
+
+    Returns
+    -------
+    ndarray
+        ``(m, k)`` MAC values in [0, 1].
 
     Examples
     --------
@@ -30,7 +43,9 @@ def mac_matrix(a: np.ndarray, b: np.ndarray, weight: np.ndarray | None = None) -
     return cross**2 / np.outer(np.einsum("ij,ij->i", a, wa), np.einsum("ij,ij->i", b, wb))
 
 
-def track(previous: np.ndarray, current: np.ndarray, weight: np.ndarray | None = None):
+def track(
+    previous: np.ndarray, current: np.ndarray, weight: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Match each previous mode to a distinct current one by largest total MAC.
 
     Parameters

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -30,6 +30,9 @@ from .fem import (
     element_functions,
     gauss_legendre,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["BladeModes", "BladeSolver", "SpanQuadrature", "blade_modes", "ordinal", "unused_inputs"]
 
@@ -84,7 +87,7 @@ class SpanQuadrature:
 class BladeModes:
     """Modes of one blade at one rotor speed.
 
-    Attributes
+    Parameters
     ----------
     rpm : float
         Rotor speed (rpm).
@@ -136,9 +139,19 @@ class BladeModes:
     def shape(self, zeta: np.ndarray | float, derivative: int = 0) -> np.ndarray:
         """``d^n (w, v) / d zeta^n`` at ``zeta`` (m per m of tip deflection).
 
-        Returns an array ``(mode, 2, point)``: component 0 is ``w`` (out of the plane
-        of rotation), 1 is ``v`` (in it); ``derivative`` in 0..2 (Hermite cubics
-        have continuous slopes; curvature is piecewise linear).
+        Parameters
+        ----------
+        zeta : float or ndarray
+            Span fractions ``r / L`` in [0, 1].
+        derivative : int
+            0, 1 or 2 (Hermite cubics have continuous slopes; curvature is piecewise
+            linear).
+
+        Returns
+        -------
+        ndarray
+            ``(mode, 2, point)``: component 0 is ``w`` (out of the plane of rotation),
+            1 is ``v`` (in it).
         """
         derivative = v.integer("derivative", derivative, minimum=0, maximum=2)
         zeta = np.atleast_1d(np.asarray(zeta, dtype=float))
@@ -154,15 +167,38 @@ class BladeModes:
         return np.stack([np.sum(w * f, axis=-1), np.sum(vv * f, axis=-1)], axis=1)
 
     def quadrature(self, points_per_element: int = 4) -> SpanQuadrature:
-        """The span quadrature on this mesh (for modal integrals such as shortening)."""
+        """The span quadrature on this mesh (for modal integrals such as shortening).
+
+        Parameters
+        ----------
+        points_per_element : int
+            Gauss-Legendre points per element.
+
+        Returns
+        -------
+        SpanQuadrature
+            Points and weights on [0, 1].
+        """
         return span_quadrature(self.matrices.nodes, points_per_element)
 
     def generalized_mass(self) -> np.ndarray:
-        """``x^T M x`` (kg) of each mode at its unit-tip scaling."""
+        """``x^T M x`` of each mode at its unit-tip scaling.
+
+        Returns
+        -------
+        ndarray
+            ``(mode,)`` generalized masses (kg).
+        """
         return np.sum(self.vectors * (self.vectors @ self.matrices.mass), axis=1)
 
     def summary(self) -> list[dict[str, Any]]:
-        """JSON-ready list of modes: label, frequency (Hz), participation."""
+        """JSON-ready list of modes: label, frequency (Hz), participation.
+
+        Returns
+        -------
+        list of dict
+            ``label``, ``frequency_hz``, ``stable`` and ``participation`` per mode.
+        """
         return [
             {
                 "label": self.labels[i],
@@ -174,7 +210,18 @@ class BladeModes:
         ]
 
     def to_dict(self, *, shapes: bool = True) -> dict[str, Any]:
-        """JSON-ready payload; with ``shapes`` the nodal ``w``, ``v`` (m per m of tip)."""
+        """JSON-ready payload.
+
+        Parameters
+        ----------
+        shapes : bool
+            Include the nodal ``w``, ``v`` of each mode (m per m of tip deflection).
+
+        Returns
+        -------
+        dict
+            Blade, speed, status, modes and ignored inputs.
+        """
         out: dict[str, Any] = {
             "blade": self.blade.name,
             "rpm": self.rpm,
@@ -190,14 +237,38 @@ class BladeModes:
                 mode["shape"] = {"w": q[i, :, 0].tolist(), "v": q[i, :, 2].tolist()}
         return out
 
-    def plot(self, *, title: str | None = None):
-        """Mode shapes ``w`` and ``v`` along the span (a Matplotlib figure)."""
+    def plot(self, *, title: str | None = None) -> Figure:
+        """Mode shapes ``w`` and ``v`` along the span.
+
+        Parameters
+        ----------
+        title : str or None
+            Figure title; default names the blade and speed.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (outside pyplot).
+        """
         from ..plots.campbell import plot_mode_shapes
 
         return plot_mode_shapes(self, title=title)
 
     def save(self, out_dir: str | Path, *, stem: str = "modes") -> list[Path]:
-        """Write ``stem.json`` (with shapes), ``stem.csv`` (nodal shapes), ``.png``, ``.svg``."""
+        """Write ``stem.json`` (with shapes), ``stem.csv`` (nodal shapes), ``.png``, ``.svg``.
+
+        Parameters
+        ----------
+        out_dir : str or Path
+            Folder (created if missing).
+        stem : str
+            File name stem.
+
+        Returns
+        -------
+        list of Path
+            The files written.
+        """
         from .. import io
 
         out = Path(out_dir)
@@ -255,7 +326,18 @@ class BladeSolver:
         return self.matrices.blade
 
     def stiffness(self, rpm: float) -> np.ndarray:
-        """``K(Omega) = K_E + Omega^2 (K_G - K_S)`` (free dofs)."""
+        """``K(Omega) = K_E + Omega^2 (K_G - K_S)`` on the free dofs.
+
+        Parameters
+        ----------
+        rpm : float
+            Rotor speed (rpm).
+
+        Returns
+        -------
+        ndarray
+            The stiffness matrix (N/m per unit dof).
+        """
         omega = v.in_range("rpm", rpm, BLADE_RANGES["rotor_speed"]) * RPM
         mat = self.matrices
         return mat.stiffness + (omega * omega) * (mat.geometric - mat.softening)
@@ -263,6 +345,22 @@ class BladeSolver:
     def eigen(self, rpm: float, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
         """``omega^2`` (ascending) and M-orthonormal free-dof vectors ``(mode, dof)``.
 
+        Parameters
+        ----------
+        rpm : float
+            Rotor speed (rpm).
+        n_modes : int
+            Lowest modes to compute.
+
+        Returns
+        -------
+        omega2 : ndarray
+            ``(n_modes,)`` squared circular frequencies (rad^2/s^2).
+        vectors : ndarray
+            ``(n_modes, dof)`` mass-normalised eigenvectors.
+
+        Notes
+        -----
         Solved as ``M x = mu K x`` for the largest ``mu = 1/omega^2``: the low modes
         are then the well-conditioned end of the spectrum (solving ``K x = omega^2 M x``
         directly loses them to round-off on fine meshes of blades whose stiffness
@@ -298,7 +396,18 @@ class BladeSolver:
         return w * self._cos + vv * self._sin, vv * self._cos - w * self._sin
 
     def participation(self, vectors: np.ndarray) -> np.ndarray:
-        """``(mode, 2)`` kinetic-energy shares along the principal flap and edge axes."""
+        """Kinetic-energy shares along the principal flap and edge axes.
+
+        Parameters
+        ----------
+        vectors : ndarray
+            ``(mode, dof)`` free-dof vectors.
+
+        Returns
+        -------
+        ndarray
+            ``(mode, 2)`` shares (flap, edge), each row summing to 1.
+        """
         uf, ue = self._principal(vectors)
         flap, edge = uf**2 @ self._mw, ue**2 @ self._mw
         total = flap + edge
@@ -323,7 +432,20 @@ class BladeSolver:
         return x
 
     def modes(self, rpm: float, n_modes: int = DEFAULT_MODES) -> BladeModes:
-        """The lowest ``n_modes`` modes at ``rpm``, labelled and tip-normalised."""
+        """The lowest ``n_modes`` modes at ``rpm``, labelled and tip-normalised.
+
+        Parameters
+        ----------
+        rpm : float
+            Rotor speed (rpm), >= 0.
+        n_modes : int
+            Modes to return (ascending frequency).
+
+        Returns
+        -------
+        BladeModes
+            Frequencies, shapes, labels and a status.
+        """
         lam, x = self.eigen(rpm, n_modes)
         x = _tip_normalised(self.matrices, self._split_degenerate(lam, x))
         part = self.participation(x)

@@ -351,6 +351,7 @@ def blade_reference_frequency(
     tip_deflection : float
         Initial tip deflection in % of the blade length ``L``, in (0, 30].
     options : BladeReferenceOptions
+        Mesh, time step, record length and axial stiffness of the exact beam.
 
     Returns
     -------

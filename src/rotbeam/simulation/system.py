@@ -22,6 +22,7 @@ from ..models.nmode import MultiModeModel
 from ..models.single import HubBeamModel
 from . import _kernel as k
 from ._nmode import nmode_parameters, nmode_state_size
+from ._single import PRESCRIBED, model_parameters
 
 __all__ = ["System", "system"]
 
@@ -117,9 +118,9 @@ def system(model, mode: int | None = None) -> System:
             c.omega_n,
             c.beta1,
             model.beam,
-            k.model_parameters(model),
+            model_parameters(model),
             k.COUPLED,
-            k.PRESCRIBED,
+            PRESCRIBED,
             k.NY,
         )
     if isinstance(model, MultiModeModel):

@@ -26,7 +26,7 @@ def _write_table(ctx: Context, table: Table) -> str:
 
 def _errata_markdown() -> Path | None:
     """The errata table shipped with the package (docs/errata.md includes the same file)."""
-    p = Path(__file__).resolve().parents[1] / "data" / "errata.md"
+    p = Path(__file__).resolve().parents[2] / "data" / "errata.md"
     return p if p.is_file() else None
 
 

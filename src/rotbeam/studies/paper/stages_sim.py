@@ -184,7 +184,7 @@ def cascades(ctx: Context) -> StageResult:
     )
 
 
-_DATA = Path(__file__).resolve().parents[1] / "data"
+_DATA = Path(__file__).resolve().parents[2] / "data"
 ADJUDICATION_TABLE = _DATA / "adjudication_table2.csv"
 """The full ``rotbeam adjudicate`` grid for Table 2, shipped with rotbeam."""
 ADJUDICATION_PROVENANCE = _DATA / "adjudication_table2.json"
