@@ -212,3 +212,27 @@ def test_elastodyn_and_bmodes_decks_give_the_same_blade():
     e = blade_modes(load_blade(ED), 0.0, n_modes=6).frequencies_hz
     b = blade_modes(load_blade(BMI), 0.0, n_modes=6).frequencies_hz
     assert e == pytest.approx(b / 1.04536**0.5, rel=2e-4)
+
+
+def test_uniform_blade_is_the_table2_beam_and_keeps_its_hub(tmp_path):
+    """``Blade.uniform()`` is the paper's Table 2 beam on its hub: the same description as the
+    beam file's, the disc inertia M_H R_H^2 / 2 by default, and a TOML round trip keeps the
+    hub (it drives the free-hub spin-up, not the modes at a held speed)."""
+    from rotbeam.blade import read_blade_toml
+
+    u = Blade.uniform()
+    assert u.is_uniform and u.same_as(blade_from_beam(TABLE2, name=u.name))
+    assert (u.length, u.mass, u.hub_radius, u.hub_mass) == (0.4, 0.54, 0.05, 3.18)
+    assert u.hub_inertia is None
+    assert u.hub_inertia_value == pytest.approx(0.5 * 3.18 * 0.05**2, rel=1e-15)
+    given = Blade.uniform(hub_inertia=0.02, axial_stiffness=1e7)
+    assert given.hub_inertia_value == 0.02
+    np.testing.assert_array_equal(given.axial_stiffness, [1e7, 1e7])
+    path = tmp_path / "u.toml"
+    path.write_text(given.to_toml(), encoding="utf-8")
+    back = read_blade_toml(path)
+    assert back.same_as(given) and back.hub_inertia == 0.02 and back.hub_mass == 3.18
+    assert not u.replace(twist=[0.0, 1.0]).is_uniform
+    assert not u.replace(pitch=2.0).is_uniform
+    with pytest.raises(InputError, match=r"hub_mass: must be in \[0, 1e\+07\] kg"):
+        Blade.uniform(hub_mass=-1.0)

@@ -101,6 +101,9 @@ BLADE_RANGES: dict[str, Range] = {
     "tip_flap_inertia": BEAM_RANGES["hub_inertia"],
     "tip_edge_inertia": BEAM_RANGES["hub_inertia"],
     "rotor_speed": Range(0.0, 1e6, "rpm", "beyond the fastest ultracentrifuge (~1.5e5 rpm)"),
+    "hub_mass": BEAM_RANGES["hub_mass"],
+    "hub_inertia": BEAM_RANGES["hub_inertia"],
+    "axial_stiffness": BEAM_RANGES["axial_stiffness"],
 }
 """Range of each :class:`~rotbeam.blade.Blade` field: the beam's, where they share one."""
 

@@ -43,6 +43,7 @@ STATION_FIELDS: dict[str, tuple[bool, str]] = {
     "flap_inertia": (False, "kg m"),
     "edge_inertia": (False, "kg m"),
     "inertia_twist": (False, "deg"),
+    "axial_stiffness": (False, "N"),
 }
 
 
@@ -142,6 +143,16 @@ class Blade:
         rigid), section mass moments of inertia (kg m) for the rotary inertia of
         flapwise and edgewise bending, and the twist of their axes (deg; default the
         structural twist).
+    axial_stiffness : array_like or None
+        Optional ``EA`` (N), > 0: the reduced models are inextensible; the
+        geometrically exact reference stretches with it (``None``: it picks a nearly
+        inextensible value).
+    hub_mass : float
+        Mass of the rigid hub ``M_H`` (kg), >= 0: enters only the free-hub (spin-up)
+        dynamics, never the modes at a held rotor speed.
+    hub_inertia : float or None
+        ``I_H`` (kg m^2), >= 0; ``None`` is a uniform disc, ``M_H R_H^2 / 2`` (paper
+        eq. 4).
     rotor_speed : float or None
         The rotor speed the source file names (rpm), >= 0, for commands' defaults.
     name : str
@@ -175,6 +186,9 @@ class Blade:
     flap_inertia: np.ndarray | None = None
     edge_inertia: np.ndarray | None = None
     inertia_twist: np.ndarray | None = None
+    axial_stiffness: np.ndarray | None = None
+    hub_mass: float = 0.0
+    hub_inertia: float | None = None
     rotor_speed: float | None = None
     name: str = "blade"
     source: str = ""
@@ -197,7 +211,12 @@ class Blade:
             if value is None:
                 continue
             angle = name in ("twist", "inertia_twist")
-            positive = name in ("mass_per_length", "flap_stiffness", "edge_stiffness")
+            positive = name in (
+                "mass_per_length",
+                "flap_stiffness",
+                "edge_stiffness",
+                "axial_stiffness",
+            )
             a = _array(name, value, minimum=None if angle else 0.0, strict=positive)
             bounds = BLADE_RANGES.get(name)
             out = ~((a >= bounds.low) & (a <= bounds.high)) if bounds else np.zeros(0, bool)
@@ -209,7 +228,14 @@ class Blade:
                     f"{name}: expected {s.size} values (one per station), got {a.size}"
                 )
             object.__setattr__(self, name, a)
-        for name in ("length", "hub_radius", "tip_mass", "tip_flap_inertia", "tip_edge_inertia"):
+        for name in (
+            "length",
+            "hub_radius",
+            "tip_mass",
+            "tip_flap_inertia",
+            "tip_edge_inertia",
+            "hub_mass",
+        ):
             object.__setattr__(
                 self, name, v.in_range(name, getattr(self, name), BLADE_RANGES[name])
             )
@@ -218,6 +244,12 @@ class Blade:
             raise InputError(f"precone: must be in (-90, 90) deg, got {precone:g}")
         object.__setattr__(self, "precone", precone)
         object.__setattr__(self, "pitch", v.in_range("pitch", self.pitch, BLADE_RANGES["pitch"]))
+        if self.hub_inertia is not None:
+            object.__setattr__(
+                self,
+                "hub_inertia",
+                v.in_range("hub_inertia", self.hub_inertia, BLADE_RANGES["hub_inertia"]),
+            )
         if self.rotor_speed is not None:
             object.__setattr__(
                 self,
@@ -225,6 +257,104 @@ class Blade:
                 v.in_range("rotor_speed", self.rotor_speed, BLADE_RANGES["rotor_speed"]),
             )
         object.__setattr__(self, "ignored", tuple(self.ignored))
+
+    @classmethod
+    def uniform(
+        cls,
+        length: float = 0.4,
+        flexural_rigidity: float = 75.0,
+        mass_per_length: float = 1.35,
+        *,
+        hub_radius: float = 0.05,
+        hub_mass: float = 3.18,
+        hub_inertia: float | None = None,
+        axial_stiffness: float | None = None,
+        name: str = "uniform beam",
+    ) -> Blade:
+        """A uniform beam clamped radially to a rigid hub (the paper's Fig. 1).
+
+        Flap and edge stiffness both equal ``EI``, so the flapwise and in-plane problems
+        decouple; the in-plane one is the paper's (``delta = R_H / l``). The defaults are
+        the paper's Table 2.
+
+        Parameters
+        ----------
+        length : float
+            ``l`` (m), in [1e-3, 1e3].
+        flexural_rigidity : float
+            ``EI`` (N m^2), in [1e-12, 1e15].
+        mass_per_length : float
+            ``rho`` (kg/m), in [1e-9, 1e5].
+        hub_radius : float
+            ``R_H`` (m), in [0, 1e3] (0 puts the clamp on the axis).
+        hub_mass : float
+            ``M_H`` (kg), in [0, 1e7].
+        hub_inertia : float or None
+            ``I_H`` (kg m^2), in [0, 1e10]; ``None``: a uniform disc, ``M_H R_H^2 / 2``.
+        axial_stiffness : float or None
+            ``EA`` (N) for the geometrically exact reference; ``None``: nearly
+            inextensible.
+        name : str
+            A label for reports.
+
+        Returns
+        -------
+        Blade
+            Two stations (root and tip) with uniform properties, no twist, pitch,
+            precone or tip mass.
+
+        Examples
+        --------
+        >>> Blade.uniform().mass  # Table 2: rho l
+        0.54
+        """
+        ones = np.ones(2)
+        return cls(
+            span=np.array([0.0, 1.0]),
+            mass_per_length=mass_per_length * ones,
+            flap_stiffness=flexural_rigidity * ones,
+            edge_stiffness=flexural_rigidity * ones,
+            twist=np.zeros(2),
+            length=length,
+            hub_radius=hub_radius,
+            hub_mass=hub_mass,
+            hub_inertia=hub_inertia,
+            axial_stiffness=None if axial_stiffness is None else axial_stiffness * ones,
+            name=name,
+        )
+
+    @property
+    def is_uniform(self) -> bool:
+        """Whether this is a uniform beam on its hub, as :meth:`uniform` builds it.
+
+        Constant mass, equal constant flap and edge stiffness, no twist, pitch, precone,
+        tip mass or section rotary inertia: its in-plane modes are then the closed-form
+        clamped-free cantilever modes (:mod:`rotbeam.modes.cantilever`), the fast path.
+        """
+
+        def constant(a: np.ndarray | None) -> bool:
+            return a is None or bool(np.all(a == a[0]))
+
+        return (
+            constant(self.mass_per_length)
+            and constant(self.flap_stiffness)
+            and np.array_equal(self.flap_stiffness, self.edge_stiffness)
+            and constant(self.axial_stiffness)
+            and not np.any(self.twist)
+            and self.pitch == 0.0
+            and self.precone == 0.0
+            and self.tip_mass == 0.0
+            and self.tip_flap_inertia == 0.0
+            and self.tip_edge_inertia == 0.0
+            and not any(a is not None and np.any(a) for a in (self.flap_inertia, self.edge_inertia))
+        )
+
+    @property
+    def hub_inertia_value(self) -> float:
+        """``I_H`` (kg m^2): the given value, or ``M_H R_H^2 / 2``."""
+        if self.hub_inertia is not None:
+            return self.hub_inertia
+        return 0.5 * self.hub_mass * self.hub_radius**2
 
     # Derived quantities (never stored, so they cannot disagree with the inputs).
     @property
@@ -364,6 +494,9 @@ class Blade:
         lines = ["[blade]", f"name = {json.dumps(self.name)}"]
         lines += [f"length = {self.length!r}", f"hub_radius = {self.hub_radius!r}"]
         lines += [f"precone = {self.precone!r}", f"pitch = {self.pitch!r}"]
+        lines.append(f"hub_mass = {self.hub_mass!r}")
+        if self.hub_inertia is not None:
+            lines.append(f"hub_inertia = {self.hub_inertia!r}")
         if self.rotor_speed is not None:
             lines.append(f"rotor_speed = {self.rotor_speed!r}")
         lines += [
@@ -408,9 +541,8 @@ class Blade:
 def blade_from_beam(beam: BeamHub, *, name: str = "uniform beam") -> Blade:
     """The paper's uniform beam on its hub as a :class:`Blade` (no twist, pitch, precone).
 
-    Flap and edge stiffness both equal ``EI``, so the flapwise and in-plane problems
-    decouple; the in-plane one is the paper's (``delta = R_H / l``). Hub mass and
-    inertia do not enter the blade's modes at a held rotor speed.
+    :meth:`Blade.uniform` with the beam's values (hub mass and inertia included; they
+    do not enter the blade's modes at a held rotor speed).
 
     Parameters
     ----------
@@ -430,14 +562,13 @@ def blade_from_beam(beam: BeamHub, *, name: str = "uniform beam") -> Blade:
     >>> blade_from_beam(TABLE2).hub_radius
     0.05
     """
-    ones = np.ones(2)
-    return Blade(
-        span=np.array([0.0, 1.0]),
-        mass_per_length=beam.mass_per_length * ones,
-        flap_stiffness=beam.flexural_rigidity * ones,
-        edge_stiffness=beam.flexural_rigidity * ones,
-        twist=np.zeros(2),
-        length=beam.length,
+    return Blade.uniform(
+        beam.length,
+        beam.flexural_rigidity,
+        beam.mass_per_length,
         hub_radius=beam.hub_radius,
+        hub_mass=beam.hub_mass,
+        hub_inertia=beam.hub_inertia,
+        axial_stiffness=beam.axial_stiffness,
         name=name,
     )

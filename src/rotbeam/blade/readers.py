@@ -29,6 +29,8 @@ _SCALARS: dict[str, dict[str, str]] = {
         "precone": "precone",
         "pitch": "pitch",
         "rotor_speed": "rotor_speed",
+        "hub_mass": "hub_mass",
+        "hub_inertia": "hub_inertia",
     },
     "tip": {
         "mass": "tip_mass",
@@ -92,6 +94,8 @@ def read_blade_toml(path: str | Path) -> Blade:
         precone = -2.5         # deg
         pitch = 0.0            # deg
         rotor_speed = 12.1     # rpm, optional
+        hub_mass = 0.0         # kg, optional: the free hub of a spin-up
+        hub_inertia = 0.0      # kg m^2, optional (default M_H R_H^2 / 2)
         [tip]                  # optional
         mass = 0.0             # kg
         flap_inertia = 0.0     # kg m^2
@@ -102,7 +106,8 @@ def read_blade_toml(path: str | Path) -> Blade:
         flap_stiffness = [...]             # N m^2
         edge_stiffness = [...]             # N m^2
         twist = [...]                      # deg
-        # optional: torsion_stiffness, flap_inertia, edge_inertia, inertia_twist
+        # optional: torsion_stiffness, flap_inertia, edge_inertia, inertia_twist,
+        # axial_stiffness
         # or instead of the arrays: table = "sections.csv" (same names as columns)
 
     Parameters

@@ -56,9 +56,14 @@ NREL5MW_TABLE = "blade_reference_nrel5mw.json"
 """The shipped NREL 5MW table (package data in ``rotbeam/data``)."""
 
 
-DIGEST_EXCLUDED = ("name", "source", "ignored", "rotor_speed")
-"""Blade fields that do not enter the exact beam: labels, provenance, the commands' default
-speed (a table's points carry their own speeds)."""
+DIGEST_EXCLUDED = ("name", "source", "ignored", "rotor_speed", "hub_mass", "hub_inertia")
+"""Blade fields that do not enter the exact beam at a held speed: labels, provenance, the
+commands' default speed (a table's points carry their own speeds), the hub's mass and
+inertia (they act only when the hub is free)."""
+
+DIGEST_WHEN_GIVEN = ("axial_stiffness",)
+"""Optional fields that enter the digest only when given (absent, the exact beam picks its
+own value), so a blade described before they existed keeps its digest."""
 
 
 def blade_digest(blade: Blade) -> str:
@@ -77,7 +82,11 @@ def blade_digest(blade: Blade) -> str:
         same blade read from a BModes, ElastoDyn or TOML file has the same digest and any
         changed section property changes it.
     """
-    data = {k: x for k, x in blade.to_dict().items() if k not in DIGEST_EXCLUDED}
+    data = {
+        k: x
+        for k, x in blade.to_dict().items()
+        if k not in DIGEST_EXCLUDED and not (k in DIGEST_WHEN_GIVEN and x is None)
+    }
     if data.get("inertia_twist") is None:  # documented default: the structural twist
         data["inertia_twist"] = data["twist"]
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=True)
