@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import logging
 import shutil
 from pathlib import Path
 
@@ -44,14 +43,19 @@ def test_bmodes_deck_values():
     np.testing.assert_array_equal(b.mass_per_length, table[:, 3])
     np.testing.assert_array_equal(b.flap_stiffness, table[:, 6])
     np.testing.assert_array_equal(b.edge_stiffness, table[:, 7])
-    names = {i.name for i in b.ignored}
-    assert {"cg_offst", "sc_offst", "tc_offst", "axial_stff", "tor_stff"} <= names
-    assert not any(i.warn and i.nonzero for i in b.ignored)  # the deck's offsets are 0
+    from rotbeam.modes.rotating import unused_inputs
+
+    np.testing.assert_array_equal(b.torsion_stiffness, table[:, 8])
+    # the deck's EA is 1e6 EI: a stand-in for "inextensible", listed and not used
+    assert b.axial_stiffness is None
+    stand_in = next(i for i in b.ignored if i.name == "axial_stff")
+    assert stand_in.max_abs == table[:, 9].max() and "inextensible" in stand_in.reason
+    assert not b.has_offsets  # the deck's offsets are 0
+    assert not any(i.warn and i.nonzero for i in unused_inputs(b))
 
 
 def test_elastodyn_matches_bmodes_deck():
     """The ElastoDyn deck of the same blade: stations equal, mass adjusted by AdjBlMs."""
-    pytest.importorskip("openfast_io")
     e, b = load_blade(ED), load_blade(BMI)
     assert (e.length, e.hub_radius, e.precone, e.rotor_speed) == (61.5, 1.5, -2.5, 12.1)
     np.testing.assert_allclose(e.span, b.span, atol=1e-6)
@@ -138,10 +142,10 @@ def test_bmodes_errors_name_line(tmp_path):
     text = deck.read_text(encoding="utf-8")
     deck.write_text(text.replace("63.0      radius", "6x.0      radius"), encoding="utf-8")
     line = 1 + text.splitlines().index(next(x for x in text.splitlines() if "radius:" in x))
-    with pytest.raises(InputError, match=rf"line {line}: radius: expected a number"):
+    with pytest.raises(InputError, match=rf"line {line}: radius: expected a finite number"):
         load_blade(deck)
-    deck.write_text(text.replace("1         beam_type", "2         beam_type"), encoding="utf-8")
-    with pytest.raises(InputError, match="beam_type: must be 1"):
+    deck.write_text(text.replace("1         beam_type", "3         beam_type"), encoding="utf-8")
+    with pytest.raises(InputError, match=r"beam_type: must be 1 \(blade\) or 2 \(tower\)"):
         load_blade(deck)
     deck.write_text(text, encoding="utf-8")
     props = deck.with_name("01_nrel5mw_land_blade_sec_props.dat")
@@ -152,7 +156,7 @@ def test_bmodes_errors_name_line(tmp_path):
         load_blade(deck)
 
 
-def test_ignored_offsets_warn_and_are_listed(tmp_path, caplog):
+def test_offsets_are_read(tmp_path):
     deck = _copy_deck(tmp_path)
     props = deck.with_name("01_nrel5mw_land_blade_sec_props.dat")
     rows = props.read_text(encoding="utf-8").splitlines()
@@ -160,21 +164,18 @@ def test_ignored_offsets_warn_and_are_listed(tmp_path, caplog):
     cells[10] = "0.25"  # cg_offst at one station
     rows[10] = "  ".join(cells)
     props.write_text("\n".join(rows) + "\n", encoding="utf-8")
-    with caplog.at_level(logging.WARNING, logger="rotbeam"):
-        b = load_blade(deck)
-    cg = next(i for i in b.ignored if i.name == "cg_offst")
-    assert cg.max_abs == 0.25 and cg.to_dict()["warning"]
-    assert "cg_offst ignored" in caplog.text and "sc_offst" not in caplog.text
+    b = load_blade(deck)
+    assert b.mass_centre_offset[5] == 0.25 and np.count_nonzero(b.mass_centre_offset) == 1
+    assert b.has_offsets
 
 
 def test_elastodyn_error_names_line(tmp_path):
-    pytest.importorskip("openfast_io")
     for f in ED.parent.glob("*.dat"):
         shutil.copy(f, tmp_path / f.name)
     main = tmp_path / ED.name
     lines = main.read_text(encoding="utf-8").splitlines()
     main.write_text("\n".join(lines[:40]) + "\n", encoding="utf-8")  # truncated
-    with pytest.raises(InputError, match=rf"{ED.name} line \d+: not readable"):
+    with pytest.raises(InputError, match=rf"ElastoDyn file .*{ED.name}: \w+: missing entry"):
         load_blade(main)
 
 
@@ -206,7 +207,6 @@ def test_frozen_and_validated():
 def test_elastodyn_and_bmodes_decks_give_the_same_blade():
     """Same stations and stiffness (to the decks' rounding); ElastoDyn's AdjBlMs = 1.04536
     scales the mass, so frequencies at rest scale by 1/sqrt(1.04536)."""
-    pytest.importorskip("openfast_io")
     from rotbeam.modes.rotating import blade_modes
 
     e = blade_modes(load_blade(ED), 0.0, n_modes=6).frequencies_hz

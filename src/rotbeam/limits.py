@@ -85,6 +85,12 @@ BEAM_RANGES: dict[str, Range] = {
 """Range of each :class:`~rotbeam.blade.beam.BeamHub` field (by dataclass field name)."""
 
 _ANGLE = Range(-360.0, 360.0, "deg", "one turn either way")
+_TIP_INERTIA = Range(
+    0.0, 1e11, "kg m^2", "up to ten times a 22 MW rotor and nacelle about the tower top"
+)
+_OFFSET = Range(-1e3, 1e3, "m", "within a beam length of the axis, either side")
+_PRODUCT = Range(-1e11, 1e11, "kg m^2", "within the largest moment of inertia, either sign")
+_SECTION = Range(-1e2, 1e2, "m", "within the widest chord or tower diameter (~10 m) tenfold")
 BLADE_RANGES: dict[str, Range] = {
     "length": BEAM_RANGES["length"],
     "hub_radius": BEAM_RANGES["hub_radius"],
@@ -97,13 +103,32 @@ BLADE_RANGES: dict[str, Range] = {
     "twist": _ANGLE,
     "inertia_twist": _ANGLE,
     "pitch": _ANGLE,
-    "tip_mass": Range(0.0, 1e6, "kg", "up to ten times the heaviest blades"),
-    "tip_flap_inertia": BEAM_RANGES["hub_inertia"],
-    "tip_edge_inertia": BEAM_RANGES["hub_inertia"],
+    "tip_mass": Range(
+        0.0, 1e7, "kg", "up to ten times a 22 MW rotor and nacelle on a tower top (~1e6)"
+    ),
+    "tip_flap_inertia": _TIP_INERTIA,
+    "tip_edge_inertia": _TIP_INERTIA,
     "rotor_speed": Range(0.0, 1e6, "rpm", "beyond the fastest ultracentrifuge (~1.5e5 rpm)"),
     "hub_mass": BEAM_RANGES["hub_mass"],
     "hub_inertia": BEAM_RANGES["hub_inertia"],
-    "axial_stiffness": BEAM_RANGES["axial_stiffness"],
+    "axial_stiffness": Range(
+        1e-3,
+        1e20,
+        "N",
+        "EA of a micrometre strip (~1e2) up to the 1e16-5e17 N that BModes decks write as "
+        "a stand-in for an inextensible beam (a stiffer value only rounds the axial modes "
+        "away)",
+    ),
+    "tip_torsion_inertia": _TIP_INERTIA,
+    "tip_offset": _OFFSET,
+    "tip_axial_offset": _OFFSET,
+    "tip_flap_edge_product": _PRODUCT,
+    "tip_torsion_edge_product": _PRODUCT,
+    "tip_flap_torsion_product": _PRODUCT,
+    "mass_centre_offset": _SECTION,
+    "shear_centre_offset": _SECTION,
+    "tension_centre_offset": _SECTION,
+    "wire_stiffness": Range(0.0, 1e13, "N/m", "0 to a hundred times a stiff steel guy wire"),
 }
 """Range of each :class:`~rotbeam.blade.Blade` field: the beam's, where they share one."""
 

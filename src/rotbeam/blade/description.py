@@ -1,22 +1,25 @@
-"""The blade description: spanwise section properties, hub, precone, pitch and tip mass.
+"""The beam description: spanwise section properties, root, hub, precone, pitch, tip mass.
 
-One frozen :class:`Blade` is the single source of truth for every blade analysis.
-Section properties are given at stations ``r/L`` in [0, 1] (measured from the blade
-root, at the hub radius) and vary **linearly between stations** (the BModes
-convention), so a table means the same beam whatever discretisation reads it.
+One frozen :class:`Blade` is the single source of truth for every analysis of a blade
+or a tower (``kind="tower"``: a beam whose base is the root and whose top carries the
+tower-top mass, never rotating). Section properties are given at stations ``r/L`` in
+[0, 1] (measured from the root, at the hub radius) and vary **linearly between
+stations** (the BModes convention), so a table means the same beam whatever
+discretisation reads it. A station may repeat once: a step in the properties.
 
 Axes (the rotor-plane frame): ``w`` is the displacement out of the plane of rotation
-(flapwise at zero twist and pitch), ``v`` the displacement in the plane of rotation
-(edgewise at zero twist and pitch), positive as BModes' "lag". The section's
-principal flap and edge axes are turned from these by ``theta = twist + pitch``,
-with BModes' sign: the flapwise displacement is ``u_f = w cos(theta) + v sin(theta)``
-(checked against pyBmodes' mode shapes, MAC > 0.9999).
+(flapwise at zero twist and pitch; a tower's fore-aft), ``v`` the displacement in the
+plane of rotation (edgewise at zero twist and pitch, positive as BModes' "lag"; a
+tower's side-side), ``phi`` the twist of the section about the span axis (it adds to
+``theta``) and ``u`` the stretch along it. The section's principal flap and edge axes
+are turned from these by ``theta = twist + pitch``, with BModes' sign: the flapwise
+displacement is ``u_f = w cos(theta) + v sin(theta)`` (checked against pyBmodes' mode
+shapes, MAC > 0.9999). Offsets follow :mod:`rotbeam.blade.fields`.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import json
 import logging
 from dataclasses import dataclass, field
 from typing import Any
@@ -27,126 +30,96 @@ from .. import _validate as v
 from ..errors import InputError
 from ..limits import BLADE_RANGES
 from .beam import BeamHub
+from .fields import (
+    KINDS,
+    ROOTS,
+    SOURCE_NAMES,
+    STATION_FIELDS,
+    Adjustment,
+    IgnoredInput,
+    span_array,
+    station_array,
+)
+from .support import TowerSupport
 
-__all__ = ["Blade", "IgnoredInput", "blade_from_beam"]
+__all__ = ["KINDS", "ROOTS", "STATION_FIELDS", "Blade", "IgnoredInput", "blade_from_beam"]
 
 _log = logging.getLogger(__name__)
 
-# Per-station arrays: name -> (required, unit). The TOML keys and CSV columns are these names.
-STATION_FIELDS: dict[str, tuple[bool, str]] = {
-    "span": (True, "-"),
-    "mass_per_length": (True, "kg/m"),
-    "flap_stiffness": (True, "N m^2"),
-    "edge_stiffness": (True, "N m^2"),
-    "twist": (True, "deg"),
-    "torsion_stiffness": (False, "N m^2"),
-    "flap_inertia": (False, "kg m"),
-    "edge_inertia": (False, "kg m"),
-    "inertia_twist": (False, "deg"),
-    "axial_stiffness": (False, "N"),
-}
+_TIP_SCALARS = (
+    "tip_mass",
+    "tip_flap_inertia",
+    "tip_edge_inertia",
+    "tip_torsion_inertia",
+)
+_TIP_SIGNED = (
+    "tip_offset",
+    "tip_axial_offset",
+    "tip_flap_edge_product",
+    "tip_torsion_edge_product",
+    "tip_flap_torsion_product",
+)
+_OFFSETS = ("mass_centre_offset", "shear_centre_offset", "tension_centre_offset")
+_AT_DEFAULT_OMITTED = (
+    _OFFSETS + _TIP_SIGNED + ("tip_torsion_inertia", "kind", "root", "support", "adjustments")
+)
+_DEFAULTS: dict[str, Any] = {"kind": "blade", "root": "clamped", "support": None}
 
 
-@dataclass(frozen=True)
-class IgnoredInput:
-    """An input the bending model does not use, kept so every result can list it.
-
-    Parameters
-    ----------
-    name : str
-        The input's name in its source file (e.g. ``"cg_offst"``).
-    max_abs : float
-        Largest magnitude found (0 means the omission changes nothing).
-    reason : str
-        What the model assumes instead.
-    warn : bool
-        Whether leaving it out changes the answer (a nonzero offset does; a finite
-        torsional stiffness, replaced by a rigid section, is an idealisation).
-    """
-
-    name: str
-    max_abs: float
-    reason: str
-    warn: bool = True
-
-    @property
-    def nonzero(self) -> bool:
-        return self.max_abs != 0.0
-
-    def to_dict(self) -> dict[str, Any]:
-        """The record as JSON-ready data.
-
-        Returns
-        -------
-        dict
-            ``name``, ``max_abs``, ``reason`` and ``warning`` (it matters here).
-        """
-        return {
-            "name": self.name,
-            "max_abs": self.max_abs,
-            "reason": self.reason,
-            "warning": self.warn and self.nonzero,
-        }
-
-
-def _array(name: str, values: Any, *, minimum: float | None, strict: bool) -> np.ndarray:
-    try:
-        a = np.array(values, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise InputError(f"{name}: expected a list of numbers") from None
-    if not np.all(np.isfinite(a)):
-        i = int(np.flatnonzero(~np.isfinite(a))[0])
-        raise InputError(f"{name}[{i}]: must be finite, got {a[i]!r}")
-    if minimum is not None:
-        bad = a <= minimum if strict else a < minimum
-        if np.any(bad):
-            i = int(np.flatnonzero(bad)[0])
-            op = ">" if strict else ">="
-            raise InputError(f"{name}[{i}]: must be {op} {minimum:g}, got {a[i]:g}")
-    a.flags.writeable = False
-    return a
+def _is_default(name: str, value: Any) -> bool:
+    """Whether a field added after the first blade files holds its neutral value."""
+    if name in _DEFAULTS:
+        return value == _DEFAULTS[name] if value is None or isinstance(value, str) else False
+    if isinstance(value, np.ndarray):
+        return not np.any(value)
+    if isinstance(value, tuple):
+        return not value
+    return value is None or value == 0.0
 
 
 @dataclass(frozen=True, eq=False)
 class Blade:
-    """A rotating blade: section properties at stations, root at the hub radius.
+    """A beam (a rotating blade or a tower): section properties at stations, a root.
 
     Properties vary linearly in ``r/L`` between stations (the BModes convention).
 
     Parameters
     ----------
     span : array_like
-        Stations ``r/L`` (-), strictly increasing from 0 to 1.
+        Stations ``r/L`` (-), non-decreasing from 0 to 1; a station may repeat once
+        (a step in the properties).
     mass_per_length : array_like
         ``m`` (kg/m), > 0.
     flap_stiffness, edge_stiffness : array_like
         Bending stiffness about the principal axes (N m^2), > 0: flapwise (bending out
-        of the chord) and edgewise (bending along the chord).
+        of the chord; a tower's fore-aft) and edgewise (along the chord; side-side).
     twist : array_like
         Structural twist of the principal axes (deg), the BModes ``str_tw``.
     length : float
-        Blade length ``L`` from root to tip (m), > 0.
+        Flexible length ``L`` from root to tip (m), > 0.
     hub_radius : float
-        Radius of the blade root ``R_H`` (m), >= 0.
+        Radius of the blade root ``R_H`` (m), >= 0 (a tower's rigid base height; it
+        does not enter a tower's modes).
     precone : float
         Precone ``beta`` (deg), in (-90, 90): the blade axis leans out of the plane of
         rotation; the distance to the axis is ``(R_H + s) cos beta``.
     pitch : float
         Pitch setting (deg), added to the twist.
     tip_mass : float
-        Point mass at the tip (kg), >= 0.
+        Point mass at the tip (kg), >= 0 (a tower's top mass: the rotor and nacelle).
     tip_flap_inertia, tip_edge_inertia : float
-        Rotary inertia of the tip mass (kg m^2), >= 0, about the tip section's principal
-        axes: flap (turned by flapwise slope) and edge (turned by edgewise slope).
-    torsion_stiffness, flap_inertia, edge_inertia, inertia_twist : array_like or None
-        Optional: ``GJ`` (N m^2, kept but unused: the bending model is torsionally
-        rigid), section mass moments of inertia (kg m) for the rotary inertia of
-        flapwise and edgewise bending, and the twist of their axes (deg; default the
-        structural twist).
+        Mass moments of inertia of the tip mass (kg m^2), >= 0, about its mass centre:
+        about the flapwise bending axis (BModes ``iyy_tip``; a tower's fore-aft
+        ``iyy_tip``) and the edgewise one (``ixx_tip``; side-side ``ixx_tip``).
+    torsion_stiffness : array_like or None
+        ``GJ`` (N m^2), > 0; ``None``: the sections are torsionally rigid.
+    flap_inertia, edge_inertia, inertia_twist : array_like or None
+        Section mass moments of inertia per length (kg m), >= 0, about the flapwise
+        and edgewise bending axes (their sum is the polar moment of torsion), and the
+        twist of their principal axes (deg; default the structural twist).
     axial_stiffness : array_like or None
-        Optional ``EA`` (N), > 0: the reduced models are inextensible; the
-        geometrically exact reference stretches with it (``None``: it picks a nearly
-        inextensible value).
+        ``EA`` (N), > 0; ``None``: inextensible (the geometrically exact reference
+        then picks a nearly inextensible value).
     hub_mass : float
         Mass of the rigid hub ``M_H`` (kg), >= 0: enters only the free-hub (spin-up)
         dynamics, never the modes at a held rotor speed.
@@ -160,7 +133,32 @@ class Blade:
     source : str
         The file it came from (empty when built in code).
     ignored : tuple of IgnoredInput
-        Inputs of the source file the model does not use.
+        Inputs of the source file the model does not use, each with its effect.
+    mass_centre_offset, shear_centre_offset, tension_centre_offset : array_like or None
+        Chordwise offsets from the reference axis (m), BModes' ``cg_offst``,
+        ``sc_offst`` and ``tc_offst`` (sign: :mod:`rotbeam.blade.fields`).
+    tip_torsion_inertia : float
+        Mass moment of inertia of the tip mass about the span axis (kg m^2), >= 0,
+        BModes ``izz_tip``.
+    tip_offset : float
+        Offset of the tip mass centre across the span (m), BModes' ``cm_loc``: along
+        the tip chord, signed as the section offsets, for a blade; fore-aft (downwind
+        positive) for a tower.
+    tip_axial_offset : float
+        Offset of the tip mass centre beyond the tip along the span (m), ``cm_axial``.
+    tip_flap_edge_product, tip_torsion_edge_product, tip_flap_torsion_product : float
+        Products of inertia of the tip mass (kg m^2), BModes' ``ixy_tip``, ``izx_tip``
+        and ``iyz_tip`` (x the edgewise bending axis, y the flapwise one, z the span).
+    kind : {"blade", "tower"}
+        A tower never rotates; its flap and edge directions are fore-aft and side-side.
+    root : {"clamped", "free", "axial_torsion", "pinned"}
+        The root condition (:data:`ROOTS`).
+    support : TowerSupport or None
+        Wires, platform and distributed springs of a tower.
+    adjustments : tuple of Adjustment
+        Factors of the source file (multipliers, tuners), applied or listed.
+    source_format : {"", "toml", "bmodes", "elastodyn"}
+        The format of ``source``; messages and lists name inputs as it does.
 
     Examples
     --------
@@ -193,49 +191,33 @@ class Blade:
     name: str = "blade"
     source: str = ""
     ignored: tuple[IgnoredInput, ...] = field(default=())
+    mass_centre_offset: np.ndarray | None = None
+    shear_centre_offset: np.ndarray | None = None
+    tension_centre_offset: np.ndarray | None = None
+    tip_torsion_inertia: float = 0.0
+    tip_offset: float = 0.0
+    tip_axial_offset: float = 0.0
+    tip_flap_edge_product: float = 0.0
+    tip_torsion_edge_product: float = 0.0
+    tip_flap_torsion_product: float = 0.0
+    kind: str = "blade"
+    root: str = "clamped"
+    support: TowerSupport | None = None
+    adjustments: tuple[Adjustment, ...] = field(default=())
+    source_format: str = ""
 
     def __post_init__(self) -> None:
-        s = _array("span", self.span, minimum=0.0, strict=False)
-        if s.size < 2:
-            raise InputError(f"span: need at least 2 stations, got {s.size}")
-        if s[0] != 0.0 or s[-1] != 1.0:
-            raise InputError(f"span: must run from 0 to 1, got {s[0]:g} .. {s[-1]:g}")
-        if np.any(np.diff(s) <= 0.0):
-            i = int(np.flatnonzero(np.diff(s) <= 0.0)[0]) + 1
-            raise InputError(f"span[{i}]: stations must increase strictly, got {s[i]:g}")
+        s = span_array(self.span)
         object.__setattr__(self, "span", s)
         for name in STATION_FIELDS:
-            if name == "span":
-                continue
             value = getattr(self, name)
-            if value is None:
-                continue
-            angle = name in ("twist", "inertia_twist")
-            positive = name in (
-                "mass_per_length",
-                "flap_stiffness",
-                "edge_stiffness",
-                "axial_stiffness",
+            if name != "span" and value is not None:
+                object.__setattr__(self, name, station_array(name, value, s.size))
+        for name in ("length", "hub_radius", "hub_mass") + _TIP_SCALARS:
+            object.__setattr__(
+                self, name, v.in_range(name, getattr(self, name), BLADE_RANGES[name])
             )
-            a = _array(name, value, minimum=None if angle else 0.0, strict=positive)
-            bounds = BLADE_RANGES.get(name)
-            out = ~((a >= bounds.low) & (a <= bounds.high)) if bounds else np.zeros(0, bool)
-            if bounds is not None and out.any():  # e.g. EI = 1e308 overflows the matrices
-                i = int(np.flatnonzero(out)[0])
-                raise InputError(f"{name}[{i}]: must be in {bounds.text()}, got {a[i]:g}")
-            if a.size != s.size:
-                raise InputError(
-                    f"{name}: expected {s.size} values (one per station), got {a.size}"
-                )
-            object.__setattr__(self, name, a)
-        for name in (
-            "length",
-            "hub_radius",
-            "tip_mass",
-            "tip_flap_inertia",
-            "tip_edge_inertia",
-            "hub_mass",
-        ):
+        for name in _TIP_SIGNED:
             object.__setattr__(
                 self, name, v.in_range(name, getattr(self, name), BLADE_RANGES[name])
             )
@@ -256,7 +238,30 @@ class Blade:
                 "rotor_speed",
                 v.in_range("rotor_speed", self.rotor_speed, BLADE_RANGES["rotor_speed"]),
             )
+        if self.kind not in KINDS:
+            raise InputError(f"kind: must be one of {', '.join(KINDS)}, got {self.kind!r}")
+        if self.root not in ROOTS:
+            raise InputError(f"root: must be one of {', '.join(ROOTS)}, got {self.root!r}")
+        if self.kind == "tower":
+            moving = [
+                f"{n} = {getattr(self, n):g}"
+                for n in ("precone", "pitch")
+                if getattr(self, n) != 0.0
+            ]
+            if self.rotor_speed:
+                moving.append(f"rotor_speed = {self.rotor_speed:g} rpm")
+            if moving:
+                raise InputError(f"kind: a tower does not rotate or pitch, got {moving[0]}")
+        elif self.support is not None:
+            raise InputError("support: only a tower (kind = 'tower') has a support")
+        if self.support is not None and self.support.wires:
+            high = max(w.height for w in self.support.wires)
+            if high > self.length:
+                raise InputError(
+                    f"wire height: must be within the tower (<= {self.length:g} m), got {high:g}"
+                )
         object.__setattr__(self, "ignored", tuple(self.ignored))
+        object.__setattr__(self, "adjustments", tuple(self.adjustments))
 
     @classmethod
     def uniform(
@@ -343,10 +348,13 @@ class Blade:
             and not np.any(self.twist)
             and self.pitch == 0.0
             and self.precone == 0.0
-            and self.tip_mass == 0.0
-            and self.tip_flap_inertia == 0.0
-            and self.tip_edge_inertia == 0.0
-            and not any(a is not None and np.any(a) for a in (self.flap_inertia, self.edge_inertia))
+            and self.kind == "blade"
+            and self.root == "clamped"
+            and all(getattr(self, n) == 0.0 for n in _TIP_SCALARS + _TIP_SIGNED)
+            and not any(
+                a is not None and np.any(a)
+                for a in (self.flap_inertia, self.edge_inertia, *self.offsets())
+            )
         )
 
     @property
@@ -407,6 +415,41 @@ class Blade:
         twist = self.inertia_twist if self.inertia_twist is not None else self.twist
         return flap, edge, twist
 
+    def source_name(self, name: str) -> str:
+        """How the source file names the field ``name`` (``"cg_offst"`` in a BModes deck).
+
+        Parameters
+        ----------
+        name : str
+            A field name of :class:`Blade`.
+
+        Returns
+        -------
+        str
+            The source format's name for it, or ``name`` itself.
+        """
+        return SOURCE_NAMES.get(self.source_format, {}).get(name, name)
+
+    def offsets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Mass-, shear- and tension-centre offsets at the stations.
+
+        Returns
+        -------
+        mass, shear, tension : ndarray
+            The offsets (m); zero where not given.
+        """
+        zero = np.zeros_like(self.span)
+        return tuple(  # type: ignore[return-value]
+            zero if getattr(self, n) is None else getattr(self, n) for n in _OFFSETS
+        )
+
+    @property
+    def has_offsets(self) -> bool:
+        """Whether any section or tip-mass offset, or tip product of inertia, is nonzero."""
+        return any(np.any(a) for a in self.offsets()) or any(
+            getattr(self, n) != 0.0 for n in _TIP_SIGNED
+        )
+
     def replace(self, **changes: Any) -> Blade:
         """A copy with some fields changed (validated again).
 
@@ -443,13 +486,16 @@ class Blade:
             name: None if getattr(self, name) is None else getattr(self, name) * ms
             for name in ("flap_inertia", "edge_inertia")
         }
+        tip = {
+            name: getattr(self, name) * ms
+            for name in _TIP_SCALARS + _TIP_SIGNED
+            if name not in ("tip_offset", "tip_axial_offset")
+        }
         return self.replace(
             mass_per_length=self.mass_per_length * ms,
             flap_stiffness=self.flap_stiffness * ks,
             edge_stiffness=self.edge_stiffness * ks,
-            tip_mass=self.tip_mass * ms,
-            tip_flap_inertia=self.tip_flap_inertia * ms,
-            tip_edge_inertia=self.tip_edge_inertia * ms,
+            **tip,
             **opt,
         )
 
@@ -476,12 +522,32 @@ class Blade:
         out: dict[str, Any] = {}
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
+            if f.name in _AT_DEFAULT_OMITTED and _is_default(f.name, value):
+                continue  # descriptions without them keep their content digests
             if isinstance(value, np.ndarray):
                 value = value.tolist()
             elif f.name == "ignored":
                 value = [item.to_dict() for item in value]
+            elif f.name == "support":
+                value = value.to_dict()
+            elif f.name in ("adjustments", "source_format"):
+                continue  # provenance (adjustments are already applied): provenance()
             out[f.name] = value
         return out
+
+    def provenance(self) -> dict[str, Any]:
+        """Where the description came from and what reading it did.
+
+        Returns
+        -------
+        dict
+            ``source``, ``ignored`` inputs and ``adjustments`` (factors applied or listed).
+        """
+        return {
+            "source": self.source,
+            "ignored": [item.to_dict() for item in self.ignored],
+            "adjustments": [item.to_dict() for item in self.adjustments],
+        }
 
     def to_toml(self) -> str:
         """TOML text that :func:`rotbeam.blade.load_blade` reads back to an equal blade.
@@ -489,30 +555,11 @@ class Blade:
         Returns
         -------
         str
-            The blade-file text.
+            The blade-file text (the layout of :func:`rotbeam.blade.read_blade_toml`).
         """
-        lines = ["[blade]", f"name = {json.dumps(self.name)}"]
-        lines += [f"length = {self.length!r}", f"hub_radius = {self.hub_radius!r}"]
-        lines += [f"precone = {self.precone!r}", f"pitch = {self.pitch!r}"]
-        lines.append(f"hub_mass = {self.hub_mass!r}")
-        if self.hub_inertia is not None:
-            lines.append(f"hub_inertia = {self.hub_inertia!r}")
-        if self.rotor_speed is not None:
-            lines.append(f"rotor_speed = {self.rotor_speed!r}")
-        lines += [
-            "",
-            "[tip]",
-            f"mass = {self.tip_mass!r}",
-            f"flap_inertia = {self.tip_flap_inertia!r}",
-            f"edge_inertia = {self.tip_edge_inertia!r}",
-            "",
-            "[stations]",
-        ]
-        for name in STATION_FIELDS:
-            value = getattr(self, name)
-            if value is not None:
-                lines.append(f"{name} = [{', '.join(repr(float(x)) for x in value)}]")
-        return "\n".join(lines) + "\n"
+        from .toml_layout import blade_toml
+
+        return blade_toml(self)
 
     def same_as(self, other: Blade) -> bool:
         """Whether two blades have the same inputs.
@@ -529,11 +576,18 @@ class Blade:
             the ignored inputs do not count).
         """
         for f in dataclasses.fields(self):
+            if f.name in ("source", "ignored", "adjustments", "source_format"):
+                continue
             a, b = getattr(self, f.name), getattr(other, f.name)
-            if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+            if f.name in _OFFSETS:
+                a, b = (np.zeros_like(self.span) if x is None else x for x in (a, b))
+            if f.name == "support":
+                if (a is None) != (b is None) or (a is not None and a.to_dict() != b.to_dict()):
+                    return False
+            elif isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
                 if a is None or b is None or not np.array_equal(a, b):
                     return False
-            elif f.name not in ("source", "ignored") and a != b:
+            elif a != b:
                 return False
         return True
 

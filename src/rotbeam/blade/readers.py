@@ -1,9 +1,8 @@
-"""Blade readers: TOML (stations inline or a CSV table), BModes and ElastoDyn files.
+"""Beam readers: TOML (stations inline or a CSV table), BModes, ElastoDyn and OpenFAST.
 
-:func:`load_blade` picks the reader from the file: ``.toml`` is rotbeam's own layout,
-``.bmi`` a BModes main file, anything else an ElastoDyn main file. Every reader
-raises :class:`~rotbeam.errors.InputError` with one line naming the file and the
-key or line at fault.
+:func:`load_blade` recognises the kind of file from its content and picks the reader.
+Every reader raises :class:`~rotbeam.errors.InputError` with one line naming the file
+and the key or line at fault.
 """
 
 from __future__ import annotations
@@ -15,41 +14,32 @@ from typing import Any
 
 from .. import _validate as v
 from ..errors import InputError
-from .description import STATION_FIELDS, Blade
+from .description import Blade
+from .fields import STATION_FIELDS
+from .toml_layout import SCALARS as _SCALARS
+from .toml_layout import STRINGS as _STRINGS
 
 __all__ = ["load_blade", "read_blade_toml"]
 
-# TOML section -> {key: Blade field}; one table so the reader, writer and docs agree.
-_SCALARS: dict[str, dict[str, str]] = {
-    "blade": {
-        "name": "name",
-        "length": "length",
-        "tip_radius": "tip_radius",
-        "hub_radius": "hub_radius",
-        "precone": "precone",
-        "pitch": "pitch",
-        "rotor_speed": "rotor_speed",
-        "hub_mass": "hub_mass",
-        "hub_inertia": "hub_inertia",
-    },
-    "tip": {
-        "mass": "tip_mass",
-        "flap_inertia": "tip_flap_inertia",
-        "edge_inertia": "tip_edge_inertia",
-    },
-}
 
+def load_blade(path: str | Path, *, part: str | None = None, warn: bool = True) -> Blade:
+    """Read a blade or a tower from a TOML, BModes, ElastoDyn or OpenFAST file.
 
-def load_blade(path: str | Path, *, warn: bool = True) -> Blade:
-    """Read a blade from a TOML, BModes (``.bmi``) or ElastoDyn main file.
+    The kind of file is recognised from its content (:mod:`.filetype`) before any
+    parsing, so a file that is not a beam input (an image, a CSV table, an ElastoDyn
+    blade file on its own) is refused with a message that says what it is and what to
+    pass instead.
 
     Parameters
     ----------
     path : str or Path
-        The file. ``.toml``: rotbeam's layout (see :func:`read_blade_toml`);
-        ``.bmi``: a BModes blade main file with its section-properties file;
-        otherwise: an OpenFAST ElastoDyn main file naming its blade file (needs the
-        ``openfast`` extra).
+        rotbeam's TOML (see :func:`read_blade_toml`); a BModes main file (``.bmi``,
+        with its section-properties file; a blade or a tower deck); an ElastoDyn main
+        file (naming its blade and tower files); or an OpenFAST main file (``.fst``,
+        naming its ElastoDyn file).
+    part : {"blade", "tower"} or None
+        Which beam of an ElastoDyn or OpenFAST model (default the blade); for a BModes
+        deck or a TOML file, the kind it must describe (``None``: whatever it is).
     warn : bool
         Log a warning for each ignored input that is nonzero.
 
@@ -63,23 +53,49 @@ def load_blade(path: str | Path, *, warn: bool = True) -> Blade:
     InputError
         One line naming the file and the key or line at fault.
     """
+    from .filetype import file_kind, refuse
+
     path = Path(path)
+    if part not in (None, "blade", "tower"):
+        raise InputError(f"part: must be 'blade' or 'tower', got {part!r}")
     if not path.is_file():
         raise InputError(f"blade file {path}: no such file")
-    suffix = path.suffix.lower()
-    if suffix == ".toml":
+    kind, detail = file_kind(path)
+    if kind == "openfast":
+        path = _elastodyn_of(path)
+        kind = "elastodyn"
+    if kind == "toml" or (kind == "text" and path.suffix.lower() == ".toml"):
         blade = read_blade_toml(path)
-    elif suffix == ".bmi":
+    elif kind == "bmodes":
         from .bmodes import read_bmodes
 
         blade = read_bmodes(path)
-    else:
+    elif kind == "elastodyn":
         from .elastodyn import read_elastodyn
 
-        blade = read_elastodyn(path)
+        blade = read_elastodyn(path, part=part or "blade")
+    else:
+        raise refuse(path, kind, detail)
+    if part is not None and blade.kind != part:
+        raise InputError(
+            f"blade file {path}: describes a {blade.kind}, not a {part} (part = {part!r})"
+        )
     if warn:
         blade.warn_ignored()
     return blade
+
+
+def _elastodyn_of(path: Path) -> Path:
+    """The ElastoDyn main file an OpenFAST main file names (``EDFile``)."""
+    from .fast_text import FastFile
+
+    fst = FastFile(path, "OpenFAST file")
+    name = fst.text("EDFile").replace("\\", "/")
+    target = path.parent / name
+    if not target.is_file():
+        e = fst.entry("EDFile")
+        raise InputError(f"OpenFAST file {path} line {e.line}: EDFile: no such file {target}")
+    return target
 
 
 def read_blade_toml(path: str | Path) -> Blade:
@@ -96,10 +112,18 @@ def read_blade_toml(path: str | Path) -> Blade:
         rotor_speed = 12.1     # rpm, optional
         hub_mass = 0.0         # kg, optional: the free hub of a spin-up
         hub_inertia = 0.0      # kg m^2, optional (default M_H R_H^2 / 2)
-        [tip]                  # optional
+        kind = "blade"         # or "tower" (never rotates), optional
+        root = "clamped"       # "free", "axial_torsion" or "pinned", optional
+        [tip]                  # optional; inertias about the tip mass's centre
         mass = 0.0             # kg
         flap_inertia = 0.0     # kg m^2
         edge_inertia = 0.0     # kg m^2
+        torsion_inertia = 0.0  # kg m^2
+        offset = 0.0           # m, across the span (BModes cm_loc)
+        axial_offset = 0.0     # m, beyond the tip (cm_axial)
+        flap_edge_product = 0.0     # kg m^2 (ixy_tip)
+        torsion_edge_product = 0.0  # (izx_tip)
+        flap_torsion_product = 0.0  # (iyz_tip)
         [stations]
         span = [0.0, 0.5, 1.0]             # r/L
         mass_per_length = [...]            # kg/m
@@ -107,7 +131,8 @@ def read_blade_toml(path: str | Path) -> Blade:
         edge_stiffness = [...]             # N m^2
         twist = [...]                      # deg
         # optional: torsion_stiffness, flap_inertia, edge_inertia, inertia_twist,
-        # axial_stiffness
+        # axial_stiffness, mass_centre_offset, shear_centre_offset,
+        # tension_centre_offset (m)
         # or instead of the arrays: table = "sections.csv" (same names as columns)
 
     Parameters
@@ -130,7 +155,7 @@ def read_blade_toml(path: str | Path) -> Blade:
 
 def _from_mapping(data: dict[str, Any], path: Path) -> Blade:
     v.no_unknown_keys("", data, ("blade", "tip", "stations"))
-    kwargs: dict[str, Any] = {"source": str(path)}
+    kwargs: dict[str, Any] = {"source": str(path), "source_format": "toml"}
     for section, keys in _SCALARS.items():
         table = data.get(section, {})
         if not isinstance(table, dict):
@@ -139,9 +164,9 @@ def _from_mapping(data: dict[str, Any], path: Path) -> Blade:
         for key, attr in keys.items():
             if key in table:
                 value = table[key]
-                if key == "name":
+                if key in _STRINGS:
                     if not isinstance(value, str):
-                        raise InputError(f"blade.name: expected a string, got {value!r}")
+                        raise InputError(f"blade.{key}: expected a string, got {value!r}")
                     kwargs[attr] = value
                 else:
                     kwargs[attr] = v.real(f"{section}.{key}", value)
@@ -166,7 +191,8 @@ def _from_mapping(data: dict[str, Any], path: Path) -> Blade:
     else:
         v.no_unknown_keys("stations", stations, STATION_FIELDS)
         columns = stations
-    for key, (required, _) in STATION_FIELDS.items():
+    for key, spec in STATION_FIELDS.items():
+        required = spec.required
         if key in columns:
             kwargs[key] = _prefixed(f"stations.{key}", columns[key])
         elif required:

@@ -81,7 +81,7 @@ class Discretisation:
 
 def mesh(blade: Blade, discretisation: Discretisation = Discretisation()) -> np.ndarray:
     """Node positions ``zeta`` (-): every station, each interval split into equal parts."""
-    s = blade.span
+    s = np.unique(blade.span)  # a repeated station (a step) is one node
     parts = np.maximum(
         discretisation.refine, np.ceil(np.diff(s) / discretisation.max_element - 1e-9).astype(int)
     )
@@ -179,6 +179,12 @@ def assemble(blade: Blade, discretisation: Discretisation = Discretisation()) ->
     discretisation : Discretisation
         The mesh; nodes always include every station.
     """
+    if blade.root != "clamped" or blade.support is not None:
+        from ..errors import InputError
+
+        raise InputError(
+            f"root: only a clamped root without tower supports is solved, got {blade.root!r}"
+        )
     nodes = mesh(blade, discretisation)
     L = blade.length
     le = np.diff(nodes)

@@ -51,17 +51,27 @@ def ordinal(n: int) -> str:
 def unused_inputs(blade: Blade) -> tuple[IgnoredInput, ...]:
     """The blade's ignored inputs plus those the bending model never uses."""
     extra = []
-    if blade.torsion_stiffness is not None and not any(
-        i.name in ("tor_stff", "torsion_stiffness") for i in blade.ignored
+    for name, reason, warn in (
+        ("torsion_stiffness", "sections taken torsionally rigid (no torsion modes)", False),
+        ("axial_stiffness", "blade taken inextensible (no axial modes)", False),
+        ("mass_centre_offset", "mass centre taken on the reference axis", True),
+        ("shear_centre_offset", "shear centre taken on the reference axis", True),
+        ("tension_centre_offset", "tension centre taken on the reference axis", True),
     ):
-        extra.append(
-            IgnoredInput(
-                "torsion_stiffness",
-                float(np.max(blade.torsion_stiffness)),
-                "sections taken torsionally rigid (no torsion modes)",
-                warn=False,
-            )
-        )
+        values = getattr(blade, name)
+        if values is not None:
+            size = float(np.max(np.abs(values)))
+            extra.append(IgnoredInput(blade.source_name(name), size, reason, warn))
+    for name, reason in (
+        ("tip_torsion_inertia", "no torsion degree of freedom"),
+        ("tip_offset", "tip mass taken on the blade axis"),
+        ("tip_axial_offset", "tip mass taken at the tip"),
+        ("tip_flap_edge_product", "tip inertia taken about its principal axes"),
+        ("tip_torsion_edge_product", "tip inertia taken about its principal axes"),
+        ("tip_flap_torsion_product", "tip inertia taken about its principal axes"),
+    ):
+        if getattr(blade, name):
+            extra.append(IgnoredInput(blade.source_name(name), abs(getattr(blade, name)), reason))
     return tuple(blade.ignored) + tuple(extra)
 
 
