@@ -1,32 +1,23 @@
-r"""Finite-element matrices of a rotating, twisted, preconed blade (Hermite cubics).
+r"""Finite-element matrices of a rotating blade or a tower: bending, twist and stretch.
 
-The blade bends out of the plane of rotation (``w``) and in it (``v``); the root is
-clamped at the hub radius ``R_H``. About the straight, unloaded blade at a held
-rotor speed ``Omega`` the small-vibration energies are (``s`` from the root,
-``theta = twist + pitch``, ``beta`` the precone)
+The unknowns are the displacements of the twist axis out of the plane of rotation
+(``w``) and in it (``v``), the twist ``phi`` of the sections and the stretch ``u``
+along the span; their energies at each point of the span are the quadratic forms of
+:mod:`rotbeam.modes.sections`. ``w`` and ``v`` are Hermite cubics (continuous slopes);
+``phi`` and ``u`` are quadratic Lagrange polynomials (a node at each end and one in the
+middle of every element). Both give eigenvalue errors falling as ``h^4``: the cubic's
+energy error is ``O(h^4)`` for bending, the quadratic's ``O(h^4)`` for the second-order
+twist and stretch equations (the convergence test fits the slope for each family).
 
-.. math::
-    U &= \tfrac12\int_0^L \kappa^T R_\theta\,\mathrm{diag}(EI_f, EI_e)\,R_\theta^T \kappa\,ds
-       + \tfrac12\int_0^L N\,(w'^2 + v'^2)\,ds
-       - \tfrac12\Omega^2\!\int_0^L m\,(v^2 + \sin^2\!\beta\,w^2)\,ds
-       - \tfrac12\Omega^2 M_t (v_L^2 + \sin^2\!\beta\,w_L^2),\\
-    T &= \tfrac12\int_0^L \big[m(\dot w^2 + \dot v^2)
-        + I_f\,\dot u_f'^2 + I_e\,\dot u_e'^2\big]\,ds + \text{tip mass},\\
-    N(s) &= \Omega^2\cos^2\!\beta\Big[\int_s^L m(\sigma)(R_H + \sigma)\,d\sigma
-        + M_t (R_H + L)\Big],
+Nodes sit on every property station, so each element sees properties that are linear
+(no jumps inside an element); a tower's wire heights and the ends of its distributed
+support tables are nodes too. Gauss-Legendre rules of 6 points per element integrate
+the polynomial terms exactly (degree <= 7) and the twisted stiffness to far below the
+discretisation error.
 
-with curvatures ``kappa = (w'', v'')`` and the principal components
-``u_f = w cos(theta) + v sin(theta)``, ``u_e = v cos(theta) - w sin(theta)``. The
-``-m Omega^2 v`` term is the in-plane softening of the paper's model (the distance
-to the axis changes with ``v``; with precone ``w`` changes it by ``-w sin beta``).
-Coriolis coupling and the steady deflection under the centrifugal load are left
-out (real modes about the straight blade, as BModes computes them).
-
-Elements are Hermite cubics in ``zeta = s/L`` with nodes on every property station,
-so each element sees properties that are linear (no jumps inside an element).
-Gauss-Legendre rules of 6 points per element integrate the mass, tension and
-softening terms exactly (degree <= 7 polynomials) and the twisted stiffness to
-well below the discretisation error. Eigenvalue errors fall as ``h^4``.
+Twist and stretch are included when they couple to bending (:class:`ModelOptions`):
+without section or tip-mass offsets they are separate problems, and the bending model
+alone is the fast path (today's matrices, ``w, w', v, v'`` per node).
 """
 
 from __future__ import annotations
@@ -34,15 +25,28 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Literal
 
 import numpy as np
 
 from .. import _validate as v
 from ..blade.description import Blade
+from ..errors import InputError
+from .ends import root_fixed, support_matrices, tip_matrices
+from .sections import VARIABLES, section_points
 
-__all__ = ["Discretisation", "BladeMatrices", "assemble", "mesh"]
+__all__ = [
+    "DOF_PER_NODE",
+    "BladeMatrices",
+    "Discretisation",
+    "Layout",
+    "ModelOptions",
+    "assemble",
+    "mesh",
+    "tension_per_omega2",
+]
 
-DOF_PER_NODE = 4  # w, dw/dzeta, v, dv/dzeta
+DOF_PER_NODE = 4  # bending: w, dw/dzeta, v, dv/dzeta (the nodal layout of `full_vector`)
 
 
 @dataclass(frozen=True)
@@ -79,9 +83,124 @@ class Discretisation:
         )
 
 
+@dataclass(frozen=True)
+class ModelOptions:
+    """Which physics the modes keep: the conventions BModes and ElastoDyn differ on.
+
+    Parameters
+    ----------
+    torsion : bool or None
+        Twist of the sections as a degree of freedom (needs ``torsion_stiffness``).
+        ``None``: when something couples it to bending (a mass- or shear-centre
+        offset, a tip mass off the twist axis, a tip product of inertia with the span
+        axis); otherwise the sections are torsionally rigid and the torsion modes,
+        which then do not change the bending ones, are not computed. BModes always
+        has it; ElastoDyn never.
+    axial : bool or None
+        Stretch along the span as a degree of freedom (needs ``axial_stiffness``).
+        ``None``: when a tension-centre offset couples it to bending. BModes always has
+        it; ElastoDyn never.
+    rotary_inertia : bool
+        Bending rotary inertia of the sections from ``flap_inertia`` and
+        ``edge_inertia`` (a Rayleigh beam). BModes and ElastoDyn leave it out (BModes
+        uses those inertias only for torsion); it raises no frequency and lowers the
+        higher edge modes by up to ~2 % on real blades.
+    twist_axis : {"shear_centre", "reference"}
+        The axis the sections twist about. ``"shear_centre"``: the mass-centre and
+        tension-centre offsets act from the shear centre, so the answer does not
+        depend on where the reference axis is drawn. ``"reference"``: BModes' choice
+        (it measures the mass-centre offset from the reference axis and uses the
+        shear-centre offset only in the tension-centre offset).
+    """
+
+    torsion: bool | None = None
+    axial: bool | None = None
+    rotary_inertia: bool = True
+    twist_axis: Literal["shear_centre", "reference"] = "shear_centre"
+    inertia_interpolation: Literal["linear", "gyration"] = "linear"
+
+    @classmethod
+    def bmodes(cls) -> ModelOptions:
+        """BModes v3.00's conventions: twist and stretch always, no bending rotary inertia,
+        twist about the reference axis, radii of gyration linear between stations.
+
+        Returns
+        -------
+        ModelOptions
+            The options that reproduce converged BModes where its physics is right.
+        """
+        return cls(
+            torsion=True,
+            axial=True,
+            rotary_inertia=False,
+            twist_axis="reference",
+            inertia_interpolation="gyration",
+        )
+
+    @classmethod
+    def elastodyn(cls) -> ModelOptions:
+        """ElastoDyn's blade and tower: bending only, no rotary inertia.
+
+        Returns
+        -------
+        ModelOptions
+            Torsionally rigid, inextensible sections without rotary inertia.
+        """
+        return cls(torsion=False, axial=False, rotary_inertia=False)
+
+    def __post_init__(self) -> None:
+        for name in ("torsion", "axial"):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, bool):
+                raise InputError(f"{name}: must be true, false or None (automatic), got {value!r}")
+        if not isinstance(self.rotary_inertia, bool):
+            raise InputError(f"rotary_inertia: must be true or false, got {self.rotary_inertia!r}")
+        if self.twist_axis not in ("shear_centre", "reference"):
+            raise InputError(
+                f"twist_axis: must be 'shear_centre' or 'reference', got {self.twist_axis!r}"
+            )
+        if self.inertia_interpolation not in ("linear", "gyration"):
+            raise InputError(
+                "inertia_interpolation: must be 'linear' or 'gyration', got "
+                f"{self.inertia_interpolation!r}"
+            )
+
+    def to_dict(self) -> dict[str, object]:
+        """The options as JSON-ready data.
+
+        Returns
+        -------
+        dict
+            Field name -> value.
+        """
+        return {
+            "torsion": self.torsion,
+            "axial": self.axial,
+            "rotary_inertia": self.rotary_inertia,
+            "twist_axis": self.twist_axis,
+            "inertia_interpolation": self.inertia_interpolation,
+        }
+
+
 def mesh(blade: Blade, discretisation: Discretisation = Discretisation()) -> np.ndarray:
-    """Node positions ``zeta`` (-): every station, each interval split into equal parts."""
+    """Node positions ``zeta`` (-): every station (and support point), each interval split.
+
+    Parameters
+    ----------
+    blade : Blade
+        The description: its stations, and a tower's wire heights and support tables.
+    discretisation : Discretisation
+        Largest element and least elements per interval.
+
+    Returns
+    -------
+    ndarray
+        Increasing ``zeta`` from 0 to 1.
+    """
     s = np.unique(blade.span)  # a repeated station (a step) is one node
+    if blade.support is not None:
+        extra = blade.support.breakpoints / blade.length
+        s = np.unique(np.concatenate([s, extra[(extra > 0.0) & (extra < 1.0)]]))
     parts = np.maximum(
         discretisation.refine, np.ceil(np.diff(s) / discretisation.max_element - 1e-9).astype(int)
     )
@@ -122,13 +241,92 @@ def element_functions(
     return h * scale, d1 * scale / le, d2 * scale / le**2
 
 
+def lagrange_functions(lengths: np.ndarray, xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Quadratic Lagrange functions (nodes at ``xi`` = 0, 1/2, 1) and their d/dzeta.
+
+    Returns arrays ``(element, point, 3)`` for dofs ``(f_a, f_mid, f_b)``.
+    """
+    xi = np.asarray(xi)
+    f = np.stack([2 * xi * xi - 3 * xi + 1, 4 * xi * (1 - xi), 2 * xi * xi - xi], axis=-1)
+    d = np.stack([4 * xi - 3, 4 - 8 * xi, 4 * xi - 1], axis=-1)
+    le = lengths[:, None, None]
+    return f * np.ones_like(le), d / le
+
+
+@dataclass(frozen=True, eq=False)
+class Layout:
+    """Where each unknown sits in the global vector.
+
+    Per node ``w, w', v, v'`` (slopes per unit ``zeta``), then ``phi`` and ``u`` if
+    present; per element after its first node, the mid-element ``phi`` and ``u``.
+
+    Parameters
+    ----------
+    torsion, axial : bool
+        Whether ``phi`` and ``u`` are unknowns.
+    n_nodes : int
+        Number of nodes.
+    """
+
+    torsion: bool
+    axial: bool
+    n_nodes: int
+
+    @property
+    def per_node(self) -> int:
+        return DOF_PER_NODE + int(self.torsion) + int(self.axial)
+
+    @property
+    def per_element(self) -> int:
+        return int(self.torsion) + int(self.axial)
+
+    @property
+    def size(self) -> int:
+        """All unknowns, the root's included."""
+        return self.n_nodes * self.per_node + (self.n_nodes - 1) * self.per_element
+
+    def node(self, k: np.ndarray | int) -> np.ndarray:
+        """Start index of node ``k``'s block."""
+        return np.asarray(k) * (self.per_node + self.per_element)
+
+    def index(self, name: str) -> np.ndarray:
+        """Global indices of one unknown at every node: ``(node,)`` (``(node, 2)`` for
+        ``w`` and ``v``: value and slope); ``phi_mid``/``u_mid``: ``(element,)``."""
+        k = np.arange(self.n_nodes)
+        base = self.node(k)
+        offsets = {"w": (0, 1), "v": (2, 3)}
+        if name in offsets:
+            return base[:, None] + np.array(offsets[name])
+        extra = DOF_PER_NODE
+        for present, key in ((self.torsion, "phi"), (self.axial, "u")):
+            if present:
+                if name == key:
+                    return base + extra
+                if name == f"{key}_mid":
+                    return self.node(np.arange(self.n_nodes - 1)) + self.per_node + (extra - 4)
+                extra += 1
+        raise InputError(f"component: the model has no {name!r} unknown")
+
+    def element_index(self) -> np.ndarray:
+        """``(element, dof)`` global indices of the element dofs
+        ``(w_a, w'_a, w_b, w'_b, v_a, v'_a, v_b, v'_b[, phi_a, phi_m, phi_b][, u_a, u_m, u_b])``."""
+        e = np.arange(self.n_nodes - 1)
+        w, vv = self.index("w"), self.index("v")
+        cols = [w[e, 0], w[e, 1], w[e + 1, 0], w[e + 1, 1]]
+        cols += [vv[e, 0], vv[e, 1], vv[e + 1, 0], vv[e + 1, 1]]
+        for present, key in ((self.torsion, "phi"), (self.axial, "u")):
+            if present:
+                nodal, mid = self.index(key), self.index(f"{key}_mid")
+                cols += [nodal[e], mid, nodal[e + 1]]
+        return np.stack(cols, axis=1)
+
+
 @dataclass(frozen=True, eq=False)
 class BladeMatrices:
-    """Assembled matrices of one blade on one mesh (clamped root dofs removed).
+    """Assembled matrices of one beam on one mesh (fixed root unknowns removed).
 
-    ``K(Omega) = stiffness + Omega^2 * (geometric - softening)`` (N/m per unit dof,
-    ``Omega`` in rad/s) and ``mass``; dofs per node ``(w, dw/dzeta, v, dv/dzeta)``
-    for nodes 1..n (node 0, the root, is clamped).
+    ``K(Omega) = stiffness + Omega^2 * (geometric - softening)`` (``Omega`` in rad/s)
+    and ``mass``, over the free unknowns ``free`` of :attr:`layout`.
     """
 
     blade: Blade
@@ -138,21 +336,60 @@ class BladeMatrices:
     softening: np.ndarray
     mass: np.ndarray
     discretisation: Discretisation
+    layout: Layout
+    free: np.ndarray
+    model: ModelOptions
 
     @property
     def size(self) -> int:
         return int(self.mass.shape[0])
 
-    def full_vector(self, x: np.ndarray) -> np.ndarray:
-        """Free dofs ``x`` (..., size) -> nodal array (..., node, 4) with the root's zeros."""
+    @property
+    def torsion(self) -> bool:
+        return self.layout.torsion
+
+    @property
+    def axial(self) -> bool:
+        return self.layout.axial
+
+    def full(self, x: np.ndarray) -> np.ndarray:
+        """Free unknowns ``x`` (..., size) -> all unknowns (..., layout.size), fixed ones 0."""
         x = np.asarray(x)
-        out = np.zeros(x.shape[:-1] + (self.nodes.size, DOF_PER_NODE))
-        out[..., 1:, :] = x.reshape(x.shape[:-1] + (self.nodes.size - 1, DOF_PER_NODE))
+        out = np.zeros(x.shape[:-1] + (self.layout.size,))
+        out[..., self.free] = x
         return out
+
+    def full_vector(self, x: np.ndarray) -> np.ndarray:
+        """Free unknowns ``x`` (..., size) -> bending nodal array (..., node, 4):
+        ``w, dw/dzeta, v, dv/dzeta`` with the root's (zero when fixed)."""
+        q = self.full(x)
+        w, vv = self.layout.index("w"), self.layout.index("v")
+        return np.concatenate([q[..., w], q[..., vv]], axis=-1)
+
+    def component(self, x: np.ndarray, name: str) -> np.ndarray:
+        """Nodal values ``(..., node)`` of ``"phi"`` (rad) or ``"u"`` (m); zero if absent."""
+        if name not in ("phi", "u"):
+            raise InputError(f"component: must be 'phi' or 'u', got {name!r}")
+        present = self.torsion if name == "phi" else self.axial
+        x = np.asarray(x)
+        if not present:
+            return np.zeros(x.shape[:-1] + (self.nodes.size,))
+        return self.full(x)[..., self.layout.index(name)]
+
+    def midpoints(self, x: np.ndarray, name: str) -> np.ndarray:
+        """Mid-element values ``(..., element)`` of ``"phi"`` or ``"u"``; zero if absent."""
+        present = self.torsion if name == "phi" else self.axial
+        x = np.asarray(x)
+        if not present:
+            return np.zeros(x.shape[:-1] + (self.nodes.size - 1,))
+        return self.full(x)[..., self.layout.index(f"{name}_mid")]
 
 
 def tension_per_omega2(blade: Blade, zeta: np.ndarray) -> np.ndarray:
-    """``N / Omega^2`` (kg m) at ``zeta``, exact for linear mass between stations."""
+    """``N / Omega^2`` (kg m) at ``zeta``, exact for linear mass between stations.
+
+    The tip mass pulls at its own radius, ``R_H + L`` plus its axial offset.
+    """
     s, m, L, R = blade.span, blade.mass_per_length, blade.length, blade.hub_radius
     g, gw = gauss_legendre(3)  # exact for the quadratic m (R + L sigma)
 
@@ -166,10 +403,40 @@ def tension_per_omega2(blade: Blade, zeta: np.ndarray) -> np.ndarray:
     j = np.clip(np.searchsorted(s, zeta, side="right") - 1, 0, s.size - 2)
     partial = integral(zeta, s[j + 1])
     cos2 = math.cos(math.radians(blade.precone)) ** 2
-    return cos2 * (partial + from_station[j + 1] + blade.tip_mass * (R + L))
+    tip = blade.tip_mass * (R + L + blade.tip_axial_offset)
+    return cos2 * (partial + from_station[j + 1] + tip)
 
 
-def assemble(blade: Blade, discretisation: Discretisation = Discretisation()) -> BladeMatrices:
+def resolve(blade: Blade, model: ModelOptions) -> tuple[bool, bool]:
+    """Whether the model of ``blade`` twists and stretches (``torsion``, ``axial``)."""
+
+    def need(flag: bool | None, name: str, field: str, coupled: bool) -> bool:
+        given = getattr(blade, field) is not None
+        if flag is True and not given:
+            raise InputError(f"{name}: needs {field} ({blade.name!r} has none)")
+        return given and (coupled if flag is None else flag)
+
+    e_g, e_s, e_t = blade.offsets()
+    mass_offset = e_g if model.twist_axis == "reference" else e_g - e_s
+    tip_off = blade.tip_offset != 0.0 or (
+        model.twist_axis == "shear_centre" and e_s[-1] != 0.0 and blade.tip_mass != 0.0
+    )
+    twist_coupled = bool(
+        np.any(mass_offset)
+        or (blade.tip_mass and tip_off)
+        or blade.tip_torsion_edge_product
+        or blade.tip_flap_torsion_product
+    )
+    torsion = need(model.torsion, "torsion", "torsion_stiffness", twist_coupled)
+    axial = need(model.axial, "axial", "axial_stiffness", bool(np.any(e_t - e_s)))
+    return torsion, axial
+
+
+def assemble(
+    blade: Blade,
+    discretisation: Discretisation = Discretisation(),
+    model: ModelOptions = ModelOptions(),
+) -> BladeMatrices:
     """Assemble stiffness, geometric (tension), softening and mass matrices.
 
     Parameters
@@ -178,90 +445,128 @@ def assemble(blade: Blade, discretisation: Discretisation = Discretisation()) ->
         The description (properties linear between stations).
     discretisation : Discretisation
         The mesh; nodes always include every station.
-    """
-    if blade.root != "clamped" or blade.support is not None:
-        from ..errors import InputError
+    model : ModelOptions
+        Which physics to keep.
 
-        raise InputError(
-            f"root: only a clamped root without tower supports is solved, got {blade.root!r}"
-        )
+    Returns
+    -------
+    BladeMatrices
+        The matrices over the free unknowns.
+    """
+    torsion, axial = resolve(blade, model)
     nodes = mesh(blade, discretisation)
+    layout = Layout(torsion, axial, nodes.size)
     L = blade.length
     le = np.diff(nodes)
     xg, wg = gauss_legendre(discretisation.gauss_points)
     xi = 0.5 * (xg + 1.0)
     zeta = nodes[:-1, None] + le[:, None] * xi  # (element, point)
-    wq = 0.5 * wg[None, :] * le[:, None]  # d zeta weights
-    h, d1, d2 = element_functions(le, xi)
+    wq = 0.5 * wg[None, :] * le[:, None] * L  # ds weights
+    springs = added = None
+    if blade.support is not None:
+        z = zeta * L
+        springs = None if blade.support.springs is None else blade.support.springs.at(z)
+        added = None if blade.support.added_mass is None else blade.support.added_mass.at(z)
+    points = section_points(
+        blade,
+        zeta,
+        tension_per_omega2(blade, zeta),
+        rotary_inertia=model.rotary_inertia,
+        twist_axis=model.twist_axis,
+        inertia_interpolation=model.inertia_interpolation,
+        springs=springs,
+        added_mass=added,
+    )
+    b = _b_matrix(le, xi, L, torsion, axial)  # (element, point, variable, dof)
+    keep = _used(torsion, axial)
+    b = b[:, :, keep, :]
 
-    def at(values: np.ndarray) -> np.ndarray:
-        return np.interp(zeta, blade.span, values)
+    def integrate(a: np.ndarray) -> np.ndarray:
+        a = a[..., keep[:, None], keep[None, :]] * wq[..., None, None]
+        return np.einsum("epvi,epvu,epuj->eij", b, a, b, optimize=True)
 
-    theta = np.radians(at(blade.twist) + blade.pitch)
-    c, s = np.cos(theta), np.sin(theta)
-    ef, ee = at(blade.flap_stiffness), at(blade.edge_stiffness)
-    e_ww = ef * c * c + ee * s * s
-    e_vv = ef * s * s + ee * c * c
-    e_wv = (ef - ee) * s * c
-    m = at(blade.mass_per_length)
-    n = tension_per_omega2(blade, zeta)
-    sin2b = math.sin(math.radians(blade.precone)) ** 2
-    jf, je, jt = blade.section_inertias()
-    ti = np.radians(at(jt) + blade.pitch)
-    ci, si = np.cos(ti), np.sin(ti)
-    jf, je = at(jf), at(je)
-    j_ww = jf * ci * ci + je * si * si
-    j_vv = jf * si * si + je * ci * ci
-    j_wv = (jf - je) * si * ci
-
-    def block(weight: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        return np.matmul(np.swapaxes(a * (wq * weight)[:, :, None], 1, 2), b)
-
-    def coupled(ww: np.ndarray, wv: np.ndarray, vv: np.ndarray, f: np.ndarray) -> np.ndarray:
-        out = np.zeros((le.size, 8, 8))
-        out[:, :4, :4] = block(ww, f, f)
-        out[:, :4, 4:] = block(wv, f, f)
-        out[:, 4:, :4] = np.swapaxes(out[:, :4, 4:], 1, 2)
-        out[:, 4:, 4:] = block(vv, f, f)
-        return out
-
-    zero = np.zeros_like(m)
-    k_e = coupled(e_ww, e_wv, e_vv, d2) / L**3
-    k_g = coupled(n, zero, n, d1) / L
-    k_s = coupled(sin2b * m, zero, m, h) * L
-    m_e = coupled(m, zero, m, h) * L + coupled(j_ww, j_wv, j_vv, d1) / L
-
-    size = DOF_PER_NODE * nodes.size
-    # element dofs (w_a, w'_a, w_b, w'_b, v_a, v'_a, v_b, v'_b) -> global indices
-    base = DOF_PER_NODE * np.arange(le.size)[:, None]
-    local = np.array([0, 1, 4, 5, 2, 3, 6, 7])
-    index = base + local  # (element, 8)
+    index = layout.element_index()
+    size = layout.size
 
     def scatter(elements: np.ndarray) -> np.ndarray:
         flat = (index[:, :, None] * size + index[:, None, :]).ravel()
         return np.bincount(flat, elements.ravel(), minlength=size * size).reshape(size, size)
 
-    K, G, S, M = (scatter(a) for a in (k_e, k_g, k_s, m_e))
-    tip = size - DOF_PER_NODE  # w, w', v, v' of the tip node
-    M[tip, tip] += blade.tip_mass
-    M[tip + 2, tip + 2] += blade.tip_mass
-    S[tip, tip] += sin2b * blade.tip_mass
-    S[tip + 2, tip + 2] += blade.tip_mass
-    # tip rotary inertia about the tip section's principal axes (theta at the tip)
-    tt = math.radians(blade.twist[-1] + blade.pitch)
-    ct, st = math.cos(tt), math.sin(tt)
-    jf_t, je_t = blade.tip_flap_inertia / L**2, blade.tip_edge_inertia / L**2
-    M[tip + 1, tip + 1] += jf_t * ct * ct + je_t * st * st
-    M[tip + 3, tip + 3] += jf_t * st * st + je_t * ct * ct
-    M[tip + 1, tip + 3] += (jf_t - je_t) * st * ct
-    M[tip + 3, tip + 1] += (jf_t - je_t) * st * ct
-    free = slice(DOF_PER_NODE, size)
+    K, G, S, M = (
+        scatter(integrate(a))
+        for a in (points.elastic, points.tension, points.centrifugal, points.mass)
+    )
+    tip = tip_matrices(blade, model.twist_axis)
+    node = _node_dofs(layout, nodes.size - 1)
+    for target, local in ((M, tip.mass), (G, tip.tension), (S, tip.centrifugal)):
+        _add_at(target, node, local, L)
+    if blade.support is not None:
+        base_mass, base_stiffness, wires = support_matrices(blade.support, nodes * L)
+        root = _node_dofs(layout, 0)
+        _add_at(M, root, base_mass, L)
+        _add_at(K, root, base_stiffness, L)
+        for k, stiffness in wires:
+            w, vv = layout.index("w")[k, 0], layout.index("v")[k, 0]
+            K[w, w] += stiffness
+            K[vv, vv] += stiffness
+    free = np.setdiff1d(np.arange(size), root_fixed(layout, blade.root))
+    sub = np.ix_(free, free)
     return BladeMatrices(
         blade,
         nodes,
-        K[free, free],
-        G[free, free],
-        S[free, free],
-        M[free, free],
+        K[sub],
+        G[sub],
+        S[sub],
+        M[sub],
         discretisation,
+        layout,
+        free,
+        model,
     )
+
+
+def _used(torsion: bool, axial: bool) -> np.ndarray:
+    keep = [0, 1, 2, 3, 4, 5]
+    if torsion:
+        keep += [6, 7]
+    if axial:
+        keep += [8, 9]
+    return np.array(keep)
+
+
+def _b_matrix(le: np.ndarray, xi: np.ndarray, L: float, torsion: bool, axial: bool) -> np.ndarray:
+    """``z = B q_e``: the local variables (all ten) from the element dofs, at each point."""
+    h, d1, d2 = element_functions(le, xi[None, :])  # (element, point, 4)
+    lag, dlag = lagrange_functions(le, xi[None, :])
+    n_el, n_pt = le.size, xi.size
+    n_dof = 8 + 3 * (int(torsion) + int(axial))
+    b = np.zeros((n_el, n_pt, len(VARIABLES), n_dof))
+    for k, cols in ((0, slice(0, 4)), (3, slice(4, 8))):
+        b[:, :, k, cols] = h
+        b[:, :, k + 1, cols] = d1 / L
+        b[:, :, k + 2, cols] = d2 / L**2
+    col = 8
+    for present, k in ((torsion, 6), (axial, 8)):
+        if present:
+            b[:, :, k, col : col + 3] = lag
+            b[:, :, k + 1, col : col + 3] = dlag / L
+            col += 3
+    return b
+
+
+def _node_dofs(layout: Layout, k: int) -> np.ndarray:
+    """Global indices of node ``k``'s ``(w, w', v, v', phi, u)``; -1 where absent."""
+    w, vv = layout.index("w")[k], layout.index("v")[k]
+    phi = layout.index("phi")[k] if layout.torsion else -1
+    u = layout.index("u")[k] if layout.axial else -1
+    return np.array([w[0], w[1], vv[0], vv[1], phi, u])
+
+
+def _add_at(target: np.ndarray, dofs: np.ndarray, local: np.ndarray, length: float) -> None:
+    """Add a 6x6 matrix in ``(w, dw/ds, v, dv/ds, phi, u)`` at node unknowns ``dofs``
+    (their slopes are per unit ``zeta``: ``dw/ds = (dw/dzeta) / L``)."""
+    d = np.array([1.0, 1.0 / length, 1.0, 1.0 / length, 1.0, 1.0])
+    local = local * d[:, None] * d[None, :]
+    present = dofs >= 0
+    idx = dofs[present]
+    target[np.ix_(idx, idx)] += local[np.ix_(present, present)]

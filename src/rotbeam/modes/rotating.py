@@ -1,45 +1,63 @@
-"""Linear modes of a rotating blade: frequencies (Hz), labels, shapes and a span quadrature.
+"""Linear modes of a rotating blade or a tower: frequencies (Hz), labels, shapes.
 
 The stiffness is affine in ``Omega^2``, ``K = K_E + Omega^2 (K_G - K_S)``, so one
 assembly (:class:`BladeSolver`) serves every speed.
 
-Modes are labelled by their energy share: the share of the modal kinetic energy
-``int m u^2 ds`` carried by displacement along the section's principal flap and
-edge directions (turned by twist + pitch). The larger share names the family,
-counted in ascending frequency: "1st flap", "1st edge", "2nd flap", ...
+Modes are labelled by their kinetic-energy shares: the energy carried by
+displacement along the section's principal flap and edge directions (turned by twist
++ pitch; a tower's fore-aft and side-side), by the twist and by the stretch, with the
+tip mass's. The largest share names the family, counted in ascending frequency:
+"1st flap", "1st edge", "2nd flap", "1st torsion", ...
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from pathlib import Path
-from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .. import _validate as v
 from ..blade.description import Blade, IgnoredInput
+from ..errors import InputError
 from ..limits import BLADE_RANGES
 from ..status import STATICALLY_UNSTABLE
 from .fem import (
-    DOF_PER_NODE,
     BladeMatrices,
     Discretisation,
+    ModelOptions,
     assemble,
     element_functions,
-    gauss_legendre,
+    lagrange_functions,
 )
+from .result import BladeModes, SpanQuadrature, span_quadrature
 
-if TYPE_CHECKING:
-    from matplotlib.figure import Figure
-
-__all__ = ["BladeModes", "BladeSolver", "SpanQuadrature", "blade_modes", "ordinal", "unused_inputs"]
+__all__ = [
+    "BLADE_FAMILIES",
+    "FAMILIES",
+    "TOWER_FAMILIES",
+    "BladeModes",
+    "BladeSolver",
+    "SpanQuadrature",
+    "blade_modes",
+    "label_modes",
+    "ordinal",
+    "span_quadrature",
+    "unused_inputs",
+]
 
 FAMILIES = ("flap", "edge")
+"""The bending families of a blade: the columns of the bending model's participation."""
+BLADE_FAMILIES = ("flap", "edge", "torsion", "axial")
+"""Every family of a blade, in the order of :attr:`BladeModes.participation`'s columns
+(torsion and axial present when the model has them)."""
+TOWER_FAMILIES = ("fore-aft", "side-side", "torsion", "axial")
+"""Every family of a tower, in the same order."""
 DEFAULT_MODES = 6
 """Modes computed when none is asked for (API and CLI)."""
 RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
+SHIFT = 1.0
+"""Spectral shift (rad^2/s^2) for a stiffness that is only semi-definite (a free root):
+``K + SHIFT M`` is positive definite and the rigid-body modes come out at 0."""
 
 
 def ordinal(n: int) -> str:
@@ -48,266 +66,91 @@ def ordinal(n: int) -> str:
     return f"{n}{suffix}"
 
 
-def unused_inputs(blade: Blade) -> tuple[IgnoredInput, ...]:
-    """The blade's ignored inputs plus those the bending model never uses."""
-    extra = []
-    for name, reason, warn in (
-        ("torsion_stiffness", "sections taken torsionally rigid (no torsion modes)", False),
-        ("axial_stiffness", "blade taken inextensible (no axial modes)", False),
-        ("mass_centre_offset", "mass centre taken on the reference axis", True),
-        ("shear_centre_offset", "shear centre taken on the reference axis", True),
-        ("tension_centre_offset", "tension centre taken on the reference axis", True),
-    ):
-        values = getattr(blade, name)
-        if values is not None:
-            size = float(np.max(np.abs(values)))
-            extra.append(IgnoredInput(blade.source_name(name), size, reason, warn))
-    for name, reason in (
-        ("tip_torsion_inertia", "no torsion degree of freedom"),
-        ("tip_offset", "tip mass taken on the blade axis"),
-        ("tip_axial_offset", "tip mass taken at the tip"),
-        ("tip_flap_edge_product", "tip inertia taken about its principal axes"),
-        ("tip_torsion_edge_product", "tip inertia taken about its principal axes"),
-        ("tip_flap_torsion_product", "tip inertia taken about its principal axes"),
-    ):
-        if getattr(blade, name):
-            extra.append(IgnoredInput(blade.source_name(name), abs(getattr(blade, name)), reason))
-    return tuple(blade.ignored) + tuple(extra)
-
-
-@dataclass(frozen=True, eq=False)
-class SpanQuadrature:
-    """Gauss points ``zeta`` (-) and weights (d zeta) over the mesh, piecewise per element.
-
-    Exact for polynomials of degree ``2 * points_per_element - 1`` on each element, so
-    products of mode shapes and linear properties integrate exactly.
-    """
-
-    zeta: np.ndarray
-    weights: np.ndarray
-    element: np.ndarray
-    xi: np.ndarray
-
-    def integrate(self, values: np.ndarray) -> np.ndarray:
-        """``int_0^1 f d zeta`` from ``f`` at the points (last axis)."""
-        return values @ self.weights
-
-
-@dataclass(frozen=True, eq=False)
-class BladeModes:
-    """Modes of one blade at one rotor speed.
+def unused_inputs(blade: Blade, model: ModelOptions = ModelOptions()) -> tuple[IgnoredInput, ...]:
+    """The blade's ignored inputs plus those the model (with these options) leaves out.
 
     Parameters
     ----------
-    rpm : float
-        Rotor speed (rpm).
-    frequency_squared : ndarray
-        ``omega^2`` (rad^2/s^2), ascending; <= 0 means statically unstable.
-    vectors : ndarray
-        Free-dof eigenvectors ``(mode, dof)``, scaled to unit tip deflection
-        ``sqrt(w^2 + v^2) = 1`` (m per m), the larger tip component positive.
-    participation : ndarray
-        ``(mode, 2)`` energy shares (flap, edge); each row sums to 1.
-    labels : tuple of str
-        "1st flap", "1st edge", ...
-    matrices : BladeMatrices
-        The assembled problem (mesh, matrices) the modes belong to.
-    ignored : tuple of IgnoredInput
-        Inputs the model does not use.
-    status, message : str
-        ``"ok"`` or ``"statically_unstable"`` (a mode with ``omega^2 <= 0``).
+    blade : Blade
+        The description.
+    model : ModelOptions
+        The physics kept.
+
+    Returns
+    -------
+    tuple of IgnoredInput
+        Each with what is assumed instead and whether it changes the answer.
     """
+    from .fem import resolve
 
-    rpm: float
-    frequency_squared: np.ndarray
-    vectors: np.ndarray
-    participation: np.ndarray
-    labels: tuple[str, ...]
-    matrices: BladeMatrices
-    ignored: tuple[IgnoredInput, ...]
-    status: str = "ok"
-    message: str = ""
+    torsion, axial = resolve(blade, model)
+    name = blade.source_name
+    extra: list[IgnoredInput] = []
 
-    @property
-    def blade(self) -> Blade:
-        return self.matrices.blade
+    def add(field: str, value: float, reason: str, warn: bool) -> None:
+        extra.append(IgnoredInput(name(field), value, reason, warn))
 
-    @property
-    def frequencies_hz(self) -> np.ndarray:
-        """``omega / 2 pi`` (Hz); 0 where statically unstable."""
-        return np.sqrt(np.maximum(self.frequency_squared, 0.0)) / (2.0 * math.pi)
+    def size(field: str) -> float:
+        values = getattr(blade, field)
+        return 0.0 if values is None else float(np.max(np.abs(values)))
 
-    @property
-    def n_modes(self) -> int:
-        return int(self.frequency_squared.size)
-
-    @property
-    def nodal(self) -> np.ndarray:
-        """Nodal values ``(mode, node, 4)``: ``w, dw/dzeta, v, dv/dzeta`` (root included)."""
-        return self.matrices.full_vector(self.vectors)
-
-    def shape(self, zeta: np.ndarray | float, derivative: int = 0) -> np.ndarray:
-        """``d^n (w, v) / d zeta^n`` at ``zeta`` (m per m of tip deflection).
-
-        Parameters
-        ----------
-        zeta : float or ndarray
-            Span fractions ``r / L`` in [0, 1].
-        derivative : int
-            0, 1 or 2 (Hermite cubics have continuous slopes; curvature is piecewise
-            linear).
-
-        Returns
-        -------
-        ndarray
-            ``(mode, 2, point)``: component 0 is ``w`` (out of the plane of rotation),
-            1 is ``v`` (in it).
-        """
-        derivative = v.integer("derivative", derivative, minimum=0, maximum=2)
-        zeta = np.atleast_1d(np.asarray(zeta, dtype=float))
-        nodes = self.matrices.nodes
-        e = np.clip(np.searchsorted(nodes, zeta, side="right") - 1, 0, nodes.size - 2)
-        le = np.diff(nodes)[e]
-        xi = (zeta - nodes[e]) / le
-        funcs = element_functions(le, xi[:, None] * np.ones((1, 1)))
-        f = funcs[derivative][:, 0, :]  # (point, 4)
-        q = self.nodal  # (mode, node, 4)
-        w = np.stack([q[:, e, 0], q[:, e, 1], q[:, e + 1, 0], q[:, e + 1, 1]], axis=-1)
-        vv = np.stack([q[:, e, 2], q[:, e, 3], q[:, e + 1, 2], q[:, e + 1, 3]], axis=-1)
-        return np.stack([np.sum(w * f, axis=-1), np.sum(vv * f, axis=-1)], axis=1)
-
-    def quadrature(self, points_per_element: int = 4) -> SpanQuadrature:
-        """The span quadrature on this mesh (for modal integrals such as shortening).
-
-        Parameters
-        ----------
-        points_per_element : int
-            Gauss-Legendre points per element.
-
-        Returns
-        -------
-        SpanQuadrature
-            Points and weights on [0, 1].
-        """
-        return span_quadrature(self.matrices.nodes, points_per_element)
-
-    def generalized_mass(self) -> np.ndarray:
-        """``x^T M x`` of each mode at its unit-tip scaling.
-
-        Returns
-        -------
-        ndarray
-            ``(mode,)`` generalized masses (kg).
-        """
-        return np.sum(self.vectors * (self.vectors @ self.matrices.mass), axis=1)
-
-    def summary(self) -> list[dict[str, Any]]:
-        """JSON-ready list of modes: label, frequency (Hz), participation.
-
-        Returns
-        -------
-        list of dict
-            ``label``, ``frequency_hz``, ``stable`` and ``participation`` per mode.
-        """
-        return [
-            {
-                "label": self.labels[i],
-                "frequency_hz": float(self.frequencies_hz[i]),
-                "stable": bool(self.frequency_squared[i] > 0.0),
-                "participation": dict(zip(FAMILIES, map(float, self.participation[i]))),
-            }
-            for i in range(self.n_modes)
-        ]
-
-    def to_dict(self, *, shapes: bool = True) -> dict[str, Any]:
-        """JSON-ready payload.
-
-        Parameters
-        ----------
-        shapes : bool
-            Include the nodal ``w``, ``v`` of each mode (m per m of tip deflection).
-
-        Returns
-        -------
-        dict
-            Blade, speed, status, modes and ignored inputs.
-        """
-        out: dict[str, Any] = {
-            "blade": self.blade.name,
-            "rpm": self.rpm,
-            "status": self.status,
-            "message": self.message,
-            "modes": self.summary(),
-            "ignored": [item.to_dict() for item in self.ignored],
-        }
-        if shapes:
-            q = self.nodal
-            out["span"] = self.matrices.nodes.tolist()
-            for i, mode in enumerate(out["modes"]):
-                mode["shape"] = {"w": q[i, :, 0].tolist(), "v": q[i, :, 2].tolist()}
-        return out
-
-    def plot(self, *, title: str | None = None) -> Figure:
-        """Mode shapes ``w`` and ``v`` along the span.
-
-        Parameters
-        ----------
-        title : str or None
-            Figure title; default names the blade and speed.
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-            The figure (outside pyplot).
-        """
-        from ..plots.campbell import plot_mode_shapes
-
-        return plot_mode_shapes(self, title=title)
-
-    def save(self, out_dir: str | Path, *, stem: str = "modes") -> list[Path]:
-        """Write ``stem.json`` (with shapes), ``stem.csv`` (nodal shapes), ``.png``, ``.svg``.
-
-        Parameters
-        ----------
-        out_dir : str or Path
-            Folder (created if missing).
-        stem : str
-            File name stem.
-
-        Returns
-        -------
-        list of Path
-            The files written.
-        """
-        from .. import io
-
-        out = Path(out_dir)
-        paths = [io.write_json(out / f"{stem}.json", self.to_dict(shapes=True))]
-        q = self.nodal
-        header = ["span"] + [f"{label} {c}" for label in self.labels for c in ("w", "v")]
-        rows = [
-            [float(z)] + [float(q[i, j, k]) for i in range(self.n_modes) for k in (0, 2)]
-            for j, z in enumerate(self.matrices.nodes)
-        ]
-        paths.append(io.write_csv(out / f"{stem}.csv", header, rows))
-        paths += io.save_figure(self.plot(), out / stem)
-        return paths
-
-
-def span_quadrature(nodes: np.ndarray, points_per_element: int = 4) -> SpanQuadrature:
-    """Gauss-Legendre points per element of the mesh ``nodes`` (on [0, 1])."""
-    n = v.integer("points_per_element", points_per_element, minimum=1, maximum=40)
-    x, w = gauss_legendre(n)
-    xi = 0.5 * (x + 1.0)
-    le = np.diff(nodes)
-    zeta = (nodes[:-1, None] + le[:, None] * xi).ravel()
-    weights = (0.5 * le[:, None] * w).ravel()
-    element = np.repeat(np.arange(le.size), n)
-    return SpanQuadrature(zeta, weights, element, np.tile(xi, le.size))
+    forced_off = model.torsion is False
+    if not torsion:
+        if blade.torsion_stiffness is not None:
+            why = (
+                "" if forced_off else "; it does not couple to bending here (torsion=True adds it)"
+            )
+            add(
+                "torsion_stiffness",
+                size("torsion_stiffness"),
+                f"sections taken torsionally rigid: no torsion modes{why}",
+                False,
+            )
+        for field in ("mass_centre_offset", "shear_centre_offset"):
+            if getattr(blade, field) is not None:
+                add(field, size(field), "no effect without the twist of the sections", True)
+        for field in (
+            "tip_torsion_inertia",
+            "tip_torsion_edge_product",
+            "tip_flap_torsion_product",
+        ):
+            if getattr(blade, field):
+                add(field, abs(getattr(blade, field)), "no twist degree of freedom", True)
+    elif model.twist_axis == "reference" and blade.shear_centre_offset is not None:
+        add(
+            "shear_centre_offset",
+            size("shear_centre_offset"),
+            "sections twist about the reference axis (BModes' convention): the shear "
+            "centre enters only the tension-centre offset",
+            True,
+        )
+    if not axial:
+        if blade.axial_stiffness is not None:
+            add(
+                "axial_stiffness",
+                size("axial_stiffness"),
+                "taken inextensible: no axial modes (axial=True adds them)",
+                False,
+            )
+        if blade.tension_centre_offset is not None:
+            add("tension_centre_offset", size("tension_centre_offset"), "no stretch", True)
+    if not model.rotary_inertia and not torsion:
+        for field in ("flap_inertia", "edge_inertia"):
+            if getattr(blade, field) is not None:
+                add(field, size(field), "no bending rotary inertia and no twist", False)
+    if blade.kind == "tower":
+        add(
+            "gravity",
+            0.0,
+            "the weight of the tower and its top mass is left out (as BModes does); it "
+            "lowers the first bending frequencies slightly",
+            False,
+        )
+    return tuple(blade.ignored) + tuple(extra)
 
 
 class BladeSolver:
-    """One blade on one mesh, solved at any rotor speed (the factorisation is shared).
+    """One blade (or tower) on one mesh, solved at any rotor speed.
 
     Parameters
     ----------
@@ -316,20 +159,34 @@ class BladeSolver:
     discretisation : Discretisation
         The mesh. The defaults put the first eight modes of the NREL 5MW and IEA-15
         decks within 5e-6 of a mesh 8x finer (the first ten within 1.1e-5).
+    model : ModelOptions
+        The physics kept (twist, stretch, rotary inertia, twist axis).
     """
 
-    def __init__(self, blade: Blade, discretisation: Discretisation = Discretisation()) -> None:
-        self.matrices = mat = assemble(blade, discretisation)
-        self._ignored = unused_inputs(blade)
-        # labels use the kinetic energy in principal axes at the Gauss points
-        self._quad = span_quadrature(mat.nodes, 4)
-        q = self._quad
+    def __init__(
+        self,
+        blade: Blade,
+        discretisation: Discretisation = Discretisation(),
+        model: ModelOptions = ModelOptions(),
+    ) -> None:
+        self.matrices = mat = assemble(blade, discretisation, model)
+        self._ignored = unused_inputs(blade, model)
+        bending = TOWER_FAMILIES[:2] if blade.kind == "tower" else FAMILIES
+        self.families: tuple[str, ...] = (
+            bending + ("torsion",) * mat.torsion + ("axial",) * mat.axial
+        )
+        # shares use the kinetic energy at the Gauss points, and the tip mass's
+        self._quad = q = span_quadrature(mat.nodes, 4)
         le = np.diff(mat.nodes)[q.element]
-        h = element_functions(le, q.xi[:, None])[0][:, 0, :]
-        self._h, self._e = h, q.element
+        self._h = element_functions(le, q.xi[:, None])[0][:, 0, :]
+        self._lag = lagrange_functions(le, q.xi[:, None])[0][:, 0, :]
         theta = np.radians(blade.at(q.zeta, "twist") + blade.pitch)
         self._cos, self._sin = np.cos(theta), np.sin(theta)
-        self._mw = blade.at(q.zeta, "mass_per_length") * q.weights
+        self._mw = blade.at(q.zeta, "mass_per_length") * q.weights * blade.length
+        jf, je, _ = blade.section_inertias()
+        self._jw = np.interp(q.zeta, blade.span, jf + je) * q.weights * blade.length
+        tt = math.radians(blade.twist[-1] + blade.pitch)
+        self._tip_cs = (math.cos(tt), math.sin(tt))
 
     @property
     def blade(self) -> Blade:
@@ -341,15 +198,19 @@ class BladeSolver:
         Parameters
         ----------
         rpm : float
-            Rotor speed (rpm).
+            Rotor speed (rpm); 0 for a tower.
 
         Returns
         -------
         ndarray
-            The stiffness matrix (N/m per unit dof).
+            The stiffness matrix.
         """
         omega = v.in_range("rpm", rpm, BLADE_RANGES["rotor_speed"]) * RPM
+        if omega and self.blade.kind == "tower":
+            raise InputError(f"rpm: a tower does not rotate, got {rpm:g}")
         mat = self.matrices
+        if not omega:
+            return mat.stiffness
         return mat.stiffness + (omega * omega) * (mat.geometric - mat.softening)
 
     def eigen(self, rpm: float, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
@@ -374,26 +235,35 @@ class BladeSolver:
         Solved as ``M x = mu K x`` for the largest ``mu = 1/omega^2``: the low modes
         are then the well-conditioned end of the spectrum (solving ``K x = omega^2 M x``
         directly loses them to round-off on fine meshes of blades whose stiffness
-        spans five decades). A stiffness that is not positive definite (statically
-        unstable) falls back to the direct form, which resolves the negative root.
+        spans five decades). A stiffness that is only semi-definite (a free root, whose
+        rigid-body modes have ``omega = 0``) is shifted by :data:`SHIFT`; one that is
+        indefinite (statically unstable) falls back to the direct form, which resolves
+        the negative roots.
         """
         import scipy.linalg  # on use: keeps the CLI's start-up light
 
         mat = self.matrices
         n = v.integer("modes", n_modes, minimum=1, maximum=mat.size)
         k = self.stiffness(rpm)
+        top = [mat.size - n, mat.size - 1]
         try:
-            mu, x = scipy.linalg.eigh(mat.mass, k, subset_by_index=[mat.size - n, mat.size - 1])
+            mu, x = scipy.linalg.eigh(mat.mass, k, subset_by_index=top)
             lam, x = 1.0 / mu[::-1], x[:, ::-1]
         except np.linalg.LinAlgError:
-            lam, x = scipy.linalg.eigh(k, mat.mass, subset_by_index=[0, n - 1])
+            try:
+                mu, x = scipy.linalg.eigh(mat.mass, k + SHIFT * mat.mass, subset_by_index=top)
+                lam, x = 1.0 / mu[::-1] - SHIFT, x[:, ::-1]
+                lam[np.abs(lam) <= 1e-7 * SHIFT] = 0.0  # round-off of a rigid-body mode
+            except np.linalg.LinAlgError:
+                lam, x = scipy.linalg.eigh(k, mat.mass, subset_by_index=[0, n - 1])
         x = x / np.sqrt(np.sum(x * (mat.mass @ x), axis=0))
         return lam, x.T
 
-    def _principal(self, vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Flap and edge displacements ``(mode, point)`` at the quadrature points."""
-        q = self.matrices.full_vector(vectors)
-        e, h = self._e, self._h
+    def _fields(self, vectors: np.ndarray) -> dict[str, np.ndarray]:
+        """Principal flap and edge displacements, twist and stretch ``(mode, point)``."""
+        mat = self.matrices
+        q = mat.full_vector(vectors)
+        e, h = self._quad.element, self._h
 
         def value(k: int) -> np.ndarray:
             return (
@@ -403,10 +273,16 @@ class BladeSolver:
             )
 
         w, vv = value(0), value(2)
-        return w * self._cos + vv * self._sin, vv * self._cos - w * self._sin
+        out = {"flap": w * self._cos + vv * self._sin, "edge": vv * self._cos - w * self._sin}
+        for name, present in (("phi", mat.torsion), ("u", mat.axial)):
+            if present:
+                nodal, mid = mat.component(vectors, name), mat.midpoints(vectors, name)
+                g = self._lag
+                out[name] = nodal[:, e] * g[:, 0] + mid[:, e] * g[:, 1] + nodal[:, e + 1] * g[:, 2]
+        return out
 
     def participation(self, vectors: np.ndarray) -> np.ndarray:
-        """Kinetic-energy shares along the principal flap and edge axes.
+        """Kinetic-energy shares of the families (:attr:`families`, in that order).
 
         Parameters
         ----------
@@ -416,12 +292,27 @@ class BladeSolver:
         Returns
         -------
         ndarray
-            ``(mode, 2)`` shares (flap, edge), each row summing to 1.
+            ``(mode, family)`` shares, each row summing to 1: ``int m u_f^2`` (flap),
+            ``int m u_e^2`` (edge), ``int J_p phi^2`` (torsion), ``int m u^2`` (axial),
+            each with the tip mass's part.
         """
-        uf, ue = self._principal(vectors)
-        flap, edge = uf**2 @ self._mw, ue**2 @ self._mw
-        total = flap + edge
-        return np.stack([flap / total, edge / total], axis=1)
+        f = self._fields(vectors)
+        parts = [f["flap"] ** 2 @ self._mw, f["edge"] ** 2 @ self._mw]
+        blade, mat = self.blade, self.matrices
+        tip = mat.full_vector(vectors)[:, -1, :]
+        c, s = self._tip_cs
+        flap_t, edge_t = tip[:, 0] * c + tip[:, 2] * s, tip[:, 2] * c - tip[:, 0] * s
+        parts[0] = parts[0] + blade.tip_mass * flap_t**2
+        parts[1] = parts[1] + blade.tip_mass * edge_t**2
+        if mat.torsion:
+            phi_t = mat.component(vectors, "phi")[:, -1]
+            parts.append(f["phi"] ** 2 @ self._jw + blade.tip_torsion_inertia * phi_t**2)
+        if mat.axial:
+            u_t = mat.component(vectors, "u")[:, -1]
+            parts.append(f["u"] ** 2 @ self._mw + blade.tip_mass * u_t**2)
+        energy = np.stack(parts, axis=1)
+        total = np.sum(energy, axis=1, keepdims=True)
+        return energy / np.where(total > 0.0, total, 1.0)
 
     def _split_degenerate(self, lam: np.ndarray, x: np.ndarray) -> np.ndarray:
         """Within a cluster of equal eigenvalues (an untwisted blade with equal flap and
@@ -429,12 +320,12 @@ class BladeSolver:
         tol = 1e-9 * max(float(np.max(np.abs(lam))), 1e-300)
         x = x.copy()
         i = 0
-        while i < lam.size:
+        while i < lam.size:  # each pass moves i past one cluster: at most lam.size passes
             j = i + 1
             while j < lam.size and abs(lam[j] - lam[i]) <= tol:
                 j += 1
             if j - i > 1:
-                uf, _ = self._principal(x[i:j])
+                uf = self._fields(x[i:j])["flap"]
                 form = (uf * self._mw) @ uf.T  # flap kinetic energy, bilinear
                 _, rot = np.linalg.eigh(form)
                 x[i:j] = rot[:, ::-1].T @ x[i:j]  # flap-most first
@@ -447,7 +338,7 @@ class BladeSolver:
         Parameters
         ----------
         rpm : float
-            Rotor speed (rpm), >= 0.
+            Rotor speed (rpm), >= 0 (0 for a tower).
         n_modes : int
             Modes to return (ascending frequency).
 
@@ -457,37 +348,80 @@ class BladeSolver:
             Frequencies, shapes, labels and a status.
         """
         lam, x = self.eigen(rpm, n_modes)
-        x = _tip_normalised(self.matrices, self._split_degenerate(lam, x))
+        x = self._split_degenerate(lam, x)
         part = self.participation(x)
-        labels = label_modes(part)
-        unstable = np.flatnonzero(lam <= 0.0)
+        x = _tip_normalised(self.matrices, x, part, self.families)
+        labels = label_modes(part, self.families)
+        unstable = np.flatnonzero(lam < 0.0)
         status, message = "ok", ""
         if unstable.size:
             status = STATICALLY_UNSTABLE
             message = (
-                f"{labels[unstable[0]]} has omega^2 = {lam[unstable[0]]:.4g} rad^2/s^2 <= 0 "
-                f"at {rpm:g} rpm: the straight blade buckles under the in-plane softening"
+                f"{labels[unstable[0]]} has omega^2 = {lam[unstable[0]]:.4g} rad^2/s^2 < 0 "
+                f"at {rpm:g} rpm: the straight beam buckles under the in-plane softening"
             )
         return BladeModes(
-            float(rpm), lam, x, part, labels, self.matrices, self._ignored, status, message
+            float(rpm),
+            lam,
+            x,
+            part,
+            labels,
+            self.matrices,
+            self._ignored,
+            status,
+            message,
+            self.families,
         )
 
 
-def _tip_normalised(mat: BladeMatrices, x: np.ndarray) -> np.ndarray:
-    tip = x[:, -DOF_PER_NODE:]
-    w, vv = tip[:, 0], tip[:, 2]
-    size = np.hypot(w, vv)
-    dominant = np.where(np.abs(w) >= np.abs(vv), w, vv)
-    scale = np.where(size > 0, np.sign(dominant) / np.where(size > 0, size, 1.0), 1.0)
+def _tip_normalised(
+    mat: BladeMatrices, x: np.ndarray, part: np.ndarray, families: tuple[str, ...]
+) -> np.ndarray:
+    """Bending modes to unit tip deflection, torsion modes to unit tip twist, axial modes
+    to unit tip stretch (the largest value along the span where the tip does not move)."""
+    bend = mat.full_vector(x)  # (mode, node, 4)
+    size = np.hypot(bend[:, :, 0], bend[:, :, 2])
+    dominant = np.where(
+        np.abs(bend[:, :, 0]) >= np.abs(bend[:, :, 2]), bend[:, :, 0], bend[:, :, 2]
+    )
+    family = np.argmax(part, axis=1)
+    for k, name in enumerate(families[2:], start=2):
+        values = mat.component(x, "phi" if name == "torsion" else "u")
+        pick = family == k
+        size[pick] = np.abs(values[pick])
+        dominant[pick] = values[pick]
+    tip = size[:, -1]
+    # where the tip stays put (a pinned or free end is not a tip), the largest node
+    node = np.where(tip > 1e-9 * np.max(size, axis=1), size.shape[1] - 1, np.argmax(size, axis=1))
+    rows = np.arange(x.shape[0])
+    amp, sign = size[rows, node], np.sign(dominant[rows, node])
+    scale = np.where(amp > 0, np.where(sign == 0, 1.0, sign) / np.where(amp > 0, amp, 1.0), 1.0)
     return x * scale[:, None]
 
 
-def label_modes(participation: np.ndarray) -> tuple[str, ...]:
-    """ "1st flap", "1st edge", ... from energy shares, counted in row order."""
-    counts = dict.fromkeys(FAMILIES, 0)
+def label_modes(
+    participation: np.ndarray, families: tuple[str, ...] | None = None
+) -> tuple[str, ...]:
+    """ "1st flap", "1st edge", "1st torsion", ... from energy shares, counted in row order.
+
+    Parameters
+    ----------
+    participation : ndarray
+        ``(mode, family)`` shares.
+    families : tuple of str or None
+        The column names; ``None``: the blade's (:data:`BLADE_FAMILIES`, as many as
+        there are columns).
+
+    Returns
+    -------
+    tuple of str
+        One label per row.
+    """
+    names = BLADE_FAMILIES[: participation.shape[1]] if families is None else families
+    counts = dict.fromkeys(names, 0)
     labels = []
     for row in participation:
-        family = FAMILIES[int(np.argmax(row))]
+        family = names[int(np.argmax(row))]
         counts[family] += 1
         labels.append(f"{ordinal(counts[family])} {family}")
     return tuple(labels)
@@ -499,24 +433,28 @@ def blade_modes(
     *,
     n_modes: int = DEFAULT_MODES,
     discretisation: Discretisation = Discretisation(),
+    model: ModelOptions = ModelOptions(),
 ) -> BladeModes:
-    """Linear modes of ``blade`` at a held rotor speed.
+    """Linear modes of ``blade`` (or a tower) at a held rotor speed.
 
     Parameters
     ----------
     blade : Blade
         The description.
     rpm : float or None
-        Rotor speed (rpm), >= 0; ``None`` takes the blade file's own speed (0 if none).
+        Rotor speed (rpm), >= 0; ``None`` takes the blade file's own speed (0 if none,
+        and always for a tower).
     n_modes : int
         Modes to return (ascending frequency).
     discretisation : Discretisation
         Finite-element mesh.
+    model : ModelOptions
+        The physics kept (twist, stretch, rotary inertia, twist axis).
 
     Returns
     -------
     BladeModes
-        Frequencies (Hz), shapes and flap/edge labels of the lowest ``n_modes`` modes.
+        Frequencies (Hz), shapes and labels of the lowest ``n_modes`` modes.
 
     Examples
     --------
@@ -527,5 +465,5 @@ def blade_modes(
     ('1st flap', '1st edge')
     """
     if rpm is None:
-        rpm = blade.rotor_speed or 0.0
-    return BladeSolver(blade, discretisation).modes(rpm, n_modes)
+        rpm = 0.0 if blade.kind == "tower" else (blade.rotor_speed or 0.0)
+    return BladeSolver(blade, discretisation, model).modes(rpm, n_modes)
