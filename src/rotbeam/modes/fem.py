@@ -93,13 +93,13 @@ class ModelOptions:
         Twist of the sections as a degree of freedom (needs ``torsion_stiffness``).
         ``None``: when something couples it to bending (a mass- or shear-centre
         offset, a tip mass off the twist axis, a tip product of inertia with the span
-        axis); otherwise the sections are torsionally rigid and the torsion modes,
-        which then do not change the bending ones, are not computed. BModes always
-        has it; ElastoDyn never.
+        axis) or the root is free (a floating platform's yaw); otherwise the
+        sections are torsionally rigid and the torsion modes, which then do not change
+        the bending ones, are not computed. BModes always has it; ElastoDyn never.
     axial : bool or None
         Stretch along the span as a degree of freedom (needs ``axial_stiffness``).
-        ``None``: when a tension-centre offset couples it to bending. BModes always has
-        it; ElastoDyn never.
+        ``None``: when a tension-centre offset couples it to bending or the root is
+        free (a floating platform's heave). BModes always has it; ElastoDyn never.
     rotary_inertia : bool
         Bending rotary inertia of the sections from ``flap_inertia`` and
         ``edge_inertia`` (a Rayleigh beam). BModes and ElastoDyn leave it out (BModes
@@ -427,8 +427,10 @@ def resolve(blade: Blade, model: ModelOptions) -> tuple[bool, bool]:
         or blade.tip_torsion_edge_product
         or blade.tip_flap_torsion_product
     )
-    torsion = need(model.torsion, "torsion", "torsion_stiffness", twist_coupled)
-    axial = need(model.axial, "axial", "axial_stiffness", bool(np.any(e_t - e_s)))
+    # a free root has rigid-body yaw and heave (a floating platform's): keep them
+    free = blade.root == "free"
+    torsion = need(model.torsion, "torsion", "torsion_stiffness", twist_coupled or free)
+    axial = need(model.axial, "axial", "axial_stiffness", bool(np.any(e_t - e_s)) or free)
     return torsion, axial
 
 

@@ -235,8 +235,9 @@ class BladeSolver:
         Solved as ``M x = mu K x`` for the largest ``mu = 1/omega^2``: the low modes
         are then the well-conditioned end of the spectrum (solving ``K x = omega^2 M x``
         directly loses them to round-off on fine meshes of blades whose stiffness
-        spans five decades). A stiffness that is only semi-definite (a free root, whose
-        rigid-body modes have ``omega = 0``) is shifted by :data:`SHIFT`; one that is
+        spans five decades). A root that is not clamped may have rigid-body modes
+        (``omega = 0``: a free or pinned root), so its stiffness, only semi-definite,
+        is shifted by :data:`SHIFT`; one that is
         indefinite (statically unstable) falls back to the direct form, which resolves
         the negative roots.
         """
@@ -247,6 +248,8 @@ class BladeSolver:
         k = self.stiffness(rpm)
         top = [mat.size - n, mat.size - 1]
         try:
+            if self.blade.root != "clamped":  # rigid-body modes possible: K only semi-definite
+                raise np.linalg.LinAlgError
             mu, x = scipy.linalg.eigh(mat.mass, k, subset_by_index=top)
             lam, x = 1.0 / mu[::-1], x[:, ::-1]
         except np.linalg.LinAlgError:
