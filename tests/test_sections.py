@@ -272,12 +272,12 @@ def test_matrices_are_symmetric_and_modes_orthogonal():
     assert m.families == ("flap", "edge", "torsion", "axial")
 
 
-def test_convergence_order_is_four_for_every_family():
-    """Hermite cubics for bending and quadratic Lagrange for twist and stretch: frequency
-    errors fall as h^4 for every family (fitted log-log slope of successive refinements),
-    on a tapered, twisted, spinning blade with every offset. (A torsional stiffness that
-    falls 50-fold along the span reaches that order only on much finer meshes: ratios of
-    successive changes of 8.5, 7.5, 9.2, 12.2 from 6 to 192 elements per interval.)"""
+def test_convergence_order_of_every_family():
+    """Hermite cubics for bending and cubic Lagrange for twist and stretch: bending and
+    coupled modes converge as h^4 (fitted log-log slope of successive refinements), twist
+    and stretch on their own as h^6, on a tapered, twisted, spinning blade. Measured: the
+    stretch-dominated mode coupled by the offsets reaches only h^3.3 on this strongly
+    tapered blade (h^4 on a uniform one), asserted as such."""
     blade = Blade(
         span=[0.0, 0.3, 1.0],
         mass_per_length=[300.0, 180.0, 40.0],
@@ -291,23 +291,87 @@ def test_convergence_order_is_four_for_every_family():
         flap_inertia=[8.0, 4.0, 1.5],
         edge_inertia=[60.0, 35.0, 15.0],
         inertia_twist=[15.0, 6.0, 0.0],
+    )
+    offsets = dict(
         mass_centre_offset=[0.1, 0.2, 0.15],
         shear_centre_offset=[0.0, 0.05, 0.08],
         tension_centre_offset=[0.05, 0.1, 0.1],
     )
     model = ModelOptions(torsion=True, axial=True)
-    rpm, n = 20.0, 14
-    splits = np.array([6, 12, 24, 48])  # elements per station interval
-    runs = [
-        BladeSolver(blade, Discretisation(max_element=1.0, refine=int(k)), model).modes(rpm, n)
-        for k in splits
-    ]
-    by_label = [dict(zip(r.labels, r.frequencies_hz)) for r in runs]
-    labels = [label for label in runs[-1].labels if all(label in b for b in by_label)]
-    families = {label.split()[1] for label in labels}
-    assert {"flap", "edge", "torsion", "axial"} <= families
-    for label in labels:
-        f = np.array([b[label] for b in by_label])
-        change = np.abs(np.diff(f)) / f[-1]  # successive refinements: C h^4 each
-        slope = np.polyfit(np.log(1.0 / splits[:-1]), np.log(change), 1)[0]
-        assert 3.7 < slope < 4.3, (label, slope)
+    splits = np.array([6, 12, 24])  # elements per station interval
+
+    def slopes(b: Blade) -> dict[str, float]:
+        runs = [
+            BladeSolver(b, Discretisation(max_element=1.0, refine=int(k)), model).modes(20.0, 14)
+            for k in np.append(splits, 48)
+        ]
+        by_label = [dict(zip(r.labels, r.frequencies_hz)) for r in runs]
+        out = {}
+        for label in runs[-1].labels:
+            if all(label in b for b in by_label):
+                f = np.array([b[label] for b in by_label])
+                change = np.abs(np.diff(f)) / f[-1]  # successive refinements: C h^p each
+                out[label] = np.polyfit(np.log(1.0 / splits), np.log(change), 1)[0]
+        return out
+
+    coupled = slopes(blade.replace(**offsets))
+    assert {"flap", "edge", "torsion", "axial"} <= {label.split()[1] for label in coupled}
+    for label, slope in coupled.items():
+        low = 3.0 if "axial" in label else 3.7
+        assert low < slope < 4.5, (label, slope)
+    for label, slope in slopes(blade).items():
+        if "torsion" in label or "axial" in label:
+            assert 5.3 < slope < 6.5, (label, slope)
+        else:
+            assert 3.7 < slope < 4.5, (label, slope)
+
+
+def test_rotating_tip_mass_stiffens_as_the_exact_equation_says():
+    """A uniform blade with a tip mass ``M`` at ``R + L``, flapping at rotor speed
+    ``Omega``: ``EI w'''' - (N w')' = omega^2 m w`` with ``N = Omega^2 [m (R (L - x) +
+    (L^2 - x^2) / 2) + M (R + L)]``; at the tip ``EI w'' = 0`` and
+    ``EI w''' - N w' + omega^2 M w = 0``. Integrated by a high-order ODE solver (an
+    independent method). The tip mass's pull stiffens every flap mode; BModes, which
+    starts the tension from zero at the tip, leaves it out."""
+    from scipy.integrate import solve_ivp
+
+    ei, m, length, radius, mass = 2.0e6, 15.0, 10.0, 1.0, 40.0
+    omega_rotor = 4.0  # rad/s
+
+    def tension(x: float) -> float:
+        return omega_rotor**2 * (
+            m * (radius * (length - x) + 0.5 * (length**2 - x * x)) + mass * (radius + length)
+        )
+
+    def det(omega: float) -> float:
+        def rhs(x, y):
+            dn = -(omega_rotor**2) * m * (radius + x)
+            return [
+                y[1],
+                y[2],
+                y[3],
+                (omega * omega * m * y[0] + dn * y[1] + tension(x) * y[2]) / ei,
+            ]
+
+        ends = []
+        for start in ([0, 0, 1, 0], [0, 0, 0, 1]):
+            sol = solve_ivp(rhs, (0, length), start, rtol=1e-12, atol=1e-14, method="DOP853")
+            y = sol.y[:, -1]
+            ends.append(
+                [ei * y[2], ei * y[3] - tension(length) * y[1] + omega * omega * mass * y[0]]
+            )
+        return float(np.linalg.det(np.array(ends).T)) / ei**2
+
+    exact = _roots(det, 1.0, 400.0, 3, n=200)
+    blade = _uniform(
+        mass_per_length=m * ONE,
+        flap_stiffness=ei * ONE,
+        length=length,
+        hub_radius=radius,
+        tip_mass=mass,
+        flap_inertia=None,
+        edge_inertia=None,
+    )
+    modes = blade_modes(blade, omega_rotor / RPM, n_modes=8, discretisation=FINE)
+    flap = [math.sqrt(x) for x, l in zip(modes.frequency_squared, modes.labels) if "flap" in l]
+    assert flap[:3] == pytest.approx(exact, rel=1e-7)  # FE error at h = 0.01

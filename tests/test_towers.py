@@ -223,3 +223,47 @@ def test_axial_torsion_root_on_a_foundation_matches_the_clamp_when_stiff():
     f_stiff = blade_modes(stiff, n_modes=4).frequencies_hz
     assert np.all(f_soft < clamp)
     assert f_stiff == pytest.approx(clamp, rel=1e-4)
+
+
+def test_foundation_springs_against_the_exact_solution():
+    """A uniform tower on a foundation matrix at its base (root ``axial_torsion``: lateral
+    motion and rocking free, held by ``kx``, ``k_rock`` and their coupling ``kxr``):
+    at the base ``EI w''' + kx w + kxr w' = 0`` and ``EI w'' = kxr w + k_rock w'``; free at
+    the top. Exact transfer matrix, both directions alike."""
+    ei, m, length = 5.0e11, 6000.0, 90.0
+    kx, k_rock, kxr = 2.0e9, 2.0e11, -1.5e10
+    mooring = np.zeros((6, 6))
+    mooring[0, 0] = mooring[1, 1] = kx
+    mooring[3, 3] = mooring[4, 4] = k_rock
+    mooring[0, 4] = mooring[4, 0] = kxr  # surge-pitch
+    mooring[1, 3] = mooring[3, 1] = -kxr  # sway-roll (roll = -v')
+    support = TowerSupport(
+        platform=Platform(np.zeros((6, 6)), 0.0, np.zeros((6, 6)), np.zeros((6, 6)), mooring, 0.0)
+    )
+    tower = _tower(
+        mass_per_length=m * ONE,
+        flap_stiffness=ei * ONE,
+        edge_stiffness=ei * ONE,
+        length=length,
+        root="axial_torsion",
+        support=support,
+    )
+
+    def det(omega: float) -> float:
+        g = np.zeros((4, 4))
+        g[0, 1] = g[1, 2] = g[2, 3] = 1.0
+        g[3, 0] = omega * omega * m / ei
+        # base state (w, w', w'', w''') from the two unknowns w(0), w'(0)
+        base = np.array([[1.0, 0.0], [0.0, 1.0], [kxr / ei, k_rock / ei], [-kx / ei, -kxr / ei]])
+        top = scipy.linalg.expm(g * length) @ base
+        return float(np.linalg.det(top[2:]))
+
+    grid = np.linspace(0.5, 200.0, 3000)
+    values = np.array([det(x) for x in grid])
+    exact = [
+        brentq(det, grid[i], grid[i + 1], xtol=1e-13)
+        for i in np.flatnonzero(values[:-1] * values[1:] < 0)
+    ][:3]
+    m_ = blade_modes(tower, n_modes=6, discretisation=FINE)
+    assert np.sqrt(m_.frequency_squared[::2][:3]) == pytest.approx(exact, rel=1e-7)  # h = 0.01
+    np.testing.assert_allclose(m_.frequency_squared[::2], m_.frequency_squared[1::2], rtol=1e-8)

@@ -323,8 +323,8 @@ def _rna(main: FastFile) -> dict[str, float]:
     (``NacYIner``; its inertia about horizontal axes is not in the file, so it counts as
     a point mass there), the rotor's about the shaft (``HubIner`` plus the blades') and,
     for three or more blades, half of that about any diameter plus the cone's axial
-    spread. The tensor is moved to the assembly's mass centre; products are
-    ``int x z dm`` about the mass centre, the sign of BModes' tower decks.
+    spread. The tensor is moved to the assembly's mass centre; its products are given
+    as BModes' equations take them (:mod:`rotbeam.modes.ends`).
     """
     n_bl = int(main.real("NumBl", default=3.0))
     tilt = math.radians(main.real("ShftTilt", default=0.0))
@@ -373,8 +373,9 @@ def _rna(main: FastFile) -> dict[str, float]:
         "tip_edge_inertia": float(tensor[0, 0]),
         "tip_flap_inertia": float(tensor[1, 1]),
         "tip_torsion_inertia": float(tensor[2, 2]),
-        # BModes' products are int x y dm (the NREL 5MW decks' signs): minus the entries
+        # the products as BModes' equations take them (rotbeam.modes.ends): int x y dm,
+        # int y z dm, and the tensor entry -int z x dm
         "tip_flap_edge_product": float(-tensor[0, 1]),
-        "tip_torsion_edge_product": float(-tensor[2, 0]),
+        "tip_torsion_edge_product": float(tensor[2, 0]),
         "tip_flap_torsion_product": float(-tensor[1, 2]),
     }

@@ -14,8 +14,12 @@ radius ``r_t = R_H + L + a``: ``-\Omega^2/2`` times
 the body's second moments. Its pull at ``r_t`` is in the tension of every section.
 
 The tip frame of BModes: ``x`` the edgewise bending axis (a tower's fore-aft axis),
-``y`` the flapwise one (side-side), ``z`` the span. The products of inertia are
-``\int x y\, dm`` (the sign of NREL's tower decks), entering the tensor negated.
+``y`` the flapwise one (side-side), ``z`` the span. The products of inertia enter the
+inertia tensor as BModes' equations take them: ``ixy_tip`` and ``iyz_tip`` negated,
+``izx_tip`` as given (established against BModes' element on the certification decks
+with each product alone, to 1e-8; every other combination of signs differs by up to
+1 %). So ``ixy_tip`` and ``iyz_tip`` are ``\int x y\, dm`` and ``\int y z\, dm`` in this
+frame, and ``izx_tip`` is minus ``\int z x\, dm``.
 
 A tower's platform matrices act at its base in surge, sway, heave, roll, pitch, yaw =
 ``(w, v, u, -v', w', \phi)``; its wires add their lateral stiffness to ``w`` and ``v``
@@ -102,11 +106,11 @@ def tip_matrices(blade: Blade, twist_axis: str) -> TipMatrices:
         blade.tip_torsion_edge_product,
         blade.tip_flap_torsion_product,
     )
-    j_frame = np.array(
+    j_frame = np.array(  # the products as BModes' equations take them (see the module)
         [
-            [blade.tip_edge_inertia, -pxy, -pxz],
+            [blade.tip_edge_inertia, -pxy, pxz],
             [-pxy, blade.tip_flap_inertia, -pyz],
-            [-pxz, -pyz, blade.tip_torsion_inertia],
+            [pxz, -pyz, blade.tip_torsion_inertia],
         ]
     )
     j = axes @ j_frame @ axes.T

@@ -4,10 +4,11 @@ The unknowns are the displacements of the twist axis out of the plane of rotatio
 (``w``) and in it (``v``), the twist ``phi`` of the sections and the stretch ``u``
 along the span; their energies at each point of the span are the quadratic forms of
 :mod:`rotbeam.modes.sections`. ``w`` and ``v`` are Hermite cubics (continuous slopes);
-``phi`` and ``u`` are quadratic Lagrange polynomials (a node at each end and one in the
-middle of every element). Both give eigenvalue errors falling as ``h^4``: the cubic's
-energy error is ``O(h^4)`` for bending, the quadratic's ``O(h^4)`` for the second-order
-twist and stretch equations (the convergence test fits the slope for each family).
+``phi`` and ``u`` are cubic Lagrange polynomials (a node at each end and two inside every
+element). Bending eigenvalue errors fall as ``h^4``; the cubics give the second-order
+twist and stretch equations ``h^6``, so a coupled mode converges as fast as its
+bending part. (Quadratics, ``h^4`` in principle, left the torsion modes of the
+certification blade 30 times less accurate than its bending modes on the same mesh.)
 
 Nodes sit on every property station, so each element sees properties that are linear
 (no jumps inside an element); a tower's wire heights and the ends of its distributed
@@ -242,15 +243,36 @@ def element_functions(
 
 
 def lagrange_functions(lengths: np.ndarray, xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Quadratic Lagrange functions (nodes at ``xi`` = 0, 1/2, 1) and their d/dzeta.
+    """Cubic Lagrange functions (nodes at ``xi`` = 0, 1/3, 2/3, 1) and their d/dzeta.
 
-    Returns arrays ``(element, point, 3)`` for dofs ``(f_a, f_mid, f_b)``.
+    Returns arrays ``(element, point, 4)`` for dofs ``(f_a, f_1/3, f_2/3, f_b)``.
     """
     xi = np.asarray(xi)
-    f = np.stack([2 * xi * xi - 3 * xi + 1, 4 * xi * (1 - xi), 2 * xi * xi - xi], axis=-1)
-    d = np.stack([4 * xi - 3, 4 - 8 * xi, 4 * xi - 1], axis=-1)
+    x2, x3 = xi * xi, xi**3
+    f = np.stack(
+        [
+            -4.5 * x3 + 9.0 * x2 - 5.5 * xi + 1.0,
+            13.5 * x3 - 22.5 * x2 + 9.0 * xi,
+            -13.5 * x3 + 18.0 * x2 - 4.5 * xi,
+            4.5 * x3 - 4.5 * x2 + xi,
+        ],
+        axis=-1,
+    )
+    d = np.stack(
+        [
+            -13.5 * x2 + 18.0 * xi - 5.5,
+            40.5 * x2 - 45.0 * xi + 9.0,
+            -40.5 * x2 + 36.0 * xi - 4.5,
+            13.5 * x2 - 9.0 * xi + 1.0,
+        ],
+        axis=-1,
+    )
     le = lengths[:, None, None]
     return f * np.ones_like(le), d / le
+
+
+INTERIOR = 2
+"""Interior nodes per element of each Lagrange unknown (``phi``, ``u``): cubics."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -258,7 +280,8 @@ class Layout:
     """Where each unknown sits in the global vector.
 
     Per node ``w, w', v, v'`` (slopes per unit ``zeta``), then ``phi`` and ``u`` if
-    present; per element after its first node, the mid-element ``phi`` and ``u``.
+    present; per element after its first node, the interior ``phi`` and ``u`` (at 1/3
+    and 2/3 of the element).
 
     Parameters
     ----------
@@ -278,7 +301,7 @@ class Layout:
 
     @property
     def per_element(self) -> int:
-        return int(self.torsion) + int(self.axial)
+        return INTERIOR * (int(self.torsion) + int(self.axial))
 
     @property
     def size(self) -> int:
@@ -291,25 +314,28 @@ class Layout:
 
     def index(self, name: str) -> np.ndarray:
         """Global indices of one unknown at every node: ``(node,)`` (``(node, 2)`` for
-        ``w`` and ``v``: value and slope); ``phi_mid``/``u_mid``: ``(element,)``."""
+        ``w`` and ``v``: value and slope); ``phi_mid``/``u_mid``: ``(element, 2)``, the
+        interior nodes."""
         k = np.arange(self.n_nodes)
         base = self.node(k)
         offsets = {"w": (0, 1), "v": (2, 3)}
         if name in offsets:
             return base[:, None] + np.array(offsets[name])
-        extra = DOF_PER_NODE
+        extra = 0
         for present, key in ((self.torsion, "phi"), (self.axial, "u")):
             if present:
                 if name == key:
-                    return base + extra
+                    return base + DOF_PER_NODE + extra
                 if name == f"{key}_mid":
-                    return self.node(np.arange(self.n_nodes - 1)) + self.per_node + (extra - 4)
+                    start = self.node(np.arange(self.n_nodes - 1)) + self.per_node
+                    return start[:, None] + INTERIOR * extra + np.arange(INTERIOR)
                 extra += 1
         raise InputError(f"component: the model has no {name!r} unknown")
 
     def element_index(self) -> np.ndarray:
         """``(element, dof)`` global indices of the element dofs
-        ``(w_a, w'_a, w_b, w'_b, v_a, v'_a, v_b, v'_b[, phi_a, phi_m, phi_b][, u_a, u_m, u_b])``."""
+        ``(w_a, w'_a, w_b, w'_b, v_a, v'_a, v_b, v'_b[, phi_a .. phi_b][, u_a .. u_b])``,
+        four per Lagrange unknown (end, two interior, end)."""
         e = np.arange(self.n_nodes - 1)
         w, vv = self.index("w"), self.index("v")
         cols = [w[e, 0], w[e, 1], w[e + 1, 0], w[e + 1, 1]]
@@ -317,7 +343,7 @@ class Layout:
         for present, key in ((self.torsion, "phi"), (self.axial, "u")):
             if present:
                 nodal, mid = self.index(key), self.index(f"{key}_mid")
-                cols += [nodal[e], mid, nodal[e + 1]]
+                cols += [nodal[e], mid[:, 0], mid[:, 1], nodal[e + 1]]
         return np.stack(cols, axis=1)
 
 
@@ -377,11 +403,12 @@ class BladeMatrices:
         return self.full(x)[..., self.layout.index(name)]
 
     def midpoints(self, x: np.ndarray, name: str) -> np.ndarray:
-        """Mid-element values ``(..., element)`` of ``"phi"`` or ``"u"``; zero if absent."""
+        """Interior values ``(..., element, 2)`` of ``"phi"`` or ``"u"`` (at 1/3 and 2/3 of
+        each element); zero if absent."""
         present = self.torsion if name == "phi" else self.axial
         x = np.asarray(x)
         if not present:
-            return np.zeros(x.shape[:-1] + (self.nodes.size - 1,))
+            return np.zeros(x.shape[:-1] + (self.nodes.size - 1, INTERIOR))
         return self.full(x)[..., self.layout.index(f"{name}_mid")]
 
 
@@ -541,7 +568,7 @@ def _b_matrix(le: np.ndarray, xi: np.ndarray, L: float, torsion: bool, axial: bo
     h, d1, d2 = element_functions(le, xi[None, :])  # (element, point, 4)
     lag, dlag = lagrange_functions(le, xi[None, :])
     n_el, n_pt = le.size, xi.size
-    n_dof = 8 + 3 * (int(torsion) + int(axial))
+    n_dof = 8 + (INTERIOR + 2) * (int(torsion) + int(axial))
     b = np.zeros((n_el, n_pt, len(VARIABLES), n_dof))
     for k, cols in ((0, slice(0, 4)), (3, slice(4, 8))):
         b[:, :, k, cols] = h
@@ -550,9 +577,9 @@ def _b_matrix(le: np.ndarray, xi: np.ndarray, L: float, torsion: bool, axial: bo
     col = 8
     for present, k in ((torsion, 6), (axial, 8)):
         if present:
-            b[:, :, k, col : col + 3] = lag
-            b[:, :, k + 1, col : col + 3] = dlag / L
-            col += 3
+            b[:, :, k, col : col + INTERIOR + 2] = lag
+            b[:, :, k + 1, col : col + INTERIOR + 2] = dlag / L
+            col += INTERIOR + 2
     return b
 
 

@@ -2,7 +2,7 @@
 
 :class:`BladeModes` holds frequencies, shapes, labels and energy shares; it saves,
 plots and serialises itself. Shapes: ``w``, ``v`` (Hermite cubics, continuous slopes),
-``phi`` and ``u`` (quadratic in each element) of the twist axis.
+``phi`` and ``u`` (cubic in each element) of the twist axis.
 """
 
 from __future__ import annotations
@@ -75,12 +75,12 @@ def evaluate(
         dofs = np.stack([q[:, e, k], q[:, e, k + 1], q[:, e + 1, k], q[:, e + 1, k + 1]], axis=-1)
         return np.sum(dofs * f, axis=-1)
     if derivative > 1:
-        raise InputError(f"derivative: {name} is quadratic in each element; 0 or 1, got 2")
+        raise InputError(f"derivative: {name} is continuous only to order 0 or 1, got 2")
     nodal = matrices.component(vectors, name)
     mid = matrices.midpoints(vectors, name)
     f, d = lagrange_functions(le, xi[:, None])
     g = (f if derivative == 0 else d)[:, 0, :]
-    dofs = np.stack([nodal[:, e], mid[:, e], nodal[:, e + 1]], axis=-1)
+    dofs = np.stack([nodal[:, e], mid[:, e, 0], mid[:, e, 1], nodal[:, e + 1]], axis=-1)
     return np.sum(dofs * g, axis=-1)
 
 
@@ -171,7 +171,7 @@ class BladeModes:
             Span fractions ``r / L`` in [0, 1].
         derivative : int
             0, 1 or 2 for ``w`` and ``v`` (Hermite cubics: continuous slopes, curvature
-            piecewise linear); 0 or 1 for ``phi`` and ``u`` (quadratic per element).
+            piecewise linear); 0 or 1 for ``phi`` and ``u`` (cubic in each element).
         components : tuple of str
             Any of :data:`COMPONENTS`: ``w`` (out of the plane of rotation, m per m of
             tip deflection), ``v`` (in it), ``phi`` (twist, rad), ``u`` (stretch, m);
