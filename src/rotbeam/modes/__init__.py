@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from .campbell import CampbellOptions, CampbellResult
 from .cantilever import CantileverMode, cantilever_mode
-from .fem import Discretisation
+from .fem import Discretisation, ModelOptions
 from .mac import mac_matrix, track
 from .rotating import BladeModes, BladeSolver, blade_modes
 
@@ -23,6 +23,7 @@ __all__ = [
     "CampbellResult",
     "CantileverMode",
     "Discretisation",
+    "ModelOptions",
     "blade_modes",
     "cantilever_mode",
     "mac_matrix",

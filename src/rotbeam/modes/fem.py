@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -64,11 +64,20 @@ class Discretisation:
     gauss_points : int
         Gauss-Legendre points per element (>= 4; 4 integrate every polynomial term
         exactly, more help the trigonometric twist terms).
+    grading : float or None
+        Largest ratio of the mass per length, or of a bending stiffness, between the ends
+        of one element (-), > 1: a station interval where the properties change steeply
+        is split until each element stays within it. ``None``: no grading (the meshes
+        of ``max_element`` and ``refine`` alone). The certification blade, whose mass
+        falls 8-fold in its first 2 % of span, needs ``grading=1.5`` to put its first ten
+        coupled modes within 1e-5 of their converged values on the default element
+        size (6.2e-6 with 65 elements; 4.4e-4 without grading).
     """
 
     max_element: float = 0.025
     refine: int = 1
     gauss_points: int = 6
+    grading: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -82,6 +91,10 @@ class Discretisation:
             "gauss_points",
             v.integer("gauss_points", self.gauss_points, minimum=4, maximum=20),
         )
+        if self.grading is not None:
+            object.__setattr__(
+                self, "grading", v.real("grading", self.grading, minimum=1.0, maximum=1e6)
+            )
 
 
 @dataclass(frozen=True)
@@ -112,6 +125,11 @@ class ModelOptions:
         depend on where the reference axis is drawn. ``"reference"``: BModes' choice
         (it measures the mass-centre offset from the reference axis and uses the
         shear-centre offset only in the tension-centre offset).
+    inertia_interpolation : {"linear", "gyration"}
+        Between stations, the section inertias vary linearly (like every other
+        property) or their radii of gyration do, the inertia following the mass
+        (BModes' choice; 0.2 to 0.4 % on the torsion frequencies of its certification
+        blade, whose mass falls 8-fold between two stations).
     """
 
     torsion: bool | None = None
@@ -205,6 +223,12 @@ def mesh(blade: Blade, discretisation: Discretisation = Discretisation()) -> np.
     parts = np.maximum(
         discretisation.refine, np.ceil(np.diff(s) / discretisation.max_element - 1e-9).astype(int)
     )
+    if discretisation.grading is not None:
+        steep = np.zeros(s.size - 1)
+        for values in (blade.mass_per_length, blade.flap_stiffness, blade.edge_stiffness):
+            steep = np.maximum(steep, np.abs(np.diff(np.log(np.interp(s, blade.span, values)))))
+        need = np.ceil(steep / math.log(discretisation.grading) - 1e-9).astype(int)
+        parts = np.maximum(parts, need)
     pieces = [np.linspace(a, b, k, endpoint=False) for a, b, k in zip(s[:-1], s[1:], parts)]
     return np.concatenate(pieces + [np.array([1.0])])
 
@@ -365,10 +389,27 @@ class BladeMatrices:
     layout: Layout
     free: np.ndarray
     model: ModelOptions
+    pattern: np.ndarray | None = None
 
     @property
     def size(self) -> int:
         return int(self.mass.shape[0])
+
+    def sparse(self, name: str):  # noqa: ANN201 (a scipy.sparse matrix)
+        """One of the matrices (``"stiffness"``, ``"geometric"``, ``"softening"``,
+        ``"mass"``) in compressed sparse column form, built once from its band."""
+        import scipy.sparse
+
+        cache = self.__dict__.setdefault("_sparse", {})
+        if name not in cache:
+            dense = getattr(self, name)
+            n = self.size
+            flat = self.pattern if self.pattern is not None else np.flatnonzero(dense)
+            rows, cols = np.divmod(flat, n)
+            matrix = scipy.sparse.csc_matrix((dense.ravel()[flat], (rows, cols)), shape=(n, n))
+            matrix.eliminate_zeros()
+            cache[name] = matrix
+        return cache[name]
 
     @property
     def torsion(self) -> bool:
@@ -509,49 +550,59 @@ def assemble(
     b = _b_matrix(le, xi, L, torsion, axial)  # (element, point, variable, dof)
     keep = _used(torsion, axial)
     b = b[:, :, keep, :]
+    n_el, n_pt, n_var, n_dof = b.shape
+    bt = b.transpose(0, 3, 1, 2).reshape(n_el, n_dof, n_pt * n_var)  # B^T, points stacked
+
+    pick: tuple[Any, ...]
+    if np.array_equal(keep, np.arange(keep.size)):  # a leading block: a view, no copy
+        pick = (Ellipsis, slice(0, keep.size), slice(0, keep.size))
+    else:
+        pick = (Ellipsis, keep[:, None], keep[None, :])
 
     def integrate(a: np.ndarray) -> np.ndarray:
-        a = a[..., keep[:, None], keep[None, :]] * wq[..., None, None]
-        return np.einsum("epvi,epvu,epuj->eij", b, a, b, optimize=True)
+        """sum over points of w B^T A B, as one batched product per element."""
+        a = a[pick] * wq[..., None, None]
+        ab = np.matmul(a, b).reshape(n_el, n_pt * n_var, n_dof)
+        return np.matmul(bt, ab)
 
-    index = layout.element_index()
-    size = layout.size
+    # assembled straight onto the free unknowns (the root's fixed ones dropped)
+    free = np.setdiff1d(np.arange(layout.size), root_fixed(layout, blade.root))
+    where = np.full(layout.size, -1)
+    where[free] = np.arange(free.size)
+    size = free.size
+    index = where[layout.element_index()]
+    pairs = (index[:, :, None] >= 0) & (index[:, None, :] >= 0)
+    flat = (index[:, :, None] * size + index[:, None, :])[pairs]
 
     def scatter(elements: np.ndarray) -> np.ndarray:
-        flat = (index[:, :, None] * size + index[:, None, :]).ravel()
-        return np.bincount(flat, elements.ravel(), minlength=size * size).reshape(size, size)
+        values = elements[pairs]
+        return np.bincount(flat, values, minlength=size * size).reshape(size, size)
 
     K, G, S, M = (
         scatter(integrate(a))
         for a in (points.elastic, points.tension, points.centrifugal, points.mass)
     )
     tip = tip_matrices(blade, model.twist_axis)
-    node = _node_dofs(layout, nodes.size - 1)
+    node = _mapped(where, _node_dofs(layout, nodes.size - 1))
     for target, local in ((M, tip.mass), (G, tip.tension), (S, tip.centrifugal)):
         _add_at(target, node, local, L)
     if blade.support is not None:
         base_mass, base_stiffness, wires = support_matrices(blade.support, nodes * L)
-        root = _node_dofs(layout, 0)
+        root = _mapped(where, _node_dofs(layout, 0))
         _add_at(M, root, base_mass, L)
         _add_at(K, root, base_stiffness, L)
         for k, stiffness in wires:
-            w, vv = layout.index("w")[k, 0], layout.index("v")[k, 0]
-            K[w, w] += stiffness
-            K[vv, vv] += stiffness
-    free = np.setdiff1d(np.arange(size), root_fixed(layout, blade.root))
-    sub = np.ix_(free, free)
-    return BladeMatrices(
-        blade,
-        nodes,
-        K[sub],
-        G[sub],
-        S[sub],
-        M[sub],
-        discretisation,
-        layout,
-        free,
-        model,
-    )
+            for name in ("w", "v"):
+                j = where[layout.index(name)[k, 0]]
+                if j >= 0:
+                    K[j, j] += stiffness
+    pattern = np.unique(flat)  # the band: every element block (tip, base and wires in it)
+    return BladeMatrices(blade, nodes, K, G, S, M, discretisation, layout, free, model, pattern)
+
+
+def _mapped(where: np.ndarray, dofs: np.ndarray) -> np.ndarray:
+    """Global unknowns -> free positions (-1 where absent or fixed)."""
+    return np.where(dofs >= 0, where[np.maximum(dofs, 0)], -1)
 
 
 def _used(torsion: bool, axial: bool) -> np.ndarray:

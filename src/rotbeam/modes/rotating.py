@@ -177,13 +177,48 @@ class BladeSolver:
         self.families: tuple[str, ...] = (
             bending + ("torsion",) * mat.torsion + ("axial",) * mat.axial
         )
-        # shares use the kinetic energy at the Gauss points, and the tip mass's
-        self._quad = q = span_quadrature(mat.nodes, 4)
+        # shares use the kinetic energy at the Gauss points, and the tip mass's: each
+        # field at the points is a fixed linear map of the free unknowns
+        q = span_quadrature(mat.nodes, 4)
+        self._quad = q
         le = np.diff(mat.nodes)[q.element]
-        self._h = element_functions(le, q.xi[:, None])[0][:, 0, :]
-        self._lag = lagrange_functions(le, q.xi[:, None])[0][:, 0, :]
+        h = element_functions(le, q.xi[:, None])[0][:, 0, :]  # (point, 4)
+        lag = lagrange_functions(le, q.xi[:, None])[0][:, 0, :]  # (point, 4)
         theta = np.radians(blade.at(q.zeta, "twist") + blade.pitch)
-        self._cos, self._sin = np.cos(theta), np.sin(theta)
+        c, s = np.cos(theta), np.sin(theta)
+        layout, e = mat.layout, q.element
+        where = np.full(layout.size, -1)
+        where[mat.free] = np.arange(mat.size)
+
+        def field(columns: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+            """``(free dof, point)`` map: sum of shape-function values at their unknowns."""
+            out = np.zeros((mat.size, q.zeta.size))
+            for idx, values in columns:
+                j = where[idx]
+                ok = j >= 0
+                np.add.at(out, (j[ok], np.flatnonzero(ok)), values[ok])
+            return out
+
+        def hermite(name: str) -> list[tuple[np.ndarray, np.ndarray]]:
+            idx = layout.index(name)
+            return [
+                (idx[e, 0], h[:, 0]),
+                (idx[e, 1], h[:, 1]),
+                (idx[e + 1, 0], h[:, 2]),
+                (idx[e + 1, 1], h[:, 3]),
+            ]
+
+        w, vv = hermite("w"), hermite("v")
+        maps = {
+            "flap": field([(i, c * x) for i, x in w] + [(i, s * x) for i, x in vv]),
+            "edge": field([(i, c * x) for i, x in vv] + [(i, -s * x) for i, x in w]),
+        }
+        for name, present in (("phi", mat.torsion), ("u", mat.axial)):
+            if present:
+                nodal, mid = layout.index(name), layout.index(f"{name}_mid")
+                cols = (nodal[e], mid[e, 0], mid[e, 1], nodal[e + 1])
+                maps[name] = field([(idx, lag[:, k]) for k, idx in enumerate(cols)])
+        self._maps = maps
         self._mw = blade.at(q.zeta, "mass_per_length") * q.weights * blade.length
         jf, je, _ = blade.section_inertias()
         self._jw = np.interp(q.zeta, blade.span, jf + je) * q.weights * blade.length
@@ -193,6 +228,15 @@ class BladeSolver:
     @property
     def blade(self) -> Blade:
         return self.matrices.blade
+
+    def _sparse(self, rpm: float):  # noqa: ANN202 (scipy.sparse matrix)
+        """``K(Omega)`` as a sparse matrix (the band of the assembled matrices)."""
+        mat = self.matrices
+        k = mat.sparse("stiffness")
+        omega = rpm * RPM
+        if not omega:
+            return k
+        return k + (omega * omega) * (mat.sparse("geometric") - mat.sparse("softening"))
 
     def stiffness(self, rpm: float) -> np.ndarray:
         """``K(Omega) = K_E + Omega^2 (K_G - K_S)`` on the free dofs.
@@ -250,16 +294,18 @@ class BladeSolver:
 
         mat = self.matrices
         n = v.integer("modes", n_modes, minimum=1, maximum=mat.size)
-        k = self.stiffness(rpm)
         clamped = self.blade.root == "clamped"
         if mat.size > DENSE_MAX and n < mat.size // 4:
-            found = _banded_eigen(k, mat.mass, n, 0.0 if clamped else -SHIFT)
+            self.stiffness(rpm)  # validates the speed
+            shift = 0.0 if clamped else -SHIFT
+            found = _banded_eigen(self._sparse(rpm), mat.sparse("mass"), n, shift)
             if found is not None:
                 lam, x = found
                 if not clamped:
                     lam[np.abs(lam) <= 1e-7 * SHIFT] = 0.0  # round-off of a rigid-body mode
                 x = x / np.sqrt(np.sum(x * (mat.mass @ x), axis=0))
                 return lam, x.T
+        k = self.stiffness(rpm)
         top = [mat.size - n, mat.size - 1]
         try:
             if not clamped:  # rigid-body modes possible: K only semi-definite
@@ -278,30 +324,7 @@ class BladeSolver:
 
     def _fields(self, vectors: np.ndarray) -> dict[str, np.ndarray]:
         """Principal flap and edge displacements, twist and stretch ``(mode, point)``."""
-        mat = self.matrices
-        q = mat.full_vector(vectors)
-        e, h = self._quad.element, self._h
-
-        def value(k: int) -> np.ndarray:
-            return (
-                q[:, e, k] * h[:, 0]
-                + q[:, e, k + 1] * h[:, 1]
-                + (q[:, e + 1, k] * h[:, 2] + q[:, e + 1, k + 1] * h[:, 3])
-            )
-
-        w, vv = value(0), value(2)
-        out = {"flap": w * self._cos + vv * self._sin, "edge": vv * self._cos - w * self._sin}
-        for name, present in (("phi", mat.torsion), ("u", mat.axial)):
-            if present:
-                nodal, mid = mat.component(vectors, name), mat.midpoints(vectors, name)
-                g = self._lag
-                out[name] = (
-                    nodal[:, e] * g[:, 0]
-                    + mid[:, e, 0] * g[:, 1]
-                    + mid[:, e, 1] * g[:, 2]
-                    + nodal[:, e + 1] * g[:, 3]
-                )
-        return out
+        return {name: vectors @ m for name, m in self._maps.items()}
 
     def participation(self, vectors: np.ndarray) -> np.ndarray:
         """Kinetic-energy shares of the families (:attr:`families`, in that order).
@@ -396,23 +419,14 @@ class BladeSolver:
         )
 
 
-def _banded_eigen(
-    k: np.ndarray, m: np.ndarray, n: int, sigma: float
-) -> tuple[np.ndarray, np.ndarray] | None:
+def _banded_eigen(k, m, n: int, sigma: float) -> tuple[np.ndarray, np.ndarray] | None:  # noqa: ANN001
     """The ``n`` eigenpairs of ``K x = omega^2 M x`` nearest ``sigma`` (ascending), by
-    shift-invert Lanczos on the sparse (banded) matrices; ``None`` if it fails."""
-    import scipy.sparse
+    shift-invert Lanczos on the sparse (banded) ``k`` and ``m``; ``None`` if it fails."""
     import scipy.sparse.linalg
 
     try:
         lam, x = scipy.sparse.linalg.eigsh(
-            scipy.sparse.csc_matrix(k),
-            k=n,
-            M=scipy.sparse.csc_matrix(m),
-            sigma=sigma,
-            which="LM",
-            tol=1e-13,
-            v0=np.ones(k.shape[0]),  # deterministic
+            k, k=n, M=m, sigma=sigma, which="LM", tol=1e-13, v0=np.ones(k.shape[0])
         )
     except (RuntimeError, scipy.sparse.linalg.ArpackError):
         return None
