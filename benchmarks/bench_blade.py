@@ -31,11 +31,12 @@ import numpy as np  # noqa: E402
 from _timing import median_time  # noqa: E402
 
 from rotbeam.blade import load_blade  # noqa: E402
-from rotbeam.coefficients.basis import BladeBasis, blade_basis, mode_shapes  # noqa: E402
+from rotbeam.coefficients.basis import BladeBasis, blade_basis
 from rotbeam.coefficients.tensors import multimode_coefficients
 from rotbeam.frequency.blade import blade_backbone  # noqa: E402
 from rotbeam.frequency.curves import frequency_ratio  # noqa: E402
 from rotbeam.models.single import hub_beam_model  # noqa: E402
+from rotbeam.modes.basis import mode_shapes
 from rotbeam.modes.rotating import RPM, blade_modes  # noqa: E402
 
 NREL5MW = (

@@ -13,11 +13,12 @@ from scipy.integrate import quad
 
 from rotbeam import TABLE2, BeamHub, hub_beam_model, mode_coefficients
 from rotbeam.blade import Blade, blade_from_beam, load_blade
-from rotbeam.coefficients.basis import BladeBasis, blade_basis, cantilever_shapes
+from rotbeam.coefficients.basis import BladeBasis, blade_basis
 from rotbeam.coefficients.betas import BETA_NAMES
 from rotbeam.coefficients.tensors import multimode_coefficients, symmetric_part
 from rotbeam.errors import InputError
 from rotbeam.models.nmode import multimode_model
+from rotbeam.modes.basis import cantilever_shapes
 from rotbeam.modes.cantilever import cantilever_mode
 from rotbeam.modes.fem import Discretisation
 from rotbeam.modes.rotating import RPM

@@ -15,10 +15,11 @@ from click.testing import CliRunner
 from rotbeam import TABLE2, mode_coefficients
 from rotbeam.blade import blade_from_beam
 from rotbeam.cli import cli
-from rotbeam.coefficients.basis import BladeBasis, blade_basis, cantilever_shapes
+from rotbeam.coefficients.basis import BladeBasis, blade_basis
 from rotbeam.errors import InputError
 from rotbeam.frequency.blade import blade_backbone
 from rotbeam.frequency.curves import backbone
+from rotbeam.modes.basis import cantilever_shapes
 from rotbeam.modes.rotating import RPM
 
 NREL5MW = (
@@ -75,7 +76,7 @@ def _only(basis: BladeBasis, mode: int) -> BladeBasis:
     shapes = basis.shapes
 
     def shape(z, d=0):
-        return shapes.shape(z, d)[mode - 1 : mode]
+        return shapes.full(z, d)[mode - 1 : mode]
 
     one = dataclasses.replace(shapes, shape=shape, labels=(shapes.labels[mode - 1],))
     return BladeBasis(basis.blade, one, basis.modes, basis.hub_inertia)

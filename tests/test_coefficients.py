@@ -77,17 +77,53 @@ def test_converged_to_1e12(mode):
         assert a[key] == pytest.approx(b[key], rel=1e-12), key
 
 
+# The paper's single-mode integrands with the errata's corrections (docs/errata.md E1-E4),
+# stated here independently of the tensor quadrature that computes the betas.
+INTEGRANDS = {
+    "beta2": lambda s: s.phi**2,
+    "beta3": lambda s: 2.0 * s.phi * (s.zeta + s.delta),
+    "beta4": lambda s: s.phi**2,
+    "beta5": lambda s: s.d2**2,
+    "beta6": lambda s: s.d1**2 * s.d2**2,
+    "beta7": lambda s: s.d1**2 * s.F,
+    "beta8": lambda s: 0.25 * s.d1**4 * s.F,
+    "beta9": lambda s: (s.zeta + s.delta) * s.G,
+    "beta10": lambda s: 0.25 * s.G**2,
+    "beta11": lambda s: 0.25 * (s.zeta + s.delta) * s.H,
+    "beta12": lambda s: s.phi * s.G,
+    "beta13": lambda s: s.G**2,
+}
+
+
 def test_high_mode_converged_to_roundoff():
     """Mode 10: beta_12 = int phi G is O(1) while phi G is O(k^2); the default rule
     agrees with a doubled one to round-off of the integrand's magnitude."""
-    from rotbeam.coefficients.betas import _INTEGRANDS, mode_samples
+    from rotbeam.coefficients.symbolic import mode_samples
 
     a = mode_coefficients(10).to_dict()
     b = mode_coefficients(10, nodes=401).to_dict()
     s, rule = mode_samples(cantilever_mode(10), TABLE2.delta, 401)
-    for key, f in _INTEGRANDS.items():
+    for key, f in INTEGRANDS.items():
         scale = float(rule.integrate(np.abs(f(s))))
         assert abs(a[key] - b[key]) <= 1e-13 * scale, key
+
+
+@pytest.mark.parametrize("mode", [1, 2, 3, 10, 30])
+def test_tensor_diagonal_is_the_papers_single_mode_integral(mode):
+    """The one quadrature of every basis (the N-mode tensors' diagonal) equals the paper's
+    single-mode integrals evaluated on their own Gauss rule, to round-off of the
+    integrand's magnitude."""
+    from rotbeam.coefficients.symbolic import mode_samples
+    from rotbeam.quadrature import nodes_for_wavenumber
+
+    shape = cantilever_mode(mode)
+    c = mode_coefficients(mode).to_dict()
+    s, rule = mode_samples(shape, TABLE2.delta, nodes_for_wavenumber(shape.k))
+    for key, f in INTEGRANDS.items():
+        scale = float(rule.integrate(np.abs(f(s))))
+        assert abs(c[key] - float(rule.integrate(f(s)))) <= 2e-14 * scale, key
+    d = TABLE2.delta
+    assert c["beta1"] == pytest.approx(1 / 3 + d + d * d + 0.5 * 3.18 * 0.05**2 / 0.54 / 0.16)
 
 
 def _G(mode, z, power=2):

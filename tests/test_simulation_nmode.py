@@ -101,7 +101,8 @@ def test_prescribed_constant_speed_rhs_is_the_held_speed_form(name):
 
 @pytest.mark.parametrize("name", list(rotbeam.VARIANTS))
 def test_one_mode_reproduces_the_single_mode_kernel(name):
-    """N = 1 takes the single-mode kernel's steps: results equal to round-off."""
+    """N = 1 takes the single-mode kernel's steps in a spin-up: results equal to round-off
+    (both models have bit-identical coefficients: one quadrature makes them)."""
     speed = 0.5 if name == "CM" else 1.2
     a = spin_up(rotbeam.hub_beam_model(name, 1), speed, duration=2.0)
     b = spin_up(multimode_model(name, 1), speed, duration=2.0)
@@ -110,10 +111,41 @@ def test_one_mode_reproduces_the_single_mode_kernel(name):
     assert np.max(np.abs(a.q - b.q)) < 1e-13
     assert np.max(np.abs(a.theta - b.theta)) < 1e-10
     assert b.final_speed_ratio == pytest.approx(a.final_speed_ratio, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", list(rotbeam.VARIANTS))
+def test_one_mode_right_hand_sides_are_the_single_mode_kernels(name):
+    """The N-mode kernel at N = 1 evaluates eq. (36) as the single-mode kernel does, free hub
+    and prescribed hub, at random states: the same equations to round-off."""
+    from rotbeam.simulation._single import COUPLED, PRESCRIBED, model_parameters, rhs_into
+
+    single, one = rotbeam.hub_beam_model(name, 1), multimode_model(name, 1)
+    p = tuple(model_parameters(single))
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        q, qd = 0.2 * rng.normal(), 300.0 * rng.normal()
+        th_d = 200.0 * rng.uniform(0.1, 1.5)
+        K = np.zeros((1, 4))
+        y = np.array([0.0, q, th_d, qd])
+        rhs_into(COUPLED, 10.0, y, p, (0.0, 0.0, 0.0), K, 0)  # pulse over: no torque
+        f = _kernel_rhs(one, np.array([0.0, q, th_d, qd, 0.0]))
+        np.testing.assert_allclose(f[2:4], K[0, 2:4], rtol=1e-13, atol=1e-13 * abs(K[0, 3]))
+        rhs_into(PRESCRIBED, 10.0, y, p, (th_d, 0.0, 0.0), K, 0)  # ramp over: speed held
+        f = _kernel_rhs(one, np.array([0.0, q, th_d, qd, 0.0]), prescribed=True, th_d=th_d)
+        assert f[3] == pytest.approx(K[0, 3], rel=1e-13, abs=1e-13 * abs(K[0, 3]))
+
+
+@pytest.mark.parametrize("name", list(rotbeam.VARIANTS))
+def test_one_mode_prescribed_motion_agrees_with_the_single_mode_kernel(name):
+    """The prescribed spin-up of N = 1 and of the single-mode kernel: the same equations
+    (previous test), integrated by two arithmetic orderings. The adaptive step controller
+    amplifies round-off here: a 2-ulp change of beta_5 alone turns KPM's 948 steps into 949
+    and moves q(end) by 1.3e-9 relative, so the trajectories are held to that scale."""
     a = prescribed_motion(rotbeam.hub_beam_model(name, 1), 0.8, duration=2.0, ramp_time=0.5)
     b = prescribed_motion(multimode_model(name, 1), 0.8, duration=2.0, ramp_time=0.5)
-    assert a.steps == b.steps
-    assert np.max(np.abs(a.q - b.q)) < 1e-13
+    assert a.status == b.status == "ok"
+    assert abs(a.steps - b.steps) <= 0.01 * a.steps
+    assert np.max(np.abs(a.q - b.q)) < 1e-9 * np.max(np.abs(a.q))
 
 
 def test_free_hub_invariants_and_energy_balance_with_six_modes():

@@ -3,6 +3,8 @@ store commits chunk by chunk and resumes losslessly."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -253,3 +255,30 @@ def test_reference_frequency_quantity():
     status = ds["reference_status"].attrs["flag_meanings"].split()[ds["reference_status"].item()]
     assert status in ("ok", "mixed")  # "mixed" carries a value too
     assert value.item() == pytest.approx(1.1721, rel=0.01)  # docs/reference.md, A = 0.1
+
+
+def test_a_kill_while_the_parts_folder_is_removed_leaves_it_recognisable(
+    tmp_path, grid_spec, monkeypatch
+):
+    """The parts folder's manifest is removed last, so a run killed while cleaning up
+    after writing the output leaves a folder the next run still knows as this sweep's
+    (before, the manifest could go first and the next run refused the orphaned parts)."""
+    out = tmp_path / "r.nc"
+    run_sweep(grid_spec, out, backend=SerialBackend(), keep_parts=True)
+    store = PartStore(out, grid_spec)
+    real_unlink = Path.unlink
+    calls = []
+
+    def killed_after_two(self, *args, **kwargs):
+        calls.append(self.name)
+        if len(calls) > 2:
+            raise KeyboardInterrupt  # the kill, mid-removal
+        return real_unlink(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "unlink", killed_after_two)
+    with pytest.raises(KeyboardInterrupt):
+        store.discard()
+    monkeypatch.undo()
+    assert (parts_dir(out) / "manifest.json").exists() and "manifest.json" not in calls
+    again = run_sweep(grid_spec, out, backend=SerialBackend(), resume=True)
+    assert again.complete and not parts_dir(out).exists()

@@ -139,8 +139,8 @@ def _coning_load(basis, mode):
     wz = ((hi - lo) * 0.5 * w).ravel()
     mu = np.interp(zeta, b.span, b.mass_per_length) / (b.mass / b.length)
     delta = b.hub_radius / b.length
-    phi_w = basis.shapes.shape(zeta, 0)[mode - 1, 0]
-    tip = basis.shapes.shape(np.array([1.0]), 0)[mode - 1, 0, 0]
+    phi_w = basis.shapes.full(zeta, 0)[mode - 1, 0]
+    tip = basis.shapes.full(np.array([1.0]), 0)[mode - 1, 0, 0]
     mean = np.sum(mu * (zeta + delta) * phi_w * wz) + b.tip_mass / b.mass * (1 + delta) * tip
     beta = np.radians(b.precone)
     return -2.0 * np.cos(beta) * np.sin(beta) * mean

@@ -2,7 +2,10 @@ r"""The coefficients beta_1 ... beta_13 of the single-mode Lagrangians.
 
 All Lagrangians (paper eqs. 8, 23, 29, 33) are written in units of ``m_b l^2 / 2``
 with ``v = l phi(zeta) q``. The definitions below are the corrected ones of
-``docs/errata.md`` (E1-E4); each is stated once, in ``_INTEGRANDS``.
+``docs/errata.md`` (E1-E4), for the paper's uniform beam; each beta is the diagonal of
+its N-mode tensor, and the one quadrature of every beam and basis computes them
+(:func:`rotbeam.coefficients.tensors.modal_tensors`, whose table gives the general
+weighted definitions of a real blade).
 
 With ``delta = R_H / l``, ``F(zeta) = delta (1 - zeta) + (1 - zeta^2)/2`` the
 dimensionless centrifugal axial force (eq. 17), ``G = int_0^zeta phi'^2`` and
@@ -28,10 +31,10 @@ beta_13   int G^2                                      KM, u_dot^2
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
+from dataclasses import replace as dataclass_replace
 from functools import lru_cache
-from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -39,10 +42,12 @@ import numpy as np
 from .. import _validate as v
 from ..blade.beam import TABLE2, BeamHub
 from ..limits import MAX_MODE
-from ..modes.cantilever import CantileverMode, cantilever_mode
-from ..quadrature import gauss_rule, nodes_for_wavenumber
+from ..modes.basis import cantilever_shapes
+from ..modes.cantilever import cantilever_mode
+from ..quadrature import nodes_for_wavenumber
+from .tensors import modal_tensors, uniform_blade, uniform_rigid_inertia
 
-__all__ = ["BETA_NAMES", "Coefficients", "mode_coefficients", "mode_samples"]
+__all__ = ["BETA_NAMES", "MAX_NODES", "Coefficients", "diagonal", "mode_coefficients"]
 
 BETA_NAMES = tuple(f"beta{i}" for i in range(1, 14))
 
@@ -50,23 +55,6 @@ MAX_NODES = 4 * nodes_for_wavenumber((MAX_MODE - 0.5) * math.pi)
 """Cap on ``nodes``: four times the default rule of the highest mode. The nested
 integrals cost ``nodes^2`` memory and time, so this bounds the cost of one mode
 (about 30 MB per array at the cap)."""
-
-# beta_i = int_0^1 integrand(s) d zeta, with s the sampled mode (see mode_samples).
-# beta_1 has no mode dependence and is added in mode_coefficients().
-_INTEGRANDS: dict[str, Callable[[SimpleNamespace], np.ndarray]] = {
-    "beta2": lambda s: s.phi**2,
-    "beta3": lambda s: 2.0 * s.phi * (s.zeta + s.delta),
-    "beta4": lambda s: s.phi**2,
-    "beta5": lambda s: s.d2**2,
-    "beta6": lambda s: s.d1**2 * s.d2**2,
-    "beta7": lambda s: s.d1**2 * s.F,
-    "beta8": lambda s: 0.25 * s.d1**4 * s.F,
-    "beta9": lambda s: (s.zeta + s.delta) * s.G,
-    "beta10": lambda s: 0.25 * s.G**2,
-    "beta11": lambda s: 0.25 * (s.zeta + s.delta) * s.H,
-    "beta12": lambda s: s.phi * s.G,
-    "beta13": lambda s: s.G**2,
-}
 
 
 @dataclass(frozen=True)
@@ -161,49 +149,50 @@ class Coefficients:
         return asdict(self)
 
 
-def beta1_of(beam: BeamHub) -> float:
-    """``beta_1 = 1/3 + delta + delta^2 + I_H/(m_b l^2)``: rigid inertia over ``m_b l^2`` (E1)."""
-    d = beam.delta
-    return 1.0 / 3.0 + d + d * d + beam.hub_inertia_value / beam.inertia_scale
-
-
-def axial_force(zeta: np.ndarray, delta: float) -> np.ndarray:
-    """Dimensionless centrifugal axial force ``F = delta (1 - zeta) + (1 - zeta^2)/2`` (eq. 17)."""
-    return delta * (1.0 - zeta) + 0.5 * (1.0 - zeta**2)
-
-
-def mode_samples(mode: CantileverMode, delta: float, n: int) -> tuple[SimpleNamespace, Any]:
-    """The mode and its nested integrals at the nodes of an ``n``-point rule.
+def diagonal(
+    beta1: float,
+    tensors: Mapping[str, np.ndarray],
+    index: int,
+    scales: BeamHub,
+    *,
+    k: float | None = None,
+) -> Coefficients:
+    """The single-mode betas of basis mode ``index``: the diagonal of the N-mode tensors.
 
     Parameters
     ----------
-    mode : CantileverMode
-        The mode shape.
-    delta : float
-        ``R_H / l`` (-).
-    n : int
-        Gauss-Legendre nodes.
+    beta1 : float
+        Rigid inertia over ``m_b l^2``, hub included (-).
+    tensors : Mapping
+        ``"beta2" ... "beta13"`` over the basis (:func:`~.tensors.modal_tensors`).
+    index : int
+        The mode's position in the basis (0-based).
+    scales : BeamHub
+        The reference beam the betas are made dimensionless with (``delta``, ``beta^2``).
+    k : float or None
+        The mode's wavenumber; default ``(beta5 / beta4)^(1/4)``, whose square times
+        ``beta`` is the mode's nonrotating Rayleigh frequency (for the uniform beam's
+        closed-form modes the clamped-free ``k_i`` itself).
 
     Returns
     -------
-    samples : types.SimpleNamespace
-        ``zeta, phi, d1, d2, F, G, H, delta`` at the nodes (eqs. 14, 17).
-    rule : Rule
-        The quadrature rule on [0, 1].
+    Coefficients
+        beta_1 ... beta_13 with ``k``, ``delta``, ``beta^2`` and ``omega_n = k^2 beta``.
     """
-    rule = gauss_rule(n)
-    z = rule.x
-    s = SimpleNamespace(
-        zeta=z,
-        delta=delta,
-        phi=mode(z),
-        d1=mode(z, 1),
-        d2=mode(z, 2),
-        F=axial_force(z, delta),
-        G=rule.running(lambda x: mode(x, 1) ** 2),
-        H=rule.running(lambda x: mode(x, 1) ** 4),
+    values = {"beta1": float(beta1)}
+    for name in BETA_NAMES[1:]:
+        a = tensors[name]
+        values[name] = float(a[(index,) * a.ndim])
+    if k is None:
+        k = (values["beta5"] / values["beta4"]) ** 0.25
+    return Coefficients(
+        mode=index + 1,
+        k=float(k),
+        delta=scales.delta,
+        beta_squared=scales.beta_squared,
+        omega_n=k * k * math.sqrt(scales.beta_squared),
+        **values,
     )
-    return s, rule
 
 
 @lru_cache(maxsize=512)
@@ -239,14 +228,7 @@ def mode_coefficients(
         if nodes is None
         else v.integer("nodes", nodes, minimum=2, maximum=MAX_NODES)
     )
-    s, rule = mode_samples(shape, beam.delta, n)
-    values = {name: float(rule.integrate(f(s))) for name, f in _INTEGRANDS.items()}
-    values["beta1"] = beta1_of(beam)
-    return Coefficients(
-        mode=shape.index,
-        k=shape.k,
-        delta=beam.delta,
-        beta_squared=beam.beta_squared,
-        omega_n=shape.k**2 * beam.beta_squared**0.5,
-        **values,
-    )
+    basis = cantilever_shapes([shape.index], "edge", points=n)
+    _, tensors = modal_tensors(uniform_blade(beam), basis, beam.flexural_rigidity)
+    out = diagonal(uniform_rigid_inertia(beam), tensors, 0, beam, k=shape.k)
+    return dataclass_replace(out, mode=shape.index)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from types import SimpleNamespace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -31,14 +32,13 @@ import sympy as sp
 from sympy.physics.mechanics import LagrangesMethod, dynamicsymbols
 
 from ..blade.beam import TABLE2, BeamHub
-from ..modes.cantilever import cantilever_mode
-from .betas import mode_samples
+from ..modes.cantilever import CantileverMode, cantilever_mode
+from ..quadrature import Rule, gauss_rule, nodes_for_wavenumber
 
 if TYPE_CHECKING:
     from .basis import BladeBasis
-from ..quadrature import nodes_for_wavenumber
 
-__all__ = ["SymbolicModel", "derive", "derive_blade", "section_curvature"]
+__all__ = ["SymbolicModel", "derive", "derive_blade", "mode_samples", "section_curvature"]
 
 # What each variant puts into the Lagrangian (paper section 2): the data of Table 1
 # restated physically, independent of the beta bookkeeping.
@@ -53,6 +53,45 @@ _z = sp.Symbol("zeta", nonnegative=True)
 _q, _qd, _thd = sp.symbols("q q_dot theta_dot", real=True)
 _eps = sp.Symbol("epsilon")
 _phi, _G, _H = (sp.Function(n)(_z) for n in ("phi", "G", "H"))
+
+
+def mode_samples(mode: CantileverMode, delta: float, n: int) -> tuple[SimpleNamespace, Rule]:
+    """The mode and its nested integrals at the nodes of an ``n``-point rule.
+
+    The derivation's own sampling, independent of :mod:`rotbeam.coefficients.tensors`:
+    the paper's single-mode integrands evaluated on one Gauss rule, the nested
+    integrals ``G``, ``H`` by the rule's running integral.
+
+    Parameters
+    ----------
+    mode : CantileverMode
+        The mode shape.
+    delta : float
+        ``R_H / l`` (-).
+    n : int
+        Gauss-Legendre nodes.
+
+    Returns
+    -------
+    samples : types.SimpleNamespace
+        ``zeta, phi, d1, d2, F, G, H, delta`` at the nodes (eqs. 14, 17), with the
+        dimensionless centrifugal force ``F = delta (1 - zeta) + (1 - zeta^2)/2``.
+    rule : Rule
+        The quadrature rule on [0, 1].
+    """
+    rule = gauss_rule(n)
+    z = rule.x
+    s = SimpleNamespace(
+        zeta=z,
+        delta=delta,
+        phi=mode(z),
+        d1=mode(z, 1),
+        d2=mode(z, 2),
+        F=delta * (1.0 - z) + 0.5 * (1.0 - z**2),
+        G=rule.running(lambda x: mode(x, 1) ** 2),
+        H=rule.running(lambda x: mode(x, 1) ** 4),
+    )
+    return s, rule
 
 
 @dataclass(frozen=True)
@@ -292,7 +331,7 @@ def derive_blade(name: str, basis: BladeBasis, mode: int | str = 1) -> dict:
     lo, hi = breaks[:-1, None], breaks[1:, None]
     zeta = (lo + (hi - lo) * 0.5 * (x + 1)).ravel()
     wz = ((hi - lo) * 0.5 * wx).ravel()
-    shape = [basis.shapes.shape(zeta, k)[i] for k in range(3)]
+    shape = [basis.shapes.full(zeta, k)[i] for k in range(3)]
 
     def nested(power: int) -> np.ndarray:
         """int_0^zeta (w'^2 + v'^2)^power at every point, piece by piece."""
@@ -301,7 +340,7 @@ def derive_blade(name: str, basis: BladeBasis, mode: int | str = 1) -> dict:
             edges = np.append(breaks[breaks < z], z)
             a, b = edges[:-1, None], edges[1:, None]
             pts = (a + (b - a) * 0.5 * (x + 1)).ravel()
-            d1 = basis.shapes.shape(pts, 1)[i]
+            d1 = basis.shapes.full(pts, 1)[i]
             out[p] = np.sum(((d1[0] ** 2 + d1[1] ** 2) ** power) * ((b - a) * 0.5 * wx).ravel())
         return out
 
@@ -336,7 +375,7 @@ def derive_blade(name: str, basis: BladeBasis, mode: int | str = 1) -> dict:
         _B: 1.0,
     }
     one = np.array([1.0])
-    end = [basis.shapes.shape(one, k)[i][:, 0] for k in range(2)]
+    end = [basis.shapes.full(one, k)[i][:, 0] for k in range(2)]
     at_tip = {
         _r: 1.0 + blade.hub_radius / L,
         _w: end[0][0],

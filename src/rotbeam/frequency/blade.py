@@ -309,7 +309,7 @@ def nmode_frequency(
     a = tip_deflection_m / basis.blade.length
     if a == 0.0:
         return mu * beta / (2.0 * math.pi), "ok"
-    tips = basis.shapes.shape(np.array([1.0]), 0)[:n_modes, :, 0]  # (mode, 2): w, v at tip
+    tips = basis.shapes.full(np.array([1.0]), 0)[:n_modes, :, 0]  # (mode, 2): w, v at tip
     shape = vecs[:, k]
     tip = shape @ tips
     shape = shape * (a / float(np.hypot(*tip)))

@@ -3,13 +3,15 @@
 One way: :mod:`.cantilever` (the uniform beam's closed form: the fast path and the test
 oracle) and :mod:`.fem` (finite-element matrices of a blade) -> :mod:`.rotating` (modes at
 a held rotor speed: frequencies, labels, shapes) -> :mod:`.mac` (tracking) ->
-:mod:`.campbell` (modes over rotor speed; its function is
-:func:`rotbeam.campbell`, so the submodule keeps its name). :mod:`.continuum` gives the exact linear
+:mod:`.campbell` (modes over rotor speed; its function is :func:`rotbeam.campbell`, so the
+submodule keeps its name). :mod:`.basis` puts either kind of mode behind one interface,
+the basis the coefficients are integrated over. :mod:`.continuum` gives the exact linear
 frequencies of the rotating uniform beam (Chebyshev collocation), an independent check.
 """
 
 from __future__ import annotations
 
+from .basis import ModeShapes, cantilever_shapes, mode_shapes
 from .campbell import CampbellOptions, CampbellResult
 from .cantilever import CantileverMode, cantilever_mode
 from .fem import Discretisation
@@ -23,8 +25,11 @@ __all__ = [
     "CampbellResult",
     "CantileverMode",
     "Discretisation",
+    "ModeShapes",
     "blade_modes",
+    "cantilever_shapes",
     "cantilever_mode",
     "mac_matrix",
+    "mode_shapes",
     "track",
 ]

@@ -159,7 +159,17 @@ class PartStore:
             return
         if not (f / MANIFEST).exists() and any(f.iterdir()):
             raise InputError(f"{f}: not a rotbeam parts folder (no {MANIFEST}); remove it yourself")
-        shutil.rmtree(f)
+        # the manifest goes last: a kill during the removal leaves a folder that is still
+        # recognisably this sweep's, which the next run removes
+        for entry in f.iterdir():
+            if entry.name == MANIFEST:
+                continue
+            if entry.is_dir() and not entry.is_symlink():
+                shutil.rmtree(entry)
+            else:
+                entry.unlink(missing_ok=True)
+        (f / MANIFEST).unlink(missing_ok=True)
+        f.rmdir()
 
     def _manifest(self) -> dict[str, Any]:
         try:
