@@ -95,9 +95,10 @@ def best_cpu(fn, repeat):
 
 def three_mode_system():
     """The 3-DOF system both codes solve (module docstring)."""
-    from rotbeam.response.polynomial import PolynomialSystem, from_multimode
+    from rotbeam.models.equations import PolynomialSystem
+    from rotbeam.models.nmode import multimode_model
 
-    pm = from_multimode("PM", 3, 1, 1.0, damping=DAMPING)
+    pm = multimode_model("PM", 3).held_speed(1.0, mode=1, damping=DAMPING)
     K3 = np.zeros_like(pm.K3)
     for i in range(3):
         K3[i, i, i, i] = pm.K3[i, i, i, i]

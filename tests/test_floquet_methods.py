@@ -12,15 +12,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from rotbeam.models.nmode import multimode_model
 from rotbeam.response import frequency_response, harmonic_basis, hbcore
 from rotbeam.response.hill import hill_multipliers
-from rotbeam.response.polynomial import from_multimode
 
 
 @pytest.fixture(scope="module")
 def branch():
     """3-mode PM forced response through its hardening peak (two folds, unstable middle)."""
-    system = from_multimode("PM", 3, 1, 1.0, force=np.array([0.005, 0.0, 0.0]), damping=0.01)
+    system = multimode_model("PM", 3).held_speed(
+        1.0, mode=1, force=np.array([0.005, 0.0, 0.0]), damping=0.01
+    )
     curve = frequency_response(system, harmonics=5, freq_range=(0.8, 2.5))
     assert curve.status == "ok" and len(curve.folds) == 2
     return system, harmonic_basis(5), curve

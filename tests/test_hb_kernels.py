@@ -13,16 +13,18 @@ import numpy as np
 import pytest
 import scipy.linalg
 
+from rotbeam.models.nmode import multimode_model
 from rotbeam.response import frequency_response, harmonic_basis, hbcore
 from rotbeam.response._nkernels import expm_small, newton_converged
-from rotbeam.response.polynomial import from_multimode
 
 
 @pytest.mark.parametrize(("model", "n_modes"), [("KM", 3), ("PM", 3), ("KM", 5)])
 def test_n_dof_jacobian_matches_finite_differences(model, n_modes):
     """KM has every tensor (M2, T, G), PM none of the optional ones; N = 5 takes the
     generic loops, N = 3 the copy compiled for its size."""
-    system = from_multimode(model, n_modes, 1, 1.0, force=np.eye(n_modes)[0] * 0.01, damping=0.02)
+    system = multimode_model(model, n_modes).held_speed(
+        1.0, mode=1, force=np.eye(n_modes)[0] * 0.01, damping=0.02
+    )
     basis = harmonic_basis(3)
     rng = np.random.default_rng(5)
     x, w = 0.02 * rng.standard_normal(n_modes * basis.size), 1.3
@@ -71,7 +73,9 @@ def test_newton_stopping_rule():
 def test_newton_solutions_meet_the_stated_accuracy():
     """The points a branch accepts are within the update floor of an exact Newton fixed
     point: more iterations from them move them by less than 1e-9."""
-    system = from_multimode("KM", 3, 1, 1.0, force=np.array([0.005, 0.0, 0.0]), damping=0.01)
+    system = multimode_model("KM", 3).held_speed(
+        1.0, mode=1, force=np.array([0.005, 0.0, 0.0]), damping=0.01
+    )
     basis = harmonic_basis(5)
     curve = frequency_response(system, harmonics=5, freq_range=(0.8, 2.5), stability=False)
     assert curve.status == "ok"
@@ -87,7 +91,9 @@ def test_newton_solutions_meet_the_stated_accuracy():
 
 @pytest.fixture(scope="module")
 def pm_branch():
-    system = from_multimode("PM", 3, 1, 1.0, force=np.array([0.005, 0.0, 0.0]), damping=0.01)
+    system = multimode_model("PM", 3).held_speed(
+        1.0, mode=1, force=np.array([0.005, 0.0, 0.0]), damping=0.01
+    )
     curve = frequency_response(system, harmonics=5, freq_range=(0.8, 2.5))
     return system, harmonic_basis(5), curve
 
@@ -114,7 +120,7 @@ def test_half_period_map_one_mode(name, monkeypatch):
     """Eq. (40) is odd in q (KM's eps3 terms too): its orbits are half-wave symmetric,
     and the RK4 half-period map squared (Liouville-scaled) equals the full-period one."""
     import rotbeam
-    from rotbeam.response.polynomial import from_equation
+    from rotbeam.models.equations import from_equation
 
     eq = rotbeam.constant_speed_equation(name, 1, 1.0)
     system = from_equation(eq, force=0.01, damping=0.02)
@@ -130,7 +136,9 @@ def test_half_period_map_one_mode(name, monkeypatch):
 def test_quadratic_terms_break_half_wave_symmetry():
     """KM has the Coriolis term G(q) q', even in the harmonics it feeds: its orbits are
     not half-wave symmetric and take the whole period."""
-    system = from_multimode("KM", 3, 1, 1.0, force=np.array([0.005, 0.0, 0.0]), damping=0.01)
+    system = multimode_model("KM", 3).held_speed(
+        1.0, mode=1, force=np.array([0.005, 0.0, 0.0]), damping=0.01
+    )
     basis = harmonic_basis(5)
     curve = frequency_response(system, harmonics=5, freq_range=(1.0, 1.3), stability=False)
     from rotbeam.response._nkernels import sampled_derivatives_many

@@ -47,8 +47,12 @@ def test_single_mode_unstable_is_a_status():
     assert r.status == "statically_unstable" and not r.success
 
 
-def test_numba_rhs_matches_einsum_form():
-    """The compiled RHS against a direct transcription of the module-docstring equations."""
+def test_held_speed_rhs_matches_einsum_form():
+    """The held-speed polynomial oscillator, integrated with the harmonic balance's compiled
+    term kernel, against a direct transcription of Lagrange's equations (module docstring
+    of rotbeam.models.nmode; time tau = beta t, speed lambda = theta_dot / beta)."""
+    from rotbeam.response.timeint import polynomial_rhs
+
     m = multimode_model("KM", 3)
     c, n, lam = m.coefficients, 3, 4.0
     y = np.random.default_rng(1).normal(size=2 * n) * 0.2
@@ -61,7 +65,9 @@ def test_numba_rhs_matches_einsum_form():
     grad_a = 2.0 * m.c2 @ q + 4.0 * np.einsum("ijkl,j,k,l->i", m.c4, q, q, q)
     grad_v = 2.0 * c["beta5"] @ q + 4.0 * np.einsum("ijkl,j,k,l->i", c["beta6"], q, q, q)
     acc = np.linalg.solve(mass, -lam * (jac - jac.T) @ p - quad + lam**2 * grad_a - grad_v)
-    np.testing.assert_allclose(m.held_speed_rhs(lam)(0.0, y)[n:], acc, rtol=1e-11, atol=1e-11)
+    k2 = c.k[0] ** 2  # t* = omega_1 t = k_1^2 tau
+    rhs = polynomial_rhs(m.held_speed(lam / k2), time_scale=k2)
+    np.testing.assert_allclose(rhs(0.0, y)[n:], acc, rtol=1e-11, atol=1e-11)
 
 
 def test_nested_integral_identities_hold_for_tensors():

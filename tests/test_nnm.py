@@ -11,13 +11,13 @@ from scipy.optimize import brentq
 
 from rotbeam.cli import cli
 from rotbeam.frequency.period import period_integral_frequency
+from rotbeam.models.equations import PolynomialSystem, from_equation
 from rotbeam.models.nmode import multimode_model
 from rotbeam.models.single import constant_speed_equation
 from rotbeam.nnm import nnm_backbone
 from rotbeam.nnm.shooting import shoot_orbit
 from rotbeam.response import hbcore
 from rotbeam.response.harmonic import forced_residual, harmonic_basis
-from rotbeam.response.polynomial import PolynomialSystem, from_equation, from_multimode
 
 
 def invoke(*args):
@@ -85,7 +85,7 @@ def test_shooting_agrees_with_harmonic_balance(n_modes, amplitude, harmonics):
 def test_orbit_conserves_energy():
     """On an HB orbit E(q, q') is constant in phase, to the truncation error, which
     falls geometrically with H (x 300 from H = 17 to 25)."""
-    sys_ = from_multimode("KM", 4, 2, 1.0)
+    sys_ = multimode_model("KM", 4).held_speed(1.0, mode=2)
     spread = []
     for H in (17, 25):
         r = nnm_backbone("KM", 2, 4, 1.0, [0.1], harmonics=H, stability=False)
@@ -98,23 +98,20 @@ def test_orbit_conserves_energy():
     assert spread[1] < 1e-7 and spread[1] < spread[0] / 100
 
 
-def test_polynomial_system_is_the_multimode_model():
-    """Accelerations of the polynomial form = :mod:`rotbeam.models.nmode`'s own kernel."""
-    n, mode, omega = 4, 2, 1.3
-    sys_ = from_multimode("KPM", n, mode, omega)
+def test_polynomial_system_does_not_depend_on_its_reference_mode():
+    """The same physical motion measured in mode 2's units (speed, time) or mode 1's: the
+    held-speed accelerations agree once time is rescaled (t*_m = k_m^2 beta t)."""
+    from rotbeam.response.timeint import polynomial_rhs
+
+    n, omega2 = 4, 1.3  # Omega in omega_2
     m = multimode_model("KPM", n)
-    k2 = m.coefficients.k[mode - 1] ** 2
-    rhs = m.held_speed_rhs(omega * k2)
+    k1, k2 = m.coefficients.k[0] ** 2, m.coefficients.k[1] ** 2
+    by_2 = polynomial_rhs(m.held_speed(omega2, mode=2), time_scale=k2)
+    by_1 = polynomial_rhs(m.held_speed(omega2 * k2 / k1, mode=1), time_scale=k1)
     rng = np.random.default_rng(3)
     for _ in range(5):
-        q, p = rng.normal(scale=0.1, size=n), rng.normal(scale=0.1, size=n)
-        acc_tau = rhs(0.0, np.concatenate([q, p * k2]))[n:]
-        # M(q) a = -(T qpp + G q p + K q + K3 qqq) with w = 1 (time t*)
-        from rotbeam.response._nkernels import terms
-
-        r0 = terms(q, p, np.zeros(n), 1.0, *sys_.arrays)[0]
-        acc = np.linalg.solve(sys_.mass(q), -r0)
-        np.testing.assert_allclose(acc * k2**2, acc_tau, rtol=1e-11, atol=1e-12)
+        y = np.concatenate([rng.normal(scale=0.1, size=n), rng.normal(scale=3.0, size=n)])
+        np.testing.assert_allclose(by_2(0.0, y), by_1(0.0, y), rtol=1e-11, atol=1e-12)
 
 
 def test_one_dof_core_is_eq40():

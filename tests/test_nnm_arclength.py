@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from rotbeam.errors import InputError
+from rotbeam.models.equations import PolynomialSystem
 from rotbeam.nnm import nnm_backbone, nnm_branch
 from rotbeam.nnm.backbone import extended_system
 from rotbeam.response.harmonic import harmonic_basis
-from rotbeam.response.polynomial import PolynomialSystem
 
 
 def _coupled_pair() -> PolynomialSystem:

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import rotbeam
+from rotbeam.models.equations import from_equation
 from rotbeam.response import ContinuationOptions, frequency_response, harmonic_basis, hbcore
 from rotbeam.response.harmonic import amplitude, evaluate, forced_residual
-from rotbeam.response.polynomial import from_equation
 
 KM1 = rotbeam.constant_speed_equation("KM", 1, 1.0)
 PM1 = rotbeam.constant_speed_equation("PM", 1, 1.0)

@@ -10,6 +10,7 @@ from click.testing import CliRunner
 
 import rotbeam
 from rotbeam.cli import cli
+from rotbeam.models.nmode import multimode_model
 from rotbeam.response import (
     ContinuationOptions,
     frequency_response,
@@ -18,7 +19,7 @@ from rotbeam.response import (
     solutions_at,
 )
 from rotbeam.response.harmonic import forced_residual
-from rotbeam.response.polynomial import from_multimode, load_vector
+from rotbeam.response.polynomial import load_vector
 
 
 def test_one_mode_model_reproduces_eq40_curve():
@@ -41,7 +42,9 @@ def test_small_force_is_the_linear_modal_frf(load):
         "KM", 1, 3, 1.0, force=F, damping=zeta, load=load, harmonics=3, freq_range=(0.5, 3.0)
     )
     assert curve.status == "ok" and curve.n_dof == 3
-    s = from_multimode("KM", 3, 1, 1.0, force=F * load_vector(3, load, mode=1), damping=zeta)
+    s = multimode_model("KM", 3).held_speed(
+        1.0, mode=1, force=F * load_vector(3, load, mode=1), damping=zeta
+    )
     tip = []
     for w in curve.frequency:
         z = np.linalg.solve(s.K - w * w * s.M0 + 1j * w * s.D, s.force)
@@ -59,7 +62,7 @@ def test_n_mode_response_has_zero_residual_and_a_resonance_per_mode():
     )  # fmt: skip
     assert curve.status == "ok"
     assert np.all(curve.residual < 1e-10)
-    s = from_multimode("KM", 3, 1, 1.0)
+    s = multimode_model("KM", 3).held_speed(1.0, mode=1)
     w_lin, _ = s.linear_modes()
     a = curve.amplitude
     peaks = [curve.frequency[i] for i in range(1, len(a) - 1) if a[i - 1] < a[i] > a[i + 1]]

@@ -95,7 +95,11 @@ def test_prescribed_constant_speed_rhs_is_the_held_speed_form(name):
     q, qd = 0.05 * rng.normal(size=4), 0.05 * beta * rng.normal(size=4)
     y = np.concatenate([[0.0], q, [lam * beta], qd, [0.0]])
     f = _kernel_rhs(model, y, prescribed=True, th_d=lam * beta)
-    ref = model.held_speed_rhs(lam)(0.0, np.concatenate([q, qd / beta]))[4:] * beta**2
+    from rotbeam.response.timeint import polynomial_rhs
+
+    k2 = model.coefficients.k[0] ** 2
+    rhs = polynomial_rhs(model.held_speed(lam / k2), time_scale=k2)
+    ref = rhs(0.0, np.concatenate([q, qd / beta]))[4:] * beta**2
     np.testing.assert_allclose(f[6:10], ref, rtol=1e-11, atol=1e-11 * np.abs(ref).max())
 
 

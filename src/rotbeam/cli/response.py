@@ -186,7 +186,8 @@ def response_cmd(
             options=opts,
         )
     else:
-        from ..response.polynomial import from_multimode, load_vector
+        from ..models.nmode import multimode_model
+        from ..response.polynomial import load_vector
 
         _validate.integer("mode", mode, minimum=1, maximum=n_modes)
         curve = modal_frequency_response(
@@ -203,14 +204,11 @@ def response_cmd(
             freq_range=freq_range,
             options=opts,
         )
-        system = from_multimode(
-            model,
-            n_modes,
-            mode,
+        system = multimode_model(model, n_modes, beam).held_speed(
             speed_ratio,
+            mode=mode,
             force=force * load_vector(n_modes, load_spec, mode=mode),
             damping=damping,
-            beam=beam,
         )
     at = solutions_at(curve, probe, system=system, options=opts) if probe else []
     files: list[str] = []

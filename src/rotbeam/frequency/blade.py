@@ -294,11 +294,13 @@ def nmode_frequency(
     from scipy.integrate import solve_ivp
     from scipy.linalg import eigh
 
-    from ..models.nmode import multimode_model  # Numba: loaded only for N-mode models
+    from ..models.nmode import multimode_model
+    from ..response.timeint import polynomial_rhs  # Numba: loaded only for N-mode models
 
     m = multimode_model(model, n_modes, basis)
     beta = math.sqrt(m.coefficients.beta_squared)
     lam = rpm * RPM / beta
+    k1 = float(m.coefficients.k[0])  # t* = k1^2 tau: speeds and time in mode 1's omega_n
     mass, stiff = m.linear_matrices(lam)
     vals, vecs = eigh(stiff, mass)
     if vals[0] <= 0.0:
@@ -322,7 +324,7 @@ def nmode_frequency(
         return float(y[:n_modes] @ along)
 
     sol = solve_ivp(
-        m.held_speed_rhs(lam),
+        polynomial_rhs(m.held_speed(lam / k1**2), time_scale=k1**2),
         (0.0, t_end),
         x0,
         method="DOP853",

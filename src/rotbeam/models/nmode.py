@@ -30,9 +30,7 @@ linearised: :math:`\beta_4\ddot q + (\beta_5 - \lambda^2 C^{(2)})q = 0`.
 
 from __future__ import annotations
 
-import functools
 import logging
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -47,6 +45,7 @@ from ..coefficients.tensors import (
 )
 from ..errors import InputError
 from ..modes.cantilever import cantilever_mode
+from .equations import PolynomialSystem, held_speed_system
 from .variants import Variant, variant
 
 __all__ = ["MultiModeModel", "multimode_model", "speed_lambda"]
@@ -119,101 +118,33 @@ class MultiModeModel:
             return c["beta4"] - np.outer(b3, b3) / (4.0 * c.beta1), stiff
         raise InputError(f"hub: must be 'held' or 'free', got {hub!r}")
 
-    def held_speed_rhs(self, lam: float) -> Callable[[float, np.ndarray], np.ndarray]:
-        """The right-hand side of the held-speed equations (module docstring; Numba kernel).
+    def held_speed(
+        self,
+        speed_ratio: float,
+        *,
+        mode: int = 1,
+        force: np.ndarray | float = 0.0,
+        damping: float = 0.0,
+    ) -> PolynomialSystem:
+        """The model at a held hub speed: the polynomial oscillator every analysis solves.
 
         Parameters
         ----------
-        lam : float
-            ``lambda = theta_dot / beta`` (-).
+        speed_ratio : float
+            ``Omega = theta_dot / omega_{n,mode}`` (-).
+        mode : int
+            The mode whose nonrotating frequency measures speed, time and frequency.
+        force : array_like or float
+            Generalised force amplitudes (eq. 40 units; a scalar is put on ``mode``).
+        damping : float
+            Modal viscous damping ratio.
 
         Returns
         -------
-        callable
-            ``f(tau, y)`` with ``y = [q, q']`` (time ``tau = beta t``), for
-            :func:`scipy.integrate.solve_ivp`.
+        PolynomialSystem
+            See :func:`rotbeam.models.equations.held_speed_system`.
         """
-        c = self.coefficients
-        args = tuple(
-            np.ascontiguousarray(a, dtype=float)
-            for a in (
-                c["beta4"],
-                c["beta13"],
-                c["beta12"],
-                c["beta5"],
-                c["beta6"],
-                self.c2,
-                self.c4,
-            )
-        )
-        lam = float(lam)
-
-        kernel = _compiled_kernel()
-
-        def rhs(_t: float, y: np.ndarray) -> np.ndarray:
-            return kernel(y, lam, *args)
-
-        return rhs
-
-
-@functools.cache
-def _compiled_kernel() -> Callable:
-    """:func:`_held_speed_kernel` compiled (Numba is imported on first use only)."""
-    from numba import njit
-
-    return njit(cache=True)(_held_speed_kernel)
-
-
-def _held_speed_kernel(y, lam, m4, m13, b12, k5, k6, c2, c4):  # pragma: no cover - compiled
-    n = m4.shape[0]
-    q = y[:n]
-    p = y[n:]
-    mass = 2.0 * m4.copy()
-    force = np.zeros(n)
-    # M_ik(q) = m4 + m13_ijkl q_j q_l ; dM_ik/dq_j = m13_ijkl q_l + m13_ilkj q_l
-    dm = np.zeros((n, n, n))  # dm[i, k, j]
-    for i in range(n):
-        for j in range(n):
-            for k in range(n):
-                acc = 0.0
-                for l in range(n):
-                    acc += m13[i, j, k, l] * q[l]
-                    dm[i, k, j] += m13[i, l, k, j] * q[l]
-                dm[i, k, j] += acc
-                mass[i, k] += 2.0 * acc * q[j]
-    lam2 = lam * lam
-    for i in range(n):
-        quad = 0.0
-        for j in range(n):
-            for k in range(n):
-                quad += (2.0 * dm[i, k, j] - dm[j, k, i]) * p[j] * p[k]
-        gyro = 0.0
-        for j in range(n):
-            jij = 0.0
-            jji = 0.0
-            for k in range(n):
-                jij += b12[i, j, k] * q[k]
-                jji += b12[j, i, k] * q[k]
-            gyro += 2.0 * (jij - jji) * p[j]
-        cub_a = 0.0
-        cub_v = 0.0
-        lin_a = 0.0
-        lin_v = 0.0
-        for j in range(n):
-            lin_a += c2[i, j] * q[j]
-            lin_v += k5[i, j] * q[j]
-            for k in range(n):
-                qjk = q[j] * q[k]
-                for l in range(n):
-                    cub_a += c4[i, j, k, l] * qjk * q[l]
-                    cub_v += k6[i, j, k, l] * qjk * q[l]
-        force[i] = (
-            -lam * gyro - quad + lam2 * (2.0 * lin_a + 4.0 * cub_a) - 2.0 * lin_v - 4.0 * cub_v
-        )
-    out = np.empty(2 * n)
-    out[:n] = p
-    out[n:] = np.linalg.solve(mass, force)
-    return out
+        return held_speed_system(self, speed_ratio, mode=mode, force=force, damping=damping)
 
 
 def multimode_model(

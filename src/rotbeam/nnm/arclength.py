@@ -21,12 +21,13 @@ from typing import Any
 import numpy as np
 
 from .. import _validate
-from ..blade.beam import BeamHub
+from ..blade.beam import TABLE2, BeamHub
 from ..errors import InputError
+from ..models.equations import PolynomialSystem
+from ..models.nmode import multimode_model
 from ..response import hbcore
 from ..response.continuation import ContinuationOptions, Correction, continue_branch
 from ..response.harmonic import HarmonicBasis, harmonic_basis
-from ..response.polynomial import PolynomialSystem, from_multimode
 from ..status import STATICALLY_UNSTABLE
 from .backbone import (
     DEFAULT_HARMONICS,
@@ -147,7 +148,9 @@ def nnm_branch(
     sys_ = (
         system
         if system is not None
-        else from_multimode(model, n_modes, mode, speed_ratio, beam=beam)
+        else multimode_model(model, n_modes, TABLE2 if beam is None else beam).held_speed(
+            speed_ratio, mode=mode
+        )
     )
     n, nb = sys_.n_dof, basis.size
     meta: dict[str, Any] = dict(

@@ -27,11 +27,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate
-from ..blade.beam import BeamHub
+from ..blade.beam import TABLE2, BeamHub
 from ..errors import InputError
+from ..models.equations import PolynomialSystem
+from ..models.nmode import multimode_model
 from ..response import hbcore
 from ..response.harmonic import HarmonicBasis, harmonic_basis
-from ..response.polynomial import PolynomialSystem, from_multimode
 from ..status import STATICALLY_UNSTABLE
 from .resonance import branch_points, partner_frequencies
 from .results import NNMResult
@@ -173,7 +174,9 @@ def nnm_backbone(
     sys_ = (
         system
         if system is not None
-        else from_multimode(model, n_modes, mode, speed_ratio, beam=beam)
+        else multimode_model(model, n_modes, TABLE2 if beam is None else beam).held_speed(
+            speed_ratio, mode=mode
+        )
     )
     n, nb = sys_.n_dof, basis.size
     meta: dict[str, Any] = dict(

@@ -22,6 +22,7 @@ from scipy.integrate import solve_ivp
 
 from ..models.nmode import multimode_model
 from ..modes.cantilever import cantilever_mode
+from ..response.timeint import polynomial_rhs
 
 __all__ = ["ShootingOrbit", "shoot_orbit"]
 
@@ -95,7 +96,7 @@ def shoot_orbit(
 
     m = multimode_model(model, n_modes, TABLE2 if beam is None else beam)
     km2 = cantilever_mode(mode).k ** 2
-    rhs = m.held_speed_rhs(speed_ratio * km2)
+    rhs = polynomial_rhs(m.held_speed(speed_ratio, mode=mode), time_scale=km2)
     n = n_modes
     # unknowns in tau time: z = [q0, q0_tau, T_tau]
     z = np.concatenate(

@@ -20,10 +20,11 @@ from ..blade.beam import TABLE2, BeamHub
 from ..errors import InputError
 from ..frequency.period import period_integral_frequency
 from ..models.linear import linear_mode_shape, multimode_linear_frequencies
-from ..models.nmode import multimode_model, speed_lambda
+from ..models.nmode import multimode_model
 from ..models.single import hub_beam_model
 from ..models.variants import Variant, variant
 from ..modes.cantilever import cantilever_mode
+from ..response.timeint import polynomial_rhs
 from ..status import OK, SOLVER_FAILED, STATICALLY_UNSTABLE, check
 from .signal import measure_frequency
 
@@ -151,7 +152,7 @@ def multimode_free_vibration(
     t_end = periods * 2.0 * math.pi / mu
     t_eval = np.linspace(0.0, t_end, int(periods * samples_per_period) + 1)
     sol = solve_ivp(
-        m.held_speed_rhs(speed_lambda(mode, speed_ratio)),
+        polynomial_rhs(m.held_speed(speed_ratio, mode=mode), time_scale=k2),
         (0.0, t_end),
         np.concatenate([amplitude * x0, np.zeros(n_modes)]),
         method="DOP853",

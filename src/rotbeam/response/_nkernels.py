@@ -144,6 +144,32 @@ def _terms_n(
 
 
 @njit(cache=True)
+def acceleration(y, s, t, w, f, M0, M2, T, G, D, K, K3, inertia, gyro):  # pragma: no cover
+    """``dy/dtau`` of the oscillator in a time ``tau`` with ``t* = s tau``, state
+    ``y = (q, dq/dtau)``, force ``f sin(w t*)``: the residual of :func:`terms_into` at zero
+    acceleration (``T + G p + D p + K q + K3``) and its ``dr/da = M(q)`` give
+    ``M(q) q'' = f sin(w t*) - r``, so the time integration evaluates exactly the equations
+    the harmonic balance balances."""
+    n = M0.shape[0]
+    q = y[:n]
+    p = y[n:] / s
+    r = np.zeros(n)
+    Aq = np.zeros((n, n))
+    Ap = np.zeros((n, n))
+    Aa = np.zeros((n, n))
+    rw = np.zeros(n)
+    terms_into(q, p, np.zeros(n), 1.0, M0, M2, T, G, D, K, K3, r, Aq, Ap, Aa, rw, inertia, gyro)
+    load = np.sin(w * s * t)
+    rhs = np.empty(n)
+    for i in range(n):
+        rhs[i] = f[i] * load - r[i]
+    out = np.empty(2 * n)
+    out[:n] = y[n:]
+    out[n:] = np.linalg.solve(Aa, rhs) * (s * s)
+    return out
+
+
+@njit(cache=True)
 def hb_system(
     value, d1, d2, project, X, w, gamma, M0, M2, T, G, D, K, K3, force, i_sin
 ):  # pragma: no cover - compiled

@@ -31,10 +31,10 @@ from numpy.typing import ArrayLike
 
 from .. import _validate
 from ..errors import InputError
+from ..models.equations import PolynomialSystem, from_equation
 from ..models.single import ConstantSpeedEquation
 from .harmonic import HarmonicBasis, harmonic_basis, hb1_frequency
 from .hbcore import residual
-from .polynomial import PolynomialSystem, from_equation
 from .results import BackboneResult
 
 __all__ = ["backbone_hb", "single_term_frequency"]

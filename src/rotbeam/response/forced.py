@@ -30,14 +30,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate
-from ..blade.beam import BeamHub
+from ..blade.beam import TABLE2, BeamHub
 from ..errors import InputError
 from ..limits import EXCITATION_RANGE
+from ..models.equations import PolynomialSystem, from_equation
 from ..models.single import ConstantSpeedEquation
 from . import hbcore
 from .continuation import Branch, ContinuationOptions, Correction, continue_branch
 from .harmonic import HarmonicBasis, amplitude, harmonic_basis
-from .polynomial import PolynomialSystem, from_equation
 from .results import Fold, ResponseCurve
 from .stability import FLOQUET_STEPS, STABILITY_TOLERANCE, is_stable
 
@@ -370,13 +370,16 @@ def modal_frequency_response(
     ResponseCurve
         The branches with stability and folds; the amplitude is the tip deflection / l.
     """
-    from .polynomial import from_multimode, load_vector
+    from ..models.nmode import multimode_model
+    from .polynomial import load_vector
 
     F = _validate.real("force", force, minimum=0.0)
     n_modes = _validate.integer("n_modes", n_modes, minimum=1, maximum=40)
     mode = _validate.integer("mode", mode, minimum=1, maximum=n_modes)
     f = F * load_vector(n_modes, load, mode=mode)
-    system = from_multimode(model, n_modes, mode, speed_ratio, force=f, damping=damping, beam=beam)
+    system = multimode_model(model, n_modes, TABLE2 if beam is None else beam).held_speed(
+        speed_ratio, mode=mode, force=f, damping=damping
+    )
     if np.min(system.linear_eigenvalues()) <= 0.0:
         raise InputError(
             f"speed_ratio: the straight {model} beam is statically unstable at "

@@ -28,8 +28,8 @@ import math
 
 import numpy as np
 
+from ..models.equations import PolynomialSystem
 from .harmonic import HarmonicBasis
-from .polynomial import PolynomialSystem
 
 __all__ = [
     "FLOQUET_STEPS_PER_CYCLE",

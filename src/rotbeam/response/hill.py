@@ -35,8 +35,8 @@ import functools
 
 import numpy as np
 
+from ..models.equations import PolynomialSystem
 from .harmonic import HarmonicBasis, harmonic_basis
-from .polynomial import PolynomialSystem
 
 __all__ = ["hill_matrices", "hill_multipliers"]
 

@@ -28,10 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..models.equations import from_equation
 from ..models.single import ConstantSpeedEquation
 from . import hbcore
 from .harmonic import HarmonicBasis
-from .polynomial import from_equation
 
 __all__ = ["FLOQUET_STEPS", "STABILITY_TOLERANCE", "floquet_multipliers", "is_stable"]
 

@@ -1,23 +1,28 @@
-r"""Steady forced response by direct time integration: the independent check of HB.
+r"""Direct time integration of the held-speed equations: the independent check of HB.
 
-Integrates eq. (40) with damping in the time ``t* = omega_n t`` with SciPy's DOP853 at
-tight tolerances until the transient has decayed (it decays like :math:`e^{-\zeta t^*}`),
-then measures :math:`\max|q|` over the last period from the located extrema
+:func:`polynomial_rhs` integrates any :class:`~rotbeam.models.equations.PolynomialSystem`
+(free vibration of the N-mode models, shooting of NNMs, the forced single mode), with the
+harmonic balance's own compiled term kernel.
+
+:func:`steady_state` integrates eq. (40) with damping in the time ``t* = omega_n t``
+with SciPy's DOP853 at tight tolerances until the transient has decayed (it decays like
+:math:`e^{-\zeta t^*}`), then measures :math:`\max|q|` over the last period from the located extrema
 (events ``q' = 0``). Used by the tests and as the brute-force baseline of the benchmark.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..models.equations import PolynomialSystem, from_equation
 from ..models.single import ConstantSpeedEquation
 
-__all__ = ["SteadyState", "steady_state", "sweep"]
+__all__ = ["SteadyState", "polynomial_rhs", "steady_state", "sweep"]
 
 
 @dataclass(frozen=True)
@@ -51,17 +56,40 @@ class SteadyState:
     message: str
 
 
-def _rhs(equation: ConstantSpeedEquation, force: float, damping: float, w: float):
-    e3, k1, k3 = equation.eps3, equation.k1, equation.k3
+def polynomial_rhs(
+    system: PolynomialSystem, *, time_scale: float = 1.0, frequency: float = 0.0
+) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The right-hand side of a :class:`~rotbeam.models.equations.PolynomialSystem` for
+    :func:`scipy.integrate.solve_ivp`, compiled: the same term kernel as the harmonic balance.
 
-    def f(t: float, y: np.ndarray) -> list[float]:
-        q, v = y
-        acc = (force * np.sin(w * t) - 2.0 * damping * v - e3 * q * v * v - k1 * q - k3 * q**3) / (
-            1.0 + e3 * q * q
+    Parameters
+    ----------
+    system : PolynomialSystem
+        The held-speed equations (time ``t* = omega_{n,m} t``), with its force vector.
+    time_scale : float
+        ``s`` with ``t* = s tau``: the integration runs in the caller's time ``tau``
+        (``s = k_m^2`` for ``tau = beta t``), the state is ``(q, dq/dtau)``.
+    frequency : float
+        Excitation frequency ``w`` (over ``omega_{n,m}``): the force is ``f sin(w t*)``.
+
+    Returns
+    -------
+    callable
+        ``f(tau, y) -> dy/dtau`` (``y`` of size ``2N``).
+    """
+    from ._nkernels import acceleration, present
+
+    arrays = system.arrays
+    inertia, gyro = present(arrays[1], arrays[2], arrays[3])
+    force = np.ascontiguousarray(system.force, dtype=float)
+    s, w = float(time_scale), float(frequency)
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        return acceleration(
+            np.asarray(y, dtype=float), s, float(t), w, force, *arrays, inertia, gyro
         )
-        return [v, acc]
 
-    return f
+    return rhs
 
 
 def _period_max(
@@ -123,7 +151,7 @@ def steady_state(
         The amplitude of the last period and its drift, with a status.
     """
     period = 2.0 * np.pi / frequency
-    f = _rhs(equation, force, damping, frequency)
+    f = polynomial_rhs(from_equation(equation, force=force, damping=damping), frequency=frequency)
     span = np.log(1.0 / decay) / max(damping, 1e-12)
     periods = int(min(max_periods, np.ceil(span / period)))
     sol = solve_ivp(
