@@ -16,7 +16,10 @@ import rotbeam
 PACKAGE = Path(rotbeam.__file__).parent
 
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("foundation", ("errors", "limits", "_validate", "_typing", "quadrature", "status", "io")),
+    (
+        "foundation",
+        ("errors", "limits", "_validate", "_typing", "quadrature", "status", "io", "results"),
+    ),
     ("description", ("blade",)),  # beam and blade descriptions and their readers
     ("modes", ("modes",)),  # closed-form and finite-element modes, MAC, Campbell
     ("coefficients", ("coefficients",)),  # betas and tensors from any modal basis

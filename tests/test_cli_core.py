@@ -19,8 +19,11 @@ def test_coefficients_json():
     out = run("coefficients", "--mode", "1", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
-    assert {f"beta{i}" for i in range(1, 14)} | {"k", "omega_n"} <= set(data)
-    assert data["omega_n"] == pytest.approx(163.79, abs=0.005)
+    assert {f"beta{i}" for i in range(1, 14)} | {"k", "omega_n_rad_s"} <= set(data)
+    assert data["omega_n_rad_s"] == pytest.approx(163.79, abs=0.005)
+    assert data["natural_frequency_hz"] == pytest.approx(
+        163.79 / (2 * 3.141592653589793), abs=0.001
+    )
     assert data["beta7"] == pytest.approx(0.34742, abs=5e-6)
 
 

@@ -117,3 +117,32 @@ def test_energy_conserved_by_reduced_equation():
     qdd = eq.acceleration(q, qd)
     e = [eq.energy(q + qd * t + 0.5 * qdd * t * t, qd + qdd * t) for t in (-h, h)]
     assert (e[1] - e[0]) / (2 * h) == pytest.approx(0.0, abs=1e-8)
+
+
+def test_scales_convert_the_ratios_once_and_back():
+    """A model's scales turn Omega, omega/omega_n and A into rpm, Hz and metres and back
+    exactly (Table 2, mode 1: omega_n = 163.79 rad/s, L = 0.4 m), arrays and scalars alike."""
+    import math
+
+    import numpy as np
+
+    from rotbeam import multimode_model
+
+    s = hub_beam_model("PM", 1).scales
+    assert s.omega_n == pytest.approx(163.7927, rel=1e-6) and s.length == 0.4
+    assert s.rpm(1.0) == pytest.approx(163.7927 * 60 / (2 * math.pi), rel=1e-6)
+    assert s.hz(1.0) == pytest.approx(26.0683, rel=1e-5)
+    assert s.tip_deflection_m(0.1) == pytest.approx(0.04, rel=1e-15)
+    x = np.array([0.0, 0.3, 1.7])
+    for there, back in (
+        (s.rpm, s.speed_ratio),
+        (s.hz, s.frequency_ratio),
+        (s.tip_deflection_m, s.amplitude),
+    ):
+        np.testing.assert_allclose(back(there(x)), x, rtol=1e-15, atol=0)
+        assert isinstance(there(0.5), float)
+    m = multimode_model("KM", 3)
+    assert m.scales(1).omega_n == pytest.approx(s.omega_n, rel=1e-14)
+    assert m.scales(2).omega_n / m.scales(1).omega_n == pytest.approx(
+        (4.69409 / 1.87510) ** 2, rel=1e-5
+    )

@@ -87,7 +87,7 @@ def test_results_unchanged_when_tolerances_tightened_tenfold(pm1):
     a = spin_up(pm1, 0.7, duration=3.0, options=base)
     b = spin_up(pm1, 0.7, duration=3.0, options=tight)
     assert b.steps > a.steps
-    sa, sb = a.summary(), b.summary()
+    sa, sb = a.to_dict(), b.to_dict()
     # reported digits: 6 significant for frequencies and speeds, 4 for amplitudes
     for key in ("vibration_frequency_ratio", "final_speed_ratio"):
         assert f"{sa[key]:.6g}" == f"{sb[key]:.6g}"
@@ -104,7 +104,7 @@ def test_cm_above_critical_speed_is_detected_as_static_instability():
     assert r.spectrum() is None
     assert r.q.size > 0 and np.all(np.isfinite(r.q)) and np.all(np.isfinite(r.theta_dot))
     assert abs(r.q[-1]) < 2 * SimulationOptions().deflection_limit  # stopped right after
-    assert r.summary()["vibration_frequency_ratio"] is None
+    assert r.to_dict()["vibration_frequency_ratio"] is None
 
 
 def test_failure_is_data_and_names_the_time():

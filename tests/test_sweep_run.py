@@ -226,7 +226,7 @@ def test_spin_up_and_forced_response_quantities():
     from rotbeam.simulation import spin_up
 
     model = rotbeam.hub_beam_model("PM", 1, rotbeam.BeamHub(hub_mass=10.0))
-    direct = spin_up(model, 0.5, duration=0.5).summary()
+    direct = spin_up(model, 0.5, duration=0.5).to_dict()
     got = ds.sel(model="PM", mode=1, hub_mass=10.0, speed_ratio=0.5).squeeze()
     assert got["spin_up_status"].item() == 0
     assert got["spin_up_frequency_ratio"].item() == direct["vibration_frequency_ratio"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import click
 
 from ..coefficients.betas import BETA_NAMES, mode_coefficients
@@ -31,7 +33,12 @@ def coefficients_cmd(mode: int, beam_file: str | None, as_json: bool) -> None:
     c = mode_coefficients(mode, resolve_beam(beam_file))
     payload = {name: getattr(c, name) for name in BETA_NAMES}
     payload.update(
-        k=c.k, omega_n=c.omega_n, mode=c.mode, delta=c.delta, beta_squared=c.beta_squared
+        k=c.k,
+        omega_n_rad_s=c.omega_n,
+        natural_frequency_hz=c.omega_n / (2.0 * math.pi),
+        mode=c.mode,
+        delta=c.delta,
+        beta_squared_per_s2=c.beta_squared,
     )
     if as_json:
         echo_json(payload)
@@ -106,12 +113,19 @@ def linear_cmd(
     else:
         result = linear_frequencies(m, speeds, hub=hub)
         points, crit = result.points(), result.critical_speed_ratio
+    scales = m.scales  # Omega and omega/omega_n of the measuring mode in rpm and Hz
+    for p in points:
+        p["speed_rpm"] = scales.rpm(p["speed_ratio"])
+        f = p["frequency_ratio"]
+        p["frequency_hz"] = None if f is None else scales.hz(f)
     payload = {
         "model": m.variant.name,
         "mode": mode,
         "n_modes": n_modes,
         "hub": hub,
+        "natural_frequency_hz": scales.natural_frequency_hz,
         "critical_speed_ratio": crit,
+        "critical_speed_rpm": None if crit is None else scales.rpm(crit),
         "points": points,
     }
     if as_json:

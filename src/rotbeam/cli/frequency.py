@@ -200,17 +200,23 @@ def frequency_cmd(
     mode = _int_mode(mode)
     speed_ratio = checked_speed_ratio(speed_ratio)
     amplitude = _validate.real("amplitude", amplitude, minimum=0.0, strict=False, maximum=1.0)
-    eq = hub_beam_model(model, mode, resolve_beam(beam_file)).constant_speed(speed_ratio)
+    hub = hub_beam_model(model, mode, resolve_beam(beam_file))
+    eq = hub.constant_speed(speed_ratio)
     result = frequency_ratio(eq, amplitude, method=_method(method), harmonics=harmonics)
     value, status = result.scalar()
+    scales = hub.scales  # the ratios in rpm, Hz and metres, converted in one place
     payload = {
         "frequency_ratio": value,
+        "frequency_hz": None if value is None else scales.hz(value),
         "method": method,
         "status": status,
         "model": model.upper(),
         "mode": mode,
         "speed_ratio": speed_ratio,
+        "speed_rpm": scales.rpm(speed_ratio),
         "amplitude": amplitude,
+        "tip_deflection_m": scales.tip_deflection_m(amplitude),
+        "natural_frequency_hz": scales.natural_frequency_hz,
         "k1": eq.k1,
         "k3": eq.k3,
         "eps3": eq.eps3,

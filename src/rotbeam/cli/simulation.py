@@ -230,7 +230,7 @@ def simulate_cmd(
             initial_deflection=initial_deflection,
             options=options,
         )
-    payload = result.summary()
+    payload = result.to_dict()
     if sample_interval is not None:
         payload.update(result.series())
     if out_dir is not None:

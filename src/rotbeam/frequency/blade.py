@@ -35,7 +35,7 @@ from ..errors import InputError
 from ..models.single import hub_beam_model
 from ..models.variants import variant
 from ..modes.fem import Discretisation
-from ..modes.rotating import DEFAULT_MODES, RPM
+from ..modes.rotating import DEFAULT_MODES
 from . import STATUS  # the package exports it whatever module defines it
 from .curves import frequency_ratio
 
@@ -208,19 +208,19 @@ def blade_backbone(
     amps = _deflections(basis, tip_deflection_m)
     L = basis.blade.length
     hub = hub_beam_model(var, i, basis)
-    c = hub.coefficients
-    theta_dot = rpm * RPM
-    eq = hub.constant_speed(theta_dot / c.omega_n)
-    linear = c.omega_n * math.sqrt(eq.k1) / (2.0 * math.pi) if eq.k1 > 0 else None
+    scales = hub.scales  # rpm, Hz and metres <-> the model's ratios, converted once here
+    speed = scales.speed_ratio(rpm)
+    eq = hub.constant_speed(speed)
+    linear = scales.hz(math.sqrt(eq.k1)) if eq.k1 > 0 else None
     blade_hz = float(basis.modes.frequencies_hz[i - 1]) if basis.modes is not None else float("nan")
     if n_modes == 1:
-        res = frequency_ratio(eq, amps / L, method="exact")
-        freq = res.frequency_ratio * c.omega_n / (2.0 * math.pi)
+        res = frequency_ratio(eq, scales.amplitude(amps), method="exact")
+        freq = scales.hz(res.frequency_ratio)
         status = tuple(STATUS[int(s)] for s in res.status)
         method = "period_integral"
     elif nmode_method == "nnm":
-        freq, status = _nnm(basis, var.name, i, n_modes, theta_dot / c.omega_n, amps / L)
-        freq = freq * c.omega_n / (2.0 * math.pi)
+        freq, status = _nnm(basis, var.name, i, n_modes, speed, scales.amplitude(amps))
+        freq = scales.hz(freq)
         method = "nnm_harmonic_balance"
     elif nmode_method == "time_integration":
         pts = [nmode_frequency(basis, var.name, i, rpm, a, n_modes=n_modes) for a in amps]
@@ -298,19 +298,17 @@ def nmode_frequency(
     from ..response.timeint import polynomial_rhs  # Numba: loaded only for N-mode models
 
     m = multimode_model(model, n_modes, basis)
-    beta = math.sqrt(m.coefficients.beta_squared)
-    lam = rpm * RPM / beta
-    k1 = float(m.coefficients.k[0])  # t* = k1^2 tau: speeds and time in mode 1's omega_n
-    mass, stiff = m.linear_matrices(lam)
-    vals, vecs = eigh(stiff, mass)
+    scales = m.scales(1)  # speeds, time t* and frequencies in basis mode 1's omega_n
+    system = m.held_speed(scales.speed_ratio(rpm))
+    vals, vecs = eigh(system.K, system.M0)
     if vals[0] <= 0.0:
         return float("nan"), "statically_unstable"
     j = mode - 1
     k = int(np.argmax(np.abs(vecs[j, :])))
-    mu = math.sqrt(vals[k])  # omega / beta of the linear mode
-    a = tip_deflection_m / basis.blade.length
+    mu = math.sqrt(vals[k])  # omega / omega_n of the linear mode
+    a = scales.amplitude(tip_deflection_m)
     if a == 0.0:
-        return mu * beta / (2.0 * math.pi), "ok"
+        return scales.hz(mu), "ok"
     tips = basis.shapes.full(np.array([1.0]), 0)[:n_modes, :, 0]  # (mode, 2): w, v at tip
     shape = vecs[:, k]
     tip = shape @ tips
@@ -324,7 +322,7 @@ def nmode_frequency(
         return float(y[:n_modes] @ along)
 
     sol = solve_ivp(
-        polynomial_rhs(m.held_speed(lam / k1**2), time_scale=k1**2),
+        polynomial_rhs(system),
         (0.0, t_end),
         x0,
         method="DOP853",
@@ -338,5 +336,4 @@ def nmode_frequency(
     times = sol.t_events[0]
     if times.size < 3:
         return float("nan"), "not_converged"
-    omega_over_beta = math.pi * (times.size - 1) / (times[-1] - times[0])
-    return omega_over_beta * beta / (2.0 * math.pi), "ok"
+    return scales.hz(math.pi * (times.size - 1) / (times[-1] - times[0])), "ok"

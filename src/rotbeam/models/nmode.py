@@ -31,6 +31,7 @@ linearised: :math:`\beta_4\ddot q + (\beta_5 - \lambda^2 C^{(2)})q = 0`.
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,6 +47,7 @@ from ..coefficients.tensors import (
 from ..errors import InputError
 from ..modes.cantilever import cantilever_mode
 from .equations import PolynomialSystem, held_speed_system
+from .scales import Scales
 from .variants import Variant, variant
 
 __all__ = ["MultiModeModel", "multimode_model", "speed_lambda"]
@@ -74,6 +76,22 @@ class MultiModeModel:
     @property
     def n_modes(self) -> int:
         return self.coefficients.n_modes
+
+    def scales(self, mode: int = 1) -> Scales:
+        """Mode ``mode``'s ``omega_n`` and the beam's length: ratios to rpm, Hz and metres.
+
+        Parameters
+        ----------
+        mode : int
+            The basis mode whose nonrotating frequency measures speeds and frequencies.
+
+        Returns
+        -------
+        Scales
+            ``omega_n = k_mode^2 beta`` (rad/s) and ``L`` (m).
+        """
+        c = self.coefficients
+        return Scales(float(c.k[mode - 1]) ** 2 * math.sqrt(c.beta_squared), self.beam.length)
 
     @property
     def c2(self) -> np.ndarray:

@@ -33,6 +33,7 @@ import numpy as np
 from .._typing import FloatOrArray
 from ..blade.beam import TABLE2, BeamHub
 from ..coefficients.betas import Coefficients, mode_coefficients
+from .scales import Scales
 from .variants import Variant, effective, variant
 
 __all__ = [
@@ -66,6 +67,11 @@ class HubBeamModel:
     variant: Variant
     coefficients: Coefficients  # effective: the variant's vanishing betas are zero
     beam: BeamHub
+
+    @property
+    def scales(self) -> Scales:
+        """The mode's ``omega_n`` and the beam's length: ratios to rpm, Hz and metres."""
+        return Scales(self.coefficients.omega_n, self.beam.length)
 
     # --- the generalized Lagrangian's functions of q -----------------------------
     @property

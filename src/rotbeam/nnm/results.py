@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..io import write_csv, write_netcdf
+from ..results import Result
 from .resonance import BranchPoint
 
 if TYPE_CHECKING:
@@ -19,7 +20,7 @@ __all__ = ["NNMResult"]
 
 
 @dataclass(frozen=True, eq=False)
-class NNMResult:
+class NNMResult(Result):
     """NNM ``mode`` of an N-mode model at held speed, per requested amplitude.
 
     Parameters
@@ -138,10 +139,6 @@ class NNMResult:
             status,
             message,
         )
-
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
 
     def __len__(self) -> int:
         return int(self.amplitude.size)

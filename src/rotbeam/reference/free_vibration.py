@@ -25,6 +25,7 @@ from ..models.single import hub_beam_model
 from ..models.variants import Variant, variant
 from ..modes.cantilever import cantilever_mode
 from ..response.timeint import polynomial_rhs
+from ..results import Result
 from ..status import OK, SOLVER_FAILED, STATICALLY_UNSTABLE, check
 from .signal import measure_frequency
 
@@ -34,7 +35,7 @@ log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
-class FreeVibration:
+class FreeVibration(Result):
     """Free vibration of a reduced model at held hub speed.
 
     Attributes
@@ -65,10 +66,6 @@ class FreeVibration:
 
     def __post_init__(self) -> None:
         check(self.status)
-
-    @property
-    def success(self) -> bool:
-        return self.status == OK
 
 
 def _statically_unstable(args: tuple[str, int, int, float, float]) -> FreeVibration:

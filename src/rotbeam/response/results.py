@@ -14,6 +14,7 @@ import numpy as np
 
 from ..io import write_csv, write_netcdf
 from ..models.single import ConstantSpeedEquation
+from ..results import Result
 from ..status import check as check_status
 
 if TYPE_CHECKING:
@@ -56,7 +57,7 @@ class Fold:
 
 
 @dataclass(frozen=True, eq=False)
-class ResponseCurve:
+class ResponseCurve(Result):
     """Forced periodic response of eq. (40) along one or more continued branches.
 
     Parameters
@@ -123,10 +124,6 @@ class ResponseCurve:
 
     def __post_init__(self) -> None:
         check_status(self.status)
-
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
 
     def __len__(self) -> int:
         return int(self.frequency.size)
@@ -295,7 +292,7 @@ class ResponseCurve:
 
 
 @dataclass(frozen=True, eq=False)
-class BackboneResult:
+class BackboneResult(Result):
     """Free-vibration frequency versus amplitude by harmonic balance.
 
     Parameters
@@ -337,10 +334,6 @@ class BackboneResult:
         check_status(self.status)
         for s in self.point_status:
             check_status(s)
-
-    @property
-    def success(self) -> bool:
-        return self.status == "ok"
 
     def to_csv(self, path: str | Path) -> Path:
         """Write one CSV row per amplitude: amplitude, frequency ratio, status, residual.

@@ -21,12 +21,13 @@ from scipy.integrate import solve_ivp
 
 from ..models.equations import PolynomialSystem, from_equation
 from ..models.single import ConstantSpeedEquation
+from ..results import Result
 
 __all__ = ["SteadyState", "polynomial_rhs", "steady_state", "sweep"]
 
 
 @dataclass(frozen=True)
-class SteadyState:
+class SteadyState(Result):
     """Outcome of one long integration.
 
     Parameters

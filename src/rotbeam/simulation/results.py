@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from ..models.scales import Scales
+from ..results import Result
 from ..status import check as check_status
 from .spectra import Spectrum, spectrum
 
@@ -22,7 +24,7 @@ Hub = Literal["free", "prescribed"]
 
 
 @dataclass(frozen=True)
-class SimulationResult:
+class SimulationResult(Result):
     """One run of eq. (36) (free hub) or of its q row (prescribed hub motion).
 
     Parameters
@@ -109,11 +111,6 @@ class SimulationResult:
         check_status(self.status)
 
     @property
-    def success(self) -> bool:
-        """True when ``status == "ok"``."""
-        return self.status == "ok"
-
-    @property
     def sample_interval(self) -> float:
         """Output sample interval (s)."""
         return float(self.time[1] - self.time[0]) if self.time.size > 1 else 0.0
@@ -189,18 +186,31 @@ class SimulationResult:
             omega_n=self.omega_n,
         )
 
-    def summary(self) -> dict[str, Any]:
+    UNITS = {
+        "time_reached": "time_reached_s",
+        "pulse_end": "pulse_end_s",
+        "omega_n": "omega_n_rad_s",
+        "torque_amplitude": "torque_amplitude_n_m",
+        "length": "length_m",
+    }
+    SERIES = ("time", "theta", "q", "theta_dot", "q_dot", "modal")
+
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary (the ``rotbeam simulate --json`` payload).
 
         Returns
         -------
         dict
-            Model, mode, hub, status and message, target and final speed ratios, the
-            vibration frequency ratio and tip amplitude of the spectrum's peak (``None``
-            unless ok), the invariants' drifts and the solver's counters.
+            Model, mode, hub, status and message, target and final speed ratios (and
+            rpm), the vibration frequency ratio (and Hz) and tip amplitude of the
+            spectrum's peak (``None`` unless ok), the invariants' drifts and the
+            solver's counters; keys carry their units (``_s``, ``_rad_s``, ``_hz``,
+            ``_rpm``, ``_m``).
         """
         spec = self.spectrum()
-        return {
+        scales = Scales(self.omega_n, self.length or float("nan"))
+        ratio = None if spec is None else spec.peak_frequency_ratio
+        out = {
             "model": self.model,
             "mode": self.mode,
             "hub": self.hub,
@@ -208,15 +218,17 @@ class SimulationResult:
             "message": self.message,
             "target_speed_ratio": self.target_speed_ratio,
             "final_speed_ratio": self.final_speed_ratio,
-            "vibration_frequency_ratio": None if spec is None else spec.peak_frequency_ratio,
+            "final_speed_rpm": scales.rpm(self.final_speed_ratio),
+            "vibration_frequency_ratio": ratio,
+            "vibration_frequency_hz": None if ratio is None else scales.hz(ratio),
             "tip_amplitude": None if spec is None else spec.peak_amplitude,
             "peak_deflection": self.peak_deflection,
             "energy_drift": self.energy_drift,
             "angular_momentum_drift": self.angular_momentum_drift,
-            "time_reached": self.time_reached,
-            "pulse_end": self.pulse_end,
-            "torque_amplitude": self.torque_amplitude,
-            "omega_n": self.omega_n,
+            "time_reached_s": self.time_reached,
+            "pulse_end_s": self.pulse_end,
+            "torque_amplitude_n_m": self.torque_amplitude,
+            "omega_n_rad_s": self.omega_n,
             "nfev": self.nfev,
             "steps": self.steps,
             "rejected": self.rejected,
@@ -224,6 +236,10 @@ class SimulationResult:
             "n_modes": self.n_modes,
             "work_balance_drift": self.work_balance_drift,
         }
+        if self.length is not None:
+            out["length_m"] = self.length
+            out["peak_deflection_m"] = scales.tip_deflection_m(self.peak_deflection)
+        return out
 
     def to_dataset(self) -> xr.Dataset:
         """The time series as labelled arrays.
@@ -232,13 +248,13 @@ class SimulationResult:
         -------
         xarray.Dataset
             ``theta`` (rad), ``q`` (-), their rates (rad/s, 1/s) over ``time`` (s); the
-            :meth:`summary` as global attributes.
+            :meth:`to_dict` as global attributes.
         """
         import xarray as xr
 
         attrs = {
             k: ("" if val is None else val)
-            for k, val in self.summary().items()
+            for k, val in self.to_dict().items()
             if not (isinstance(val, float) and not math.isfinite(val))
         }
         data: dict[str, Any] = {

@@ -296,7 +296,7 @@ def spin_up_kernel(model, points, options):
     status = np.zeros(speeds.shape, np.int8)
     for i, s in enumerate(speeds):
         r = spin_up(model, float(s), options=sim_options, **opts)
-        summary = r.summary()
+        summary = r.to_dict()
         status[i] = SPIN_UP_STATUS.index(r.status)
         if r.status == "ok":
             out["spin_up_frequency_ratio"][i] = summary["vibration_frequency_ratio"]
