@@ -134,7 +134,7 @@ def test_cli_frequency_blade_json():
 def test_cli_frequency_percent_and_numbers():
     pct = json.loads(invoke(
         "frequency", "--blade", str(NREL5MW), "--mode", "2", "--rpm", "6.05",
-        "--tip-deflection", "5", "--tip-unit", "percent", "--json",
+        "--tip-deflection-percent", "5", "--json",
     ).output)  # fmt: skip
     assert pct["mode"] == "1st edge"
     assert pct["points"][0]["tip_deflection_m"] == pytest.approx(0.05 * 61.5)
@@ -144,7 +144,8 @@ def test_cli_frequency_percent_and_numbers():
     ("args", "needle"),
     [
         (["--mode", "9th edge"], "mode: must be one of"),
-        (["--tip-deflection", "40"], "tip_deflection: must be in [0, "),
+        (["--tip-deflection", "40"], "tip_deflection: must be in [0, 30.75] m, got 40 m"),
+        (["--tip-deflection", "1", "--tip-deflection-percent", "2"], "not both"),
         (["--rpm", "-1"], "rpm: must be >= 0"),
         (["--method", "hb1"], "method:"),
         (["--beam", "x.toml"], "beam: give either --beam"),

@@ -24,10 +24,12 @@ def real(
     minimum: float | None = None,
     strict: bool = True,
     maximum: float | None = None,
+    unit: str = "",
 ) -> float:
     """Return ``value`` as a finite float within bounds, or raise :class:`InputError`.
 
     ``strict`` makes ``minimum`` exclusive (``value > minimum``); otherwise inclusive.
+    ``unit`` (e.g. ``"m"``) is named after the bounds and the value in the message.
     """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         try:
@@ -53,7 +55,8 @@ def real(
         raise InputError(f"{name}: must be finite{also}, got {value!r}")
     low_bad = minimum is not None and (value <= minimum if strict else value < minimum)
     if low_bad or (maximum is not None and value > maximum):
-        raise InputError(f"{name}: must be {bound}, got {value:g}")
+        u = f" {unit}" if unit else ""
+        raise InputError(f"{name}: must be {bound}{u}, got {value:g}{u}")
     return value
 
 

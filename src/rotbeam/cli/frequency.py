@@ -65,15 +65,15 @@ def _blade_options(func):
             click.option(
                 "--tip-deflection",
                 default=None,
-                help="With --blade: tip deflections, START:STOP:COUNT or a comma list "
-                "(in --tip-unit); default 0 to 10 % of L in 11 steps.",
+                help="With --blade: tip deflections (m), START:STOP:COUNT or a comma list; "
+                "default 0 to 10 % of L in 11 steps.",
             ),
             click.option(
-                "--tip-unit",
-                type=click.Choice(["m", "percent"]),
-                default="m",
-                show_default=True,
-                help="With --blade: unit of --tip-deflection (m, or % of the blade length).",
+                "--tip-deflection-percent",
+                "tip_percent",
+                default=None,
+                help="With --blade: the tip deflections in % of the blade length instead "
+                "of --tip-deflection.",
             ),
             click.option(
                 "--n-modes",
@@ -97,7 +97,7 @@ def _int_mode(mode: str) -> int:
     return check_mode(value)  # 1 to MAX_MODE
 
 
-def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file=None):
+def _blade_backbone(blade_file, model, mode, rpm, tips, percent, n_modes, beam_file=None):
     """The blade path of ``frequency`` and ``backbone``: load, resolve, compute."""
     from ..blade import load_blade
     from ..frequency.blade import blade_backbone
@@ -110,10 +110,13 @@ def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file
     if rpm is None:
         rpm = blade.rotor_speed or 0.0
     rpm = _validate.real("rpm", rpm, minimum=0.0, strict=False)
-    text = tips if tips is not None else f"0:{0.1 * blade.length!r}:11"
-    values = parse_range(text, "tip-deflection")
-    if tips is not None and unit == "percent":
-        values = [x * blade.length / 100.0 for x in values]
+    if tips is not None and percent is not None:
+        raise InputError("tip-deflection: give it in m or in percent of L, not both")
+    if percent is not None:
+        values = [x * blade.length / 100.0 for x in parse_range(percent, "tip-deflection-percent")]
+    else:
+        text = tips if tips is not None else f"0:{0.1 * blade.length!r}:11"
+        values = parse_range(text, "tip-deflection")
     return blade_backbone(
         blade, model, mode, rpm, values, n_modes=n_modes, basis_modes=max(DEFAULT_MODES, n_modes)
     )
@@ -168,7 +171,7 @@ def frequency_cmd(
     blade_file,
     rpm,
     tip_deflection,
-    tip_unit,
+    tip_percent,
     n_modes,
     as_json,
 ):
@@ -182,7 +185,7 @@ def frequency_cmd(
         if method != "exact":
             raise InputError("method: with --blade only 'exact' (single mode) is available")
         bb = _blade_backbone(
-            blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes, beam_file
+            blade_file, model, mode, rpm, tip_deflection, tip_percent, n_modes, beam_file
         )
         if as_json:
             echo_json(bb.to_dict())
@@ -281,7 +284,7 @@ def backbone_cmd(
     blade_file,
     rpm,
     tip_deflection,
-    tip_unit,
+    tip_percent,
     n_modes,
 ):
     """Frequency versus tip amplitude (paper Figs. 10-12, or a blade in Hz): data and figure.
@@ -293,7 +296,7 @@ def backbone_cmd(
 
     if blade_file is not None:
         _blade_backbone_files(
-            blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes, out_dir, beam_file
+            blade_file, model, mode, rpm, tip_deflection, tip_percent, n_modes, out_dir, beam_file
         )
         return
     model = "PM" if model is None else model

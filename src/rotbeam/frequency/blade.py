@@ -132,7 +132,7 @@ def _deflections(basis: BladeBasis, tip_deflection_m) -> np.ndarray:
     a = np.atleast_1d(np.asarray(tip_deflection_m, dtype=float))
     top = MAX_TIP_FRACTION * basis.blade.length
     for x in a:
-        v.real("tip_deflection", float(x), minimum=0.0, strict=False, maximum=top)
+        v.real("tip_deflection", float(x), minimum=0.0, strict=False, maximum=top, unit="m")
     return a
 
 
