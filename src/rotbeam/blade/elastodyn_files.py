@@ -23,6 +23,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import InputError
 from ..io import atomic_path
 from .description import Blade
@@ -251,7 +253,7 @@ def _heading(text: str) -> str:
     return f"---------------------- {text} ".ljust(80, "-")
 
 
-def _table(header: Sequence[str], units: Sequence[str], columns: Sequence[Sequence[float]]) -> list:
+def _table(header: Sequence[str], units: Sequence[str], columns: Sequence[np.ndarray]) -> list:
     out = ["".join(f"{h:>24}" for h in header), "".join(f"{u:>24}" for u in units)]
     for row in zip(*columns):
         out.append("".join(f"{_number(x):>24}" for x in row))

@@ -30,6 +30,7 @@ COMMANDS: dict[str, str] = {
     "campbell": "blade:campbell_cmd",
     "modes": "blade:modes_cmd",
     "blade": "blade_report:blade_cmd",
+    "elastodyn": "elastodyn:elastodyn_cmd",
 }
 
 
