@@ -145,7 +145,7 @@ def elastodyn_cmd(
         else:
             title = (
                 f"{blade.name}: mode shapes at {result.rpm:g} rpm from {blade.source or 'rotbeam'}"
-                f" ({'blade as given' if as_given else 'uncoupled blade'}, {fit} fit)"
+                f" ({'as given' if as_given else 'uncoupled'}, {fit} fit)"
             )
             write = blade_file_text if kind == "blade" else tower_file_text
             content = write(blade, result.coefficients(), title=title).encode("latin-1")
@@ -164,7 +164,7 @@ def elastodyn_cmd(
 def _print_table(
     result: ElastoDynShapes, source: ElastoDynTemplate | None, written: Path | None
 ) -> None:
-    practice = "blade as given" if result.options.practice == "as_given" else "uncoupled blade"
+    practice = "as given" if result.options.practice == "as_given" else "uncoupled"
     click.echo(
         f"{result.fe.blade.name}: ElastoDyn {result.kind} shapes at {result.rpm:g} rpm "
         f"({practice}, {result.options.fit.replace('_', '-')} fit, {result.nodes} nodes): "

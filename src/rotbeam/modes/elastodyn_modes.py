@@ -51,6 +51,13 @@ __all__ = [
     "elastodyn_shapes",
 ]
 
+MIN_MAC = 0.25
+"""Smallest MAC with its pure shape a picked mode may have. The pure modes are
+mass-orthogonal, so a mode's MACs with them are the shares of its kinetic energy in
+each: below a quarter, the mode is not that one (it lies above the computed modes)."""
+COUPLED_MAC = 0.5
+"""Below this MAC a picked mode is more other modes than its pure shape (a veering
+pair shares about half each): a warning, since ElastoDyn's shapes are uncoupled."""
 FAMILY_COMPONENT = {"flap": 0, "edge": 1, "fore-aft": 0, "side-side": 1}
 """Shape component of each family: 0 out of the plane of rotation (``w``), 1 in it."""
 
@@ -393,11 +400,10 @@ def elastodyn_shapes(
     nodes = int(sums.x.size)
 
     def result(status: str, message: str, modes: tuple[FittedMode, ...] = ()) -> ElastoDynShapes:
-        warnings = tuple(_warning(m, options.tolerance) for m in modes)
+        warnings = tuple(w for m in modes for w in _warnings(m, options.tolerance))
         return ElastoDynShapes(
-            kind, rpm, nodes, options, modes, fe, tuple(dropped), tuple(w for w in warnings if w),
-            status, message,
-        )  # fmt: skip
+            kind, rpm, nodes, options, modes, fe, tuple(dropped), warnings, status, message
+        )
 
     if fe.status != OK:
         return result(STATICALLY_UNSTABLE, fe.message)
@@ -407,9 +413,9 @@ def elastodyn_shapes(
     refs = _pure_references(pure, targets)
     if isinstance(refs, str):
         return result(MODE_NOT_FOUND, refs)
-    theta = np.radians(blade.at(x, "twist") + blade.pitch) if fe is not pure else 0.0 * x
-    principal = _principal(fe.shape(x), theta)  # (mode, 2, point)
-    ref_shapes = _principal(pure.shape(x)[refs], 0.0 * x)
+    twisted = blade if fe is not pure else None
+    principal = _principal(fe, x, twisted)  # (mode, 2, point)
+    ref_shapes = pure.shape(x)[refs]
     table = mac_matrix(  # mass-weighted (the samples are uniform, so dx cancels)
         (ref_shapes * weight).reshape(len(refs), -1), (principal * weight).reshape(fe.n_modes, -1)
     )
@@ -418,14 +424,14 @@ def elastodyn_shapes(
     fitted = []
     for t, i, mac in zip(targets, pick, macs):
         share = float(fe.participation[i, t.component])
-        if share <= 0.5:
+        if mac < MIN_MAC:
             return result(
                 MODE_NOT_FOUND,
-                f"{t.name}: the mode closest to the pure {t.label} shape (mode {i + 1}, "
-                f"MAC {mac:.3f}) carries only {share:.0%} of its energy as {t.family}",
+                f"{t.name}: no mode among the lowest {fe.n_modes} is the pure {t.label} "
+                f"shape (the closest, mode {i + 1}, has MAC {mac:.3f}); compute more modes",
             )
         tuner = 1.0 if tuners is None or t.tuner is None else float(tuners.get(t.tuner, 1.0))
-        mode = _fit_mode(t, i, fe, principal[i, t.component], x, sums, options, theta, tuner)
+        mode = _fit_mode(t, i, fe, x, sums, options, twisted, tuner)
         if isinstance(mode, str):
             return result(FAILED, mode)
         fitted.append(
@@ -454,11 +460,35 @@ def _assign(table: np.ndarray) -> np.ndarray:
     return choice
 
 
-def _principal(shapes: np.ndarray, theta: np.ndarray) -> np.ndarray:
-    """``(w, v)`` -> principal ``(u_f, u_e)`` for ``(mode, 2, point)`` arrays."""
-    c, s = np.cos(theta), np.sin(theta)
-    w, vv = shapes[:, 0], shapes[:, 1]
-    return np.stack([w * c + vv * s, vv * c - w * s], axis=1)
+def _principal(
+    fe: BladeModes, x: np.ndarray, twisted: Blade | None, derivative: int = 0
+) -> np.ndarray:
+    """Principal-axis displacement ``(u_f, u_e)`` or its x-derivative, ``(mode, 2, point)``.
+
+    ``u = R(theta) (w, v)`` with ``theta = twist + pitch``, linear between stations, so
+    ``u' = R q' + theta' J u`` and ``u'' = R q'' + 2 theta' J R q' - theta'^2 u``, with
+    ``J (a, b) = (b, -a)``. ``twisted=None``: untwisted, ``u = (w, v)``.
+    """
+    if twisted is None:
+        return fe.shape(x, derivative)
+    theta = np.radians(twisted.at(x, "twist") + twisted.pitch)
+    s = twisted.span
+    k = np.clip(np.searchsorted(s, x, side="right") - 1, 0, s.size - 2)
+    slope = np.radians(np.diff(twisted.twist) / np.diff(s))[k]
+
+    def rotate(q: np.ndarray) -> np.ndarray:
+        c, sn = np.cos(theta), np.sin(theta)
+        return np.stack([q[:, 0] * c + q[:, 1] * sn, q[:, 1] * c - q[:, 0] * sn], axis=1)
+
+    def turn(u: np.ndarray) -> np.ndarray:  # J u
+        return np.stack([u[:, 1], -u[:, 0]], axis=1)
+
+    r = [rotate(fe.shape(x, d)) for d in range(derivative + 1)]
+    if derivative == 0:
+        return r[0]
+    if derivative == 1:
+        return r[1] + slope * turn(r[0])
+    return r[2] + 2.0 * slope * turn(r[1]) - slope**2 * r[0]
 
 
 def _pure_references(pure: BladeModes, targets: tuple[Target, ...]) -> list[int] | str:
@@ -479,13 +509,14 @@ def _fit_mode(
     t: Target,
     i: int,
     fe: BladeModes,
-    component: np.ndarray,
     x: np.ndarray,
     sums: CoeffSums,
     options: ElastoDynOptions,
-    theta: np.ndarray,
+    twisted: Blade | None,
     tuner: float,
 ) -> tuple[ShapePolynomial, float, float, float] | str:
+    """The fit of mode ``i``'s component and ElastoDyn's sums of the fit and of the shape."""
+    component = _principal(fe, x, twisted)[i, t.component]
     tip = float(component[-1])
     if not abs(tip) > 1e-6 * float(np.max(np.abs(component))):
         return f"{t.name}: the {t.family} deflection of mode {i + 1} vanishes at the tip"
@@ -497,20 +528,28 @@ def _fit_mode(
         rms = float(np.sqrt(np.mean((poly(x) - y) ** 2)))
     else:
         poly, rms = fit_polynomial(x, y)
-    # the FE shape's own sums: its principal-axis component and curvature at the nodes
-    angle = np.interp(sums.x, x, theta)
-    d = [_principal(fe.shape(sums.x, k)[i : i + 1], angle)[0, t.component] / tip for k in range(3)]
+    # the same sums over the fitted component itself: the shift is the fit's alone
+    d = [_principal(fe, sums.x, twisted, k)[i, t.component] / tip for k in range(3)]
     shape_f = sums.frequency_hz(t.component, *d, tuner=tuner)
     poly_f = sums.polynomial_frequency_hz(t.component, poly, tuner=tuner)
     return poly, rms, poly_f, shape_f
 
 
-def _warning(m: FittedMode, tolerance: float) -> str:
-    if abs(m.shift) <= tolerance:
-        return ""
-    return (
-        f"{m.target.name} ({m.target.label}): the fitted polynomial moves ElastoDyn's "
-        f"frequency by {100 * m.shift:+.2f} % ({m.shape_rayleigh_frequency_hz:.4f} Hz for the "
-        f"finite-element shape, {m.rayleigh_frequency_hz:.4f} Hz for the polynomial; "
-        f"tolerance {100 * tolerance:g} %)"
-    )
+def _warnings(m: FittedMode, tolerance: float) -> list[str]:
+    """A line if the fit moves ElastoDyn's frequency too far; one if the mode is coupled."""
+    out = []
+    if abs(m.shift) > tolerance:
+        out.append(
+            f"{m.target.name} ({m.target.label}): the fitted polynomial moves ElastoDyn's "
+            f"frequency by {100 * m.shift:+.2f} % ({m.shape_rayleigh_frequency_hz:.4f} Hz for "
+            f"the finite-element shape, {m.rayleigh_frequency_hz:.4f} Hz for the polynomial; "
+            f"tolerance {100 * tolerance:g} %)"
+        )
+    if m.reference_mac < COUPLED_MAC:
+        out.append(
+            f"{m.target.name} ({m.target.label}): finite-element mode {m.mode + 1} is only "
+            f"{100 * m.reference_mac:.0f} % the pure {m.target.label} shape (MAC) and carries "
+            f"{100 * m.share:.0f} % of its energy as {m.target.family}: flap and edge couple "
+            "more than ElastoDyn's uncoupled shapes describe"
+        )
+    return out
