@@ -27,6 +27,7 @@ ElastoDyn (OpenFAST) holds three blade shapes (``BldFl1Sh``, ``BldFl2Sh``,
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -204,7 +205,13 @@ class FittedMode:
 
     @property
     def shift(self) -> float:
-        """How much the fit moves ElastoDyn's frequency (-): polynomial over shape - 1."""
+        """How much the fit moves ElastoDyn's frequency (-): polynomial over shape - 1.
+
+        Infinite when ElastoDyn's sums give the shape no positive stiffness (a tower
+        whose top weight buckles it in ElastoDyn's estimate) but the polynomial some.
+        """
+        if self.shape_rayleigh_frequency_hz == 0.0:
+            return 0.0 if self.rayleigh_frequency_hz == 0.0 else math.inf
         return self.rayleigh_frequency_hz / self.shape_rayleigh_frequency_hz - 1.0
 
     def to_dict(self) -> dict[str, Any]:
@@ -538,7 +545,14 @@ def _fit_mode(
 def _warnings(m: FittedMode, tolerance: float) -> list[str]:
     """A line if the fit moves ElastoDyn's frequency too far; one if the mode is coupled."""
     out = []
-    if abs(m.shift) > tolerance:
+    if m.shape_rayleigh_frequency_hz == 0.0 or m.rayleigh_frequency_hz == 0.0:
+        which = "shape" if m.shape_rayleigh_frequency_hz == 0.0 else "polynomial"
+        out.append(
+            f"{m.target.name} ({m.target.label}): ElastoDyn's sums give the {which} no "
+            "positive stiffness (the axial term, gravity on a tower, exceeds the bending "
+            "stiffness): its ElastoDyn frequency is 0 Hz"
+        )
+    elif abs(m.shift) > tolerance:
         out.append(
             f"{m.target.name} ({m.target.label}): the fitted polynomial moves ElastoDyn's "
             f"frequency by {100 * m.shift:+.2f} % ({m.shape_rayleigh_frequency_hz:.4f} Hz for "
