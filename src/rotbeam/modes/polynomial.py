@@ -136,6 +136,7 @@ def fit_polynomial(x: np.ndarray, y: np.ndarray) -> tuple[ShapePolynomial, float
     z, c0 = q[:, 1:], np.full(POWERS.size, 1.0 / POWERS.size)
     d, *_ = np.linalg.lstsq(a @ z, y - a @ c0, rcond=None)
     c = c0 + z @ d
+    c[-1] += 1.0 - c.sum()  # the round-off of Z (1e-14 on coefficients of tens)
     return ShapePolynomial(c), float(np.sqrt(np.mean((a @ c - y) ** 2)))
 
 
