@@ -226,6 +226,36 @@ def test_ritz_polynomials_are_stationary():
     assert freqs[0] <= ls.rayleigh_frequency_hz
 
 
+# OpenFAST's regression tests (r-test),
+# glue-codes/openfast/5MW_Baseline/NRELOffshrBsline5MW_Blade.dat:
+# name -> (rank among the family's Ritz polynomials, coefficients of x^2..x^6)
+PUBLISHED_NREL5MW = {
+    "BldFl1Sh": (0, [0.0622, 1.7254, -3.2452, 4.7131, -2.2555]),
+    "BldFl2Sh": (1, [-0.5809, 1.2067, -15.5349, 29.7347, -13.8255]),
+    "BldEdgSh": (0, [0.3627, 2.5337, -3.5772, 2.376, -0.6952]),
+}
+
+
+def test_published_nrel5mw_shapes_are_the_ritz_polynomials():
+    """The NREL 5MW reference blade's published ElastoDyn shapes are, to their printed
+    four decimals, the Rayleigh-Ritz polynomials of ElastoDyn's own sums at 12.1 rpm
+    (mass adjusted by AdjBlMs, sums converged): ElastoDyn's frequency of each published
+    polynomial equals the Ritz frequency to 3e-5, and the shapes agree to 4e-3. An
+    independent check of the sums, the tip mass and centrifugal terms and the Ritz
+    solve against published data."""
+    blade, _ = elastodyn_practice(load_blade(_nrel5mw_main(), warn=False))
+    sums = CoeffSums.of(blade, 12.1, nodes=1000)
+    x = np.linspace(0.0, 1.0, 501)
+    for name, (rank, coefficients) in PUBLISHED_NREL5MW.items():
+        component = 1 if name == "BldEdgSh" else 0
+        published = ShapePolynomial(np.array(coefficients))
+        freqs, polys = sums.ritz(component)
+        assert sums.polynomial_frequency_hz(component, published) == pytest.approx(
+            freqs[rank], rel=3e-5
+        ), name
+        assert np.max(np.abs(polys[rank](x) - published(x))) < 4e-3, name
+
+
 # --- the whole chain against independent shapes ----------------------------------------
 
 
