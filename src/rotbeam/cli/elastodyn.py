@@ -10,6 +10,7 @@ import click
 
 from ..errors import InputError
 from ..modes.elastodyn_modes import ElastoDynOptions
+from ..modes.polynomial import DEFAULT_NODES
 from ._common import echo_json, handle_input_errors, json_option
 
 if TYPE_CHECKING:
@@ -51,7 +52,8 @@ _FIT = {"least-squares": "least_squares", "ritz": "ritz"}
     type=click.IntRange(1, 10_000),
     default=None,
     help="ElastoDyn's BldNodes/TwrNodes for its frequency of each shape; default the main "
-    "file's, else 50 for a blade and 20 for a tower.",
+    f"file's, else {DEFAULT_NODES['blade']} for a blade and {DEFAULT_NODES['tower']} for a "
+    "tower.",
 )
 @click.option(
     "--fit",
@@ -181,7 +183,7 @@ def _print_table(
             f"{m.rayleigh_frequency_hz:14.5f}{m.shape_rayleigh_frequency_hz:13.5f}"
             f"{100 * m.shift:+8.2f}%{m.fit_rms:10.1e}"
         )
-    dropped = ", ".join(f"{i.name} (max {i.max_abs:.4g})" for i in result.dropped)
+    dropped = ", ".join(f"{i.name} (max {i.max_abs:.4g})" for i in result.dropped if i.warn)
     if dropped:
         click.echo(f"  left out of the modes: {dropped}")
     if written is not None:

@@ -86,10 +86,12 @@ class Target:
 
     @property
     def label(self) -> str:
+        """The mode's label, e.g. ``"2nd flap"``, ``"1st side-side"``."""
         return f"{ordinal(self.ordinal)} {self.family}"
 
     @property
     def component(self) -> int:
+        """0: out of the plane of rotation (flap, fore-aft); 1: in it (edge, side-side)."""
         return FAMILY_COMPONENT[self.family]
 
 
