@@ -38,13 +38,12 @@ from rotbeam.cli import cli
 from rotbeam.modes.cantilever import cantilever_mode
 from rotbeam.modes.continuum import rotating_cantilever_eigenvalues
 from rotbeam.modes.elastodyn_modes import (
-    TARGETS,
     ElastoDynOptions,
     elastodyn_practice,
     elastodyn_shapes,
 )
 from rotbeam.modes.mac import mac_matrix
-from rotbeam.modes.polynomial import CoeffSums, ShapePolynomial, fit_polynomial
+from rotbeam.modes.polynomial import TARGETS, CoeffSums, ShapePolynomial, fit_polynomial
 from rotbeam.modes.rotating import RPM, blade_modes
 
 DATA = Path(__file__).parent / "data"

@@ -109,8 +109,9 @@ def elastodyn_cmd(
         tower_file_text,
         write_file,
     )
-    from ..modes.elastodyn_modes import TARGETS, elastodyn_shapes
+    from ..modes.elastodyn_modes import elastodyn_shapes
     from ..modes.fem import Discretisation
+    from ..modes.polynomial import TARGETS
 
     out = Path(out_file)
     if out.exists() and not force:

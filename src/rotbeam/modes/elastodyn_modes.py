@@ -11,9 +11,11 @@ ElastoDyn (OpenFAST) holds three blade shapes (``BldFl1Sh``, ``BldFl2Sh``,
 2. **The pick, by content, never by order.** The pure shapes are the modes of the
    uncoupled blade; each pure family is ordered by its nodes. Each ElastoDyn name gets
    the mode whose principal-axis displacement has the largest mass-weighted MAC with
-   its pure shape (one mode per name, largest total MAC), and that mode must carry
-   most of its kinetic energy in the name's family (the "prominent component" that
-   the shape keeps; the other component is dropped).
+   its pure shape (one mode per name, largest total MAC). The pure modes are
+   mass-orthogonal, so these MACs are the mode's energy shares in them: below
+   :data:`COUPLED_MAC` the pick is a warning (coupled), below :data:`MIN_MAC` the
+   mode is not found. The name's component (the "prominent component") is kept, the
+   other dropped.
 3. **The fit** of that component (tip-normalised) on a dense span sampling:
    least squares with the coefficients summing to 1, or the Rayleigh-Ritz polynomial
    of ElastoDyn's own sums.
@@ -39,15 +41,21 @@ from ..errors import InputError
 from ..status import FAILED, MODE_NOT_FOUND, OK, STATICALLY_UNSTABLE
 from .fem import Discretisation
 from .mac import mac_matrix
-from .polynomial import GRAVITY, CoeffSums, Kind, ShapePolynomial, fit_polynomial
-from .rotating import BladeModes, BladeSolver, ordinal
+from .polynomial import (
+    GRAVITY,
+    TARGETS,
+    CoeffSums,
+    Kind,
+    ShapePolynomial,
+    Target,
+    fit_polynomial,
+)
+from .rotating import BladeModes, BladeSolver
 
 __all__ = [
-    "TARGETS",
     "ElastoDynOptions",
     "ElastoDynShapes",
     "FittedMode",
-    "Target",
     "elastodyn_practice",
     "elastodyn_shapes",
 ]
@@ -59,56 +67,10 @@ each: below a quarter, the mode is not that one (it lies above the computed mode
 COUPLED_MAC = 0.5
 """Below this MAC a picked mode is more other modes than its pure shape (a veering
 pair shares about half each): a warning, since ElastoDyn's shapes are uncoupled."""
-FAMILY_COMPONENT = {"flap": 0, "edge": 1, "fore-aft": 0, "side-side": 1}
-"""Shape component of each family: 0 out of the plane of rotation (``w``), 1 in it."""
-
-
-@dataclass(frozen=True)
-class Target:
-    """One ElastoDyn mode-shape entry: its file name and the mode it must hold.
-
-    Parameters
-    ----------
-    name : str
-        The ElastoDyn input name, e.g. ``"BldFl2Sh"``.
-    family : str
-        ``"flap"``, ``"edge"``, ``"fore-aft"`` or ``"side-side"``.
-    ordinal : int
-        1 for the first mode of the family, 2 for the second.
-    tuner : str or None
-        The name of its modal stiffness tuner in the file (``FlStTunr(1)``), if any.
-    """
-
-    name: str
-    family: str
-    ordinal: int
-    tuner: str | None = None
-
-    @property
-    def label(self) -> str:
-        """The mode's label, e.g. ``"2nd flap"``, ``"1st side-side"``."""
-        return f"{ordinal(self.ordinal)} {self.family}"
-
-    @property
-    def component(self) -> int:
-        """0: out of the plane of rotation (flap, fore-aft); 1: in it (edge, side-side)."""
-        return FAMILY_COMPONENT[self.family]
-
-
-TARGETS: dict[str, tuple[Target, ...]] = {
-    "blade": (
-        Target("BldFl1Sh", "flap", 1, "FlStTunr(1)"),
-        Target("BldFl2Sh", "flap", 2, "FlStTunr(2)"),
-        Target("BldEdgSh", "edge", 1),
-    ),
-    "tower": (
-        Target("TwFAM1Sh", "fore-aft", 1, "FAStTunr(1)"),
-        Target("TwFAM2Sh", "fore-aft", 2, "FAStTunr(2)"),
-        Target("TwSSM1Sh", "side-side", 1, "SSStTunr(1)"),
-        Target("TwSSM2Sh", "side-side", 2, "SSStTunr(2)"),
-    ),
-}
-"""The mode shapes an ElastoDyn blade or tower file holds, in file order."""
+PURE_SHARE = 0.999
+"""Energy share the uncoupled blade's reference modes must reach (untwisted and
+unpitched, bending alone decouples exactly; a coupling added to the model and not
+dropped by :func:`elastodyn_practice` would show here)."""
 
 
 @dataclass(frozen=True)
@@ -408,10 +370,12 @@ def elastodyn_shapes(
     sums = CoeffSums.of(pure_blade, rpm, kind=kind, nodes=options.nodes, gravity=options.gravity)
     nodes = int(sums.x.size)
 
+    impure: list[str] = []  # the uncoupled blade's references must be pure shapes
+
     def result(status: str, message: str, modes: tuple[FittedMode, ...] = ()) -> ElastoDynShapes:
-        warnings = tuple(w for m in modes for w in _warnings(m, options.tolerance))
+        warnings = impure + [w for m in modes for w in _warnings(m, options.tolerance)]
         return ElastoDynShapes(
-            kind, rpm, nodes, options, modes, fe, tuple(dropped), warnings, status, message
+            kind, rpm, nodes, options, modes, fe, tuple(dropped), tuple(warnings), status, message
         )
 
     if fe.status != OK:
@@ -422,6 +386,13 @@ def elastodyn_shapes(
     refs = _pure_references(pure, targets)
     if isinstance(refs, str):
         return result(MODE_NOT_FOUND, refs)
+    for t, k in zip(targets, refs):
+        share = float(pure.participation[k, t.component])
+        if share < PURE_SHARE:
+            impure.append(
+                f"{t.name} ({t.label}): the uncoupled blade's mode {k + 1} is only "
+                f"{100 * share:.1f} % {t.family}: its reference shape is not pure"
+            )
     twisted = blade if fe is not pure else None
     principal = _principal(fe, x, twisted)  # (mode, 2, point)
     ref_shapes = pure.shape(x)[refs]

@@ -44,9 +44,9 @@ import numpy as np
 from .. import _validate as v
 from ..blade.description import Blade
 from ..errors import InputError
-from .rotating import RPM
+from .rotating import RPM, ordinal
 
-__all__ = ["CoeffSums", "ShapePolynomial", "fit_polynomial"]
+__all__ = ["TARGETS", "CoeffSums", "ShapePolynomial", "Target", "fit_polynomial"]
 
 POWERS = np.arange(2, 7)
 """The exponents ElastoDyn keeps: ``x^0`` and ``x^1`` vanish at a clamped root."""
@@ -57,6 +57,57 @@ DEFAULT_NODES = {"blade": 50, "tower": 20}
 the IEA reference decks; the NREL 5MW decks use 17 blade nodes)."""
 Kind = Literal["blade", "tower"]
 """What an ElastoDyn file describes."""
+
+FAMILY_COMPONENT = {"flap": 0, "edge": 1, "fore-aft": 0, "side-side": 1}
+"""Shape component of each family: 0 out of the plane of rotation (``w``), 1 in it."""
+
+
+@dataclass(frozen=True)
+class Target:
+    """One ElastoDyn mode-shape entry: its file name and the mode it must hold.
+
+    Parameters
+    ----------
+    name : str
+        The ElastoDyn input name, e.g. ``"BldFl2Sh"``.
+    family : str
+        ``"flap"``, ``"edge"``, ``"fore-aft"`` or ``"side-side"``.
+    ordinal : int
+        1 for the first mode of the family, 2 for the second.
+    tuner : str or None
+        The name of its modal stiffness tuner in the file (``FlStTunr(1)``), if any.
+    """
+
+    name: str
+    family: str
+    ordinal: int
+    tuner: str | None = None
+
+    @property
+    def label(self) -> str:
+        """The mode's label, e.g. ``"2nd flap"``, ``"1st side-side"``."""
+        return f"{ordinal(self.ordinal)} {self.family}"
+
+    @property
+    def component(self) -> int:
+        """0: out of the plane of rotation (flap, fore-aft); 1: in it (edge, side-side)."""
+        return FAMILY_COMPONENT[self.family]
+
+
+TARGETS: dict[str, tuple[Target, ...]] = {
+    "blade": (
+        Target("BldFl1Sh", "flap", 1, "FlStTunr(1)"),
+        Target("BldFl2Sh", "flap", 2, "FlStTunr(2)"),
+        Target("BldEdgSh", "edge", 1),
+    ),
+    "tower": (
+        Target("TwFAM1Sh", "fore-aft", 1, "FAStTunr(1)"),
+        Target("TwFAM2Sh", "fore-aft", 2, "FAStTunr(2)"),
+        Target("TwSSM1Sh", "side-side", 1, "SSStTunr(1)"),
+        Target("TwSSM2Sh", "side-side", 2, "SSStTunr(2)"),
+    ),
+}
+"""The mode shapes an ElastoDyn blade or tower file holds, in file order."""
 
 
 @dataclass(frozen=True, eq=False)
