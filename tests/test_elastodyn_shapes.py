@@ -540,21 +540,19 @@ def test_cli_tower_from_a_template(tmp_path):
         (["--rpm", "-1"], "--rpm"),
         (["--nodes", "0"], "--nodes"),
         (["--template", "/nonexistent.dat"], "template /nonexistent.dat"),
+        (["--rpm", "2e6"], "rpm: must be in [0, 1e+06] rpm"),
+        (["--deck", "junk.txt"], "not readable as ElastoDyn input"),
     ],
 )
 def test_cli_bad_input_is_one_line_exit_2(tmp_path, args, needle):
     deck = tmp_path / "deck.toml"
     shutil.copy(Path(__file__).parents[1] / "examples" / "nrel5mw_blade.toml", deck)
     shutil.copy(Path(__file__).parents[1] / "examples" / "nrel5mw_blade_sections.csv", tmp_path)
-    cmd = [
-        sys.executable,
-        "-m",
-        "rotbeam",
-        "elastodyn",
-        str(deck),
-        "--out",
-        str(tmp_path / "o.dat"),
-    ]
+    if args[0] == "--deck":  # not a blade file of any kind
+        deck = tmp_path / args[1]
+        deck.write_text("hello\n")
+        args = []
+    cmd = [sys.executable, "-m", "rotbeam", "elastodyn", str(deck), "--out", f"{tmp_path}/o.dat"]
     out = subprocess.run([*cmd, *args], capture_output=True, text=True, timeout=120)
     lines = out.stderr.strip().splitlines()
     assert out.returncode == 2 and len(lines) == 1 and needle in lines[0], out.stderr
