@@ -175,7 +175,7 @@ def fit_polynomial(x: np.ndarray, y: np.ndarray) -> tuple[ShapePolynomial, float
     --------
     >>> x = np.linspace(0, 1, 11)
     >>> p, rms = fit_polynomial(x, 0.25 * x**2 + 0.75 * x**6)
-    >>> np.round(p.coefficients, 12).tolist(), rms < 1e-14
+    >>> [round(float(c), 12) + 0.0 for c in p.coefficients], rms < 1e-14
     ([0.25, 0.0, 0.0, 0.0, 0.75], True)
     """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
