@@ -81,7 +81,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
-    folder = Path(tempfile.mkdtemp(prefix="bench_elastodyn_"))
+    with tempfile.TemporaryDirectory(prefix="bench_elastodyn_") as tmp:
+        measure(Path(tmp), args.repeat)
+
+
+def measure(folder: Path, repeat: int) -> None:
+    """Time the blade and tower commands and the baselines; print the table."""
     toml, tower_file = tower_toml(folder)
     runs = {
         "blade": [str(DECK), "--out", str(folder / "blade.dat"), "--force"],
@@ -94,11 +99,11 @@ def main() -> None:
         first = runner.invoke(cli, ["elastodyn", *cmd])  # warm-up: imports, caches
         assert first.exit_code == 0, first.output
         argv = ["elastodyn", *cmd]
-        inproc[name] = median_time(lambda argv=argv: runner.invoke(cli, argv), args.repeat)[0]
-        whole[name] = process_time([sys.executable, "-m", "rotbeam", *argv], args.repeat)
+        inproc[name] = median_time(lambda argv=argv: runner.invoke(cli, argv), repeat)[0]
+        whole[name] = process_time([sys.executable, "-m", "rotbeam", *argv], repeat)
 
     blade = elastodyn_practice(load_blade(DECK, warn=False))[0]
-    t_fe, _ = median_time(lambda: BladeSolver(blade).modes(12.1, 12), args.repeat)
+    t_fe, _ = median_time(lambda: BladeSolver(blade).modes(12.1, 12), repeat)
 
     from pybmodes.workflows import run_patch
 
@@ -108,13 +113,13 @@ def main() -> None:
             run_patch(DECK, dry_run=True)
 
     pyb()  # warm-up
-    t_pyb, _ = median_time(pyb, args.repeat)
+    t_pyb, _ = median_time(pyb, repeat)
     entry = "import sys; from pybmodes.cli import main; sys.exit(main())"  # the console script
     pyb_cmd = [sys.executable, "-c", entry, "patch", str(DECK), "--dry-run"]
-    t_pyb_proc = process_time(pyb_cmd, args.repeat)
-    t_start = process_time([sys.executable, "-c", "import rotbeam.cli.elastodyn"], args.repeat)
+    t_pyb_proc = process_time(pyb_cmd, repeat)
+    t_start = process_time([sys.executable, "-c", "import rotbeam.cli.elastodyn"], repeat)
 
-    print(f"rotbeam elastodyn, NREL 5MW deck (median of {args.repeat})")
+    print(f"rotbeam elastodyn, NREL 5MW deck (median of {repeat})")
     for name in runs:
         verdict = "met" if inproc[name] < 0.2 else "MISSED"
         print(f"  {name}: in-process {inproc[name] * 1e3:7.1f} ms (target < 200 ms: {verdict}), "
