@@ -5,6 +5,7 @@ exclude_docs: |
   /hooks/
 hooks:
   - docs/hooks/mathml.py   # TeX -> MathML at build time: no JavaScript, no CDN
+  - docs/hooks/architecture.py   # the architecture page's tables, read from the code
 strict: true
 theme:
   name: mkdocs
