@@ -72,11 +72,11 @@ def test_statuses_and_no_garbage():
     # CM beyond the critical speed: statically unstable, for every amplitude.
     cm = constant_speed_equation("CM", 1, speed_ratio=1.5)
     r = period_integral_frequency(cm.k1, cm.k3, cm.eps3, [0.0, 0.1])
-    assert list(r.status_names()) == ["statically_unstable"] * 2
+    assert list(r.status) == ["statically_unstable"] * 2
     assert r.frequency_ratio.shape == (2,)
     # A softening potential: the orbit exists below the barrier A^2 = -k1/k3 only.
     r = period_integral_frequency(1.0, -4.0, 0.0, [0.3, 0.49, 0.5, 0.7])
-    assert list(r.status_names()) == ["ok", "ok", "no_periodic_orbit", "no_periodic_orbit"]
+    assert list(r.status) == ["ok", "ok", "no_periodic_orbit", "no_periodic_orbit"]
     assert np.isfinite(r.frequency_ratio[:2]).all()
     assert r.frequency_ratio[1] < r.frequency_ratio[0]  # slows towards the separatrix
 
@@ -84,8 +84,8 @@ def test_statuses_and_no_garbage():
 def test_near_separatrix_converges_or_says_so():
     barrier = 0.5
     r = period_integral_frequency(1.0, -4.0, 0.0, barrier * (1 - np.array([1e-3, 1e-12])))
-    assert r.status_names()[0] == "ok"
-    assert r.status_names()[1] in ("ok", "not_converged")
+    assert r.status[0] == "ok"
+    assert r.status[1] in ("ok", "not_converged")
 
 
 def test_vectorised_equals_scalar():
@@ -165,4 +165,4 @@ def test_harmonic_balance_converges_to_exact():
     assert errors[-1] < 1e-7
     assert all(b < 0.2 * a for a, b in zip(errors, errors[1:]))
     cm = constant_speed_equation("CM", 1, speed_ratio=2.0)
-    assert frequency_ratio(cm, [0.1], method="hb").status_names()[0] == "statically_unstable"
+    assert frequency_ratio(cm, [0.1], method="hb").status[0] == "statically_unstable"

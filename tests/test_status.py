@@ -116,10 +116,10 @@ def test_an_unconverged_fit_is_reported_not_used(monkeypatch):
 
 def test_frequency_statuses_are_named():
     r = period_integral_frequency([1.0, 1.0, -1.0], [0.0, -4.0, 0.0], 0.0, [0.1, 0.6, 0.1])
-    assert list(r.status_names()) == ["ok", "no_periodic_orbit", "statically_unstable"]
+    assert list(r.status) == ["ok", "no_periodic_orbit", "statically_unstable"]
     eq = rotbeam.constant_speed_equation("PM", 1, speed_ratio=1.0)
     td = time_domain_frequency(eq, 0.1, periods=6, rtol=1e-13)
-    assert STATUS[int(td.status)] == vocabulary.OK
+    assert str(td.status) == vocabulary.OK
 
 
 def test_free_vibration_statuses():

@@ -4,8 +4,9 @@ A numerical failure is data, not an exception: each result carries one of these
 names (snake case) and a human-readable message. Results, JSON, NetCDF
 ``flag_meanings`` and the report all use these names; :data:`MEANINGS` gives the
 one-line explanation the report and the NetCDF attributes print. Compact arrays
-(the frequency results, the sweep datasets) store an index into a tuple of these
-names instead of the string.
+(the frequency results) hold these names in NumPy string arrays
+(:data:`STATUS_DTYPE`); only files store a compact code, the NetCDF ``flag_values`` of the
+sweep datasets with ``flag_meanings`` naming them.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ __all__ = [
     "SOLVER_FAILED",
     "STATICALLY_UNSTABLE",
     "STATUSES",
+    "STATUS_DTYPE",
     "TOO_FEW_CROSSINGS",
     "TRACKING_LOST",
     "UNBOUNDED",
@@ -82,6 +84,9 @@ MEANINGS: dict[str, str] = {
 
 STATUSES: tuple[str, ...] = tuple(MEANINGS)
 """Every status name, in a fixed order."""
+
+STATUS_DTYPE = f"<U{max(len(s) for s in STATUSES)}"
+"""NumPy dtype of per-point status arrays: the names themselves, wide enough for any."""
 
 USABLE = frozenset({OK, MIXED, MAX_POINTS})
 """Statuses whose value can be used (``mixed`` flagged, ``max_points`` truncated)."""

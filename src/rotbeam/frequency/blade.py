@@ -36,7 +36,6 @@ from ..models.single import hub_beam_model
 from ..models.variants import variant
 from ..modes.fem import Discretisation
 from ..modes.rotating import DEFAULT_MODES
-from . import STATUS  # the package exports it whatever module defines it
 from .curves import frequency_ratio
 
 __all__ = ["BladeBackbone", "blade_backbone", "blade_backbones", "nmode_frequency"]
@@ -216,7 +215,7 @@ def blade_backbone(
     if n_modes == 1:
         res = frequency_ratio(eq, scales.amplitude(amps), method="exact")
         freq = scales.hz(res.frequency_ratio)
-        status = tuple(STATUS[int(s)] for s in res.status)
+        status = tuple(str(s) for s in res.status)
         method = "period_integral"
     elif nmode_method == "nnm":
         freq, status = _nnm(basis, var.name, i, n_modes, speed, scales.amplitude(amps))

@@ -13,11 +13,11 @@ from ..blade.beam import TABLE2, BeamHub
 from ..errors import InputError
 from ..models.single import ConstantSpeedEquation, hub_beam_model
 from ..models.variants import variant
+from ..status import STATUS_DTYPE
 from .approximate import APPROXIMATIONS, approximate_frequency
 from .period import (
     NOT_CONVERGED,
     OK,
-    STATUS,
     FrequencyResult,
     orbit_status,
     period_integral_frequency,
@@ -84,7 +84,7 @@ def frequency_ratio(
         shape = np.shape(amplitude)
         return FrequencyResult(
             np.array([p.frequency_ratio for p in parts]).reshape(shape),
-            np.array([p.status for p in parts], dtype=np.int8).reshape(shape),
+            np.array([p.status for p in parts], dtype=STATUS_DTYPE).reshape(shape),
             "time_domain",
             np.array([p.error_estimate for p in parts]).reshape(shape),
         )
@@ -150,7 +150,7 @@ class Backbone:
             row: list = [float(a)]
             for r in self.results.values():
                 f = r.frequency_ratio[i]
-                row += [float(f) if np.isfinite(f) else "", STATUS[int(r.status[i])]]
+                row += [float(f) if np.isfinite(f) else "", str(r.status[i])]
             out.append(row)
         return out
 

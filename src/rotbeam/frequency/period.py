@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike
 from .. import _validate as v
 from .. import status as vocabulary
 from ..errors import InputError
+from ..status import STATUS_DTYPE
 
 __all__ = ["STATUS", "FrequencyResult", "period_integral_frequency", "orbit_status"]
 
@@ -44,9 +45,9 @@ STATUS = (
     vocabulary.STATICALLY_UNSTABLE,
     vocabulary.NOT_CONVERGED,
 )
-"""Status names (:mod:`rotbeam.status`); :attr:`FrequencyResult.status` holds indices
-into this tuple."""
-OK, NO_ORBIT, UNSTABLE, NOT_CONVERGED = range(4)
+"""The statuses of a nonlinear frequency (:mod:`rotbeam.status`), in the order the sweep
+files code them."""
+OK, NO_ORBIT, UNSTABLE, NOT_CONVERGED = STATUS
 
 
 @dataclass(frozen=True)
@@ -57,8 +58,8 @@ class FrequencyResult:
     ----------
     frequency_ratio : ndarray
         ``omega / omega_n`` (-); NaN exactly where ``status != 0`` (no value exists).
-    status : ndarray of int
-        Index into :data:`STATUS` per point.
+    status : ndarray of str
+        A :data:`STATUS` name per point.
     method : str
         ``"exact"`` (the period integral, :func:`period_integral_frequency`),
         ``"ttm1"``, ``"ttm2"``, ``"hb1"``, ``"time_domain"``, ``"hb"``.
@@ -73,16 +74,6 @@ class FrequencyResult:
     method: str
     error_estimate: np.ndarray
     nodes: int = 0
-
-    def status_names(self) -> np.ndarray:
-        """Status per point as strings.
-
-        Returns
-        -------
-        ndarray of str
-            :data:`STATUS` names, shaped like :attr:`frequency_ratio`.
-        """
-        return np.asarray(STATUS, dtype=object)[self.status]
 
     @property
     def ok(self) -> np.ndarray:
@@ -101,17 +92,28 @@ class FrequencyResult:
             raise InputError(
                 f"scalar(): needs a one-point result, this one has {self.frequency_ratio.size}"
             )
-        s = int(self.status.ravel()[0])
-        return (float(self.frequency_ratio.ravel()[0]) if s == OK else None), STATUS[s]
+        s = str(self.status.ravel()[0])
+        return (float(self.frequency_ratio.ravel()[0]) if s == OK else None), s
 
 
 def orbit_status(k1, k3, eps3, amplitude) -> np.ndarray:
-    """Status index per point: statically unstable, no orbit through ``A``, or ok."""
+    """Status per point: statically unstable, no orbit through ``A``, or ok.
+
+    Parameters
+    ----------
+    k1, k3, eps3, amplitude : array_like
+        Eq. (38)'s coefficients and the amplitude ``A`` (broadcast).
+
+    Returns
+    -------
+    ndarray of str
+        :data:`STATUS` names.
+    """
     k1, k3, eps3, a = np.broadcast_arrays(
         *(np.asarray(x, dtype=float) for x in (k1, k3, eps3, amplitude))
     )
     a2 = a * a
-    status = np.full(a.shape, OK, dtype=np.int8)
+    status = np.full(a.shape, OK, dtype=STATUS_DTYPE)
     no_orbit = (k1 + k3 * a2 <= 0.0) | (1.0 + np.minimum(eps3, 0.0) * a2 <= 0.0)
     status[no_orbit] = NO_ORBIT
     status[k1 <= 0.0] = UNSTABLE

@@ -8,6 +8,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..models.single import ConstantSpeedEquation
+from ..status import STATUS_DTYPE
 from .period import NOT_CONVERGED, OK, FrequencyResult, orbit_status
 
 __all__ = ["time_domain_frequency"]
@@ -39,8 +40,8 @@ def time_domain_frequency(
         Zero-dimensional result: ``omega / omega_n`` and its status.
     """
     status = orbit_status(equation.k1, equation.k3, equation.eps3, amplitude)
-    if int(status) != OK or amplitude == 0.0:
-        freq = np.sqrt(equation.k1) if (int(status) == OK) else np.nan
+    if str(status) != OK or amplitude == 0.0:
+        freq = np.sqrt(equation.k1) if str(status) == OK else np.nan
         return FrequencyResult(np.asarray(freq), np.asarray(status), "time_domain", np.zeros(()))
 
     def rhs(t, y):
@@ -67,7 +68,10 @@ def time_domain_frequency(
     times = sol.t_events[0]
     if sol.status != 0 or times.size < 3:  # the integrator stopped, or too few crossings
         return FrequencyResult(
-            np.asarray(np.nan), np.asarray(NOT_CONVERGED), "time_domain", np.zeros(())
+            np.asarray(np.nan),
+            np.asarray(NOT_CONVERGED, dtype=STATUS_DTYPE),
+            "time_domain",
+            np.zeros(()),
         )
     n = min(times.size, 2 * periods)
     idx = np.arange(n)
@@ -77,7 +81,7 @@ def time_domain_frequency(
     freq = math.pi / half_period
     return FrequencyResult(
         np.asarray(freq),
-        np.asarray(OK),
+        np.asarray(OK, dtype=STATUS_DTYPE),
         "time_domain",
         np.asarray(float(np.max(np.abs(resid))) / half_period),
     )

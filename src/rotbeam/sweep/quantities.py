@@ -258,6 +258,15 @@ def linear_kernel(model, points, options, *, hub: Hub = "held", prefix: str = ""
     }
 
 
+def _codes(status: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
+    """Status names -> their index in ``names``: the compact code a sweep file stores
+    (its ``flag_meanings`` list ``names``)."""
+    out = np.zeros(status.shape, np.int8)
+    for i, name in enumerate(names):
+        out[status == name] = i
+    return out
+
+
 def free_linear_kernel(model, points, options):
     """:func:`linear_kernel` for the free hub."""
     return linear_kernel(model, points, options, hub="free", prefix="free_")
@@ -265,14 +274,14 @@ def free_linear_kernel(model, points, options):
 
 def period_integral_kernel(model, points, options):
     """Exact nonlinear frequency of eq. (38): one vectorised period-integral call."""
-    from ..frequency.period import period_integral_frequency
+    from ..frequency.period import STATUS, period_integral_frequency
 
     eq = model.constant_speed()
     om2 = points["speed_ratio"] ** 2
     k1 = 1.0 - eq.eps1 * om2
     k3 = eq.eps4 - eq.eps2 * om2
     r = period_integral_frequency(k1, k3, eq.eps3, points["amplitude"], **options)
-    return {"frequency_ratio": r.frequency_ratio, "frequency_status": r.status.astype(np.int8)}
+    return {"frequency_ratio": r.frequency_ratio, "frequency_status": _codes(r.status, STATUS)}
 
 
 SPIN_UP_STATUS = ("ok", "statically_unstable", "failed")

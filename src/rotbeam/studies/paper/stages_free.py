@@ -12,7 +12,6 @@ import math
 import numpy as np
 
 from ...frequency.curves import backbone, backbone_errors, frequency_vs_speed
-from ...frequency.period import STATUS
 from ...io import write_csv
 from ...models.linear import critical_speed_ratio, linear_frequencies
 from ...models.single import hub_beam_model
@@ -157,7 +156,7 @@ def speed_curves(ctx: Context) -> StageResult:
             cols += [
                 curves.amplitude[name],
                 res.frequency_ratio,
-                np.array([STATUS[int(s)] for s in res.status]),
+                np.array([str(s) for s in res.status]),
             ]
         rows = [
             [c[j].item() if hasattr(c[j], "item") else c[j] for c in cols]
