@@ -68,8 +68,10 @@ def test_summary_holds_campbell_backbones_adjudication_ignored():
     summary = json.loads((out / "summary.json").read_text())
     assert {"campbell", "backbones", "adjudication", "ignored"} <= set(summary)
     # the same object as rotbeam campbell --json at the same speeds and modes
+    speeds = ",".join(repr(x) for x in summary["campbell"]["rpm"])
+    assert summary["campbell"]["rpm"][-1] == pytest.approx(1.2 * 12.1)  # 0 to 1.2 x rated
     cli_campbell = json.loads(
-        invoke("campbell", NREL5MW, "--rpm", "0:12.1:5", "--modes", "4", "--json").output
+        invoke("campbell", NREL5MW, "--rpm", speeds, "--modes", "4", "--json").stdout
     )
     assert summary["campbell"] == cli_campbell
     assert summary["adjudication"] is None

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import time
 
 import click
@@ -87,7 +86,6 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, q
         run_blade_study,
         write_blade_report,
     )
-    from .blade import parse_speeds
 
     t0 = time.perf_counter()
     blade = load_blade(blade_file)
@@ -96,9 +94,6 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, q
     if max_tip is not None:
         changes["max_tip_percent"] = max_tip
     options = BladeStudyOptions.quick(**changes) if quick else BladeStudyOptions(**changes)
-    if blade.rotor_speed:
-        speeds = parse_speeds((f"0:{blade.rotor_speed!r}:{options.campbell_count}",), None)
-        options = dataclasses.replace(options, campbell_rpm=tuple(speeds))
     if exact_file:
         exact = ExactSource(load_exact_points(exact_file), "file", provenance={"path": exact_file})
     else:

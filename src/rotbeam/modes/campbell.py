@@ -1,20 +1,26 @@
-"""Campbell diagram of a blade: frequencies (Hz) against rotor speed (rpm), modes tracked.
+"""Campbell diagram of a blade: frequencies (Hz) against rotor speed (rpm), modes tracked,
+with the operating range, the margins at the rated speed and optional exclusion bands.
 
 Each speed's modes come from the blade's finite-element model
-(:mod:`rotbeam.modes.rotating`). Modes are followed from speed to speed by the
+(:mod:`rotbeam.modes.rotating`), through a reduced basis checked against full solves
+(:mod:`rotbeam.modes.tracked`). Modes are followed from speed to speed by the
 mass-weighted MAC (:mod:`rotbeam.modes.mac`), so a label ("1st edge") follows one
 physical mode through veerings; labels are those at the first speed, modes in
 ascending frequency there.
 
-**Reduced basis.** The stiffness is affine in ``Omega^2``, so the modes over a
-speed range live close to the span of the modes at a few speeds. The sweep solves
-the full model at the range's ends, projects onto those modes (Rayleigh-Ritz), and
-checks the projection against a full solve at the sweep speed farthest (in
-``Omega^2``) from the basis speeds, whose modes then join the basis; it repeats
-until the check's largest relative frequency difference is below ``tolerance`` (at
-most ``max_basis_speeds`` full solves). The last check is ``reduction_error``.
-(A residual bound at every speed would avoid the check solve, but on these stiff
-blades its round-off floor, ~1e-6, lies far above the true error, ~1e-10.)
+What a design review reads off it:
+
+* **Crossings** of each tracked mode with the excitation lines ``h P``
+  (``f = h rpm / 60``), found by root-finding on the tracked modes between the samples
+  (:mod:`rotbeam.modes.crossings`), so they do not depend on the sampling.
+* **Margins at the rated speed**: per mode and harmonic,
+  ``margin = (f_mode - f_excitation) / f_excitation`` (%), positive when the mode lies
+  above the line.
+* **Exclusion bands** (optional, ``exclusion_percent = x``): every stretch of the
+  operating range (cut-in to rated) where a mode lies within ``+-x %`` of an ``h P``
+  line, its ends found by root-finding on the band's edges.
+* **Validity**: the modes whose estimated shear correction, absent from the beam model,
+  exceeds 1 % (:mod:`rotbeam.modes.validity`).
 """
 
 from __future__ import annotations
@@ -33,17 +39,34 @@ from ..blade.description import Blade, IgnoredInput
 from ..errors import InputError
 from ..limits import BLADE_RANGES
 from ..status import STATICALLY_UNSTABLE, TRACKING_LOST
+from .crossings import line_crossings
 from .fem import Discretisation
-from .mac import track
-from .rotating import DEFAULT_MODES, FAMILIES, RPM, BladeSolver, label_modes
+from .rotating import (
+    DEFAULT_MODES,
+    FAMILIES,
+    BladeModes,
+    BladeSolver,
+    label_modes,
+    unused_inputs,
+)
+from .tracked import ReducedModel, TrackedModes
+from .validity import check_speed, mode_validity
 
 if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
 
-__all__ = ["CampbellOptions", "CampbellResult", "campbell"]
+__all__ = [
+    "HARMONICS",
+    "CampbellOptions",
+    "CampbellResult",
+    "OperatingRange",
+    "campbell",
+    "file_speed_name",
+]
 
 HARMONICS = (1, 2, 3, 4, 5, 6)
+"""Excitation harmonics ``h P`` drawn and checked by default."""
 
 
 @dataclass(frozen=True)
@@ -82,6 +105,110 @@ class CampbellOptions:
         v.real("min_mac", self.min_mac, minimum=0.0, maximum=1.0)
 
 
+def file_speed_name(blade: Blade) -> str:
+    """Which entry of the blade's file gave its rotor speed, in words.
+
+    Parameters
+    ----------
+    blade : Blade
+        A blade read from a file (or built in code).
+
+    Returns
+    -------
+    str
+        E.g. ``"the BModes deck's rot_rpm"``.
+    """
+    suffix = Path(blade.source).suffix.lower()
+    if suffix == ".bmi":
+        return "the BModes deck's rot_rpm"
+    if suffix == ".toml":
+        return "the blade file's rotor_speed"
+    if blade.source:
+        return "the ElastoDyn main file's RotSpeed"
+    return "the blade's rotor_speed"
+
+
+@dataclass(frozen=True, kw_only=True)
+class OperatingRange:
+    """The rotor's operating range (rpm) and where each end came from.
+
+    Parameters
+    ----------
+    rated_rpm : float
+        Rated rotor speed (rpm), > 0: the margins are taken there.
+    cut_in_rpm : float or None
+        Cut-in rotor speed (rpm), in [0, rated]; ``None``: not known (the range
+        starts at 0).
+    rated_source, cut_in_source : str
+        Where each came from, in words ("given", "the BModes deck's rot_rpm", ...).
+    """
+
+    rated_rpm: float
+    cut_in_rpm: float | None = None
+    rated_source: str = "given"
+    cut_in_source: str = "given"
+
+    def __post_init__(self) -> None:
+        rated = v.in_range("rated_rpm", self.rated_rpm, BLADE_RANGES["rotor_speed"])
+        if rated <= 0.0:
+            raise InputError(f"rated_rpm: must be > 0 rpm, got {rated:g}")
+        object.__setattr__(self, "rated_rpm", rated)
+        if self.cut_in_rpm is not None:
+            cut = v.real("cut_in_rpm", self.cut_in_rpm, minimum=0.0, strict=False, maximum=rated)
+            object.__setattr__(self, "cut_in_rpm", cut)
+
+    @property
+    def low(self) -> float:
+        """The range's lower end (rpm): the cut-in speed, 0 when it is not known."""
+        return 0.0 if self.cut_in_rpm is None else self.cut_in_rpm
+
+    @classmethod
+    def of_blade(
+        cls, blade: Blade, *, rated_rpm: float | None = None, cut_in_rpm: float | None = None
+    ) -> OperatingRange | None:
+        """The range from given speeds, else from the blade file's rotor speed.
+
+        Parameters
+        ----------
+        blade : Blade
+            The blade (its ``rotor_speed`` is the file's).
+        rated_rpm, cut_in_rpm : float, optional
+            Given speeds (rpm); ``rated_rpm`` defaults to the file's rotor speed.
+
+        Returns
+        -------
+        OperatingRange or None
+            ``None`` when no rated speed is given and the file names none.
+        """
+        if rated_rpm is not None:
+            source = "given"
+        elif blade.rotor_speed:
+            rated_rpm, source = blade.rotor_speed, file_speed_name(blade)
+        else:
+            return None
+        return cls(
+            rated_rpm=rated_rpm,
+            cut_in_rpm=cut_in_rpm,
+            rated_source=source,
+            cut_in_source="given" if cut_in_rpm is not None else "not known",
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready record.
+
+        Returns
+        -------
+        dict
+            ``cut_in_rpm``, ``rated_rpm`` and their sources.
+        """
+        return {
+            "cut_in_rpm": self.cut_in_rpm,
+            "rated_rpm": self.rated_rpm,
+            "cut_in_source": self.cut_in_source,
+            "rated_source": self.rated_source,
+        }
+
+
 @dataclass(frozen=True, eq=False)
 class CampbellResult:
     """A Campbell diagram: tracked modes of one blade over rotor speeds.
@@ -97,11 +224,14 @@ class CampbellResult:
     frequencies_hz : ndarray
         ``(mode, speed)`` (Hz); 0 where the mode is statically unstable.
     participation : ndarray
-        ``(mode, speed, 2)`` energy shares (flap, edge), summing to 1.
+        ``(mode, speed, family)`` energy shares (:data:`~rotbeam.modes.rotating.FAMILIES`),
+        summing to 1.
     mac : ndarray
         ``(mode, speed)``: MAC with the same mode at the previous speed (1 at the first).
     crossings : list of dict
-        ``{"mode", "harmonic", "rpm", "frequency_hz"}`` where a mode meets ``h P``.
+        ``{"mode", "harmonic", "rpm", "frequency_hz", "in_operating_range"}`` where a
+        mode meets ``h P`` (found by root-finding; ``in_operating_range`` is ``None``
+        without an operating range).
     ignored : tuple of IgnoredInput
         Inputs the model does not use.
     status, message : str
@@ -111,9 +241,24 @@ class CampbellResult:
         Relative frequency difference, reduced against full, at the last check speed
         (0 for ``method="full"``).
     full_solves : int
-        Full eigen-solves done.
+        Full eigen-solves done to build the basis (every speed with ``"full"``).
     options : dict
-        How it was solved: ``method``, ``n_modes``, ``elements``.
+        How it was solved: ``method``, ``n_modes``, ``elements``, ``evaluations``
+        (eigen-solves between the samples).
+    harmonics : tuple of int
+        The ``h`` of the excitation lines.
+    operating : OperatingRange or None
+        Cut-in and rated speed.
+    margins : list of dict
+        At the rated speed, per mode and harmonic: ``{"mode", "harmonic", "rpm",
+        "frequency_hz", "excitation_hz", "margin_percent"}``.
+    exclusion : dict or None
+        ``{"percent", "rpm_range", "violations": [{"mode", "harmonic", "rpm_from",
+        "rpm_to", "closest_margin_percent", "crosses_line"}]}``.
+    validity : list of dict
+        Per mode: :meth:`~rotbeam.modes.validity.ModeValidity.to_dict`.
+    title : str
+        The blade's name for figures (e.g. the deck's title line).
     """
 
     blade: str
@@ -129,6 +274,27 @@ class CampbellResult:
     reduction_error: float = 0.0
     full_solves: int = 0
     options: dict[str, Any] = field(default_factory=dict)
+    harmonics: tuple[int, ...] = HARMONICS
+    operating: OperatingRange | None = None
+    margins: list[dict[str, Any]] = field(default_factory=list)
+    exclusion: dict[str, Any] | None = None
+    validity: list[dict[str, Any]] = field(default_factory=list)
+    title: str = ""
+
+    @property
+    def families(self) -> tuple[str, ...]:
+        """The participation's families, in its last axis's order."""
+        return tuple(FAMILIES[: self.participation.shape[-1]])
+
+    def outside_model(self) -> list[dict[str, Any]]:
+        """The modes whose estimated shear correction exceeds the model's limit.
+
+        Returns
+        -------
+        list of dict
+            Their :attr:`validity` records.
+        """
+        return [x for x in self.validity if x["within_model"] is False]
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON payload of ``rotbeam campbell --json``.
@@ -137,7 +303,8 @@ class CampbellResult:
         -------
         dict
             Speeds, per mode its label, frequencies (Hz) and participation, the
-            crossings, status and ignored inputs.
+            crossings, the operating range, margins, exclusion check, validity, status
+            and ignored inputs.
         """
         return {
             "rpm": self.rpm.tolist(),
@@ -147,12 +314,17 @@ class CampbellResult:
                     "frequencies_hz": self.frequencies_hz[i].tolist(),
                     "participation": {
                         name: self.participation[i, :, k].tolist()
-                        for k, name in enumerate(FAMILIES)
+                        for k, name in enumerate(self.families)
                     },
                 }
                 for i, label in enumerate(self.labels)
             ],
             "crossings": self.crossings,
+            "harmonics": list(self.harmonics),
+            "operating_range": None if self.operating is None else self.operating.to_dict(),
+            "margins": self.margins,
+            "exclusion": self.exclusion,
+            "validity": self.validity,
             "ignored": [item.to_dict() for item in self.ignored],
             "status": self.status,
             "message": self.message,
@@ -164,7 +336,8 @@ class CampbellResult:
         Returns
         -------
         xarray.Dataset
-            Dims ``(mode, rpm, family)``: frequencies (Hz), participation, MAC.
+            Dims ``(mode, rpm, family)``: frequencies (Hz), participation, MAC; the
+            crossings, margins, operating range and exclusion check as JSON attributes.
         """
         import xarray as xr
 
@@ -178,14 +351,22 @@ class CampbellResult:
                 "mode": np.arange(len(self.labels)),
                 "label": ("mode", list(self.labels)),
                 "rpm": ("rpm", self.rpm, {"units": "rpm"}),
-                "family": list(FAMILIES),
+                "family": list(self.families),
             },
             attrs={
                 "blade": self.blade,
+                "title": self.title,
                 "status": self.status,
                 "message": self.message,
                 "reduction_error": self.reduction_error,
                 "crossings": json.dumps(self.crossings),
+                "harmonics": json.dumps(list(self.harmonics)),
+                "operating_range": json.dumps(
+                    None if self.operating is None else self.operating.to_dict()
+                ),
+                "margins": json.dumps(self.margins),
+                "exclusion": json.dumps(self.exclusion),
+                "validity": json.dumps(self.validity),
                 "ignored": json.dumps([dataclasses.asdict(i) for i in self.ignored]),
             },
         )
@@ -208,6 +389,9 @@ class CampbellResult:
 
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             attrs = dict(ds.attrs)
+            operating = json.loads(attrs.get("operating_range", "null"))
+            if operating is not None:
+                operating = OperatingRange(**operating)
             return cls(
                 blade=str(attrs["blade"]),
                 rpm=ds["rpm"].values.copy(),
@@ -220,15 +404,21 @@ class CampbellResult:
                 status=str(attrs["status"]),
                 message=str(attrs["message"]),
                 reduction_error=float(attrs["reduction_error"]),
+                harmonics=tuple(json.loads(attrs.get("harmonics", "[1, 2, 3, 4, 5, 6]"))),
+                operating=operating,
+                margins=json.loads(attrs.get("margins", "[]")),
+                exclusion=json.loads(attrs.get("exclusion", "null")),
+                validity=json.loads(attrs.get("validity", "[]")),
+                title=str(attrs.get("title", "")),
             )
 
     def plot(self, *, title: str | None = None) -> Figure:
-        """Hz against rpm with 1P..6P lines and crossings marked.
+        """Hz against rpm: excitation lines, operating range, margins at rated, crossings.
 
         Parameters
         ----------
         title : str, optional
-            Axes title; default ``"Campbell diagram: <blade>"``.
+            Axes title; default ``"Campbell diagram: <title or blade>"``.
 
         Returns
         -------
@@ -240,7 +430,8 @@ class CampbellResult:
         return plot_campbell(self, title=title)
 
     def save(self, out_dir: str | Path, *, stem: str = "campbell") -> list[Path]:
-        """Write ``stem.json``, ``.csv``, ``_crossings.csv``, ``.nc``, ``.png``, ``.svg``.
+        """Write ``stem.json``, ``.csv``, ``_crossings.csv``, ``_margins.csv``, ``.nc``,
+        ``.png``, ``.svg`` (and ``_exclusion.csv`` with an exclusion check).
 
         Parameters
         ----------
@@ -257,95 +448,173 @@ class CampbellResult:
         from .. import io
 
         out = Path(out_dir)
-        paths = [io.write_json(out / f"{stem}.json", _finite(self.to_dict()))]
+        paths = [io.write_json(out / f"{stem}.json", self.to_dict())]
         header = ["rpm"] + [f"{label} (Hz)" for label in self.labels]
         rows = [
             [float(r)] + [float(f) for f in self.frequencies_hz[:, j]]
             for j, r in enumerate(self.rpm)
         ]
         paths.append(io.write_csv(out / f"{stem}.csv", header, rows))
+        keys = ["mode", "harmonic", "rpm", "frequency_hz", "in_operating_range"]
         paths.append(
             io.write_csv(
                 out / f"{stem}_crossings.csv",
-                ["mode", "harmonic", "rpm", "frequency_hz"],
-                [[c["mode"], c["harmonic"], c["rpm"], c["frequency_hz"]] for c in self.crossings],
+                keys,
+                [["" if c[k] is None else c[k] for k in keys] for c in self.crossings],
             )
         )
+        keys = ["mode", "harmonic", "rpm", "frequency_hz", "excitation_hz", "margin_percent"]
+        paths.append(
+            io.write_csv(
+                out / f"{stem}_margins.csv", keys, [[m[k] for k in keys] for m in self.margins]
+            )
+        )
+        stale = out / f"{stem}_exclusion.csv"
+        if self.exclusion is None and stale.is_file():
+            stale.unlink()  # an earlier run's check, which this result does not hold
+        if self.exclusion is not None:
+            keys = ["mode", "harmonic", "rpm_from", "rpm_to", "closest_margin_percent"]
+            keys.append("crosses_line")
+            paths.append(
+                io.write_csv(
+                    out / f"{stem}_exclusion.csv",
+                    keys,
+                    [[x[k] for k in keys] for x in self.exclusion["violations"]],
+                )
+            )
         paths.append(io.write_netcdf(out / f"{stem}.nc", self.to_dataset()))
         paths += io.save_figure(self.plot(), out / stem)
         return paths
 
 
-def _finite(value: Any) -> Any:
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _finite(x) for k, x in value.items()}
-    if isinstance(value, list):
-        return [_finite(x) for x in value]
-    return value
+def _solve_samples(
+    solver: BladeSolver, speeds: np.ndarray, n: int, options: CampbellOptions
+) -> tuple[ReducedModel | None, np.ndarray, np.ndarray, float, int]:
+    """Eigenvalues and coordinates at every sampled speed, reduced or full."""
+    size = solver.matrices.size
+    count = min(n + options.extra_modes, size)
+    if options.method == "full" or speeds.size <= 2:
+        lam = np.empty((speeds.size, count))
+        vec = np.empty((speeds.size, count, size))
+        for j, r in enumerate(speeds):
+            lam[j], vec[j] = solver.eigen(float(r), count)
+        return None, lam, vec, 0.0, int(speeds.size)
+    reduced = ReducedModel(solver, min(count + 4, size))
+    error = reduced.build(speeds, count, options.tolerance, options.max_basis_speeds)
+    lam, coords = reduced.solve(speeds, count)
+    return reduced, lam, coords, error, len(reduced.speeds)
 
 
-def crossings(
-    rpm: np.ndarray, frequencies_hz: np.ndarray, labels: tuple[str, ...], harmonics=HARMONICS
+def _first_rest_hz(solver: BladeSolver, reduced: ReducedModel | None, lam0: float, r0: float):
+    """The first nonrotating frequency (Hz): from the sweep when it starts at rest."""
+    if r0 == 0.0:
+        w2 = lam0
+    elif reduced is not None:
+        w2 = float(reduced.solve(np.array([0.0]), 1)[0][0, 0])
+    else:
+        w2 = float(solver.eigen(0.0, 1)[0][0])
+    return math.sqrt(max(w2, 0.0)) / (2.0 * math.pi)
+
+
+def _crossings_of(
+    modes: TrackedModes,
+    labels: tuple[str, ...],
+    f: np.ndarray,
+    df: np.ndarray,
+    slopes: dict[Any, float],
+) -> tuple[dict[Any, list[list[float]]], bool]:
+    """Per key of ``slopes`` (Hz/rpm), per mode: speeds where ``f = slope * rpm``."""
+    rpm = modes.rpm
+    out: dict[Any, list[list[float]]] = {}
+    converged = True
+    for key, s in slopes.items():
+        out[key] = []
+        for i in range(len(labels)):
+
+            def g(x: float, i: int = i, s: float = s) -> tuple[float, float]:
+                fx, dfx, _ = modes.at(i, x)
+                return fx - s * x, dfx - s
+
+            found = line_crossings(g, rpm, f[i] - s * rpm, df[i] - s)
+            converged &= all(c.converged for c in found)
+            out[key].append([c.rpm for c in found])
+    return out, converged
+
+
+def _at(modes: TrackedModes, f: np.ndarray, i: int, rpm: float) -> float:
+    """Frequency of tracked mode ``i`` at ``rpm`` (a sample's value when it is one)."""
+    hit = np.flatnonzero(modes.rpm == rpm)
+    return float(f[i, hit[0]]) if hit.size else modes.at(i, rpm)[0]
+
+
+def _margins(
+    modes: TrackedModes,
+    labels: tuple[str, ...],
+    f: np.ndarray,
+    rated: float,
+    harmonics: tuple[int, ...],
 ) -> list[dict[str, Any]]:
-    """Speeds where a mode's frequency equals ``h`` times the rotor frequency.
-
-    Found as sign changes of ``f(rpm) - h rpm / 60`` between sampled speeds, placed by
-    linear interpolation (exact where ``f`` is linear between samples).
-    """
     out = []
     for i, label in enumerate(labels):
+        fi = _at(modes, f, i, rated)
         for h in harmonics:
-            g = frequencies_hz[i] - h * rpm / 60.0
-            for j in range(rpm.size - 1):
-                a, b = g[j], g[j + 1]
-                if a == 0.0 and j > 0:
-                    continue  # counted as the end of the previous interval
-                if a * b < 0.0 or b == 0.0:
-                    t = a / (a - b)
-                    r = rpm[j] + t * (rpm[j + 1] - rpm[j])
-                    out.append(
-                        {
-                            "mode": label,
-                            "harmonic": h,
-                            "rpm": float(r),
-                            "frequency_hz": h * float(r) / 60.0,
-                        }
-                    )
-    out.sort(key=lambda c: (c["rpm"], c["harmonic"]))
+            exc = h * rated / 60.0
+            out.append(
+                {
+                    "mode": label,
+                    "harmonic": h,
+                    "rpm": rated,
+                    "frequency_hz": fi,
+                    "excitation_hz": exc,
+                    "margin_percent": 100.0 * (fi - exc) / exc,
+                }
+            )
     return out
 
 
-class _Reduced:
-    """Rayleigh-Ritz on the span of full modes at a few speeds."""
-
-    def __init__(self, solver: BladeSolver, count: int) -> None:
-        self.solver, self.count = solver, count
-        self.vectors: list[np.ndarray] = []
-        self.speeds: list[float] = []
-
-    def add(self, rpm: float) -> np.ndarray:
-        """Full modes at ``rpm`` join the basis; returns their ``omega^2``."""
-        lam, x = self.solver.eigen(rpm, self.count)
-        self.vectors.append(x)
-        self.speeds.append(rpm)
-        mat = self.solver.matrices
-        basis = np.concatenate(self.vectors).T  # (dof, r)
-        # M-orthonormal basis, dropping directions the speeds share (tiny eigenvalues)
-        gram = basis.T @ mat.mass @ basis
-        g, u = np.linalg.eigh(gram)
-        keep = g > 1e-12 * g.max()
-        self.basis = basis @ (u[:, keep] / np.sqrt(g[keep]))
-        self.k0 = self.basis.T @ mat.stiffness @ self.basis
-        self.k2 = self.basis.T @ (mat.geometric - mat.softening) @ self.basis
-        return lam
-
-    def solve(self, rpm: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-        """Ritz values ``(speed, n)`` and vectors ``(speed, n, dof)`` at all speeds at once."""
-        w2 = (np.asarray(rpm, dtype=float) * RPM) ** 2
-        lam, y = np.linalg.eigh(self.k0[None] + w2[:, None, None] * self.k2[None])
-        return lam[:, :n], np.swapaxes(np.matmul(self.basis, y[:, :, :n]), 1, 2)
+def _exclusion(
+    modes: TrackedModes,
+    labels: tuple[str, ...],
+    f: np.ndarray,
+    df: np.ndarray,
+    operating: OperatingRange,
+    harmonics: tuple[int, ...],
+    percent: float,
+    crossing_speeds: dict[Any, list[list[float]]],
+) -> tuple[dict[str, Any], bool]:
+    """Stretches of the operating range where a mode lies within ``percent`` of ``h P``."""
+    x = percent / 100.0
+    lo, hi = operating.low, operating.rated_rpm
+    edges = {(h, k): (1.0 + k * x) * h / 60.0 for h in harmonics for k in (-1, 1)}
+    bounds, converged = _crossings_of(modes, labels, f, df, edges)
+    violations = []
+    for i, label in enumerate(labels):
+        for h in harmonics:
+            points = [r for k in (-1, 1) for r in bounds[(h, k)][i] if lo < r < hi]
+            cuts = sorted({lo, hi, *points})
+            inside: list[list[float]] = []  # contiguous stretches inside the band
+            for a, b in zip(cuts, cuts[1:]):
+                mid = 0.5 * (a + b)
+                if abs(_at(modes, f, i, mid) / (h * mid / 60.0) - 1.0) > x:
+                    continue
+                if inside and inside[-1][1] == a:
+                    inside[-1][1] = b
+                else:
+                    inside.append([a, b])
+            for a, b in inside:
+                crosses = any(a <= r <= b for r in crossing_speeds[h][i])
+                ends = [abs(_at(modes, f, i, r) / (h * r / 60.0) - 1.0) for r in (a, b) if r > 0]
+                violations.append(
+                    {
+                        "mode": label,
+                        "harmonic": h,
+                        "rpm_from": float(a),
+                        "rpm_to": float(b),
+                        "closest_margin_percent": 0.0 if crosses else 100.0 * min(ends),
+                        "crosses_line": crosses,
+                    }
+                )
+    return {"percent": percent, "rpm_range": [lo, hi], "violations": violations}, converged
 
 
 def campbell(
@@ -355,6 +624,10 @@ def campbell(
     n_modes: int = DEFAULT_MODES,
     discretisation: Discretisation = Discretisation(),
     options: CampbellOptions = CampbellOptions(),
+    operating: OperatingRange | None = None,
+    harmonics: tuple[int, ...] = HARMONICS,
+    exclusion_percent: float | None = None,
+    title: str = "",
 ) -> CampbellResult:
     """Campbell diagram of ``blade`` over rotor speeds ``rpm``.
 
@@ -363,19 +636,29 @@ def campbell(
     blade : Blade
         The description.
     rpm : array_like
-        Rotor speeds (rpm), >= 0, in increasing order.
+        Rotor speeds (rpm), >= 0, in increasing order; with an operating range they must
+        reach its rated speed.
     n_modes : int
         Modes to track (the lowest ``n_modes`` at the first speed).
     discretisation : Discretisation
         Finite-element mesh.
     options : CampbellOptions
         Solution method, tracking margin and tolerances.
+    operating : OperatingRange, optional
+        Cut-in and rated speed: margins at rated, crossings marked in or out of range.
+    harmonics : tuple of int
+        Excitation lines ``h P`` (each ``h`` in [1, 100]).
+    exclusion_percent : float, optional
+        Half-width of the exclusion band around each ``h P`` line (% of its frequency),
+        in (0, 100); needs ``operating``.
+    title : str
+        The blade's name for figures; default ``blade.name``.
 
     Returns
     -------
     CampbellResult
-        Frequencies, participation and MAC per mode and speed, crossings with the
-        1P..6P lines and a status.
+        Frequencies, participation and MAC per mode and speed, crossings, margins,
+        exclusion check, validity and a status.
     """
     speeds = np.array(
         [v.in_range("rpm", r, BLADE_RANGES["rotor_speed"]) for r in np.atleast_1d(rpm)]
@@ -384,50 +667,36 @@ def campbell(
         raise InputError("rpm: give at least one rotor speed")
     if np.any(np.diff(speeds) <= 0.0):
         raise InputError("rpm: speeds must increase strictly")
+    harmonics = tuple(v.integer("harmonics", h, minimum=1, maximum=100) for h in harmonics)
+    if exclusion_percent is not None:
+        v.real("exclusion_percent", exclusion_percent, minimum=0.0, maximum=100.0)
+        if operating is None:
+            raise InputError("exclusion_percent: needs an operating range (a rated speed)")
+    if operating is not None and not speeds[0] <= operating.rated_rpm <= speeds[-1]:
+        raise InputError(
+            f"rated_rpm: {operating.rated_rpm:g} rpm lies outside the swept speeds "
+            f"[{speeds[0]:g}, {speeds[-1]:g}] rpm; sweep up to it"
+        )
+    if operating is not None and operating.low < speeds[0]:
+        raise InputError(
+            f"cut_in_rpm: the operating range starts at {operating.low:g} rpm, below the "
+            f"first swept speed {speeds[0]:g} rpm; sweep from it"
+        )
     solver = BladeSolver(blade, discretisation)
     n = v.integer("modes", n_modes, minimum=1, maximum=solver.matrices.size)
-    count = min(n + options.extra_modes, solver.matrices.size)
-    mass = solver.matrices.mass
-    reduction_error, full_solves = 0.0, 0
-    if options.method == "full" or speeds.size <= 2:
-        lam_all = np.empty((speeds.size, count))
-        vec_all = np.empty((speeds.size, count, solver.matrices.size))
-        for j, r in enumerate(speeds):
-            lam_all[j], vec_all[j] = solver.eigen(float(r), count)
-        full_solves = speeds.size
-    else:
-        reduced = _Reduced(solver, min(count + 4, solver.matrices.size))
-        for r in (speeds[0], speeds[-1]):
-            reduced.add(float(r))
-        while True:
-            # check at the sweep speed farthest in Omega^2 from every basis speed
-            gap = np.min(np.abs(speeds[:, None] ** 2 - np.array(reduced.speeds) ** 2), axis=1)
-            check = float(speeds[int(np.argmax(gap))])
-            approx = reduced.solve(np.array([check]), count)[0][0]
-            exact = reduced.add(check)[:count]
-            reduction_error = float(np.max(np.abs(np.sqrt(approx / exact) - 1.0)))
-            if (
-                reduction_error <= options.tolerance
-                or len(reduced.speeds) >= options.max_basis_speeds
-            ):
-                break
-        lam_all, vec_all = reduced.solve(speeds, count)
-        full_solves = len(reduced.speeds)
-    # tracking: the lowest n at the first speed, then by MAC
-    order = np.empty((speeds.size, n), dtype=int)
-    macs = np.ones((n, speeds.size))
-    order[0] = np.arange(n)
-    status, message = "ok", ""
-    for j in range(1, speeds.size):
-        prev = vec_all[j - 1][order[j - 1]]
-        index, mac = track(prev, vec_all[j], mass)
-        order[j], macs[:, j] = index, mac
-    lam = np.array([lam_all[j, order[j]] for j in range(speeds.size)]).T  # (mode, speed)
-    vectors = np.array([vec_all[j][order[j]] for j in range(speeds.size)])  # (speed, mode, dof)
+    reduced, lam_all, coords, reduction_error, full_solves = _solve_samples(
+        solver, speeds, n, options
+    )
+    check_speed(float(speeds[-1]), _first_rest_hz(solver, reduced, lam_all[0, 0], speeds[0]))
+    modes = TrackedModes(solver, reduced, speeds, lam_all, coords, n)
+    ignored = unused_inputs(blade)
+    vectors = modes.vectors  # (speed, mode, dof)
     part = solver.participation(vectors.reshape(-1, vectors.shape[-1]))
-    part = part.reshape(speeds.size, n, 2).transpose(1, 0, 2)
-    first = solver.participation(vec_all[0])
-    labels = label_modes(first)[:n]
+    families = part.shape[-1]
+    part = part.reshape(speeds.size, n, families).transpose(1, 0, 2)
+    labels = label_modes(part[:, 0])
+    macs = modes.mac
+    status, message = "ok", ""
     worst = np.unravel_index(np.argmin(macs), macs.shape)
     if macs[worst] < options.min_mac:
         status = TRACKING_LOST
@@ -435,11 +704,51 @@ def campbell(
             f"{labels[worst[0]]}: MAC {macs[worst]:.3f} between {speeds[worst[1] - 1]:g} and "
             f"{speeds[worst[1]]:g} rpm (below {options.min_mac:g}); sample speeds more finely"
         )
+    lam = modes.omega2
     if np.any(lam <= 0.0):
         i, j = np.argwhere(lam <= 0.0)[0]
         status = STATICALLY_UNSTABLE
         message = f"{labels[i]} has omega^2 <= 0 at {speeds[j]:g} rpm"
-    freq = np.sqrt(np.maximum(lam, 0.0)) / (2.0 * math.pi)
+    freq, dfreq = modes.frequencies()
+    lines = {h: h / 60.0 for h in harmonics}
+    found, converged = _crossings_of(modes, labels, freq, dfreq, lines)
+    crossing_list = []
+    for h in harmonics:
+        for i, label in enumerate(labels):
+            for r in found[h][i]:
+                inside = None
+                if operating is not None:
+                    inside = bool(operating.low <= r <= operating.rated_rpm)
+                crossing_list.append(
+                    {
+                        "mode": label,
+                        "harmonic": h,
+                        "rpm": float(r),
+                        "frequency_hz": h * float(r) / 60.0,
+                        "in_operating_range": inside,
+                    }
+                )
+    crossing_list.sort(key=lambda c: (c["rpm"], c["harmonic"]))
+    margins: list[dict[str, Any]] = []
+    exclusion = None
+    if operating is not None:
+        margins = _margins(modes, labels, freq, operating.rated_rpm, harmonics)
+        if exclusion_percent is not None:
+            exclusion, ok = _exclusion(
+                modes, labels, freq, dfreq, operating, harmonics, exclusion_percent, found
+            )
+            converged &= ok
+    if not converged and status == "ok":
+        message = "a crossing search stopped at its iteration cap (estimate kept)"
+    first = BladeModes(
+        float(speeds[0]),
+        lam[:, 0],
+        vectors[0],
+        part[:, 0],
+        labels,
+        solver.matrices,
+        ignored,
+    )
     return CampbellResult(
         blade=blade.name,
         rpm=speeds,
@@ -447,8 +756,8 @@ def campbell(
         frequencies_hz=freq,
         participation=part,
         mac=macs,
-        crossings=crossings(speeds, freq, labels),
-        ignored=solver._ignored,
+        crossings=crossing_list,
+        ignored=ignored,
         status=status,
         message=message,
         reduction_error=reduction_error,
@@ -457,5 +766,12 @@ def campbell(
             "method": options.method,
             "n_modes": n,
             "elements": int(solver.matrices.nodes.size - 1),
+            "evaluations": modes.evaluations,
         },
+        harmonics=harmonics,
+        operating=operating,
+        margins=margins,
+        exclusion=exclusion,
+        validity=[x.to_dict() for x in mode_validity(first)],
+        title=title or blade.name,
     )

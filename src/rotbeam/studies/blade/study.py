@@ -23,10 +23,11 @@ from ...frequency.blade import BladeBackbone, blade_backbone
 from ...frequency.blade_adjudication import BladeAdjudication, adjudicate_blade
 from ...frequency.blade_points import ExactBeamPoint
 from ...models.variants import VARIANTS
-from ...modes.campbell import CampbellResult, campbell
+from ...modes.campbell import CampbellResult, OperatingRange, campbell
 from ...modes.fem import Discretisation
 from ...modes.rotating import DEFAULT_MODES, BladeModes, unused_inputs
 from .exact import INSTALL_HINT, ExactSource, exudyn_installed
+from .naming import blade_title
 
 __all__ = ["BladeStudyOptions", "BladeStudy", "run_blade_study", "backbone_sentences"]
 
@@ -46,12 +47,21 @@ class BladeStudyOptions:
     Parameters
     ----------
     rpm : float or None
-        Held rotor speed of the backbones (rpm); ``None``: the file's (0 if none).
+        Held rotor speed of the backbones (rpm); ``None``: the rated speed.
+    rated_rpm : float or None
+        Rated rotor speed (rpm), where the Campbell margins are taken; ``None``: the file's
+        rotor speed.
+    cut_in_rpm : float or None
+        Cut-in rotor speed (rpm); ``None``: not known (the operating range starts at 0).
+    exclusion_percent : float or None
+        Half-width of the Campbell exclusion bands (%); ``None``: no band check.
     campbell_rpm : tuple of float or None
-        Speeds of the Campbell diagram; ``None``: 0 to the file's speed in
-        ``campbell_count`` steps (as ``rotbeam campbell``).
+        Speeds of the Campbell diagram; ``None``: 0 to ``campbell_top`` times the rated
+        speed in ``campbell_count`` steps.
     campbell_count : int
         Speeds of the default Campbell range.
+    campbell_top : float
+        End of the default Campbell range, as a multiple of the rated speed.
     n_modes : int
         Modes of the Campbell diagram, the mode shapes and the basis.
     backbone_modes : int
@@ -75,8 +85,12 @@ class BladeStudyOptions:
     """
 
     rpm: float | None = None
+    rated_rpm: float | None = None
+    cut_in_rpm: float | None = None
+    exclusion_percent: float | None = None
     campbell_rpm: tuple[float, ...] | None = None
     campbell_count: int = 11
+    campbell_top: float = 1.2
     n_modes: int = DEFAULT_MODES
     backbone_modes: int = 4
     max_tip_percent: float = 10.0
@@ -89,6 +103,7 @@ class BladeStudyOptions:
 
     def __post_init__(self) -> None:
         v.integer("campbell_count", self.campbell_count, minimum=2, maximum=1000)
+        v.real("campbell_top", self.campbell_top, minimum=1.0, strict=False, maximum=10.0)
         v.integer("n_modes", self.n_modes, minimum=1, maximum=40)
         v.integer("backbone_modes", self.backbone_modes, minimum=1, maximum=self.n_modes)
         v.real("max_tip_percent", self.max_tip_percent, minimum=0.0, maximum=50.0)
@@ -310,15 +325,27 @@ def run_blade_study(
     """
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
-    rpm = options.rpm if options.rpm is not None else (blade.rotor_speed or 0.0)
+    operating = OperatingRange.of_blade(
+        blade, rated_rpm=options.rated_rpm, cut_in_rpm=options.cut_in_rpm
+    )
+    rated = operating.rated_rpm if operating is not None else None
+    rpm = options.rpm if options.rpm is not None else (rated or 0.0)
     rpm = v.real("rpm", rpm, minimum=0.0, strict=False)
     if options.campbell_rpm is not None:
         speeds = sorted(float(x) for x in options.campbell_rpm)
     else:
-        top = blade.rotor_speed or rpm or 0.0
+        top = options.campbell_top * (rated or rpm or 0.0)
         n = options.campbell_count  # as rotbeam campbell's default range
         speeds = [top * i / (n - 1) for i in range(n)] if top > 0 else [0.0]
-    camp = campbell(blade, speeds, n_modes=options.n_modes, discretisation=discretisation)
+    camp = campbell(
+        blade,
+        speeds,
+        n_modes=options.n_modes,
+        discretisation=discretisation,
+        operating=operating,
+        exclusion_percent=options.exclusion_percent,
+        title=blade_title(blade),
+    )
     timings["campbell"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     basis = blade_basis(blade, rpm, n_modes=options.n_modes, discretisation=discretisation)
