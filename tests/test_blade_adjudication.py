@@ -12,6 +12,7 @@ from rotbeam.errors import InputError
 from rotbeam.frequency.blade import blade_backbone
 from rotbeam.frequency.blade_adjudication import adjudicate_blade, exact_points_from_json
 from rotbeam.frequency.blade_points import ExactBeamPoint
+from rotbeam.studies.blade import verdicts as vd
 
 BLADE = blade_from_beam(TABLE2)
 RPM = 300.0
@@ -59,15 +60,16 @@ def test_errors_vanish_for_the_model_that_made_the_points_and_verdicts_follow(tr
     assert own and all(abs(r["error_single"]) < 1e-12 for r in own)
     other = "KM" if truth == "PM" else "PM"
     assert any(abs(r["error_single"]) > 1e-4 for r in adj.rows if r["model"] == other)
+    said = vd.verdicts(adj, BLADE.length)
     for where in ("Edgewise", "Flapwise"):
-        head = f"{where}, single-mode: {truth} follows the exact beam best"
-        assert any(v.startswith(head) for v in adj.verdicts), adj.verdicts
-    # the uniform-beam verdict turns with the numbers: edgewise the 2nd mode's KM softens
-    # and PM hardens, so it holds when the points are KM's and fails when they are PM's
-    edge = next(v for v in adj.verdicts if v.startswith("The uniform-beam verdict") and
-                "edgewise (single-mode)" in v)  # fmt: skip
-    expected = "holds" if truth == "KM" else "does not hold"
-    assert edge.startswith(f"The uniform-beam verdict {expected} edgewise"), edge
+        head = f"{where}, single-mode, from "
+        best = [v for v in said if v.startswith(head)]
+        assert len(best) == 1 and f": {truth} follows the exact beam best" in best[0], said
+    # the comparison with the paper's beam turns with the numbers: edgewise the 2nd mode's
+    # KM softens and PM hardens, so it holds when the points are KM's, not when PM's
+    edge = next(v for v in said if v.startswith("Edgewise, single-mode: ") and "paper" in v)
+    expected = "as" if truth == "KM" else "unlike"
+    assert edge.startswith(f"Edgewise, single-mode: {expected} on the paper's uniform beam"), edge
 
 
 def test_nmode_errors_against_nmode_truth():
@@ -142,14 +144,13 @@ def test_uniform_beam_reference_gives_the_known_verdict_through_the_blade_chain(
     points = _uniform_reference_points()
     adj = adjudicate_blade(BLADE, points, n_modes=6, nmode=False)
     assert len(adj.skipped) == sum(not p.ok for p in points)  # the reference's mixed points
-    summary = {s["model"]: s for s in adj.summary if s["kind"] == "single"}
+    summary = {s["model"]: s for s in vd.summary(adj) if s["kind"] == "single"}
     km, pm = summary["KM"], summary["PM"]
     assert km["max_abs_error"] < 0.005  # the uniform adjudication: KM within 0.4 %
     assert km["max_abs_error"] < min(s["max_abs_error"] for m, s in summary.items() if m != "KM")
-    opposite = pm["trend_cases"] - pm["trend_agreement"] - pm["trend_flat"]
-    assert opposite > pm["trend_cases"] / 2  # PM hardens where the exact beam softens
-    verdict = next(v for v in adj.verdicts if "edgewise (single-mode)" in v)
-    assert verdict.startswith("The uniform-beam verdict holds edgewise")
+    assert pm["trend_opposite"] > pm["trend_cases"] / 2  # PM hardens where the exact softens
+    verdict = next(v for v in vd.verdicts(adj, BLADE.length) if "paper's uniform beam" in v)
+    assert verdict.startswith("Edgewise, single-mode: as on the paper's uniform beam")
 
 
 def test_docs_adjudication_page_holds_the_generated_numbers_and_verdicts():
@@ -170,12 +171,24 @@ def test_docs_adjudication_page_holds_the_generated_numbers_and_verdicts():
     page = (root / "docs" / "blade-adjudication.md").read_text(encoding="utf-8")
     assert section in page, "regenerate: python -m rotbeam.studies.blade.docs_page"
     assert (root / "docs" / docs_page.FIGURE).is_file()
-    for sentence in adj.verdicts:
+    for sentence in vd.verdicts(adj, blade.length):
         assert f"- {sentence}" in page
-    # the trend counts the sentences cite are the rows' own
-    for s in adj.summary:
+    # the trend counts the sentences cite are the rows' own changes (every exact change
+    # on this blade is above the trend threshold: 7.4e-5 at least; CM's are exactly 0)
+    from rotbeam.studies.report import TREND_TOLERANCE
+
+    for s in vd.summary(adj):
         rows = [r for r in adj.rows if (r["direction"], r["model"]) == (s["direction"], s["model"])]
-        cases = [r for r in rows if r["trend_exact"] not in (None, 0)]
-        agree = [r for r in cases if r[f"trend_{s['kind']}"] == r["trend_exact"]]
-        assert (s["trend_cases"], s["trend_agreement"]) == (len(cases), len(agree))
+        cases = [r for r in rows if r["change_exact"] is not None]
+        assert min(abs(r["change_exact"]) for r in cases) > TREND_TOLERANCE
+        model = [r[f"change_{s['kind']}"] for r in cases]
+        agree = [
+            m
+            for r, m in zip(cases, model)
+            if abs(m) > TREND_TOLERANCE and m * r["change_exact"] > 0
+        ]
+        flat = [m for m in model if abs(m) <= TREND_TOLERANCE]
+        assert (s["trend_cases"], s["trend_agreement"], s["trend_flat"]) == (
+            len(cases), len(agree), len(flat)
+        )  # fmt: skip
     assert len(adj.rows) == 36 * len(adj.models) and not adj.skipped

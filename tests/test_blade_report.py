@@ -106,13 +106,25 @@ def test_adjudication_with_exact_points():
     single = [s for s in adj["summary"] if s["kind"] == "single"]
     pm = [s for s in single if s["model"] == "PM"]
     assert all(s["max_abs_error"] < 1e-12 for s in pm)  # the stand-in is PM's own values
-    first = [v for v in adj["verdicts"] if v.startswith("Flapwise, single-mode:")][0]
-    assert first.startswith("Flapwise, single-mode: PM follows the exact beam best")
-    # every percentage in the ranking sentence is one of the summary's numbers
-    cited = re.findall(r"([A-Z]+) \(([-+0-9.e]+) %\)", first)
+    first = [v for v in adj["verdicts"] if v.startswith("Flapwise, single-mode, from ")][0]
+    # the evidence: two points of the 1st flap at 12.1 rpm (the third has no exact value)
+    assert first.startswith(
+        "Flapwise, single-mode, from 3 points: 1st flap at 12.1 rpm, tip deflections 0, 4.88, "
+        "9.76 % of L: PM follows the exact beam best"
+    ), first
+    # every percentage of the ranking is one of the summary's numbers, in % (never a fraction)
+    cited = re.findall(
+        r"\b(CM|PM|KM|KPM) (?:follows the exact beam best )?\((?:largest frequency error )?"
+        r"([-+0-9.e]+) % and (?:amplitude-dependence error )?([-+0-9.e]+) %\)",
+        first,
+    )
     flap = {s["model"]: s for s in single if s["direction"] == "flap"}
-    for model, value in cited:
-        assert float(value) == pytest.approx(100 * flap[model]["max_abs_shift_error"], rel=5e-3)
+    assert {m for m, *_ in cited} == set(flap)
+    for model, err, shift in cited:
+        assert float(err) == pytest.approx(100 * flap[model]["max_abs_error"], rel=5e-3, abs=1e-9)
+        assert float(shift) == pytest.approx(
+            100 * flap[model]["max_abs_shift_error"], rel=5e-3, abs=1e-9
+        )
     assert [p["label"] for p in adj["skipped"]] == ["2nd flap"]
     page = (out / "report.html").read_text()
     assert 'id="adjudication-summary"' in page and "PM follows the exact beam best" in page

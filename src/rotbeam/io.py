@@ -1,16 +1,25 @@
-"""Atomic file output: an interrupted run never leaves a half-written file.
+"""Safe output: an interrupted run never leaves a half-written file or a mixed folder.
 
 Every writer goes through :func:`atomic_path`: write to a temporary file in the
 target's folder, flush it to disk, then ``os.replace`` it onto the target.
+
+A study that writes a whole folder (``rotbeam paper``, ``rotbeam blade``) goes through
+:func:`check_output_folder` (refuse a non-empty folder unless forced, before any work)
+and :func:`staged_folder` (write into a hidden staging folder beside the target, then
+swap it in), so a finished run's folder holds exactly the files its ``summary.json``
+lists (:func:`manifest`) and an interrupted one leaves the earlier content untouched.
 """
 
 from __future__ import annotations
 
 import contextlib
 import csv
+import hashlib
 import json
+import logging
 import math
 import os
+import shutil
 import tempfile
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
@@ -20,14 +29,20 @@ import numpy as np
 
 __all__ = [
     "atomic_path",
+    "check_output_folder",
+    "is_rotbeam_output",
     "json_text",
     "jsonable",
+    "manifest",
     "save_figure",
+    "staged_folder",
     "write_csv",
     "write_json",
     "write_netcdf",
     "write_text",
 ]
+
+log = logging.getLogger(__name__)
 
 
 def jsonable(value: Any) -> Any:
@@ -253,3 +268,146 @@ def write_netcdf(target: str | Path, dataset: Any) -> Path:
     with atomic_path(target) as tmp:
         dataset.to_netcdf(tmp, engine="h5netcdf")
     return Path(target)
+
+
+def manifest(root: Path) -> list[dict[str, Any]]:
+    """``[{"path", "bytes", "sha256"}]`` of every file under ``root`` (sorted, hidden
+    files left out).
+
+    Parameters
+    ----------
+    root : Path
+        The folder.
+
+    Returns
+    -------
+    list of dict
+        One record per file, its path relative to ``root`` with forward slashes.
+    """
+    out = []
+    for p in sorted(Path(root).rglob("*")):
+        if p.is_file() and not p.name.startswith("."):
+            out.append(
+                {
+                    "path": p.relative_to(root).as_posix(),
+                    "bytes": p.stat().st_size,
+                    "sha256": hashlib.sha256(p.read_bytes()).hexdigest(),
+                }
+            )
+    return out
+
+
+def is_rotbeam_output(folder: Path) -> bool:
+    """Whether ``folder`` holds a study rotbeam wrote (its ``summary.json`` says so).
+
+    Parameters
+    ----------
+    folder : Path
+        The folder.
+
+    Returns
+    -------
+    bool
+        ``summary.json``'s ``generator`` starts with ``"rotbeam "``.
+    """
+    try:
+        data = json.loads((Path(folder) / "summary.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    generator = data.get("generator") if isinstance(data, dict) else None
+    return isinstance(generator, str) and generator.startswith("rotbeam ")
+
+
+def check_output_folder(out: Path, *, force: bool, resumable: Sequence[str] = ()) -> None:
+    """Refuse an output folder that would lose data, before any work is done.
+
+    Parameters
+    ----------
+    out : Path
+        The output folder.
+    force : bool
+        Accept a non-empty folder (``--force``).
+    resumable : sequence of str
+        File names an interrupted run of the same study leaves for its rerun to resume
+        (a folder holding only these is accepted without ``force``).
+
+    Raises
+    ------
+    InputError
+        If ``out`` is a file, or a non-empty folder and not ``force``.
+    """
+    from .errors import InputError
+
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"out: {out} exists and is not a folder")
+    if out.is_dir() and not force:
+        content = {p.name for p in out.iterdir()}
+        if content and not content <= set(resumable):
+            what = "an earlier rotbeam output" if is_rotbeam_output(out) else "files"
+            raise InputError(
+                f"out: {out} is not empty (it holds {what}); pass --force to replace it"
+            )
+
+
+def _publish_modes(root: Path) -> None:
+    """Give ``root`` and its content the usual modes (temporary files are created 0600)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    for p in [root, *root.rglob("*")]:
+        os.chmod(p, (0o777 if p.is_dir() else 0o666) & ~umask)
+
+
+def _install(staging: Path, out: Path, keep: Sequence[str]) -> None:
+    """Move the finished ``staging`` folder onto ``out``."""
+    _publish_modes(staging)
+    if not out.exists():
+        os.replace(staging, out)
+        return
+    names = {p.name for p in out.iterdir()}
+    if not names or names <= set(keep) or is_rotbeam_output(out):
+        trash = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
+        os.replace(out, trash / out.name)
+        os.replace(staging, out)
+        shutil.rmtree(trash, ignore_errors=True)
+        return
+    # A folder of the user's own files, replaced on request (--force): ours only.
+    log.warning("%s holds files rotbeam did not write; they are kept", out)
+    for src in sorted(staging.rglob("*")):
+        if src.is_file():
+            dst = out / src.relative_to(staging)
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(src, dst)
+    shutil.rmtree(staging, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def staged_folder(out: str | Path, *, keep: Sequence[str] = ()) -> Iterator[Path]:
+    """Yield a staging folder beside ``out``; on success it replaces ``out``.
+
+    ``out`` is replaced whole when it is absent, empty, holds only ``keep`` files or is
+    an earlier rotbeam output; a folder of other files (accepted by
+    :func:`check_output_folder` with ``force``) keeps them and gets rotbeam's files
+    added. If the block raises, the staging folder is removed and ``out`` is untouched.
+
+    Parameters
+    ----------
+    out : str or Path
+        The output folder.
+    keep : sequence of str
+        Names of files a rerun resumes from (see :func:`check_output_folder`).
+
+    Yields
+    ------
+    Path
+        The staging folder (``.NAME.partial-XXXX`` beside ``out``).
+    """
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
+    try:
+        yield staging
+        _install(staging, out, keep)
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging, ignore_errors=True)

@@ -54,8 +54,24 @@ def cli(verbose: int) -> None:
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
 
 
+COMPILING = frozenset(
+    {"simulate", "cascade", "nnm", "response", "paper", "adjudicate", "reference", "sweep", "blade"}
+)
+"""Commands that run Numba-compiled kernels: their first use says it compiles."""
+
+
+def _command(argv: list[str]) -> str | None:
+    """The subcommand named in ``argv`` (the first word that is not an option)."""
+    words = [a for a in argv if not a.startswith("-")]
+    return words[0] if words else None
+
+
 def main(argv: list[str] | None = None) -> None:
     """Console entry point: usage errors are one line on stderr and exit status 2."""
+    if _command(sys.argv[1:] if argv is None else argv) in COMPILING:
+        from ._common import compile_note
+
+        compile_note()
     try:
         cli.main(args=argv, prog_name="rotbeam", standalone_mode=False)
     except click.exceptions.UsageError as exc:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import re
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -52,7 +53,7 @@ def beam_option(func: Callable) -> Callable:
 def model_option(func: Callable) -> Callable:
     return click.option(
         "--model",
-        type=click.Choice(list(VARIANTS), case_sensitive=False),
+        type=ModelChoice(list(VARIANTS), case_sensitive=False),
         default="PM",
         show_default=True,
         help="Axial-shortening model.",
@@ -139,3 +140,135 @@ def parse_range(text: str, name: str) -> list[float]:
             f"{name}: expected START:STOP:COUNT (COUNT >= 1) or a comma "
             f"list of numbers, got {text!r}"
         ) from None
+
+
+class ModelChoice(click.Choice):
+    """A case-insensitive choice whose ``--help`` shows the names as written
+    (``[CM|PM|KM|KPM]``), not folded to lower case."""
+
+    def get_metavar(self, param: click.Parameter, ctx: click.Context) -> str:  # noqa: ARG002
+        return "[" + "|".join(str(c) for c in self.choices) + "]"
+
+    def get_invalid_choice_message(self, value: Any, ctx: click.Context | None) -> str:  # noqa: ARG002
+        return f"{value!r} is not one of {', '.join(repr(c) for c in self.choices)}."
+
+
+def format_seconds(seconds: float) -> str:
+    """``4.2 s``, ``42 s``, ``3 min 05 s``: a duration for a progress line."""
+    seconds = max(0.0, seconds)
+    if seconds < 10:
+        return f"{seconds:.1f} s"
+    if seconds < 60:
+        return f"{seconds:.0f} s"
+    minutes, rest = divmod(int(round(seconds)), 60)
+    return f"{minutes} min {rest:02d} s"
+
+
+_TIMED = re.compile(r"\(\d+(\.\d+)? s\)$")  # a message that already gives its time
+
+
+class ProgressReporter:
+    """``progress(stage, done, total, message)`` on stderr, the one progress display.
+
+    The library reports progress through such a callback (it never prints): a stage
+    starts with ``(stage, 0, 1, title)`` and ends with ``(stage, 1, 1, result)``; steps
+    inside it come as ``(stage, done, total, message)`` with ``total > 1``.
+
+    On a terminal the display is one line, rewritten in place, with the running step's
+    counts and the time left at its rate so far; each finished stage stays as one line.
+    Elsewhere (a log file, a pipe, CI) it writes exactly one line per stage, when it
+    ends, with its title, result and time: no partial lines, no carriage returns.
+
+    Parameters
+    ----------
+    stream : file, optional
+        Where to write (default ``sys.stderr``).
+    tty : bool, optional
+        Force terminal behaviour on or off (default: ``stream.isatty()``).
+    clock : callable
+        Seconds (tests pass a fake clock).
+    """
+
+    def __init__(self, stream: Any = None, *, tty: bool | None = None, clock: Any = None) -> None:
+        import time
+
+        self.stream = stream if stream is not None else sys.stderr
+        self.tty = bool(self.stream.isatty()) if tty is None else tty
+        self.clock = clock or time.perf_counter
+        self.start = self.clock()
+        self.stage_start = self.start
+        self.step_start = self.start
+        self.step_key: tuple[str, int] | None = None
+        self.titles: dict[str, str] = {}
+        self.width = 0
+
+    def _write(self, line: str, *, final: bool) -> None:
+        if self.tty:
+            pad = max(0, self.width - len(line))
+            self.stream.write("\r" + line + " " * pad + ("\n" if final else ""))
+            self.width = 0 if final else len(line)
+        elif final:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+    def __call__(self, stage: str, done: int, total: int, message: str = "") -> None:
+        now = self.clock()
+        stamp = f"[{now - self.start:6.1f} s] {stage:<12}"
+        if total <= 1:
+            if done == 0:  # a stage starts
+                self.stage_start = now
+                self.titles[stage] = message
+                if self.tty:
+                    self._write(f"{stamp} {message}", final=False)
+                return
+            title = self.titles.pop(stage, "")
+            head = f"{title}: " if title and title != message else ""
+            took = "" if _TIMED.search(message) else f" ({format_seconds(now - self.stage_start)})"
+            self._write(f"{stamp} {head}{message}{took}", final=True)
+            return
+        key = (stage, total)
+        if done == 0 or key != self.step_key:
+            self.step_key, self.step_start = key, now
+        left = ""
+        if 0 < done < total:
+            rate = (now - self.step_start) / done
+            left = f", about {format_seconds(rate * (total - done))} left"
+        if self.tty:
+            self._write(f"{stamp} {message} {done}/{total}{left}", final=False)
+
+
+def compile_note(stream: Any = None) -> None:
+    """Say once on ``stream`` (stderr) when the numerical kernels compile on first use.
+
+    Numba compiles rotbeam's kernels the first time they run and caches them; that first
+    run takes seconds longer (15 s for the N-mode kernels) with nothing else to show. A
+    listener on Numba's compile event prints one note at the first compilation (cache
+    loads do not trigger it). Does nothing when Numba is not installed.
+
+    Parameters
+    ----------
+    stream : file, optional
+        Where to write (default ``sys.stderr``).
+    """
+    try:
+        from numba.core import event
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return
+    out = stream if stream is not None else sys.stderr
+
+    class _FirstCompile(event.Listener):
+        said = False
+
+        def on_start(self, ev: Any) -> None:
+            if not self.said:
+                self.said = True
+                out.write(
+                    "rotbeam: note: compiling the numerical kernels on first use (once; "
+                    "later runs load them from the cache)\n"
+                )
+                out.flush()
+
+        def on_end(self, ev: Any) -> None:
+            pass
+
+    event.register("numba:compile", _FirstCompile())

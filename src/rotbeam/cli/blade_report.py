@@ -12,7 +12,7 @@ from ..studies.blade.exact import (
     INSTALL_HINT,
     REFERENCE_CHOICES,
 )
-from ._common import handle_input_errors
+from ._common import ProgressReporter, handle_input_errors
 
 
 @click.command("blade", short_help="Report for a blade: Campbell, shapes, nonlinear frequencies.")
@@ -26,9 +26,28 @@ from ._common import handle_input_errors
 )
 @click.option(
     "--rpm",
-    type=click.FloatRange(min=0.0),
+    type=float,
     default=None,
-    help="Held rotor speed of the nonlinear frequencies (rpm); default the file's.",
+    help="Held rotor speed of the nonlinear frequencies (rpm); default the rated speed.",
+)
+@click.option(
+    "--rated-rpm",
+    type=float,
+    default=None,
+    help="Rated rotor speed (rpm), where the Campbell margins are taken; default the file's "
+    "rotor speed.",
+)
+@click.option(
+    "--cut-in-rpm",
+    type=float,
+    default=None,
+    help="Cut-in rotor speed (rpm): the operating range is cut-in to rated (default 0 to rated).",
+)
+@click.option(
+    "--exclusion-percent",
+    type=float,
+    default=None,
+    help="Flag every mode within +-X % of an excitation line in the operating range.",
 )
 @click.option(
     "--max-tip",
@@ -67,16 +86,37 @@ from ._common import handle_input_errors
 @click.option(
     "--quick",
     is_flag=True,
-    help="Fewer speeds, modes and points (under 10 s); never computes exact-beam points.",
+    help="Fewer speeds, modes and points (seconds); never computes exact-beam points.",
+)
+@click.option(
+    "--force",
+    is_flag=True,
+    help="Replace a non-empty output folder (its earlier files are all removed).",
 )
 @handle_input_errors
-def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, quick):
+def blade_cmd(
+    blade_file,
+    out_dir,
+    rpm,
+    rated_rpm,
+    cut_in_rpm,
+    exclusion_percent,
+    max_tip,
+    nmode,
+    exact_file,
+    reference,
+    quick,
+    force,
+):
     """Report for a blade: Campbell diagram, mode shapes, each model's nonlinear frequency.
 
     BLADE_FILE is the blade (BModes .bmi, ElastoDyn main file or TOML).
 
     Example: rotbeam blade blade.bmi --out report/
     """
+    from pathlib import Path
+
+    from .. import io
     from ..blade import load_blade
     from ..studies.blade import (
         BladeStudyOptions,
@@ -86,28 +126,50 @@ def blade_cmd(blade_file, out_dir, rpm, max_tip, nmode, exact_file, reference, q
         run_blade_study,
         write_blade_report,
     )
+    from ..studies.blade.exact import EXACT_POINTS_FILE
+    from .blade import mesh_note, rotor_speed, validity_notes
 
     t0 = time.perf_counter()
+    io.check_output_folder(Path(out_dir), force=force, resumable=(EXACT_POINTS_FILE,))
     blade = load_blade(blade_file)
     blade.warn_ignored()
-    changes = {"rpm": rpm, "n_modes_nmode": nmode}
+    changes = {
+        "rpm": rotor_speed(rpm),
+        "rated_rpm": rotor_speed(rated_rpm, "rated_rpm"),
+        "cut_in_rpm": rotor_speed(cut_in_rpm, "cut_in_rpm"),
+        "exclusion_percent": exclusion_percent,
+        "n_modes_nmode": nmode,
+    }
     if max_tip is not None:
         changes["max_tip_percent"] = max_tip
     options = BladeStudyOptions.quick(**changes) if quick else BladeStudyOptions(**changes)
     if exact_file:
         exact = ExactSource(load_exact_points(exact_file), "file", provenance={"path": exact_file})
     else:
-        held = options.rpm if options.rpm is not None else blade.rotor_speed
+        held = next(
+            (x for x in (options.rpm, options.rated_rpm, blade.rotor_speed) if x is not None),
+            None,
+        )
         exact = exact_points_for(blade, reference, out_dir=out_dir, quick=quick, rpm=held)
     from ..response.hbcore import serial_blas
 
     # The modal solutions are small dense problems: BLAS threads only spin on a shared
     # machine (a 268-dof eigensolution took 1.7 s on two threads, 7 ms on one).
+    progress = ProgressReporter()
     with serial_blas():
-        study = run_blade_study(blade, options, exact=exact)
-        paths = write_blade_report(study, out_dir, formats=("png",) if quick else ("png", "svg"))
+        study = run_blade_study(blade, options, exact=exact, progress=progress)
+        progress("report", 0, 1, "figures, report.html, summary.json")
+        formats = ("png",) if quick else ("png", "svg")
+        paths = write_blade_report(study, out_dir, formats=formats, force=force, progress=progress)
+        progress("report", 1, 1, "done")
     for p in paths:
         click.echo(f"wrote {p}")
+    notes = validity_notes(study.campbell.validity)
+    note = mesh_note(blade)
+    if note:
+        notes.append(note)
+    for text in notes:
+        click.echo(f"rotbeam: note: {text}", err=True)
     click.echo(f"{blade.name}: done in {time.perf_counter() - t0:.1f} s")
     if study.adjudication is None:
         click.echo(f"no adjudication: {study.adjudication_reason}")

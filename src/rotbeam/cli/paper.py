@@ -3,39 +3,10 @@
 from __future__ import annotations
 
 import sys
-import time
 
 import click
 
-from ._common import beam_option, handle_input_errors, resolve_beam
-
-
-class _Progress:
-    """One status line per stage; sub-steps overwrite the line on a terminal."""
-
-    def __init__(self, stream=None) -> None:
-        self.stream = stream or sys.stderr
-        self.tty = self.stream.isatty()
-        self.start = time.perf_counter()
-        self.stage_start = self.start
-        self.width = 0
-
-    def __call__(self, stage: str, done: int, total: int, message: str) -> None:
-        now = time.perf_counter()
-        if done == 0 and total == 1:
-            self.stage_start = now
-        line = f"[{now - self.start:6.1f} s] {stage:<10} {message}"
-        if total > 1:
-            line += f" ({done}/{total} done)"
-        finished = done == total
-        if self.tty:
-            pad = max(0, self.width - len(line))
-            end = "\n" if finished else ""
-            self.stream.write("\r" + line + " " * pad + end)
-            self.width = 0 if finished else len(line)
-        elif finished or total == 1 and done == 0:
-            self.stream.write(line + "\n")
-        self.stream.flush()
+from ._common import ProgressReporter, beam_option, handle_input_errors, resolve_beam
 
 
 @click.command("paper", short_help="Reproduce the paper: Tables 1-2, Figs. 3-15 and a report.")
@@ -64,7 +35,7 @@ def paper_cmd(out_dir: str, quick: bool, force: bool, beam_file: str | None) -> 
 
     check_output_folder(Path(out_dir), force=force)  # fail before any work
     beam = resolve_beam(beam_file)
-    run = run_paper(out_dir, quick=quick, force=force, beam=beam, progress=_Progress())
+    run = run_paper(out_dir, quick=quick, force=force, beam=beam, progress=ProgressReporter())
     click.echo(f"{'stage':<11}{'status':<9}{'time':>8}")
     for s in run.stages:
         click.echo(f"{s.name:<11}{s.status:<9}{s.seconds:7.2f}s")

@@ -9,7 +9,7 @@ from pathlib import Path
 import click
 
 from ..errors import InputError
-from ._common import fail, handle_input_errors
+from ._common import ProgressReporter, fail, handle_input_errors
 
 _EXIT = {"SIGINT": 130, "SIGTERM": 143}
 
@@ -51,7 +51,7 @@ _EXIT = {"SIGINT": 130, "SIGTERM": 143}
     "--progress/--no-progress",
     default=True,
     show_default=True,
-    help="Progress bar with ETA on stderr.",
+    help="Progress on stderr: counts and time left on a terminal, one line at the end otherwise.",
 )
 @handle_input_errors
 def sweep_cmd(spec_file, out, scheduler, dask_local, workers, resume, force, keep_parts, progress):
@@ -67,30 +67,27 @@ def sweep_cmd(spec_file, out, scheduler, dask_local, workers, resume, force, kee
         raise InputError("force: --resume and --force exclude each other")
     spec = load_spec(spec_file)
     backend = make_backend(workers=workers, scheduler=scheduler, dask_local=dask_local)
+    report = ProgressReporter() if progress else None
+    counted = [0, 0]  # done, total
+
+    def on_plan(todo: int, done: int) -> None:
+        total = todo + done
+        click.echo(
+            f"sweep {spec.hash}: {total} points, "
+            + (f"{done} already committed, " if done else "")
+            + f"{todo} to compute ({backend.name}, {backend.workers} worker(s))",
+            err=True,
+        )
+        counted[1] = todo
+        if report is not None and todo:
+            report("sweep", 0, 1, f"{todo} points")
+
+    def step(n: int) -> None:
+        counted[0] += n
+        if report is not None:
+            report("sweep", counted[0], counted[1], "points")
+
     with contextlib.ExitStack() as stack:
-        bar = []
-
-        def on_plan(todo: int, done: int) -> None:
-            total = todo + done
-            click.echo(
-                f"sweep {spec.hash}: {total} points, "
-                + (f"{done} already committed, " if done else "")
-                + f"{todo} to compute ({backend.name}, {backend.workers} worker(s))",
-                err=True,
-            )
-            if progress and todo:
-                bar.append(
-                    stack.enter_context(
-                        click.progressbar(
-                            length=todo,
-                            label="points",
-                            show_eta=True,
-                            show_percent=True,
-                            file=sys.stderr,
-                        )
-                    )
-                )
-
         stop = stack.enter_context(graceful_stop())
         outcome = run_sweep(
             spec,
@@ -101,8 +98,10 @@ def sweep_cmd(spec_file, out, scheduler, dask_local, workers, resume, force, kee
             keep_parts=keep_parts,
             stop=stop,
             on_plan=on_plan,
-            progress=(lambda n: bar[0].update(n)) if progress else None,
+            progress=step if progress else None,
         )
+    if report is not None and counted[1]:
+        report("sweep", 1, 1, f"{counted[0]} of {counted[1]} points computed")
     if outcome.interrupted:
         click.echo(
             f"rotbeam: interrupted by {outcome.interrupted}: "

@@ -11,15 +11,16 @@ N-mode (nonlinear normal mode by harmonic balance), on the blade's modes at each
 * the amplitude-dependence error ``f_model(A)/f_model(A_0) - f_exact(A)/f_exact(A_0)``
   against the smallest deflection ``A_0`` of the same mode and speed, which isolates the
   nonlinear terms from the linear (discretisation) difference;
-* the trend: whether frequency rises or falls from ``A_0`` to ``A``, model and exact.
+* the amplitude change ``f(A)/f(A_0) - 1`` of the exact beam and of each model, from
+  which the report engine classifies the trends (:mod:`rotbeam.studies.report.trend`).
 
-Every verdict sentence is built from these numbers (:func:`verdicts`).
+This module computes numbers only; the verdict sentences are the blade study's
+(:mod:`rotbeam.studies.blade.verdicts`), built from these numbers.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,16 +32,7 @@ from ..modes.fem import Discretisation
 from .blade import basis_at, blade_backbone
 from .blade_points import DIRECTIONS, ExactBeamPoint
 
-__all__ = [
-    "BladeAdjudication",
-    "adjudicate_blade",
-    "exact_points_from_json",
-    "uniform_verdict",
-    "verdicts",
-]
-
-TREND_TOLERANCE = 1e-5
-"""A relative frequency change below this counts as flat (neither rising nor falling)."""
+__all__ = ["BladeAdjudication", "adjudicate_blade", "exact_points_from_json"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,14 +48,12 @@ class BladeAdjudication:
     rows : list of dict
         One per (point, model): ``direction, mode, rpm, tip_deflection_m, model,
         exact_hz, single_hz, nmode_hz, error_single, error_nmode, shift_error_single,
-        shift_error_nmode, trend_exact, trend_single, trend_nmode, status``.
+        shift_error_nmode, change_exact, change_single, change_nmode, status_single,
+        status_nmode``; the errors and changes are relative (-), the changes
+        ``f(A)/f(A_0) - 1`` (``None`` at ``A_0`` itself).
     summary : list of dict
         Per (direction, model, kind): ``max_abs_error``, ``max_abs_shift_error``,
-        ``trend_cases`` (points where the exact frequency changes with amplitude),
-        ``trend_agreement`` (of them, where the model changes the same way),
-        ``trend_flat`` (where the model does not change at all), ``n_points``.
-    verdicts : list of str
-        Sentences generated from :attr:`summary`.
+        ``n_points``.
     skipped : list of dict
         Exact points without a value, with their status.
     """
@@ -73,24 +63,43 @@ class BladeAdjudication:
     n_modes: int
     rows: list[dict[str, Any]]
     summary: list[dict[str, Any]]
-    verdicts: list[str]
     skipped: list[dict[str, Any]] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready record.
+
+        Returns
+        -------
+        dict
+            ``blade``, ``models``, ``n_modes``, ``rows``, ``summary``, ``skipped``.
+        """
         return {
             "blade": self.blade,
             "models": list(self.models),
             "n_modes": self.n_modes,
             "rows": self.rows,
             "summary": self.summary,
-            "verdicts": self.verdicts,
             "skipped": self.skipped,
         }
 
     def header(self) -> list[str]:
+        """Column names of :meth:`table_rows`.
+
+        Returns
+        -------
+        list of str
+            The keys of a row.
+        """
         return list(self.rows[0]) if self.rows else []
 
     def table_rows(self) -> list[list]:
+        """The rows as lists (for a CSV file).
+
+        Returns
+        -------
+        list of list
+            One list of values per row.
+        """
         return [list(r.values()) for r in self.rows]
 
 
@@ -101,11 +110,8 @@ def _hz(point: ExactBeamPoint) -> float:
     return float(point.frequency_hz)
 
 
-def _trend(f0: float | None, f: float | None) -> int | None:
-    if f0 is None or f is None:
-        return None
-    change = f / f0 - 1.0
-    return 0 if abs(change) < TREND_TOLERANCE else (1 if change > 0 else -1)
+def _change(f0: float | None, f: float | None) -> float | None:
+    return None if f0 is None or f is None else f / f0 - 1.0
 
 
 def adjudicate_blade(
@@ -116,6 +122,7 @@ def adjudicate_blade(
     n_modes: int = 6,
     nmode: bool = True,
     discretisation: Discretisation = Discretisation(),
+    progress: Callable[[int, int], None] | None = None,
 ) -> BladeAdjudication:
     """Each model's error against exact-beam ``points`` (module docstring).
 
@@ -133,6 +140,16 @@ def adjudicate_blade(
     nmode : bool
         Also the N-mode models (harmonic balance of the NNM); ``False``: the
         single-mode models only (N-mode entries ``None``).
+    discretisation : Discretisation
+        Finite-element mesh of the blade's modes.
+    progress : callable, optional
+        ``progress(done, total)`` before each (speed, mode) group, ``done`` of them
+        finished.
+
+    Returns
+    -------
+    BladeAdjudication
+        Errors and amplitude changes of every model at every point.
     """
     names = tuple(variant(m).name for m in models)
     if not points:
@@ -140,6 +157,8 @@ def adjudicate_blade(
     skipped = [p.to_dict() for p in points if not p.ok]
     good = [p for p in points if p.ok]
     rows: list[dict[str, Any]] = []
+    groups = len({(p.rpm, p.label) for p in good})
+    done = 0
     for rpm in sorted({p.rpm for p in good}):
         basis = basis_at(blade, rpm, n_modes, discretisation)
         at_speed = [p for p in good if p.rpm == rpm]
@@ -159,6 +178,9 @@ def adjudicate_blade(
                 (p for p in at_speed if p.label == label), key=lambda p: p.tip_deflection_m
             )
             tips = [p.tip_deflection_m for p in pts]
+            if progress is not None:
+                progress(done, groups)  # groups finished so far
+            done += 1
             exact0 = _hz(pts[0])
             for model in names:
                 single = blade_backbone(basis, model, label, rpm, tips)
@@ -196,17 +218,14 @@ def adjudicate_blade(
                             "shift_error_nmode": None
                             if fm is None or m0 is None or first
                             else fm / m0 - ex / exact0,
-                            "trend_exact": None if first else _trend(exact0, ex),
-                            "trend_single": None if first else _trend(s0, fs),
-                            "trend_nmode": None if first else _trend(m0, fm),
+                            "change_exact": None if first else _change(exact0, ex),
+                            "change_single": None if first else _change(s0, fs),
+                            "change_nmode": None if first else _change(m0, fm),
                             "status_single": single.status[k],
                             "status_nmode": multi.status[k] if multi is not None else "skipped",
                         }
                     )
-    summary = _summarise(rows, names)
-    return BladeAdjudication(
-        blade.name, names, n_modes, rows, summary, verdicts(summary, names), skipped
-    )
+    return BladeAdjudication(blade.name, names, n_modes, rows, _summarise(rows, names), skipped)
 
 
 def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
@@ -223,13 +242,6 @@ def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
                     for r in sel
                     if r[f"shift_error_{kind}"] is not None
                 ]
-                cases = [
-                    r
-                    for r in sel
-                    if r["trend_exact"] not in (None, 0) and r[f"trend_{kind}"] is not None
-                ]
-                agree = sum(r[f"trend_{kind}"] == r["trend_exact"] for r in cases)
-                flat = sum(r[f"trend_{kind}"] == 0 for r in cases)
                 out.append(
                     {
                         "direction": direction,
@@ -238,134 +250,9 @@ def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
                         "n_points": len(err),
                         "max_abs_error": float(max(err)) if err else None,
                         "max_abs_shift_error": float(max(shift)) if shift else None,
-                        "trend_cases": len(cases),
-                        "trend_agreement": agree,
-                        "trend_flat": flat,
                     }
                 )
     return out
-
-
-def _pct(x: float) -> str:
-    return f"{100.0 * x:.3g} %"
-
-
-def _both(s: dict) -> str:
-    """The frequency error, then the amplitude-dependence error, of one summary row."""
-    shift = s["max_abs_shift_error"]
-    text = _pct(shift) if shift is not None else "n/a"
-    return f"{_pct(s['max_abs_error'])}; amplitude dependence {text}"
-
-
-def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
-    """Sentences from the summary numbers: per direction and kind, the ranking by the
-    largest frequency error (with the amplitude-dependence error beside it), the models
-    whose frequency moves the other way from the exact beam's or not at all, and whether
-    the uniform beam's verdict survives (:func:`uniform_verdict`).
-
-    Examples
-    --------
-    >>> s = [
-    ...     dict(direction="edge", model="PM", kind="single", n_points=2, max_abs_error=0.02,
-    ...          max_abs_shift_error=0.01, trend_cases=2, trend_agreement=0, trend_flat=0),
-    ...     dict(direction="edge", model="KM", kind="single", n_points=2, max_abs_error=0.001,
-    ...          max_abs_shift_error=0.0005, trend_cases=2, trend_agreement=2, trend_flat=0),
-    ... ]
-    >>> print(verdicts(s, ["PM", "KM"])[0])  # doctest: +NORMALIZE_WHITESPACE
-    Edgewise, single-mode: KM follows the exact beam best (largest error of the
-    frequency 0.1 %; amplitude dependence 0.05 %), then PM (2 %; amplitude dependence 1 %).
-    """
-    out = []
-    for direction in DIRECTIONS:
-        for kind, kind_text in (("single", "single-mode"), ("nmode", "N-mode")):
-            sel = [
-                s
-                for s in summary
-                if s["direction"] == direction
-                and s["kind"] == kind
-                and s["model"] in models
-                and s["max_abs_error"] is not None
-            ]
-            if not sel:
-                continue
-            key = "max_abs_shift_error"
-            ranked = sorted(sel, key=lambda s: (s["max_abs_error"], s[key] or math.inf))
-            best = ranked[0]
-            where = "Flapwise" if direction == "flap" else "Edgewise"
-
-            text = (
-                f"{where}, {kind_text}: {best['model']} follows the exact beam best (largest "
-                f"error of the frequency {_both(best)})"
-            )
-            rest = [f"{s['model']} ({_both(s)})" for s in ranked[1:]]
-            out.append(text + (", then " + ", ".join(rest) if rest else "") + ".")
-            for s in sel:
-                opposite = s["trend_cases"] - s["trend_agreement"] - s["trend_flat"]
-                if opposite:
-                    out.append(
-                        f"{where}, {kind_text}: {s['model']}'s frequency moves the other way "
-                        f"from the exact beam's with amplitude in {opposite} of "
-                        f"{s['trend_cases']} cases."
-                    )
-                if s["trend_flat"]:
-                    out.append(
-                        f"{where}, {kind_text}: {s['model']}'s frequency does not change with "
-                        f"amplitude in {s['trend_flat']} of {s['trend_cases']} cases where the "
-                        "exact beam's does."
-                    )
-            sentence = uniform_verdict(summary, direction, kind)
-            if sentence:
-                out.append(sentence)
-    return out
-
-
-def uniform_verdict(summary: list[dict], direction: str, kind: str = "single") -> str | None:
-    """Whether the uniform beam's verdict (KM right; PM's amplitude trend wrong) survives in
-    ``direction``: a sentence from the numbers, or ``None`` without KM and PM rows.
-
-    It holds when KM has the smallest frequency error and PM's frequency moves the other
-    way from the exact beam's in at least one case; the sentence also names the model with
-    the smallest amplitude-dependence error, which the exact beam's own linear offset does
-    not enter."""
-    sel = {s["model"]: s for s in summary if s["direction"] == direction and s["kind"] == kind}
-    if "KM" not in sel or "PM" not in sel or sel["KM"]["max_abs_error"] is None:
-        return None
-    km, pm = sel["KM"], sel["PM"]
-    km_best = all(
-        km["max_abs_error"] <= s["max_abs_error"]
-        for s in sel.values()
-        if s["max_abs_error"] is not None
-    )
-    shifts = {m: x["max_abs_shift_error"] for m, x in sel.items()}
-    shift_best = min(
-        (m for m in shifts if shifts[m] is not None), key=lambda m: shifts[m], default=None
-    )
-    pm_opposite = pm["trend_cases"] - pm["trend_agreement"] - pm["trend_flat"]
-    pm_wrong = pm_opposite > 0
-    where = "flapwise" if direction == "flap" else "edgewise"
-    holds = km_best and pm_wrong
-    parts = [
-        f"KM {'has' if km_best else 'does not have'} the smallest frequency error "
-        f"({_pct(km['max_abs_error'])})",
-        f"PM's frequency moves the other way from the exact beam's in {pm_opposite} of "
-        f"{pm['trend_cases']} cases",
-    ]
-    if shift_best is not None and km["max_abs_shift_error"] is not None:
-        parts.append(
-            "the smallest amplitude-dependence error is "
-            + (
-                f"KM's ({_pct(km['max_abs_shift_error'])})"
-                if shift_best == "KM"
-                else f"{shift_best}'s ({_pct(shifts[shift_best])}; KM "
-                f"{_pct(km['max_abs_shift_error'])})"
-            )
-        )
-    return (
-        f"The uniform-beam verdict {'holds' if holds else 'does not hold'} {where} "
-        f"({kind.replace('nmode', 'N-mode').replace('single', 'single-mode')}): "
-        + "; ".join(parts)
-        + "."
-    )
 
 
 def exact_points_from_json(data: Any) -> list[ExactBeamPoint]:

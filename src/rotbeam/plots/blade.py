@@ -48,10 +48,13 @@ def plot_blade_backbones(backbones: Sequence, *, title: str | None = None, perce
         top.set_title(f"{mode} at {backbones[0].rpm:g} rpm (held speed)", fontsize=9)
         for ax in (top, bottom):
             ax.grid(alpha=0.3)
-        top.legend(fontsize=7, ncol=2)
+    # one legend for all panels, below them: inside a panel it sat on the curves
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    rows = -(-len(labels) // 4)
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=7, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.03 * rows, 1.0, 1.0))
     return fig
 
 

@@ -6,7 +6,8 @@ dash-dot); every plotting function of rotbeam takes its model styles from
 :func:`line_key`, so a caption always names the styles that are drawn. Other
 distinctions (approximation method, hub held or free, stability) use markers and line
 widths, and a model's growing bases shades of its own colour (:func:`shaded_line_kw`),
-never another model's colour or dash.
+never another model's colour or dash. The reports' page style is the report engine's
+(:mod:`rotbeam.studies.report.html`).
 """
 
 from __future__ import annotations
@@ -22,7 +23,6 @@ __all__ = [
     "DIVERGED",
     "MARKER_WORDS",
     "MODEL_STYLES",
-    "REPORT_CSS",
     "ModelStyle",
     "line_key",
     "line_kw",
@@ -30,22 +30,6 @@ __all__ = [
     "shaded_line_kw",
     "model_style",
 ]
-
-
-REPORT_CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1100px;
-margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
-h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
-table{border-collapse:collapse;margin:1em 0;font-size:.85em}
-td,th{border:1px solid #ccc;padding:.2em .5em;text-align:left;vertical-align:top}
-th{background:#f3f3f3}figure{margin:1.5em 0;padding:1em;border:1px solid #ddd;
-border-radius:6px}figure img{max-width:100%;height:auto;display:block;margin:auto}
-.cmp{background:#f6f8fa;border-left:4px solid #4a7;padding:.4em .8em}
-.note{background:#fff6e0;border-left:4px solid #e0a000;padding:.4em .8em}
-code{background:#f3f3f3;padding:0 .2em}small{color:#666}
-"""
-"""The HTML reports' common style sheet (the paper reproduction and the blade report add
-their own classes to it)."""
 
 
 @dataclass(frozen=True)

@@ -418,11 +418,18 @@ def spin_up_many(
 
     workers = max(1, min(workers or os.cpu_count() or 1, total))
     results: list[SimulationResult] = []
-    with ThreadPoolExecutor(max_workers=workers) as pool:  # the kernel releases the GIL
+    pool = ThreadPoolExecutor(max_workers=workers)  # the kernel releases the GIL
+    try:
         for i, res in enumerate(pool.map(run, range(total)), start=1):
             results.append(res)
             if progress is not None:
                 progress(i, total)
+    except BaseException:
+        # Ctrl-C (or any error): drop the runs not started; the ones running finish
+        # their compiled loop and are discarded, no worker prints a traceback
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
     return results
 
 

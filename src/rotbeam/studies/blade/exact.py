@@ -187,7 +187,8 @@ def exact_points_for(
             None,
             "none",
             "--quick never computes exact-beam points and rotbeam ships no exact table for "
-            "this blade; rerun without --quick to compute them (Exudyn is installed)",
+            "this blade; rerun without --quick to compute them (the exact-beam reference, "
+            "Exudyn, is installed)",
         )
     if out_dir is None:
         raise InputError("out: a folder is needed to compute exact-beam points")

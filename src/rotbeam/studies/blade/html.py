@@ -1,82 +1,47 @@
 """``report.html`` of a blade: one self-contained page (images embedded, no script, no
-network), and the files beside it."""
+network) written by the one report engine (:mod:`rotbeam.studies.report`), and the files
+beside it."""
 
 from __future__ import annotations
 
-import base64
-import html
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from ... import io
-from ...plots.style import REPORT_CSS, line_key
-from .study import BladeStudy
+from ...plots.style import line_key
+from ..report import esc, figure, note, page, sentences, table
+from .study import BladeStudy, Progress
+from .verdicts import KINDS_TEXT, evidence, summary, verdicts
 
-__all__ = ["write_blade_report"]
-
-_CSS = (
-    REPORT_CSS
-    + """
-.warn{color:#a30}.scroll{max-height:28em;overflow:auto}
-"""
-)
+__all__ = ["campbell_sentences", "write_blade_report", "write_report_files"]
 
 
-def _esc(x: Any) -> str:
-    return html.escape(str(x))
-
-
-def _cell(x: Any) -> str:
-    if x is None:
-        return "&ndash;"
-    if isinstance(x, float):
-        return _esc(f"{x:.6g}")
-    return _esc(x)
-
-
-def _table(header: Sequence[str], rows: Sequence[Sequence[Any]], *, ident: str, title: str) -> str:
-    head = "".join(f"<th>{_esc(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{_cell(c)}</td>" for c in r) + "</tr>" for r in rows)
-    return (
-        f'<div class="scroll"><table id="{_esc(ident)}"><caption>{_esc(title)}</caption>'
-        f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>"
-    )
-
-
-def _figure(out: Path, stem: str, caption: str, data: Sequence[str] = ()) -> str:
-    png = out / f"{stem}.png"
-    src = "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode("ascii")
-    files = [(f"{stem}.svg", "SVG"), (f"{stem}.png", "PNG"), *((d, d) for d in data)]
-    links = [f'<a href="{_esc(f)}">{_esc(t)}</a>' for f, t in files if (out / f).is_file()]
-    return (
-        f'<figure id="{_esc(stem)}"><img src="{src}" alt="{_esc(caption)}">'
-        f"<figcaption>{_esc(caption)}<br><small>Files: {' | '.join(links)}</small>"
-        "</figcaption></figure>"
-    )
-
-
-def _sentences(items: Sequence[str]) -> str:
-    return "".join(f'<p class="cmp">{_esc(s)}</p>' for s in items)
-
-
-def _files(study: BladeStudy, out: Path, formats: tuple[str, ...]) -> list[str]:
+def _files(
+    study: BladeStudy, out: Path, formats: tuple[str, ...], progress: Progress | None = None
+) -> list[str]:
     """Write figures (``formats``) and data; return the backbone figure stems."""
     from ...plots.blade import plot_adjudication_errors, plot_blade_backbones, plot_mode_shapes
 
+    step = progress or (lambda *a: None)
+    backbone_modes = list(dict.fromkeys(b.mode for b in study.backbones))
+    total = 2 + len(backbone_modes) + (study.adjudication is not None)
     names = []
+    step("report", 0, total, "figures")
     if "svg" in formats:  # everything rotbeam campbell --out writes
         study.campbell.save(out, stem="campbell")
     else:
         camp = study.campbell
-        io.write_json(out / "campbell.json", _jsonable(camp.to_dict()))
+        io.write_json(out / "campbell.json", camp.to_dict())
         io.save_figure(camp.plot(), out / "campbell", formats)
+    step("report", 1, total, "figures")
     io.save_figure(plot_mode_shapes(study.modes), out / "mode_shapes", formats)
     io.write_json(out / "modes.json", study.modes.to_dict(shapes=True))
-    for mode in dict.fromkeys(b.mode for b in study.backbones):
+    step("report", 2, total, "figures")
+    for k, mode in enumerate(backbone_modes):
         sel = [b for b in study.backbones if b.mode == mode]
         stem = f"backbone_{mode.replace(' ', '_')}"
         io.save_figure(plot_blade_backbones(sel), out / stem, formats)
+        step("report", 3 + k, total, "figures")
         header = ["model", "n_modes", *sel[0].header()]
         rows = [[b.model, b.n_modes, *r] for b in sel for r in b.rows()]
         io.write_csv(out / f"{stem}.csv", header, rows)
@@ -88,40 +53,195 @@ def _files(study: BladeStudy, out: Path, formats: tuple[str, ...]) -> list[str]:
     return names
 
 
+def campbell_sentences(study: BladeStudy) -> list[str]:
+    """What the Campbell diagram shows, from its numbers: crossings in the operating range
+    and the smallest margin of each mode at rated.
+
+    Parameters
+    ----------
+    study : BladeStudy
+        The study.
+
+    Returns
+    -------
+    list of str
+        The sentences.
+    """
+    camp = study.campbell
+    op = camp.operating
+    inside = [c for c in camp.crossings if c["in_operating_range"]]
+    text = (
+        f"{len(camp.crossings)} crossing(s) of a mode with a "
+        f"{'/'.join(f'{h}P' for h in camp.harmonics)} line between {camp.rpm[0]:g} and "
+        f"{camp.rpm[-1]:g} rpm (found by root-finding between the speeds)"
+    )
+    if op is None:
+        return [text + "; no rated speed, so no margins."]
+    where = (
+        f"{op.cut_in_rpm:g} to {op.rated_rpm:g} rpm"
+        if op.cut_in_rpm is not None
+        else f"0 (cut-in not known) to {op.rated_rpm:g} rpm"
+    )
+    text += f", {len(inside)} of them in the operating range ({where})"
+    if inside:
+        text += ": " + ", ".join(
+            f"{c['mode']} with {c['harmonic']}P at {c['rpm']:.4g} rpm" for c in inside
+        )
+    out = [text + "."]
+    closest: dict[str, dict[str, Any]] = {}
+    for m in camp.margins:
+        best = closest.get(m["mode"])
+        if best is None or abs(m["margin_percent"]) < abs(best["margin_percent"]):
+            closest[m["mode"]] = m
+    if closest:
+        out.append(
+            f"At rated {op.rated_rpm:g} rpm ({op.rated_source}) each mode's nearest line: "
+            + "; ".join(
+                f"{m['mode']} {m['frequency_hz']:.4g} Hz, {m['margin_percent']:+.3g} % from "
+                f"{m['harmonic']}P ({m['excitation_hz']:.4g} Hz)"
+                for m in closest.values()
+            )
+            + "."
+        )
+    ex = camp.exclusion
+    if ex is not None:
+        out.append(
+            f"Exclusion bands of +-{ex['percent']:g} % around each line: "
+            + (
+                "; ".join(
+                    f"{v['mode']} inside the {v['harmonic']}P band from {v['rpm_from']:.4g} "
+                    f"to {v['rpm_to']:.4g} rpm"
+                    for v in ex["violations"]
+                )
+                if ex["violations"]
+                else "no mode inside a band in the operating range"
+            )
+            + "."
+        )
+    return out
+
+
+def _campbell_html(study: BladeStudy, out: Path) -> list[str]:
+    camp = study.campbell
+    crossings = [
+        [c["mode"], c["harmonic"], c["rpm"], c["frequency_hz"], c["in_operating_range"]]
+        for c in camp.crossings
+    ]
+    parts = [
+        "<h2 id='campbell'>Campbell diagram</h2>",
+        sentences(campbell_sentences(study)),
+        figure(
+            out,
+            "campbell",
+            "Frequencies (Hz) against rotor speed (rpm): excitation lines, operating range "
+            "shaded, rated speed dashed, crossings circled (filled in the operating range), "
+            "margins at rated beside the chart.",
+            data=["campbell.csv", "campbell.nc", "campbell_crossings.csv", "campbell_margins.csv"],
+        ),
+    ]
+    op = camp.operating
+    if camp.margins and op is not None:
+        hs = camp.harmonics
+        rows = []
+        for label in camp.labels:
+            by = {m["harmonic"]: m for m in camp.margins if m["mode"] == label}
+            rows.append(
+                [label, by[hs[0]]["frequency_hz"], *(round(by[h]["margin_percent"], 2) for h in hs)]
+            )
+        parts.append(
+            table(
+                ["mode", "frequency (Hz)", *(f"{h}P (%)" for h in hs)],
+                rows,
+                ident="margins",
+                title=f"Margin of each mode to each excitation line at rated {op.rated_rpm:g} "
+                f"rpm, (f_mode - f_line) / f_line in %, + above the line "
+                f"(rated speed: {op.rated_source})",
+            )
+        )
+    parts.append(
+        table(
+            ["mode", "harmonic", "rpm", "frequency (Hz)", "in the operating range"],
+            crossings,
+            ident="crossings",
+            title="Crossings",
+        )
+    )
+    if camp.exclusion is not None and camp.exclusion["violations"]:
+        keys = ["mode", "harmonic", "rpm_from", "rpm_to", "closest_margin_percent", "crosses_line"]
+        parts.append(
+            table(
+                keys,
+                [[v[k] for k in keys] for v in camp.exclusion["violations"]],
+                ident="exclusion",
+                title=f"Modes inside a +-{camp.exclusion['percent']:g} % band in the "
+                "operating range",
+            )
+        )
+    flagged = camp.outside_model()
+    if flagged:
+        parts.append(
+            note(
+                f"{len(flagged)} of {len(camp.validity)} modes lie outside the "
+                "Euler-Bernoulli beam model (estimated shear and rotary-inertia correction "
+                "above 1 %): " + ", ".join(x["mode"] for x in flagged) + ".",
+                ident="validity",
+            )
+        )
+    parts.append(f"<p><small>Campbell status: {esc(camp.status)} {esc(camp.message)}</small></p>")
+    return parts
+
+
 def _adjudication_html(study: BladeStudy, out: Path) -> str:
     adj = study.adjudication
     if adj is None:
-        return (
-            '<p class="note" id="adjudication-missing">No adjudication: '
-            f"{_esc(study.adjudication_reason)}.</p>"
+        return note(f"{study.adjudication_reason}.", ident="adjudication-missing",
+                    bold="No adjudication:")  # fmt: skip
+    length = study.blade.length
+    rows = []
+    for s in summary(adj):
+        sel = [r for r in adj.rows if (r["direction"], r["model"]) == (s["direction"], s["model"])]
+        rows.append(
+            [
+                s["direction"],
+                s["model"],
+                KINDS_TEXT[s["kind"]] if s["kind"] == "single" else f"{adj.n_modes}-mode",
+                s["n_points"],
+                None if s["max_abs_error"] is None else 100.0 * s["max_abs_error"],
+                None if s["max_abs_shift_error"] is None else 100.0 * s["max_abs_shift_error"],
+                f"{s['trend_agreement']} of {s['trend_cases']}",
+                evidence(sel, length, key=f"{s['kind']}_hz"),
+            ]
         )
-    keys = ["direction", "model", "kind", "n_points", "max_abs_error", "max_abs_shift_error"]
-    rows = [[s[k] for k in keys] + [f"{s['trend_agreement']}/{s['trend_cases']}"]
-            for s in adj.summary]  # fmt: skip
-    table = _table(
-        [*keys, "same trend as exact"],
+    summary_table = table(
+        ["direction", "model", "kind", "points", "largest error (%)",
+         "largest amplitude-dependence error (%)", "same trend as the exact beam", "evidence"],
         rows,
         ident="adjudication-summary",
-        title="Errors (fractions)",
-    )
+        title="Each model against the exact beam (errors in %)",
+    )  # fmt: skip
     point_keys = ["direction", "mode", "rpm", "tip_deflection_m", "model", "exact_hz",
-                  "single_hz", "nmode_hz", "error_single", "error_nmode"]  # fmt: skip
-    points = _table(
-        point_keys,
-        [[r[k] for k in point_keys] for r in adj.rows],
+                  "single_hz", "nmode_hz"]  # fmt: skip
+    points = table(
+        [*point_keys, "error_single (%)", "error_nmode (%)"],
+        [
+            [r[k] for k in point_keys]
+            + [None if r[k] is None else 100.0 * r[k] for k in ("error_single", "error_nmode")]
+            for r in adj.rows
+        ],
         ident="adjudication-points",
         title="Every point",
+        tall=True,
     )
-    fig = _figure(
+    fig = figure(
         out,
         "adjudication",
         f"Frequency error of each model against the exact beam ({line_key(adj.models)}; "
         f"single-mode thick, {adj.n_modes}-mode thin).",
-        ["adjudication.csv"],
+        data=["adjudication.csv"],
     )
     skipped = ""
     if adj.skipped:
-        skipped = _table(
+        skipped = table(
             ["label", "rpm", "tip_deflection_m", "status"],
             [[p["label"], p["rpm"], p["tip_deflection_m"], p["status"]] for p in adj.skipped],
             ident="adjudication-skipped",
@@ -129,111 +249,148 @@ def _adjudication_html(study: BladeStudy, out: Path) -> str:
         )
     source = ""
     if study.exact_source is not None:
-        source = (
-            f'<p class="note" id="adjudication-source">{_esc(study.exact_source.sentence())}</p>'
-        )
-    return source + _sentences(adj.verdicts) + table + fig + points + skipped
+        source = note(study.exact_source.sentence(), ident="adjudication-source")
+    said = sentences(verdicts(adj, length))
+    return source + said + summary_table + fig + points + skipped
 
 
-def write_blade_report(
-    study: BladeStudy, out_dir: str | Path, *, formats: tuple[str, ...] = ("png", "svg")
-) -> list[Path]:
-    """Write ``report.html``, ``summary.json`` and the figures and data beside them.
+def write_report_files(
+    study: BladeStudy,
+    out_dir: str | Path,
+    *,
+    formats: tuple[str, ...] = ("png", "svg"),
+    progress: Progress | None = None,
+) -> Path:
+    """Write ``report.html``, the figures and the data into ``out_dir`` (not
+    ``summary.json``: :func:`write_blade_report` adds it with the list of the files).
 
     Parameters
     ----------
     study : BladeStudy
         What to report.
     out_dir : str or Path
-        Output folder (created).
+        Folder (created).
     formats : tuple of str
-        Figure files; PNG is always written (and embedded in the page), ``("png",)``
-        skips the SVG copies and the Campbell NetCDF (``--quick``).
+        Figure files; PNG is always written (and embedded in the page).
+    progress : callable, optional
+        ``progress("report", done, total, "figures")`` as each figure is written.
 
     Returns
     -------
-    list of Path
-        ``report.html`` and ``summary.json``.
+    Path
+        ``report.html``.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     formats = tuple(dict.fromkeys(("png", *formats)))
-    stems = _files(study, out, formats)
-    b, camp = study.blade, study.campbell
-    summary = study.summary()
-    io.write_json(out / "summary.json", _jsonable(summary))
+    stems = _files(study, out, formats, progress)
+    b = study.blade
     inputs: list[Any] = [
-        ["name", b.name], ["source", b.source or "-"], ["length (m)", b.length],
+        ["name", b.name], ["title in the file", study.campbell.title],
+        ["source", b.source or "-"], ["length (m)", b.length],
         ["hub radius (m)", b.hub_radius], ["precone (deg)", b.precone],
         ["pitch (deg)", b.pitch], ["tip mass (kg)", b.tip_mass], ["mass (kg)", b.mass],
         ["stations", b.n_stations], ["held rotor speed (rpm)", study.rpm],
     ]  # fmt: skip
-    crossings = [[c["mode"], c["harmonic"], c["rpm"], c["frequency_hz"]] for c in camp.crossings]
     modes = [
-        [m["label"], m["frequency_hz"], m["participation"]["flap"], m["participation"]["edge"]]
-        for m in study.modes.summary()
+        [m["label"], m["frequency_hz"], *m["participation"].values()] for m in study.modes.summary()
     ]
+    families = list(study.modes.summary()[0]["participation"]) if modes else []
     coeff_keys = ["label", "omega_n", "beta3", "beta5", "beta6", "beta7", "beta9", "beta13"]
     coeffs = [[row[k] for k in coeff_keys] for row in study.basis.table]
-    ignored = [
-        [i["name"], i["max_abs"], i["reason"], "yes" if i["warning"] else "no"]
-        for i in study.ignored
-    ]
-    crossing_text = (
-        f"{len(crossings)} crossing(s) of a mode with a 1P..6P line between "
-        f"{camp.rpm[0]:g} and {camp.rpm[-1]:g} rpm."
-    )
+    ignored = [[i["name"], i["max_abs"], i["reason"], i["effect"]] for i in study.ignored]
     parts = [
-        "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
-        f"<title>rotbeam blade report: {_esc(b.name)}</title><style>{_CSS}</style></head><body>",
-        f"<h1>Blade report: {_esc(b.name)}</h1>",
-        "<p>Linear modes, Campbell diagram and the nonlinear natural frequency of each "
-        "axial-shortening model (CM, PM, KM, KPM) at a held rotor speed, computed by rotbeam "
-        "from the blade's own modes. Data: <a href='summary.json'>summary.json</a>.</p>",
+        f"<h1>Blade report: {esc(study.campbell.title or b.name)}</h1>",
+        "<p>Linear modes, Campbell diagram with the operating range and the margins at the "
+        "rated speed, and the nonlinear natural frequency of each axial-shortening model "
+        "(CM, PM, KM, KPM) at a held rotor speed, computed by rotbeam from the blade's own "
+        "modes. Data: <a href='summary.json'>summary.json</a>.</p>",
         "<h2 id='inputs'>Blade</h2>",
-        _table(["input", "value"], inputs, ident="inputs", title="Description"),
-        "<h2 id='campbell'>Campbell diagram</h2>",
-        f'<p class="cmp">{_esc(crossing_text)}</p>',
-        _figure(out, "campbell", "Frequencies (Hz) against rotor speed (rpm), 1P..6P lines, "
-                "crossings marked.", ["campbell.csv", "campbell.nc", "campbell_crossings.csv"]),
-        _table(["mode", "harmonic", "rpm", "frequency (Hz)"], crossings, ident="crossings",
-               title="Crossings"),
-        f"<p><small>Campbell status: {_esc(camp.status)} {_esc(camp.message)}</small></p>",
+        table(["input", "value"], inputs, ident="inputs", title="Description"),
+        *_campbell_html(study, out),
         "<h2 id='modes'>Mode shapes</h2>",
-        _figure(out, "mode_shapes", f"Mode shapes at {study.rpm:g} rpm, tip deflection 1: w out "
-                "of the plane of rotation, v in it.", ["modes.json"]),
-        _table(["mode", "frequency (Hz)", "flap share", "edge share"], modes, ident="mode-table",
-               title=f"Modes at {study.rpm:g} rpm"),
-        _table(coeff_keys, coeffs, ident="coefficients",
-               title="Shortening-model coefficients of each mode (omega_n in rad/s)"),
+        figure(out, "mode_shapes", f"Mode shapes at {study.rpm:g} rpm, tip deflection 1: w out "
+               "of the plane of rotation, v in it.", data=["modes.json"]),
+        table(["mode", "frequency (Hz)", *(f"{f} share" for f in families)], modes,
+              ident="mode-table", title=f"Modes at {study.rpm:g} rpm"),
+        table(coeff_keys, coeffs, ident="coefficients",
+              title="Shortening-model coefficients of each mode (omega_n in rad/s)"),
         "<h2 id='backbones'>Nonlinear frequency against tip deflection</h2>",
-        _sentences(study.sentences),
+        sentences(study.sentences),
     ]  # fmt: skip
     for stem in stems:
         label = stem.removeprefix("backbone_").replace("_", " ")
         parts.append(
-            _figure(
+            figure(
                 out,
                 stem,
                 f"{label}: frequency (Hz) of each model against tip deflection (m) at "
                 f"{study.rpm:g} rpm (held speed), and each model's change from zero "
                 f"deflection ({line_key(study.options.models)}; thin with markers: "
                 "N-mode); grey: the blade's linear frequency.",
-                [f"{stem}.csv"],
+                data=[f"{stem}.csv"],
             )
         )
     parts += [
         "<h2 id='adjudication'>Adjudication against the exact beam</h2>",
         _adjudication_html(study, out),
         "<h2 id='ignored'>Inputs not used</h2>",
-        _table(["input", "max |value|", "assumed instead", "changes the answer"], ignored,
-               ident="ignored-table", title="Ignored inputs"),
-        "</body></html>",
+        table(["input", "max |value|", "assumed instead", "effect on the answer"], ignored,
+              ident="ignored-table", title="Ignored inputs, and what leaving each out does"),
     ]  # fmt: skip
-    report = io.write_text(out / "report.html", "\n".join(parts))
-    return [report, out / "summary.json"]
+    name = study.campbell.title or b.name
+    return io.write_text(out / "report.html", page(f"rotbeam blade report: {name}", "".join(parts)))
 
 
-def _jsonable(payload: Any) -> Any:
-    """Strict JSON through the one cleaner, :func:`rotbeam.io.jsonable`."""
-    return io.jsonable(payload)
+def write_blade_report(
+    study: BladeStudy,
+    out_dir: str | Path,
+    *,
+    formats: tuple[str, ...] = ("png", "svg"),
+    force: bool = False,
+    progress: Progress | None = None,
+) -> list[Path]:
+    """Write the report into ``out_dir`` safely: ``report.html``, ``summary.json`` (with
+    the list of every file) and the figures and data beside them.
+
+    The folder must be absent or empty unless ``force``; the files are written into a
+    staging folder that then replaces ``out_dir`` (:func:`rotbeam.io.replace_folder`), so
+    the folder holds exactly the files ``summary.json`` lists, and an interrupted run leaves
+    the earlier content as it was. An exact-beam point file computed into ``out_dir``
+    (:data:`~rotbeam.studies.blade.exact.EXACT_POINTS_FILE`) is carried over.
+
+    Parameters
+    ----------
+    study : BladeStudy
+        What to report.
+    out_dir : str or Path
+        Output folder.
+    formats : tuple of str
+        Figure files; PNG is always written (and embedded in the page), ``("png",)``
+        skips the SVG copies and the Campbell NetCDF (``--quick``).
+    force : bool
+        Replace a non-empty folder.
+    progress : callable, optional
+        ``progress(stage, done, total, message)`` as the figures are written.
+
+    Returns
+    -------
+    list of Path
+        ``report.html`` and ``summary.json`` in ``out_dir``.
+    """
+    from .exact import EXACT_POINTS_FILE
+
+    out = Path(out_dir)
+    io.check_output_folder(out, force=force, resumable=(EXACT_POINTS_FILE,))
+    with io.staged_folder(out) as staging:
+        write_report_files(study, staging, formats=formats, progress=progress)
+        kept = out / EXACT_POINTS_FILE
+        if kept.is_file():
+            io.write_text(staging / EXACT_POINTS_FILE, kept.read_text(encoding="utf-8"))
+        summary = {"generator": GENERATOR, **study.summary(), "files": io.manifest(staging)}
+        io.write_json(staging / "summary.json", summary)
+    return [out / "report.html", out / "summary.json"]
+
+
+GENERATOR = "rotbeam blade"
+"""Value of ``summary.json["generator"]``: marks a folder as a blade report."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -28,16 +28,29 @@ from ...modes.fem import Discretisation
 from ...modes.rotating import DEFAULT_MODES, BladeModes, unused_inputs
 from .exact import INSTALL_HINT, ExactSource, exudyn_installed
 from .naming import blade_title
+from .verdicts import summary as adjudication_summary
+from .verdicts import verdicts
 
-__all__ = ["BladeStudyOptions", "BladeStudy", "run_blade_study", "backbone_sentences"]
+__all__ = [
+    "BladeStudyOptions",
+    "BladeStudy",
+    "backbone_sentences",
+    "ignored_effects",
+    "run_blade_study",
+]
+
+_OFFSETS = ("cg_offst", "sc_offst", "tc_offst")
+
+Progress = Callable[[str, int, int, str], None]
+"""``progress(stage, done, total, message)`` (as the paper study's)."""
 
 log = logging.getLogger(__name__)
 
-REFERENCE_HINT = (
-    "run 'rotbeam blade FILE --out DIR' with the reference extra installed "
-    f"({INSTALL_HINT}) to compute exact-beam points, or give --exact FILE: a JSON list of "
-    "exact-beam points (direction, mode, rpm, tip_deflection_m, frequency_hz, status)"
+EXACT_FILE_HINT = (
+    "or give --exact FILE: a JSON list of exact-beam points (direction, mode, rpm, "
+    "tip_deflection_m, frequency_hz, status)"
 )
+"""The other way to an adjudication, named after every reason there is none."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -183,7 +196,14 @@ class BladeStudy:
 
     @property
     def ignored(self) -> list[dict[str, Any]]:
-        return [item.to_dict() for item in unused_inputs(self.blade)]
+        """The inputs the model does not use, each with its effect on the answer.
+
+        Returns
+        -------
+        list of dict
+            :func:`ignored_effects` of the blade at the held speed.
+        """
+        return ignored_effects(self.blade, self.rpm)
 
     def summary(self) -> dict[str, Any]:
         """The ``summary.json`` payload.
@@ -218,12 +238,80 @@ class BladeStudy:
             if self.adjudication is None
             else {
                 **self.adjudication.to_dict(),
+                "summary": adjudication_summary(self.adjudication),
+                "verdicts": verdicts(self.adjudication, b.length),
                 "source": None if self.exact_source is None else self.exact_source.to_dict(),
             },
             "adjudication_reason": self.adjudication_reason,
             "ignored": self.ignored,
             "timings_s": self.timings,
         }
+
+
+def ignored_effects(blade: Blade, rpm: float) -> list[dict[str, Any]]:
+    """The inputs the bending model does not use, and what leaving each out does.
+
+    Each effect is stated from the file's own numbers: an offset that is zero everywhere
+    changes nothing; the torsional stiffness does not enter the bending modes while every
+    offset is zero (nothing couples torsion to bending then), only the torsion modes are
+    missing; the axial stiffness enters through the root strain ``N / EA`` it allows.
+
+    Parameters
+    ----------
+    blade : Blade
+        The blade.
+    rpm : float
+        Held rotor speed (rpm), for the centrifugal root tension.
+
+    Returns
+    -------
+    list of dict
+        ``name``, ``max_abs``, ``reason``, ``warning`` and ``effect`` (a sentence) and
+        ``changes_answer`` (``True``, ``False`` or ``None`` when not known).
+    """
+    from ...modes.fem import tension_per_omega2
+    from ...modes.rotating import RPM
+
+    items = unused_inputs(blade)
+    offsets = [i for i in items if i.name in _OFFSETS]
+    coupled = [i.name for i in offsets if i.nonzero]
+    out = []
+    for item in items:
+        changes: bool | None
+        if item.name in ("tor_stff", "torsion_stiffness"):
+            if coupled:
+                effect = f"changes the answer: {', '.join(coupled)} couple torsion to bending"
+                changes = True
+            elif offsets:
+                effect = (
+                    "none on the bending modes: every offset is zero in the file, so nothing "
+                    "couples torsion to bending; the torsion modes themselves are not computed"
+                )
+                changes = False
+            else:
+                effect = (
+                    "none on the bending modes while the sections' mass, shear and tension "
+                    "centres lie on the elastic axis (the file gives no offsets); the torsion "
+                    "modes themselves are not computed"
+                )
+                changes = None
+        elif item.name in ("axial_stff", "axial_stiffness") and item.max_abs > 0:
+            tension = (rpm * RPM) ** 2 * float(tension_per_omega2(blade, np.array([0.0]))[0])
+            strain = tension / item.max_abs
+            effect = (
+                f"none on the linear modes: the root strain N/EA it allows is {strain:.2g} at "
+                f"{rpm:g} rpm (root tension {tension:.3g} N, the largest EA {item.max_abs:.3g} N)"
+            )
+            changes = False
+        elif not item.nonzero:
+            effect, changes = "none: zero everywhere in the file", False
+        elif item.warn:
+            effect = f"changes the answer: up to {item.max_abs:g} in the file, not modelled"
+            changes = True
+        else:
+            effect, changes = f"not assessed ({item.reason})", None
+        out.append({**item.to_dict(), "effect": effect, "changes_answer": changes})
+    return out
 
 
 def backbone_sentences(backbones: Sequence[BladeBackbone]) -> list[str]:
@@ -265,12 +353,20 @@ def backbone_sentences(backbones: Sequence[BladeBackbone]) -> list[str]:
     return out
 
 
+def _quiet(stage: str, done: int, total: int, message: str = "") -> None:
+    log.debug("%s %d/%d %s", stage, done, total, message)
+
+
 def _adjudication(
-    blade: Blade, source: ExactSource, options: BladeStudyOptions, rpm: float
+    blade: Blade,
+    source: ExactSource,
+    options: BladeStudyOptions,
+    rpm: float,
+    step: Progress,
 ) -> tuple[BladeAdjudication | None, str | None]:
     exact = source.points
     if exact is None:
-        return None, f"{source.reason}; {REFERENCE_HINT}"
+        return None, f"{source.reason}, {EXACT_FILE_HINT}"
     if not exact:
         return None, "the exact-beam point file holds no points"
     if not options.adjudication_all_speeds:
@@ -279,7 +375,12 @@ def _adjudication(
     top = max(p.mode for p in exact)
     n = max(options.n_modes, top * 2)
     adj = adjudicate_blade(
-        blade, exact, models=options.models, n_modes=n, nmode=options.adjudication_nmode
+        blade,
+        exact,
+        models=options.models,
+        n_modes=n,
+        nmode=options.adjudication_nmode,
+        progress=lambda done, total: step("adjudication", done, total, "modes and speeds"),
     )
     return adj, None
 
@@ -303,6 +404,7 @@ def run_blade_study(
     *,
     exact: Sequence[ExactBeamPoint] | ExactSource | None = None,
     discretisation: Discretisation = Discretisation(),
+    progress: Progress | None = None,
 ) -> BladeStudy:
     """Compute everything the blade report shows.
 
@@ -317,12 +419,17 @@ def run_blade_study(
         without them the adjudication is ``None`` with the reason.
     discretisation : Discretisation
         Finite-element mesh.
+    progress : callable, optional
+        ``progress(stage, done, total, message)``: each part starts with ``(stage, 0, 1,
+        title)`` and ends with ``(stage, 1, 1, result)``, steps in between have
+        ``total > 1`` (the CLI's progress display; the library itself only logs).
 
     Returns
     -------
     BladeStudy
         The numbers and sentences of the report.
     """
+    step = progress or _quiet
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     operating = OperatingRange.of_blade(
@@ -337,6 +444,7 @@ def run_blade_study(
         top = options.campbell_top * (rated or rpm or 0.0)
         n = options.campbell_count  # as rotbeam campbell's default range
         speeds = [top * i / (n - 1) for i in range(n)] if top > 0 else [0.0]
+    step("campbell", 0, 1, f"Campbell diagram, {len(speeds)} speeds")
     camp = campbell(
         blade,
         speeds,
@@ -347,28 +455,40 @@ def run_blade_study(
         title=blade_title(blade),
     )
     timings["campbell"] = time.perf_counter() - t0
+    step("campbell", 1, 1, f"{len(camp.crossings)} crossings, status {camp.status}")
     t1 = time.perf_counter()
+    step("backbones", 0, 1, f"modes and backbones at {rpm:g} rpm")
     basis = blade_basis(blade, rpm, n_modes=options.n_modes, discretisation=discretisation)
     modes = basis.modes
     if modes is None:  # blade_basis always solves the blade's own modes
         raise RuntimeError("blade_basis returned no modes")
     tips = np.linspace(0.0, options.max_tip_percent / 100.0 * blade.length, options.tip_points)
-    backbones = []
-    for i in range(1, options.backbone_modes + 1):
-        for model in options.models:
-            backbones.append(blade_backbone(basis, model, i, rpm, tips))
+    plan = [(i, model, 1) for i in range(1, options.backbone_modes + 1) for model in options.models]
     if options.n_modes_nmode > 1:
-        coarse = np.linspace(0.0, tips[-1], options.nmode_points)
-        for i in range(1, min(options.backbone_modes, options.n_modes_nmode) + 1):
-            for model in options.models:
-                backbones.append(
-                    blade_backbone(basis, model, i, rpm, coarse, n_modes=options.n_modes_nmode)
-                )
+        top = min(options.backbone_modes, options.n_modes_nmode)
+        plan += [(i, m, options.n_modes_nmode) for i in range(1, top + 1) for m in options.models]
+    coarse = np.linspace(0.0, tips[-1], options.nmode_points)
+    backbones = []
+    for k, (i, model, n) in enumerate(plan):
+        step("backbones", k, len(plan), f"{model} mode {i}, {n} mode(s)")
+        backbones.append(
+            blade_backbone(basis, model, i, rpm, tips)
+            if n == 1
+            else blade_backbone(basis, model, i, rpm, coarse, n_modes=n)
+        )
     timings["backbones"] = time.perf_counter() - t1
+    step("backbones", 1, 1, f"{len(backbones)} backbones")
     t2 = time.perf_counter()
     source = _as_source(exact)
-    adjudication, reason = _adjudication(blade, source, options, rpm)
+    step("adjudication", 0, 1, "models against the exact beam")
+    adjudication, reason = _adjudication(blade, source, options, rpm, step)
     timings["adjudication"] = time.perf_counter() - t2
+    step(
+        "adjudication",
+        1,
+        1,
+        "none" if adjudication is None else f"{len(adjudication.rows)} model values",
+    )
     return BladeStudy(
         blade,
         options,

@@ -15,8 +15,8 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..report import classify, fmt
 from .captions import PAPER_KPM_RATIO, PAPER_PM_KM_CROSSING
-from .compare import fmt
 
 __all__ = [
     "approximation_finding",
@@ -378,9 +378,10 @@ def reference_finding(rows: Sequence[Mapping], n_modes: int) -> tuple[str, dict]
     exact = _trend_by_amplitude(rows, "reference")
     pm = _trend_by_amplitude(rows, "PM_1") if "PM" in models else {}
     km = _trend_by_amplitude(rows, "KM_1") if "KM" in models else {}
-    soft = bool(exact) and all(v < 0 for v in exact.values())
-    pm_hard = [g for g in exact if exact[g] < 0 and pm.get(g, 0.0) > 0]
-    km_soft = [g for g in exact if exact[g] < 0 and km.get(g, 0.0) < 0]
+    kind = {g: classify(v) for g, v in exact.items()}
+    soft = bool(exact) and all(k == "softening" for k in kind.values())
+    pm_hard = [g for g in exact if kind[g] == "softening" and classify(pm.get(g)) == "hardening"]
+    km_soft = [g for g in exact if kind[g] == "softening" and classify(km.get(g)) == "softening"]
     speeds = sorted({s for _, s in exact})
     numbers = {
         "mean_abs_error_percent": means,
@@ -402,7 +403,7 @@ def reference_finding(rows: Sequence[Mapping], n_modes: int) -> tuple[str, dict]
         + (
             "softens with amplitude in every mode"
             if soft
-            else f"softens at {sum(v < 0 for v in exact.values())} of {len(exact)} "
+            else f"softens at {sum(k == 'softening' for k in kind.values())} of {len(exact)} "
             "(mode, speed) pairs"
         )
         + f"; single-mode PM hardens at {len(pm_hard)} of those"

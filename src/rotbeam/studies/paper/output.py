@@ -10,23 +10,19 @@ files left over from an earlier one: nothing is reused.
 
 from __future__ import annotations
 
-import json
 import logging
-import os
-import shutil
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from ... import io
 from ...blade.beam import TABLE2, BeamHub
-from ...errors import InputError
 from ...io import write_json, write_text
 from .config import PaperConfig
 from .report import render_report
 from .stage import Progress, StageResult
 from .study import run_study
-from .summary import GENERATOR, build_summary, manifest
+from .summary import build_summary, manifest
 
 __all__ = ["PaperRun", "check_output_folder", "run_paper"]
 
@@ -63,16 +59,8 @@ class PaperRun:
         return [f"{s.title}: {s.message}" for s in self.stages if s.status != "ok"]
 
 
-def _is_previous_output(folder: Path) -> bool:
-    try:
-        data = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
-    return isinstance(data, dict) and data.get("generator") == GENERATOR
-
-
 def check_output_folder(out: Path, *, force: bool) -> None:
-    """Refuse an output folder that would lose data.
+    """Refuse an output folder that would lose data (:func:`rotbeam.io.check_output_folder`).
 
     Parameters
     ----------
@@ -86,40 +74,7 @@ def check_output_folder(out: Path, *, force: bool) -> None:
     InputError
         If ``out`` is a file, or a non-empty folder and not ``force``.
     """
-    if out.exists() and not out.is_dir():
-        raise InputError(f"out: {out} exists and is not a folder")
-    if out.is_dir() and any(out.iterdir()) and not force:
-        raise InputError(f"out: {out} is not empty; pass --force to overwrite it")
-
-
-def _publish_modes(root: Path) -> None:
-    """Give ``root`` and its content the usual modes (temporary files are created 0600)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    for p in [root, *root.rglob("*")]:
-        os.chmod(p, (0o777 if p.is_dir() else 0o666) & ~umask)
-
-
-def _install(staging: Path, out: Path) -> None:
-    """Move the finished ``staging`` folder onto ``out``."""
-    _publish_modes(staging)
-    if not out.exists():
-        os.replace(staging, out)
-        return
-    if not any(out.iterdir()) or _is_previous_output(out):
-        trash = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
-        os.replace(out, trash / out.name)
-        os.replace(staging, out)
-        shutil.rmtree(trash, ignore_errors=True)
-        return
-    # A foreign folder the user asked to overwrite (--force): replace our files only.
-    log.warning("%s holds files rotbeam did not write; they are kept", out)
-    for src in sorted(staging.rglob("*")):
-        if src.is_file():
-            dst = out / src.relative_to(staging)
-            dst.parent.mkdir(parents=True, exist_ok=True)
-            os.replace(src, dst)
-    shutil.rmtree(staging, ignore_errors=True)
+    io.check_output_folder(out, force=force)
 
 
 def run_paper(
@@ -165,9 +120,7 @@ def run_paper(
     out = Path(out)
     check_output_folder(out, force=force)
     cfg = config if config is not None else PaperConfig.preset(quick=quick, beam=beam)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
-    try:
+    with io.staged_folder(out) as staging:
         stages = run_study(staging, cfg, progress=progress)
         if progress is not None:
             progress("report", 0, 1, "summary.json, report.html")
@@ -176,10 +129,6 @@ def run_paper(
         write_text(staging / "report.html", render_report(staging, stages, summary))
         summary["files"] = manifest(staging)
         write_json(staging / "summary.json", summary)
-        _install(staging, out)
-        if progress is not None:
-            progress("report", 1, 1, "done")
-    finally:
-        if staging.exists():
-            shutil.rmtree(staging, ignore_errors=True)
+    if progress is not None:
+        progress("report", 1, 1, "done")
     return PaperRun(out, cfg, tuple(stages), summary, time.perf_counter() - t0)

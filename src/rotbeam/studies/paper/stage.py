@@ -107,6 +107,17 @@ class StageResult:
     source: str = COMPUTED
 
 
+def _quiet_worker() -> None:
+    """Start-up of a figure worker: Ctrl-C is the parent's to handle.
+
+    A terminal's Ctrl-C goes to the whole process group; a worker that took it would die
+    with a traceback of its own before the parent's one-line "aborted". The parent
+    shuts the pool down on an interrupt instead (:meth:`FigureWriter.close`)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _save_pickled(data: bytes, stem: str, dpi: int) -> str:
     """Worker side of :class:`FigureWriter`: unpickle a figure and save PNG + SVG."""
     save_figure(pickle.loads(data), stem, dpi=dpi)
@@ -126,7 +137,9 @@ class FigureWriter:
         self.pending: list[tuple[str, str, Future]] = []
         self.pool: ProcessPoolExecutor | None = None
         if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
-            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"))
+            self.pool = ProcessPoolExecutor(
+                workers, mp_context=multiprocessing.get_context("fork"), initializer=_quiet_worker
+            )
             self.pool.submit(int).result()  # fork now, before any compiled-kernel threads
 
     def save(self, stage: str, fig: Any, stem: Path) -> None:
@@ -151,6 +164,7 @@ class FigureWriter:
         return errors
 
     def close(self) -> None:
+        """Stop the workers (pending figures are dropped)."""
         if self.pool is not None:
             self.pool.shutdown(wait=True, cancel_futures=True)
             self.pool = None

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ...models.single import HubBeamModel, hub_beam_model
-from .compare import fmt
+from ..report import fmt
 from .stage import Context, StageResult
 from .tables import Table
 

@@ -17,8 +17,8 @@ from ...io import write_csv
 from ...models.linear import critical_speed_ratio, linear_frequencies
 from ...models.single import hub_beam_model
 from ...plots.style import line_key, marker_key
+from ..report import amplitude_trend, classify, fmt, verdict
 from .captions import PAPER_CAPTIONS, PAPER_KPM_RATIO, PAPER_RESPONSE_TRENDS, PAPER_TRENDS
-from .compare import amplitude_trend, fmt, verdict
 from .findings import approximation_finding, linear_finding, pm_km_backbone_finding, speed_finding
 from .stage import Context, Figure, StageResult
 from .tables import Table, coefficient_table, linear_table, table1, table2
@@ -402,9 +402,7 @@ def forced_response(ctx: Context) -> StageResult:
                 (float(c.frequency[j]), float(c.amplitude[j])) if len(c) else (math.nan, math.nan)
             )
             shift = w_top / lin - 1.0
-            kind = (
-                "hardening" if shift > 1e-3 else "softening" if shift < -1e-3 else "nearly constant"
-            )
+            kind = classify(shift)
             ex = period_integral_frequency(eq.k1, eq.k3, eq.eps3, hb.amplitude).frequency_ratio
             both = np.isfinite(ex) & np.isfinite(hb.frequency)
             hb_err = (

@@ -341,16 +341,23 @@ def reference(ctx: Context) -> StageResult:
         )
     if any(r["reference_status"] == "mixed" for r in rows):
         notes.append(MIXED_NOTE)
-    computed = "none (quick run or no Exudyn)"
-    if importlib.util.find_spec("exudyn") is not None and not ctx.config.quick:
+    installed = importlib.util.find_spec("exudyn") is not None
+    computed = (
+        "none (a quick run recomputes no point)"
+        if ctx.config.quick
+        else "none (Exudyn, the exact-beam reference, is not installed)"
+    )
+    if installed and not ctx.config.quick:
         live, nums = _live_check(ctx, rows)
         notes.append(live)
         numbers.update(nums)
         computed = "one point (mode {}, Omega = {:g}, A = {:g})".format(*LIVE_POINT)
     else:
         notes.append(
-            "Exudyn not installed or quick run: no point recomputed live "
-            "(`pip install 'rotbeam[reference]'`, full run)."
+            "No point recomputed live: a quick run recomputes none (run without --quick)."
+            if ctx.config.quick
+            else "No point recomputed live: Exudyn, the exact-beam reference, is not "
+            "installed (`pip install 'rotbeam[reference]'`)."
         )
     numbers["computed_in_this_run"] = computed
     source = f"{shipped}; computed in this run: {computed}"

@@ -9,37 +9,24 @@ file written.
 from __future__ import annotations
 
 import datetime as _dt
-import hashlib
 import platform
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 from ...io import jsonable  # the one JSON cleaner; re-exported here for the paper
+from ...io import manifest as io_manifest
 from .captions import PAPER_RESPONSE_TRENDS, PAPER_TRENDS
 from .config import PaperConfig
 from .stage import COMPUTED, StageResult
 
 __all__ = ["GENERATOR", "build_summary", "jsonable", "manifest"]
 
+manifest = io_manifest
+"""The file list of ``summary.json`` (:func:`rotbeam.io.manifest`)."""
+
 GENERATOR = "rotbeam paper"
 """Value of ``summary.json["generator"]``: marks a folder as a rotbeam paper output."""
-
-
-def manifest(root: Path) -> list[dict[str, Any]]:
-    """``[{"path", "bytes", "sha256"}]`` of every file under ``root`` (sorted)."""
-    out = []
-    for p in sorted(root.rglob("*")):
-        if p.is_file() and not p.name.startswith("."):
-            out.append(
-                {
-                    "path": p.relative_to(root).as_posix(),
-                    "bytes": p.stat().st_size,
-                    "sha256": hashlib.sha256(p.read_bytes()).hexdigest(),
-                }
-            )
-    return out
 
 
 def _environment() -> dict[str, str]:
