@@ -144,7 +144,7 @@ def test_uniform_beam_reference_gives_the_known_verdict_through_the_blade_chain(
     points = _uniform_reference_points()
     adj = adjudicate_blade(BLADE, points, n_modes=6, nmode=False)
     assert len(adj.skipped) == sum(not p.ok for p in points)  # the reference's mixed points
-    summary = {s["model"]: s for s in vd.summary(adj) if s["kind"] == "single"}
+    summary = {s["model"]: s for s in vd.summary(adj, BLADE.length) if s["kind"] == "single"}
     km, pm = summary["KM"], summary["PM"]
     assert km["max_abs_error"] < 0.005  # the uniform adjudication: KM within 0.4 %
     assert km["max_abs_error"] < min(s["max_abs_error"] for m, s in summary.items() if m != "KM")
@@ -173,20 +173,28 @@ def test_docs_adjudication_page_holds_the_generated_numbers_and_verdicts():
     assert (root / "docs" / docs_page.FIGURE).is_file()
     for sentence in vd.verdicts(adj, blade.length):
         assert f"- {sentence}" in page
-    # the trend counts the sentences cite are the rows' own changes (every exact change
-    # on this blade is above the trend threshold: 7.4e-5 at least; CM's are exactly 0)
+    # the trend counts the sentences cite are the rows' own changes, as backbone
+    # coefficients kappa = change / ((A^2 - A_0^2) / L^2): every exact one on this blade
+    # is far from the threshold (0.03 at least), CM's changes are exactly 0
     from rotbeam.studies.report import TREND_TOLERANCE
 
-    for s in vd.summary(adj):
+    length = blade.length
+    base = {}
+    for r in adj.rows:
+        key = (r["mode"], r["rpm"])
+        base[key] = min(base.get(key, r["tip_deflection_m"]), r["tip_deflection_m"])
+
+    def kappa(r, change):
+        a, a0 = r["tip_deflection_m"] / length, base[(r["mode"], r["rpm"])] / length
+        return change / (a * a - a0 * a0)
+
+    for s in vd.summary(adj, length):
         rows = [r for r in adj.rows if (r["direction"], r["model"]) == (s["direction"], s["model"])]
         cases = [r for r in rows if r["change_exact"] is not None]
-        assert min(abs(r["change_exact"]) for r in cases) > TREND_TOLERANCE
-        model = [r[f"change_{s['kind']}"] for r in cases]
-        agree = [
-            m
-            for r, m in zip(cases, model)
-            if abs(m) > TREND_TOLERANCE and m * r["change_exact"] > 0
-        ]
+        exact = [kappa(r, r["change_exact"]) for r in cases]
+        assert min(abs(k) for k in exact) > 10 * TREND_TOLERANCE
+        model = [kappa(r, r[f"change_{s['kind']}"]) for r in cases]
+        agree = [m for m, e in zip(model, exact) if abs(m) > TREND_TOLERANCE and m * e > 0]
         flat = [m for m in model if abs(m) <= TREND_TOLERANCE]
         assert (s["trend_cases"], s["trend_agreement"], s["trend_flat"]) == (
             len(cases), len(agree), len(flat)

@@ -61,13 +61,13 @@ def adjudicate_table(blade: Blade, table: dict[str, Any], *, n_modes: int = 6) -
     return adjudicate_blade(blade, exact_points_from_json(table), n_modes=n_modes)
 
 
-def _summary_table(adj: BladeAdjudication) -> list[str]:
+def _summary_table(adj: BladeAdjudication, length: float) -> list[str]:
     lines = [
         "| direction | kind | model | largest error (%) | largest amplitude-dependence "
         "error (%) | same trend as exact | no change | opposite |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for s in summary(adj):
+    for s in summary(adj, length):
         opposite = s["trend_opposite"]
         kind = "single-mode" if s["kind"] == "single" else f"{adj.n_modes}-mode"
         err = None if s["max_abs_error"] is None else 100 * s["max_abs_error"]
@@ -140,12 +140,12 @@ def adjudication_section(
         "**Verdicts** (each sentence generated from the numbers below):",
         "",
     ]
-    said = verdicts(adj, blade.length) + trend_sentences(adj) + offset_sentences(adj)
+    said = verdicts(adj, blade.length) + trend_sentences(adj, blade.length) + offset_sentences(adj)
     lines += [f"- {s}" for s in said]
     lines += ["", "**Summary** (largest absolute values over the points of each row; trend: "
-              "the sign of the frequency change from the smallest deflection, where the exact "
-              "beam's changes):", ""]  # fmt: skip
-    lines += _summary_table(adj)
+              "how the frequency moves from the smallest deflection, counted where the exact "
+              "beam's moves, by the reports' one trend classifier):", ""]  # fmt: skip
+    lines += _summary_table(adj, blade.length)
     lines += [
         "",
         f"![Each model's frequency error against the exact NREL 5MW blade]({FIGURE})",

@@ -198,7 +198,7 @@ def _adjudication_html(study: BladeStudy, out: Path) -> str:
                     bold="No adjudication:")  # fmt: skip
     length = study.blade.length
     rows = []
-    for s in summary(adj):
+    for s in summary(adj, length):
         sel = [r for r in adj.rows if (r["direction"], r["model"]) == (s["direction"], s["model"])]
         rows.append(
             [

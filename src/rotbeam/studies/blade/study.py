@@ -238,7 +238,7 @@ class BladeStudy:
             if self.adjudication is None
             else {
                 **self.adjudication.to_dict(),
-                "summary": adjudication_summary(self.adjudication),
+                "summary": adjudication_summary(self.adjudication, b.length),
                 "verdicts": verdicts(self.adjudication, b.length),
                 "source": None if self.exact_source is None else self.exact_source.to_dict(),
             },

@@ -20,6 +20,7 @@ from ..report import classify, moves, pct, signed_pct
 
 __all__ = [
     "KINDS_TEXT",
+    "bases",
     "evidence",
     "offset_sentences",
     "paper_beam_sentence",
@@ -33,7 +34,7 @@ KINDS_TEXT = {"single": "single-mode", "nmode": "N-mode"}
 _WHERE = {"flap": "Flapwise", "edge": "Edgewise"}
 
 
-def trend(row: dict[str, Any], kind: str) -> str | None:
+def trend(row: dict[str, Any], kind: str, base: dict[tuple, float], length: float) -> str | None:
     """The trend of a row's exact (``kind="exact"``) or model frequency with amplitude.
 
     Parameters
@@ -42,17 +43,43 @@ def trend(row: dict[str, Any], kind: str) -> str | None:
         A row of :attr:`BladeAdjudication.rows`.
     kind : {"exact", "single", "nmode"}
         Whose change.
+    base : dict
+        ``(mode, rpm) -> `` the smallest tip deflection (m), the change's reference.
+    length : float
+        Blade length (m).
 
     Returns
     -------
     str or None
-        ``"hardening"``, ``"softening"``, ``"nearly constant"``, ``"undetermined"``;
-        ``None`` at the smallest deflection (the reference of the change).
+        ``"hardening"``, ``"softening"``, ``"nearly constant"``, ``"undetermined"``
+        (:func:`~rotbeam.studies.report.trend.classify`); ``None`` at the smallest
+        deflection itself.
     """
     change = row[f"change_{kind}"]
     if change is None and row["change_exact"] is None:
         return None
-    return classify(change)
+    a0 = base[(row["mode"], row["rpm"])]
+    return classify(change, row["tip_deflection_m"] / length, a0 / length)
+
+
+def bases(adj: BladeAdjudication) -> dict[tuple, float]:
+    """``(mode, rpm) ->`` the smallest tip deflection of the points (m).
+
+    Parameters
+    ----------
+    adj : BladeAdjudication
+        The adjudication.
+
+    Returns
+    -------
+    dict
+        The reference deflection of each (mode, speed)'s changes.
+    """
+    out: dict[tuple, float] = {}
+    for r in adj.rows:
+        key = (r["mode"], r["rpm"])
+        out[key] = min(out.get(key, r["tip_deflection_m"]), r["tip_deflection_m"])
+    return out
 
 
 def _span(values: Sequence[float], unit: str, digits: str = "g") -> str:
@@ -91,13 +118,15 @@ def evidence(rows: Sequence[dict[str, Any]], length: float, *, key: str = "exact
     )
 
 
-def summary(adj: BladeAdjudication) -> list[dict[str, Any]]:
+def summary(adj: BladeAdjudication, length: float) -> list[dict[str, Any]]:
     """Per (direction, model, kind): the errors and the trend counts behind the verdicts.
 
     Parameters
     ----------
     adj : BladeAdjudication
         The adjudication.
+    length : float
+        Blade length (m).
 
     Returns
     -------
@@ -109,9 +138,10 @@ def summary(adj: BladeAdjudication) -> list[dict[str, Any]]:
         ``trend_opposite``.
     """
     out = []
+    base = bases(adj)
     for s in adj.summary:
         sel = [r for r in adj.rows if (r["direction"], r["model"]) == (s["direction"], s["model"])]
-        ex = [(r, trend(r, "exact"), trend(r, s["kind"])) for r in sel]
+        ex = [(r, trend(r, "exact", base, length), trend(r, s["kind"], base, length)) for r in sel]
         cases = [
             (r, e, m)
             for r, e, m in ex
@@ -170,7 +200,7 @@ def verdicts(adj: BladeAdjudication, length: float) -> list[str]:
     follows the exact beam best (largest frequency error 0.1 % and amplitude-dependence
     error 0.05 %), then PM (2 % and 1 %).
     """
-    table = summary(adj)
+    table = summary(adj, length)
     out = []
     for direction in DIRECTIONS:
         for kind, kind_text in KINDS_TEXT.items():
@@ -327,7 +357,7 @@ def offset_sentences(adj: BladeAdjudication, models: Sequence[str] = ("KM",)) ->
     return out
 
 
-def trend_sentences(adj: BladeAdjudication, kind: str = "single") -> list[str]:
+def trend_sentences(adj: BladeAdjudication, length: float, kind: str = "single") -> list[str]:
     """Where each model's frequency moves the other way from the exact beam's: the modes
     and speeds, and which way each goes there.
 
@@ -335,6 +365,8 @@ def trend_sentences(adj: BladeAdjudication, kind: str = "single") -> list[str]:
     ----------
     adj : BladeAdjudication
         The adjudication.
+    length : float
+        Blade length (m).
     kind : {"single", "nmode"}
         Single-mode or N-mode models.
 
@@ -344,10 +376,11 @@ def trend_sentences(adj: BladeAdjudication, kind: str = "single") -> list[str]:
         One sentence per model that moves the other way somewhere.
     """
     out = []
+    base = bases(adj)
     for model in adj.models:
         bad = []
         for r in adj.rows:
-            e, m = trend(r, "exact"), trend(r, kind)
+            e, m = trend(r, "exact", base, length), trend(r, kind, base, length)
             if (
                 r["model"] == model
                 and e in ("hardening", "softening")

@@ -350,6 +350,11 @@ def _mean_abs(rows: Sequence[Mapping], key: str) -> float | None:
 
 def _trend_by_amplitude(rows: Sequence[Mapping], key: str) -> dict[tuple[int, float], float]:
     """Per (mode, speed > 0): ``f(A_max) / f(A_min) - 1`` of column ``key``."""
+    return {g: change for g, (change, _, _) in _changes(rows, key).items()}
+
+
+def _changes(rows: Sequence[Mapping], key: str) -> dict[tuple[int, float], tuple]:
+    """Per (mode, speed > 0): ``(f(A_max) / f(A_min) - 1, A_max, A_min)`` of ``key``."""
     out = {}
     groups: dict[tuple[int, float], list] = {}
     for r in rows:
@@ -359,7 +364,7 @@ def _trend_by_amplitude(rows: Sequence[Mapping], key: str) -> dict[tuple[int, fl
         rs = sorted(rs, key=lambda r: r["tip_amplitude"])
         lo, hi = rs[0][key], rs[-1][key]
         if len(rs) > 1 and math.isfinite(lo) and math.isfinite(hi):
-            out[g] = hi / lo - 1.0
+            out[g] = (hi / lo - 1.0, rs[-1]["tip_amplitude"], rs[0]["tip_amplitude"])
     return out
 
 
@@ -378,10 +383,15 @@ def reference_finding(rows: Sequence[Mapping], n_modes: int) -> tuple[str, dict]
     exact = _trend_by_amplitude(rows, "reference")
     pm = _trend_by_amplitude(rows, "PM_1") if "PM" in models else {}
     km = _trend_by_amplitude(rows, "KM_1") if "KM" in models else {}
-    kind = {g: classify(v) for g, v in exact.items()}
+    amps = {g: (a, a0) for g, (_, a, a0) in _changes(rows, "reference").items()}
+    kind = {g: classify(v, *amps[g]) for g, v in exact.items()}
+
+    def trend_of(curve: dict, g: tuple) -> str:
+        return classify(curve.get(g), *amps[g])
+
     soft = bool(exact) and all(k == "softening" for k in kind.values())
-    pm_hard = [g for g in exact if kind[g] == "softening" and classify(pm.get(g)) == "hardening"]
-    km_soft = [g for g in exact if kind[g] == "softening" and classify(km.get(g)) == "softening"]
+    pm_hard = [g for g in exact if kind[g] == "softening" and trend_of(pm, g) == "hardening"]
+    km_soft = [g for g in exact if kind[g] == "softening" and trend_of(km, g) == "softening"]
     speeds = sorted({s for _, s in exact})
     numbers = {
         "mean_abs_error_percent": means,

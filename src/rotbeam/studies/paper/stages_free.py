@@ -402,7 +402,7 @@ def forced_response(ctx: Context) -> StageResult:
                 (float(c.frequency[j]), float(c.amplitude[j])) if len(c) else (math.nan, math.nan)
             )
             shift = w_top / lin - 1.0
-            kind = classify(shift)
+            kind = classify(shift, a_top)  # from the linear frequency at zero amplitude
             ex = period_integral_frequency(eq.k1, eq.k3, eq.eps3, hb.amplitude).frequency_ratio
             both = np.isfinite(ex) & np.isfinite(hb.frequency)
             hb_err = (

@@ -1,9 +1,20 @@
-"""How a frequency moves with amplitude: one classifier, one threshold, one encoding.
+r"""How a frequency moves with amplitude: one classifier, one threshold, one encoding.
 
 Both reports ask the same question of their numbers: does this frequency rise with the
 vibration amplitude (hardening), fall (softening), or stay put? The paper's backbones and
 response curves, and the blade adjudication's exact-beam points and model values, are
-all classified here by :func:`classify` of the relative change ``f(A) / f(A_0) - 1``.
+all classified here, by :func:`classify`, from the relative change
+:math:`f(A)/f(A_0) - 1` between two amplitudes.
+
+The measure is the change per unit squared amplitude, the backbone coefficient
+
+.. math::
+    \kappa = \frac{f(A)/f(A_0) - 1}{(A^2 - A_0^2)/L^2},
+
+with the tip amplitudes in units of the beam length :math:`L` (:func:`coefficient`): a
+backbone starts as :math:`f \approx f_0 (1 + \kappa A^2/L^2)`, so :math:`\kappa` does not
+depend on how far the amplitudes go, and the paper's backbones (to ``A = 0.3 L``) and a
+blade's points (1 to 10 % of L) are measured on one scale.
 """
 
 from __future__ import annotations
@@ -12,16 +23,25 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-__all__ = ["KINDS", "TREND_TOLERANCE", "Trend", "amplitude_trend", "classify", "moves"]
+__all__ = [
+    "KINDS",
+    "TREND_TOLERANCE",
+    "Trend",
+    "amplitude_trend",
+    "classify",
+    "coefficient",
+    "moves",
+]
 
-TREND_TOLERANCE = 5e-5
-"""A relative frequency change smaller than this (0.005 %) is "nearly constant".
+TREND_TOLERANCE = 3e-3
+r"""A backbone coefficient :math:`|\kappa|` below this is "nearly constant".
 
-Why this value: the exact beam's frequency changes with deflection are converged to
-about 5e-5 (the blade reference's convergence study), so a smaller change is not
-resolved; and a curve that changes less is flat in every figure (the paper's KPM mode-1
-backbone, -4.3e-5 over ``A <= 0.3``). Every change rotbeam classifies as hardening or
-softening is at least 1.5 times this (the NREL 5MW 1st edge at 5 % of L: +7.4e-5)."""
+Why this value: such a curve changes its frequency by less than 3e-5 at a tip deflection
+of 10 % of the length, below the 5e-5 to which the exact beam's changes with deflection
+are converged (the blade reference's convergence study), so its sign is not resolved.
+Every coefficient rotbeam's reports classify lies at least a factor 1.7 from it: the
+paper's KPM mode-1 backbone (-4.8e-4) and its first-order time transformation (1.8e-3)
+below, the KM mode-1 response curve (6.0e-3) and the NREL 5MW 1st edge (0.03) above."""
 
 KINDS = ("hardening", "softening", "nearly constant", "undetermined")
 """The encoding of a trend (the words the reports print)."""
@@ -29,31 +49,54 @@ KINDS = ("hardening", "softening", "nearly constant", "undetermined")
 _WAY = {"hardening": "rises", "softening": "falls", "nearly constant": "stays", "undetermined": "?"}
 
 
-def classify(change: float | None, tolerance: float = TREND_TOLERANCE) -> str:
-    """The trend of a relative frequency change ``f / f_0 - 1``.
+def coefficient(change: float | None, amplitude: float, reference: float = 0.0) -> float | None:
+    """The backbone coefficient ``kappa`` of a relative change between two amplitudes.
 
     Parameters
     ----------
     change : float or None
-        The relative change (-); ``None`` or NaN: no value.
-    tolerance : float
-        Below this in magnitude: ``"nearly constant"``.
+        ``f(A) / f(A_0) - 1`` (-).
+    amplitude, reference : float
+        ``A`` and ``A_0`` (-), tip amplitudes in units of the beam length.
+
+    Returns
+    -------
+    float or None
+        ``change / (A^2 - A_0^2)``; ``None`` without a change or with ``A = A_0``.
+    """
+    span = amplitude * amplitude - reference * reference
+    if change is None or not np.isfinite(change) or span == 0.0:
+        return None
+    return float(change) / span
+
+
+def classify(change: float | None, amplitude: float, reference: float = 0.0) -> str:
+    """The trend of a relative frequency change between two amplitudes.
+
+    Parameters
+    ----------
+    change : float or None
+        ``f(A) / f(A_0) - 1`` (-); ``None`` or NaN: no value.
+    amplitude, reference : float
+        ``A`` and ``A_0`` (-), tip amplitudes in units of the beam length.
 
     Returns
     -------
     str
-        One of :data:`KINDS`.
+        One of :data:`KINDS`: ``"nearly constant"`` when ``|kappa|`` is below
+        :data:`TREND_TOLERANCE`.
 
     Examples
     --------
-    >>> classify(0.01), classify(-0.01), classify(1e-6), classify(None)
+    >>> classify(0.01, 0.3), classify(-0.01, 0.3), classify(1e-5, 0.3), classify(None, 0.3)
     ('hardening', 'softening', 'nearly constant', 'undetermined')
     """
-    if change is None or not np.isfinite(change):
+    kappa = coefficient(change, amplitude, reference)
+    if kappa is None:
         return "undetermined"
-    if change > tolerance:
+    if kappa > TREND_TOLERANCE:
         return "hardening"
-    if change < -tolerance:
+    if kappa < -TREND_TOLERANCE:
         return "softening"
     return "nearly constant"
 
@@ -116,7 +159,7 @@ def amplitude_trend(amplitude: np.ndarray, frequency: np.ndarray) -> Trend:
     Parameters
     ----------
     amplitude : ndarray
-        Amplitudes, increasing.
+        Tip amplitudes in units of the beam length (-), increasing.
     frequency : ndarray
         Frequencies there (NaN: no value).
 
@@ -135,4 +178,5 @@ def amplitude_trend(amplitude: np.ndarray, frequency: np.ndarray) -> Trend:
     rel = float(f[-1] / f[0] - 1.0)
     d = np.diff(f)
     monotonic = bool(np.all(d >= -1e-12 * abs(f[0])) or np.all(d <= 1e-12 * abs(f[0])))
-    return Trend(classify(rel), float(f[0]), float(f[-1]), float(a[-1]), rel, monotonic)
+    kind = classify(rel, float(a[-1]), float(a[0]))
+    return Trend(kind, float(f[0]), float(f[-1]), float(a[-1]), rel, monotonic)
