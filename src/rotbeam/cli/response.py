@@ -253,8 +253,9 @@ def response_cmd(
         "model": model.upper(),
         "mode": mode,
         "speed_ratio": speed_ratio,
-        "force": curve.force,
-        "damping": curve.damping,
+        "force": force,  # the inputs as given; derived values under their own names
+        "damping": damping,
+        "largest_modal_force": curve.force,
         "harmonics": harmonics,
         "n_modes": n_modes,
         "load": load if n_modes > 1 else "mode",

@@ -75,7 +75,7 @@ def margin_lines(result: Any) -> list[str]:
     Returns
     -------
     list of str
-        E.g. ``"1st flap 0.743 Hz: 3P +22.9 %, 4P -7.84 %"``; empty without margins.
+        E.g. ``"1st flap 0.7434 Hz: 3P +22.9 %, 4P -7.84 %"``; empty without margins.
     """
     out = []
     for label in result.labels:
@@ -83,7 +83,7 @@ def margin_lines(result: Any) -> list[str]:
         parts = [f"{m['harmonic']}P {m['margin_percent']:+.3g} %" for m in (below, above) if m]
         f = (below or above or {}).get("frequency_hz")
         if f is not None:
-            out.append(f"{label} {f:.3g} Hz: " + ", ".join(parts))
+            out.append(f"{label} {f:.4g} Hz: " + ", ".join(parts))
     return out
 
 
