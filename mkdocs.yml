@@ -1,6 +1,9 @@
 site_name: rotbeam
 site_description: Nonlinear dynamics of rotating flexible beams on a rigid hub
 docs_dir: docs
+# page.html, not page/: the built site opens from the file system (a directory link
+# there shows the folder's listing, not its index.html)
+use_directory_urls: false
 exclude_docs: |
   /hooks/
 hooks:
@@ -10,6 +13,27 @@ theme:
   name: mkdocs
   navigation_depth: 3
   highlightjs: false   # no CDN: the site builds and reads offline
+nav:
+  - Home: index.md
+  - Blade engineers:
+      - Start here: blade-engineer.md
+      - Your blade (modes, Campbell): blade.md
+      - Shortening models on your blade: blade-shortening.md
+      - Exact reference for your blade: blade-reference.md
+      - Adjudication on the NREL 5MW blade: blade-adjudication.md
+  - The paper's beam:
+      - Theory: theory.md
+      - Errata: errata.md
+      - Time simulation and cascades: simulation.md
+      - Forced response: response.md
+      - Nonlinear normal modes: nnm.md
+      - Exact reference and adjudication: reference.md
+      - Adjudication table: adjudication/adjudication.md
+      - Kane spin-up benchmark: kane.md
+  - Tools:
+      - Parameter sweeps: sweeps.md
+      - Examples: examples.md
+      - API reference: api.md
 extra_css:
   - css/math.css
 markdown_extensions:

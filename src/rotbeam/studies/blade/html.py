@@ -70,10 +70,15 @@ def campbell_sentences(study: BladeStudy) -> list[str]:
     camp = study.campbell
     op = camp.operating
     inside = [c for c in camp.crossings if c["in_operating_range"]]
+    hs = camp.harmonics
+    lines = (
+        f"{hs[0]}P..{hs[-1]}P"
+        if list(hs) == list(range(hs[0], hs[-1] + 1)) and len(hs) > 2
+        else ", ".join(f"{h}P" for h in hs)
+    )
     text = (
-        f"{len(camp.crossings)} crossing(s) of a mode with a "
-        f"{'/'.join(f'{h}P' for h in camp.harmonics)} line between {camp.rpm[0]:g} and "
-        f"{camp.rpm[-1]:g} rpm (found by root-finding between the speeds)"
+        f"{len(camp.crossings)} crossing(s) of a mode with a {lines} line between "
+        f"{camp.rpm[0]:g} and {camp.rpm[-1]:g} rpm (found by root-finding between the speeds)"
     )
     if op is None:
         return [text + "; no rated speed, so no margins."]

@@ -47,7 +47,7 @@ Progress = Callable[[str, int, int, str], None]
 log = logging.getLogger(__name__)
 
 EXACT_FILE_HINT = (
-    "or give --exact FILE: a JSON list of exact-beam points (direction, mode, rpm, "
+    "or give --exact FILE, a JSON list of exact-beam points (direction, mode, rpm, "
     "tip_deflection_m, frequency_hz, status)"
 )
 """The other way to an adjudication, named after every reason there is none."""
@@ -366,7 +366,7 @@ def _adjudication(
 ) -> tuple[BladeAdjudication | None, str | None]:
     exact = source.points
     if exact is None:
-        return None, f"{source.reason}, {EXACT_FILE_HINT}"
+        return None, f"{source.reason}; {EXACT_FILE_HINT}"
     if not exact:
         return None, "the exact-beam point file holds no points"
     if not options.adjudication_all_speeds:
