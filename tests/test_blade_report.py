@@ -299,3 +299,105 @@ def test_compute_writes_each_point_and_resumes(tmp_path, monkeypatch):
         p.to_dict() for p in source.points
     ]
     assert "rotbeam reference --blade" in source.provenance["command"]
+
+
+# The output folder: refused when not empty, replaced whole with --force, listed in full.
+
+
+def _listed(out: Path) -> set[str]:
+    summary = json.loads((out / "summary.json").read_text())
+    return {f["path"] for f in summary["files"]} | {"summary.json"}
+
+
+def _present(out: Path) -> set[str]:
+    return {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}
+
+
+def test_out_folder_is_refused_when_not_empty_and_replaced_whole_with_force(tmp_path):
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "summary.json").write_text('{"generator": "rotbeam paper"}')
+    (out / "report.html").write_text("the paper's report")
+    result = invoke("blade", NREL5MW, "--out", out, "--quick")
+    assert result.exit_code == 2
+    assert "is not empty (it holds an earlier rotbeam output); pass --force" in result.output
+    assert (out / "report.html").read_text() == "the paper's report"  # untouched
+    # a full report, then a quick one over it: nothing of the full one is left
+    full = invoke("blade", NREL5MW, "--out", out, "--force", "--reference", "none")
+    assert full.exit_code == 0, full.output
+    assert "campbell.svg" in _present(out) and _listed(out) == _present(out)
+    quick = invoke("blade", NREL5MW, "--out", out, "--quick", "--force", "--reference", "none")
+    assert quick.exit_code == 0, quick.output
+    assert _listed(out) == _present(out)
+    assert not {"campbell.svg", "campbell.nc", "mode_shapes.svg"} & _present(out)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["generator"] == "rotbeam blade"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".report.")]
+
+
+def test_a_folder_of_someone_elses_files_keeps_them_with_force(tmp_path):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("keep me")
+    assert invoke("blade", NREL5MW, "--out", out, "--quick").exit_code == 2
+    assert invoke("blade", NREL5MW, "--out", out, "--quick", "--force").exit_code == 0
+    assert (out / "notes.txt").read_text() == "keep me" and (out / "report.html").is_file()
+
+
+def test_report_gives_errors_in_percent_with_their_evidence():
+    out = report(True)
+    summary = json.loads((out / "summary.json").read_text())
+    page = (out / "report.html").read_text()
+    assert "Errors (fractions)" not in page and "largest error (%)" in page
+    edge_km = next(
+        s for s in summary["adjudication"]["summary"]
+        if (s["direction"], s["model"], s["kind"]) == ("edge", "KM", "single")
+    )  # fmt: skip
+    assert f"<td>{100 * edge_km['max_abs_error']:.6g}</td>" in page
+    assert "3 points: 1st edge at 12.1 rpm, tip deflections 0, 4.88, 9.76 % of L" in page
+    assert "uniform-beam verdict" not in page
+    # the Campbell section: margins at rated as a table, in %
+    camp = summary["campbell"]
+    m = next(x for x in camp["margins"] if (x["mode"], x["harmonic"]) == ("1st flap", 3))
+    assert m["margin_percent"] == pytest.approx(22.88, abs=0.01)
+    assert 'id="margins"' in page and "<td>22.88</td>" in page
+
+
+def test_ignored_inputs_state_their_effect_from_the_file():
+    """Torsion: no effect on the bending modes while every offset is zero, an effect once
+    one is not; the axial stiffness: the root strain it allows. From the numbers."""
+    from rotbeam.blade.description import IgnoredInput
+    from rotbeam.studies.blade.study import ignored_effects
+
+    blade = load_blade(NREL5MW)
+    effects = {e["name"]: e for e in ignored_effects(blade, 12.1)}
+    assert "every offset is zero" in effects["tor_stff"]["effect"]
+    assert effects["tor_stff"]["changes_answer"] is False
+    assert effects["cg_offst"]["effect"] == "none: zero everywhere in the file"
+    strain = float(effects["axial_stff"]["effect"].split("allows is ")[1].split()[0])
+    assert 1e-14 < strain < 1e-10  # a 1e16 N stand-in: nothing stretches
+    offset = tuple(
+        IgnoredInput("cg_offst", 0.2, i.reason) if i.name == "cg_offst" else i
+        for i in blade.ignored
+    )
+    turned = {e["name"]: e for e in ignored_effects(blade.replace(ignored=offset), 12.1)}
+    assert turned["tor_stff"]["changes_answer"] is True
+    assert "cg_offst couple torsion to bending" in turned["tor_stff"]["effect"]
+    assert turned["cg_offst"]["changes_answer"] is True
+
+
+def test_no_adjudication_reasons_do_not_contradict_each_other(tmp_path, monkeypatch):
+    import rotbeam.studies.blade.exact as exact
+    from rotbeam.studies.blade.study import BladeStudyOptions, run_blade_study
+
+    blade = load_blade(_other_blade(tmp_path))
+    for installed in (True, False):
+        monkeypatch.setattr(exact, "exudyn_installed", lambda v=installed: v)
+        source = exact.exact_points_for(blade, "auto", out_dir=tmp_path, quick=True)
+        study = run_blade_study(blade, BladeStudyOptions.quick(), exact=source)
+        reason = study.adjudication_reason
+        if installed:
+            assert "rerun without --quick" in reason and "pip install" not in reason
+        else:
+            assert "pip install 'rotbeam[reference]'" in reason and "--quick" not in reason
+        assert "--exact FILE" in reason

@@ -215,3 +215,102 @@ def test_approximation_finding():
         0.41, "KM", 0.3, {"PM": ("hardening", "hardening"), "KM": ("softening", "hardening")}
     )
     assert "wrong for KM (hardening instead of softening)" in bad and "right" not in bad
+
+
+# The blade report's sentences turn with their numbers too (same engine, same rule).
+
+
+def _blade_adjudication(pm_error: float, pm_change: float):
+    """Two models on one edge mode at one speed, three deflections; the exact beam
+    softens, KM's error is 1 %, PM's ``pm_error`` and its change ``pm_change``."""
+    from rotbeam.frequency.blade_adjudication import BladeAdjudication
+
+    rows = []
+    for k, tip in enumerate((0.6, 3.0, 6.0)):
+        for model, err, change in (("KM", 0.01, -0.004), ("PM", pm_error, pm_change)):
+            rows.append(
+                dict(direction="edge", mode="2nd edge", rpm=12.1, tip_deflection_m=tip,
+                     model=model, exact_hz=4.0, single_hz=4.0 * (1 + err), nmode_hz=None,
+                     error_single=err, error_nmode=None,
+                     shift_error_single=None if k == 0 else 0.001, shift_error_nmode=None,
+                     change_exact=None if k == 0 else -0.005,
+                     change_single=None if k == 0 else change, change_nmode=None)
+            )  # fmt: skip
+    summary = [
+        dict(direction="edge", model=m, kind="single", n_points=3, max_abs_error=abs(e),
+             max_abs_shift_error=0.001)
+        for m, e in (("KM", 0.01), ("PM", pm_error))
+    ]  # fmt: skip
+    return BladeAdjudication("b", ("KM", "PM"), 1, rows, summary)
+
+
+def test_blade_verdicts_follow_the_numbers():
+    from rotbeam.studies.blade.verdicts import verdicts
+
+    length = 61.5
+    right = verdicts(_blade_adjudication(0.03, 0.004), length)  # PM worse and the wrong way
+    assert ": KM follows the exact beam best (largest frequency error 1 %" in right[0]
+    assert right[0].startswith("Edgewise, single-mode, from 3 points: 2nd edge at 12.1 rpm")
+    assert any("PM's frequency moves the other way" in s and "2 of the 2 points" in s
+               for s in right)  # fmt: skip
+    assert right[-1].startswith("Edgewise, single-mode: as on the paper's uniform beam")
+    # PM better and softening like the exact beam: the ranking and the comparison turn
+    turned = verdicts(_blade_adjudication(0.002, -0.004), length)
+    assert ": PM follows the exact beam best (largest frequency error 0.2 %" in turned[0]
+    assert not any(s.startswith("Edgewise, single-mode: PM's frequency moves") for s in turned)
+    assert "PM's frequency moves the other way from the exact beam's in 0 of 2 points" in turned[-1]
+    assert turned[-1].startswith("Edgewise, single-mode: unlike on the paper's uniform beam")
+    # PM flat (a change far below the threshold): counted as such, not as opposite
+    flat = verdicts(_blade_adjudication(0.03, 1e-9), length)
+    assert any("PM's frequency stays nearly constant in 2 of the 2 points" in s for s in flat)
+
+
+def test_trend_classifier_one_threshold_for_both_reports():
+    """The backbone coefficient kappa = change / ((A^2 - A0^2)/L^2) against 3e-3: the
+    paper's flat KPM mode-1 backbone and its ttm1 stay nearly constant, the smallest blade
+    trend (1st edge, 1 to 5 % of L) stays a trend."""
+    from rotbeam.studies.report import TREND_TOLERANCE, classify, coefficient
+
+    assert classify(-4.35e-5, 0.3) == "nearly constant"  # paper KPM mode 1, exact
+    assert classify(1.60e-4, 0.3) == "nearly constant"  # its ttm1 approximation
+    assert classify(2.76e-3, 0.3) == "hardening"  # paper KM mode 1
+    assert classify(7.36e-5, 0.05, 0.01) == "hardening"  # NREL 5MW 1st edge, exact beam
+    assert coefficient(7.36e-5, 0.05, 0.01) == pytest.approx(0.0307, abs=1e-4)
+    edge = TREND_TOLERANCE * (0.1**2 - 0.01**2)
+    assert classify(1.01 * edge, 0.1, 0.01) == "hardening"
+    assert classify(0.99 * edge, 0.1, 0.01) == "nearly constant"
+    assert classify(-1.01 * edge, 0.1, 0.01) == "softening"
+
+
+def test_campbell_sentences_follow_the_numbers():
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from rotbeam.modes.campbell import OperatingRange
+    from rotbeam.studies.blade.html import campbell_sentences
+
+    def study(crossing_rpm: float, flap_hz: float):
+        op = OperatingRange(rated_rpm=12.1, cut_in_rpm=6.9)
+        margins = [
+            dict(mode="1st flap", harmonic=h, rpm=12.1, frequency_hz=flap_hz,
+                 excitation_hz=h * 12.1 / 60, margin_percent=100 * (flap_hz / (h * 12.1 / 60) - 1))
+            for h in (3, 4)
+        ]  # fmt: skip
+        inside = op.low <= crossing_rpm <= op.rated_rpm
+        crossings = [
+            dict(mode="1st flap", harmonic=4, rpm=crossing_rpm,
+                 frequency_hz=4 * crossing_rpm / 60, in_operating_range=inside)
+        ]  # fmt: skip
+        camp = SimpleNamespace(
+            operating=op, crossings=crossings, harmonics=(3, 4), rpm=np.array([0.0, 14.52]),
+            margins=margins, exclusion=None,
+        )  # fmt: skip
+        return SimpleNamespace(campbell=camp)
+
+    near_4p = campbell_sentences(study(11.03, 0.79))
+    assert "1 of them in the operating range (6.9 to 12.1 rpm): 1st flap with 4P" in near_4p[0]
+    assert "1st flap 0.79 Hz, -2.07 % from 4P" in near_4p[1]
+    near_3p = campbell_sentences(study(13.5, 0.62))
+    assert "0 of them in the operating range" in near_3p[0]
+    assert "1st flap 0.62 Hz, +2.48 % from 3P" in near_3p[1]

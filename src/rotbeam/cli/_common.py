@@ -237,7 +237,7 @@ class ProgressReporter:
             self._write(f"{stamp} {message} {done}/{total}{left}", final=False)
 
 
-def compile_note(stream: Any = None) -> None:
+def compile_note(stream: Any = None) -> Any:
     """Say once on ``stream`` (stderr) when the numerical kernels compile on first use.
 
     Numba compiles rotbeam's kernels the first time they run and caches them; that first
@@ -249,11 +249,16 @@ def compile_note(stream: Any = None) -> None:
     ----------
     stream : file, optional
         Where to write (default ``sys.stderr``).
+
+    Returns
+    -------
+    numba.core.event.Listener or None
+        The listener registered (``numba.core.event.unregister`` removes it).
     """
     try:
         from numba.core import event
     except ImportError:  # pragma: no cover - numba is a dependency
-        return
+        return None
     out = stream if stream is not None else sys.stderr
 
     class _FirstCompile(event.Listener):
@@ -271,4 +276,6 @@ def compile_note(stream: Any = None) -> None:
         def on_end(self, ev: Any) -> None:
             pass
 
-    event.register("numba:compile", _FirstCompile())
+    listener = _FirstCompile()
+    event.register("numba:compile", listener)
+    return listener

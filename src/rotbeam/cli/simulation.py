@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -19,6 +18,8 @@ from ..simulation.cascade import cascade
 if TYPE_CHECKING:
     from ..simulation import SimulationOptions
 from ._common import (
+    ModelChoice,
+    ProgressReporter,
     beam_option,
     echo_json,
     handle_input_errors,
@@ -269,7 +270,7 @@ def simulate_cmd(
     "--model",
     "models",
     multiple=True,
-    type=click.Choice(list(VARIANTS) + ["all"], case_sensitive=False),
+    type=ModelChoice([*VARIANTS, "all"], case_sensitive=False),
     default=("PM",),
     show_default=True,
     help="Axial-shortening model; repeat it, or 'all'.",
@@ -344,25 +345,25 @@ def cascade_cmd(
         raise InputError(f"speed-ratios: at most 10000 speeds, got {len(speeds)}")
     beam = resolve_beam(beam_file)
     total = len(names) * len(speeds)
-    with click.progressbar(length=total, label="spin-up runs", file=sys.stderr) as bar:
-        state = {"done": 0}
+    report = ProgressReporter()
+    report("cascade", 0, 1, f"{total} spin-up runs")
 
-        def progress(done: int, _total: int) -> None:
-            bar.update(done - state["done"])
-            state["done"] = done
+    def progress(done: int, _total: int) -> None:
+        report("cascade", done, total, "spin-up runs")
 
-        result = cascade(
-            names,
-            mode,
-            speeds,
-            beam=beam,
-            duration=duration,
-            pulse_duration=pulse_duration,
-            options=_options(rtol, atol),
-            max_frequency_ratio=max_frequency_ratio,
-            progress=progress,
-            n_modes=n_modes,
-        )
+    result = cascade(
+        names,
+        mode,
+        speeds,
+        beam=beam,
+        duration=duration,
+        pulse_duration=pulse_duration,
+        options=_options(rtol, atol),
+        max_frequency_ratio=max_frequency_ratio,
+        progress=progress,
+        n_modes=n_modes,
+    )
+    report("cascade", 1, 1, f"{total} spin-up runs done")
     out = Path(out_dir)
     stem = f"cascade_mode{result.mode}" + ("" if n_modes == 1 else f"_{n_modes}modes")
     files = [write_netcdf(out / f"{stem}.nc", result.to_dataset())]

@@ -26,6 +26,7 @@ from ...models.variants import VARIANTS
 from ...modes.campbell import CampbellResult, OperatingRange, campbell
 from ...modes.fem import Discretisation
 from ...modes.rotating import DEFAULT_MODES, BladeModes, unused_inputs
+from ..report import signed_pct
 from .exact import INSTALL_HINT, ExactSource, exudyn_installed
 from .naming import blade_title
 from .verdicts import summary as adjudication_summary
@@ -334,11 +335,11 @@ def backbone_sentences(backbones: Sequence[BladeBackbone]) -> list[str]:
             if change == 0.0:
                 parts.append(f"{b.model} not at all")
             else:
-                parts.append(f"{b.model} {100 * change:+.3g} %")
+                parts.append(f"{b.model} {signed_pct(change)}")
             if np.isfinite(b.blade_frequency_hz) and b.blade_frequency_hz > 0:
                 off = b.frequency_hz[0] / b.blade_frequency_hz - 1.0
                 if abs(off) > 1e-6:
-                    offsets.append(f"{b.model} {100 * off:+.3g} %")
+                    offsets.append(f"{b.model} {signed_pct(off)}")
         kind = "single-mode" if n == 1 else f"{n}-mode"
         text = (
             f"{mode} at {first.rpm:g} rpm ({kind}): from zero to a tip deflection of "
