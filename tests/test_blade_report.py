@@ -367,7 +367,7 @@ def test_ignored_inputs_state_their_effect_from_the_file():
     """Torsion: no effect on the bending modes while every offset is zero, an effect once
     one is not; the axial stiffness: the root strain it allows. From the numbers."""
     from rotbeam.blade.description import IgnoredInput
-    from rotbeam.studies.blade.study import ignored_effects
+    from rotbeam.studies.blade.naming import ignored_effects
 
     blade = load_blade(NREL5MW)
     effects = {e["name"]: e for e in ignored_effects(blade, 12.1)}

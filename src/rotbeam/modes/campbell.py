@@ -39,8 +39,14 @@ from ..blade.description import Blade, IgnoredInput
 from ..errors import InputError
 from ..limits import BLADE_RANGES
 from ..status import STATICALLY_UNSTABLE, TRACKING_LOST
-from .crossings import line_crossings
 from .fem import Discretisation
+from .operating import (
+    OperatingRange,
+    exclusion_check,
+    file_speed_name,
+    mode_crossings,
+    rated_margins,
+)
 from .rotating import (
     DEFAULT_MODES,
     FAMILIES,
@@ -103,110 +109,6 @@ class CampbellOptions:
         v.real("tolerance", self.tolerance, minimum=0.0)
         v.integer("max_basis_speeds", self.max_basis_speeds, minimum=2, maximum=100)
         v.real("min_mac", self.min_mac, minimum=0.0, maximum=1.0)
-
-
-def file_speed_name(blade: Blade) -> str:
-    """Which entry of the blade's file gave its rotor speed, in words.
-
-    Parameters
-    ----------
-    blade : Blade
-        A blade read from a file (or built in code).
-
-    Returns
-    -------
-    str
-        E.g. ``"the BModes deck's rot_rpm"``.
-    """
-    suffix = Path(blade.source).suffix.lower()
-    if suffix == ".bmi":
-        return "the BModes deck's rot_rpm"
-    if suffix == ".toml":
-        return "the blade file's rotor_speed"
-    if blade.source:
-        return "the ElastoDyn main file's RotSpeed"
-    return "the blade's rotor_speed"
-
-
-@dataclass(frozen=True, kw_only=True)
-class OperatingRange:
-    """The rotor's operating range (rpm) and where each end came from.
-
-    Parameters
-    ----------
-    rated_rpm : float
-        Rated rotor speed (rpm), > 0: the margins are taken there.
-    cut_in_rpm : float or None
-        Cut-in rotor speed (rpm), in [0, rated]; ``None``: not known (the range
-        starts at 0).
-    rated_source, cut_in_source : str
-        Where each came from, in words ("given", "the BModes deck's rot_rpm", ...).
-    """
-
-    rated_rpm: float
-    cut_in_rpm: float | None = None
-    rated_source: str = "given"
-    cut_in_source: str = "given"
-
-    def __post_init__(self) -> None:
-        rated = v.in_range("rated_rpm", self.rated_rpm, BLADE_RANGES["rotor_speed"])
-        if rated <= 0.0:
-            raise InputError(f"rated_rpm: must be > 0 rpm, got {rated:g}")
-        object.__setattr__(self, "rated_rpm", rated)
-        if self.cut_in_rpm is not None:
-            cut = v.real("cut_in_rpm", self.cut_in_rpm, minimum=0.0, strict=False, maximum=rated)
-            object.__setattr__(self, "cut_in_rpm", cut)
-
-    @property
-    def low(self) -> float:
-        """The range's lower end (rpm): the cut-in speed, 0 when it is not known."""
-        return 0.0 if self.cut_in_rpm is None else self.cut_in_rpm
-
-    @classmethod
-    def of_blade(
-        cls, blade: Blade, *, rated_rpm: float | None = None, cut_in_rpm: float | None = None
-    ) -> OperatingRange | None:
-        """The range from given speeds, else from the blade file's rotor speed.
-
-        Parameters
-        ----------
-        blade : Blade
-            The blade (its ``rotor_speed`` is the file's).
-        rated_rpm, cut_in_rpm : float, optional
-            Given speeds (rpm); ``rated_rpm`` defaults to the file's rotor speed.
-
-        Returns
-        -------
-        OperatingRange or None
-            ``None`` when no rated speed is given and the file names none.
-        """
-        if rated_rpm is not None:
-            source = "given"
-        elif blade.rotor_speed:
-            rated_rpm, source = blade.rotor_speed, file_speed_name(blade)
-        else:
-            return None
-        return cls(
-            rated_rpm=rated_rpm,
-            cut_in_rpm=cut_in_rpm,
-            rated_source=source,
-            cut_in_source="given" if cut_in_rpm is not None else "not known",
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready record.
-
-        Returns
-        -------
-        dict
-            ``cut_in_rpm``, ``rated_rpm`` and their sources.
-        """
-        return {
-            "cut_in_rpm": self.cut_in_rpm,
-            "rated_rpm": self.rated_rpm,
-            "cut_in_source": self.cut_in_source,
-            "rated_source": self.rated_source,
-        }
 
 
 @dataclass(frozen=True, eq=False)
@@ -516,107 +418,6 @@ def _first_rest_hz(solver: BladeSolver, reduced: ReducedModel | None, lam0: floa
     return math.sqrt(max(w2, 0.0)) / (2.0 * math.pi)
 
 
-def _crossings_of(
-    modes: TrackedModes,
-    labels: tuple[str, ...],
-    f: np.ndarray,
-    df: np.ndarray,
-    slopes: dict[Any, float],
-) -> tuple[dict[Any, list[list[float]]], bool]:
-    """Per key of ``slopes`` (Hz/rpm), per mode: speeds where ``f = slope * rpm``."""
-    rpm = modes.rpm
-    out: dict[Any, list[list[float]]] = {}
-    converged = True
-    for key, s in slopes.items():
-        out[key] = []
-        for i in range(len(labels)):
-
-            def g(x: float, i: int = i, s: float = s) -> tuple[float, float]:
-                fx, dfx, _ = modes.at(i, x)
-                return fx - s * x, dfx - s
-
-            found = line_crossings(g, rpm, f[i] - s * rpm, df[i] - s)
-            converged &= all(c.converged for c in found)
-            out[key].append([c.rpm for c in found])
-    return out, converged
-
-
-def _at(modes: TrackedModes, f: np.ndarray, i: int, rpm: float) -> float:
-    """Frequency of tracked mode ``i`` at ``rpm`` (a sample's value when it is one)."""
-    hit = np.flatnonzero(modes.rpm == rpm)
-    return float(f[i, hit[0]]) if hit.size else modes.at(i, rpm)[0]
-
-
-def _margins(
-    modes: TrackedModes,
-    labels: tuple[str, ...],
-    f: np.ndarray,
-    rated: float,
-    harmonics: tuple[int, ...],
-) -> list[dict[str, Any]]:
-    out = []
-    for i, label in enumerate(labels):
-        fi = _at(modes, f, i, rated)
-        for h in harmonics:
-            exc = h * rated / 60.0
-            out.append(
-                {
-                    "mode": label,
-                    "harmonic": h,
-                    "rpm": rated,
-                    "frequency_hz": fi,
-                    "excitation_hz": exc,
-                    "margin_percent": 100.0 * (fi - exc) / exc,
-                }
-            )
-    return out
-
-
-def _exclusion(
-    modes: TrackedModes,
-    labels: tuple[str, ...],
-    f: np.ndarray,
-    df: np.ndarray,
-    operating: OperatingRange,
-    harmonics: tuple[int, ...],
-    percent: float,
-    crossing_speeds: dict[Any, list[list[float]]],
-) -> tuple[dict[str, Any], bool]:
-    """Stretches of the operating range where a mode lies within ``percent`` of ``h P``."""
-    x = percent / 100.0
-    lo, hi = operating.low, operating.rated_rpm
-    edges = {(h, k): (1.0 + k * x) * h / 60.0 for h in harmonics for k in (-1, 1)}
-    bounds, converged = _crossings_of(modes, labels, f, df, edges)
-    violations = []
-    for i, label in enumerate(labels):
-        for h in harmonics:
-            points = [r for k in (-1, 1) for r in bounds[(h, k)][i] if lo < r < hi]
-            cuts = sorted({lo, hi, *points})
-            inside: list[list[float]] = []  # contiguous stretches inside the band
-            for a, b in zip(cuts, cuts[1:]):
-                mid = 0.5 * (a + b)
-                if abs(_at(modes, f, i, mid) / (h * mid / 60.0) - 1.0) > x:
-                    continue
-                if inside and inside[-1][1] == a:
-                    inside[-1][1] = b
-                else:
-                    inside.append([a, b])
-            for a, b in inside:
-                crosses = any(a <= r <= b for r in crossing_speeds[h][i])
-                ends = [abs(_at(modes, f, i, r) / (h * r / 60.0) - 1.0) for r in (a, b) if r > 0]
-                violations.append(
-                    {
-                        "mode": label,
-                        "harmonic": h,
-                        "rpm_from": float(a),
-                        "rpm_to": float(b),
-                        "closest_margin_percent": 0.0 if crosses else 100.0 * min(ends),
-                        "crosses_line": crosses,
-                    }
-                )
-    return {"percent": percent, "rpm_range": [lo, hi], "violations": violations}, converged
-
-
 def campbell(
     blade: Blade,
     rpm: np.ndarray | list[float],
@@ -711,7 +512,7 @@ def campbell(
         message = f"{labels[i]} has omega^2 <= 0 at {speeds[j]:g} rpm"
     freq, dfreq = modes.frequencies()
     lines = {h: h / 60.0 for h in harmonics}
-    found, converged = _crossings_of(modes, labels, freq, dfreq, lines)
+    found, converged = mode_crossings(modes, labels, freq, dfreq, lines)
     crossing_list = []
     for h in harmonics:
         for i, label in enumerate(labels):
@@ -732,9 +533,9 @@ def campbell(
     margins: list[dict[str, Any]] = []
     exclusion = None
     if operating is not None:
-        margins = _margins(modes, labels, freq, operating.rated_rpm, harmonics)
+        margins = rated_margins(modes, labels, freq, operating.rated_rpm, harmonics)
         if exclusion_percent is not None:
-            exclusion, ok = _exclusion(
+            exclusion, ok = exclusion_check(
                 modes, labels, freq, dfreq, operating, harmonics, exclusion_percent, found
             )
             converged &= ok
