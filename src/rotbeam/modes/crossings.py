@@ -219,30 +219,34 @@ def line_crossings(
     r = np.asarray(rpm, dtype=float)
     gv, dv = np.asarray(g, dtype=float), np.asarray(dg, dtype=float)
     out: list[Crossing] = []
-    for j in range(r.size - 1):
-        a, b, ga, gb, da, db = r[j], r[j + 1], gv[j], gv[j + 1], dv[j], dv[j + 1]
-        if ga == 0.0:
+    if r.size < 2:
+        return out
+    # only the intervals that can hold a zero are visited (a sweep has hundreds)
+    ga, gb, da, db = gv[:-1], gv[1:], dv[:-1], dv[1:]
+    side = np.where(ga > 0, 1.0, -1.0)
+    turned = (ga * gb > 0) & (side * da < 0) & (side * db > 0)
+    candidates = np.flatnonzero((ga * gb <= 0) | turned)
+    for j in candidates:
+        a, b = float(r[j]), float(r[j + 1])
+        ga_, gb_, da_, db_ = float(ga[j]), float(gb[j]), float(da[j]), float(db[j])
+        if ga_ == 0.0:
             if j == 0:
-                out.append(Crossing(float(a)))
+                out.append(Crossing(a))
             continue  # a sample on the line: counted as the end of the previous interval
-        if gb == 0.0:
-            out.append(Crossing(float(b)))
+        if gb_ == 0.0:
+            out.append(Crossing(b))
             continue
-        if (ga > 0) != (gb > 0):
-            out.append(_root(evaluate, a, b, ga, gb, da, db, tol))
+        if (ga_ > 0) != (gb_ > 0):
+            out.append(_root(evaluate, a, b, ga_, gb_, da_, db_, tol))
             continue
-        sign = 1.0 if ga > 0 else -1.0
-        if sign * da < 0 < sign * db:  # an extremum inside, turned towards zero
-            found = _dip(evaluate, a, b, ga, gb, da, db, tol)
-            if found is not None:
-                x, gx, dx, k = found
-                if gx == 0.0:  # a tangency, met exactly
-                    out.append(Crossing(x, True, k))
-                    continue
-                first = _root(evaluate, a, x, ga, gx, da, dx, tol)
-                second = _root(evaluate, x, b, gx, gb, dx, db, tol)
-                out += [
-                    Crossing(first.rpm, first.converged, first.evaluations + k),
-                    second,
-                ]
+        # an extremum inside, turned towards zero
+        found = _dip(evaluate, a, b, ga_, gb_, da_, db_, tol)
+        if found is not None:
+            x, gx, dx, k = found
+            if gx == 0.0:  # a tangency, met exactly
+                out.append(Crossing(x, True, k))
+                continue
+            first = _root(evaluate, a, x, ga_, gx, da_, dx, tol)
+            second = _root(evaluate, x, b, gx, gb_, dx, db_, tol)
+            out += [Crossing(first.rpm, first.converged, first.evaluations + k), second]
     return out
