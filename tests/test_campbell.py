@@ -337,3 +337,19 @@ def test_cli_bad_input_is_one_line_exit_2(args, needle, run):
     out = run(*args)
     assert out.returncode == 2
     assert needle in out.stderr and out.stderr.count("\n") == 1
+
+
+def test_margins_and_bands_read_back_and_a_stale_band_file_goes(tmp_path, nrel):
+    op = OperatingRange(rated_rpm=12.1, cut_in_rpm=6.9)
+    res = campbell(nrel, np.linspace(0, 12.1, 5), n_modes=2, operating=op, exclusion_percent=5)
+    names = {p.name for p in res.save(tmp_path)}
+    assert {"campbell_margins.csv", "campbell_exclusion.csv"} <= names
+    back = type(res).load(tmp_path / "campbell.nc")
+    assert back.margins == res.margins and back.exclusion == res.exclusion
+    assert back.operating == res.operating and back.title == res.title
+    with open(tmp_path / "campbell_margins.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert float(rows[2]["margin_percent"]) == pytest.approx(res.margins[2]["margin_percent"])
+    plain = campbell(nrel, np.linspace(0, 12.1, 5), n_modes=2, operating=op)
+    plain.save(tmp_path)  # no band check this time: the earlier check's file is removed
+    assert not (tmp_path / "campbell_exclusion.csv").exists()
