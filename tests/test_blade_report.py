@@ -73,6 +73,7 @@ def test_summary_holds_campbell_backbones_adjudication_ignored():
     cli_campbell = json.loads(
         invoke("campbell", NREL5MW, "--rpm", speeds, "--modes", "4", "--json").stdout
     )
+    assert cli_campbell.pop("notes")  # the command's notes (here: the deck's own mesh)
     assert summary["campbell"] == cli_campbell
     assert summary["adjudication"] is None
     assert (

@@ -217,13 +217,18 @@ def test_validity_of_the_uniform_beam_is_its_closed_form():
 
 def test_modes_beyond_the_beam_model_are_said_so(run):
     out = run("campbell", str(BMI), "--rpm", "0", "12.1", "--modes", "20", "--json")
-    data = json.loads(out.stdout)
+    data = json.loads(out.stdout)  # one JSON object, its notes inside it
     flagged = [v["mode"] for v in data["validity"] if not v["within_model"]]
     assert flagged and "1st flap" not in flagged
-    assert "outside the Euler-Bernoulli beam model" in out.stderr
-    six = run("campbell", str(BMI), "--rpm", "0", "12.1", "--json")
+    assert any("outside the Euler-Bernoulli beam model" in n for n in data["notes"])
+    six = run("campbell", str(BMI), "--rpm", "0", "12.1")
     assert "outside the Euler-Bernoulli" not in six.stderr  # the default six are inside
     assert "nselt = 20" in six.stderr  # the deck's own mesh is what pyBmodes solves on
+    # speeds given that do not reach rated: used as given, no margins, said so
+    low = run("campbell", str(BMI), "--rpm", "0:10:3", "--json")
+    data = json.loads(low.stdout)
+    assert data["rpm"] == [0.0, 5.0, 10.0] and data["margins"] == []
+    assert any("no margins: the rated speed 12.1 rpm lies outside" in n for n in data["notes"])
 
 
 def test_save_writes_files_that_read_back(tmp_path, sweep):

@@ -137,3 +137,28 @@ def test_ctrl_c_in_paper_is_one_line_without_worker_tracebacks(tmp_path):
     assert proc.stderr.rstrip().endswith("rotbeam: aborted")
     assert not out.exists()  # nothing installed, and no staging folder left beside it
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".paper.partial-")]
+
+
+def test_the_note_never_disturbs_a_compilation(monkeypatch):
+    """``main()`` registers the note once per process with the stderr of the moment; a
+    later compilation with that stream closed (a finished test's capture) still works."""
+    numba = pytest.importorskip("numba")
+    import rotbeam.cli._common as common
+
+    closed = io.StringIO()
+    closed.close()
+    monkeypatch.setattr(sys, "stderr", closed)
+    monkeypatch.setattr(common, "_COMPILE_NOTE", [])
+    listener = compile_note()
+    assert compile_note() is listener  # one listener per process
+    try:
+
+        @numba.njit(cache=False)
+        def square(x):
+            return x * x
+
+        assert square(3) == 9
+    finally:
+        from numba.core import event
+
+        event.unregister("numba:compile", listener)

@@ -237,18 +237,24 @@ class ProgressReporter:
             self._write(f"{stamp} {message} {done}/{total}{left}", final=False)
 
 
+_COMPILE_NOTE: list[Any] = []  # the listener main() registered (one per process)
+
+
 def compile_note(stream: Any = None) -> Any:
     """Say once on ``stream`` (stderr) when the numerical kernels compile on first use.
 
     Numba compiles rotbeam's kernels the first time they run and caches them; that first
     run takes seconds longer (15 s for the N-mode kernels) with nothing else to show. A
     listener on Numba's compile event prints one note at the first compilation (cache
-    loads do not trigger it). Does nothing when Numba is not installed.
+    loads do not trigger it). Does nothing when Numba is not installed. Without a
+    ``stream`` the note goes to the ``sys.stderr`` of the moment, and one listener serves
+    every call in the process; a note that cannot be written is dropped (the
+    compilation itself is never disturbed).
 
     Parameters
     ----------
     stream : file, optional
-        Where to write (default ``sys.stderr``).
+        Where to write (default ``sys.stderr`` when the note is written).
 
     Returns
     -------
@@ -259,23 +265,31 @@ def compile_note(stream: Any = None) -> Any:
         from numba.core import event
     except ImportError:  # pragma: no cover - numba is a dependency
         return None
-    out = stream if stream is not None else sys.stderr
+    if stream is None and _COMPILE_NOTE:
+        return _COMPILE_NOTE[0]
 
     class _FirstCompile(event.Listener):
         said = False
 
         def on_start(self, ev: Any) -> None:
-            if not self.said:
-                self.said = True
+            if self.said:
+                return
+            self.said = True
+            out = stream if stream is not None else sys.stderr
+            try:
                 out.write(
                     "rotbeam: note: compiling the numerical kernels on first use (once; "
                     "later runs load them from the cache)\n"
                 )
                 out.flush()
+            except (OSError, ValueError):  # a closed or broken stream: no note
+                pass
 
         def on_end(self, ev: Any) -> None:
             pass
 
     listener = _FirstCompile()
     event.register("numba:compile", listener)
+    if stream is None:
+        _COMPILE_NOTE.append(listener)
     return listener

@@ -265,12 +265,18 @@ def campbell_cmd(
     speeds = sorted(
         parse_speeds(values, op.rated_rpm if op else None, top=DEFAULT_TOP if not values else 1.0)
     )
-    added = []
-    if op is not None:  # the sweep must span the operating range
-        for r in (op.low, op.rated_rpm):
-            if not speeds[0] <= r <= speeds[-1]:
-                speeds = sorted({*speeds, r})
-                added.append(r)
+    notes = []
+    if op is not None and not speeds[0] <= op.rated_rpm <= speeds[-1]:
+        notes.append(
+            f"no margins: the rated speed {op.rated_rpm:g} rpm lies outside the speeds given "
+            f"({speeds[0]:g} to {speeds[-1]:g} rpm); widen --rpm to reach it"
+        )
+        op = None
+    if exclusion_percent is not None and op is None:
+        raise InputError(
+            "exclusion-percent: needs a rated speed inside the speeds (give --rated-rpm and "
+            "an --rpm range that reaches it)"
+        )
     with serial_blas():  # small dense eigenproblems; as rotbeam blade (same numbers)
         result = campbell(
             blade,
@@ -284,23 +290,24 @@ def campbell_cmd(
             title=blade_title(blade),
         )
     written = result.save(out_dir) if out_dir else []
-    notes = validity_notes(result.validity)
+    ex = result.exclusion
+    if ex is not None and ex["rpm_range"][0] > (op.low if op else 0.0):
+        notes.append(
+            f"the bands are checked from {ex['rpm_range'][0]:g} rpm, the first speed given, "
+            f"not from the cut-in {op.low if op else 0.0:g} rpm"
+        )
+    notes += validity_notes(result.validity)
     note = mesh_note(blade)
     if note:
         notes.append(note)
-    if added:
-        notes.append(
-            "added " + ", ".join(f"{r:g}" for r in added) + " rpm to the speeds: the sweep "
-            "spans the operating range"
-        )
-    if as_json:
-        echo_json(result.to_dict())
+    if as_json:  # one JSON object on stdout: the notes are in it
+        echo_json({**result.to_dict(), "notes": notes})
     else:
         _print_campbell(result, blade.name)
         for path in written:
             click.echo(f"wrote {path}")
-    for text in notes:
-        click.echo(f"rotbeam: note: {text}", err=True)
+        for text in notes:
+            click.echo(f"rotbeam: note: {text}", err=True)
     if result.status != "ok":
         click.echo(f"rotbeam: warning: {result.status}: {result.message}", err=True)
 
@@ -411,8 +418,12 @@ def modes_cmd(
     result = solver.modes(speed, n)
     validity = [x.to_dict() for x in mode_validity(result)]
     written = result.save(out_dir) if out_dir else []
-    if as_json:
-        echo_json({**result.to_dict(shapes=True), "validity": validity})
+    notes = validity_notes(validity)
+    note = mesh_note(blade)
+    if note:
+        notes.append(note)
+    if as_json:  # one JSON object on stdout: the notes are in it
+        echo_json({**result.to_dict(shapes=True), "validity": validity, "notes": notes})
     else:
         click.echo(f"{blade.name} at {result.rpm:g} rpm: status {result.status}")
         for mode in result.summary():
@@ -421,11 +432,7 @@ def modes_cmd(
             click.echo(f"  {mode['label']:<10s} {mode['frequency_hz']:10.5f} Hz   {shares}")
         for path in written:
             click.echo(f"wrote {path}")
-    notes = validity_notes(validity)
-    note = mesh_note(blade)
-    if note:
-        notes.append(note)
-    for text in notes:
-        click.echo(f"rotbeam: note: {text}", err=True)
+        for text in notes:
+            click.echo(f"rotbeam: note: {text}", err=True)
     if result.status != "ok":
         click.echo(f"rotbeam: warning: {result.status}: {result.message}", err=True)

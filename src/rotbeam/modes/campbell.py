@@ -478,11 +478,6 @@ def campbell(
             f"rated_rpm: {operating.rated_rpm:g} rpm lies outside the swept speeds "
             f"[{speeds[0]:g}, {speeds[-1]:g}] rpm; sweep up to it"
         )
-    if operating is not None and operating.low < speeds[0]:
-        raise InputError(
-            f"cut_in_rpm: the operating range starts at {operating.low:g} rpm, below the "
-            f"first swept speed {speeds[0]:g} rpm; sweep from it"
-        )
     solver = BladeSolver(blade, discretisation)
     n = v.integer("modes", n_modes, minimum=1, maximum=solver.matrices.size)
     reduced, lam_all, coords, reduction_error, full_solves = _solve_samples(

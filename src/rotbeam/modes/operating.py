@@ -283,14 +283,15 @@ def exclusion_check(
     Returns
     -------
     check : dict
-        ``percent``, ``rpm_range`` and ``violations``: per stretch ``mode``,
+        ``percent``, ``rpm_range`` (the operating range, from the first sampled speed
+        when it starts below it) and ``violations``: per stretch ``mode``,
         ``harmonic``, ``rpm_from``, ``rpm_to``, ``closest_margin_percent`` (0 where it
         crosses the line, else the smaller at its ends) and ``crosses_line``.
     converged : bool
         ``False`` when a search for a band edge stopped at its iteration cap.
     """
     x = percent / 100.0
-    lo, hi = operating.low, operating.rated_rpm
+    lo, hi = max(operating.low, float(modes.rpm[0])), operating.rated_rpm
     edges = {(h, k): (1.0 + k * x) * h / 60.0 for h in harmonics for k in (-1, 1)}
     bounds, converged = mode_crossings(modes, labels, f, df, edges)
     violations = []
