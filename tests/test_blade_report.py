@@ -68,9 +68,12 @@ def test_summary_holds_campbell_backbones_adjudication_ignored():
     summary = json.loads((out / "summary.json").read_text())
     assert {"campbell", "backbones", "adjudication", "ignored"} <= set(summary)
     # the same object as rotbeam campbell --json at the same speeds and modes
+    speeds = ",".join(repr(x) for x in summary["campbell"]["rpm"])
+    assert summary["campbell"]["rpm"][-1] == pytest.approx(1.2 * 12.1)  # 0 to 1.2 x rated
     cli_campbell = json.loads(
-        invoke("campbell", NREL5MW, "--rpm", "0:12.1:5", "--modes", "4", "--json").output
+        invoke("campbell", NREL5MW, "--rpm", speeds, "--modes", "4", "--json").stdout
     )
+    assert cli_campbell.pop("notes")  # the command's notes (here: the deck's own mesh)
     assert summary["campbell"] == cli_campbell
     assert summary["adjudication"] is None
     assert (
@@ -104,13 +107,25 @@ def test_adjudication_with_exact_points():
     single = [s for s in adj["summary"] if s["kind"] == "single"]
     pm = [s for s in single if s["model"] == "PM"]
     assert all(s["max_abs_error"] < 1e-12 for s in pm)  # the stand-in is PM's own values
-    first = [v for v in adj["verdicts"] if v.startswith("Flapwise, single-mode:")][0]
-    assert first.startswith("Flapwise, single-mode: PM follows the exact beam best")
-    # every percentage in the ranking sentence is one of the summary's numbers
-    cited = re.findall(r"([A-Z]+) \(([-+0-9.e]+) %\)", first)
+    first = [v for v in adj["verdicts"] if v.startswith("Flapwise, single-mode, from ")][0]
+    # the evidence: two points of the 1st flap at 12.1 rpm (the third has no exact value)
+    assert first.startswith(
+        "Flapwise, single-mode, from 3 points: 1st flap at 12.1 rpm, tip deflections 0, 4.88, "
+        "9.76 % of L: PM follows the exact beam best"
+    ), first
+    # every percentage of the ranking is one of the summary's numbers, in % (never a fraction)
+    cited = re.findall(
+        r"\b(CM|PM|KM|KPM) (?:follows the exact beam best )?\((?:largest frequency error )?"
+        r"([-+0-9.e]+) % and (?:amplitude-dependence error )?([-+0-9.e]+) %\)",
+        first,
+    )
     flap = {s["model"]: s for s in single if s["direction"] == "flap"}
-    for model, value in cited:
-        assert float(value) == pytest.approx(100 * flap[model]["max_abs_shift_error"], rel=5e-3)
+    assert {m for m, *_ in cited} == set(flap)
+    for model, err, shift in cited:
+        assert float(err) == pytest.approx(100 * flap[model]["max_abs_error"], rel=5e-3, abs=1e-9)
+        assert float(shift) == pytest.approx(
+            100 * flap[model]["max_abs_shift_error"], rel=5e-3, abs=1e-9
+        )
     assert [p["label"] for p in adj["skipped"]] == ["2nd flap"]
     page = (out / "report.html").read_text()
     assert 'id="adjudication-summary"' in page and "PM follows the exact beam best" in page
@@ -285,3 +300,105 @@ def test_compute_writes_each_point_and_resumes(tmp_path, monkeypatch):
         p.to_dict() for p in source.points
     ]
     assert "rotbeam reference --blade" in source.provenance["command"]
+
+
+# The output folder: refused when not empty, replaced whole with --force, listed in full.
+
+
+def _listed(out: Path) -> set[str]:
+    summary = json.loads((out / "summary.json").read_text())
+    return {f["path"] for f in summary["files"]} | {"summary.json"}
+
+
+def _present(out: Path) -> set[str]:
+    return {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}
+
+
+def test_out_folder_is_refused_when_not_empty_and_replaced_whole_with_force(tmp_path):
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "summary.json").write_text('{"generator": "rotbeam paper"}')
+    (out / "report.html").write_text("the paper's report")
+    result = invoke("blade", NREL5MW, "--out", out, "--quick")
+    assert result.exit_code == 2
+    assert "is not empty (it holds an earlier rotbeam output); pass --force" in result.output
+    assert (out / "report.html").read_text() == "the paper's report"  # untouched
+    # a full report, then a quick one over it: nothing of the full one is left
+    full = invoke("blade", NREL5MW, "--out", out, "--force", "--reference", "none")
+    assert full.exit_code == 0, full.output
+    assert "campbell.svg" in _present(out) and _listed(out) == _present(out)
+    quick = invoke("blade", NREL5MW, "--out", out, "--quick", "--force", "--reference", "none")
+    assert quick.exit_code == 0, quick.output
+    assert _listed(out) == _present(out)
+    assert not {"campbell.svg", "campbell.nc", "mode_shapes.svg"} & _present(out)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["generator"] == "rotbeam blade"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".report.")]
+
+
+def test_a_folder_of_someone_elses_files_keeps_them_with_force(tmp_path):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("keep me")
+    assert invoke("blade", NREL5MW, "--out", out, "--quick").exit_code == 2
+    assert invoke("blade", NREL5MW, "--out", out, "--quick", "--force").exit_code == 0
+    assert (out / "notes.txt").read_text() == "keep me" and (out / "report.html").is_file()
+
+
+def test_report_gives_errors_in_percent_with_their_evidence():
+    out = report(True)
+    summary = json.loads((out / "summary.json").read_text())
+    page = (out / "report.html").read_text()
+    assert "Errors (fractions)" not in page and "largest error (%)" in page
+    edge_km = next(
+        s for s in summary["adjudication"]["summary"]
+        if (s["direction"], s["model"], s["kind"]) == ("edge", "KM", "single")
+    )  # fmt: skip
+    assert f"<td>{100 * edge_km['max_abs_error']:.6g}</td>" in page
+    assert "3 points: 1st edge at 12.1 rpm, tip deflections 0, 4.88, 9.76 % of L" in page
+    assert "uniform-beam verdict" not in page
+    # the Campbell section: margins at rated as a table, in %
+    camp = summary["campbell"]
+    m = next(x for x in camp["margins"] if (x["mode"], x["harmonic"]) == ("1st flap", 3))
+    assert m["margin_percent"] == pytest.approx(22.88, abs=0.01)
+    assert 'id="margins"' in page and "<td>22.88</td>" in page
+
+
+def test_ignored_inputs_state_their_effect_from_the_file():
+    """Torsion: no effect on the bending modes while every offset is zero, an effect once
+    one is not; the axial stiffness: the root strain it allows. From the numbers."""
+    from rotbeam.blade.description import IgnoredInput
+    from rotbeam.studies.blade.naming import ignored_effects
+
+    blade = load_blade(NREL5MW)
+    effects = {e["name"]: e for e in ignored_effects(blade, 12.1)}
+    assert "every offset is zero" in effects["tor_stff"]["effect"]
+    assert effects["tor_stff"]["changes_answer"] is False
+    assert effects["cg_offst"]["effect"] == "none: zero everywhere in the file"
+    strain = float(effects["axial_stff"]["effect"].split("allows is ")[1].split()[0])
+    assert 1e-14 < strain < 1e-10  # a 1e16 N stand-in: nothing stretches
+    offset = tuple(
+        IgnoredInput("cg_offst", 0.2, i.reason) if i.name == "cg_offst" else i
+        for i in blade.ignored
+    )
+    turned = {e["name"]: e for e in ignored_effects(blade.replace(ignored=offset), 12.1)}
+    assert turned["tor_stff"]["changes_answer"] is True
+    assert "cg_offst couple torsion to bending" in turned["tor_stff"]["effect"]
+    assert turned["cg_offst"]["changes_answer"] is True
+
+
+def test_no_adjudication_reasons_do_not_contradict_each_other(tmp_path, monkeypatch):
+    import rotbeam.studies.blade.exact as exact
+    from rotbeam.studies.blade.study import BladeStudyOptions, run_blade_study
+
+    blade = load_blade(_other_blade(tmp_path))
+    for installed in (True, False):
+        monkeypatch.setattr(exact, "exudyn_installed", lambda v=installed: v)
+        source = exact.exact_points_for(blade, "auto", out_dir=tmp_path, quick=True)
+        study = run_blade_study(blade, BladeStudyOptions.quick(), exact=source)
+        reason = study.adjudication_reason
+        if installed:
+            assert "rerun without --quick" in reason and "pip install" not in reason
+        else:
+            assert "pip install 'rotbeam[reference]'" in reason and "--quick" not in reason
+        assert "--exact FILE" in reason

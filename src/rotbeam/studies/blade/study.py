@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,20 +23,33 @@ from ...frequency.blade import BladeBackbone, blade_backbone
 from ...frequency.blade_adjudication import BladeAdjudication, adjudicate_blade
 from ...frequency.blade_points import ExactBeamPoint
 from ...models.variants import VARIANTS
-from ...modes.campbell import CampbellResult, campbell
+from ...modes.campbell import CampbellResult, OperatingRange, campbell
 from ...modes.fem import Discretisation
-from ...modes.rotating import DEFAULT_MODES, BladeModes, unused_inputs
+from ...modes.rotating import DEFAULT_MODES, BladeModes
+from ..report import signed_pct
 from .exact import INSTALL_HINT, ExactSource, exudyn_installed
+from .naming import blade_title, ignored_effects
+from .verdicts import summary as adjudication_summary
+from .verdicts import verdicts
 
-__all__ = ["BladeStudyOptions", "BladeStudy", "run_blade_study", "backbone_sentences"]
+__all__ = [
+    "BladeStudyOptions",
+    "BladeStudy",
+    "backbone_sentences",
+    "ignored_effects",
+    "run_blade_study",
+]
+
+Progress = Callable[[str, int, int, str], None]
+"""``progress(stage, done, total, message)`` (as the paper study's)."""
 
 log = logging.getLogger(__name__)
 
-REFERENCE_HINT = (
-    "run 'rotbeam blade FILE --out DIR' with the reference extra installed "
-    f"({INSTALL_HINT}) to compute exact-beam points, or give --exact FILE: a JSON list of "
-    "exact-beam points (direction, mode, rpm, tip_deflection_m, frequency_hz, status)"
+EXACT_FILE_HINT = (
+    "or give --exact FILE, a JSON list of exact-beam points (direction, mode, rpm, "
+    "tip_deflection_m, frequency_hz, status)"
 )
+"""The other way to an adjudication, named after every reason there is none."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -46,12 +59,21 @@ class BladeStudyOptions:
     Parameters
     ----------
     rpm : float or None
-        Held rotor speed of the backbones (rpm); ``None``: the file's (0 if none).
+        Held rotor speed of the backbones (rpm); ``None``: the rated speed.
+    rated_rpm : float or None
+        Rated rotor speed (rpm), where the Campbell margins are taken; ``None``: the file's
+        rotor speed.
+    cut_in_rpm : float or None
+        Cut-in rotor speed (rpm); ``None``: not known (the operating range starts at 0).
+    exclusion_percent : float or None
+        Half-width of the Campbell exclusion bands (%); ``None``: no band check.
     campbell_rpm : tuple of float or None
-        Speeds of the Campbell diagram; ``None``: 0 to the file's speed in
-        ``campbell_count`` steps (as ``rotbeam campbell``).
+        Speeds of the Campbell diagram; ``None``: 0 to ``campbell_top`` times the rated
+        speed in ``campbell_count`` steps.
     campbell_count : int
         Speeds of the default Campbell range.
+    campbell_top : float
+        End of the default Campbell range, as a multiple of the rated speed.
     n_modes : int
         Modes of the Campbell diagram, the mode shapes and the basis.
     backbone_modes : int
@@ -75,8 +97,12 @@ class BladeStudyOptions:
     """
 
     rpm: float | None = None
+    rated_rpm: float | None = None
+    cut_in_rpm: float | None = None
+    exclusion_percent: float | None = None
     campbell_rpm: tuple[float, ...] | None = None
     campbell_count: int = 11
+    campbell_top: float = 1.2
     n_modes: int = DEFAULT_MODES
     backbone_modes: int = 4
     max_tip_percent: float = 10.0
@@ -89,6 +115,7 @@ class BladeStudyOptions:
 
     def __post_init__(self) -> None:
         v.integer("campbell_count", self.campbell_count, minimum=2, maximum=1000)
+        v.real("campbell_top", self.campbell_top, minimum=1.0, strict=False, maximum=10.0)
         v.integer("n_modes", self.n_modes, minimum=1, maximum=40)
         v.integer("backbone_modes", self.backbone_modes, minimum=1, maximum=self.n_modes)
         v.real("max_tip_percent", self.max_tip_percent, minimum=0.0, maximum=50.0)
@@ -168,7 +195,14 @@ class BladeStudy:
 
     @property
     def ignored(self) -> list[dict[str, Any]]:
-        return [item.to_dict() for item in unused_inputs(self.blade)]
+        """The inputs the model does not use, each with its effect on the answer.
+
+        Returns
+        -------
+        list of dict
+            :func:`ignored_effects` of the blade at the held speed.
+        """
+        return ignored_effects(self.blade, self.rpm)
 
     def summary(self) -> dict[str, Any]:
         """The ``summary.json`` payload.
@@ -203,6 +237,8 @@ class BladeStudy:
             if self.adjudication is None
             else {
                 **self.adjudication.to_dict(),
+                "summary": adjudication_summary(self.adjudication, b.length),
+                "verdicts": verdicts(self.adjudication, b.length),
                 "source": None if self.exact_source is None else self.exact_source.to_dict(),
             },
             "adjudication_reason": self.adjudication_reason,
@@ -231,11 +267,11 @@ def backbone_sentences(backbones: Sequence[BladeBackbone]) -> list[str]:
             if change == 0.0:
                 parts.append(f"{b.model} not at all")
             else:
-                parts.append(f"{b.model} {100 * change:+.3g} %")
+                parts.append(f"{b.model} {signed_pct(change)}")
             if np.isfinite(b.blade_frequency_hz) and b.blade_frequency_hz > 0:
                 off = b.frequency_hz[0] / b.blade_frequency_hz - 1.0
                 if abs(off) > 1e-6:
-                    offsets.append(f"{b.model} {100 * off:+.3g} %")
+                    offsets.append(f"{b.model} {signed_pct(off)}")
         kind = "single-mode" if n == 1 else f"{n}-mode"
         text = (
             f"{mode} at {first.rpm:g} rpm ({kind}): from zero to a tip deflection of "
@@ -250,12 +286,20 @@ def backbone_sentences(backbones: Sequence[BladeBackbone]) -> list[str]:
     return out
 
 
+def _quiet(stage: str, done: int, total: int, message: str = "") -> None:
+    log.debug("%s %d/%d %s", stage, done, total, message)
+
+
 def _adjudication(
-    blade: Blade, source: ExactSource, options: BladeStudyOptions, rpm: float
+    blade: Blade,
+    source: ExactSource,
+    options: BladeStudyOptions,
+    rpm: float,
+    step: Progress,
 ) -> tuple[BladeAdjudication | None, str | None]:
     exact = source.points
     if exact is None:
-        return None, f"{source.reason}; {REFERENCE_HINT}"
+        return None, f"{source.reason}; {EXACT_FILE_HINT}"
     if not exact:
         return None, "the exact-beam point file holds no points"
     if not options.adjudication_all_speeds:
@@ -264,7 +308,12 @@ def _adjudication(
     top = max(p.mode for p in exact)
     n = max(options.n_modes, top * 2)
     adj = adjudicate_blade(
-        blade, exact, models=options.models, n_modes=n, nmode=options.adjudication_nmode
+        blade,
+        exact,
+        models=options.models,
+        n_modes=n,
+        nmode=options.adjudication_nmode,
+        progress=lambda done, total: step("adjudication", done, total, "modes and speeds"),
     )
     return adj, None
 
@@ -288,6 +337,7 @@ def run_blade_study(
     *,
     exact: Sequence[ExactBeamPoint] | ExactSource | None = None,
     discretisation: Discretisation = Discretisation(),
+    progress: Progress | None = None,
 ) -> BladeStudy:
     """Compute everything the blade report shows.
 
@@ -302,46 +352,76 @@ def run_blade_study(
         without them the adjudication is ``None`` with the reason.
     discretisation : Discretisation
         Finite-element mesh.
+    progress : callable, optional
+        ``progress(stage, done, total, message)``: each part starts with ``(stage, 0, 1,
+        title)`` and ends with ``(stage, 1, 1, result)``, steps in between have
+        ``total > 1`` (the CLI's progress display; the library itself only logs).
 
     Returns
     -------
     BladeStudy
         The numbers and sentences of the report.
     """
+    step = progress or _quiet
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
-    rpm = options.rpm if options.rpm is not None else (blade.rotor_speed or 0.0)
+    operating = OperatingRange.of_blade(
+        blade, rated_rpm=options.rated_rpm, cut_in_rpm=options.cut_in_rpm
+    )
+    rated = operating.rated_rpm if operating is not None else None
+    rpm = options.rpm if options.rpm is not None else (rated or 0.0)
     rpm = v.real("rpm", rpm, minimum=0.0, strict=False)
     if options.campbell_rpm is not None:
         speeds = sorted(float(x) for x in options.campbell_rpm)
     else:
-        top = blade.rotor_speed or rpm or 0.0
+        top = options.campbell_top * (rated or rpm or 0.0)
         n = options.campbell_count  # as rotbeam campbell's default range
         speeds = [top * i / (n - 1) for i in range(n)] if top > 0 else [0.0]
-    camp = campbell(blade, speeds, n_modes=options.n_modes, discretisation=discretisation)
+    step("campbell", 0, 1, f"Campbell diagram, {len(speeds)} speeds")
+    camp = campbell(
+        blade,
+        speeds,
+        n_modes=options.n_modes,
+        discretisation=discretisation,
+        operating=operating,
+        exclusion_percent=options.exclusion_percent,
+        title=blade_title(blade),
+    )
     timings["campbell"] = time.perf_counter() - t0
+    step("campbell", 1, 1, f"{len(camp.crossings)} crossings, status {camp.status}")
     t1 = time.perf_counter()
+    step("backbones", 0, 1, f"modes and backbones at {rpm:g} rpm")
     basis = blade_basis(blade, rpm, n_modes=options.n_modes, discretisation=discretisation)
     modes = basis.modes
     if modes is None:  # blade_basis always solves the blade's own modes
         raise RuntimeError("blade_basis returned no modes")
     tips = np.linspace(0.0, options.max_tip_percent / 100.0 * blade.length, options.tip_points)
-    backbones = []
-    for i in range(1, options.backbone_modes + 1):
-        for model in options.models:
-            backbones.append(blade_backbone(basis, model, i, rpm, tips))
+    plan = [(i, model, 1) for i in range(1, options.backbone_modes + 1) for model in options.models]
     if options.n_modes_nmode > 1:
-        coarse = np.linspace(0.0, tips[-1], options.nmode_points)
-        for i in range(1, min(options.backbone_modes, options.n_modes_nmode) + 1):
-            for model in options.models:
-                backbones.append(
-                    blade_backbone(basis, model, i, rpm, coarse, n_modes=options.n_modes_nmode)
-                )
+        top = min(options.backbone_modes, options.n_modes_nmode)
+        plan += [(i, m, options.n_modes_nmode) for i in range(1, top + 1) for m in options.models]
+    coarse = np.linspace(0.0, tips[-1], options.nmode_points)
+    backbones = []
+    for k, (i, model, n) in enumerate(plan):
+        step("backbones", k, len(plan), f"{model} mode {i}, {n} mode(s)")
+        backbones.append(
+            blade_backbone(basis, model, i, rpm, tips)
+            if n == 1
+            else blade_backbone(basis, model, i, rpm, coarse, n_modes=n)
+        )
     timings["backbones"] = time.perf_counter() - t1
+    step("backbones", 1, 1, f"{len(backbones)} backbones")
     t2 = time.perf_counter()
     source = _as_source(exact)
-    adjudication, reason = _adjudication(blade, source, options, rpm)
+    step("adjudication", 0, 1, "models against the exact beam")
+    adjudication, reason = _adjudication(blade, source, options, rpm, step)
     timings["adjudication"] = time.perf_counter() - t2
+    step(
+        "adjudication",
+        1,
+        1,
+        "none" if adjudication is None else f"{len(adjudication.rows)} model values",
+    )
     return BladeStudy(
         blade,
         options,
