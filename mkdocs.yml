@@ -22,6 +22,7 @@ nav:
       - Shortening models on your blade: blade-shortening.md
       - Exact reference for your blade: blade-reference.md
       - Adjudication on the NREL 5MW blade: blade-adjudication.md
+      - ElastoDyn mode shapes: elastodyn.md
   - The paper's beam:
       - Theory: theory.md
       - Errata: errata.md
@@ -35,6 +36,7 @@ nav:
       - Parameter sweeps: sweeps.md
       - Examples: examples.md
       - API reference: api.md
+      - Architecture: architecture.md
 extra_css:
   - css/math.css
 markdown_extensions:

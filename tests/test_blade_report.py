@@ -402,3 +402,22 @@ def test_no_adjudication_reasons_do_not_contradict_each_other(tmp_path, monkeypa
         else:
             assert "pip install 'rotbeam[reference]'" in reason and "--quick" not in reason
         assert "--exact FILE" in reason
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--max-tip-deflection", "40"], "max_tip_deflection: must be in (0, 30.75] m, got 40 m"),
+        (
+            ["--max-tip-deflection-percent", "60"],
+            "max_tip_deflection_percent: must be in (0, 50] %, got 60 %",
+        ),
+        (["--max-tip-deflection", "3", "--max-tip-deflection-percent", "5"], "not both"),
+    ],
+)
+def test_the_tip_deflection_is_metres_with_a_percent_form_of_its_own(tmp_path, args, needle):
+    """As every blade command: the backbones' largest tip deflection in metres, or in % of L
+    under its own name; out of range, one line that names the unit."""
+    result = invoke("blade", NREL5MW, "--out", tmp_path / "r", "--quick", *args)
+    assert result.exit_code == 2
+    assert needle in result.stderr and len(result.stderr.strip().splitlines()) == 1

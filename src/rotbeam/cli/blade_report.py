@@ -6,6 +6,8 @@ import time
 
 import click
 
+from .. import _validate
+from ..errors import InputError
 from ..studies.blade.exact import (
     COMPUTE_MODES,
     COMPUTE_TIP_PERCENT,
@@ -50,10 +52,18 @@ from ._common import ProgressReporter, handle_input_errors
     help="Flag every mode within +-X % of an excitation line in the operating range.",
 )
 @click.option(
-    "--max-tip",
-    type=click.FloatRange(min=0.0, max=50.0, min_open=True),
+    "--max-tip-deflection",
+    "max_tip_m",
+    type=float,
     default=None,
-    help="Largest tip deflection of the backbones (% of the blade length); default 10.",
+    help="Largest tip deflection of the backbones (m); default 10 % of the blade length.",
+)
+@click.option(
+    "--max-tip-deflection-percent",
+    "max_tip",
+    type=float,
+    default=None,
+    help="The same in % of the blade length, instead of --max-tip-deflection.",
 )
 @click.option(
     "--n-modes",
@@ -101,6 +111,7 @@ def blade_cmd(
     rated_rpm,
     cut_in_rpm,
     exclusion_percent,
+    max_tip_m,
     max_tip,
     nmode,
     exact_file,
@@ -140,8 +151,16 @@ def blade_cmd(
         "exclusion_percent": exclusion_percent,
         "n_modes_nmode": nmode,
     }
-    if max_tip is not None:
-        changes["max_tip_percent"] = max_tip
+    if max_tip_m is not None and max_tip is not None:
+        raise InputError("max-tip-deflection: give it in m or in percent of L, not both")
+    if max_tip_m is not None:
+        top = 0.5 * blade.length  # the models' expansions hold to tip/L = 0.5
+        m = _validate.real("max_tip_deflection", max_tip_m, minimum=0.0, maximum=top, unit="m")
+        changes["max_tip_percent"] = 100.0 * m / blade.length
+    elif max_tip is not None:
+        changes["max_tip_percent"] = _validate.real(
+            "max_tip_deflection_percent", max_tip, minimum=0.0, maximum=50.0, unit="%"
+        )
     options = BladeStudyOptions.quick(**changes) if quick else BladeStudyOptions(**changes)
     if exact_file:
         exact = ExactSource(load_exact_points(exact_file), "file", provenance={"path": exact_file})
