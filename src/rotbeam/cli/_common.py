@@ -6,7 +6,7 @@ import functools
 import inspect
 import re
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import click
@@ -80,6 +80,25 @@ def json_option(func: Callable) -> Callable:
     return click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")(func)
 
 
+def out_dir_option(
+    text: str, *, required: bool = False, default: str | None = None
+) -> Callable[[Callable], Callable]:
+    """``--out DIR``: the folder a command writes its files to (parameter ``out_dir``).
+
+    ``text`` is the option's help (what the command writes there); a ``default`` folder
+    is shown in ``--help``.
+    """
+    shown: dict[str, Any] = {} if default is None else {"default": default, "show_default": True}
+    return click.option(
+        "--out",
+        "out_dir",
+        type=click.Path(file_okay=False),
+        required=required,
+        help=text,
+        **shown,
+    )
+
+
 def resolve_beam(beam_file: str | None) -> BeamHub:
     return TABLE2 if beam_file is None else load_beam(beam_file)
 
@@ -104,6 +123,18 @@ def range_text(values: Any) -> str:
 
 def echo_json(payload: dict) -> None:
     click.echo(json_text(payload))
+
+
+def echo_written(paths: Iterable[Any]) -> None:
+    """One ``wrote PATH`` line on stdout per file written."""
+    for path in paths:
+        click.echo(f"wrote {path}")
+
+
+def echo_notes(notes: Iterable[str]) -> None:
+    """One ``rotbeam: note: ...`` line on stderr per note."""
+    for text in notes:
+        click.echo(f"rotbeam: note: {text}", err=True)
 
 
 MAX_RANGE_COUNT = 10_000

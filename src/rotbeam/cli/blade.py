@@ -11,7 +11,15 @@ from ..errors import InputError
 from ..limits import BLADE_RANGES
 from ..modes.campbell import HARMONICS, CampbellOptions
 from ..modes.rotating import DEFAULT_MODES
-from ._common import echo_json, handle_input_errors, json_option, parse_range
+from ._common import (
+    echo_json,
+    echo_notes,
+    echo_written,
+    handle_input_errors,
+    json_option,
+    out_dir_option,
+    parse_range,
+)
 
 _FILE = click.Path(dir_okay=False)
 DEFAULT_COUNT = 25
@@ -110,7 +118,7 @@ def _blade_options(func):
     return func
 
 
-def mesh_note(blade) -> str | None:
+def _mesh_note(blade) -> str | None:
     """Why a BModes deck's own answer differs from rotbeam's (its mesh), or ``None``."""
     from ..studies.blade.naming import deck_mesh_elements
 
@@ -130,7 +138,22 @@ def _percent(x: float) -> str:
     return f"{x:.2g} %" if x <= 50.0 else "over 50 %"
 
 
-def validity_notes(records: list[dict]) -> list[str]:
+def blade_notes(blade, validity: list[dict]) -> list[str]:
+    """The notes on a blade's modes: those outside the beam model, then the deck's mesh."""
+    notes = _validity_notes(validity)
+    note = _mesh_note(blade)
+    if note:
+        notes.append(note)
+    return notes
+
+
+def _warn_status(result) -> None:
+    """``rotbeam: warning: STATUS: MESSAGE`` on stderr when ``result`` is not ok."""
+    if result.status != "ok":
+        click.echo(f"rotbeam: warning: {result.status}: {result.message}", err=True)
+
+
+def _validity_notes(records: list[dict]) -> list[str]:
     """Notes on the modes the beam model does not describe (estimated shear > 1 %)."""
     bad = [r for r in records if r["within_model"] is False]
     if not bad:
@@ -214,13 +237,7 @@ def _range_lines(op, count_note: str) -> list[str]:
     help="Reduced basis checked against a full solve, or the full model at every speed.",
 )
 @_blade_options
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write PNG/SVG, CSV (frequencies, crossings, margins), NetCDF and JSON here.",
-)
+@out_dir_option("Write PNG/SVG, CSV (frequencies, crossings, margins), NetCDF and JSON here.")
 @json_option
 @handle_input_errors
 def campbell_cmd(
@@ -296,20 +313,14 @@ def campbell_cmd(
             f"the bands are checked from {ex['rpm_range'][0]:g} rpm, the first speed given, "
             f"not from the cut-in {op.low if op else 0.0:g} rpm"
         )
-    notes += validity_notes(result.validity)
-    note = mesh_note(blade)
-    if note:
-        notes.append(note)
+    notes += blade_notes(blade, result.validity)
     if as_json:  # one JSON object on stdout: the notes are in it
         echo_json({**result.to_dict(), "notes": notes})
     else:
         _print_campbell(result, blade.name)
-        for path in written:
-            click.echo(f"wrote {path}")
-        for text in notes:
-            click.echo(f"rotbeam: note: {text}", err=True)
-    if result.status != "ok":
-        click.echo(f"rotbeam: warning: {result.status}: {result.message}", err=True)
+        echo_written(written)
+        echo_notes(notes)
+    _warn_status(result)
 
 
 def _print_campbell(result, name: str) -> None:
@@ -378,13 +389,7 @@ def _print_campbell(result, name: str) -> None:
     help="Modes computed and tracked, lowest first.",
 )
 @_blade_options
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write the shapes (JSON, CSV) and their figure (PNG/SVG) here.",
-)
+@out_dir_option("Write the shapes (JSON, CSV) and their figure (PNG/SVG) here.")
 @json_option
 @handle_input_errors
 def modes_cmd(
@@ -418,10 +423,7 @@ def modes_cmd(
     result = solver.modes(speed, n)
     validity = [x.to_dict() for x in mode_validity(result)]
     written = result.save(out_dir) if out_dir else []
-    notes = validity_notes(validity)
-    note = mesh_note(blade)
-    if note:
-        notes.append(note)
+    notes = blade_notes(blade, validity)
     if as_json:  # one JSON object on stdout: the notes are in it
         echo_json({**result.to_dict(shapes=True), "validity": validity, "notes": notes})
     else:
@@ -430,9 +432,6 @@ def modes_cmd(
             p = mode["participation"]
             shares = "  ".join(f"{k} {p[k]:.3f}" for k in p)
             click.echo(f"  {mode['label']:<10s} {mode['frequency_hz']:10.5f} Hz   {shares}")
-        for path in written:
-            click.echo(f"wrote {path}")
-        for text in notes:
-            click.echo(f"rotbeam: note: {text}", err=True)
-    if result.status != "ok":
-        click.echo(f"rotbeam: warning: {result.status}: {result.message}", err=True)
+        echo_written(written)
+        echo_notes(notes)
+    _warn_status(result)

@@ -14,18 +14,12 @@ from ..studies.blade.exact import (
     INSTALL_HINT,
     REFERENCE_CHOICES,
 )
-from ._common import ProgressReporter, handle_input_errors
+from ._common import ProgressReporter, echo_notes, echo_written, handle_input_errors, out_dir_option
 
 
 @click.command("blade", short_help="Report for a blade: Campbell, shapes, nonlinear frequencies.")
 @click.argument("blade_file", type=click.Path(dir_okay=False))
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    required=True,
-    help="Output folder for report.html, summary.json, figures and data.",
-)
+@out_dir_option("Output folder for report.html, summary.json, figures and data.", required=True)
 @click.option(
     "--rpm",
     type=float,
@@ -138,7 +132,7 @@ def blade_cmd(
         write_blade_report,
     )
     from ..studies.blade.exact import EXACT_POINTS_FILE
-    from .blade import mesh_note, rotor_speed, validity_notes
+    from .blade import blade_notes, rotor_speed
 
     t0 = time.perf_counter()
     io.check_output_folder(Path(out_dir), force=force, resumable=(EXACT_POINTS_FILE,))
@@ -181,14 +175,8 @@ def blade_cmd(
         formats = ("png",) if quick else ("png", "svg")
         paths = write_blade_report(study, out_dir, formats=formats, force=force, progress=progress)
         progress("report", 1, 1, "done")
-    for p in paths:
-        click.echo(f"wrote {p}")
-    notes = validity_notes(study.campbell.validity)
-    note = mesh_note(blade)
-    if note:
-        notes.append(note)
-    for text in notes:
-        click.echo(f"rotbeam: note: {text}", err=True)
+    echo_written(paths)
+    echo_notes(blade_notes(blade, study.campbell.validity))
     click.echo(f"{blade.name}: done in {time.perf_counter() - t0:.1f} s")
     if study.adjudication is None:
         click.echo(f"no adjudication: {study.adjudication_reason}")

@@ -22,6 +22,7 @@ from ._common import (
     json_option,
     library_default,
     model_option,
+    out_dir_option,
     parse_range,
     range_text,
     resolve_beam,
@@ -262,13 +263,10 @@ def frequency_cmd(
     show_default=True,
     help=f"Comma list from {', '.join(METHODS)}.",
 )
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    required=True,
-    help="Output folder for backbone_<model>_mode<mode>.csv (data), .json (run "
+@out_dir_option(
+    "Output folder for backbone_<model>_mode<mode>.csv (data), .json (run "
     "parameters), .png and .svg (figure).",
+    required=True,
 )
 @beam_option
 @_blade_options

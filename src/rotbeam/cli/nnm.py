@@ -15,6 +15,7 @@ from ._common import (
     json_option,
     mode_option,
     model_option,
+    out_dir_option,
     parse_range,
     resolve_beam,
 )
@@ -60,13 +61,7 @@ _DEFAULT_AMPLITUDES = "0:0.2:41"
     "--amplitudes, past folds in amplitude (internal-resonance tongues); the points are "
     "where the step control puts them.",
 )
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write nnm.csv, nnm.nc, nnm.json and the frequency-amplitude/-energy figures here.",
-)
+@out_dir_option("Write nnm.csv, nnm.nc, nnm.json and the frequency-amplitude/-energy figures here.")
 @beam_option
 @json_option
 @handle_input_errors

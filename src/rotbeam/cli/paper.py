@@ -6,17 +6,18 @@ import sys
 
 import click
 
-from ._common import ProgressReporter, beam_option, handle_input_errors, resolve_beam
+from ._common import (
+    ProgressReporter,
+    beam_option,
+    handle_input_errors,
+    out_dir_option,
+    resolve_beam,
+)
 
 
 @click.command("paper", short_help="Reproduce the paper: Tables 1-2, Figs. 3-15 and a report.")
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default="paper-output",
-    show_default=True,
-    help="Output folder (figures/, data/, summary.json, report.html).",
+@out_dir_option(
+    "Output folder (figures/, data/, summary.json, report.html).", default="paper-output"
 )
 @click.option("--quick", is_flag=True, help="Coarse grids and short simulations (seconds).")
 @click.option("--force", is_flag=True, help="Overwrite a non-empty output folder.")

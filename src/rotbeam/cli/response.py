@@ -21,6 +21,7 @@ from ._common import (
     library_default,
     mode_option,
     model_option,
+    out_dir_option,
     resolve_beam,
 )
 from ._common import speed_ratio as checked_speed_ratio
@@ -111,13 +112,7 @@ from ._common import speed_ratio as checked_speed_ratio
     show_default=True,
     help="Overlay the HB backbone on the figure.",
 )
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write response.csv, response.nc and response.png/.svg here.",
-)
+@out_dir_option("Write response.csv, response.nc and response.png/.svg here.")
 @beam_option
 @json_option
 @handle_input_errors

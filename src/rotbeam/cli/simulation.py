@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -27,6 +28,7 @@ from ._common import (
     library_default,
     mode_option,
     model_option,
+    out_dir_option,
     parse_range,
     resolve_beam,
 )
@@ -93,6 +95,27 @@ def _tolerance_options(func):
     )(func)
 
 
+def _duration_options(target: Callable, text: str) -> Callable[[Callable], Callable]:
+    """``--duration`` (``target``'s default, help ``text``) and ``--pulse-duration``."""
+
+    def apply(func: Callable) -> Callable:
+        func = click.option(
+            "--pulse-duration",
+            type=float,
+            default=None,
+            help="Torque pulse tau (s); default 2 nonrotating periods of the mode.",
+        )(func)
+        return click.option(
+            "--duration",
+            type=float,
+            default=library_default(target, "duration"),
+            show_default=True,
+            help=text,
+        )(func)
+
+    return apply
+
+
 def _plot_run(result, stem: Path) -> list[Path]:
     from ..io import save_figure
     from ..plots.simulation import plot_run
@@ -126,19 +149,7 @@ def _plot_run(result, stem: Path) -> list[Path]:
     "linear frequency]. The JSON then also carries the time series t (s), "
     "tip_deflection_m (m, hub frame) and theta_dot (rad/s).",
 )
-@click.option(
-    "--duration",
-    type=float,
-    default=library_default(spin_up, "duration"),
-    show_default=True,
-    help="Simulated time (s).",
-)
-@click.option(
-    "--pulse-duration",
-    type=float,
-    default=None,
-    help="Torque pulse tau (s); default 2 nonrotating periods of the mode.",
-)
+@_duration_options(spin_up, "Simulated time (s).")
 @click.option(
     "--hub",
     type=click.Choice(["free", "prescribed"]),
@@ -162,13 +173,7 @@ def _plot_run(result, stem: Path) -> list[Path]:
     help="Prescribed hub: q(0) = tip/l.",
 )
 @_tolerance_options
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write summary JSON, time series NetCDF and a figure here.",
-)
+@out_dir_option("Write summary JSON, time series NetCDF and a figure here.")
 @beam_option
 @json_option
 @handle_input_errors
@@ -283,19 +288,7 @@ def simulate_cmd(
     show_default=True,
     help="START:STOP:COUNT or a comma list of Omega = theta_dot / omega_n.",
 )
-@click.option(
-    "--duration",
-    type=float,
-    default=library_default(cascade, "duration"),
-    show_default=True,
-    help="Simulated time per run (s).",
-)
-@click.option(
-    "--pulse-duration",
-    type=float,
-    default=None,
-    help="Torque pulse tau (s); default 2 nonrotating periods of the mode.",
-)
+@_duration_options(cascade, "Simulated time per run (s).")
 @click.option(
     "--max-frequency-ratio",
     type=float,
@@ -303,13 +296,7 @@ def simulate_cmd(
     help="Upper end of the stored spectrum (omega / omega_n).",
 )
 @_tolerance_options
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    required=True,
-    help="Output folder (NetCDF data, peaks CSV, waterfall PNG+SVG).",
-)
+@out_dir_option("Output folder (NetCDF data, peaks CSV, waterfall PNG+SVG).", required=True)
 @beam_option
 @json_option
 @handle_input_errors
