@@ -16,25 +16,24 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from .. import _validate
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import BeamHub
 from ..errors import InputError
 from ..models.equations import PolynomialSystem
-from ..models.nmode import multimode_model
 from ..response import hbcore
 from ..response.continuation import ContinuationOptions, Correction, continue_branch
 from ..response.harmonic import HarmonicBasis, harmonic_basis
-from ..status import STATICALLY_UNSTABLE
 from .backbone import (
     DEFAULT_HARMONICS,
     NEWTON_TOLERANCE,
     STABILITY_TOLERANCE,
     assemble,
     extended_system,
+    nnm_system,
+    no_nnm,
     solve_orbit,
 )
 from .results import NNMResult
@@ -145,26 +144,12 @@ def nnm_branch(
     if not 0.0 < a_max <= 1.0:
         raise InputError(f"max_amplitude: must be in (0, 1] (tip deflection / l), got {a_max:g}")
     basis = harmonic_basis(harmonics)
-    sys_ = (
-        system
-        if system is not None
-        else multimode_model(model, n_modes, TABLE2 if beam is None else beam).held_speed(
-            speed_ratio, mode=mode
-        )
-    )
+    sys_, meta = nnm_system(model, mode, n_modes, speed_ratio, beam=beam, system=system)
+    unstable = no_nnm(sys_, basis, meta)
+    if unstable is not None:
+        return unstable
     n, nb = sys_.n_dof, basis.size
-    meta: dict[str, Any] = dict(
-        model=str(model).upper(), mode=mode, n_modes=n, speed_ratio=float(speed_ratio)
-    )
     w_lin, shapes = sys_.linear_modes()
-    if np.min(sys_.linear_eigenvalues()) <= 1e-10:
-        return NNMResult.empty(
-            **meta,
-            harmonics=basis.harmonics,
-            linear=w_lin,
-            status=STATICALLY_UNSTABLE,
-            message="straight configuration statically unstable at this speed: no NNM",
-        )
     # start on the linear mode at a small amplitude (A = 0 itself is singular: w and
     # gamma do not enter the residual of the trivial orbit)
     a0 = min(options.initial_step, 0.01 * a_max)

@@ -113,6 +113,83 @@ def solve_orbit(
     return y, res, ok
 
 
+def nnm_system(
+    model: str,
+    mode: int,
+    n_modes: int,
+    speed_ratio: float,
+    *,
+    beam: BeamHub | None = None,
+    system: PolynomialSystem | None = None,
+) -> tuple[PolynomialSystem, dict[str, Any]]:
+    """The held-speed system an NNM is solved on, and the labels of its result.
+
+    Parameters
+    ----------
+    model : str
+        Variant name; only a label when ``system`` is given.
+    mode : int
+        Linear mode the NNM continues; its nonrotating frequency measures the speed.
+    n_modes : int
+        Cantilever modes in the basis.
+    speed_ratio : float
+        ``Omega = theta_dot / omega_{n,mode}`` (-).
+    beam : BeamHub, optional
+        Beam and hub; default the paper's Table 2.
+    system : PolynomialSystem, optional
+        Solve this system instead of the model.
+
+    Returns
+    -------
+    system : PolynomialSystem
+        The N-DOF held-speed equations.
+    meta : dict
+        ``model``, ``mode``, ``n_modes`` (the system's DOFs) and ``speed_ratio``: the
+        fields of :class:`NNMResult` that name what was solved.
+    """
+    sys_ = (
+        system
+        if system is not None
+        else multimode_model(model, n_modes, TABLE2 if beam is None else beam).held_speed(
+            speed_ratio, mode=mode
+        )
+    )
+    meta: dict[str, Any] = dict(
+        model=str(model).upper(), mode=mode, n_modes=sys_.n_dof, speed_ratio=float(speed_ratio)
+    )
+    return sys_, meta
+
+
+def no_nnm(system: PolynomialSystem, basis: HarmonicBasis, meta: dict) -> NNMResult | None:
+    """The empty result when no NNM exists (straight beam statically unstable), else None.
+
+    Parameters
+    ----------
+    system : PolynomialSystem
+        The held-speed equations.
+    basis : HarmonicBasis
+        Retained harmonics.
+    meta : dict
+        The result's labels (:func:`nnm_system`).
+
+    Returns
+    -------
+    NNMResult or None
+        A result without points, status ``"statically_unstable"``, when an eigenvalue of
+        the linearised system is not positive; ``None`` when the NNM can be computed.
+    """
+    if np.min(system.linear_eigenvalues()) <= 1e-10:
+        w_lin, _ = system.linear_modes()
+        return NNMResult.empty(
+            **meta,
+            harmonics=basis.harmonics,
+            linear=w_lin,
+            status=STATICALLY_UNSTABLE,
+            message="straight configuration statically unstable at this speed: no NNM",
+        )
+    return None
+
+
 def _parse_amplitudes(amplitudes) -> np.ndarray:
     a = np.atleast_1d(np.asarray(amplitudes, dtype=float))
     if a.size == 0 or not np.all(np.isfinite(a)) or np.any(a < 0):
@@ -171,27 +248,12 @@ def nnm_backbone(
     mode = _validate.integer("mode", mode, minimum=1, maximum=n_modes)
     amps = _parse_amplitudes(amplitudes)
     basis = harmonic_basis(harmonics)
-    sys_ = (
-        system
-        if system is not None
-        else multimode_model(model, n_modes, TABLE2 if beam is None else beam).held_speed(
-            speed_ratio, mode=mode
-        )
-    )
+    sys_, meta = nnm_system(model, mode, n_modes, speed_ratio, beam=beam, system=system)
+    unstable = no_nnm(sys_, basis, meta)
+    if unstable is not None:
+        return unstable
     n, nb = sys_.n_dof, basis.size
-    meta: dict[str, Any] = dict(
-        model=str(model).upper(), mode=mode, n_modes=n, speed_ratio=float(speed_ratio)
-    )
-    lam = sys_.linear_eigenvalues()
     w_lin, shapes = sys_.linear_modes()
-    if np.min(lam) <= 1e-10:
-        return NNMResult.empty(
-            **meta,
-            harmonics=basis.harmonics,
-            linear=w_lin,
-            status=STATICALLY_UNSTABLE,
-            message="straight configuration statically unstable at this speed: no NNM",
-        )
     order = np.argsort(amps, kind="stable")
     y_sol = np.full((amps.size, n * nb + 2), np.nan)
     residuals = np.full(amps.size, np.nan)
