@@ -53,6 +53,23 @@ def _spread(values: Sequence[float], gap: float, low: float, high: float) -> lis
     return list(out)
 
 
+def _speed_mark(ax: Any, rpm: float, name: str, top: float, *, lw: float, ls: str, ha: str) -> None:
+    """A green vertical line at an operating speed with ``"NAME RPM rpm"`` written along
+    it from the top: on its left (``ha="right"``) or on its right (``ha="left"``)."""
+    ax.axvline(rpm, color="tab:green", lw=lw, ls=ls, zorder=2)
+    ax.annotate(
+        f"{name} {rpm:g} rpm",
+        (rpm, top),
+        xytext=(-3 if ha == "right" else 3, -4),
+        textcoords="offset points",
+        rotation=90,
+        ha=ha,
+        va="top",
+        fontsize=8,
+        color="tab:green",
+    )
+
+
 def _nearest_lines(result: Any, label: str) -> tuple[dict | None, dict | None]:
     """The margins of ``label`` to the nearest line below and above it at rated."""
     rows = [m for m in result.margins if m["mode"] == label]
@@ -130,31 +147,9 @@ def plot_campbell(result: Any, *, title: str | None = None, harmonics: Sequence[
     handles: list[Any] = []
     if op is not None:
         ax.axvspan(op.low, op.rated_rpm, color="tab:green", alpha=0.09, lw=0, zorder=0)
-        ax.axvline(op.rated_rpm, color="tab:green", lw=1.2, ls="--", zorder=2)
-        ax.annotate(
-            f"rated {op.rated_rpm:g} rpm",
-            (op.rated_rpm, top),
-            xytext=(-3, -4),
-            textcoords="offset points",
-            rotation=90,
-            ha="right",
-            va="top",
-            fontsize=8,
-            color="tab:green",
-        )
+        _speed_mark(ax, op.rated_rpm, "rated", top, lw=1.2, ls="--", ha="right")
         if op.cut_in_rpm is not None:
-            ax.axvline(op.cut_in_rpm, color="tab:green", lw=1.0, ls=":", zorder=2)
-            ax.annotate(
-                f"cut-in {op.cut_in_rpm:g} rpm",
-                (op.cut_in_rpm, top),
-                xytext=(3, -4),
-                textcoords="offset points",
-                rotation=90,
-                ha="left",
-                va="top",
-                fontsize=8,
-                color="tab:green",
-            )
+            _speed_mark(ax, op.cut_in_rpm, "cut-in", top, lw=1.0, ls=":", ha="left")
         where = "cut-in to rated" if op.cut_in_rpm is not None else "0 to rated"
         handles.append(Patch(color="tab:green", alpha=0.2, label=f"operating range ({where})"))
     span = np.array([0.0, rmax])
