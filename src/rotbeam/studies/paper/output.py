@@ -17,7 +17,7 @@ from pathlib import Path
 
 from ... import io
 from ...blade.beam import TABLE2, BeamHub
-from ...io import write_json, write_text
+from ...io import check_output_folder, write_json, write_text
 from .config import PaperConfig
 from .report import render_report
 from .stage import Progress, StageResult
@@ -57,24 +57,6 @@ class PaperRun:
     def missing(self) -> list[str]:
         """Titles and reasons of the stages that are not ``ok``."""
         return [f"{s.title}: {s.message}" for s in self.stages if s.status != "ok"]
-
-
-def check_output_folder(out: Path, *, force: bool) -> None:
-    """Refuse an output folder that would lose data (:func:`rotbeam.io.check_output_folder`).
-
-    Parameters
-    ----------
-    out : Path
-        The output folder.
-    force : bool
-        Accept a non-empty folder (``--force``).
-
-    Raises
-    ------
-    InputError
-        If ``out`` is a file, or a non-empty folder and not ``force``.
-    """
-    io.check_output_folder(out, force=force)
 
 
 def run_paper(
