@@ -71,6 +71,13 @@ def mode_option(func: Callable) -> Callable:
     )(func)
 
 
+def speed_ratio_option(text: str, *, default: float = 1.0) -> Callable[[Callable], Callable]:
+    """``--speed-ratio OMEGA``: a held hub speed over omega_n, help ``text``."""
+    return click.option(
+        "--speed-ratio", "speed_ratio", type=float, default=default, show_default=True, help=text
+    )
+
+
 def speed_ratio(value: Any, name: str = "speed-ratio") -> float:
     """A hub speed ratio ``Omega`` checked against ``[0, MAX_SPEED_RATIO]``."""
     return _validate.real(name, value, minimum=0.0, strict=False, maximum=MAX_SPEED_RATIO)

@@ -26,6 +26,7 @@ from ._common import (
     parse_range,
     range_text,
     resolve_beam,
+    speed_ratio_option,
 )
 from ._common import speed_ratio as checked_speed_ratio
 
@@ -128,13 +129,7 @@ def _blade_backbone(blade_file, model, mode, rpm, tips, percent, n_modes, beam_f
 )
 @model_option
 @_blade_mode_option
-@click.option(
-    "--speed-ratio",
-    type=float,
-    default=1.0,
-    show_default=True,
-    help="Held hub speed Omega = theta_dot / omega_n (>= 0).",
-)
+@speed_ratio_option("Held hub speed Omega = theta_dot / omega_n (>= 0).")
 @click.option(
     "--amplitude",
     type=float,
@@ -244,13 +239,7 @@ def frequency_cmd(
     help="Axial-shortening model (default PM; with --blade: a comma list, default all four).",
 )
 @_blade_mode_option
-@click.option(
-    "--speed-ratio",
-    type=float,
-    default=library_default(backbone, "speed_ratio"),
-    show_default=True,
-    help="Held hub speed ratio.",
-)
+@speed_ratio_option("Held hub speed ratio.", default=library_default(backbone, "speed_ratio"))
 @click.option(
     "--amplitudes",
     default=range_text(DEFAULT_AMPLITUDES),

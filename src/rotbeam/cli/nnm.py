@@ -18,6 +18,7 @@ from ._common import (
     out_dir_option,
     parse_range,
     resolve_beam,
+    speed_ratio_option,
 )
 
 _DEFAULT_AMPLITUDES = "0:0.2:41"
@@ -34,14 +35,7 @@ _DEFAULT_AMPLITUDES = "0:0.2:41"
     show_default=True,
     help="Cantilever modes in the basis (1-40).",
 )
-@click.option(
-    "--speed-ratio",
-    "speed_ratio",
-    type=float,
-    default=1.0,
-    show_default=True,
-    help="Held hub speed over the mode's nonrotating frequency, Omega.",
-)
+@speed_ratio_option("Held hub speed over the mode's nonrotating frequency, Omega.")
 @click.option(
     "--amplitudes",
     default=_DEFAULT_AMPLITUDES,

@@ -23,6 +23,7 @@ from ._common import (
     model_option,
     out_dir_option,
     resolve_beam,
+    speed_ratio_option,
 )
 from ._common import speed_ratio as checked_speed_ratio
 
@@ -30,14 +31,7 @@ from ._common import speed_ratio as checked_speed_ratio
 @click.command("response", short_help="Forced response with stability and folds (Figs. 13-15).")
 @model_option
 @mode_option
-@click.option(
-    "--speed-ratio",
-    "speed_ratio",
-    type=float,
-    default=1.0,
-    show_default=True,
-    help="Hub speed over the mode's nonrotating frequency, Omega.",
-)
+@speed_ratio_option("Hub speed over the mode's nonrotating frequency, Omega.")
 @click.option(
     "--force",
     type=float,
