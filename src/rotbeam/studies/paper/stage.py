@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ...io import save_figure
+from ...io import save_figure, write_csv
 from .config import PaperConfig
 from .tables import Table
 
@@ -231,6 +231,23 @@ class Context:
             Relative, with forward slashes.
         """
         return Path(path).relative_to(self.out).as_posix()
+
+    def write_table(self, table: Table) -> str:
+        """Write a table as ``data/<table.name>.csv``.
+
+        Parameters
+        ----------
+        table : Table
+            The table (header and rows).
+
+        Returns
+        -------
+        str
+            The file relative to the output folder.
+        """
+        path = self.path("data", f"{table.name}.csv")
+        write_csv(path, table.header, table.rows)
+        return self.rel(path)
 
     def save_figure(self, fig: Any, name: str) -> str:
         """Save a figure as ``figures/name.png`` and ``.svg``.

@@ -16,14 +16,6 @@ from .tables import Table
 __all__ = ["errata"]
 
 
-def _write_table(ctx: Context, table: Table) -> str:
-    from ...io import write_csv
-
-    path = ctx.path("data", f"{table.name}.csv")
-    write_csv(path, table.header, table.rows)
-    return ctx.rel(path)
-
-
 def _errata_markdown() -> Path | None:
     """The errata table shipped with the package (docs/errata.md includes the same file)."""
     p = Path(__file__).resolve().parents[2] / "data" / "errata.md"
@@ -83,7 +75,7 @@ def errata(ctx: Context) -> StageResult:
         header, rows = _markdown_table(path.read_text(encoding="utf-8"))
         if rows:
             t = Table("errata", "Errata of the paper (docs/errata.md)", header, rows)
-            _write_table(ctx, t)
+            ctx.write_table(t)
             tabs.append(t)
     else:
         notes.append(

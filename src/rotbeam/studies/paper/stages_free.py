@@ -20,7 +20,7 @@ from ..report import amplitude_trend, classify, fmt, verdict
 from .captions import PAPER_CAPTIONS, PAPER_KPM_RATIO, PAPER_RESPONSE_TRENDS, PAPER_TRENDS
 from .findings import approximation_finding, linear_finding, pm_km_backbone_finding, speed_finding
 from .stage import Context, Figure, StageResult
-from .tables import Table, coefficient_table, linear_table, table1, table2
+from .tables import coefficient_table, linear_table, table1, table2
 
 __all__ = ["backbones", "forced_response", "speed_curves", "tables"]
 
@@ -28,12 +28,6 @@ log = logging.getLogger(__name__)
 
 HELD = "held hub speed (constant-speed reduction, eqs. 37-39)"
 FREE = "free hub after the torque pulse (coupled eq. 36)"
-
-
-def _write_table(ctx: Context, table: Table) -> str:
-    path = ctx.path("data", f"{table.name}.csv")
-    write_csv(path, table.header, table.rows)
-    return ctx.rel(path)
 
 
 def _speed_grid(ctx: Context) -> np.ndarray:
@@ -53,7 +47,7 @@ def tables(ctx: Context) -> StageResult:
         coefficient_table(cfg.beam, cfg.modes),
         linear_table(cfg.beam, cfg.models, cfg.modes, cfg.speed_ratio),
     )
-    files = [_write_table(ctx, t) for t in tabs]
+    files = [ctx.write_table(t) for t in tabs]
     speed = _speed_grid(ctx)
     curves: dict = {}
     linear: dict[str, dict[str, dict[str, float | None]]] = {}

@@ -329,7 +329,7 @@ def reference(ctx: Context) -> StageResult:
         header,
         table_rows,
     )
-    write_csv(ctx.path("data", "adjudication.csv"), table.header, table.rows)
+    ctx.write_table(table)  # data/adjudication.csv
     text, numbers = reference_finding(rows, n)
     numbers["source"] = shipped
     numbers["provenance"] = prov
