@@ -38,6 +38,19 @@ def _row(n: int, height: float = 3.6) -> tuple[Any, Sequence[Any]]:
     return fig, fig.subplots(1, n, squeeze=False)[0]
 
 
+def _ratio(squared: np.ndarray) -> np.ndarray:
+    """A frequency ratio from its square, NaN where the square is not positive (unstable)."""
+    return np.where(squared > 0, np.sqrt(np.abs(squared)), np.nan)
+
+
+def _speed_panel(ax: Any, mode: int) -> None:
+    """Title, speed-ratio axis, grid and zero floor of one mode's panel."""
+    ax.set_title(f"mode {mode}", fontsize=9)
+    ax.set_xlabel(r"$\Omega = \dot\theta/\omega_n$")
+    ax.grid(alpha=0.3)
+    ax.set_ylim(bottom=0)
+
+
 def plot_linear_held_free(
     speed: np.ndarray, curves: Mapping[tuple[str, int, str], np.ndarray], modes: Sequence[int]
 ) -> Any:
@@ -50,13 +63,9 @@ def plot_linear_held_free(
         for (model, m, hub), r2 in curves.items():
             if m != mode:
                 continue
-            y = np.where(r2 > 0, np.sqrt(np.abs(r2)), np.nan)
             lw = HELD_LW if hub == "held" else FREE_LW
-            ax.plot(speed, y, lw=lw, label=f"{model} {hub}", **line_kw(model))
-        ax.set_title(f"mode {mode}", fontsize=9)
-        ax.set_xlabel(r"$\Omega = \dot\theta/\omega_n$")
-        ax.grid(alpha=0.3)
-        ax.set_ylim(bottom=0)
+            ax.plot(speed, _ratio(r2), lw=lw, label=f"{model} {hub}", **line_kw(model))
+        _speed_panel(ax, mode)
     axes[0].set_ylabel(r"linear $\omega/\omega_n$")
     axes[-1].legend(fontsize=6, ncol=2)
     fig.suptitle(
@@ -128,16 +137,12 @@ def plot_cascade_peaks(cascades: Mapping[int, Any]) -> Any:
                 (cas.free_frequency_squared_ratio[i], FREE_LW),
                 (cas.held_frequency_squared_ratio[i], HELD_LW),
             ):
-                y = np.where(sq > 0, np.sqrt(np.abs(sq)), np.nan)
-                ax.plot(cas.speed_ratio, y, lw=lw, alpha=0.8, **line_kw(name))
+                ax.plot(cas.speed_ratio, _ratio(sq), lw=lw, alpha=0.8, **line_kw(name))
         _proxy(ax, color="0.3", lw=FREE_LW, label="free hub, linear")
         _proxy(ax, color="0.3", lw=HELD_LW, label="held hub, eq. 37")
         if diverged:
             _proxy(ax, label="diverged run", **DIVERGED)
-        ax.set_title(f"mode {mode}", fontsize=9)
-        ax.set_xlabel(r"$\Omega = \dot\theta/\omega_n$")
-        ax.grid(alpha=0.3)
-        ax.set_ylim(bottom=0)
+        _speed_panel(ax, mode)
         ax.legend(fontsize=6)
     axes[0].set_ylabel(r"peak $\omega/\omega_n$")
     fig.suptitle(
