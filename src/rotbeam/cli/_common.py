@@ -180,6 +180,15 @@ def parse_range(text: str, name: str) -> list[float]:
         ) from None
 
 
+def parse_amplitudes(text: str) -> list[float]:
+    """``--amplitudes``: tip amplitudes (tip deflection / l) in ``[0, 1]``, as
+    :func:`parse_range` reads them."""
+    amps = parse_range(text, "amplitudes")
+    for a in amps:
+        _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
+    return amps
+
+
 class ModelChoice(click.Choice):
     """A case-insensitive choice whose ``--help`` shows the names as written
     (``[CM|PM|KM|KPM]``), not folded to lower case."""

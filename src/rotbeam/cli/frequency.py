@@ -23,6 +23,7 @@ from ._common import (
     library_default,
     model_option,
     out_dir_option,
+    parse_amplitudes,
     parse_range,
     range_text,
     resolve_beam,
@@ -292,9 +293,7 @@ def backbone_cmd(
     mode = _int_mode(mode)
 
     speed_ratio = checked_speed_ratio(speed_ratio)
-    amps = parse_range(amplitudes, "amplitudes")
-    for a in amps:
-        _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
+    amps = parse_amplitudes(amplitudes)
     names = [m.strip() for m in methods.split(",") if m.strip()]
     for m in names:
         if m not in METHODS:

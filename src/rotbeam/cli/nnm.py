@@ -16,7 +16,7 @@ from ._common import (
     mode_option,
     model_option,
     out_dir_option,
-    parse_range,
+    parse_amplitudes,
     resolve_beam,
     speed_ratio_option,
 )
@@ -86,9 +86,7 @@ def nnm_cmd(
     speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False, maximum=1e3)
     H = DEFAULT_HARMONICS if harmonics is None else harmonics
     _validate.integer("harmonics", H, minimum=1, maximum=MAX_HARMONICS)
-    amps = parse_range(amplitudes, "amplitudes")
-    for a in amps:
-        _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
+    amps = parse_amplitudes(amplitudes)
     beam = resolve_beam(beam_file)
     if arclength:
         _validate.real("amplitudes", max(amps), minimum=0.0)  # the branch's end, > 0
