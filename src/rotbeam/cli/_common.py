@@ -6,7 +6,7 @@ import functools
 import inspect
 import re
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import click
@@ -71,6 +71,13 @@ def mode_option(func: Callable) -> Callable:
     )(func)
 
 
+def speed_ratio_option(text: str, *, default: float = 1.0) -> Callable[[Callable], Callable]:
+    """``--speed-ratio OMEGA``: a held hub speed over omega_n, help ``text``."""
+    return click.option(
+        "--speed-ratio", "speed_ratio", type=float, default=default, show_default=True, help=text
+    )
+
+
 def speed_ratio(value: Any, name: str = "speed-ratio") -> float:
     """A hub speed ratio ``Omega`` checked against ``[0, MAX_SPEED_RATIO]``."""
     return _validate.real(name, value, minimum=0.0, strict=False, maximum=MAX_SPEED_RATIO)
@@ -78,6 +85,25 @@ def speed_ratio(value: Any, name: str = "speed-ratio") -> float:
 
 def json_option(func: Callable) -> Callable:
     return click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")(func)
+
+
+def out_dir_option(
+    text: str, *, required: bool = False, default: str | None = None
+) -> Callable[[Callable], Callable]:
+    """``--out DIR``: the folder a command writes its files to (parameter ``out_dir``).
+
+    ``text`` is the option's help (what the command writes there); a ``default`` folder
+    is shown in ``--help``.
+    """
+    shown: dict[str, Any] = {} if default is None else {"default": default, "show_default": True}
+    return click.option(
+        "--out",
+        "out_dir",
+        type=click.Path(file_okay=False),
+        required=required,
+        help=text,
+        **shown,
+    )
 
 
 def resolve_beam(beam_file: str | None) -> BeamHub:
@@ -104,6 +130,18 @@ def range_text(values: Any) -> str:
 
 def echo_json(payload: dict) -> None:
     click.echo(json_text(payload))
+
+
+def echo_written(paths: Iterable[Any]) -> None:
+    """One ``wrote PATH`` line on stdout per file written."""
+    for path in paths:
+        click.echo(f"wrote {path}")
+
+
+def echo_notes(notes: Iterable[str]) -> None:
+    """One ``rotbeam: note: ...`` line on stderr per note."""
+    for text in notes:
+        click.echo(f"rotbeam: note: {text}", err=True)
 
 
 MAX_RANGE_COUNT = 10_000
@@ -140,6 +178,15 @@ def parse_range(text: str, name: str) -> list[float]:
             f"{name}: expected START:STOP:COUNT (COUNT >= 1) or a comma "
             f"list of numbers, got {text!r}"
         ) from None
+
+
+def parse_amplitudes(text: str) -> list[float]:
+    """``--amplitudes``: tip amplitudes (tip deflection / l) in ``[0, 1]``, as
+    :func:`parse_range` reads them."""
+    amps = parse_range(text, "amplitudes")
+    for a in amps:
+        _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
+    return amps
 
 
 class ModelChoice(click.Choice):

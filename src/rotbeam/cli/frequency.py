@@ -22,9 +22,12 @@ from ._common import (
     json_option,
     library_default,
     model_option,
+    out_dir_option,
+    parse_amplitudes,
     parse_range,
     range_text,
     resolve_beam,
+    speed_ratio_option,
 )
 from ._common import speed_ratio as checked_speed_ratio
 
@@ -127,13 +130,7 @@ def _blade_backbone(blade_file, model, mode, rpm, tips, percent, n_modes, beam_f
 )
 @model_option
 @_blade_mode_option
-@click.option(
-    "--speed-ratio",
-    type=float,
-    default=1.0,
-    show_default=True,
-    help="Held hub speed Omega = theta_dot / omega_n (>= 0).",
-)
+@speed_ratio_option("Held hub speed Omega = theta_dot / omega_n (>= 0).")
 @click.option(
     "--amplitude",
     type=float,
@@ -243,13 +240,7 @@ def frequency_cmd(
     help="Axial-shortening model (default PM; with --blade: a comma list, default all four).",
 )
 @_blade_mode_option
-@click.option(
-    "--speed-ratio",
-    type=float,
-    default=library_default(backbone, "speed_ratio"),
-    show_default=True,
-    help="Held hub speed ratio.",
-)
+@speed_ratio_option("Held hub speed ratio.", default=library_default(backbone, "speed_ratio"))
 @click.option(
     "--amplitudes",
     default=range_text(DEFAULT_AMPLITUDES),
@@ -262,13 +253,10 @@ def frequency_cmd(
     show_default=True,
     help=f"Comma list from {', '.join(METHODS)}.",
 )
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    required=True,
-    help="Output folder for backbone_<model>_mode<mode>.csv (data), .json (run "
+@out_dir_option(
+    "Output folder for backbone_<model>_mode<mode>.csv (data), .json (run "
     "parameters), .png and .svg (figure).",
+    required=True,
 )
 @beam_option
 @_blade_options
@@ -305,9 +293,7 @@ def backbone_cmd(
     mode = _int_mode(mode)
 
     speed_ratio = checked_speed_ratio(speed_ratio)
-    amps = parse_range(amplitudes, "amplitudes")
-    for a in amps:
-        _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
+    amps = parse_amplitudes(amplitudes)
     names = [m.strip() for m in methods.split(",") if m.strip()]
     for m in names:
         if m not in METHODS:

@@ -15,8 +15,10 @@ from ._common import (
     json_option,
     mode_option,
     model_option,
-    parse_range,
+    out_dir_option,
+    parse_amplitudes,
     resolve_beam,
+    speed_ratio_option,
 )
 
 _DEFAULT_AMPLITUDES = "0:0.2:41"
@@ -33,14 +35,7 @@ _DEFAULT_AMPLITUDES = "0:0.2:41"
     show_default=True,
     help="Cantilever modes in the basis (1-40).",
 )
-@click.option(
-    "--speed-ratio",
-    "speed_ratio",
-    type=float,
-    default=1.0,
-    show_default=True,
-    help="Held hub speed over the mode's nonrotating frequency, Omega.",
-)
+@speed_ratio_option("Held hub speed over the mode's nonrotating frequency, Omega.")
 @click.option(
     "--amplitudes",
     default=_DEFAULT_AMPLITUDES,
@@ -60,13 +55,7 @@ _DEFAULT_AMPLITUDES = "0:0.2:41"
     "--amplitudes, past folds in amplitude (internal-resonance tongues); the points are "
     "where the step control puts them.",
 )
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write nnm.csv, nnm.nc, nnm.json and the frequency-amplitude/-energy figures here.",
-)
+@out_dir_option("Write nnm.csv, nnm.nc, nnm.json and the frequency-amplitude/-energy figures here.")
 @beam_option
 @json_option
 @handle_input_errors
@@ -97,9 +86,7 @@ def nnm_cmd(
     speed_ratio = _validate.real("speed-ratio", speed_ratio, minimum=0.0, strict=False, maximum=1e3)
     H = DEFAULT_HARMONICS if harmonics is None else harmonics
     _validate.integer("harmonics", H, minimum=1, maximum=MAX_HARMONICS)
-    amps = parse_range(amplitudes, "amplitudes")
-    for a in amps:
-        _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
+    amps = parse_amplitudes(amplitudes)
     beam = resolve_beam(beam_file)
     if arclength:
         _validate.real("amplitudes", max(amps), minimum=0.0)  # the branch's end, > 0

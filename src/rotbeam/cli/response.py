@@ -21,7 +21,9 @@ from ._common import (
     library_default,
     mode_option,
     model_option,
+    out_dir_option,
     resolve_beam,
+    speed_ratio_option,
 )
 from ._common import speed_ratio as checked_speed_ratio
 
@@ -29,14 +31,7 @@ from ._common import speed_ratio as checked_speed_ratio
 @click.command("response", short_help="Forced response with stability and folds (Figs. 13-15).")
 @model_option
 @mode_option
-@click.option(
-    "--speed-ratio",
-    "speed_ratio",
-    type=float,
-    default=1.0,
-    show_default=True,
-    help="Hub speed over the mode's nonrotating frequency, Omega.",
-)
+@speed_ratio_option("Hub speed over the mode's nonrotating frequency, Omega.")
 @click.option(
     "--force",
     type=float,
@@ -111,13 +106,7 @@ from ._common import speed_ratio as checked_speed_ratio
     show_default=True,
     help="Overlay the HB backbone on the figure.",
 )
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write response.csv, response.nc and response.png/.svg here.",
-)
+@out_dir_option("Write response.csv, response.nc and response.png/.svg here.")
 @beam_option
 @json_option
 @handle_input_errors
