@@ -12,6 +12,7 @@ from rotbeam.errors import InputError
 from rotbeam.frequency.blade import blade_backbone
 from rotbeam.frequency.blade_adjudication import adjudicate_blade, exact_points_from_json
 from rotbeam.frequency.blade_points import ExactBeamPoint
+from rotbeam.studies.blade import verdicts as vd
 
 BLADE = blade_from_beam(TABLE2)
 RPM = 300.0
@@ -59,15 +60,16 @@ def test_errors_vanish_for_the_model_that_made_the_points_and_verdicts_follow(tr
     assert own and all(abs(r["error_single"]) < 1e-12 for r in own)
     other = "KM" if truth == "PM" else "PM"
     assert any(abs(r["error_single"]) > 1e-4 for r in adj.rows if r["model"] == other)
+    said = vd.verdicts(adj, BLADE.length)
     for where in ("Edgewise", "Flapwise"):
-        head = f"{where}, single-mode: {truth} follows the exact beam best"
-        assert any(v.startswith(head) for v in adj.verdicts), adj.verdicts
-    # the uniform-beam verdict turns with the numbers: edgewise the 2nd mode's KM softens
-    # and PM hardens, so it holds when the points are KM's and fails when they are PM's
-    edge = next(v for v in adj.verdicts if v.startswith("The uniform-beam verdict") and
-                "edgewise (single-mode)" in v)  # fmt: skip
-    expected = "holds" if truth == "KM" else "does not hold"
-    assert edge.startswith(f"The uniform-beam verdict {expected} edgewise"), edge
+        head = f"{where}, single-mode, from "
+        best = [v for v in said if v.startswith(head)]
+        assert len(best) == 1 and f": {truth} follows the exact beam best" in best[0], said
+    # the comparison with the paper's beam turns with the numbers: edgewise the 2nd mode's
+    # KM softens and PM hardens, so it holds when the points are KM's, not when PM's
+    edge = next(v for v in said if v.startswith("Edgewise, single-mode: ") and "paper" in v)
+    expected = "as" if truth == "KM" else "unlike"
+    assert edge.startswith(f"Edgewise, single-mode: {expected} on the paper's uniform beam"), edge
 
 
 def test_nmode_errors_against_nmode_truth():
@@ -142,14 +144,13 @@ def test_uniform_beam_reference_gives_the_known_verdict_through_the_blade_chain(
     points = _uniform_reference_points()
     adj = adjudicate_blade(BLADE, points, n_modes=6, nmode=False)
     assert len(adj.skipped) == sum(not p.ok for p in points)  # the reference's mixed points
-    summary = {s["model"]: s for s in adj.summary if s["kind"] == "single"}
+    summary = {s["model"]: s for s in vd.summary(adj, BLADE.length) if s["kind"] == "single"}
     km, pm = summary["KM"], summary["PM"]
     assert km["max_abs_error"] < 0.005  # the uniform adjudication: KM within 0.4 %
     assert km["max_abs_error"] < min(s["max_abs_error"] for m, s in summary.items() if m != "KM")
-    opposite = pm["trend_cases"] - pm["trend_agreement"] - pm["trend_flat"]
-    assert opposite > pm["trend_cases"] / 2  # PM hardens where the exact beam softens
-    verdict = next(v for v in adj.verdicts if "edgewise (single-mode)" in v)
-    assert verdict.startswith("The uniform-beam verdict holds edgewise")
+    assert pm["trend_opposite"] > pm["trend_cases"] / 2  # PM hardens where the exact softens
+    verdict = next(v for v in vd.verdicts(adj, BLADE.length) if "paper's uniform beam" in v)
+    assert verdict.startswith("Edgewise, single-mode: as on the paper's uniform beam")
 
 
 def test_docs_adjudication_page_holds_the_generated_numbers_and_verdicts():
@@ -170,12 +171,32 @@ def test_docs_adjudication_page_holds_the_generated_numbers_and_verdicts():
     page = (root / "docs" / "blade-adjudication.md").read_text(encoding="utf-8")
     assert section in page, "regenerate: python -m rotbeam.studies.blade.docs_page"
     assert (root / "docs" / docs_page.FIGURE).is_file()
-    for sentence in adj.verdicts:
+    for sentence in vd.verdicts(adj, blade.length):
         assert f"- {sentence}" in page
-    # the trend counts the sentences cite are the rows' own
-    for s in adj.summary:
+    # the trend counts the sentences cite are the rows' own changes, as backbone
+    # coefficients kappa = change / ((A^2 - A_0^2) / L^2): every exact one on this blade
+    # is far from the threshold (0.03 at least), CM's changes are exactly 0
+    from rotbeam.studies.report import TREND_TOLERANCE
+
+    length = blade.length
+    base = {}
+    for r in adj.rows:
+        key = (r["mode"], r["rpm"])
+        base[key] = min(base.get(key, r["tip_deflection_m"]), r["tip_deflection_m"])
+
+    def kappa(r, change):
+        a, a0 = r["tip_deflection_m"] / length, base[(r["mode"], r["rpm"])] / length
+        return change / (a * a - a0 * a0)
+
+    for s in vd.summary(adj, length):
         rows = [r for r in adj.rows if (r["direction"], r["model"]) == (s["direction"], s["model"])]
-        cases = [r for r in rows if r["trend_exact"] not in (None, 0)]
-        agree = [r for r in cases if r[f"trend_{s['kind']}"] == r["trend_exact"]]
-        assert (s["trend_cases"], s["trend_agreement"]) == (len(cases), len(agree))
+        cases = [r for r in rows if r["change_exact"] is not None]
+        exact = [kappa(r, r["change_exact"]) for r in cases]
+        assert min(abs(k) for k in exact) > 10 * TREND_TOLERANCE
+        model = [kappa(r, r[f"change_{s['kind']}"]) for r in cases]
+        agree = [m for m, e in zip(model, exact) if abs(m) > TREND_TOLERANCE and m * e > 0]
+        flat = [m for m in model if abs(m) <= TREND_TOLERANCE]
+        assert (s["trend_cases"], s["trend_agreement"], s["trend_flat"]) == (
+            len(cases), len(agree), len(flat)
+        )  # fmt: skip
     assert len(adj.rows) == 36 * len(adj.models) and not adj.skipped

@@ -15,10 +15,11 @@ from click.testing import CliRunner
 from rotbeam import TABLE2, mode_coefficients
 from rotbeam.blade import blade_from_beam
 from rotbeam.cli import cli
-from rotbeam.coefficients.basis import BladeBasis, blade_basis, cantilever_shapes
+from rotbeam.coefficients.basis import BladeBasis, blade_basis
 from rotbeam.errors import InputError
 from rotbeam.frequency.blade import blade_backbone
 from rotbeam.frequency.curves import backbone
+from rotbeam.modes.basis import cantilever_shapes
 from rotbeam.modes.rotating import RPM
 
 NREL5MW = (
@@ -75,7 +76,7 @@ def _only(basis: BladeBasis, mode: int) -> BladeBasis:
     shapes = basis.shapes
 
     def shape(z, d=0):
-        return shapes.shape(z, d)[mode - 1 : mode]
+        return shapes.full(z, d)[mode - 1 : mode]
 
     one = dataclasses.replace(shapes, shape=shape, labels=(shapes.labels[mode - 1],))
     return BladeBasis(basis.blade, one, basis.modes, basis.hub_inertia)
@@ -133,7 +134,7 @@ def test_cli_frequency_blade_json():
 def test_cli_frequency_percent_and_numbers():
     pct = json.loads(invoke(
         "frequency", "--blade", str(NREL5MW), "--mode", "2", "--rpm", "6.05",
-        "--tip-deflection", "5", "--tip-unit", "percent", "--json",
+        "--tip-deflection-percent", "5", "--json",
     ).output)  # fmt: skip
     assert pct["mode"] == "1st edge"
     assert pct["points"][0]["tip_deflection_m"] == pytest.approx(0.05 * 61.5)
@@ -143,7 +144,8 @@ def test_cli_frequency_percent_and_numbers():
     ("args", "needle"),
     [
         (["--mode", "9th edge"], "mode: must be one of"),
-        (["--tip-deflection", "40"], "tip_deflection: must be in [0, "),
+        (["--tip-deflection", "40"], "tip_deflection: must be in [0, 30.75] m, got 40 m"),
+        (["--tip-deflection", "1", "--tip-deflection-percent", "2"], "not both"),
         (["--rpm", "-1"], "rpm: must be >= 0"),
         (["--method", "hb1"], "method:"),
         (["--beam", "x.toml"], "beam: give either --beam"),

@@ -22,9 +22,12 @@ from ._common import (
     json_option,
     library_default,
     model_option,
+    out_dir_option,
+    parse_amplitudes,
     parse_range,
     range_text,
     resolve_beam,
+    speed_ratio_option,
 )
 from ._common import speed_ratio as checked_speed_ratio
 
@@ -65,15 +68,15 @@ def _blade_options(func):
             click.option(
                 "--tip-deflection",
                 default=None,
-                help="With --blade: tip deflections, START:STOP:COUNT or a comma list "
-                "(in --tip-unit); default 0 to 10 % of L in 11 steps.",
+                help="With --blade: tip deflections (m), START:STOP:COUNT or a comma list; "
+                "default 0 to 10 % of L in 11 steps.",
             ),
             click.option(
-                "--tip-unit",
-                type=click.Choice(["m", "percent"]),
-                default="m",
-                show_default=True,
-                help="With --blade: unit of --tip-deflection (m, or % of the blade length).",
+                "--tip-deflection-percent",
+                "tip_percent",
+                default=None,
+                help="With --blade: the tip deflections in % of the blade length instead "
+                "of --tip-deflection.",
             ),
             click.option(
                 "--n-modes",
@@ -97,7 +100,7 @@ def _int_mode(mode: str) -> int:
     return check_mode(value)  # 1 to MAX_MODE
 
 
-def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file=None):
+def _blade_backbone(blade_file, model, mode, rpm, tips, percent, n_modes, beam_file=None):
     """The blade path of ``frequency`` and ``backbone``: load, resolve, compute."""
     from ..blade import load_blade
     from ..frequency.blade import blade_backbone
@@ -110,10 +113,13 @@ def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file
     if rpm is None:
         rpm = blade.rotor_speed or 0.0
     rpm = _validate.real("rpm", rpm, minimum=0.0, strict=False)
-    text = tips if tips is not None else f"0:{0.1 * blade.length!r}:11"
-    values = parse_range(text, "tip-deflection")
-    if tips is not None and unit == "percent":
-        values = [x * blade.length / 100.0 for x in values]
+    if tips is not None and percent is not None:
+        raise InputError("tip-deflection: give it in m or in percent of L, not both")
+    if percent is not None:
+        values = [x * blade.length / 100.0 for x in parse_range(percent, "tip-deflection-percent")]
+    else:
+        text = tips if tips is not None else f"0:{0.1 * blade.length!r}:11"
+        values = parse_range(text, "tip-deflection")
     return blade_backbone(
         blade, model, mode, rpm, values, n_modes=n_modes, basis_modes=max(DEFAULT_MODES, n_modes)
     )
@@ -124,13 +130,7 @@ def _blade_backbone(blade_file, model, mode, rpm, tips, unit, n_modes, beam_file
 )
 @model_option
 @_blade_mode_option
-@click.option(
-    "--speed-ratio",
-    type=float,
-    default=1.0,
-    show_default=True,
-    help="Held hub speed Omega = theta_dot / omega_n (>= 0).",
-)
+@speed_ratio_option("Held hub speed Omega = theta_dot / omega_n (>= 0).")
 @click.option(
     "--amplitude",
     type=float,
@@ -168,7 +168,7 @@ def frequency_cmd(
     blade_file,
     rpm,
     tip_deflection,
-    tip_unit,
+    tip_percent,
     n_modes,
     as_json,
 ):
@@ -182,7 +182,7 @@ def frequency_cmd(
         if method != "exact":
             raise InputError("method: with --blade only 'exact' (single mode) is available")
         bb = _blade_backbone(
-            blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes, beam_file
+            blade_file, model, mode, rpm, tip_deflection, tip_percent, n_modes, beam_file
         )
         if as_json:
             echo_json(bb.to_dict())
@@ -200,17 +200,23 @@ def frequency_cmd(
     mode = _int_mode(mode)
     speed_ratio = checked_speed_ratio(speed_ratio)
     amplitude = _validate.real("amplitude", amplitude, minimum=0.0, strict=False, maximum=1.0)
-    eq = hub_beam_model(model, mode, resolve_beam(beam_file)).constant_speed(speed_ratio)
+    hub = hub_beam_model(model, mode, resolve_beam(beam_file))
+    eq = hub.constant_speed(speed_ratio)
     result = frequency_ratio(eq, amplitude, method=_method(method), harmonics=harmonics)
     value, status = result.scalar()
+    scales = hub.scales  # the ratios in rpm, Hz and metres, converted in one place
     payload = {
         "frequency_ratio": value,
+        "frequency_hz": None if value is None else scales.hz(value),
         "method": method,
         "status": status,
         "model": model.upper(),
         "mode": mode,
         "speed_ratio": speed_ratio,
+        "speed_rpm": scales.rpm(speed_ratio),
         "amplitude": amplitude,
+        "tip_deflection_m": scales.tip_deflection_m(amplitude),
+        "natural_frequency_hz": scales.natural_frequency_hz,
         "k1": eq.k1,
         "k3": eq.k3,
         "eps3": eq.eps3,
@@ -234,13 +240,7 @@ def frequency_cmd(
     help="Axial-shortening model (default PM; with --blade: a comma list, default all four).",
 )
 @_blade_mode_option
-@click.option(
-    "--speed-ratio",
-    type=float,
-    default=library_default(backbone, "speed_ratio"),
-    show_default=True,
-    help="Held hub speed ratio.",
-)
+@speed_ratio_option("Held hub speed ratio.", default=library_default(backbone, "speed_ratio"))
 @click.option(
     "--amplitudes",
     default=range_text(DEFAULT_AMPLITUDES),
@@ -253,13 +253,10 @@ def frequency_cmd(
     show_default=True,
     help=f"Comma list from {', '.join(METHODS)}.",
 )
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    required=True,
-    help="Output folder for backbone_<model>_mode<mode>.csv (data), .json (run "
+@out_dir_option(
+    "Output folder for backbone_<model>_mode<mode>.csv (data), .json (run "
     "parameters), .png and .svg (figure).",
+    required=True,
 )
 @beam_option
 @_blade_options
@@ -275,7 +272,7 @@ def backbone_cmd(
     blade_file,
     rpm,
     tip_deflection,
-    tip_unit,
+    tip_percent,
     n_modes,
 ):
     """Frequency versus tip amplitude (paper Figs. 10-12, or a blade in Hz): data and figure.
@@ -287,7 +284,7 @@ def backbone_cmd(
 
     if blade_file is not None:
         _blade_backbone_files(
-            blade_file, model, mode, rpm, tip_deflection, tip_unit, n_modes, out_dir, beam_file
+            blade_file, model, mode, rpm, tip_deflection, tip_percent, n_modes, out_dir, beam_file
         )
         return
     model = "PM" if model is None else model
@@ -296,9 +293,7 @@ def backbone_cmd(
     mode = _int_mode(mode)
 
     speed_ratio = checked_speed_ratio(speed_ratio)
-    amps = parse_range(amplitudes, "amplitudes")
-    for a in amps:
-        _validate.real("amplitudes", a, minimum=0.0, strict=False, maximum=1.0)
+    amps = parse_amplitudes(amplitudes)
     names = [m.strip() for m in methods.split(",") if m.strip()]
     for m in names:
         if m not in METHODS:

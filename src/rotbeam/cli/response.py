@@ -21,7 +21,9 @@ from ._common import (
     library_default,
     mode_option,
     model_option,
+    out_dir_option,
     resolve_beam,
+    speed_ratio_option,
 )
 from ._common import speed_ratio as checked_speed_ratio
 
@@ -29,14 +31,7 @@ from ._common import speed_ratio as checked_speed_ratio
 @click.command("response", short_help="Forced response with stability and folds (Figs. 13-15).")
 @model_option
 @mode_option
-@click.option(
-    "--speed-ratio",
-    "speed_ratio",
-    type=float,
-    default=1.0,
-    show_default=True,
-    help="Hub speed over the mode's nonrotating frequency, Omega.",
-)
+@speed_ratio_option("Hub speed over the mode's nonrotating frequency, Omega.")
 @click.option(
     "--force",
     type=float,
@@ -111,13 +106,7 @@ from ._common import speed_ratio as checked_speed_ratio
     show_default=True,
     help="Overlay the HB backbone on the figure.",
 )
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write response.csv, response.nc and response.png/.svg here.",
-)
+@out_dir_option("Write response.csv, response.nc and response.png/.svg here.")
 @beam_option
 @json_option
 @handle_input_errors
@@ -186,7 +175,8 @@ def response_cmd(
             options=opts,
         )
     else:
-        from ..response.polynomial import from_multimode, load_vector
+        from ..models.nmode import multimode_model
+        from ..response.polynomial import load_vector
 
         _validate.integer("mode", mode, minimum=1, maximum=n_modes)
         curve = modal_frequency_response(
@@ -203,14 +193,11 @@ def response_cmd(
             freq_range=freq_range,
             options=opts,
         )
-        system = from_multimode(
-            model,
-            n_modes,
-            mode,
+        system = multimode_model(model, n_modes, beam).held_speed(
             speed_ratio,
+            mode=mode,
             force=force * load_vector(n_modes, load_spec, mode=mode),
             damping=damping,
-            beam=beam,
         )
     at = solutions_at(curve, probe, system=system, options=opts) if probe else []
     files: list[str] = []
@@ -253,8 +240,9 @@ def response_cmd(
         "model": model.upper(),
         "mode": mode,
         "speed_ratio": speed_ratio,
-        "force": curve.force,
-        "damping": curve.damping,
+        "force": force,  # the inputs as given; derived values under their own names
+        "damping": damping,
+        "largest_modal_force": curve.force,
         "harmonics": harmonics,
         "n_modes": n_modes,
         "load": load if n_modes > 1 else "mode",

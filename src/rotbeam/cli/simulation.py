@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -19,6 +19,8 @@ from ..simulation.cascade import cascade
 if TYPE_CHECKING:
     from ..simulation import SimulationOptions
 from ._common import (
+    ModelChoice,
+    ProgressReporter,
     beam_option,
     echo_json,
     handle_input_errors,
@@ -26,6 +28,7 @@ from ._common import (
     library_default,
     mode_option,
     model_option,
+    out_dir_option,
     parse_range,
     resolve_beam,
 )
@@ -92,6 +95,27 @@ def _tolerance_options(func):
     )(func)
 
 
+def _duration_options(target: Callable, text: str) -> Callable[[Callable], Callable]:
+    """``--duration`` (``target``'s default, help ``text``) and ``--pulse-duration``."""
+
+    def apply(func: Callable) -> Callable:
+        func = click.option(
+            "--pulse-duration",
+            type=float,
+            default=None,
+            help="Torque pulse tau (s); default 2 nonrotating periods of the mode.",
+        )(func)
+        return click.option(
+            "--duration",
+            type=float,
+            default=library_default(target, "duration"),
+            show_default=True,
+            help=text,
+        )(func)
+
+    return apply
+
+
 def _plot_run(result, stem: Path) -> list[Path]:
     from ..io import save_figure
     from ..plots.simulation import plot_run
@@ -125,19 +149,7 @@ def _plot_run(result, stem: Path) -> list[Path]:
     "linear frequency]. The JSON then also carries the time series t (s), "
     "tip_deflection_m (m, hub frame) and theta_dot (rad/s).",
 )
-@click.option(
-    "--duration",
-    type=float,
-    default=library_default(spin_up, "duration"),
-    show_default=True,
-    help="Simulated time (s).",
-)
-@click.option(
-    "--pulse-duration",
-    type=float,
-    default=None,
-    help="Torque pulse tau (s); default 2 nonrotating periods of the mode.",
-)
+@_duration_options(spin_up, "Simulated time (s).")
 @click.option(
     "--hub",
     type=click.Choice(["free", "prescribed"]),
@@ -161,13 +173,7 @@ def _plot_run(result, stem: Path) -> list[Path]:
     help="Prescribed hub: q(0) = tip/l.",
 )
 @_tolerance_options
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    default=None,
-    help="Write summary JSON, time series NetCDF and a figure here.",
-)
+@out_dir_option("Write summary JSON, time series NetCDF and a figure here.")
 @beam_option
 @json_option
 @handle_input_errors
@@ -230,7 +236,7 @@ def simulate_cmd(
             initial_deflection=initial_deflection,
             options=options,
         )
-    payload = result.summary()
+    payload = result.to_dict()
     if sample_interval is not None:
         payload.update(result.series())
     if out_dir is not None:
@@ -269,7 +275,7 @@ def simulate_cmd(
     "--model",
     "models",
     multiple=True,
-    type=click.Choice(list(VARIANTS) + ["all"], case_sensitive=False),
+    type=ModelChoice([*VARIANTS, "all"], case_sensitive=False),
     default=("PM",),
     show_default=True,
     help="Axial-shortening model; repeat it, or 'all'.",
@@ -282,19 +288,7 @@ def simulate_cmd(
     show_default=True,
     help="START:STOP:COUNT or a comma list of Omega = theta_dot / omega_n.",
 )
-@click.option(
-    "--duration",
-    type=float,
-    default=library_default(cascade, "duration"),
-    show_default=True,
-    help="Simulated time per run (s).",
-)
-@click.option(
-    "--pulse-duration",
-    type=float,
-    default=None,
-    help="Torque pulse tau (s); default 2 nonrotating periods of the mode.",
-)
+@_duration_options(cascade, "Simulated time per run (s).")
 @click.option(
     "--max-frequency-ratio",
     type=float,
@@ -302,13 +296,7 @@ def simulate_cmd(
     help="Upper end of the stored spectrum (omega / omega_n).",
 )
 @_tolerance_options
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False),
-    required=True,
-    help="Output folder (NetCDF data, peaks CSV, waterfall PNG+SVG).",
-)
+@out_dir_option("Output folder (NetCDF data, peaks CSV, waterfall PNG+SVG).", required=True)
 @beam_option
 @json_option
 @handle_input_errors
@@ -344,25 +332,25 @@ def cascade_cmd(
         raise InputError(f"speed-ratios: at most 10000 speeds, got {len(speeds)}")
     beam = resolve_beam(beam_file)
     total = len(names) * len(speeds)
-    with click.progressbar(length=total, label="spin-up runs", file=sys.stderr) as bar:
-        state = {"done": 0}
+    report = ProgressReporter()
+    report("cascade", 0, 1, f"{total} spin-up runs")
 
-        def progress(done: int, _total: int) -> None:
-            bar.update(done - state["done"])
-            state["done"] = done
+    def progress(done: int, _total: int) -> None:
+        report("cascade", done, total, "spin-up runs")
 
-        result = cascade(
-            names,
-            mode,
-            speeds,
-            beam=beam,
-            duration=duration,
-            pulse_duration=pulse_duration,
-            options=_options(rtol, atol),
-            max_frequency_ratio=max_frequency_ratio,
-            progress=progress,
-            n_modes=n_modes,
-        )
+    result = cascade(
+        names,
+        mode,
+        speeds,
+        beam=beam,
+        duration=duration,
+        pulse_duration=pulse_duration,
+        options=_options(rtol, atol),
+        max_frequency_ratio=max_frequency_ratio,
+        progress=progress,
+        n_modes=n_modes,
+    )
+    report("cascade", 1, 1, f"{total} spin-up runs done")
     out = Path(out_dir)
     stem = f"cascade_mode{result.mode}" + ("" if n_modes == 1 else f"_{n_modes}modes")
     files = [write_netcdf(out / f"{stem}.nc", result.to_dataset())]

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ...io import save_figure
+from ...io import save_figure, write_csv
 from .config import PaperConfig
 from .tables import Table
 
@@ -107,6 +107,17 @@ class StageResult:
     source: str = COMPUTED
 
 
+def _quiet_worker() -> None:
+    """Start-up of a figure worker: Ctrl-C is the parent's to handle.
+
+    A terminal's Ctrl-C goes to the whole process group; a worker that took it would die
+    with a traceback of its own before the parent's one-line "aborted". The parent
+    shuts the pool down on an interrupt instead (:meth:`FigureWriter.close`)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _save_pickled(data: bytes, stem: str, dpi: int) -> str:
     """Worker side of :class:`FigureWriter`: unpickle a figure and save PNG + SVG."""
     save_figure(pickle.loads(data), stem, dpi=dpi)
@@ -126,7 +137,9 @@ class FigureWriter:
         self.pending: list[tuple[str, str, Future]] = []
         self.pool: ProcessPoolExecutor | None = None
         if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
-            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"))
+            self.pool = ProcessPoolExecutor(
+                workers, mp_context=multiprocessing.get_context("fork"), initializer=_quiet_worker
+            )
             self.pool.submit(int).result()  # fork now, before any compiled-kernel threads
 
     def save(self, stage: str, fig: Any, stem: Path) -> None:
@@ -151,6 +164,7 @@ class FigureWriter:
         return errors
 
     def close(self) -> None:
+        """Stop the workers (pending figures are dropped)."""
         if self.pool is not None:
             self.pool.shutdown(wait=True, cancel_futures=True)
             self.pool = None
@@ -217,6 +231,23 @@ class Context:
             Relative, with forward slashes.
         """
         return Path(path).relative_to(self.out).as_posix()
+
+    def write_table(self, table: Table) -> str:
+        """Write a table as ``data/<table.name>.csv``.
+
+        Parameters
+        ----------
+        table : Table
+            The table (header and rows).
+
+        Returns
+        -------
+        str
+            The file relative to the output folder.
+        """
+        path = self.path("data", f"{table.name}.csv")
+        write_csv(path, table.header, table.rows)
+        return self.rel(path)
 
     def save_figure(self, fig: Any, name: str) -> str:
         """Save a figure as ``figures/name.png`` and ``.svg``.

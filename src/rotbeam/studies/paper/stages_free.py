@@ -12,16 +12,15 @@ import math
 import numpy as np
 
 from ...frequency.curves import backbone, backbone_errors, frequency_vs_speed
-from ...frequency.period import STATUS
 from ...io import write_csv
 from ...models.linear import critical_speed_ratio, linear_frequencies
 from ...models.single import hub_beam_model
 from ...plots.style import line_key, marker_key
+from ..report import amplitude_trend, classify, fmt, verdict
 from .captions import PAPER_CAPTIONS, PAPER_KPM_RATIO, PAPER_RESPONSE_TRENDS, PAPER_TRENDS
-from .compare import amplitude_trend, fmt, verdict
 from .findings import approximation_finding, linear_finding, pm_km_backbone_finding, speed_finding
 from .stage import Context, Figure, StageResult
-from .tables import Table, coefficient_table, linear_table, table1, table2
+from .tables import coefficient_table, linear_table, table1, table2
 
 __all__ = ["backbones", "forced_response", "speed_curves", "tables"]
 
@@ -29,12 +28,6 @@ log = logging.getLogger(__name__)
 
 HELD = "held hub speed (constant-speed reduction, eqs. 37-39)"
 FREE = "free hub after the torque pulse (coupled eq. 36)"
-
-
-def _write_table(ctx: Context, table: Table) -> str:
-    path = ctx.path("data", f"{table.name}.csv")
-    write_csv(path, table.header, table.rows)
-    return ctx.rel(path)
 
 
 def _speed_grid(ctx: Context) -> np.ndarray:
@@ -54,7 +47,7 @@ def tables(ctx: Context) -> StageResult:
         coefficient_table(cfg.beam, cfg.modes),
         linear_table(cfg.beam, cfg.models, cfg.modes, cfg.speed_ratio),
     )
-    files = [_write_table(ctx, t) for t in tabs]
+    files = [ctx.write_table(t) for t in tabs]
     speed = _speed_grid(ctx)
     curves: dict = {}
     linear: dict[str, dict[str, dict[str, float | None]]] = {}
@@ -157,7 +150,7 @@ def speed_curves(ctx: Context) -> StageResult:
             cols += [
                 curves.amplitude[name],
                 res.frequency_ratio,
-                np.array([STATUS[int(s)] for s in res.status]),
+                np.array([str(s) for s in res.status]),
             ]
         rows = [
             [c[j].item() if hasattr(c[j], "item") else c[j] for c in cols]
@@ -402,9 +395,7 @@ def forced_response(ctx: Context) -> StageResult:
                 (float(c.frequency[j]), float(c.amplitude[j])) if len(c) else (math.nan, math.nan)
             )
             shift = w_top / lin - 1.0
-            kind = (
-                "hardening" if shift > 1e-3 else "softening" if shift < -1e-3 else "nearly constant"
-            )
+            kind = classify(shift, a_top)  # from the linear frequency at zero amplitude
             ex = period_integral_frequency(eq.k1, eq.k3, eq.eps3, hb.amplitude).frequency_ratio
             both = np.isfinite(ex) & np.isfinite(hb.frequency)
             hb_err = (
