@@ -14,9 +14,10 @@ mesh 8x (16x) finer; pyBmodes' Richardson-extrapolated from station-aligned mesh
 NREL 5MW: 4 and 8 elements per interval, tests/data/make_pybmodes_reference.py; Test01:
 16 and 32, tests/data/bmodes_reference.json, at 0 and 60 rpm).
 
-The coupled sweep is rotbeam.modes.campbell's algorithm (full solves at the ends of the
-range and at the check speed farthest in Omega^2, Rayleigh-Ritz on their modes, MAC
-tracking) on the coupled solver, tracking in the M-orthonormal reduced coordinates.
+The coupled case times rotbeam.modes.campbell itself, and beside it the solver with the
+reduced sweep alone (full solves at the ends of the range and at the check speed farthest
+in Omega^2, Rayleigh-Ritz on their modes, MAC tracking in the M-orthonormal reduced
+coordinates; no crossings, margins or shares): the share of the diagram's own work.
 """
 
 from __future__ import annotations
@@ -172,13 +173,18 @@ def coupled(args: argparse.Namespace) -> None:
         solver = BladeSolver(blade, mesh)
         return solver, *coupled_sweep(solver, rpm, n)
 
-    t_rb, (solver, freq, solves) = median_time(run, args.repeat)
+    t_sweep, (solver, freq, solves) = median_time(run, args.repeat)
+    t_rb, result = median_time(
+        lambda: campbell(blade, rpm, n_modes=n, discretisation=mesh), args.repeat
+    )
     check = (0, 15, 30)
     fine = BladeSolver(blade, Discretisation(max_element=1.0, refine=16))
-    err_rb = max(
-        np.max(np.abs(np.sort(freq[:, j]) / fine.modes(float(rpm[j]), n).frequencies_hz - 1))
-        for j in check
-    )
+    exact = {j: fine.modes(float(rpm[j]), n).frequencies_hz for j in check}
+
+    def error(f: np.ndarray) -> float:
+        return max(float(np.max(np.abs(np.sort(f[:, j]) / exact[j] - 1))) for j in check)
+
+    err_sweep, err_rb = error(freq), error(result.frequencies_hz)
     reference = json.loads(
         (ROOT / "tests" / "data" / "bmodes_reference.json").read_text(encoding="utf-8")
     )["cases"]
@@ -191,10 +197,15 @@ def coupled(args: argparse.Namespace) -> None:
         f"speeds x {n} modes"
     )
     print(f"  families (rotbeam): {', '.join(solver.families)}")
+    print(f"  labels (rotbeam): {', '.join(result.labels)}")
     print(
-        f"  rotbeam ({solver.matrices.nodes.size - 1} elements, {solver.matrices.size} "
-        f"unknowns, {solves} full solves): {t_rb * 1e3:8.1f} ms, max discretisation error "
-        f"{err_rb:.1e}"
+        f"  rotbeam.modes.campbell ({result.options['elements']} elements, "
+        f"{solver.matrices.size} unknowns, {result.full_solves} full solves, status "
+        f"{result.status}): {t_rb * 1e3:8.1f} ms, max discretisation error {err_rb:.1e}"
+    )
+    print(
+        f"  rotbeam solver + reduced sweep alone ({solves} full solves, no crossings or "
+        f"margins): {t_sweep * 1e3:8.1f} ms, max discretisation error {err_sweep:.1e}"
     )
     splits = (8, 16) if args.skip_fine else (8, 16, 32)
     for k in splits:

@@ -9,6 +9,7 @@ import shutil
 from functools import lru_cache
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -365,9 +366,9 @@ def test_report_gives_errors_in_percent_with_their_evidence():
 
 
 def test_ignored_inputs_state_their_effect_from_the_file():
-    """Torsion: no effect on the bending modes while every offset is zero, an effect once
-    one is not; the axial stiffness: the root strain it allows. From the numbers."""
-    from rotbeam.blade.description import IgnoredInput
+    """Torsion: no effect on the bending modes while every offset is zero; once one is not,
+    the coupled model uses both (neither is left out); the axial stiffness: the root
+    strain it allows. From the numbers."""
     from rotbeam.studies.blade.naming import ignored_effects
 
     blade = load_blade(NREL5MW)
@@ -377,14 +378,12 @@ def test_ignored_inputs_state_their_effect_from_the_file():
     assert effects["cg_offst"]["effect"] == "none: zero everywhere in the file"
     strain = float(effects["axial_stff"]["effect"].split("allows is ")[1].split()[0])
     assert 1e-14 < strain < 1e-10  # a 1e16 N stand-in: nothing stretches
-    offset = tuple(
-        IgnoredInput("cg_offst", 0.2, i.reason) if i.name == "cg_offst" else i
-        for i in blade.ignored
-    )
-    turned = {e["name"]: e for e in ignored_effects(blade.replace(ignored=offset), 12.1)}
-    assert turned["tor_stff"]["changes_answer"] is True
-    assert "cg_offst couple torsion to bending" in turned["tor_stff"]["effect"]
-    assert turned["cg_offst"]["changes_answer"] is True
+    # a mass-centre offset couples twist to bending: the model then uses both, so neither
+    # is listed as left out
+    offset = blade.replace(mass_centre_offset=np.full(blade.n_stations, 0.2))
+    turned = {e["name"]: e for e in ignored_effects(offset, 12.1)}
+    assert "tor_stff" not in turned and "cg_offst" not in turned
+    assert turned["tc_offst"]["changes_answer"] is False
 
 
 def test_no_adjudication_reasons_do_not_contradict_each_other(tmp_path, monkeypatch):

@@ -130,3 +130,21 @@ def test_shear_centre_twist_axis_differs_from_bmodes_convention():
     )
     change = np.abs(ours.frequencies_hz / bmodes.frequencies_hz - 1)
     assert 5e-3 < change.max() < 3e-2
+
+
+def test_campbell_of_the_certification_blade_tracks_its_torsion_modes():
+    """The coupled blade through the Campbell diagram, 0 to 60 rpm: the torsion modes keep
+    their label at every speed (their twist share stays the largest), the shares have a
+    column per family, and the reduced sweep gives the full solution at the last speed."""
+    from rotbeam.modes.campbell import campbell
+
+    blade = load_blade(DATA / "bmodes" / CASES["test01_60rpm"]["deck"], warn=False)
+    rpm = np.linspace(0.0, 60.0, 31)
+    result = campbell(blade, rpm, n_modes=10)
+    assert result.status == "ok" and result.families == ("flap", "edge", "torsion", "axial")
+    np.testing.assert_allclose(result.participation.sum(axis=-1), 1.0, rtol=1e-12)
+    torsion = [i for i, label in enumerate(result.labels) if label.endswith("torsion")]
+    assert [result.labels[i] for i in torsion] == ["1st torsion", "2nd torsion"]
+    assert np.all(result.participation[torsion, :, 2] > 0.5)
+    full = BladeSolver(blade).modes(60.0, 10).frequencies_hz
+    np.testing.assert_allclose(np.sort(result.frequencies_hz[:, -1]), full, rtol=1e-8)

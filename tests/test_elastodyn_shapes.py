@@ -541,7 +541,7 @@ def test_cli_tower_from_a_template(tmp_path):
         (["--nodes", "0"], "--nodes"),
         (["--template", "/nonexistent.dat"], "template /nonexistent.dat"),
         (["--rpm", "2e6"], "rpm: must be in [0, 1e+06] rpm"),
-        (["--deck", "junk.txt"], "not readable as ElastoDyn input"),
+        (["--deck", "junk.txt"], "of no format rotbeam reads"),
     ],
 )
 def test_cli_bad_input_is_one_line_exit_2(tmp_path, args, needle):

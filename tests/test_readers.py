@@ -300,6 +300,19 @@ def _text(d: Path, body: str) -> Path:
     return p
 
 
+def test_a_toml_blade_file_whose_comments_name_elastodyn_is_toml(tmp_path):
+    """Recognised by its tables, not by the words of its comments."""
+    p = tmp_path / "b.toml"
+    p.write_text(
+        "# NREL 5-MW ElastoDyn blade, as OpenFAST's ElastoDyn has it (BlFract, NBlInpSt)\n"
+        '[blade]\nname = "b"\ntip_radius = 11.0\nhub_radius = 1.0\n'
+        "[stations]\nspan = [0.0, 1.0]\nmass_per_length = [10.0, 5.0]\n"
+        "flap_stiffness = [1e6, 1e5]\nedge_stiffness = [2e6, 2e5]\ntwist = [0.0, 0.0]\n",
+        encoding="utf-8",
+    )
+    assert load_blade(p, warn=False).length == 10.0
+
+
 def test_openfast_main_file_leads_to_its_elastodyn_file(tmp_path):
     for f in (DECKS / "nrel5mw_land").glob("*.dat"):
         shutil.copy(f, tmp_path / f.name)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import tomllib
+
 from ..errors import InputError
 
 __all__ = ["KINDS_OF_FILE", "file_kind", "refuse"]
@@ -72,6 +74,8 @@ def file_kind(path: Path) -> tuple[str, str]:
     text = head.decode("utf-8", errors="replace")
     lines = text.splitlines()
     first = lines[0].upper() if lines else ""
+    if _is_toml_blade(text):  # before the words: its comments may name other tools' inputs
+        return "toml", KINDS_OF_FILE["toml"]
     words = _words(text)
     top = _words("\n".join(lines[:30]))
     if "ELASTODYN" in first and "BLADE" in first or {"nblinpst", "blfract"} <= words:
@@ -92,6 +96,16 @@ def file_kind(path: Path) -> tuple[str, str]:
     if data and all("," in line for line in data[:3]):
         return "csv", KINDS_OF_FILE["csv"]
     return "text", KINDS_OF_FILE["text"]
+
+
+def _is_toml_blade(text: str) -> bool:
+    if not re.search(r"^\s*\[(blade|stations|tip)\]", text, re.MULTILINE):
+        return False
+    try:
+        table = tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return False
+    return any(isinstance(table.get(key), dict) for key in ("blade", "stations"))
 
 
 _INSTEAD = {

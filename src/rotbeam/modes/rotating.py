@@ -45,11 +45,12 @@ __all__ = [
     "unused_inputs",
 ]
 
-FAMILIES = ("flap", "edge")
-"""The bending families of a blade: the columns of the bending model's participation."""
 BLADE_FAMILIES = ("flap", "edge", "torsion", "axial")
 """Every family of a blade, in the order of :attr:`BladeModes.participation`'s columns
-(torsion and axial present when the model has them)."""
+(torsion and axial present when the model has them; a model with the stretch and not
+the twist has ``flap, edge, axial``: :attr:`BladeSolver.families` names the columns)."""
+FAMILIES = BLADE_FAMILIES
+"""The blade's families (the name the Campbell diagram reads)."""
 TOWER_FAMILIES = ("fore-aft", "side-side", "torsion", "axial")
 """Every family of a tower, in the same order."""
 DEFAULT_MODES = 6
@@ -173,7 +174,7 @@ class BladeSolver:
     ) -> None:
         self.matrices = mat = assemble(blade, discretisation, model)
         self._ignored = unused_inputs(blade, model)
-        bending = TOWER_FAMILIES[:2] if blade.kind == "tower" else FAMILIES
+        bending = (TOWER_FAMILIES if blade.kind == "tower" else BLADE_FAMILIES)[:2]
         self.families: tuple[str, ...] = (
             bending + ("torsion",) * mat.torsion + ("axial",) * mat.axial
         )
@@ -190,14 +191,20 @@ class BladeSolver:
         where = np.full(layout.size, -1)
         where[mat.free] = np.arange(mat.size)
 
-        def field(columns: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
-            """``(free dof, point)`` map: sum of shape-function values at their unknowns."""
-            out = np.zeros((mat.size, q.zeta.size))
+        def field(columns: list[tuple[np.ndarray, np.ndarray]]):  # noqa: ANN202 (sparse)
+            """``(point, free dof)`` sparse map: shape-function values at their unknowns."""
+            rows, cols, vals = [], [], []
             for idx, values in columns:
                 j = where[idx]
                 ok = j >= 0
-                np.add.at(out, (j[ok], np.flatnonzero(ok)), values[ok])
-            return out
+                rows.append(np.flatnonzero(ok))
+                cols.append(j[ok])
+                vals.append(values[ok])
+            import scipy.sparse  # on use, as scipy.linalg
+
+            shape = (q.zeta.size, mat.size)
+            triplets = (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols)))
+            return scipy.sparse.csr_matrix(triplets, shape=shape)  # duplicates summed
 
         def hermite(name: str) -> list[tuple[np.ndarray, np.ndarray]]:
             idx = layout.index(name)
@@ -324,7 +331,8 @@ class BladeSolver:
 
     def _fields(self, vectors: np.ndarray) -> dict[str, np.ndarray]:
         """Principal flap and edge displacements, twist and stretch ``(mode, point)``."""
-        return {name: vectors @ m for name, m in self._maps.items()}
+        flat = np.atleast_2d(vectors)
+        return {name: (m @ flat.T).T for name, m in self._maps.items()}
 
     def participation(self, vectors: np.ndarray) -> np.ndarray:
         """Kinetic-energy shares of the families (:attr:`families`, in that order).
