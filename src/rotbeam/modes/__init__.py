@@ -14,7 +14,7 @@ from __future__ import annotations
 from .basis import ModeShapes, cantilever_shapes, mode_shapes
 from .campbell import CampbellOptions, CampbellResult
 from .cantilever import CantileverMode, cantilever_mode
-from .fem import Discretisation
+from .fem import Discretisation, ModelOptions
 from .mac import mac_matrix, track
 from .rotating import BladeModes, BladeSolver, blade_modes
 
@@ -25,6 +25,7 @@ __all__ = [
     "CampbellResult",
     "CantileverMode",
     "Discretisation",
+    "ModelOptions",
     "ModeShapes",
     "blade_modes",
     "cantilever_shapes",
