@@ -18,6 +18,7 @@ __all__ = [
     "EXCITATION_RANGE",
     "MAX_MODE",
     "MAX_SPEED_RATIO",
+    "REFERENCE_TIP_FRACTION",
     "Range",
 ]
 
@@ -136,6 +137,18 @@ MAX_REFERENCE_MODE = 20
 Its ANCF cable needs several elements per half-wave for a clean single line; at the
 default 16 elements mode 20 already has fewer than two, and a release from a
 higher cantilever shape rings in many beam modes at once (status ``mixed``).
+"""
+
+
+REFERENCE_TIP_FRACTION = 0.3
+"""Largest initial tip deflection of the blade reference, as a fraction of the blade
+length ``L``.
+
+The release shape is the linear mode scaled to that tip deflection: at 0.3 L the first
+flap mode's root slopes reach about 0.45 and the second mode's about 1, where a linear
+mode shape is no longer a shape the blade vibrates in (the record mixes many modes),
+and no shortening model is meant for such deflections (their expansions are to fourth
+order in the slopes).
 """
 
 

@@ -12,8 +12,13 @@ from ..errors import InputError
 from ..limits import MAX_REFERENCE_MODE
 from ..reference import ReferenceOptions
 from ..reference.adjudicate import AdjudicationOptions
-from ..reference.blade import DEFAULT_TIP_DEFLECTION, BladeReferenceOptions
-from ..reference.blade_table import TABLE_MODES, TABLE_OPTIONS, TABLE_RPM, TABLE_TIP_DEFLECTIONS
+from ..reference.blade_options import DEFAULT_TIP_FRACTION, BladeReferenceOptions
+from ..reference.blade_table import (
+    TABLE_MODES,
+    TABLE_OPTIONS,
+    TABLE_SPEED_FRACTIONS,
+    TABLE_TIP_FRACTIONS,
+)
 from ._common import (
     beam_option,
     echo_json,
@@ -34,7 +39,7 @@ def _need_exudyn() -> None:
         fail("exudyn is not installed: pip install 'rotbeam[reference]'")
 
 
-@click.command("reference", short_help="Free-vibration frequency of the exact beam (Exudyn ANCF).")
+@click.command("reference", short_help="Free-vibration frequency of the geometrically exact beam.")
 @click.option(
     "--mode",
     "mode_text",
@@ -63,7 +68,8 @@ def _need_exudyn() -> None:
     type=click.IntRange(min=1),
     default=library_default(ReferenceOptions, "elements"),
     show_default=True,
-    help="ANCF cable elements along the beam (equal length).",
+    help="ANCF cable elements along the beam (equal length). With --blade: the fewest "
+    f"elements of the exact rod [default: {_REF.elements}; a node on every station].",
 )
 @click.option(
     "--steps-per-period",
@@ -71,7 +77,8 @@ def _need_exudyn() -> None:
     default=library_default(ReferenceOptions, "steps_per_period"),
     show_default=True,
     help="Time steps per linear period of the mode (the coarse run; a second run at "
-    "half the step is Richardson-extrapolated).",
+    "half the step is Richardson-extrapolated). With --blade: of the main run [default: "
+    f"{_REF.steps_per_period}; a second run at half as many measures the step's error].",
 )
 @click.option(
     "--axial-stiffness-ratio",
@@ -86,21 +93,30 @@ def _need_exudyn() -> None:
     "blade_file",
     type=click.Path(dir_okay=False),
     default=None,
-    help="Blade file (TOML, BModes .bmi or ElastoDyn): the real-blade reference, in rpm and Hz.",
+    help="Blade file (TOML, BModes .bmi or ElastoDyn): the real blade's geometrically exact "
+    "rod (twist, pitch, precone, flap-edge coupling, Coriolis forces), in rpm, m and Hz.",
 )
 @click.option(
     "--tip-deflection",
     "tip_text",
     default=None,
-    help="With --blade: initial tip deflection in % of the blade length L "
-    f"[default: {DEFAULT_TIP_DEFLECTION:g}]; a comma list with --table.",
+    help="With --blade: initial tip deflection (m) [default: "
+    f"{100 * DEFAULT_TIP_FRACTION:g} % of the blade length]; a comma list with --table.",
+)
+@click.option(
+    "--tip-percent",
+    "tip_percent_text",
+    default=None,
+    help="With --blade: the initial tip deflection in % of the blade length instead of "
+    "--tip-deflection; a comma list with --table.",
 )
 @click.option(
     "--axial-stiffness",
     type=click.FloatRange(min=0.0, min_open=True),
     default=None,
-    help="With --blade: EA (N) [default: nearly inextensible, centrifugal root strain "
-    f"<= {_REF.root_strain:g}]; blade decks' stand-ins such as 1e16 cannot be integrated.",
+    help="With --blade: EA (N) [default: nearly inextensible, EA L^2/EI >= "
+    f"{_REF.axial_ratio:g} and centrifugal root strain <= {_REF.root_strain:g}]; blade decks' "
+    "stand-ins such as 1e16 cannot be integrated.",
 )
 @click.option(
     "--table",
@@ -108,11 +124,10 @@ def _need_exudyn() -> None:
     type=click.Path(dir_okay=False),
     default=None,
     help="With --blade: run the grid of --mode/--rpm/--tip-deflection lists [default: "
-    f"{', '.join(TABLE_MODES)}; {', '.join(f'{x:g}' for x in TABLE_RPM)} rpm; "
-    f"{', '.join(f'{x:g}' for x in TABLE_TIP_DEFLECTIONS)} % of L; {TABLE_OPTIONS.elements} "
-    f"elements{' and twice that' if TABLE_OPTIONS.refine_elements else ''}, "
-    f"{TABLE_OPTIONS.steps_per_period} steps per period] and write the exact-beam "
-    "table (JSON) point by point; a rerun resumes it.",
+    f"{', '.join(TABLE_MODES)}; {', '.join(f'{x:g}' for x in TABLE_SPEED_FRACTIONS)} times "
+    f"the blade's rated speed; {', '.join(f'{100 * x:g}' for x in TABLE_TIP_FRACTIONS)} % of "
+    "the blade length] and write the exact-beam table (JSON) point by point; a rerun "
+    "resumes it.",
 )
 @click.option(
     "--prescribed-spin-up",
@@ -151,6 +166,7 @@ def reference_cmd(
     free_hub: bool,
     blade_file: str | None,
     tip_text: str | None,
+    tip_percent_text: str | None,
     axial_stiffness: float | None,
     table_file: str | None,
     prescribed_spin_up: bool,
@@ -168,13 +184,12 @@ def reference_cmd(
     Example: rotbeam reference --beam kane.toml --prescribed-spin-up --ramp-time 15
     --final-speed 6 --duration 20 --sample-interval 0.05 --json
 
-    With --blade: a real blade (per-element sections) at a held rotor speed, edgewise
-    in the rotor plane, flapwise as a spatial cable; frequency in Hz, tip deflection
-    in % of L. Example: rotbeam reference --blade examples/nrel5mw_blade.toml
+    With --blade: a real blade as a geometrically exact rod at a held rotor speed,
+    released in one mode; frequency in Hz, its amplitude shift and both uncertainties,
+    tip deflection in m. Example: rotbeam reference --blade examples/nrel5mw_blade.toml
     --mode "1st flap" --rpm 12.1 --tip-deflection 3 --json
     """
-    _need_exudyn()
-    if blade_file is not None:
+    if blade_file is not None:  # the blade's exact rod is rotbeam's own (no Exudyn)
         if prescribed_spin_up:
             fail("--prescribed-spin-up: not used with --blade")
         _blade_reference(
@@ -183,6 +198,7 @@ def reference_cmd(
             mode_text,
             rpm_text,
             tip_text,
+            tip_percent_text,
             axial_stiffness,
             table_file,
             elements,
@@ -190,12 +206,17 @@ def reference_cmd(
             as_json,
         )
         return
-    needs_blade = (("--tip-deflection", tip_text), ("--table", table_file))
+    needs_blade = (
+        ("--tip-deflection", tip_text),
+        ("--tip-percent", tip_percent_text),
+        ("--table", table_file),
+    )
     for name, value in needs_blade:
         if value is not None:
             fail(f"{name}: needs --blade")
     if axial_stiffness is not None:
         fail("--axial-stiffness: needs --blade (use --axial-stiffness-ratio)")
+    _need_exudyn()
     rpm_list = None if rpm_text is None else _floats("--rpm", rpm_text)
     if rpm_list is not None and len(rpm_list) != 1:
         fail("--rpm: one speed")
@@ -477,6 +498,7 @@ def _blade_reference(
     mode_text: str,
     rpm_text: str | None,
     tip_text: str | None,
+    tip_percent_text: str | None,
     axial_stiffness: float | None,
     table_file: str | None,
     elements: int,
@@ -503,22 +525,21 @@ def _blade_reference(
     for name in unused:
         if ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE:
             fail(f"--{name.replace('_', '-')}: not used with --blade")
+    if tip_text is not None and tip_percent_text is not None:
+        fail("--tip-percent: give the tip deflection in m (--tip-deflection) or in % of L")
     blade = load_blade(blade_file)
-    given = {
-        name: ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE
-        for name in ("elements", "steps_per_period")
-    }
+    changes: dict = {}
+    if ctx.get_parameter_source("elements") == ParameterSource.COMMANDLINE:
+        changes["elements"] = elements
+    if ctx.get_parameter_source("steps_per_period") == ParameterSource.COMMANDLINE:
+        changes["steps_per_period"] = steps_per_period
+    if axial_stiffness is not None:
+        changes["axial_stiffness"] = axial_stiffness
+    tips_m = None if tip_text is None else _floats("--tip-deflection", tip_text)
+    tips_pct = None if tip_percent_text is None else _floats("--tip-percent", tip_percent_text)
     if table_file is not None:
         from ..reference.blade_table import exact_beam_table
 
-        changes: dict = {}
-        if given["elements"]:
-            changes["elements"] = elements
-        if given["steps_per_period"]:
-            changes["steps_per_period"] = steps_per_period
-        if axial_stiffness is not None:
-            changes["axial_stiffness"] = axial_stiffness
-        opts = dataclasses.replace(TABLE_OPTIONS, **changes)
         modes = (
             tuple(m.strip() for m in mode_text.split(",") if m.strip())
             if ctx.get_parameter_source("mode_text") == ParameterSource.COMMANDLINE
@@ -527,11 +548,10 @@ def _blade_reference(
         table = exact_beam_table(
             blade,
             modes=modes,
-            rpm=_floats("--rpm", rpm_text) if rpm_text else TABLE_RPM,
-            tip_deflections=_floats("--tip-deflection", tip_text)
-            if tip_text
-            else TABLE_TIP_DEFLECTIONS,
-            options=opts,
+            rpm=_floats("--rpm", rpm_text) if rpm_text else None,
+            tip_deflections_m=tips_m,
+            tip_percent=tips_pct,
+            options=dataclasses.replace(TABLE_OPTIONS, **changes),
             out=table_file,
             command="rotbeam " + shlex.join(sys.argv[1:]),
         )
@@ -541,38 +561,36 @@ def _blade_reference(
         bad = [r for r in table["runs"] if r["status"] != "ok"]
         click.echo(
             f"wrote {table_file}: {len(table['runs'])} points ({len(bad)} not ok), "
-            f"{sum(r['wall_time'] for r in table['runs']):.0f} s of runs"
+            f"{sum(r.get('cpu_time', 0.0) for r in table['runs']):.0f} s of CPU"
         )
         return
-    defaults = BladeReferenceOptions()
-    opts = dataclasses.replace(
-        defaults,
-        elements=elements if given["elements"] else defaults.elements,
-        steps_per_period=steps_per_period
-        if given["steps_per_period"]
-        else defaults.steps_per_period,
-        axial_stiffness=axial_stiffness,
-    )
+    opts = dataclasses.replace(BladeReferenceOptions(), **changes)
     rpm = None
     if rpm_text is not None:
         values = _floats("--rpm", rpm_text)
         if len(values) != 1:
             fail("--rpm: one speed without --table")
         rpm = values[0]
-    tip = DEFAULT_TIP_DEFLECTION
-    if tip_text is not None:
-        values = _floats("--tip-deflection", tip_text)
-        if len(values) != 1:
-            fail("--tip-deflection: one value without --table")
-        tip = values[0]
+    tip = None
+    for name, values in (("--tip-deflection", tips_m), ("--tip-percent", tips_pct)):
+        if values is not None:
+            if len(values) != 1:
+                fail(f"{name}: one value without --table")
+            tip = values[0] if name == "--tip-deflection" else values[0] / 100 * blade.length
     r = blade_reference_frequency(blade, mode_text, rpm, tip, options=opts)
     payload = r.to_dict()
     payload.pop("options")
     if as_json:
         echo_json(payload)
         return
+    unc = r.uncertainty_rel
+    shift_unc = r.shift_uncertainty_rel
     click.echo(
-        f"{r.label} at {r.rpm:g} rpm, tip deflection {r.tip_deflection_percent:g} % of L "
-        f"({r.tip_deflection_m:.4g} m): {r.frequency_hz:.6g} Hz (linear "
-        f"{r.linear_frequency_hz:.6g} Hz; {r.status}: {r.message}; {r.wall_time:.1f} s)"
+        f"{r.label} at {r.rpm:g} rpm, tip deflection {r.tip_deflection_m:.4g} m "
+        f"({r.tip_deflection_percent:.3g} % of L): {r.frequency_hz:.7g} Hz"
+        + (f" +- {unc:.1e} (relative)" if unc is not None else "")
+        + f"; amplitude shift {1e6 * r.shift_rel:+.1f} ppm"
+        + (f" +- {1e6 * shift_unc:.1f}" if shift_unc is not None else "")
+        + f" from the exact linear limit {r.linear_frequency_hz:.7g} Hz (linear modes: "
+        f"{r.campbell_frequency_hz:.7g} Hz); {r.status}: {r.message}; {r.cpu_time:.1f} s CPU"
     )

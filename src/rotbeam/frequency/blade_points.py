@@ -42,6 +42,14 @@ class ExactBeamPoint:
         ``"ok"`` or why there is no value (``"mixed"``, ``"failed"``, ...).
     mixing : float or None
         The reference's measure of how far the motion is from one clean line (-).
+    linear_frequency_hz : float or None
+        The exact blade's own small-amplitude limit of this mode at this speed (Hz).
+    shift_rel : float or None
+        ``frequency_hz / linear_frequency_hz - 1`` (-): the amplitude effect.
+    uncertainty_rel : float or None
+        Bound of the relative error of ``frequency_hz`` (-).
+    shift_uncertainty_rel : float or None
+        Bound of the error of ``shift_rel`` (-).
     """
 
     direction: str
@@ -51,6 +59,10 @@ class ExactBeamPoint:
     frequency_hz: float | None
     status: str = "ok"
     mixing: float | None = None
+    linear_frequency_hz: float | None = None
+    shift_rel: float | None = None
+    uncertainty_rel: float | None = None
+    shift_uncertainty_rel: float | None = None
 
     def __post_init__(self) -> None:
         if self.direction not in DIRECTIONS:
@@ -88,7 +100,19 @@ class ExactBeamPoint:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ExactBeamPoint:
         """Read back :meth:`to_dict` (``label`` is derived and ignored)."""
-        keys = ("direction", "mode", "rpm", "tip_deflection_m", "frequency_hz", "status", "mixing")
+        keys = (
+            "direction",
+            "mode",
+            "rpm",
+            "tip_deflection_m",
+            "frequency_hz",
+            "status",
+            "mixing",
+            "linear_frequency_hz",
+            "shift_rel",
+            "uncertainty_rel",
+            "shift_uncertainty_rel",
+        )
         unknown = set(data) - set(keys) - {"label"}
         if unknown:
             raise InputError(f"exact-beam point: unknown key {sorted(unknown)[0]!r}")

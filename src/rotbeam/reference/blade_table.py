@@ -1,13 +1,15 @@
 """The exact-beam table of a blade: reference frequencies on a grid of modes, speeds and
-tip deflections, written point by point, and the NREL 5MW table shipped with rotbeam.
+tip deflections, written point by point, and the tables shipped with rotbeam (NREL 5MW,
+IEA-15).
 
 The table is JSON: ``{"version", "command", "blade", "blade_digest", "options", "points",
 "runs"}``; ``blade_digest`` (:func:`blade_digest`) identifies the blade by its content, so a
 report can tell whether a table belongs to the blade it was given.
 ``points`` are the records the models' adjudication reads (direction, mode, rpm,
-tip_deflection_m, frequency_hz, status, mixing; see
-:meth:`~rotbeam.reference.blade.BladeReferenceResult.exact_point`); ``runs`` hold every
-point's full result (measured amplitude, linear limits, discretisation, wall time).
+tip_deflection_m, frequency_hz, status, mixing, the linear limit, the shift and both
+uncertainties; see :meth:`~rotbeam.reference.blade.BladeReferenceResult.exact_point`);
+``runs`` hold every point's full result (measured amplitude, linear limits,
+discretisation, uncertainty parts, CPU and wall time).
 A long run never loses finished points: the file is rewritten (atomically) after each
 one, and a rerun with the same blade and options skips the points already there.
 """
@@ -27,33 +29,97 @@ from typing import Any
 from ..blade.description import Blade
 from ..errors import InputError
 from ..modes.rotating import ordinal
-from .blade import BladeReferenceOptions, blade_reference_frequency, resolve_blade_mode
+from .blade import (
+    BladeReferenceOptions,
+    blade_reference_frequency,
+    options_dict,
+    resolve_blade_mode,
+)
 
 __all__ = [
     "TABLE_MODES",
-    "TABLE_RPM",
-    "TABLE_TIP_DEFLECTIONS",
+    "TABLE_SPEED_FRACTIONS",
+    "TABLE_TIP_FRACTIONS",
     "TABLE_OPTIONS",
     "NREL5MW_TABLE",
+    "IEA15_TABLE",
+    "SHIPPED_TABLES",
     "blade_digest",
     "exact_beam_table",
     "load_exact_table",
     "convergence_study",
+    "table_speeds",
+    "table_tip_deflections",
 ]
 
 log = logging.getLogger(__name__)
 
-TABLE_MODES = ("1st flap", "2nd flap", "1st edge", "2nd edge")
-TABLE_RPM = (0.0, 6.05, 12.1)
-"""0, half and full rated speed of the NREL 5MW rotor (rpm)."""
-TABLE_TIP_DEFLECTIONS = (1.0, 5.0, 10.0)
-"""Tip deflections (% of L)."""
-TABLE_OPTIONS = BladeReferenceOptions(
-    elements=16, steps_per_period=400, periods=6.0, richardson=False
-)
-"""Options of the shipped table (the cost each point may take on a shared machine)."""
+TABLE_MODES = ("1st flap", "1st edge", "2nd flap")
+TABLE_SPEED_FRACTIONS = (0.0, 1.0, 2.0)
+"""Held speeds of a table as fractions of the blade's rated speed: rest, rated, twice."""
+TABLE_TIP_FRACTIONS = (0.025, 0.05, 0.075, 0.1)
+"""Tip deflections of a table as fractions of the blade length L."""
+TABLE_OPTIONS = BladeReferenceOptions()
+"""Options of the shipped tables: the converged defaults (mesh and step checks on)."""
 NREL5MW_TABLE = "blade_reference_nrel5mw.json"
 """The shipped NREL 5MW table (package data in ``rotbeam/data``)."""
+IEA15_TABLE = "blade_reference_iea15.json"
+"""The shipped IEA 15 MW table (package data in ``rotbeam/data``)."""
+SHIPPED_TABLES = (NREL5MW_TABLE, IEA15_TABLE)
+"""Every exact-beam table rotbeam ships."""
+
+
+def table_speeds(blade: Blade, rpm: Sequence[float] | None = None) -> tuple[float, ...]:
+    """The held speeds of a table (rpm): ``rpm``, or :data:`TABLE_SPEED_FRACTIONS` of the
+    blade's rated speed.
+
+    Parameters
+    ----------
+    blade : Blade
+        The blade (its ``rotor_speed`` is the rated speed).
+    rpm : sequence of float, optional
+        Explicit speeds (rpm).
+
+    Returns
+    -------
+    tuple of float
+        Speeds (rpm).
+    """
+    if rpm is not None:
+        return tuple(float(x) for x in rpm)
+    if not blade.rotor_speed:
+        raise InputError("rpm: the blade file names no rotor speed; give the speeds (rpm)")
+    return tuple(f * float(blade.rotor_speed) for f in TABLE_SPEED_FRACTIONS)
+
+
+def table_tip_deflections(
+    blade: Blade,
+    tip_deflections_m: Sequence[float] | None = None,
+    tip_percent: Sequence[float] | None = None,
+) -> tuple[float, ...]:
+    """The tip deflections of a table (m): given in m, in % of L, or the default fractions.
+
+    Parameters
+    ----------
+    blade : Blade
+        The blade (its length).
+    tip_deflections_m : sequence of float, optional
+        Tip deflections (m).
+    tip_percent : sequence of float, optional
+        Tip deflections (% of L); not together with ``tip_deflections_m``.
+
+    Returns
+    -------
+    tuple of float
+        Tip deflections (m).
+    """
+    if tip_deflections_m is not None and tip_percent is not None:
+        raise InputError("tip_percent: give the tip deflections in m or in % of L, not both")
+    if tip_deflections_m is not None:
+        return tuple(float(x) for x in tip_deflections_m)
+    if tip_percent is not None:
+        return tuple(float(x) / 100.0 * blade.length for x in tip_percent)
+    return tuple(f * blade.length for f in TABLE_TIP_FRACTIONS)
 
 
 DIGEST_EXCLUDED = ("name", "source", "ignored", "rotor_speed")
@@ -84,12 +150,12 @@ def blade_digest(blade: Blade) -> str:
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
 
-def _key(label: str, rpm: float, pct: float) -> tuple[str, float, float]:
-    return (label, round(float(rpm), 9), round(float(pct), 9))
+def _key(label: str, rpm: float, tip_m: float) -> tuple[str, float, float]:
+    return (label, round(float(rpm), 9), round(float(tip_m), 9))
 
 
 def _options_dict(options: BladeReferenceOptions) -> dict[str, Any]:
-    return {k: (str(x) if k == "modes_mesh" else x) for k, x in asdict(options).items()}
+    return options_dict(asdict(options))
 
 
 def _write(path: Path, payload: dict[str, Any]) -> None:
@@ -102,23 +168,28 @@ def exact_beam_table(
     blade: Blade,
     *,
     modes: Sequence[str | int] = TABLE_MODES,
-    rpm: Sequence[float] = TABLE_RPM,
-    tip_deflections: Sequence[float] = TABLE_TIP_DEFLECTIONS,
+    rpm: Sequence[float] | None = None,
+    tip_deflections_m: Sequence[float] | None = None,
+    tip_percent: Sequence[float] | None = None,
     options: BladeReferenceOptions = TABLE_OPTIONS,
     out: str | Path | None = None,
     command: str = "",
+    tip_deflections: Any = None,
 ) -> dict[str, Any]:
-    """Reference frequencies on the grid ``modes x rpm x tip_deflections`` (module doc).
+    """Reference frequencies on the grid ``modes x rpm x tip deflections`` (module doc).
 
     Parameters
     ----------
     blade : Blade
+        The blade.
     modes : sequence of str or int
         Labels ("1st flap") or numbers.
-    rpm : sequence of float
-        Held rotor speeds (rpm).
-    tip_deflections : sequence of float
-        Initial tip deflections (% of L).
+    rpm : sequence of float, optional
+        Held rotor speeds (rpm); default :func:`table_speeds`.
+    tip_deflections_m : sequence of float, optional
+        Initial tip deflections (m); default :data:`TABLE_TIP_FRACTIONS` of L.
+    tip_percent : sequence of float, optional
+        The same in % of L (instead of ``tip_deflections_m``).
     options : BladeReferenceOptions
     out : path, optional
         JSON file rewritten after every point; an existing file for the same blade
@@ -133,6 +204,10 @@ def exact_beam_table(
     """
     from .. import __version__
 
+    if tip_deflections is not None:  # the unit changed: never read a percent as metres
+        raise InputError("tip_deflections: give tip_deflections_m (m) or tip_percent (% of L)")
+    speeds = table_speeds(blade, rpm)
+    tips = table_tip_deflections(blade, tip_deflections_m, tip_percent)
     opts = _options_dict(options)
     payload: dict[str, Any] = {
         "version": __version__,
@@ -153,28 +228,22 @@ def exact_beam_table(
         same_blade = old.get("blade_digest", blade_digest(blade)) == blade_digest(blade)
         if same_blade and old.get("blade") == blade.name and old.get("options") == opts:
             for run in old.get("runs", []):
-                done[_key(run["label"], run["rpm"], run["tip_deflection_percent"])] = run
+                done[_key(run["label"], run["rpm"], run["tip_deflection_m"])] = run
             log.info("resuming %s: %d points done", path, len(done))
     start = time.perf_counter()
-    for speed in rpm:
+    for speed in speeds:
         for mode in modes:
-            for pct in tip_deflections:
-                direction, number, _ = resolve_blade_mode(blade, mode, speed)
-                key = _key(f"{ordinal(number)} {direction}", speed, pct)
-                run = done.get(key)
+            direction, number, _ = resolve_blade_mode(blade, mode, speed)
+            label = f"{ordinal(number)} {direction}"
+            for tip in tips:
+                run = done.get(_key(label, speed, tip))
                 if run is None:
-                    r = blade_reference_frequency(blade, mode, speed, pct, options=options)
+                    r = blade_reference_frequency(blade, label, speed, tip, options=options)
                     run = r.to_dict()
                     run.pop("options")
                     point = r.exact_point()
                 else:
-                    point = {
-                        k: run[k]
-                        for k in ("direction", "mode", "rpm", "tip_deflection_m", "status")
-                    }
-                    ok = run["status"] == "ok"
-                    point["frequency_hz"] = run["frequency_hz"] if ok else None
-                    point["mixing"] = run["mixing"]
+                    point = point_from_run(run)
                 payload["runs"].append(run)
                 payload["points"].append(point)
                 if path is not None:
@@ -185,10 +254,52 @@ def exact_beam_table(
     return payload
 
 
-def load_exact_table(path: str | Path | None = None) -> dict[str, Any]:
-    """A table written by :func:`exact_beam_table`; default the shipped NREL 5MW one."""
+def point_from_run(run: dict[str, Any]) -> dict[str, Any]:
+    """The adjudication's record of a table's run (as
+    :meth:`~rotbeam.reference.blade.BladeReferenceResult.exact_point` writes it).
+
+    Parameters
+    ----------
+    run : dict
+        One of a table's ``runs``.
+
+    Returns
+    -------
+    dict
+        The point record.
+    """
+    keys = ("direction", "mode", "rpm", "tip_deflection_m", "status")
+    point = {k: run[k] for k in keys}
+    ok = run["status"] == "ok"
+    point["frequency_hz"] = run["frequency_hz"] if ok else None
+    point["mixing"] = run.get("mixing")
+    point["linear_frequency_hz"] = run.get("linear_frequency_hz")
+    for k in ("shift_rel", "uncertainty_rel", "shift_uncertainty_rel"):
+        point[k] = run.get(k) if ok else None
+    return point
+
+
+def load_exact_table(
+    path: str | Path | None = None, *, shipped: str = NREL5MW_TABLE
+) -> dict[str, Any]:
+    """A table written by :func:`exact_beam_table`; default a shipped one.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        A table file; default the shipped table ``shipped``.
+    shipped : str
+        One of :data:`SHIPPED_TABLES`.
+
+    Returns
+    -------
+    dict
+        The table.
+    """
     if path is None:
-        text = resources.files("rotbeam").joinpath("data").joinpath(NREL5MW_TABLE).read_text()
+        if shipped not in SHIPPED_TABLES:
+            raise InputError(f"shipped: one of {', '.join(SHIPPED_TABLES)}, got {shipped!r}")
+        text = resources.files("rotbeam").joinpath("data").joinpath(shipped).read_text()
     else:
         p = Path(path)
         if not p.is_file():
@@ -209,22 +320,45 @@ def convergence_study(
     rpm: float,
     tip_deflection: float,
     *,
-    base: BladeReferenceOptions = TABLE_OPTIONS,
-    elements: Sequence[int] = (8, 24, 32),
-    steps_per_period: Sequence[int] = (200, 800),
-    axial_stiffness: Sequence[float] = (2e10, 2e11, 1e12, 1e16),
+    base: BladeReferenceOptions | None = None,
+    elements: Sequence[int] = (10, 40, 80),
+    steps_per_period: Sequence[int] = (100, 200, 800),
+    axial_stiffness: Sequence[float] = (1e10, 1e11, 1e13),
+    periods: Sequence[float] = (12.0, 16.0),
 ) -> list[dict[str, Any]]:
     """One point of ``base``, then one parameter varied at a time (the docs' tables).
 
-    Returns one dict per run: ``varied``, ``value``, and the run's
-    :meth:`~rotbeam.reference.blade.BladeReferenceResult.to_dict` fields (without options).
+    Parameters
+    ----------
+    blade : Blade
+        The blade.
+    mode : str or int
+        The mode (label or number).
+    rpm : float
+        Held rotor speed (rpm).
+    tip_deflection : float
+        Initial tip deflection (m).
+    base : BladeReferenceOptions, optional
+        The settings varied from; default :data:`TABLE_OPTIONS` with both checks off, so
+        each row is one run.
+    elements, steps_per_period, axial_stiffness, periods : sequence
+        The values tried (``axial_stiffness`` in N).
+
+    Returns
+    -------
+    list of dict
+        Per run: ``varied``, ``value`` and the run's
+        :meth:`~rotbeam.reference.blade.BladeReferenceResult.to_dict` (without options).
     """
     import dataclasses
 
+    if base is None:
+        base = dataclasses.replace(TABLE_OPTIONS, richardson=False, refine_elements=False)
     cases: list[tuple[str, float | None]] = [("base", None)]
     cases += [("elements", n) for n in elements]
     cases += [("steps_per_period", n) for n in steps_per_period]
     cases += [("axial_stiffness", ea) for ea in axial_stiffness]
+    cases += [("periods", p) for p in periods]
     rows = []
     for name, value in cases:
         opts = base if value is None else dataclasses.replace(base, **{name: value})  # type: ignore[arg-type]

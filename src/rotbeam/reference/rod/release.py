@@ -1,0 +1,320 @@
+r"""Free vibration of the exact rod released from rest in a mode shape, and its frequency.
+
+At a held rotor speed the rod is put in its steady state ``u_s`` (:meth:`Rod.static`:
+centrifugally stretched and, with precone, bent by the steady load). The release
+shape is the static deflection under a load distributed as the inertia force of the
+undamped linear mode ``phi`` about ``u_s``, scaled to the tip deflection
+(:func:`release_state`): at small deflections the mode itself, and at finite ones the
+shape in which every other mode, and the axial and torsional coordinates, start in
+equilibrium, so the release excites the one mode (no high-frequency transient, and the
+shortening the deflection implies is in the initial state). It is released from
+rest in the rotating frame and integrated (:mod:`.integrate`); the record is the tip's
+displacement from ``u_s`` along the mode's tip direction, and its frequency is the
+harmonic fit shared with the other references
+(:func:`rotbeam.reference.signal.measure_frequency`, Blackman-Harris weights), mapped
+back through the scheme's exact linear dispersion (:func:`.integrate.continuous_frequency`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ... import status as STATUS
+from ..signal import measure_frequency
+from .integrate import continuous_frequency, integrate
+from .kernels import NDOF
+from .model import Rod
+
+__all__ = ["RodVibration", "free_vibration", "transverse", "tip_direction", "FIT_WINDOW"]
+
+MAX_RELEASE_ITERATIONS = 60
+"""Newton cap of the release solve (it converges in 3-6 from ``u_s + A phi``)."""
+FIT_WINDOW = "blackman-harris"
+"""Weights of the harmonic fit that gives the frequency (:mod:`rotbeam.reference.signal`)."""
+CHECK_WINDOW = "hann"
+"""Weights of the second fit whose difference bounds the first's error."""
+
+
+def transverse(rod: Rod) -> np.ndarray:
+    """Mask of the transverse coordinates (both bending directions, values and slopes).
+
+    Parameters
+    ----------
+    rod : Rod
+        The assembled rod.
+
+    Returns
+    -------
+    ndarray of bool
+        True on ``u_v, u_w, u_v', u_w'`` of every node.
+    """
+    mask = np.zeros(rod.size, dtype=bool)
+    for k in (1, 2, 4, 5):
+        mask[k::NDOF] = True
+    return mask & ~rod.fixed
+
+
+def tip_direction(rod: Rod, vector: np.ndarray) -> tuple[np.ndarray, float]:
+    """Unit tip direction ``(v, w)`` of a mode and its tip deflection (m per unit).
+
+    Parameters
+    ----------
+    rod : Rod
+        The assembled rod.
+    vector : ndarray
+        Coordinates of the mode.
+
+    Returns
+    -------
+    tuple
+        ``(direction, size)``: the in-plane and out-of-plane components of the tip's
+        deflection over its size, and the size.
+    """
+    tip = vector[rod.tip + 1 : rod.tip + 3]
+    size = float(np.hypot(*tip))
+    return tip / size, size
+
+
+@dataclass(frozen=True)
+class RodVibration:
+    """One integrated free vibration of the rod and its frequency.
+
+    Attributes
+    ----------
+    frequency : float
+        Angular frequency of the dominant line, dispersion removed (rad/s); NaN unless
+        the status is usable.
+    measured : float
+        The same before the dispersion correction (rad/s).
+    dt : float
+        Step (s).
+    steps : int
+        Steps integrated.
+    amplitude : float
+        ``max |y - mean|`` of the tip record (m).
+    mixing, spread : float
+        The fit's measure of other lines and the half-period spread (-).
+    window_difference : float
+        ``|w_bh - w_hann| / w_bh`` (-): the fit with Hann weights against the
+        Blackman-Harris one that gives ``frequency``; a bound of the fit's error from
+        the weak lines it leaves out (:mod:`rotbeam.reference.signal`).
+    cross_ratio : float
+        RMS tip motion across the mode's tip direction over that along it (-).
+    newton, matrices : int
+        Newton iterations and iteration matrices built.
+    cpu_time : float
+        Process time of the integration (s).
+    status, message : str
+        A name of :mod:`rotbeam.status` and what happened.
+    """
+
+    frequency: float
+    measured: float
+    dt: float
+    steps: int
+    amplitude: float
+    mixing: float
+    spread: float
+    window_difference: float
+    cross_ratio: float
+    newton: int
+    matrices: int
+    cpu_time: float
+    status: str
+    message: str
+
+    @property
+    def success(self) -> bool:
+        """A usable value (``ok`` or ``mixed``)."""
+        return self.status in (STATUS.OK, STATUS.MIXED)
+
+
+def release_state(
+    rod: Rod, u_static: np.ndarray, mode: np.ndarray, tip_deflection: float
+) -> tuple[np.ndarray, str, str]:
+    """Coordinates at release (module docstring) for a tip deflection (m).
+
+    The blade held at rest by a load distributed like the mode's inertia force,
+    ``f(u) - C (x_0 + u) - f_ext = lambda M phi``, with the tip deflection from the
+    steady state along the mode's tip direction equal to ``tip_deflection``: Newton on
+    ``(u, lambda)``, started from ``u_s + A phi``. Released, it accelerates as
+    ``a = -lambda phi``: the mode alone, every other mode (and the axial and torsional
+    coordinates) starting in equilibrium. At small deflections the shape is the mode's.
+
+    Parameters
+    ----------
+    rod : Rod
+        The assembled rod.
+    u_static : ndarray
+        Steady state.
+    mode : ndarray
+        Mode coordinates (any scaling).
+    tip_deflection : float
+        Tip deflection along the mode's tip direction (m).
+
+    Returns
+    -------
+    tuple
+        ``(u0, status, message)``; status ``ok``, ``not_converged`` or ``failed``.
+    """
+    from .kernels import band_lu, band_matvec, band_solve
+
+    direction, size = tip_direction(rod, mode)
+    phi = mode / size  # unit tip deflection
+    load = np.empty(rod.size)
+    band_matvec(rod.mass, phi, load)
+    tip = np.zeros(rod.size)
+    tip[rod.tip + 1 : rod.tip + 3] = direction
+    u = u_static + tip_deflection * phi
+    lam = 0.0
+    scale = rod.sections.length
+    for it in range(MAX_RELEASE_ITERATIONS):
+        r = rod.static_residual(u) - lam * load
+        band = rod.stiffness_band(u)
+        if not band_lu(band):
+            return u, STATUS.FAILED, "singular tangent in the release solve"
+        y1, y2 = -r, load.copy()
+        band_solve(band, y1)
+        band_solve(band, y2)
+        gap = tip_deflection - float(tip @ (u - u_static))
+        dlam = (gap - float(tip @ y1)) / float(tip @ y2)
+        du = y1 + dlam * y2
+        u += du
+        lam += dlam
+        if np.max(np.abs(du)) <= 1e-12 * scale:
+            return u, STATUS.OK, f"release: {it + 1} Newton iterations"
+    return u, STATUS.NOT_CONVERGED, f"release: no convergence in {MAX_RELEASE_ITERATIONS}"
+
+
+def free_vibration(
+    rod: Rod,
+    u_static: np.ndarray,
+    mode: np.ndarray,
+    tip_deflection: float,
+    *,
+    omega_linear: float,
+    periods: float,
+    steps_per_period: int,
+    rho: float,
+    tol: float,
+) -> RodVibration:
+    """Release the rod in ``mode`` with ``tip_deflection`` (m) and time its vibration.
+
+    Parameters
+    ----------
+    rod : Rod
+        The assembled rod.
+    u_static : ndarray
+        Steady state.
+    mode : ndarray
+        Release shape (coordinates).
+    tip_deflection : float
+        Initial tip deflection (m), > 0.
+    omega_linear : float
+        Linear frequency of the mode (rad/s): sizes the step and guides the fit.
+    periods : float
+        Record length in linear periods.
+    steps_per_period : int
+        Steps per linear period.
+    rho : float
+        Spectral radius at infinity of the integrator.
+    tol : float
+        Newton tolerance relative to the tip deflection (-).
+
+    Returns
+    -------
+    RodVibration
+        Frequency and bookkeeping, with a status (never an exception).
+    """
+    nan = float("nan")
+    u0, status, message = release_state(rod, u_static, mode, tip_deflection)
+    if status != STATUS.OK:
+        return RodVibration(nan, nan, nan, 0, nan, nan, nan, nan, nan, 0, 0, 0.0, status, message)
+    direction, _ = tip_direction(rod, mode)
+    across = np.array([-direction[1], direction[0]])
+    dt = 2.0 * math.pi / omega_linear / steps_per_period
+    steps = int(math.ceil(periods * steps_per_period))
+    start = time.process_time()
+    record, failed, newton, matrices = integrate(
+        rod,
+        u0,
+        np.zeros(rod.size),
+        dt=dt,
+        steps=steps,
+        rho=rho,
+        tol=tol * tip_deflection,
+        output=(np.array([rod.tip + 1, rod.tip + 2]), np.stack([direction, across])),
+    )
+    cpu = time.process_time() - start
+    if failed:
+        why = "singular iteration matrix" if failed < 0 else f"Newton failed at step {failed}"
+        return RodVibration(
+            nan,
+            nan,
+            dt,
+            steps,
+            nan,
+            nan,
+            nan,
+            nan,
+            nan,
+            newton,
+            matrices,
+            cpu,
+            STATUS.FAILED,
+            why,
+        )
+    static_tip = u_static[rod.tip + 1 : rod.tip + 3]
+    y = record[:, 0] - float(np.dot(direction, static_tip))
+    z = record[:, 1] - float(np.dot(across, static_tip))
+    cross = float(np.sqrt(np.mean((z - z.mean()) ** 2) / max(np.mean((y - y.mean()) ** 2), 1e-300)))
+    t = dt * np.arange(y.size)
+    meas = measure_frequency(t, y, expected=omega_linear, window=FIT_WINDOW)
+    if not meas.success:
+        return RodVibration(
+            nan,
+            nan,
+            dt,
+            steps,
+            meas.amplitude,
+            meas.mixing,
+            meas.spread,
+            nan,
+            cross,
+            newton,
+            matrices,
+            cpu,
+            meas.status,
+            meas.message,
+        )
+    half = y.size // 2
+    parts = [
+        measure_frequency(t[sl], y[sl], expected=meas.omega)
+        for sl in (slice(0, half + 1), slice(half, None))
+    ]
+    halves = (
+        abs(parts[0].omega - parts[1].omega) / (parts[0].omega + parts[1].omega)
+        if all(p.success for p in parts)
+        else nan
+    )
+    omega = continuous_frequency(meas.omega, dt, rho)
+    return RodVibration(
+        omega,
+        meas.omega,
+        dt,
+        steps,
+        meas.amplitude,
+        meas.mixing,
+        meas.spread,
+        halves,
+        cross,
+        newton,
+        matrices,
+        cpu,
+        meas.status,
+        f"{steps} steps, {newton} Newton iterations: {meas.message}",
+    )
