@@ -1,14 +1,14 @@
-r"""Exudyn models of a real blade at a held rotor speed: ANCF cables with per-element sections.
+r"""Exudyn model of a real blade at a held rotor speed: planar ANCF cables, per-element
+sections (the independent check of the exact rod on untwisted blades).
 
-Inertial frame, rotor axis ``e_z``, hub centre at the origin. The blade is ``n``
-equal ANCF cable elements (cubic Hermite positions, exact axial strain ``|r'| - 1``
-and exact curvature: a geometrically exact Euler-Bernoulli beam), each with its own
-mass per length, bending stiffness and the common axial stiffness ``EA``:
-
-* ``dimension=2``: ``ObjectANCFCable2D`` on ``NodePoint2DSlope1`` nodes, in the
-  plane of rotation (edgewise bending, the uniform reference's element);
-* ``dimension=3``: ``ObjectANCFCable`` on ``NodePointSlope1`` nodes, free to bend
-  out of the plane of rotation and in it (flapwise bending).
+Inertial frame, rotor axis ``e_z``, hub centre at the origin. The blade is a chain of
+ANCF cable elements (cubic Hermite positions, exact axial strain ``|r'| - 1`` and exact
+curvature: a geometrically exact Euler-Bernoulli beam), each with its own length,
+mass per length and bending stiffness and the common axial stiffness ``EA``:
+``ObjectANCFCable2D`` on ``NodePoint2DSlope1`` nodes, in the plane of rotation
+(edgewise bending, the uniform reference's element). (Exudyn's spatial cable has one
+bending stiffness for both directions, so it cannot carry a blade's flap and edge
+stiffness: flapwise runs use the exact rod alone.)
 
 The held rotor speed is a prescribed rotation of the clamp: the root node sits at
 ``R_H (cos Omega t, sin Omega t, 0)`` and its slope points along the rotating radius
@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import status as STATUS
+from .model import solve_with_retries
 
 __all__ = ["BladeRun", "simulate_blade"]
 
@@ -40,9 +41,7 @@ log = logging.getLogger(__name__)
 class BladeRun:
     """One time integration: the tip deflection in the rotating (hub) frame.
 
-    ``tip`` is the deflection along the run's direction (m): in the plane of rotation
-    for ``dimension=2`` (edgewise), out of it (``z``) for ``dimension=3`` (flapwise);
-    ``tip_inplane`` is the in-plane tip deflection (m) in both cases.
+    ``tip`` and ``tip_inplane`` are both the in-plane tip deflection (m).
     """
 
     t: np.ndarray
@@ -56,13 +55,12 @@ class BladeRun:
 
 def simulate_blade(
     *,
-    dimension: int,
     coordinates: np.ndarray,
     velocities: np.ndarray,
     element_mass: np.ndarray,
     element_stiffness: np.ndarray,
     axial_stiffness: float,
-    length: float,
+    nodes: np.ndarray,
     hub_radius: float,
     hub_speed: float,
     tip_mass: float,
@@ -75,19 +73,17 @@ def simulate_blade(
 
     Parameters
     ----------
-    dimension : {2, 3}
-        Planar (rotor plane) or spatial cable.
     coordinates, velocities : ndarray
-        Nodal ``(x, y, x', y')`` (2D) or ``(x, y, z, x', y', z')`` (3D) at ``t = 0`` (m, -)
-        and their time derivatives, shape ``(nodes, 2 * dimension)``, inertial frame.
+        Nodal ``(x, y, x', y')`` at ``t = 0`` (m, -) and their time derivatives, shape
+        ``(nodes, 4)``, inertial frame.
     element_mass : ndarray
         Mass per length of each element (kg/m).
     element_stiffness : ndarray
         Bending stiffness of each element (N m^2).
     axial_stiffness : float
         ``EA`` (N).
-    length : float
-        Blade length ``L`` (m); the elements are equal.
+    nodes : ndarray
+        Node positions along the blade from the root (m).
     hub_radius : float
         Root radius ``R_H`` (m).
     hub_speed : float
@@ -98,24 +94,66 @@ def simulate_blade(
         Generalized-alpha ``rho_infinity`` (0.9 damps the stiff axial modes).
     newton_tolerance : float
         Newton relative tolerance.
+
+    Returns
+    -------
+    BladeRun
+        The record, or an empty one with the failure's status.
     """
+    from .model import solver_output_to_stderr
+
+    with solver_output_to_stderr():  # Exudyn's C++ messages: stdout stays clean for JSON
+        return _simulate_blade(
+            coordinates=coordinates,
+            velocities=velocities,
+            element_mass=element_mass,
+            element_stiffness=element_stiffness,
+            axial_stiffness=axial_stiffness,
+            nodes=nodes,
+            hub_radius=hub_radius,
+            hub_speed=hub_speed,
+            tip_mass=tip_mass,
+            end_time=end_time,
+            steps=steps,
+            spectral_radius=spectral_radius,
+            newton_tolerance=newton_tolerance,
+        )
+
+
+def _simulate_blade(
+    *,
+    coordinates: np.ndarray,
+    velocities: np.ndarray,
+    element_mass: np.ndarray,
+    element_stiffness: np.ndarray,
+    axial_stiffness: float,
+    nodes: np.ndarray,
+    hub_radius: float,
+    hub_speed: float,
+    tip_mass: float,
+    end_time: float,
+    steps: int,
+    spectral_radius: float,
+    newton_tolerance: float,
+) -> BladeRun:
     import exudyn as exu
     from exudyn import itemInterface as ii
 
+    dimension = 2
     n_el = element_mass.size
     nc = 2 * dimension
     pos = list(range(dimension))
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    node_type = ii.NodePoint2DSlope1 if dimension == 2 else ii.NodePointSlope1
-    cable = ii.ObjectANCFCable2D if dimension == 2 else ii.ObjectANCFCable
-    h = length / n_el
-    nodes = []
-    for j, (x0, v0) in enumerate(zip(coordinates, velocities)):
+    node_type = ii.NodePoint2DSlope1
+    cable = ii.ObjectANCFCable2D
+    lengths = np.diff(nodes)
+    node_ids = []
+    for s_j, x0, v0 in zip(nodes, coordinates, velocities):
         ref = np.zeros(nc)
-        ref[0] = hub_radius + j * h  # straight reference blade along x
+        ref[0] = hub_radius + s_j  # straight reference blade along x
         ref[dimension] = 1.0
-        nodes.append(
+        node_ids.append(
             mbs.AddNode(
                 node_type(
                     referenceCoordinates=list(ref),
@@ -124,10 +162,11 @@ def simulate_blade(
                 )
             )
         )
+    nodes = node_ids
     for j in range(n_el):
         mbs.AddObject(
             cable(
-                length=h,
+                length=float(lengths[j]),
                 massPerLength=float(element_mass[j]),
                 bendingStiffness=float(element_stiffness[j]),
                 axialStiffness=float(axial_stiffness),
@@ -169,6 +208,7 @@ def simulate_blade(
     mbs.Assemble()
 
     ss = exu.SimulationSettings()
+    ss.linearSolverType = exu.LinearSolverType.EigenSparse
     ti = ss.timeIntegration
     ti.endTime = end_time
     ti.numberOfSteps = int(steps)
@@ -181,29 +221,26 @@ def simulate_blade(
     ss.solution.sensors.writePeriod = end_time / steps
     ss.solution.file.write = False
     start = time.perf_counter()
-    status, message = STATUS.SOLVER_FAILED, ""
     # Newton may fail on the start-up solve for the initial accelerations (fine meshes at
     # speed) or stall on round-off: retry without that solve (zero initial acceleration
     # in the hub frame's stead; the algorithmic damping removes the start-up transient),
     # then with a 10x looser tolerance.
-    retries = ("", "zero initial acceleration", "10x Newton tolerance")
-    for attempt, how in enumerate(retries):
-        if attempt == 1:
-            ti.generalizedAlpha.computeInitialAccelerations = False
-        elif attempt == 2:
-            ti.newton.relativeTolerance *= 10.0
-            ti.newton.absoluteTolerance *= 100.0
-        try:
-            ok = mbs.SolveDynamic(ss, showHints=False)
-            status, message = (
-                (STATUS.OK, "completed") if ok is not False else (STATUS.SOLVER_FAILED, "")
-            )
-        except Exception as exc:  # Exudyn raises its own SolverError/InternalError types
-            status, message = STATUS.SOLVER_FAILED, f"{type(exc).__name__}: {exc}"
-        if status == "ok":
-            retry = f" (retry: {how})" if how else ""
-            break
-        log.info("Exudyn Newton failed (attempt %d of %d)", attempt + 1, len(retries))
+
+    def no_initial_solve() -> None:
+        ti.generalizedAlpha.computeInitialAccelerations = False
+
+    def looser() -> None:
+        ti.newton.relativeTolerance *= 10.0
+        ti.newton.absoluteTolerance *= 100.0
+
+    ok, message, how = solve_with_retries(
+        lambda: mbs.SolveDynamic(ss, showHints=False),
+        [("zero initial acceleration", no_initial_solve), ("10x Newton tolerance", looser)],
+        logger=log,
+        what=f"Exudyn planar blade, {n_el} elements, {steps} steps",
+    )
+    status = STATUS.OK if ok else STATUS.SOLVER_FAILED
+    retry = f" (retry: {how})" if how else ""
     wall = time.perf_counter() - start
     if status != "ok":
         log.warning("Exudyn run failed: %s", message)
@@ -213,10 +250,9 @@ def simulate_blade(
     t, x, y = tip[:, 0], tip[:, 1], tip[:, 2]
     th = hub_speed * t
     inplane = -np.sin(th) * x + np.cos(th) * y
-    along = inplane if dimension == 2 else tip[:, 3]
     return BladeRun(
         t,
-        along,
+        inplane,
         inplane,
         int(steps),
         wall,

@@ -289,7 +289,7 @@ def run_point(
         "mesh": None,
         "mesh_linear": None,
         "axial_stiffness": None,
-        "record": float(fine.window_difference) if math.isfinite(fine.window_difference) else None,
+        "record": float(fine.fit_difference) if math.isfinite(fine.fit_difference) else None,
     }
     if options.richardson and coarse is not None:
         w_amp = fine.frequency + (fine.frequency - coarse.frequency) / 3.0

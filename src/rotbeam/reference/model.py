@@ -24,7 +24,7 @@ import os
 import sys
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,7 +33,13 @@ from ..blade.beam import BeamHub
 from ..status import SOLVER_FAILED
 from .initial import InitialState
 
-__all__ = ["Run", "simulate", "solver_output_to_stderr"]
+__all__ = [
+    "Run",
+    "simulate",
+    "solver_output_to_stderr",
+    "captured_solver_output",
+    "solve_with_retries",
+]
 
 log = logging.getLogger(__name__)
 
@@ -92,6 +98,110 @@ def solver_output_to_stderr() -> Iterator[None]:
             if _redirect_state["depth"] == 0:
                 _restore_stdout(_redirect_state["saved"])
                 _redirect_state["saved"] = -1
+
+
+class CapturedOutput:
+    """What a solver wrote to file descriptor 1 inside :func:`captured_solver_output`."""
+
+    def __init__(self) -> None:
+        self.text = ""
+
+
+@contextlib.contextmanager
+def captured_solver_output() -> Iterator[CapturedOutput]:
+    """Collect what the block writes to file descriptor 1 (and ``sys.stdout``) as text.
+
+    Exudyn's warnings and "SOLVER FAILED" banners are written by its C++ core on fd 1.
+    Inside the block fd 1 points at a temporary file; afterwards it is restored and the
+    text is in the yielded object's ``text``, for the caller to log (so a failed attempt
+    that a retry superseded is reported as such). Used inside
+    :func:`solver_output_to_stderr`, which stays the safety net: nothing reaches stdout.
+    """
+    import io
+    import tempfile
+
+    holder = CapturedOutput()
+    with tempfile.TemporaryFile() as tmp:
+        with _redirect_lock:
+            for stream in (sys.stdout, sys.__stdout__):
+                if stream is not None:
+                    with contextlib.suppress(AttributeError, OSError, ValueError):
+                        stream.flush()
+            _flush_c_stdio()
+            try:
+                saved = os.dup(1)
+                os.dup2(tmp.fileno(), 1)
+            except OSError:  # no fd 1: nothing to capture at that level
+                saved = -1
+        buffer = io.StringIO()
+        try:
+            with contextlib.redirect_stdout(buffer):
+                yield holder
+        finally:
+            with _redirect_lock:
+                _flush_c_stdio()
+                if saved >= 0:
+                    os.dup2(saved, 1)
+                    os.close(saved)
+            tmp.seek(0)
+            raw = tmp.read().decode("utf-8", errors="replace")
+            holder.text = (raw + buffer.getvalue()).strip()
+
+
+def solve_with_retries(
+    solve: Callable[[], bool],
+    retries: Sequence[tuple[str, Callable[[], None]]],
+    *,
+    logger: logging.Logger,
+    what: str,
+) -> tuple[bool, str, str]:
+    """Call ``solve`` until it succeeds: first as set up, then after each retry's change.
+
+    Parameters
+    ----------
+    solve : callable
+        One attempt; returns True on success (an exception counts as a failure).
+    retries : sequence of (str, callable)
+        Name and preparation of each further attempt, in order.
+    logger : logging.Logger
+        Where the solver's own output and the attempts are reported.
+    what : str
+        The run, for the log lines.
+
+    Returns
+    -------
+    tuple
+        ``(ok, message, how)``: success, the last failure's message (empty on success)
+        and the retry that succeeded (empty if the first attempt did). The solver's text
+        of an attempt is logged at INFO (``-v``) when that attempt succeeded, at DEBUG
+        (``-vv``) with a note when a later retry superseded it, and at WARNING when every
+        attempt failed.
+    """
+    attempts = [("", lambda: None), *retries]
+    failures: list[tuple[str, str]] = []
+    for k, (how, prepare) in enumerate(attempts):
+        prepare()
+        message = ""
+        with captured_solver_output() as out:
+            try:
+                ok = solve() is not False
+            except Exception as exc:  # Exudyn raises its own SolverError/InternalError types
+                ok, message = False, f"{type(exc).__name__}: {exc}"
+        if ok:
+            for previous, text in failures:
+                if text:
+                    logger.debug("%s: superseded attempt output (%s): %s", what, previous, text)
+            if k:
+                logger.info("%s: %d attempt(s) failed; the retry with %s succeeded", what, k, how)
+            if out.text:
+                logger.info("%s: solver output: %s", what, out.text)
+            return True, "", how
+        failures.append((how or "first attempt", out.text))
+        logger.info("%s: attempt %d of %d failed %s", what, k + 1, len(attempts), message)
+    for previous, text in failures:
+        if text:
+            logger.warning("%s: solver output (%s): %s", what, previous, text)
+    return False, message or "the solver stopped", ""
 
 
 def _point_stdout_at_stderr() -> int:
@@ -302,18 +412,18 @@ def _simulate(
     ss.solution.sensors.writePeriod = end_time / steps
     ss.solution.file.write = False
     start = time.perf_counter()
-    status, message = SOLVER_FAILED, ""
-    for attempt in range(2):  # Newton may stall on round-off: one retry, looser tolerance
-        try:
-            ok = mbs.SolveDynamic(ss, showHints=False)
-            status, message = ("ok", "completed") if ok is not False else (SOLVER_FAILED, "")
-        except Exception as exc:  # Exudyn raises its own SolverError/InternalError types
-            status, message = SOLVER_FAILED, f"{type(exc).__name__}: {exc}"
-        if status == "ok":
-            break
-        log.info("Exudyn Newton failed (attempt %d); retrying with 10x tolerance", attempt + 1)
+
+    def looser() -> None:  # Newton may stall on round-off: one retry, looser tolerance
         ti.newton.relativeTolerance *= 10.0
         ti.newton.absoluteTolerance *= 100.0
+
+    ok, message, how = solve_with_retries(
+        lambda: mbs.SolveDynamic(ss, showHints=False),
+        [("10x Newton tolerance", looser)],
+        logger=log,
+        what=f"Exudyn, {n_el} elements, {steps} steps",
+    )
+    status = "ok" if ok else SOLVER_FAILED
     wall = time.perf_counter() - start
     if status != "ok":
         log.warning("Exudyn run failed: %s", message)
@@ -332,7 +442,7 @@ def _simulate(
         int(steps),
         wall,
         "ok",
-        f"{steps} steps, {n_el} elements, {wall:.2f} s",
+        f"{steps} steps, {n_el} elements, {wall:.2f} s" + (f" (retry: {how})" if how else ""),
     )
 
 

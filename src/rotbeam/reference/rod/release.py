@@ -36,7 +36,7 @@ MAX_RELEASE_ITERATIONS = 60
 FIT_WINDOW = "blackman-harris"
 """Weights of the harmonic fit that gives the frequency (:mod:`rotbeam.reference.signal`)."""
 CHECK_WINDOW = "hann"
-"""Weights of the second fit whose difference bounds the first's error."""
+"""Weights of the check fit whose difference bounds the first's error."""
 
 
 def transverse(rod: Rod) -> np.ndarray:
@@ -98,10 +98,12 @@ class RodVibration:
         ``max |y - mean|`` of the tip record (m).
     mixing, spread : float
         The fit's measure of other lines and the half-period spread (-).
-    window_difference : float
-        ``|w_bh - w_hann| / w_bh`` (-): the fit with Hann weights against the
-        Blackman-Harris one that gives ``frequency``; a bound of the fit's error from
-        the weak lines it leaves out (:mod:`rotbeam.reference.signal`).
+    fit_difference : float
+        How far the record defines the frequency (-): the larger relative difference of
+        the Blackman-Harris fit that gives ``frequency`` from the Hann-weighted fit of the
+        same record (the weak lines it leaves out, :mod:`rotbeam.reference.signal`) and
+        from the Blackman-Harris fit of the record's first three quarters (energy
+        exchange with other modes makes the dominant line drift).
     cross_ratio : float
         RMS tip motion across the mode's tip direction over that along it (-).
     newton, matrices : int
@@ -119,7 +121,7 @@ class RodVibration:
     amplitude: float
     mixing: float
     spread: float
-    window_difference: float
+    fit_difference: float
     cross_ratio: float
     newton: int
     matrices: int
@@ -169,9 +171,16 @@ def release_state(
     band_matvec(rod.mass, phi, load)
     tip = np.zeros(rod.size)
     tip[rod.tip + 1 : rod.tip + 3] = direction
-    u = u_static + tip_deflection * phi
-    lam = 0.0
     scale = rod.sections.length
+    # start: the mode's transverse shape with the axial and torsional coordinates in
+    # equilibrium (a linear mode stretches the blade by the shortening it ignores)
+    held = transverse(rod)
+    start = u_static.copy()
+    start[held] += tip_deflection * phi[held]
+    u, status, message = rod.static(start, hold=held)
+    if status != STATUS.OK:
+        return u, status, f"release start: {message}"
+    lam = 0.0
     for it in range(MAX_RELEASE_ITERATIONS):
         r = rod.static_residual(u) - lam * load
         band = rod.stiffness_band(u)
@@ -291,14 +300,15 @@ def free_vibration(
             meas.status,
             meas.message,
         )
-    half = y.size // 2
-    parts = [
-        measure_frequency(t[sl], y[sl], expected=meas.omega)
-        for sl in (slice(0, half + 1), slice(half, None))
+    checks = [
+        measure_frequency(t, y, expected=meas.omega, window=CHECK_WINDOW),
+        measure_frequency(
+            t[: 3 * t.size // 4], y[: 3 * t.size // 4], expected=meas.omega, window=FIT_WINDOW
+        ),
     ]
-    halves = (
-        abs(parts[0].omega - parts[1].omega) / (parts[0].omega + parts[1].omega)
-        if all(p.success for p in parts)
+    difference = (
+        max(abs(c.omega - meas.omega) for c in checks) / meas.omega
+        if all(c.success for c in checks)
         else nan
     )
     omega = continuous_frequency(meas.omega, dt, rho)
@@ -310,7 +320,7 @@ def free_vibration(
         meas.amplitude,
         meas.mixing,
         meas.spread,
-        halves,
+        difference,
         cross,
         newton,
         matrices,
