@@ -1,6 +1,15 @@
-r"""Geometrically exact reference: a 2D ANCF beam on a rigid hub, simulated with Exudyn.
+r"""Geometrically exact reference of the uniform beam: the exact rod, or Exudyn's ANCF beam.
 
-One entry point, :func:`reference_frequency`: the beam spins at
+One entry point, :func:`reference_frequency`. With ``engine="rod"`` (the default for a
+held hub) the beam is the paper's uniform beam as a blade
+(:func:`rotbeam.blade.blade_from_beam`) in rotbeam's own geometrically exact rod
+(:mod:`rotbeam.reference.rod`, through :func:`rotbeam.reference.blade.blade_reference_frequency`):
+converged in mesh and time step, with the uncertainty of the frequency and of its
+amplitude shift (:mod:`rotbeam.reference.uniform_rod`). With ``engine="exudyn"`` (and
+always for a free hub or an NNM start) it is Exudyn's planar ANCF cable on a rigid hub,
+described below; the paper's shipped adjudication tables were computed with it.
+
+The Exudyn engine: the beam spins at
 ``theta_dot = Omega omega_n`` (``omega_n = k_mode^2 sqrt(EI/(rho l^4))``), is put in
 its steady centrifugally stretched state, deflected in a mode shape with tip
 deflection ``A l`` and released from rest in the hub frame
@@ -43,6 +52,9 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
+
+ENGINES = ("rod", "exudyn")
+"""The exact beams :func:`reference_frequency` can run (:class:`ReferenceOptions`)."""
 
 
 def exudyn_available() -> bool:
@@ -101,6 +113,9 @@ class ReferenceOptions:
         0.9 damps them and leaves the bending period O(h^2)-accurate.
     newton_tolerance : float
         Newton relative tolerance (full Newton; see :func:`model.simulate`).
+    engine : {"rod", "exudyn"}
+        The exact beam: rotbeam's rod (held hub; converged, with uncertainties) or
+        Exudyn's ANCF cable (``free_hub`` and ``shape="nnm"`` need it).
     """
 
     elements: int = 16
@@ -116,8 +131,16 @@ class ReferenceOptions:
     hub_torque: float = 0.0
     spectral_radius: float = 0.9
     newton_tolerance: float = 1e-5
+    engine: str = "rod"
 
     def __post_init__(self) -> None:
+        if self.engine not in ENGINES:
+            raise InputError(f"engine: must be one of {', '.join(ENGINES)}, got {self.engine!r}")
+        if self.engine == "rod" and (self.free_hub or self.shape == "nnm"):
+            raise InputError(
+                "engine: a free hub or an NNM start needs engine 'exudyn' (the rod holds the "
+                "hub speed and starts from its own release shape)"
+            )
         v.integer("elements", self.elements, minimum=1, maximum=512)
         # 1e5 steps per period is already 250x the default: beyond it, hours per run
         v.integer("steps_per_period", self.steps_per_period, minimum=8, maximum=100_000)
@@ -171,6 +194,15 @@ class ReferenceResult:
         RMS of the other modes' lines over the record's RMS (-).
     options : dict
         The :class:`ReferenceOptions` of the run, as a dict.
+    shift_rel : float or None
+        ``omega / omega_linear - 1`` of the exact beam (-); engine ``"rod"`` only.
+    uncertainty_rel, shift_uncertainty_rel : float or None
+        Bounds of the relative error of the frequency and of the shift (-); engine
+        ``"rod"`` only (:mod:`rotbeam.reference.blade`).
+    engine : str
+        The exact beam that ran.
+    cpu_time : float
+        Process seconds of the point.
     """
 
     mode: int
@@ -191,6 +223,11 @@ class ReferenceResult:
     message: str
     mixing: float = 0.0
     options: dict[str, Any] = field(default_factory=dict, repr=False)
+    shift_rel: float | None = None
+    uncertainty_rel: float | None = None
+    shift_uncertainty_rel: float | None = None
+    engine: str = "exudyn"
+    cpu_time: float = 0.0
 
     def __post_init__(self) -> None:
         check_status(self.status)
@@ -313,7 +350,13 @@ def reference_frequency(
         "speed_ratio", speed_ratio, minimum=0.0, strict=False, maximum=MAX_SPEED_RATIO
     )
     amplitude = v.real("amplitude", amplitude, minimum=0.0, maximum=1.0)  # tip / l
+    if options.engine == "rod":
+        from .uniform_rod import rod_reference_frequency
+
+        fields = rod_reference_frequency(mode, speed_ratio, amplitude, options=options, beam=beam)
+        return ReferenceResult(**fields)
     start = time.perf_counter()
+    cpu0 = time.process_time()
     k2 = cantilever_mode(mode).k ** 2
     omega_n = k2 * math.sqrt(beam.beta_squared)
     hub_speed = speed_ratio * omega_n
@@ -415,4 +458,5 @@ def reference_frequency(
         message=message,
         mixing=meas.mixing if meas is not None else float("nan"),
         options=asdict(options),
+        cpu_time=time.process_time() - cpu0,
     )

@@ -193,8 +193,8 @@ def _point(args) -> dict:
         speed,
         amp,
         beam=beam,
-        options=ReferenceOptions(
-            elements=options.elements, steps_per_period=options.steps_per_period
+        options=ReferenceOptions(  # the engine of the shipped tables, which this reproduces
+            elements=options.elements, steps_per_period=options.steps_per_period, engine="exudyn"
         ),
     )
     r2 = continuum_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]

@@ -13,6 +13,8 @@ from ..modes.fem import Discretisation, mesh
 from ..modes.rotating import RPM
 
 __all__ = [
+    "RESOLVE_BINS",
+    "record_periods",
     "BladeReferenceOptions",
     "DEFAULT_TIP_FRACTION",
     "MIN_MAC",
@@ -39,7 +41,10 @@ class BladeReferenceOptions:
     steps_per_period : int
         Time steps per linear period of the main run.
     periods : float
-        Record length in linear periods.
+        Shortest record, in linear periods; lengthened to resolve the nearest other line
+        (:func:`record_periods`), at most ``max_periods``.
+    max_periods : float
+        Longest record, in linear periods.
     richardson : bool
         Also run at half the steps: extrapolate in the step and measure its error.
     refine_elements : bool
@@ -67,6 +72,7 @@ class BladeReferenceOptions:
     elements: int = 20
     steps_per_period: int = 400
     periods: float = 8.0
+    max_periods: float = 24.0
     richardson: bool = True
     refine_elements: bool = True
     axial_stiffness: float | None = None
@@ -83,6 +89,7 @@ class BladeReferenceOptions:
         # 1e5 steps per period is 250x the default: beyond it, hours per point
         v.integer("steps_per_period", self.steps_per_period, minimum=16, maximum=100_000)
         v.real("periods", self.periods, minimum=2.0, strict=False, maximum=1000.0)
+        v.real("max_periods", self.max_periods, minimum=2.0, strict=False, maximum=1000.0)
         if self.axial_stiffness is not None:
             v.real("axial_stiffness", self.axial_stiffness, minimum=0.0)
         v.real("axial_ratio", self.axial_ratio, minimum=0.0)
@@ -148,3 +155,30 @@ def default_axial_stiffness(blade: Blade, rpm: float, options: BladeReferenceOpt
         * (float(np.trapezoid(m * r, blade.span)) * blade.length + blade.tip_mass * r[-1])
     )
     return max(options.axial_ratio * ei_mean / blade.length**2, t_root / options.root_strain)
+
+
+RESOLVE_BINS = 5.0
+"""Spectral bins (of the record) between the mode's line and the nearest other one: the
+Blackman-Harris main lobe is 4 bins wide each side, so the fit then separates them."""
+
+
+def record_periods(options: BladeReferenceOptions, ratios: np.ndarray) -> float:
+    """Record length (linear periods) that resolves the nearest other line.
+
+    Parameters
+    ----------
+    options : BladeReferenceOptions
+        ``periods`` (the shortest) and ``max_periods``.
+    ratios : ndarray
+        Frequencies of the other lines the record may carry over the mode's (-): the
+        blade's other linear modes and their doubles (a quadratic coupling's lines).
+
+    Returns
+    -------
+    float
+        ``max(periods, min(max_periods, RESOLVE_BINS / min |ratio - 1|))``: one bin of an
+        ``n``-period record is ``1/n`` of the mode's frequency.
+    """
+    gap = float(np.min(np.abs(np.asarray(ratios, dtype=float) - 1.0))) if len(ratios) else 1.0
+    wanted = RESOLVE_BINS / max(gap, 1e-12)
+    return max(options.periods, min(options.max_periods, wanted))

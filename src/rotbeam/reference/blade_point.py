@@ -19,7 +19,13 @@ import numpy as np
 from .. import status as STATUS
 from ..blade.description import Blade
 from ..modes.rotating import RPM, BladeModes
-from .blade_options import MIN_MAC, BladeReferenceOptions, default_axial_stiffness, rod_mesh
+from .blade_options import (
+    MIN_MAC,
+    BladeReferenceOptions,
+    default_axial_stiffness,
+    record_periods,
+    rod_mesh,
+)
 from .rod.kernels import NDOF
 from .rod.model import Rod
 from .rod.release import RodVibration, free_vibration
@@ -45,6 +51,9 @@ class LinearRod:
         The matching undamped linear mode (coordinates).
     omega : float
         Its linear frequency with the Coriolis forces (rad/s).
+    complex_mode : ndarray
+        The mode with the Coriolis forces (complex coordinates; the release shape and
+        rates).
     mac : float
         Its modal assurance criterion against the blade's mode (-).
     status, message : str
@@ -58,6 +67,7 @@ class LinearRod:
     mac: float
     status: str
     message: str
+    complex_mode: np.ndarray | None = None
 
 
 def _mac(rod: Rod, vector: np.ndarray, fe: BladeModes, index: int) -> float:
@@ -120,7 +130,7 @@ def linear_rod(
     omega_fe2 = float(fe.frequency_squared[index])
     lam, vector, status = rod.mode_near(static, math.sqrt(abs(omega_fe2)), _guess(rod, fe, index))
     mac = _mac(rod, vector, fe, index)
-    if status != STATUS.OK or mac < MIN_MAC:  # not found near the blade's value: all modes
+    if status != STATUS.OK or not mac >= MIN_MAC:  # not found near the blade's value: all
         lams, vectors = rod.linear_modes(static, index + 6)
         macs = [_mac(rod, x, fe, index) for x in vectors]
         k = int(np.argmax(macs))
@@ -145,7 +155,7 @@ def linear_rod(
             STATUS.STATICALLY_UNSTABLE,
             f"{fe.labels[index]} has omega^2 = {lam:.4g} rad^2/s^2 <= 0",
         )
-    omega, _, status = rod.gyroscopic_frequency(static, math.sqrt(lam), vector)
+    omega, complex_mode, status = rod.gyroscopic_frequency(static, math.sqrt(lam), vector)
     if status != STATUS.OK:
         return LinearRod(
             rod,
@@ -156,7 +166,7 @@ def linear_rod(
             status,
             "the linear frequency with Coriolis forces did not converge",
         )
-    return LinearRod(rod, static, vector, omega, mac, STATUS.OK, message)
+    return LinearRod(rod, static, vector, omega, mac, STATUS.OK, message, complex_mode)
 
 
 def _guess(rod: Rod, fe: BladeModes, index: int) -> np.ndarray:
@@ -170,14 +180,16 @@ def _guess(rod: Rod, fe: BladeModes, index: int) -> np.ndarray:
     return x
 
 
-def _vibrate(lin: LinearRod, tip: float, steps_per_period: int, options) -> RodVibration:
+def _vibrate(
+    lin: LinearRod, tip: float, steps_per_period: int, options, periods: float
+) -> RodVibration:
     return free_vibration(
         lin.rod,
         lin.static,
-        lin.mode,
+        lin.mode if lin.complex_mode is None else lin.complex_mode,
         tip,
         omega_linear=lin.omega,
-        periods=options.periods,
+        periods=periods,
         steps_per_period=steps_per_period,
         rho=options.spectral_radius,
         tol=options.newton_tolerance,
@@ -252,12 +264,14 @@ def run_point(
     hz = 1.0 / (2.0 * math.pi)
     strain = main.static[NDOF] / (main.rod.lengths[0])  # mean axial strain of element 1
     out.update(linear_frequency_hz=main.omega * hz, root_strain=float(strain))
-    fine = _vibrate(main, tip, options.steps_per_period, options)
+    others = np.delete(fe.frequencies_hz, index) / fe.frequencies_hz[index]
+    periods = record_periods(options, np.concatenate([others, 2.0 * others]))
+    fine = _vibrate(main, tip, options.steps_per_period, options, periods)
     runs = [fine]
     coarse = refined = None
     refined_rod = None
     if options.richardson or options.refine_elements:
-        coarse = _vibrate(main, tip, max(options.steps_per_period // 2, 8), options)
+        coarse = _vibrate(main, tip, max(options.steps_per_period // 2, 8), options, periods)
         runs.append(coarse)
     if options.refine_elements:
         refined_rod = linear_rod(blade, fe, index, rpm, ea, options, refine=2)
@@ -267,7 +281,9 @@ def run_point(
                 "status": refined_rod.status,
                 "message": "refined mesh: " + refined_rod.message,
             }
-        refined = _vibrate(refined_rod, tip, max(options.steps_per_period // 2, 8), options)
+        refined = _vibrate(
+            refined_rod, tip, max(options.steps_per_period // 2, 8), options, periods
+        )
         runs.append(refined)
     status, message = _worst(runs)
     out.update(
@@ -321,7 +337,7 @@ def run_point(
         shift_uncertainty_rel=None if None in shift_parts else float(sum(shift_parts)),  # type: ignore[arg-type]
         frequency_hz_meshes=meshes,
     )
-    done = f"{main.rod.n_elements} elements, {fine.steps} steps"
+    done = f"{main.rod.n_elements} elements, {periods:.3g} periods, {fine.steps} steps"
     if options.richardson:
         done += f" and {coarse.steps if coarse else 0} (extrapolated)"
     if refined is not None and refined_rod is not None:

@@ -102,6 +102,7 @@ def _point(args) -> dict:
             elements=options.elements,
             steps_per_period=options.steps_per_period,
             shape="nnm",
+            engine="exudyn",
         ),
     )
     r2 = continuum_inplane_frequency_ratios(mode, [speed], beam)[0, mode - 1]

@@ -11,9 +11,11 @@ therefore runs two meshes -- nodes on every station, then every element halved -
 extrapolates, ``f = f_2 + (f_2 - f_1)/3``, each at two time steps extrapolated the same
 way (Exudyn's generalized-alpha is second order).
 
-Both references are released from the same state: the rod's release shape
-(:func:`rotbeam.reference.rod.release.release_state`) on the same nodes, with the rigid
-rotation's velocity ``Omega e_z x r``, so what is compared is the two formulations.
+Both references are released from the same shape: the rod's release deflection ``v(s)``
+(:func:`rotbeam.reference.rod.release.release_state`) on the same nodes, placed on the
+cable's own steady stretch (``epsilon = T/EA``, ``T`` the centrifugal tension) without
+further stretching, ``x(s) = R_H + int_0^s sqrt((1 + epsilon)^2 - v'^2)``, with the rigid
+rotation's velocity ``Omega e_z x r``; so what is compared is the two formulations.
 """
 
 from __future__ import annotations
@@ -56,12 +58,18 @@ class PlanarOptions:
         Record length in linear periods.
     spectral_radius : float
         Exudyn's generalized-alpha ``rho_infinity``.
+    axial_stiffness : float or None
+        ``EA`` (N) of both the cable and the rod it is compared with; default nearly
+        inextensible but soft enough for the cable's pointwise axial strain, whose
+        constraint stiffens a bent cable in proportion to ``EA`` (membrane locking):
+        ``max(1e4 EI_mean / L^2, T_root / 1e-5)``.
     """
 
     elements: int = 20
     steps_per_period: int = 400
     periods: float = 8.0
     spectral_radius: float = 0.9
+    axial_stiffness: float | None = None
 
     def __post_init__(self) -> None:
         v.integer("elements", self.elements, minimum=2, maximum=2000)
@@ -81,7 +89,9 @@ class PlanarResult:
     frequency_hz_table : tuple of tuple of float
         ``[mesh][step]``: first mesh and halved mesh, coarse and fine step (Hz).
     rod_linear_hz : float
-        The rod's linear limit on the first mesh (Hz).
+        The rod's linear limit on the first mesh at the same ``EA`` (Hz).
+    axial_stiffness : float
+        ``EA`` (N).
     elements : tuple of int
         Elements of the two meshes.
     cpu_time : float
@@ -93,6 +103,7 @@ class PlanarResult:
     frequency_hz: float
     frequency_hz_table: tuple[tuple[float, ...], ...]
     rod_linear_hz: float
+    axial_stiffness: float
     elements: tuple[int, ...]
     cpu_time: float
     status: str
@@ -135,6 +146,46 @@ def element_sections(
         mass[j] = m_int / (b - a)
         ei[j] = (b - a) / c_int
     return mass, ei
+
+
+def _cable_state(
+    blade: Blade, nodes: np.ndarray, v: np.ndarray, vp: np.ndarray, speed: float, ea: float
+) -> np.ndarray:
+    """Nodal ``(x, y, x', y')`` of the deflection ``v`` (node values and slopes, cubic
+    Hermite between nodes) on the cable's steady stretch (module docstring)."""
+    from scipy.integrate import cumulative_trapezoid
+
+    length, per = blade.length, 64
+    s = (
+        np.concatenate(
+            [np.linspace(a, b, per, endpoint=False) for a, b in zip(nodes[:-1], nodes[1:])]
+            + [np.array([1.0])]
+        )
+        * length
+    )
+    m = np.interp(s / length, blade.span, blade.mass_per_length)
+    f = m * (blade.hub_radius + s)
+    from_root = cumulative_trapezoid(f, s, initial=0.0)
+    tension = speed**2 * (from_root[-1] - from_root + blade.tip_mass * (blade.hub_radius + length))
+    eps = tension / ea
+    el = np.clip(np.searchsorted(nodes * length, s, side="right") - 1, 0, nodes.size - 2)
+    le = np.diff(nodes)[el] * length
+    xi = (s - nodes[el] * length) / le
+    d1 = np.stack(
+        [
+            (-6 * xi + 6 * xi**2) / le,
+            1 - 4 * xi + 3 * xi**2,
+            (6 * xi - 6 * xi**2) / le,
+            3 * xi**2 - 2 * xi,
+        ],
+        axis=-1,
+    )
+    slope = d1[:, 0] * v[el] + d1[:, 1] * vp[el] + d1[:, 2] * v[el + 1] + d1[:, 3] * vp[el + 1]
+    dx = np.sqrt((1.0 + eps) ** 2 - slope**2)
+    x = blade.hub_radius + cumulative_trapezoid(dx, s, initial=0.0)
+    at = slice(None, None, per)
+    # Exudyn turns counter-clockwise: its +y leads (the rod's +v lags)
+    return np.column_stack([x[at], -v, dx[at], -vp])
 
 
 def _check_planar(blade: Blade) -> None:
@@ -185,7 +236,9 @@ def planar_reference_frequency(
     label = [x for x in fe.labels if x.endswith("edge")][number - 1]
     index = fe.labels.index(label)
     rod_options = BladeReferenceOptions(elements=options.elements)
-    ea = default_axial_stiffness(blade, rpm, rod_options)
+    ea = options.axial_stiffness or default_axial_stiffness(
+        blade, rpm, BladeReferenceOptions(axial_ratio=1e4, root_strain=1e-5)
+    )
     speed = rpm * RPM
     table: list[tuple[float, ...]] = []
     elements: list[int] = []
@@ -197,6 +250,7 @@ def planar_reference_frequency(
                 math.nan,
                 tuple(table),
                 rod_linear,
+                ea,
                 tuple(elements),
                 time.process_time() - cpu0,
                 lin.status,
@@ -204,12 +258,13 @@ def planar_reference_frequency(
             )
         if refine == 1:
             rod_linear = lin.omega / (2.0 * math.pi)
-        u0, status, message = release_state(lin.rod, lin.static, lin.mode, tip)
+        u0, _, status, message = release_state(lin.rod, lin.static, lin.mode, tip)
         if status != STATUS.OK:
             return PlanarResult(
                 math.nan,
                 tuple(table),
                 rod_linear,
+                ea,
                 tuple(elements),
                 time.process_time() - cpu0,
                 status,
@@ -217,10 +272,8 @@ def planar_reference_frequency(
             )
         rod = lin.rod
         s = rod.nodes * blade.length
-        x = blade.hub_radius + s + u0[0::NDOF]
-        y = -u0[1::NDOF]  # Exudyn turns counter-clockwise: its +y leads (the rod's +v lags)
-        xp, yp = 1.0 + u0[3::NDOF], -u0[4::NDOF]
-        coords = np.column_stack([x, y, xp, yp])
+        coords = _cable_state(blade, rod.nodes, u0[1::NDOF], u0[4::NDOF], speed, ea)
+        x, y, xp, yp = coords.T
         vel = speed * np.column_stack([-y, x, -yp, xp])
         mass, ei = element_sections(blade, rod.nodes, "edge")
         period = 2.0 * math.pi / lin.omega
@@ -246,6 +299,7 @@ def planar_reference_frequency(
                     math.nan,
                     tuple(table),
                     rod_linear,
+                    ea,
                     tuple(elements),
                     time.process_time() - cpu0,
                     run.status,
@@ -257,6 +311,7 @@ def planar_reference_frequency(
                     math.nan,
                     tuple(table),
                     rod_linear,
+                    ea,
                     tuple(elements),
                     time.process_time() - cpu0,
                     meas.status,
@@ -273,6 +328,7 @@ def planar_reference_frequency(
         best,
         tuple(table),
         rod_linear,
+        ea,
         tuple(elements),
         cpu,
         STATUS.OK,

@@ -16,7 +16,8 @@ is the frequency of the dominant line near the mode. For a clean periodic record
 it equals the zero-crossing value to round-off.
 
 **Weighted fit.** Lines weaker than the floor (another mode the release excited, a
-combination tone) are not fitted; in a record of a few periods their leakage biases a
+combination tone) are not fitted (with Blackman-Harris weights the floor is 0.1 %, found
+on that window's spectrum); in a record of a few periods their leakage biases a
 plain least-squares fit by up to ``1e-5`` (measured on a blade's flapwise record at
 rated speed, 8 periods). With ``window="blackman-harris"`` the residuals are weighted
 by the 4-term Blackman-Harris window (sidelobes below -92 dB), which confines each
@@ -53,6 +54,12 @@ _LINE_FLOOR = 0.03
 """Spectral lines below this fraction of the strongest are not fitted (module docstring)."""
 _MAX_LINES = 24
 """Cap on the other-mode lines fitted besides the harmonics of the mode."""
+_WEIGHTED_LINE_FLOOR = 1e-3
+"""With Blackman-Harris weights, lines above this fraction of the mode's are fitted: the
+window's sidelobes (below 3e-5) cannot pass for lines."""
+_WEIGHTED_APART = 4.0
+"""With Blackman-Harris weights, lines closer than this many bins to a harmonic are
+inside its main lobe and not separable (the record is too short for them)."""
 WINDOWS = ("rectangular", "hann", "blackman-harris")
 """Weights of the harmonic fit's residuals (module docstring)."""
 
@@ -172,12 +179,20 @@ def _harmonic_fit(
     # the fit (not the interpolation) sets the value.
     w0 = float(freq[band][np.argmax(spec[band])])
     bin_w = 2.0 * math.pi / (tt[-1] + dt)  # one DFT bin (rad per unit t)
-    peaks, _ = find_peaks(spec, height=_LINE_FLOOR * spec[band].max())
+    floor, apart = _LINE_FLOOR, 1.5  # lines searched, and their distance from harmonics
+    if window == "blackman-harris":  # low sidelobes: weak lines are found and fitted
+        taper = fit_weights(window, n) ** 2
+        nfft = 1 << int(math.ceil(math.log2(16 * n)))
+        spec = np.abs(np.fft.rfft(yc * taper, nfft))
+        freq = 2.0 * math.pi * np.fft.rfftfreq(nfft, dt)
+        band = np.flatnonzero((freq > 0.75 * expected) & (freq < 1.25 * expected))
+        floor, apart = _WEIGHTED_LINE_FLOOR, _WEIGHTED_APART
+    peaks, _ = find_peaks(spec, height=floor * spec[band].max())
     others = [
         i
         for i in peaks
         if 0.2 * bin_w < freq[i] < (harmonics + 0.5) * w0
-        and min(abs(freq[i] - h * w0) for h in range(1, harmonics + 1)) > 1.5 * bin_w
+        and min(abs(freq[i] - h * w0) for h in range(1, harmonics + 1)) > apart * bin_w
     ]
     # the strongest lines only: each costs two basis columns and one fitted frequency
     others = [float(freq[i]) for i in sorted(others, key=lambda i: -spec[i])[:_MAX_LINES]]

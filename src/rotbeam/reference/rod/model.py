@@ -402,7 +402,8 @@ class Rod:
 
         k = self.stiffness_band(u_static)
         m = self.mass
-        shifted = lapack_band(k - omega_guess**2 * m)
+        # a shift a hair below the guess: never exactly singular when the guess is exact
+        shifted = lapack_band(k - (1.0 - 1e-9) * omega_guess**2 * m)
         x = np.asarray(guess, dtype=float).copy()
         x[self.fixed] = 0.0
         lam_old = math.inf
@@ -410,7 +411,10 @@ class Rod:
         kx = np.empty(self.size)
         for _ in range(iterations):
             band_matvec(m, x, mx)
-            y = solve_banded((HALF_BAND, HALF_BAND), shifted, mx, check_finite=False)
+            try:
+                y = solve_banded((HALF_BAND, HALF_BAND), shifted, mx, check_finite=False)
+            except np.linalg.LinAlgError:
+                return math.nan, x, STATUS.NOT_CONVERGED
             y[self.fixed] = 0.0
             band_matvec(m, y, mx)
             x = y / math.sqrt(float(y @ mx))
@@ -465,7 +469,10 @@ class Rod:
 
         for _ in range(iterations):
             a = lapack_band(k - w * w * m) + 1j * w * lapack_band(g)
-            y = solve_banded((HALF_BAND, HALF_BAND), a, apply(m, x), check_finite=False)
+            try:
+                y = solve_banded((HALF_BAND, HALF_BAND), a, apply(m, x), check_finite=False)
+            except np.linalg.LinAlgError:  # w is an eigenvalue to round-off: converged
+                return w, x, STATUS.OK
             y[self.fixed] = 0.0
             x = y / np.linalg.norm(y)
             mm = float(np.real(np.vdot(x, apply(m, x))))

@@ -66,7 +66,8 @@ def tip_direction(rod: Rod, vector: np.ndarray) -> tuple[np.ndarray, float]:
     rod : Rod
         The assembled rod.
     vector : ndarray
-        Coordinates of the mode.
+        Coordinates of the mode, real or complex (a complex one is first turned so
+        that its larger tip component is real).
 
     Returns
     -------
@@ -74,7 +75,10 @@ def tip_direction(rod: Rod, vector: np.ndarray) -> tuple[np.ndarray, float]:
         ``(direction, size)``: the in-plane and out-of-plane components of the tip's
         deflection over its size, and the size.
     """
-    tip = vector[rod.tip + 1 : rod.tip + 3]
+    tip = np.asarray(vector[rod.tip + 1 : rod.tip + 3])
+    if np.iscomplexobj(tip):
+        k = int(np.argmax(np.abs(tip)))
+        tip = np.real(tip * np.conj(tip[k]) / abs(tip[k]))
     size = float(np.hypot(*tip))
     return tip / size, size
 
@@ -136,16 +140,27 @@ class RodVibration:
 
 
 def release_state(
-    rod: Rod, u_static: np.ndarray, mode: np.ndarray, tip_deflection: float
-) -> tuple[np.ndarray, str, str]:
-    """Coordinates at release (module docstring) for a tip deflection (m).
+    rod: Rod,
+    u_static: np.ndarray,
+    mode: np.ndarray,
+    tip_deflection: float,
+    *,
+    omega: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray, str, str]:
+    """Coordinates and rates at release (module docstring) for a tip deflection (m).
 
-    The blade held at rest by a load distributed like the mode's inertia force,
-    ``f(u) - C (x_0 + u) - f_ext = lambda M phi``, with the tip deflection from the
-    steady state along the mode's tip direction equal to ``tip_deflection``: Newton on
-    ``(u, lambda)``, started from ``u_s + A phi``. Released, it accelerates as
-    ``a = -lambda phi``: the mode alone, every other mode (and the axial and torsional
-    coordinates) starting in equilibrium. At small deflections the shape is the mode's.
+    With the Coriolis forces the linear mode ``X`` is complex: ``u = Re(X e^{i w t})``.
+    Scaled so that its tip deflection along the tip direction is real (the tip at a
+    turning point at ``t = 0``), it starts at ``u_0 = Re X``, ``v_0 = -w Im X``,
+    ``a_0 = -w^2 Re X``, which its equations satisfy as
+    ``K u_0 = w^2 M Re X + w G Im X``. The release is the nonlinear counterpart: the blade
+    held by a load distributed like that, ``f(u) - C (x_0 + u) - f_ext = lambda
+    (M Re X + G Im X / w)``, with the tip deflection from the steady state equal to
+    ``tip_deflection`` (Newton on ``(u, lambda)`` from the mode's shape with the axial and
+    torsional coordinates in equilibrium), and the rates ``v_0 = -A w Im X``. Released,
+    it accelerates as the mode alone: every other mode, and the axial and torsional
+    coordinates, start in equilibrium. A real ``mode`` (no Coriolis forces) starts at
+    rest; at small deflections the shape is the mode's.
 
     Parameters
     ----------
@@ -154,21 +169,33 @@ def release_state(
     u_static : ndarray
         Steady state.
     mode : ndarray
-        Mode coordinates (any scaling).
+        Mode coordinates (any scaling), real or complex.
     tip_deflection : float
         Tip deflection along the mode's tip direction (m).
+    omega : float
+        The mode's frequency (rad/s); needed for a complex mode.
 
     Returns
     -------
     tuple
-        ``(u0, status, message)``; status ``ok``, ``not_converged`` or ``failed``.
+        ``(u0, v0, status, message)``; status ``ok``, ``not_converged`` or ``failed``.
     """
     from .kernels import band_lu, band_matvec, band_solve
 
-    direction, size = tip_direction(rod, mode)
-    phi = mode / size  # unit tip deflection
+    x = np.asarray(mode)
+    direction, size = tip_direction(rod, x)
+    tip_value = complex(direction @ x[rod.tip + 1 : rod.tip + 3])
+    x = x / tip_value  # tip deflection along the direction: 1, real
+    re, im = np.ascontiguousarray(np.real(x)), np.ascontiguousarray(np.imag(x))
     load = np.empty(rod.size)
-    band_matvec(rod.mass, phi, load)
+    band_matvec(rod.mass, re, load)
+    rates = np.zeros(rod.size)
+    if np.any(im) and omega > 0.0:
+        gim = np.empty(rod.size)
+        band_matvec(rod.gyro, im, gim)
+        load += gim / omega
+        rates = -tip_deflection * omega * im
+        rates[rod.fixed] = 0.0
     tip = np.zeros(rod.size)
     tip[rod.tip + 1 : rod.tip + 3] = direction
     scale = rod.sections.length
@@ -176,16 +203,16 @@ def release_state(
     # equilibrium (a linear mode stretches the blade by the shortening it ignores)
     held = transverse(rod)
     start = u_static.copy()
-    start[held] += tip_deflection * phi[held]
+    start[held] += tip_deflection * re[held]
     u, status, message = rod.static(start, hold=held)
     if status != STATUS.OK:
-        return u, status, f"release start: {message}"
+        return u, rates, status, f"release start: {message}"
     lam = 0.0
     for it in range(MAX_RELEASE_ITERATIONS):
         r = rod.static_residual(u) - lam * load
         band = rod.stiffness_band(u)
         if not band_lu(band):
-            return u, STATUS.FAILED, "singular tangent in the release solve"
+            return u, rates, STATUS.FAILED, "singular tangent in the release solve"
         y1, y2 = -r, load.copy()
         band_solve(band, y1)
         band_solve(band, y2)
@@ -195,8 +222,13 @@ def release_state(
         u += du
         lam += dlam
         if np.max(np.abs(du)) <= 1e-12 * scale:
-            return u, STATUS.OK, f"release: {it + 1} Newton iterations"
-    return u, STATUS.NOT_CONVERGED, f"release: no convergence in {MAX_RELEASE_ITERATIONS}"
+            return u, rates, STATUS.OK, f"release: {it + 1} Newton iterations"
+    return (
+        u,
+        rates,
+        STATUS.NOT_CONVERGED,
+        f"release: no convergence in {MAX_RELEASE_ITERATIONS}",
+    )
 
 
 def free_vibration(
@@ -220,7 +252,7 @@ def free_vibration(
     u_static : ndarray
         Steady state.
     mode : ndarray
-        Release shape (coordinates).
+        The linear mode (coordinates; complex with the Coriolis forces).
     tip_deflection : float
         Initial tip deflection (m), > 0.
     omega_linear : float
@@ -240,7 +272,7 @@ def free_vibration(
         Frequency and bookkeeping, with a status (never an exception).
     """
     nan = float("nan")
-    u0, status, message = release_state(rod, u_static, mode, tip_deflection)
+    u0, v0, status, message = release_state(rod, u_static, mode, tip_deflection, omega=omega_linear)
     if status != STATUS.OK:
         return RodVibration(nan, nan, nan, 0, nan, nan, nan, nan, nan, 0, 0, 0.0, status, message)
     direction, _ = tip_direction(rod, mode)
@@ -251,7 +283,7 @@ def free_vibration(
     record, failed, newton, matrices = integrate(
         rod,
         u0,
-        np.zeros(rod.size),
+        v0,
         dt=dt,
         steps=steps,
         rho=rho,
