@@ -10,7 +10,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..limits import MAX_REFERENCE_MODE
-from ..reference import ReferenceOptions
+from ..reference import ENGINES, ReferenceOptions
 from ..reference.adjudicate import AdjudicationOptions
 from ..reference.blade_options import DEFAULT_TIP_FRACTION, BladeReferenceOptions
 from ..reference.blade_table import (
@@ -89,6 +89,15 @@ def _need_exudyn() -> None:
 )
 @click.option("--free-hub", is_flag=True, help="Hub free (coupled case) instead of held speed.")
 @click.option(
+    "--engine",
+    type=click.Choice(ENGINES),
+    default=library_default(ReferenceOptions, "engine"),
+    show_default=True,
+    help="Without --blade: the exact beam, rotbeam's rod (held hub; converged, with the "
+    "uncertainty of the frequency and its shift) or Exudyn's ANCF cable (the free hub "
+    "always uses it).",
+)
+@click.option(
     "--blade",
     "blade_file",
     type=click.Path(dir_okay=False),
@@ -164,6 +173,7 @@ def reference_cmd(
     steps_per_period: int,
     axial_stiffness_ratio: float | None,
     free_hub: bool,
+    engine: str,
     blade_file: str | None,
     tip_text: str | None,
     tip_percent_text: str | None,
@@ -216,7 +226,8 @@ def reference_cmd(
             fail(f"{name}: needs --blade")
     if axial_stiffness is not None:
         fail("--axial-stiffness: needs --blade (use --axial-stiffness-ratio)")
-    _need_exudyn()
+    if engine == "exudyn" or free_hub or prescribed_spin_up:
+        _need_exudyn()
     rpm_list = None if rpm_text is None else _floats("--rpm", rpm_text)
     if rpm_list is not None and len(rpm_list) != 1:
         fail("--rpm: one speed")
@@ -264,6 +275,7 @@ def reference_cmd(
         steps_per_period=steps_per_period,
         axial_stiffness_ratio=axial_stiffness_ratio,
         free_hub=free_hub,
+        engine="exudyn" if free_hub else engine,
     )
     r = reference_frequency(
         mode, speed_ratio, amplitude, options=opts, beam=resolve_beam(beam_file)
@@ -279,16 +291,28 @@ def reference_cmd(
         "steps": r.steps,
         "axial_stiffness_ratio": r.axial_stiffness_ratio,
         "mixing": r.mixing,
+        "engine": r.engine,
+        "shift_rel": r.shift_rel,
+        "uncertainty_rel": r.uncertainty_rel,
+        "shift_uncertainty_rel": r.shift_uncertainty_rel,
+        "cpu_time": r.cpu_time,
         "wall_time": r.wall_time,
         "message": r.message,
     }
     if as_json:
         echo_json(payload)
         return
+    unc = "" if r.uncertainty_rel is None else f" +- {r.uncertainty_rel:.1e} (relative)"
+    shift = (
+        ""
+        if r.shift_rel is None
+        else f", amplitude shift {1e6 * r.shift_rel:+.1f} ppm"
+        + ("" if r.shift_uncertainty_rel is None else f" +- {1e6 * r.shift_uncertainty_rel:.1f}")
+    )
     click.echo(
         f"mode {r.mode}, Omega = {r.speed_ratio:g}, hub {r.hub}: omega/omega_n = "
-        f"{r.frequency_ratio:.6f} (tip amplitude {r.tip_amplitude:.4g} l, {r.status}: "
-        f"{r.message})"
+        f"{r.frequency_ratio:.7f}{unc}{shift} (tip amplitude {r.tip_amplitude:.4g} l, "
+        f"{r.engine}, {r.status}: {r.message}; {r.cpu_time:.1f} s CPU)"
     )
 
 
@@ -515,7 +539,8 @@ def _blade_reference(
     from ..blade import load_blade
     from ..reference.blade import blade_reference_frequency
 
-    unused = ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file") + (
+    unused = ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "engine") + (
+        "beam_file",
         "ramp_time",
         "final_speed",
         "duration",
