@@ -280,8 +280,9 @@ def test_uniform_beam_rod_engine_reports_uncertainty():
     assert r.status == "ok" and r.engine == "rod"
     assert r.frequency_ratio == pytest.approx(exact * (1 + r.shift_rel), rel=1e-5)
     assert r.shift_uncertainty_rel < 5e-6
+    assert ReferenceOptions(free_hub=True).engine == "exudyn"  # "auto"
     with pytest.raises(InputError, match="engine"):
-        ReferenceOptions(free_hub=True)
+        ReferenceOptions(free_hub=True, engine="rod")
 
 
 def test_cli_blade_point_json(tmp_path):

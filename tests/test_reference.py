@@ -11,7 +11,7 @@ from rotbeam.modes.continuum import continuum_frequency_ratio
 from rotbeam.reference import ReferenceOptions, reference_frequency
 from rotbeam.reference.signal import measure_frequency
 
-SHORT = dict(periods=3.0, steps_per_period=400)
+SHORT = dict(periods=3.0, steps_per_period=400, engine="exudyn")
 
 
 def test_zero_crossing_frequency_of_a_sine():
@@ -86,7 +86,9 @@ def test_time_step_convergence_second_order():
             1,
             0.0,
             1e-3,
-            options=ReferenceOptions(elements=6, periods=3.0, steps_per_period=s, richardson=False),
+            options=ReferenceOptions(
+                elements=6, periods=3.0, steps_per_period=s, richardson=False, engine="exudyn"
+            ),
         ).frequency_ratio
         for s in (100, 200, 400)
     ]  # 50 steps/period is pre-asymptotic
@@ -144,7 +146,7 @@ def test_free_hub_small_amplitude_matches_coupled_linearisation():
     import rotbeam
 
     r = reference_frequency(
-        1, 0.5, 1e-3, options=ReferenceOptions(elements=8, free_hub=True, **SHORT)
+        1, 0.5, 1e-3, options=ReferenceOptions(elements=8, free_hub=True, periods=3.0)
     )
     assert r.success, r.message
     m = rotbeam.hub_beam_model("PM", 1)
@@ -165,7 +167,8 @@ def test_reference_mode1_amplitude_dependence_matches_km_nmode():
     pytest.importorskip("exudyn")
     from rotbeam.reference.free_vibration import multimode_free_vibration
 
-    f = [reference_frequency(1, 1.0, a).frequency_ratio for a in (0.01, 0.2)]
+    exudyn = ReferenceOptions(engine="exudyn")
+    f = [reference_frequency(1, 1.0, a, options=exudyn).frequency_ratio for a in (0.01, 0.2)]
     km = [
         multimode_free_vibration("KM", 6, mode=1, speed_ratio=1.0, amplitude=a).frequency_ratio
         for a in (0.01, 0.2)

@@ -597,11 +597,11 @@ def _blade_reference(
             fail("--rpm: one speed without --table")
         rpm = values[0]
     tip = None
-    for name, values in (("--tip-deflection", tips_m), ("--tip-percent", tips_pct)):
-        if values is not None:
-            if len(values) != 1:
+    for name, given in (("--tip-deflection", tips_m), ("--tip-percent", tips_pct)):
+        if given is not None:
+            if len(given) != 1:
                 fail(f"{name}: one value without --table")
-            tip = values[0] if name == "--tip-deflection" else values[0] / 100 * blade.length
+            tip = given[0] if name == "--tip-deflection" else given[0] / 100 * blade.length
     r = blade_reference_frequency(blade, mode_text, rpm, tip, options=opts)
     payload = r.to_dict()
     payload.pop("options")

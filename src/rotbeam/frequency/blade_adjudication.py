@@ -11,9 +11,15 @@ N-mode (nonlinear normal mode by harmonic balance), on the blade's modes at each
 * the amplitude-dependence error ``f_model(A)/f_model(A_0) - f_exact(A)/f_exact(A_0)``
   against the smallest deflection ``A_0`` of the same mode and speed, which isolates the
   nonlinear terms from the linear (discretisation) difference;
-* the trend: whether frequency rises or falls from ``A_0`` to ``A``, model and exact.
+* the trend: whether frequency rises or falls from ``A_0`` to ``A``, model and exact;
+* where the exact point carries its own linear limit and amplitude shift (the exact rod
+  does), the split of the error: the *linear error* ``f_model(0) / f_exact,linear - 1``
+  (what no shortening term changes) and the *amplitude error*
+  ``(f_model(A) / f_model(0) - 1) - (f_exact(A) / f_exact,linear - 1)`` (the shortening
+  terms alone), each beside the exact beam's uncertainty of that part.
 
-Every verdict sentence is built from these numbers (:func:`verdicts`).
+Every verdict sentence is built from these numbers (:func:`verdicts`,
+:func:`split_sentences`).
 """
 
 from __future__ import annotations
@@ -35,6 +41,7 @@ __all__ = [
     "BladeAdjudication",
     "adjudicate_blade",
     "exact_points_from_json",
+    "split_sentences",
     "uniform_verdict",
     "verdicts",
 ]
@@ -56,12 +63,18 @@ class BladeAdjudication:
     rows : list of dict
         One per (point, model): ``direction, mode, rpm, tip_deflection_m, model,
         exact_hz, single_hz, nmode_hz, error_single, error_nmode, shift_error_single,
-        shift_error_nmode, trend_exact, trend_single, trend_nmode, status``.
+        shift_error_nmode, trend_exact, trend_single, trend_nmode, status``, and where the
+        exact point has them ``exact_linear_hz, exact_shift, exact_uncertainty,
+        exact_shift_uncertainty, linear_error_single, linear_error_nmode,
+        amplitude_error_single, amplitude_error_nmode`` (module docstring).
     summary : list of dict
         Per (direction, model, kind): ``max_abs_error``, ``max_abs_shift_error``,
         ``trend_cases`` (points where the exact frequency changes with amplitude),
         ``trend_agreement`` (of them, where the model changes the same way),
-        ``trend_flat`` (where the model does not change at all), ``n_points``.
+        ``trend_flat`` (where the model does not change at all), ``n_points``,
+        ``max_abs_linear_error``, ``max_abs_amplitude_error`` and the exact beam's
+        largest uncertainties ``max_exact_uncertainty``, ``max_exact_shift_uncertainty``
+        (``None`` without them).
     verdicts : list of str
         Sentences generated from :attr:`summary`.
     skipped : list of dict
@@ -158,7 +171,7 @@ def adjudicate_blade(
             pts = sorted(
                 (p for p in at_speed if p.label == label), key=lambda p: p.tip_deflection_m
             )
-            tips = [p.tip_deflection_m for p in pts]
+            tips = [0.0] + [p.tip_deflection_m for p in pts]  # 0: the models' linear limit
             exact0 = _hz(pts[0])
             for model in names:
                 single = blade_backbone(basis, model, label, rpm, tips)
@@ -167,17 +180,24 @@ def adjudicate_blade(
                     if nmode
                     else None
                 )
-                s0 = single.frequency_hz[0] if single.status[0] == "ok" else None
-                m0 = multi.frequency_hz[0] if multi and multi.status[0] == "ok" else None
+                lin_s = float(single.frequency_hz[0]) if single.status[0] == "ok" else None
+                lin_m = (
+                    float(multi.frequency_hz[0])
+                    if multi is not None and multi.status[0] == "ok"
+                    else None
+                )
+                s0 = single.frequency_hz[1] if single.status[1] == "ok" else None
+                m0 = multi.frequency_hz[1] if multi and multi.status[1] == "ok" else None
                 for k, p in enumerate(pts):
-                    fs = float(single.frequency_hz[k]) if single.status[k] == "ok" else None
+                    fs = float(single.frequency_hz[k + 1]) if single.status[k + 1] == "ok" else None
                     fm = (
-                        float(multi.frequency_hz[k])
-                        if multi is not None and multi.status[k] == "ok"
+                        float(multi.frequency_hz[k + 1])
+                        if multi is not None and multi.status[k + 1] == "ok"
                         else None
                     )
                     ex = _hz(p)
                     first = k == 0
+                    split = _split(p, fs, fm, lin_s, lin_m)
                     rows.append(
                         {
                             "direction": p.direction,
@@ -199,14 +219,43 @@ def adjudicate_blade(
                             "trend_exact": None if first else _trend(exact0, ex),
                             "trend_single": None if first else _trend(s0, fs),
                             "trend_nmode": None if first else _trend(m0, fm),
-                            "status_single": single.status[k],
-                            "status_nmode": multi.status[k] if multi is not None else "skipped",
+                            "status_single": single.status[k + 1],
+                            "status_nmode": (
+                                multi.status[k + 1] if multi is not None else "skipped"
+                            ),
+                            **split,
                         }
                     )
     summary = _summarise(rows, names)
-    return BladeAdjudication(
-        blade.name, names, n_modes, rows, summary, verdicts(summary, names), skipped
-    )
+    sentences = verdicts(summary, names) + split_sentences(summary, names)
+    return BladeAdjudication(blade.name, names, n_modes, rows, summary, sentences, skipped)
+
+
+def _split(
+    p: ExactBeamPoint,
+    fs: float | None,
+    fm: float | None,
+    lin_s: float | None,
+    lin_m: float | None,
+) -> dict[str, Any]:
+    """The linear and amplitude parts of a model's error at an exact point (module doc)."""
+    out: dict[str, Any] = {
+        "exact_linear_hz": p.linear_frequency_hz,
+        "exact_shift": p.shift_rel,
+        "exact_uncertainty": p.uncertainty_rel,
+        "exact_shift_uncertainty": p.shift_uncertainty_rel,
+    }
+    lin, shift = p.linear_frequency_hz, p.shift_rel
+    for kind, f, f0 in (("single", fs, lin_s), ("nmode", fm, lin_m)):
+        ok = lin is not None and shift is not None and f is not None and f0 is not None
+        out[f"linear_error_{kind}"] = f0 / lin - 1.0 if ok else None  # type: ignore[operator]
+        out[f"amplitude_error_{kind}"] = (f / f0 - 1.0) - shift if ok else None  # type: ignore[operator]
+    return out
+
+
+def _largest(values: list[float | None]) -> float | None:
+    found = [abs(x) for x in values if x is not None]
+    return float(max(found)) if found else None
 
 
 def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
@@ -241,6 +290,18 @@ def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
                         "trend_cases": len(cases),
                         "trend_agreement": agree,
                         "trend_flat": flat,
+                        "max_abs_linear_error": _largest(
+                            [r.get(f"linear_error_{kind}") for r in sel]
+                        ),
+                        "max_abs_amplitude_error": _largest(
+                            [r.get(f"amplitude_error_{kind}") for r in sel]
+                        ),
+                        "max_exact_uncertainty": _largest(
+                            [r.get("exact_uncertainty") for r in sel]
+                        ),
+                        "max_exact_shift_uncertainty": _largest(
+                            [r.get("exact_shift_uncertainty") for r in sel]
+                        ),
                     }
                 )
     return out
@@ -316,6 +377,76 @@ def verdicts(summary: list[dict], models: Sequence[str]) -> list[str]:
             sentence = uniform_verdict(summary, direction, kind)
             if sentence:
                 out.append(sentence)
+    return out
+
+
+def _ppm(x: float) -> str:
+    """A small relative amount in ppm, a large one in %."""
+    return f"{1e6 * x:.3g} ppm" if abs(x) < 1e-3 else _pct(x)
+
+
+def split_sentences(summary: list[dict], models: Sequence[str]) -> list[str]:
+    """Per direction and kind, how much of each model's error is linear and how much is
+    the amplitude effect, with the exact beam's uncertainty of each part (sentences from
+    the numbers; none where the exact points carry no linear limit).
+
+    Parameters
+    ----------
+    summary : list of dict
+        :attr:`BladeAdjudication.summary`.
+    models : sequence of str
+        Variant names, in the order to report.
+
+    Returns
+    -------
+    list of str
+        One sentence per direction and kind.
+
+    Examples
+    --------
+    >>> s = [dict(direction="flap", model="KM", kind="single", max_abs_linear_error=1e-4,
+    ...           max_abs_amplitude_error=2e-5, max_exact_uncertainty=3e-6,
+    ...           max_exact_shift_uncertainty=1e-6)]
+    >>> print(split_sentences(s, ["KM"])[0])  # doctest: +NORMALIZE_WHITESPACE
+    Flapwise, single-mode, error split (linear part; amplitude part; the exact beam
+    resolves the linear limit to 3 ppm and the shift to 1 ppm): KM 100 ppm; 20 ppm.
+    """
+    out = []
+    for direction in DIRECTIONS:
+        for kind, kind_text in (("single", "single-mode"), ("nmode", "N-mode")):
+            sel = [
+                s
+                for m in models
+                for s in summary
+                if s["direction"] == direction
+                and s["kind"] == kind
+                and s["model"] == m
+                and s.get("max_abs_linear_error") is not None
+            ]
+            if not sel:
+                continue
+            unc = _largest([s.get("max_exact_uncertainty") for s in sel])
+            shift_unc = _largest([s.get("max_exact_shift_uncertainty") for s in sel])
+            where = "Flapwise" if direction == "flap" else "Edgewise"
+            parts = [
+                f"{s['model']} {_ppm(s['max_abs_linear_error'])}; "
+                f"{_ppm(s['max_abs_amplitude_error'])}"
+                for s in sel
+                if s.get("max_abs_amplitude_error") is not None
+            ]
+            if not parts:
+                continue
+            resolved = (
+                f"; the exact beam resolves the linear limit to {_ppm(unc)} and the shift to "
+                f"{_ppm(shift_unc)}"
+                if unc is not None and shift_unc is not None
+                else ""
+            )
+            out.append(
+                f"{where}, {kind_text}, error split (linear part; amplitude part{resolved}): "
+                + ", ".join(parts)
+                + "."
+            )
     return out
 
 

@@ -53,7 +53,7 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-ENGINES = ("rod", "exudyn")
+ENGINES = ("auto", "rod", "exudyn")
 """The exact beams :func:`reference_frequency` can run (:class:`ReferenceOptions`)."""
 
 
@@ -113,9 +113,10 @@ class ReferenceOptions:
         0.9 damps them and leaves the bending period O(h^2)-accurate.
     newton_tolerance : float
         Newton relative tolerance (full Newton; see :func:`model.simulate`).
-    engine : {"rod", "exudyn"}
+    engine : {"auto", "rod", "exudyn"}
         The exact beam: rotbeam's rod (held hub; converged, with uncertainties) or
-        Exudyn's ANCF cable (``free_hub`` and ``shape="nnm"`` need it).
+        Exudyn's ANCF cable (``free_hub`` and ``shape="nnm"`` need it); ``"auto"``: the rod
+        unless the hub is free or the start is an NNM.
     """
 
     elements: int = 16
@@ -131,11 +132,14 @@ class ReferenceOptions:
     hub_torque: float = 0.0
     spectral_radius: float = 0.9
     newton_tolerance: float = 1e-5
-    engine: str = "rod"
+    engine: str = "auto"
 
     def __post_init__(self) -> None:
         if self.engine not in ENGINES:
             raise InputError(f"engine: must be one of {', '.join(ENGINES)}, got {self.engine!r}")
+        if self.engine == "auto":
+            exudyn = self.free_hub or self.shape == "nnm"
+            object.__setattr__(self, "engine", "exudyn" if exudyn else "rod")
         if self.engine == "rod" and (self.free_hub or self.shape == "nnm"):
             raise InputError(
                 "engine: a free hub or an NNM start needs engine 'exudyn' (the rod holds the "

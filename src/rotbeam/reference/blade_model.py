@@ -162,7 +162,6 @@ def _simulate_blade(
                 )
             )
         )
-    nodes = node_ids
     for j in range(n_el):
         mbs.AddObject(
             cable(
@@ -170,11 +169,11 @@ def _simulate_blade(
                 massPerLength=float(element_mass[j]),
                 bendingStiffness=float(element_stiffness[j]),
                 axialStiffness=float(axial_stiffness),
-                nodeNumbers=[nodes[j], nodes[j + 1]],
+                nodeNumbers=[node_ids[j], node_ids[j + 1]],
             )
         )
-    m_root = mbs.AddMarker(ii.MarkerNodeCoordinates(nodeNumber=nodes[0]))
-    m_root_copy = mbs.AddMarker(ii.MarkerNodeCoordinates(nodeNumber=nodes[0]))
+    m_root = mbs.AddMarker(ii.MarkerNodeCoordinates(nodeNumber=node_ids[0]))
+    m_root_copy = mbs.AddMarker(ii.MarkerNodeCoordinates(nodeNumber=node_ids[0]))
     clamp, clamp_jac = _clamp(dimension, hub_radius, hub_speed)
     mbs.AddObject(
         ii.ObjectConnectorCoordinateVector(
@@ -195,20 +194,20 @@ def _simulate_blade(
         )
         mass_type = ii.ObjectMassPoint2D if dimension == 2 else ii.ObjectMassPoint
         mbs.AddObject(mass_type(physicsMass=tip_mass, nodeNumber=mass_node))
-        ref_tip = np.array(mbs.GetNodeParameter(nodes[-1], "referenceCoordinates"))
+        ref_tip = np.array(mbs.GetNodeParameter(node_ids[-1], "referenceCoordinates"))
         for k in pos:
-            a = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=nodes[-1], coordinate=k))
+            a = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=node_ids[-1], coordinate=k))
             b = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=mass_node, coordinate=k))
             # mass-node coordinate (absolute) = tip reference + tip displacement
             mbs.AddObject(ii.ObjectConnectorCoordinate(markerNumbers=[a, b], offset=ref_tip[k]))
     out = exu.OutputVariableType
     s_tip = mbs.AddSensor(
-        ii.SensorNode(nodeNumber=nodes[-1], storeInternal=True, outputVariableType=out.Position)
+        ii.SensorNode(nodeNumber=node_ids[-1], storeInternal=True, outputVariableType=out.Position)
     )
     mbs.Assemble()
 
     ss = exu.SimulationSettings()
-    ss.linearSolverType = exu.LinearSolverType.EigenSparse
+    ss.linearSolverType = exu.LinearSolverType.EigenSparse  # type: ignore[attr-defined]
     ti = ss.timeIntegration
     ti.endTime = end_time
     ti.numberOfSteps = int(steps)
