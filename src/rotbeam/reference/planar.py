@@ -11,10 +11,11 @@ therefore runs two meshes -- nodes on every station, then every element halved -
 extrapolates, ``f = f_2 + (f_2 - f_1)/3``, each at two time steps extrapolated the same
 way (Exudyn's generalized-alpha is second order).
 
-Both references are released from the same shape: the rod's release deflection ``v(s)``
-(:func:`rotbeam.reference.rod.release.release_state`) on the same nodes, placed on the
-cable's own steady stretch (``epsilon = T/EA``, ``T`` the centrifugal tension) without
-further stretching, ``x(s) = R_H + int_0^s sqrt((1 + epsilon)^2 - v'^2)``, with the rigid
+Both references are released from the same state: the rod's release deflection ``v(s)``
+and rates (:func:`rotbeam.reference.rod.release.release_state`) on the same nodes, the
+deflection placed on the cable's own steady stretch (``epsilon = T/EA``, ``T`` the
+centrifugal tension) without further stretching,
+``x(s) = R_H + int_0^s sqrt((1 + epsilon)^2 - v'^2)``, the rates added to the rigid
 rotation's velocity ``Omega e_z x r``; so what is compared is the two formulations.
 """
 
@@ -258,7 +259,9 @@ def planar_reference_frequency(
             )
         if refine == 1:
             rod_linear = lin.omega / (2.0 * math.pi)
-        u0, _, status, message = release_state(lin.rod, lin.static, lin.mode, tip)
+        u0, v0, status, message = release_state(
+            lin.rod, lin.static, lin.complex_mode, tip, omega=lin.omega
+        )
         if status != STATUS.OK:
             return PlanarResult(
                 math.nan,
@@ -274,7 +277,10 @@ def planar_reference_frequency(
         s = rod.nodes * blade.length
         coords = _cable_state(blade, rod.nodes, u0[1::NDOF], u0[4::NDOF], speed, ea)
         x, y, xp, yp = coords.T
-        vel = speed * np.column_stack([-y, x, -yp, xp])
+        # the rigid rotation, plus the rates of the rod's release (its Coriolis-coupled mode:
+        # the rod's +v is Exudyn's -y)
+        rates = np.column_stack([v0[0::NDOF], -v0[1::NDOF], v0[3::NDOF], -v0[4::NDOF]])
+        vel = speed * np.column_stack([-y, x, -yp, xp]) + rates
         mass, ei = element_sections(blade, rod.nodes, "edge")
         period = 2.0 * math.pi / lin.omega
         freqs = []
