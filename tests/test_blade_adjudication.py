@@ -80,6 +80,46 @@ def test_nmode_errors_against_nmode_truth():
     assert len(adj.summary) == 4  # (edge, flap) x (single, nmode)
 
 
+def test_error_split_into_linear_and_amplitude_parts():
+    """Exact points that carry their own linear limit and shift (as the exact rod's do),
+    made from PM with its linear frequency raised by 1e-4: PM's linear error is that
+    offset, its amplitude error vanishes; KM's linear error is the same, its amplitude
+    error is KM's shift against PM's."""
+    basis = blade_basis(BLADE, RPM, n_modes=4)
+    pm = blade_backbone(basis, "PM", "1st edge", RPM, TIPS)
+    km = blade_backbone(basis, "KM", "1st edge", RPM, TIPS)
+    offset = 1e-4
+    lin = float(pm.frequency_hz[0]) * (1 + offset)
+    points = [
+        ExactBeamPoint(
+            "edge",
+            1,
+            RPM,
+            a,
+            lin * f / float(pm.frequency_hz[0]),
+            linear_frequency_hz=lin,
+            shift_rel=f / float(pm.frequency_hz[0]) - 1,
+            uncertainty_rel=1e-7,
+            shift_uncertainty_rel=2e-8,
+        )
+        for a, f in zip(TIPS, pm.frequency_hz)
+    ]
+    adj = adjudicate_blade(BLADE, points, n_modes=3, models=("PM", "KM"), nmode=False)
+    for r in adj.rows:
+        assert r["linear_error_single"] == pytest.approx(1 / (1 + offset) - 1, rel=1e-9)
+        k = TIPS.index(r["tip_deflection_m"])
+        if r["model"] == "PM":
+            assert abs(r["amplitude_error_single"]) < 1e-12
+        else:
+            want = (km.frequency_hz[k] / km.frequency_hz[0] - 1) - (
+                pm.frequency_hz[k] / pm.frequency_hz[0] - 1
+            )
+            assert r["amplitude_error_single"] == pytest.approx(want, abs=1e-12)
+        assert r["exact_shift_uncertainty"] == 2e-8
+    sentence = next(v for v in adj.verdicts if v.startswith("Edgewise, single-mode, largest"))
+    assert "PM 100.0 +- 0.1 ppm; 0.0 +- 0.02 ppm" in sentence  # magnitudes
+
+
 def test_missing_modes_and_bad_input_are_reported():
     pts = [ExactBeamPoint("edge", 9, RPM, 0.0, 100.0), ExactBeamPoint("flap", 1, RPM, 0.0, 30.0)]
     adj = adjudicate_blade(BLADE, pts, n_modes=3, models=("KM",))

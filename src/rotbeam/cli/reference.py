@@ -578,7 +578,9 @@ def _blade_reference(
             tip_percent=tips_pct,
             options=dataclasses.replace(TABLE_OPTIONS, **changes),
             out=table_file,
-            command="rotbeam " + shlex.join(sys.argv[1:]),
+            # the command that computes the table (the log's verbosity changes nothing)
+            command="rotbeam "
+            + shlex.join(a for a in sys.argv[1:] if a.strip("-v") != "" and a != "--verbose"),
         )
         if as_json:
             echo_json(table)

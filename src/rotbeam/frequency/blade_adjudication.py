@@ -258,6 +258,16 @@ def _largest(values: list[float | None]) -> float | None:
     return float(max(found)) if found else None
 
 
+def _at_largest(rows: list[dict], key: str, beside: str) -> float | None:
+    """``beside`` of the row where ``|key|`` is largest (the exact beam's uncertainty of
+    the part whose largest error is reported)."""
+    found = [r for r in rows if r.get(key) is not None]
+    if not found:
+        return None
+    value = max(found, key=lambda r: abs(r[key])).get(beside)
+    return None if value is None else float(value)
+
+
 def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
     out = []
     for direction in DIRECTIONS:
@@ -301,6 +311,12 @@ def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
                         ),
                         "max_exact_shift_uncertainty": _largest(
                             [r.get("exact_shift_uncertainty") for r in sel]
+                        ),
+                        "linear_error_uncertainty": _at_largest(
+                            sel, f"linear_error_{kind}", "exact_uncertainty"
+                        ),
+                        "amplitude_error_uncertainty": _at_largest(
+                            sel, f"amplitude_error_{kind}", "exact_shift_uncertainty"
                         ),
                     }
                 )
@@ -387,8 +403,9 @@ def _ppm(x: float) -> str:
 
 def split_sentences(summary: list[dict], models: Sequence[str]) -> list[str]:
     """Per direction and kind, how much of each model's error is linear and how much is
-    the amplitude effect, with the exact beam's uncertainty of each part (sentences from
-    the numbers; none where the exact points carry no linear limit).
+    the amplitude effect, each beside the exact beam's uncertainty of that part at the
+    point of the largest error (sentences from the numbers; none where the exact points
+    carry no linear limit).
 
     Parameters
     ----------
@@ -405,12 +422,20 @@ def split_sentences(summary: list[dict], models: Sequence[str]) -> list[str]:
     Examples
     --------
     >>> s = [dict(direction="flap", model="KM", kind="single", max_abs_linear_error=1e-4,
-    ...           max_abs_amplitude_error=2e-5, max_exact_uncertainty=3e-6,
-    ...           max_exact_shift_uncertainty=1e-6)]
+    ...           max_abs_amplitude_error=2e-5, linear_error_uncertainty=3e-6,
+    ...           amplitude_error_uncertainty=1e-6)]
     >>> print(split_sentences(s, ["KM"])[0])  # doctest: +NORMALIZE_WHITESPACE
-    Flapwise, single-mode, error split (linear part; amplitude part; the exact beam
-    resolves the linear limit to 3 ppm and the shift to 1 ppm): KM 100 ppm; 20 ppm.
+    Flapwise, single-mode, largest error of each part (linear; amplitude effect), each
+    +- the exact beam's uncertainty there: KM 100.0 +- 3 ppm; 20.0 +- 1 ppm.
     """
+
+    def part(x: float, u: float | None) -> str:
+        if u is None:
+            return _ppm(x)
+        if abs(x) < 1e-3 and u < 1e-3:
+            return f"{1e6 * x:.1f} +- {1e6 * u:.2g} ppm"
+        return f"{_ppm(x)} (+- {_ppm(u)})"
+
     out = []
     for direction in DIRECTIONS:
         for kind, kind_text in (("single", "single-mode"), ("nmode", "N-mode")):
@@ -422,30 +447,19 @@ def split_sentences(summary: list[dict], models: Sequence[str]) -> list[str]:
                 and s["kind"] == kind
                 and s["model"] == m
                 and s.get("max_abs_linear_error") is not None
+                and s.get("max_abs_amplitude_error") is not None
             ]
             if not sel:
                 continue
-            unc = _largest([s.get("max_exact_uncertainty") for s in sel])
-            shift_unc = _largest([s.get("max_exact_shift_uncertainty") for s in sel])
             where = "Flapwise" if direction == "flap" else "Edgewise"
             parts = [
-                f"{s['model']} {_ppm(s['max_abs_linear_error'])}; "
-                f"{_ppm(s['max_abs_amplitude_error'])}"
+                f"{s['model']} {part(s['max_abs_linear_error'], s.get('linear_error_uncertainty'))}"
+                f"; {part(s['max_abs_amplitude_error'], s.get('amplitude_error_uncertainty'))}"
                 for s in sel
-                if s.get("max_abs_amplitude_error") is not None
             ]
-            if not parts:
-                continue
-            resolved = (
-                f"; the exact beam resolves the linear limit to {_ppm(unc)} and the shift to "
-                f"{_ppm(shift_unc)}"
-                if unc is not None and shift_unc is not None
-                else ""
-            )
             out.append(
-                f"{where}, {kind_text}, error split (linear part; amplitude part{resolved}): "
-                + ", ".join(parts)
-                + "."
+                f"{where}, {kind_text}, largest error of each part (linear; amplitude effect), "
+                "each +- the exact beam's uncertainty there: " + ", ".join(parts) + "."
             )
     return out
 
