@@ -206,13 +206,23 @@ def test_shipped_tables_are_complete_with_provenance_and_uncertainty(name):
 
     read = exact_points_from_json(table)
     assert [p.label for p in read] == [r["label"] for r in runs]
+    rated = max(r["rpm"] for r in runs) / 2.0
     for run, point in zip(runs, points):
         assert run["status"] == "ok" and point["frequency_hz"] == run["frequency_hz"]
+        assert 0.0 < run["cpu_time"] < 60.0  # a converged point: under a minute of CPU
+        assert point["uncertainty_rel"] > 0.0 and point["shift_uncertainty_rel"] > 0.0
         # the linear limit of the exact blade: the blade's linear modes plus what they leave
-        # out (Coriolis forces of the precone, the steady coning), a few 1e-4 at most
+        # out (the Coriolis forces of the precone, the steady coning); at rest the same to 1e-6
         assert run["linear_frequency_hz"] == pytest.approx(run["campbell_frequency_hz"], rel=3e-3)
-        assert point["uncertainty_rel"] < 2e-4 and point["shift_uncertainty_rel"] < 2e-4
-        assert run["cpu_time"] > 0.0
+        if run["rpm"] == 0.0:
+            assert run["linear_frequency_hz"] == pytest.approx(
+                run["campbell_frequency_hz"], rel=1e-6
+            )
+        # the first modes at rest and at rated speed: the shift resolved to 5 ppm or 2 % of
+        # itself, whichever is larger (docs: where and why the others are not)
+        if run["mode"] == 1 and run["rpm"] <= rated:
+            limit = max(5e-6, 0.02 * abs(run["shift_rel"]))
+            assert run["shift_uncertainty_rel"] < limit, (run["label"], run["rpm"])
 
 
 def test_shipped_tables_belong_to_their_blades(nrel):

@@ -72,9 +72,10 @@ class BladeAdjudication:
         ``trend_cases`` (points where the exact frequency changes with amplitude),
         ``trend_agreement`` (of them, where the model changes the same way),
         ``trend_flat`` (where the model does not change at all), ``n_points``,
-        ``max_abs_linear_error``, ``max_abs_amplitude_error`` and the exact beam's
-        largest uncertainties ``max_exact_uncertainty``, ``max_exact_shift_uncertainty``
-        (``None`` without them).
+        ``max_abs_linear_error``, ``max_abs_amplitude_error``, the exact beam's largest
+        uncertainties ``max_exact_uncertainty``, ``max_exact_shift_uncertainty`` and its
+        uncertainty where each largest error is, ``linear_error_uncertainty``,
+        ``amplitude_error_uncertainty`` (``None`` without them).
     verdicts : list of str
         Sentences generated from :attr:`summary`.
     skipped : list of dict

@@ -20,7 +20,14 @@ from ..frequency.blade_adjudication import (
     exact_points_from_json,
 )
 
-__all__ = ["SPLIT_MODELS", "campbell_of", "split_adjudication", "split_rows", "split_markdown"]
+__all__ = [
+    "SPLIT_MODELS",
+    "campbell_of",
+    "split_adjudication",
+    "split_rows",
+    "split_markdown",
+    "split_section",
+]
 
 SPLIT_MODELS = ("PM", "KM")
 """The models of the table: PM (the paper's choice) and KM (the uniform beam's winner)."""
@@ -163,3 +170,29 @@ def split_markdown(
             ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def split_section(blade: Blade, table: dict[str, Any], *, with_verdicts: bool) -> str:
+    """The generated part of a blade's section in ``docs/blade-adjudication.md``.
+
+    Parameters
+    ----------
+    blade : Blade
+        The blade of ``table``.
+    table : dict
+        Its exact-beam table.
+    with_verdicts : bool
+        Also list the adjudication's verdict sentences (the NREL 5MW page has them from
+        its own generated section).
+
+    Returns
+    -------
+    str
+        Markdown: the split table (:func:`split_markdown`), then the verdicts.
+    """
+    adj = split_adjudication(blade, table)
+    text = split_markdown(split_rows(adj), blade.length, campbell_of(table))
+    if with_verdicts:
+        text += "\n**Verdicts** (each sentence generated from the numbers):\n\n"
+        text += "".join(f"- {v}\n" for v in adj.verdicts)
+    return text

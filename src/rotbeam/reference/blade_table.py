@@ -47,6 +47,7 @@ __all__ = [
     "blade_digest",
     "exact_beam_table",
     "load_exact_table",
+    "shipped_table_for",
     "convergence_study",
     "table_speeds",
     "table_tip_deflections",
@@ -312,6 +313,27 @@ def load_exact_table(
     if not isinstance(data, dict) or "points" not in data:
         raise InputError("table: expected an object with 'points'")
     return data
+
+
+def shipped_table_for(blade: Blade) -> dict[str, Any] | None:
+    """The shipped exact-beam table of ``blade``, if rotbeam ships one.
+
+    Parameters
+    ----------
+    blade : Blade
+        Any blade (matched by :func:`blade_digest`, whatever file it was read from).
+
+    Returns
+    -------
+    dict or None
+        The table (:func:`load_exact_table`), or ``None``.
+    """
+    digest = blade_digest(blade)
+    for name in SHIPPED_TABLES:
+        table = load_exact_table(shipped=name)
+        if table.get("blade_digest") == digest:
+            return table
+    return None
 
 
 def convergence_study(
