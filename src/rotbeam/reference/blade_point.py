@@ -266,14 +266,20 @@ def run_point(
     out.update(linear_frequency_hz=main.omega * hz, root_strain=float(strain))
     others = np.delete(fe.frequencies_hz, index) / fe.frequencies_hz[index]
     periods = record_periods(options, np.concatenate([others, 2.0 * others]))
-    fine = _vibrate(main, tip, options.steps_per_period, options, periods)
+    steps = options.steps_per_period
+    check_steps = max(steps // 2, 8)  # the step check's and the mesh check's
+    fine = _vibrate(main, tip, steps, options, periods)
     runs = [fine]
     coarse = refined = None
     refined_rod = None
-    if options.richardson or options.refine_elements:
-        coarse = _vibrate(main, tip, max(options.steps_per_period // 2, 8), options, periods)
+    if fine.success and (options.richardson or options.refine_elements):
+        coarse = _vibrate(main, tip, check_steps, options, periods)
+        if not coarse.success:  # too coarse a step for Newton: check against a finer one
+            check_steps, coarse = steps, fine
+            fine = _vibrate(main, tip, 2 * steps, options, periods)
+            runs = [fine]
         runs.append(coarse)
-    if options.refine_elements:
+    if fine.success and options.refine_elements:
         refined_rod = linear_rod(blade, fe, index, rpm, ea, options, refine=2)
         if refined_rod.status != STATUS.OK:
             return {
@@ -281,9 +287,7 @@ def run_point(
                 "status": refined_rod.status,
                 "message": "refined mesh: " + refined_rod.message,
             }
-        refined = _vibrate(
-            refined_rod, tip, max(options.steps_per_period // 2, 8), options, periods
-        )
+        refined = _vibrate(refined_rod, tip, check_steps, options, periods)
         runs.append(refined)
     status, message = _worst(runs)
     out.update(

@@ -33,6 +33,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..errors import InputError
 from ..simulation.spectra import amplitude_spectrum, spectrum
 from ..status import (
     FAILED,
@@ -80,7 +81,7 @@ def fit_weights(name: str, n: int) -> np.ndarray:
         ``sqrt(w)`` per sample (the weighted residual is ``sqrt(w) (model - y)``).
     """
     if name not in WINDOWS:
-        raise ValueError(f"window: must be one of {', '.join(WINDOWS)}, got {name!r}")
+        raise InputError(f"window: must be one of {', '.join(WINDOWS)}, got {name!r}")
     if name == "rectangular":
         return np.ones(n)
     x = 2.0 * math.pi * np.arange(n) / max(n - 1, 1)
