@@ -259,9 +259,8 @@ def planar_reference_frequency(
             )
         if refine == 1:
             rod_linear = lin.omega / (2.0 * math.pi)
-        u0, v0, status, message = release_state(
-            lin.rod, lin.static, lin.complex_mode, tip, omega=lin.omega
-        )
+        shape = lin.mode if lin.complex_mode is None else lin.complex_mode
+        u0, v0, status, message = release_state(lin.rod, lin.static, shape, tip, omega=lin.omega)
         if status != STATUS.OK:
             return PlanarResult(
                 math.nan,
