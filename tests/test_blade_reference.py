@@ -271,14 +271,19 @@ def test_planar_blade_shift_agrees_with_exudyns_planar_cable(planar):
 @pytest.mark.slow
 @needs_exudyn
 def test_uniform_beam_rod_agrees_with_the_exudyn_reference():
-    """The uniform beam's reference on the rod against today's verified Exudyn one (16
-    elements, Richardson in the step; its documented accuracy 5e-5 for mode 1)."""
+    """The uniform beam's reference on the rod against the Exudyn one (16 elements,
+    Richardson in the step): at Omega = 1 and a small amplitude the rod's linear limit is
+    the continuum's to 1e-6 (Chebyshev collocation, independent of both), and the Exudyn
+    beam lies within 1e-4 of the rod (measured +7.8e-5: docs/reference.md)."""
+    from rotbeam.modes.continuum import continuum_inplane_frequency_ratios
     from rotbeam.reference import ReferenceOptions, reference_frequency
 
     rod = reference_frequency(1, 1.0, 0.01)
     exudyn = reference_frequency(1, 1.0, 0.01, options=ReferenceOptions(engine="exudyn"))
+    exact = math.sqrt(continuum_inplane_frequency_ratios(1, [1.0], TABLE2)[0, 0])
     assert rod.engine == "rod" and rod.uncertainty_rel < 1e-5
-    assert rod.frequency_ratio == pytest.approx(exudyn.frequency_ratio, rel=5e-5)
+    assert rod.frequency_ratio / (1 + rod.shift_rel) == pytest.approx(exact, rel=1e-6)
+    assert exudyn.frequency_ratio == pytest.approx(rod.frequency_ratio, rel=1e-4)
 
 
 def test_uniform_beam_rod_engine_reports_uncertainty():
