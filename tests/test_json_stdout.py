@@ -70,6 +70,7 @@ CASES: dict[str, list[list[str]]] = {
         + QUICK_ROD,
         ["--blade", "BLADE", "--mode", "1st edge", "--rpm", "200", "--tip-percent", "5"]
         + QUICK_ROD,
+        ["--mode", "1", "--speed-ratio", "1", "--amplitude", "0.05"] + QUICK_ROD,  # the rod
     ],
 }
 EXUDYN_CASES: dict[str, list[list[str]]] = {
@@ -77,8 +78,12 @@ EXUDYN_CASES: dict[str, list[list[str]]] = {
     # Exudyn's first attempt fails with its C++ "SOLVER FAILED" banner and the retry with a
     # looser Newton tolerance succeeds
     "reference": [
-        ["--mode", "1", "--speed-ratio", "1", "--amplitude", "0.05", "--elements", "4"],
-        ["--mode", "1", "--speed-ratio", "0", "--amplitude", "0.2", "--elements", "4"],
+        ["--mode", "1", "--speed-ratio", "1", "--amplitude", "0.05", "--elements", "4"]
+        + ["--engine", "exudyn"],
+        ["--mode", "1", "--speed-ratio", "0", "--amplitude", "0.2", "--elements", "4"]
+        + ["--engine", "exudyn"],
+        ["--mode", "1", "--speed-ratio", "0.5", "--amplitude", "0.001", "--elements", "4"]
+        + ["--free-hub"],
     ],
 }
 
@@ -145,6 +150,8 @@ def test_solver_text_is_in_the_log_with_verbose():
             "0.2",
             "--elements",
             "4",
+            "--engine",
+            "exudyn",
             "--json",
         ],
         capture_output=True,
