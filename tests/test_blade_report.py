@@ -221,33 +221,28 @@ def test_auto_uses_the_shipped_table_for_the_same_blade_in_another_file():
     assert 'id="adjudication-source"' in page and "shipped with rotbeam" in page
 
 
-def test_without_exudyn_the_reason_says_how_to_get_it(tmp_path, monkeypatch):
-    import rotbeam.studies.blade.exact as exact
-
-    monkeypatch.setattr(exact, "exudyn_installed", lambda: False)
+def test_a_blade_without_a_shipped_table_says_how_to_get_its_points(tmp_path):
+    """The exact rod needs no extra: without a shipped table, --quick explains that a run
+    without it computes the points (or that --exact FILE gives them), never an install."""
     blade = _other_blade(tmp_path)
     result = invoke("blade", blade, "--out", tmp_path / "r", "--quick")
     assert result.exit_code == 0, result.output
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
     assert summary["adjudication"] is None
-    assert "not installed" in summary["adjudication_reason"]
-    assert "pip install 'rotbeam[reference]'" in summary["adjudication_reason"]
-    result = CliRunner().invoke(cli, ["blade", str(blade), "--out", str(tmp_path / "r2"),
-                                      "--reference", "compute"])  # fmt: skip
-    assert result.exit_code == 2 and "pip install 'rotbeam[reference]'" in result.output
+    reason = summary["adjudication_reason"]
+    assert "rerun without --quick" in reason and "pip install" not in reason
 
 
-def test_quick_never_computes_and_shipped_needs_the_same_blade(tmp_path, monkeypatch):
+def test_quick_never_computes_and_shipped_needs_the_same_blade(tmp_path):
     import rotbeam.studies.blade.exact as exact
 
-    monkeypatch.setattr(exact, "exudyn_installed", lambda: True)
     blade = load_blade(_other_blade(tmp_path))
     source = exact.exact_points_for(blade, "auto", out_dir=tmp_path, quick=True)
     assert source.points is None and "--quick never computes" in source.reason
     assert not (tmp_path / exact.EXACT_POINTS_FILE).exists()
     from rotbeam.errors import InputError
 
-    with pytest.raises(InputError, match="not this blade"):
+    with pytest.raises(InputError, match="none for this blade"):
         exact.exact_points_for(blade, "shipped", out_dir=tmp_path)
     with pytest.raises(InputError, match="--quick"):
         exact.exact_points_for(blade, "compute", out_dir=tmp_path, quick=True)
@@ -256,7 +251,6 @@ def test_quick_never_computes_and_shipped_needs_the_same_blade(tmp_path, monkeyp
 def test_compute_writes_each_point_and_resumes(tmp_path, monkeypatch):
     """A coarse exact-beam grid for a blade without a shipped table: a run killed after
     its first point keeps it, the rerun computes only the rest, a third run none."""
-    pytest.importorskip("exudyn")
     import rotbeam.reference.blade_table as table
     from rotbeam.reference.blade import BladeReferenceOptions
     from rotbeam.studies.blade import exact
@@ -391,16 +385,11 @@ def test_no_adjudication_reasons_do_not_contradict_each_other(tmp_path, monkeypa
     from rotbeam.studies.blade.study import BladeStudyOptions, run_blade_study
 
     blade = load_blade(_other_blade(tmp_path))
-    for installed in (True, False):
-        monkeypatch.setattr(exact, "exudyn_installed", lambda v=installed: v)
-        source = exact.exact_points_for(blade, "auto", out_dir=tmp_path, quick=True)
-        study = run_blade_study(blade, BladeStudyOptions.quick(), exact=source)
-        reason = study.adjudication_reason
-        if installed:
-            assert "rerun without --quick" in reason and "pip install" not in reason
-        else:
-            assert "pip install 'rotbeam[reference]'" in reason and "--quick" not in reason
-        assert "--exact FILE" in reason
+    source = exact.exact_points_for(blade, "auto", out_dir=tmp_path, quick=True)
+    study = run_blade_study(blade, BladeStudyOptions.quick(), exact=source)
+    reason = study.adjudication_reason
+    assert "rerun without --quick" in reason and "pip install" not in reason
+    assert "--exact FILE" in reason
 
 
 @pytest.mark.parametrize(

@@ -11,7 +11,6 @@ from ..errors import InputError
 from ..studies.blade.exact import (
     COMPUTE_MODES,
     COMPUTE_TIP_PERCENT,
-    INSTALL_HINT,
     REFERENCE_CHOICES,
 )
 from ._common import ProgressReporter, echo_notes, echo_written, handle_input_errors, out_dir_option
@@ -80,12 +79,12 @@ from ._common import ProgressReporter, echo_notes, echo_written, handle_input_er
     type=click.Choice(REFERENCE_CHOICES),
     default="auto",
     show_default=True,
-    help="Exact-beam points of the adjudication. shipped: the table rotbeam ships, when it "
-    "was computed for this blade (same content, any file name); compute: an exact-beam grid "
-    f"for this blade ({', '.join(COMPUTE_MODES)} at the held speed, tip deflections "
-    f"{', '.join(f'{x:g}' for x in COMPUTE_TIP_PERCENT)} % of L; minutes per point; needs "
-    f"{INSTALL_HINT}), written to DIR point by point and resumed by a rerun; auto: shipped, "
-    "else compute when Exudyn is installed and not --quick, else none; none: no adjudication.",
+    help="Exact-beam points of the adjudication. shipped: a table rotbeam ships (NREL 5MW, "
+    "IEA 15 MW), when it was computed for this blade (same content, any file name); compute: "
+    f"an exact-beam grid for this blade ({', '.join(COMPUTE_MODES)} at the held speed, tip "
+    f"deflections {', '.join(f'{x:g}' for x in COMPUTE_TIP_PERCENT)} % of L; under a minute "
+    "of CPU per point), written to DIR point by point and resumed by a rerun; auto: shipped, "
+    "else compute unless --quick, else none; none: no adjudication.",
 )
 @click.option(
     "--quick",

@@ -10,10 +10,14 @@ import numpy as np
 
 from ..errors import InputError
 from ..limits import MAX_REFERENCE_MODE
-from ..reference import ReferenceOptions
+from ..reference import ENGINES, ReferenceOptions
 from ..reference.adjudicate import AdjudicationOptions
-from ..reference.blade import DEFAULT_TIP_DEFLECTION, BladeReferenceOptions
-from ..reference.blade_table import TABLE_MODES, TABLE_OPTIONS, TABLE_RPM, TABLE_TIP_DEFLECTIONS
+from ..reference.blade_options import DEFAULT_TIP_FRACTION, BladeReferenceOptions
+from ..reference.blade_table import (
+    TABLE_MODES,
+    TABLE_SPEED_FRACTIONS,
+    TABLE_TIP_FRACTIONS,
+)
 from ._common import (
     beam_option,
     echo_json,
@@ -23,6 +27,7 @@ from ._common import (
     library_default,
     resolve_beam,
 )
+from .reference_blade import blade_reference_point, floats
 
 _REF = BladeReferenceOptions()
 
@@ -34,7 +39,7 @@ def _need_exudyn() -> None:
         fail("exudyn is not installed: pip install 'rotbeam[reference]'")
 
 
-@click.command("reference", short_help="Free-vibration frequency of the exact beam (Exudyn ANCF).")
+@click.command("reference", short_help="Free-vibration frequency of the geometrically exact beam.")
 @click.option(
     "--mode",
     "mode_text",
@@ -63,7 +68,8 @@ def _need_exudyn() -> None:
     type=click.IntRange(min=1),
     default=library_default(ReferenceOptions, "elements"),
     show_default=True,
-    help="ANCF cable elements along the beam (equal length).",
+    help="ANCF cable elements along the beam (equal length). With --blade: the fewest "
+    f"elements of the exact rod [default: {_REF.elements}; a node on every station].",
 )
 @click.option(
     "--steps-per-period",
@@ -71,7 +77,8 @@ def _need_exudyn() -> None:
     default=library_default(ReferenceOptions, "steps_per_period"),
     show_default=True,
     help="Time steps per linear period of the mode (the coarse run; a second run at "
-    "half the step is Richardson-extrapolated).",
+    "half the step is Richardson-extrapolated). With --blade: of the main run [default: "
+    f"{_REF.steps_per_period}; a second run at half as many measures the step's error].",
 )
 @click.option(
     "--axial-stiffness-ratio",
@@ -82,25 +89,43 @@ def _need_exudyn() -> None:
 )
 @click.option("--free-hub", is_flag=True, help="Hub free (coupled case) instead of held speed.")
 @click.option(
+    "--engine",
+    type=click.Choice(ENGINES),
+    default=library_default(ReferenceOptions, "engine"),
+    show_default=True,
+    help="Without --blade: the exact beam, rotbeam's rod (held hub; converged, with the "
+    "uncertainty of the frequency and its shift) or Exudyn's ANCF cable (the free hub "
+    "always uses it).",
+)
+@click.option(
     "--blade",
     "blade_file",
     type=click.Path(dir_okay=False),
     default=None,
-    help="Blade file (TOML, BModes .bmi or ElastoDyn): the real-blade reference, in rpm and Hz.",
+    help="Blade file (TOML, BModes .bmi or ElastoDyn): the real blade's geometrically exact "
+    "rod (twist, pitch, precone, flap-edge coupling, Coriolis forces), in rpm, m and Hz.",
 )
 @click.option(
     "--tip-deflection",
     "tip_text",
     default=None,
-    help="With --blade: initial tip deflection in % of the blade length L "
-    f"[default: {DEFAULT_TIP_DEFLECTION:g}]; a comma list with --table.",
+    help="With --blade: initial tip deflection (m) [default: "
+    f"{100 * DEFAULT_TIP_FRACTION:g} % of the blade length]; a comma list with --table.",
+)
+@click.option(
+    "--tip-percent",
+    "tip_percent_text",
+    default=None,
+    help="With --blade: the initial tip deflection in % of the blade length instead of "
+    "--tip-deflection; a comma list with --table.",
 )
 @click.option(
     "--axial-stiffness",
     type=click.FloatRange(min=0.0, min_open=True),
     default=None,
-    help="With --blade: EA (N) [default: nearly inextensible, centrifugal root strain "
-    f"<= {_REF.root_strain:g}]; blade decks' stand-ins such as 1e16 cannot be integrated.",
+    help="With --blade: EA (N) [default: nearly inextensible, EA L^2/EI >= "
+    f"{_REF.axial_ratio:g} and centrifugal root strain <= {_REF.root_strain:g}]; blade decks' "
+    "stand-ins such as 1e16 cannot be integrated.",
 )
 @click.option(
     "--table",
@@ -108,11 +133,10 @@ def _need_exudyn() -> None:
     type=click.Path(dir_okay=False),
     default=None,
     help="With --blade: run the grid of --mode/--rpm/--tip-deflection lists [default: "
-    f"{', '.join(TABLE_MODES)}; {', '.join(f'{x:g}' for x in TABLE_RPM)} rpm; "
-    f"{', '.join(f'{x:g}' for x in TABLE_TIP_DEFLECTIONS)} % of L; {TABLE_OPTIONS.elements} "
-    f"elements{' and twice that' if TABLE_OPTIONS.refine_elements else ''}, "
-    f"{TABLE_OPTIONS.steps_per_period} steps per period] and write the exact-beam "
-    "table (JSON) point by point; a rerun resumes it.",
+    f"{', '.join(TABLE_MODES)}; {', '.join(f'{x:g}' for x in TABLE_SPEED_FRACTIONS)} times "
+    f"the blade's rated speed; {', '.join(f'{100 * x:g}' for x in TABLE_TIP_FRACTIONS)} % of "
+    "the blade length] and write the exact-beam table (JSON) point by point; a rerun "
+    "resumes it.",
 )
 @click.option(
     "--prescribed-spin-up",
@@ -149,8 +173,10 @@ def reference_cmd(
     steps_per_period: int,
     axial_stiffness_ratio: float | None,
     free_hub: bool,
+    engine: str,
     blade_file: str | None,
     tip_text: str | None,
+    tip_percent_text: str | None,
     axial_stiffness: float | None,
     table_file: str | None,
     prescribed_spin_up: bool,
@@ -168,21 +194,21 @@ def reference_cmd(
     Example: rotbeam reference --beam kane.toml --prescribed-spin-up --ramp-time 15
     --final-speed 6 --duration 20 --sample-interval 0.05 --json
 
-    With --blade: a real blade (per-element sections) at a held rotor speed, edgewise
-    in the rotor plane, flapwise as a spatial cable; frequency in Hz, tip deflection
-    in % of L. Example: rotbeam reference --blade examples/nrel5mw_blade.toml
+    With --blade: a real blade as a geometrically exact rod at a held rotor speed,
+    released in one mode; frequency in Hz, its amplitude shift and both uncertainties,
+    tip deflection in m. Example: rotbeam reference --blade examples/nrel5mw_blade.toml
     --mode "1st flap" --rpm 12.1 --tip-deflection 3 --json
     """
-    _need_exudyn()
-    if blade_file is not None:
+    if blade_file is not None:  # the blade's exact rod is rotbeam's own (no Exudyn)
         if prescribed_spin_up:
             fail("--prescribed-spin-up: not used with --blade")
-        _blade_reference(
+        blade_reference_point(
             click.get_current_context(),
             blade_file,
             mode_text,
             rpm_text,
             tip_text,
+            tip_percent_text,
             axial_stiffness,
             table_file,
             elements,
@@ -190,13 +216,19 @@ def reference_cmd(
             as_json,
         )
         return
-    needs_blade = (("--tip-deflection", tip_text), ("--table", table_file))
+    needs_blade = (
+        ("--tip-deflection", tip_text),
+        ("--tip-percent", tip_percent_text),
+        ("--table", table_file),
+    )
     for name, value in needs_blade:
         if value is not None:
             fail(f"{name}: needs --blade")
     if axial_stiffness is not None:
         fail("--axial-stiffness: needs --blade (use --axial-stiffness-ratio)")
-    rpm_list = None if rpm_text is None else _floats("--rpm", rpm_text)
+    if engine == "exudyn" or free_hub or prescribed_spin_up:
+        _need_exudyn()
+    rpm_list = None if rpm_text is None else floats("--rpm", rpm_text)
     if rpm_list is not None and len(rpm_list) != 1:
         fail("--rpm: one speed")
     rpm = None if rpm_list is None else rpm_list[0]
@@ -243,6 +275,7 @@ def reference_cmd(
         steps_per_period=steps_per_period,
         axial_stiffness_ratio=axial_stiffness_ratio,
         free_hub=free_hub,
+        engine="exudyn" if free_hub else engine,
     )
     r = reference_frequency(
         mode, speed_ratio, amplitude, options=opts, beam=resolve_beam(beam_file)
@@ -258,16 +291,28 @@ def reference_cmd(
         "steps": r.steps,
         "axial_stiffness_ratio": r.axial_stiffness_ratio,
         "mixing": r.mixing,
+        "engine": r.engine,
+        "shift_rel": r.shift_rel,
+        "uncertainty_rel": r.uncertainty_rel,
+        "shift_uncertainty_rel": r.shift_uncertainty_rel,
+        "cpu_time": r.cpu_time,
         "wall_time": r.wall_time,
         "message": r.message,
     }
     if as_json:
         echo_json(payload)
         return
+    unc = "" if r.uncertainty_rel is None else f" +- {r.uncertainty_rel:.1e} (relative)"
+    shift = (
+        ""
+        if r.shift_rel is None
+        else f", amplitude shift {1e6 * r.shift_rel:+.1f} ppm"
+        + ("" if r.shift_uncertainty_rel is None else f" +- {1e6 * r.shift_uncertainty_rel:.1f}")
+    )
     click.echo(
         f"mode {r.mode}, Omega = {r.speed_ratio:g}, hub {r.hub}: omega/omega_n = "
-        f"{r.frequency_ratio:.6f} (tip amplitude {r.tip_amplitude:.4g} l, {r.status}: "
-        f"{r.message})"
+        f"{r.frequency_ratio:.7f}{unc}{shift} (tip amplitude {r.tip_amplitude:.4g} l, "
+        f"{r.engine}, {r.status}: {r.message}; {r.cpu_time:.1f} s CPU)"
     )
 
 
@@ -459,120 +504,3 @@ def markdown_table(head: list[str], rows: list[list]) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(cell(h, x) for h, x in zip(head, r)) + " |" for r in rows]
     return "\n".join(lines) + "\n"
-
-
-def _floats(name: str, text: str) -> list[float]:
-    try:
-        values = [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        fail(f"{name}: expected a number or a comma list of numbers, got {text!r}")
-    if not values:
-        fail(f"{name}: expected at least one value")
-    return values
-
-
-def _blade_reference(
-    ctx: click.Context,
-    blade_file: str,
-    mode_text: str,
-    rpm_text: str | None,
-    tip_text: str | None,
-    axial_stiffness: float | None,
-    table_file: str | None,
-    elements: int,
-    steps_per_period: int,
-    as_json: bool,
-) -> None:
-    """``rotbeam reference --blade FILE ...``: one point, or the table with --table."""
-    import dataclasses
-    import shlex
-    import sys
-
-    from click.core import ParameterSource
-
-    from ..blade import load_blade
-    from ..reference.blade import blade_reference_frequency
-
-    unused = ("speed_ratio", "amplitude", "axial_stiffness_ratio", "free_hub", "beam_file") + (
-        "ramp_time",
-        "final_speed",
-        "duration",
-        "sample_interval",
-        "time_step",
-    )
-    for name in unused:
-        if ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE:
-            fail(f"--{name.replace('_', '-')}: not used with --blade")
-    blade = load_blade(blade_file)
-    given = {
-        name: ctx.get_parameter_source(name) == ParameterSource.COMMANDLINE
-        for name in ("elements", "steps_per_period")
-    }
-    if table_file is not None:
-        from ..reference.blade_table import exact_beam_table
-
-        changes: dict = {}
-        if given["elements"]:
-            changes["elements"] = elements
-        if given["steps_per_period"]:
-            changes["steps_per_period"] = steps_per_period
-        if axial_stiffness is not None:
-            changes["axial_stiffness"] = axial_stiffness
-        opts = dataclasses.replace(TABLE_OPTIONS, **changes)
-        modes = (
-            tuple(m.strip() for m in mode_text.split(",") if m.strip())
-            if ctx.get_parameter_source("mode_text") == ParameterSource.COMMANDLINE
-            else TABLE_MODES
-        )
-        table = exact_beam_table(
-            blade,
-            modes=modes,
-            rpm=_floats("--rpm", rpm_text) if rpm_text else TABLE_RPM,
-            tip_deflections=_floats("--tip-deflection", tip_text)
-            if tip_text
-            else TABLE_TIP_DEFLECTIONS,
-            options=opts,
-            out=table_file,
-            command="rotbeam " + shlex.join(sys.argv[1:]),
-        )
-        if as_json:
-            echo_json(table)
-            return
-        bad = [r for r in table["runs"] if r["status"] != "ok"]
-        click.echo(
-            f"wrote {table_file}: {len(table['runs'])} points ({len(bad)} not ok), "
-            f"{sum(r['wall_time'] for r in table['runs']):.0f} s of runs"
-        )
-        return
-    defaults = BladeReferenceOptions()
-    opts = dataclasses.replace(
-        defaults,
-        elements=elements if given["elements"] else defaults.elements,
-        steps_per_period=steps_per_period
-        if given["steps_per_period"]
-        else defaults.steps_per_period,
-        axial_stiffness=axial_stiffness,
-    )
-    rpm = None
-    if rpm_text is not None:
-        values = _floats("--rpm", rpm_text)
-        if len(values) != 1:
-            fail("--rpm: one speed without --table")
-        rpm = values[0]
-    tip = DEFAULT_TIP_DEFLECTION
-    if tip_text is not None:
-        values = _floats("--tip-deflection", tip_text)
-        if len(values) != 1:
-            fail("--tip-deflection: one value without --table")
-        tip = values[0]
-    r = blade_reference_frequency(blade, mode_text, rpm, tip, options=opts)
-    payload = r.to_dict()
-    payload.pop("options")
-    if as_json:
-        echo_json(payload)
-        return
-    click.echo(
-        f"{r.label} at {r.rpm:g} rpm, tip deflection {r.tip_deflection_percent:g} % of L "
-        f"({r.tip_deflection_m:.4g} m): {r.frequency_hz:.6g} Hz (linear "
-        f"{r.linear_frequency_hz:.6g} Hz; {r.status}: {r.message}; {r.wall_time:.1f} s)"
-    )

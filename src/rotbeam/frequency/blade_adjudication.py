@@ -12,7 +12,12 @@ N-mode (nonlinear normal mode by harmonic balance), on the blade's modes at each
   against the smallest deflection ``A_0`` of the same mode and speed, which isolates the
   nonlinear terms from the linear (discretisation) difference;
 * the amplitude change ``f(A)/f(A_0) - 1`` of the exact beam and of each model, from
-  which the report engine classifies the trends (:mod:`rotbeam.studies.report.trend`).
+  which the report engine classifies the trends (:mod:`rotbeam.studies.report.trend`);
+* where the exact point carries its own linear limit and amplitude shift (the exact rod
+  does), the split of the error: the *linear error* ``f_model(0) / f_exact,linear - 1``
+  (what no shortening term changes) and the *amplitude error*
+  ``(f_model(A) / f_model(0) - 1) - (f_exact(A) / f_exact,linear - 1)`` (the shortening
+  terms alone), each beside the exact beam's uncertainty of that part.
 
 This module computes numbers only; the verdict sentences are the blade study's
 (:mod:`rotbeam.studies.blade.verdicts`), built from these numbers.
@@ -50,10 +55,17 @@ class BladeAdjudication:
         exact_hz, single_hz, nmode_hz, error_single, error_nmode, shift_error_single,
         shift_error_nmode, change_exact, change_single, change_nmode, status_single,
         status_nmode``; the errors and changes are relative (-), the changes
-        ``f(A)/f(A_0) - 1`` (``None`` at ``A_0`` itself).
+        ``f(A)/f(A_0) - 1`` (``None`` at ``A_0`` itself); and where the exact point has
+        them ``exact_linear_hz, exact_shift, exact_uncertainty, exact_shift_uncertainty,
+        linear_error_single, linear_error_nmode, amplitude_error_single,
+        amplitude_error_nmode`` (module docstring).
     summary : list of dict
         Per (direction, model, kind): ``max_abs_error``, ``max_abs_shift_error``,
-        ``n_points``.
+        ``n_points``, ``max_abs_linear_error``, ``max_abs_amplitude_error``, the exact
+        beam's largest uncertainties ``max_exact_uncertainty``,
+        ``max_exact_shift_uncertainty`` and its uncertainty where each largest error is,
+        ``linear_error_uncertainty``, ``amplitude_error_uncertainty`` (``None`` without
+        them).
     skipped : list of dict
         Exact points without a value, with their status.
     """
@@ -177,7 +189,7 @@ def adjudicate_blade(
             pts = sorted(
                 (p for p in at_speed if p.label == label), key=lambda p: p.tip_deflection_m
             )
-            tips = [p.tip_deflection_m for p in pts]
+            tips = [0.0] + [p.tip_deflection_m for p in pts]  # 0: the models' linear limit
             if progress is not None:
                 progress(done, groups)  # groups finished so far
             done += 1
@@ -189,17 +201,24 @@ def adjudicate_blade(
                     if nmode
                     else None
                 )
-                s0 = single.frequency_hz[0] if single.status[0] == "ok" else None
-                m0 = multi.frequency_hz[0] if multi and multi.status[0] == "ok" else None
+                lin_s = float(single.frequency_hz[0]) if single.status[0] == "ok" else None
+                lin_m = (
+                    float(multi.frequency_hz[0])
+                    if multi is not None and multi.status[0] == "ok"
+                    else None
+                )
+                s0 = single.frequency_hz[1] if single.status[1] == "ok" else None
+                m0 = multi.frequency_hz[1] if multi and multi.status[1] == "ok" else None
                 for k, p in enumerate(pts):
-                    fs = float(single.frequency_hz[k]) if single.status[k] == "ok" else None
+                    fs = float(single.frequency_hz[k + 1]) if single.status[k + 1] == "ok" else None
                     fm = (
-                        float(multi.frequency_hz[k])
-                        if multi is not None and multi.status[k] == "ok"
+                        float(multi.frequency_hz[k + 1])
+                        if multi is not None and multi.status[k + 1] == "ok"
                         else None
                     )
                     ex = _hz(p)
                     first = k == 0
+                    split = _split(p, fs, fm, lin_s, lin_m)
                     rows.append(
                         {
                             "direction": p.direction,
@@ -221,11 +240,51 @@ def adjudicate_blade(
                             "change_exact": None if first else _change(exact0, ex),
                             "change_single": None if first else _change(s0, fs),
                             "change_nmode": None if first else _change(m0, fm),
-                            "status_single": single.status[k],
-                            "status_nmode": multi.status[k] if multi is not None else "skipped",
+                            "status_single": single.status[k + 1],
+                            "status_nmode": (
+                                multi.status[k + 1] if multi is not None else "skipped"
+                            ),
+                            **split,
                         }
                     )
     return BladeAdjudication(blade.name, names, n_modes, rows, _summarise(rows, names), skipped)
+
+
+def _split(
+    p: ExactBeamPoint,
+    fs: float | None,
+    fm: float | None,
+    lin_s: float | None,
+    lin_m: float | None,
+) -> dict[str, Any]:
+    """The linear and amplitude parts of a model's error at an exact point (module doc)."""
+    out: dict[str, Any] = {
+        "exact_linear_hz": p.linear_frequency_hz,
+        "exact_shift": p.shift_rel,
+        "exact_uncertainty": p.uncertainty_rel,
+        "exact_shift_uncertainty": p.shift_uncertainty_rel,
+    }
+    lin, shift = p.linear_frequency_hz, p.shift_rel
+    for kind, f, f0 in (("single", fs, lin_s), ("nmode", fm, lin_m)):
+        ok = lin is not None and shift is not None and f is not None and f0 is not None
+        out[f"linear_error_{kind}"] = f0 / lin - 1.0 if ok else None  # type: ignore[operator]
+        out[f"amplitude_error_{kind}"] = (f / f0 - 1.0) - shift if ok else None  # type: ignore[operator]
+    return out
+
+
+def _largest(values: list[float | None]) -> float | None:
+    found = [abs(x) for x in values if x is not None]
+    return float(max(found)) if found else None
+
+
+def _at_largest(rows: list[dict], key: str, beside: str) -> float | None:
+    """``beside`` of the row where ``|key|`` is largest (the exact beam's uncertainty of
+    the part whose largest error is reported)."""
+    found = [r for r in rows if r.get(key) is not None]
+    if not found:
+        return None
+    value = max(found, key=lambda r: abs(r[key])).get(beside)
+    return None if value is None else float(value)
 
 
 def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
@@ -250,6 +309,24 @@ def _summarise(rows: list[dict], models: tuple[str, ...]) -> list[dict]:
                         "n_points": len(err),
                         "max_abs_error": float(max(err)) if err else None,
                         "max_abs_shift_error": float(max(shift)) if shift else None,
+                        "max_abs_linear_error": _largest(
+                            [r.get(f"linear_error_{kind}") for r in sel]
+                        ),
+                        "max_abs_amplitude_error": _largest(
+                            [r.get(f"amplitude_error_{kind}") for r in sel]
+                        ),
+                        "max_exact_uncertainty": _largest(
+                            [r.get("exact_uncertainty") for r in sel]
+                        ),
+                        "max_exact_shift_uncertainty": _largest(
+                            [r.get("exact_shift_uncertainty") for r in sel]
+                        ),
+                        "linear_error_uncertainty": _at_largest(
+                            sel, f"linear_error_{kind}", "exact_uncertainty"
+                        ),
+                        "amplitude_error_uncertainty": _at_largest(
+                            sel, f"amplitude_error_{kind}", "exact_shift_uncertainty"
+                        ),
                     }
                 )
     return out

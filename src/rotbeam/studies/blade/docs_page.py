@@ -17,7 +17,7 @@ from typing import Any
 
 from ...blade.description import Blade
 from ...frequency.blade_adjudication import BladeAdjudication, adjudicate_blade
-from .verdicts import offset_sentences, summary, trend_sentences, verdicts
+from .verdicts import offset_sentences, split_sentences, summary, trend_sentences, verdicts
 
 __all__ = ["BEGIN", "END", "adjudication_section", "adjudicate_table", "write_page"]
 
@@ -140,7 +140,12 @@ def adjudication_section(
         "**Verdicts** (each sentence generated from the numbers below):",
         "",
     ]
-    said = verdicts(adj, blade.length) + trend_sentences(adj, blade.length) + offset_sentences(adj)
+    said = (
+        verdicts(adj, blade.length)
+        + split_sentences(adj)
+        + trend_sentences(adj, blade.length)
+        + offset_sentences(adj)
+    )
     lines += [f"- {s}" for s in said]
     lines += ["", "**Summary** (largest absolute values over the points of each row; trend: "
               "how the frequency moves from the smallest deflection, counted where the exact "

@@ -2,18 +2,18 @@
 
 ``reference="auto"`` (the default of ``rotbeam blade``) takes, in order:
 
-1. the table shipped with rotbeam, when it was computed for this blade (same content
-   digest, :func:`~rotbeam.reference.blade_table.blade_digest`, not the same file name);
-2. else, when the reference extra (Exudyn) is installed and the run is not ``--quick``, a
-   small exact-beam grid for this blade (:data:`COMPUTE_MODES` at the held speed,
-   :data:`COMPUTE_TIP_PERCENT`), written to the output folder point by point, so a killed
-   run keeps its finished points and a rerun resumes them;
-3. else nothing, with the reason and the command that installs the reference.
+1. a table shipped with rotbeam (NREL 5MW, IEA 15 MW), when it was computed for this blade
+   (same content digest, :func:`~rotbeam.reference.blade_table.blade_digest`, not the
+   same file name);
+2. else, unless the run is ``--quick``, a small exact-beam grid for this blade
+   (:data:`COMPUTE_MODES` at the held speed, :data:`COMPUTE_TIP_PERCENT`) on rotbeam's
+   geometrically exact rod, written to the output folder point by point, so a killed run
+   keeps its finished points and a rerun resumes them;
+3. else nothing, with the reason.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,10 +28,8 @@ __all__ = [
     "COMPUTE_MODES",
     "COMPUTE_TIP_PERCENT",
     "EXACT_POINTS_FILE",
-    "INSTALL_HINT",
     "ExactSource",
     "exact_points_for",
-    "exudyn_installed",
 ]
 
 REFERENCE_CHOICES = ("auto", "shipped", "compute", "none")
@@ -42,7 +40,6 @@ COMPUTE_TIP_PERCENT = (1.0, 10.0)
 """Tip deflections of that grid (% of L): the smallest is the amplitude trend's base."""
 EXACT_POINTS_FILE = "exact_points.json"
 """The computed grid in the report folder (rewritten after every point)."""
-INSTALL_HINT = "pip install 'rotbeam[reference]'"
 
 log = logging.getLogger(__name__)
 
@@ -156,30 +153,20 @@ def exact_points_for(
         raise InputError(f"reference: must be one of {', '.join(REFERENCE_CHOICES)}")
     if reference == "none":
         return ExactSource(None, "none", "not asked for (--reference none)")
-    from ...reference.blade_table import NREL5MW_TABLE, blade_digest, load_exact_table
+    from ...reference.blade_table import SHIPPED_TABLES, blade_digest, load_exact_table
 
-    shipped = load_exact_table()
     digest = blade_digest(blade)
-    if shipped.get("blade_digest") == digest and reference in ("auto", "shipped"):
-        return ExactSource(
-            _points(shipped),
-            "shipped",
-            provenance=_provenance(shipped, f"rotbeam/data/{NREL5MW_TABLE}"),
-        )
+    for name in SHIPPED_TABLES if reference in ("auto", "shipped") else ():
+        shipped = load_exact_table(shipped=name)
+        if shipped.get("blade_digest") == digest:
+            return ExactSource(
+                _points(shipped), "shipped", provenance=_provenance(shipped, f"rotbeam/data/{name}")
+            )
     if reference == "shipped":
         raise InputError(
-            f"reference: the shipped exact-beam table is for {shipped.get('blade')!r} "
-            f"({shipped.get('blade_digest')}), not this blade ({digest}); use --reference "
-            "auto or compute"
+            f"reference: rotbeam ships exact-beam tables for {', '.join(SHIPPED_TABLES)}, "
+            f"none for this blade ({digest}); use --reference auto or compute"
         )
-    if not exudyn_installed():
-        reason = (
-            "the exact-beam reference (Exudyn) is not installed and rotbeam ships no exact "
-            f"table for this blade; install it with {INSTALL_HINT} and rerun"
-        )
-        if reference == "compute":
-            raise InputError(f"reference: 'compute' needs Exudyn: {INSTALL_HINT}")
-        return ExactSource(None, "none", reason)
     if quick:
         if reference == "compute":
             raise InputError("reference: --quick never computes exact points; drop --quick")
@@ -187,17 +174,11 @@ def exact_points_for(
             None,
             "none",
             "--quick never computes exact-beam points and rotbeam ships no exact table for "
-            "this blade; rerun without --quick to compute them (the exact-beam reference, "
-            "Exudyn, is installed)",
+            "this blade; rerun without --quick to compute them",
         )
     if out_dir is None:
         raise InputError("out: a folder is needed to compute exact-beam points")
     return _compute(blade, Path(out_dir), rpm, options, modes, tip_percent)
-
-
-def exudyn_installed() -> bool:
-    """Whether the reference extra (Exudyn) can be imported (without importing it)."""
-    return importlib.util.find_spec("exudyn") is not None
 
 
 def _compute(
@@ -223,7 +204,7 @@ def _compute(
         blade,
         modes=modes,
         rpm=(speed,),
-        tip_deflections=tip_percent,
+        tip_percent=tip_percent,
         options=opts,
         out=path,
         command=command,

@@ -27,7 +27,7 @@ from ...modes.campbell import CampbellResult, OperatingRange, campbell
 from ...modes.fem import Discretisation
 from ...modes.rotating import DEFAULT_MODES, BladeModes
 from ..report import signed_pct
-from .exact import INSTALL_HINT, ExactSource, exudyn_installed
+from .exact import ExactSource
 from .naming import blade_title, ignored_effects
 from .verdicts import summary as adjudication_summary
 from .verdicts import verdicts
@@ -322,12 +322,7 @@ def _as_source(exact: Sequence[ExactBeamPoint] | ExactSource | None) -> ExactSou
     if isinstance(exact, ExactSource):
         return exact
     if exact is None:
-        where = (
-            "the exact-beam reference (Exudyn) is installed but was not run for this blade"
-            if exudyn_installed()
-            else f"the exact-beam reference (Exudyn) is not installed ({INSTALL_HINT})"
-        )
-        return ExactSource(None, "none", where)
+        return ExactSource(None, "none", "no exact-beam points were computed or given")
     return ExactSource(list(exact), "file")
 
 

@@ -16,7 +16,7 @@ from typing import Any
 
 from ...frequency.blade_adjudication import BladeAdjudication
 from ...frequency.blade_points import DIRECTIONS
-from ..report import classify, moves, pct, signed_pct
+from ..report import classify, moves, pct, ppm, signed_pct
 
 __all__ = [
     "KINDS_TEXT",
@@ -24,6 +24,7 @@ __all__ = [
     "evidence",
     "offset_sentences",
     "paper_beam_sentence",
+    "split_sentences",
     "summary",
     "trend",
     "trend_sentences",
@@ -403,4 +404,70 @@ def trend_sentences(adj: BladeAdjudication, length: float, kind: str = "single")
             f"{model}'s {KINDS_TEXT[kind]} frequency moves the other way from the exact "
             f"beam's in: {'; '.join(parts)}."
         )
+    return out
+
+
+def split_sentences(adj: BladeAdjudication, models: Sequence[str] | None = None) -> list[str]:
+    """Per direction and kind, how much of each model's error is linear and how much is
+    the amplitude effect, each beside the exact beam's uncertainty of that part at the
+    point of the largest error (sentences from the numbers; none where the exact points
+    carry no linear limit).
+
+    Parameters
+    ----------
+    adj : BladeAdjudication
+        The adjudication (its :attr:`~BladeAdjudication.summary` holds the numbers).
+    models : sequence of str or None
+        Variant names, in the order to report; default the adjudication's.
+
+    Returns
+    -------
+    list of str
+        One sentence per direction and kind.
+
+    Examples
+    --------
+    >>> s = [dict(direction="flap", model="KM", kind="single", max_abs_linear_error=1e-4,
+    ...           max_abs_amplitude_error=2e-5, linear_error_uncertainty=3e-6,
+    ...           amplitude_error_uncertainty=1e-6)]
+    >>> adj = BladeAdjudication("b", ("KM",), 6, [], s)
+    >>> print(split_sentences(adj)[0])  # doctest: +NORMALIZE_WHITESPACE
+    Flapwise, single-mode, largest error of each part (linear; amplitude effect), each
+    +- the exact beam's uncertainty there: KM 100.0 +- 3 ppm; 20.0 +- 1 ppm.
+    """
+
+    def part(x: float, u: float | None) -> str:
+        if u is None:
+            return ppm(x)
+        if abs(x) < 1e-3 and u < 1e-3:
+            return f"{1e6 * x:.1f} +- {1e6 * u:.2g} ppm"
+        return f"{ppm(x)} (+- {ppm(u)})"
+
+    summary = adj.summary
+    models = adj.models if models is None else models
+    out = []
+    for direction in DIRECTIONS:
+        for kind, kind_text in KINDS_TEXT.items():
+            sel = [
+                s
+                for m in models
+                for s in summary
+                if s["direction"] == direction
+                and s["kind"] == kind
+                and s["model"] == m
+                and s.get("max_abs_linear_error") is not None
+                and s.get("max_abs_amplitude_error") is not None
+            ]
+            if not sel:
+                continue
+            where = "Flapwise" if direction == "flap" else "Edgewise"
+            parts = [
+                f"{s['model']} {part(s['max_abs_linear_error'], s.get('linear_error_uncertainty'))}"
+                f"; {part(s['max_abs_amplitude_error'], s.get('amplitude_error_uncertainty'))}"
+                for s in sel
+            ]
+            out.append(
+                f"{where}, {kind_text}, largest error of each part (linear; amplitude effect), "
+                "each +- the exact beam's uncertainty there: " + ", ".join(parts) + "."
+            )
     return out

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from .html import REPORT_CSS, cell, esc, figure, note, page, sentences, table
 from .trend import KINDS, TREND_TOLERANCE, Trend, amplitude_trend, classify, coefficient, moves
-from .words import cases, fmt, pct, signed_pct, verdict
+from .words import cases, fmt, pct, ppm, signed_pct, verdict
 
 __all__ = [
     "KINDS",
@@ -38,6 +38,7 @@ __all__ = [
     "note",
     "page",
     "pct",
+    "ppm",
     "sentences",
     "signed_pct",
     "table",

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["cases", "fmt", "pct", "signed_pct", "verdict"]
+__all__ = ["cases", "fmt", "pct", "ppm", "signed_pct", "verdict"]
 
 
 def fmt(x: float | None, digits: int = 4) -> str:
@@ -60,6 +60,29 @@ def pct(fraction: float | None, digits: int = 3) -> str:
     if fraction is None or not np.isfinite(fraction):
         return "n/a"
     return f"{100.0 * fraction:.{digits}g} %"
+
+
+def ppm(fraction: float, digits: int = 3) -> str:
+    """A small relative quantity in ppm, a large one (>= 1e-3) in %.
+
+    Parameters
+    ----------
+    fraction : float
+        The relative value (-).
+    digits : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        E.g. ``"332 ppm"`` or ``"1.2 %"``.
+
+    Examples
+    --------
+    >>> ppm(3.324e-4), ppm(0.012)
+    ('332 ppm', '1.2 %')
+    """
+    return f"{1e6 * fraction:.{digits}g} ppm" if abs(fraction) < 1e-3 else pct(fraction, digits)
 
 
 def signed_pct(fraction: float | None, digits: int = 3) -> str:
