@@ -65,6 +65,7 @@ CASES: dict[str, list[list[str]]] = {
     "response": [["--speed-ratio", "1", "--force", "0.001", "--freq-range", "1.1", "1.3"]],
     "campbell": [["BLADE", "--rpm", "0", "200", "--modes", "4"]],
     "modes": [["BLADE", "--rpm", "200", "--modes", "4"]],
+    "elastodyn": [["BLADE", "--rpm", "200", "--out", "OUT"]],
     "reference": [
         ["--blade", "BLADE", "--mode", "1st flap", "--rpm", "200", "--tip-deflection", "0.02"]
         + QUICK_ROD,
