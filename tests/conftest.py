@@ -29,7 +29,7 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 
 @pytest.fixture(scope="session")
-def table2() -> rotbeam.BeamHub:
+def table2() -> rotbeam.Blade:
     return rotbeam.TABLE2
 
 

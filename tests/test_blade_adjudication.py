@@ -6,7 +6,6 @@ from __future__ import annotations
 import pytest
 
 from rotbeam import TABLE2
-from rotbeam.blade import blade_from_beam
 from rotbeam.coefficients.basis import blade_basis
 from rotbeam.errors import InputError
 from rotbeam.frequency.blade import blade_backbone
@@ -14,7 +13,7 @@ from rotbeam.frequency.blade_adjudication import adjudicate_blade, exact_points_
 from rotbeam.frequency.blade_points import ExactBeamPoint
 from rotbeam.studies.blade import verdicts as vd
 
-BLADE = blade_from_beam(TABLE2)
+BLADE = TABLE2
 RPM = 300.0
 TIPS = [0.0, 0.02, 0.04]
 

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from rotbeam import TABLE2, BeamHub, hub_beam_model, mode_coefficients
-from rotbeam.blade import Blade, blade_from_beam, load_blade
+from rotbeam import TABLE2, Blade, hub_beam_model, mode_coefficients
+from rotbeam.blade import load_blade
 from rotbeam.coefficients.basis import BladeBasis, blade_basis
 from rotbeam.coefficients.betas import BETA_NAMES
 from rotbeam.coefficients.tensors import multimode_coefficients, symmetric_part
@@ -27,7 +27,7 @@ NREL5MW = (
     Path(__import__("pybmodes").__file__).parent
     / "_examples/sample_inputs/reference_turbines/01_nrel5mw_land/01_nrel5mw_land_blade.bmi"
 )
-OTHER = BeamHub(
+OTHER = Blade.uniform(
     length=0.9, flexural_rigidity=40.0, mass_per_length=3.0, hub_radius=0.3, hub_inertia=0.2
 )
 # Everything the coefficients weight: taper, twist, pitch, precone, tip mass and inertias,
@@ -50,8 +50,8 @@ FEATURED = Blade(
 )
 
 
-def closed_form(beam: BeamHub, direction: str, modes=(1, 2, 3), **blade) -> BladeBasis:
-    b = blade_from_beam(beam).replace(**blade)
+def closed_form(beam: Blade, direction: str, modes=(1, 2, 3), **blade) -> BladeBasis:
+    b = beam.replace(**blade)
     return BladeBasis(b, cantilever_shapes(modes, direction), hub_inertia=beam.hub_inertia_value)
 
 
@@ -93,7 +93,7 @@ def test_flapwise_has_no_hub_coupling_and_shortening_against_the_tension(precone
 
 def test_finite_element_basis_converges_to_the_closed_form_at_fourth_order():
     """The FE modes of the uniform blade give the closed-form betas, error ~ h^4."""
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     ref = mode_coefficients(2, TABLE2)
     errors = []
     sizes = (0.2, 0.1, 0.05)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from rotbeam import TABLE2, InputError
-from rotbeam.blade import Blade, blade_from_beam, load_blade
+from rotbeam.blade import Blade, load_blade
 
 pybmodes = pytest.importorskip("pybmodes")
 EXAMPLES = Path(pybmodes.__file__).parent / "_examples"
@@ -180,7 +180,7 @@ def test_elastodyn_error_names_line(tmp_path):
 
 
 def test_uniform_beam_is_one_instance():
-    b = blade_from_beam(TABLE2)
+    b = TABLE2
     assert b.length == TABLE2.length and b.hub_radius == TABLE2.hub_radius
     assert b.mass == pytest.approx(TABLE2.beam_mass, rel=1e-15)
     np.testing.assert_array_equal(b.flap_stiffness, b.edge_stiffness)
@@ -188,7 +188,7 @@ def test_uniform_beam_is_one_instance():
 
 
 def test_frozen_and_validated():
-    b = blade_from_beam(TABLE2)
+    b = TABLE2
     with pytest.raises(AttributeError):
         b.length = 2.0  # type: ignore[misc]
     with pytest.raises(ValueError):
@@ -221,7 +221,7 @@ def test_uniform_blade_is_the_table2_beam_and_keeps_its_hub(tmp_path):
     from rotbeam.blade import read_blade_toml
 
     u = Blade.uniform()
-    assert u.is_uniform and u.same_as(blade_from_beam(TABLE2, name=u.name))
+    assert u.is_uniform and u.same_as(TABLE2.replace(name=u.name))
     assert (u.length, u.mass, u.hub_radius, u.hub_mass) == (0.4, 0.54, 0.05, 3.18)
     assert u.hub_inertia is None
     assert u.hub_inertia_value == pytest.approx(0.5 * 3.18 * 0.05**2, rel=1e-15)

@@ -13,7 +13,6 @@ import pytest
 from click.testing import CliRunner
 
 from rotbeam import TABLE2, mode_coefficients
-from rotbeam.blade import blade_from_beam
 from rotbeam.cli import cli
 from rotbeam.coefficients.basis import BladeBasis, blade_basis
 from rotbeam.errors import InputError
@@ -32,7 +31,7 @@ NREL5MW = (
 def test_uniform_blade_in_hz_is_the_paper_backbone(model):
     """The uniform blade on the closed-form basis at the rpm of Omega = 1: the Hz backbone
     is the paper's ratio backbone (Figs. 10-12) times omega_n, tip deflection = A l."""
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     shapes = dataclasses.replace(cantilever_shapes([1, 2], "edge"), rpm=0.0)
     omega_n = mode_coefficients(1).omega_n
     rpm = omega_n / RPM  # Omega = theta_dot / omega_n = 1
@@ -46,7 +45,7 @@ def test_uniform_blade_in_hz_is_the_paper_backbone(model):
 
 
 def test_zero_deflection_pm_km_is_the_campbell_frequency():
-    basis = blade_basis(blade_from_beam(TABLE2), 300.0, n_modes=4)
+    basis = blade_basis(TABLE2, 300.0, n_modes=4)
     for mode in ("1st flap", "1st edge", "2nd edge"):
         for model in ("PM", "KM"):
             bb = blade_backbone(basis, model, mode, 300.0, [0.0])
@@ -57,7 +56,7 @@ def test_zero_deflection_pm_km_is_the_campbell_frequency():
 def test_nmode_with_one_mode_equals_the_period_integral(model):
     """Time integration of the one-mode N-mode model and the exact period integral of
     eq. (38): two independent methods, one answer (1e-6)."""
-    basis = blade_basis(blade_from_beam(TABLE2), 200.0, n_modes=3)
+    basis = blade_basis(TABLE2, 200.0, n_modes=3)
     tips = [0.01, 0.04, 0.08]
     single = blade_backbone(basis, model, "2nd edge", 200.0, tips)
     multi = blade_backbone(basis, model, "1st edge", 200.0, tips, n_modes=2)
@@ -92,14 +91,14 @@ def test_softening_km_mode2_and_statuses():
     assert km.frequency_hz[2] < km.frequency_hz[1] < km.frequency_hz[0]
     pm = blade_backbone(basis, "PM", "2nd flap", 12.1, [0.0, 3.0, 6.0])
     assert pm.frequency_hz[2] > pm.frequency_hz[1] > pm.frequency_hz[0]
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     cm = blade_backbone(blade, "CM", "1st edge", 2000.0, [0.0, 0.01], basis_modes=2)
     assert cm.status == ("statically_unstable",) * 2 and cm.linear_frequency_hz is None
     assert cm.to_dict()["points"][0]["frequency_hz"] is None
 
 
 def test_bad_inputs():
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     with pytest.raises(InputError, match="tip_deflection"):
         blade_backbone(blade, "KM", 1, 0.0, [0.3], basis_modes=2)  # > L/2
     with pytest.raises(InputError, match="mode"):
@@ -176,7 +175,7 @@ def test_cli_backbone_blade_files(tmp_path):
 def test_nmode_linear_limits():
     """CM has no nonlinear terms: its N-mode frequency does not move with amplitude (the
     timing's resolution, 1e-8); every model's tends to its linear eigenvalue."""
-    basis = blade_basis(blade_from_beam(TABLE2), 200.0, n_modes=3)
+    basis = blade_basis(TABLE2, 200.0, n_modes=3)
     cm = blade_backbone(basis, "CM", "1st edge", 200.0, [0.0, 0.02, 0.06], n_modes=3)
     assert cm.status == ("ok",) * 3
     assert max(abs(cm.frequency_hz / cm.frequency_hz[0] - 1.0)) < 1e-8
@@ -193,7 +192,7 @@ def test_nnm_of_one_mode_is_the_period_integral_and_agrees_with_time_integration
     integration, not quite on the NNM) agree to 0.1 %."""
     from rotbeam.frequency.blade import _nnm
 
-    basis = blade_basis(blade_from_beam(TABLE2), 200.0, n_modes=4)
+    basis = blade_basis(TABLE2, 200.0, n_modes=4)
     tips = np.array([0.0, 0.01, 0.02, 0.04])
     single = blade_backbone(basis, model, "2nd edge", 200.0, tips)
     one = _only(basis, basis.index("2nd edge"))

@@ -9,7 +9,7 @@ import pytest
 from scipy.optimize import brentq
 
 from rotbeam import TABLE2
-from rotbeam.blade import Blade, blade_from_beam
+from rotbeam.blade import Blade
 from rotbeam.modes.cantilever import cantilever_mode, eigenvalue
 from rotbeam.modes.continuum import (
     continuum_inplane_frequency_ratios,
@@ -34,7 +34,7 @@ TAPERED = Blade(
 
 
 def uniform(hub_radius: float = 0.0, **kw) -> Blade:
-    return blade_from_beam(TABLE2).replace(hub_radius=hub_radius, **kw)
+    return TABLE2.replace(hub_radius=hub_radius, **kw)
 
 
 def beta() -> float:
@@ -96,7 +96,7 @@ def test_uniform_inplane_against_independent_collocation(lam):
 
 def test_uniform_limit_matches_exact_linear_ratios():
     """The paper's beam: (omega/omega_n)^2 at speed ratio Omega = 1, today's exact values."""
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     omega_n = eigenvalue(1) ** 2 * beta()
     m = BladeSolver(blade, FINE).modes(1.0 * omega_n / RPM, 8)
     edge = [i for i, label in enumerate(m.labels) if label.endswith("edge")][:4]
@@ -107,7 +107,7 @@ def test_uniform_limit_matches_exact_linear_ratios():
 
 
 def test_nonrotating_is_closed_form_cantilever():
-    m = blade_modes(blade_from_beam(TABLE2), 0.0, n_modes=8, discretisation=FINE)
+    m = blade_modes(TABLE2, 0.0, n_modes=8, discretisation=FINE)
     mu = np.sqrt(m.frequency_squared) / beta()
     k2 = np.repeat([eigenvalue(j) ** 2 for j in range(1, 5)], 2)
     assert mu[:2] == pytest.approx(k2[:2], rel=1e-8)  # round-off level of the solver

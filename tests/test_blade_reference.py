@@ -19,7 +19,7 @@ import pytest
 from click.testing import CliRunner
 
 from rotbeam import TABLE2
-from rotbeam.blade import blade_from_beam, load_blade
+from rotbeam.blade import load_blade
 from rotbeam.errors import InputError
 from rotbeam.reference import exudyn_available
 from rotbeam.reference.blade import (
@@ -75,7 +75,7 @@ def test_tip_deflection_is_metres_and_its_error_names_the_unit(nrel):
 def test_a_point_reports_its_shift_and_uncertainties():
     """Uniform beam at speed: the linear limit is the blade's linear frequency within 1e-5;
     the shift of 5 % of L is resolved (its uncertainty below 5 ppm); CPU time is kept."""
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     r = blade_reference_frequency(blade, "1st edge", 120.0, 0.05 * blade.length, options=QUICK)
     assert r.status == "ok" and r.tip_deflection_m == pytest.approx(0.02)
     assert r.linear_frequency_hz == pytest.approx(r.campbell_frequency_hz, rel=1e-5)
@@ -92,7 +92,7 @@ def test_a_point_reports_its_shift_and_uncertainties():
 
 
 def test_checks_off_leave_the_uncertainty_unknown():
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     opts = BladeReferenceOptions(
         elements=4, steps_per_period=64, richardson=False, refine_elements=False
     )
@@ -152,7 +152,7 @@ def test_table_is_written_point_by_point_and_resumed(tmp_path, monkeypatch):
     """A finished point is on disk before the next starts, and a rerun does not redo it."""
     import rotbeam.reference.blade_table as bt
 
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     out = tmp_path / "table.json"
     calls: list[tuple] = []
 
@@ -185,14 +185,14 @@ def test_table_is_written_point_by_point_and_resumed(tmp_path, monkeypatch):
 def test_table_grid_units():
     import rotbeam.reference.blade_table as bt
 
-    blade = blade_from_beam(TABLE2).replace(rotor_speed=100.0)
+    blade = TABLE2.replace(rotor_speed=100.0)
     assert bt.table_speeds(blade) == (0.0, 100.0, 200.0)
     assert bt.table_tip_deflections(blade) == pytest.approx((0.01, 0.02, 0.03, 0.04))
     assert bt.table_tip_deflections(blade, tip_percent=(5.0,)) == pytest.approx((0.02,))
     with pytest.raises(InputError, match="tip_deflections_m"):
         bt.exact_beam_table(blade, tip_deflections=(1.0, 10.0))  # the old percent keyword
     with pytest.raises(InputError, match="rotor speed"):
-        bt.table_speeds(blade_from_beam(TABLE2))
+        bt.table_speeds(TABLE2)
 
 
 @pytest.mark.parametrize("name", SHIPPED_TABLES)
@@ -302,7 +302,7 @@ def test_uniform_beam_rod_engine_reports_uncertainty():
 
 def test_cli_blade_point_json(tmp_path):
     path = tmp_path / "uniform.toml"
-    path.write_text(blade_from_beam(TABLE2).to_toml())
+    path.write_text(TABLE2.to_toml())
     from rotbeam.cli import cli as main
 
     args = ["reference", "--blade", str(path), "--mode", "1st edge", "--rpm", "60"]

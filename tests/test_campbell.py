@@ -15,7 +15,7 @@ import pytest
 from scipy.optimize import brentq
 
 from rotbeam import TABLE2
-from rotbeam.blade import blade_from_beam, load_blade
+from rotbeam.blade import load_blade
 from rotbeam.errors import InputError
 from rotbeam.modes.campbell import CampbellOptions, OperatingRange, campbell
 from rotbeam.modes.crossings import line_crossings
@@ -59,9 +59,7 @@ def test_weak_match_is_reported_as_a_status(nrel):
 def test_tracking_follows_a_mode_through_a_crossing():
     """Untwisted uniform blade, edge 30 % stiffer: flap rises faster and crosses edge at
     lambda = sqrt(0.3) k_1^2; sorted by frequency the labels would swap, tracked they stay."""
-    blade = blade_from_beam(TABLE2).replace(
-        edge_stiffness=1.3 * blade_from_beam(TABLE2).flap_stiffness
-    )
+    blade = TABLE2.replace(edge_stiffness=1.3 * TABLE2.flap_stiffness)
     beta = math.sqrt(TABLE2.beta_squared)
     rpm = np.linspace(0.0, 3.0 * beta * 60 / (2 * math.pi), 25)
     result = campbell(blade, rpm, n_modes=2)
@@ -200,7 +198,7 @@ def test_validity_of_the_uniform_beam_is_its_closed_form():
     from rotbeam.modes.cantilever import cantilever_mode
     from rotbeam.modes.validity import SHEAR_FACTOR, SPECIFIC_MODULUS, mode_validity
 
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     modes = blade_modes(blade, 0.0, n_modes=12)
     z = np.linspace(0.0, 1.0, 20001)
     r2 = TABLE2.flexural_rigidity / (TABLE2.mass_per_length * SPECIFIC_MODULUS)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from rotbeam import TABLE2, BeamHub, cantilever_mode, mode_coefficients
+from rotbeam import TABLE2, Blade, cantilever_mode, mode_coefficients
 
 # Independent values (5 significant figures), docs/theory.md "Reference values for
 # Table 2". beta_8 of mode 1 is checked separately against two independent quadratures
@@ -154,7 +154,7 @@ def test_beta8_mode1_independent():
 
 def test_beta1_rigid_inertia():
     """beta_1 m_b l^2 is the rigid inertia about the axis: beam + hub (errata E1)."""
-    beam = BeamHub(
+    beam = Blade.uniform(
         length=0.7, flexural_rigidity=10, mass_per_length=2.0, hub_radius=0.2, hub_mass=5.0
     )
     c = mode_coefficients(1, beam)
@@ -164,6 +164,6 @@ def test_beta1_rigid_inertia():
 
 
 def test_hub_radius_zero():
-    c = mode_coefficients(1, BeamHub(hub_radius=0.0, hub_mass=0.0))
+    c = mode_coefficients(1, Blade.uniform(hub_radius=0.0, hub_mass=0.0))
     assert c.beta1 == pytest.approx(1 / 3)
     assert c.beta3 == pytest.approx(2 * quad(lambda z: z * cantilever_mode(1)(z), 0, 1)[0])

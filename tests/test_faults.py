@@ -97,7 +97,7 @@ def test_beam_ranges_enforced_at_both_ends(field, tmp_path):
     path = tmp_path / "beam.toml"
     for ok in (bounds.low, bounds.high):  # the ends are inside
         path.write_text(_beam_toml(**{key: ok}))
-        assert getattr(load_beam(path), field) == ok
+        assert load_beam(path).beam_parameters()[field] == ok
     below = -1.0 if bounds.low == 0 else bounds.low / 2
     for bad in (below, bounds.high * 2, 1e200):
         path.write_text(_beam_toml(**{key: bad}))
@@ -122,7 +122,7 @@ def test_extreme_beams_inside_the_ranges_give_finite_scales():
     for length in (lo, hi):
         for stiff in (lo, hi):
             for hub in (lo, hi):
-                beam = rotbeam.BeamHub(
+                beam = rotbeam.Blade.uniform(
                     length=length["length"],
                     flexural_rigidity=stiff["flexural_rigidity"],
                     mass_per_length=stiff["mass_per_length"],

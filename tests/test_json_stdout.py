@@ -20,7 +20,6 @@ import click
 import pytest
 
 from rotbeam import TABLE2
-from rotbeam.blade import blade_from_beam
 from rotbeam.cli import COMMANDS, cli
 from rotbeam.reference import exudyn_available
 
@@ -42,7 +41,7 @@ def _json_commands() -> list[str]:
 def blade_file(tmp_path_factory) -> str:
     path = tmp_path_factory.mktemp("blade") / "uniform.toml"
     # the paper's uniform beam as a blade, with a rated speed for the commands' defaults
-    path.write_text(blade_from_beam(TABLE2).replace(rotor_speed=200.0).to_toml())
+    path.write_text(TABLE2.replace(rotor_speed=200.0).to_toml())
     return str(path)
 
 

@@ -43,8 +43,8 @@ def _exact(elements: int, time_step: float, duration: float = 20.0):
 
 
 def test_kane_beam_file():
-    assert KANE.axial_stiffness == 2.8e7 and KANE.hub_radius == 0.0
-    assert KANE.mass_per_length * KANE.length == pytest.approx(12.0)
+    assert KANE.axial_rigidity == 2.8e7 and KANE.hub_radius == 0.0
+    assert KANE.mean_mass_per_length * KANE.length == pytest.approx(12.0)
 
 
 def test_exact_beam_tip_deflection_coarse():
@@ -177,10 +177,11 @@ def test_cli_reference_spin_up_json_keys():
 
 
 def test_axial_stiffness_key_is_optional_and_validated(tmp_path):
-    text = KANE.to_toml()
+    text = rotbeam.beam_toml(KANE)
     assert "axial_stiffness = 28000000.0" in text
     bad = tmp_path / "bad.toml"
     bad.write_text(text.replace("28000000.0", "-1.0"))
     with pytest.raises(rotbeam.InputError, match=r"beam\.axial_stiffness: must be in \[0\.001, "):
         rotbeam.load_beam(bad)
-    assert "axial_stiffness" not in rotbeam.TABLE2.to_dict()  # stamps of older beams unchanged
+    # stamps of older beams unchanged
+    assert "axial_stiffness" not in rotbeam.TABLE2.beam_parameters()

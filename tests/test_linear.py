@@ -80,9 +80,9 @@ def test_free_hub_from_eigenvalues_of_linearised_eq36():
 
 def test_heavy_hub_limit():
     """A very heavy hub cannot be turned by the beam: free-hub -> held-hub frequency."""
-    from rotbeam import BeamHub
+    from rotbeam import Blade
 
-    beam = BeamHub(hub_inertia=1e8)  # within the documented range (rotbeam.limits)
+    beam = Blade.uniform(hub_inertia=1e8)  # within the documented range (rotbeam.limits)
     m = hub_beam_model("PM", 1, beam)
     free = linear_frequencies(m, [0.8], hub="free").frequency_ratio[0]
     held = linear_frequencies(m, [0.8], hub="held").frequency_ratio[0]

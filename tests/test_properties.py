@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from rotbeam import TABLE2, BeamHub, InputError, load_beam
+from rotbeam import TABLE2, Blade, InputError, load_beam
 
 
 def test_table2_scales():
@@ -18,7 +18,7 @@ def test_table2_scales():
 
 
 def test_toml_round_trip(tmp_path):
-    beam = BeamHub(
+    beam = Blade.uniform(
         length=1.2,
         flexural_rigidity=3e4,
         mass_per_length=10.0,
@@ -102,4 +102,4 @@ def test_missing_file_and_bad_toml(tmp_path):
 @pytest.mark.parametrize("value", [0.0, -1.0, math.inf, math.nan])
 def test_dataclass_validates(value):
     with pytest.raises(InputError, match="^length"):
-        BeamHub(length=value)
+        Blade.uniform(length=value)

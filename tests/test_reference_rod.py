@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from rotbeam import TABLE2
-from rotbeam.blade import blade_from_beam, load_blade
+from rotbeam.blade import load_blade
 from rotbeam.modes.rotating import RPM
 from rotbeam.reference.blade import BladeReferenceOptions, resolve_blade_mode
 from rotbeam.reference.blade_options import default_axial_stiffness, rod_mesh
@@ -165,7 +165,7 @@ def test_coriolis_forces_of_a_preconed_blade_split_flap_and_edge(nrel):
 def test_uniform_beam_flap_and_edge_obey_the_softening_identity():
     """``omega_flap^2 - omega_edge^2 = Omega^2`` (the in-plane ``-m Omega^2 v`` softening);
     from the rod's eigenvalues, to the rod's mesh accuracy."""
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     rpm = 120.0
     ea = default_axial_stiffness(blade, rpm, FE_LIKE)
     w = []
@@ -180,7 +180,7 @@ def test_mesh_convergence_is_fourth_order():
     ``h^4`` (fitted slope) towards a mesh 16 times finer."""
     from rotbeam.modes.fem import Discretisation
 
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     rpm = 120.0
     _, _, fe = resolve_blade_mode(blade, "2nd edge", rpm, discretisation=Discretisation(refine=64))
     i = fe.labels.index("2nd edge")
@@ -213,7 +213,7 @@ def test_dispersion_of_the_integrator(rho):
 def test_a_tiny_vibration_has_the_linear_frequency():
     """Integrated and timed at a tiny tip deflection, then mapped back through the
     scheme's dispersion: the eigenvalue of the same rod, to 1e-8 (Coriolis forces on)."""
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     rpm = 120.0
     opts = BladeReferenceOptions(elements=6)
     _, _, fe = resolve_blade_mode(blade, "1st edge", rpm)
@@ -260,7 +260,7 @@ def test_release_is_static_under_the_mode_inertia_load(nrel):
 
 
 def test_the_fe_like_switches_do_not_matter_without_precone():
-    blade = blade_from_beam(TABLE2)
+    blade = TABLE2
     rpm = 120.0
     _, _, fe = resolve_blade_mode(blade, "1st flap", rpm)
     i = fe.labels.index("1st flap")

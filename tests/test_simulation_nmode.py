@@ -15,7 +15,7 @@ from rotbeam.models.nmode import multimode_model
 from rotbeam.simulation import prescribed_motion, spin_up
 from rotbeam.simulation._nmode import nmode_parameters, nmode_rhs_into, workspace_size
 
-LIGHT_HUB = rotbeam.BeamHub(
+LIGHT_HUB = rotbeam.Blade.uniform(
     length=10.0, flexural_rigidity=14000.0, mass_per_length=1.2, hub_radius=0.0, hub_mass=0.0
 )
 

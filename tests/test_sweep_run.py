@@ -78,7 +78,7 @@ def test_dataset_layout(serial, grid_spec):
 
 def test_values_equal_direct_calls(serial):
     ds = serial
-    beam = rotbeam.BeamHub(hub_radius=0.125 * rotbeam.TABLE2.length)
+    beam = rotbeam.Blade.uniform(hub_radius=0.125 * rotbeam.TABLE2.length)
     for model, mode in (("PM", 1), ("KM", 2), ("KPM", 1)):
         eq = rotbeam.hub_beam_model(model, mode, beam).constant_speed(1.5)
         got = ds["frequency_ratio"].sel(
@@ -225,7 +225,7 @@ def test_spin_up_and_forced_response_quantities():
     from rotbeam.response import frequency_response
     from rotbeam.simulation import spin_up
 
-    model = rotbeam.hub_beam_model("PM", 1, rotbeam.BeamHub(hub_mass=10.0))
+    model = rotbeam.hub_beam_model("PM", 1, rotbeam.Blade.uniform(hub_mass=10.0))
     direct = spin_up(model, 0.5, duration=0.5).to_dict()
     got = ds.sel(model="PM", mode=1, hub_mass=10.0, speed_ratio=0.5).squeeze()
     assert got["spin_up_status"].item() == 0

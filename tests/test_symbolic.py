@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from rotbeam import VARIANTS, BeamHub, hub_beam_model
+from rotbeam import VARIANTS, Blade, hub_beam_model
 from rotbeam.coefficients.symbolic import derive, shortening_series
 
 BEAMS = [
-    BeamHub(),
-    BeamHub(
+    Blade.uniform(),
+    Blade.uniform(
         length=0.9,
         flexural_rigidity=40.0,
         mass_per_length=3.0,

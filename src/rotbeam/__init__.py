@@ -17,7 +17,7 @@ single-mode betas are :func:`mode_coefficients`.
 # package namespace (``dir(rotbeam)``, ``rotbeam.annotations``).
 from typing import Any as _Any
 
-from .blade import TABLE2, BeamHub, Blade, IgnoredInput, blade_from_beam, load_beam, load_blade
+from .blade import TABLE2, Blade, IgnoredInput, beam_toml, load_beam, load_blade
 from .coefficients import (
     BETA_NAMES,
     BladeBasis,
@@ -123,10 +123,9 @@ def __dir__() -> list[str]:
 __all__ = [
     # description
     "TABLE2",
-    "BeamHub",
     "Blade",
     "IgnoredInput",
-    "blade_from_beam",
+    "beam_toml",
     "load_beam",
     "load_blade",
     # modes

@@ -83,7 +83,8 @@ BEAM_RANGES: dict[str, Range] = {
         0.0, 1e10, "kg m^2", "0 to ten times the largest wind-turbine rotor (~3.5e8)"
     ),
 }
-"""Range of each :class:`~rotbeam.blade.beam.BeamHub` field (by dataclass field name)."""
+"""Range of each beam-file value, by the name of its :meth:`~rotbeam.blade.Blade.uniform`
+argument."""
 
 _ANGLE = Range(-360.0, 360.0, "deg", "one turn either way")
 _TIP_INERTIA = Range(

@@ -8,16 +8,15 @@ hub; :mod:`.readers` reads TOML, BModes (:mod:`.bmodes`) and ElastoDyn
 
 from __future__ import annotations
 
-from .beam import TABLE2, BeamHub, load_beam
-from .description import Blade, IgnoredInput, blade_from_beam
+from .beam import TABLE2, beam_toml, load_beam
+from .description import Blade, IgnoredInput
 from .readers import load_blade, read_blade_toml
 
 __all__ = [
     "TABLE2",
-    "BeamHub",
     "Blade",
     "IgnoredInput",
-    "blade_from_beam",
+    "beam_toml",
     "load_beam",
     "load_blade",
     "read_blade_toml",

@@ -29,7 +29,6 @@ import numpy as np
 from .. import _validate as v
 from ..errors import InputError
 from ..limits import BLADE_RANGES
-from .beam import BeamHub
 from .fields import (
     KINDS,
     ROOTS,
@@ -41,8 +40,9 @@ from .fields import (
     station_array,
 )
 from .support import TowerSupport
+from .uniform import ReferenceBeam
 
-__all__ = ["KINDS", "ROOTS", "STATION_FIELDS", "Blade", "IgnoredInput", "blade_from_beam"]
+__all__ = ["KINDS", "ROOTS", "STATION_FIELDS", "Blade", "IgnoredInput"]
 
 _log = logging.getLogger(__name__)
 
@@ -78,7 +78,7 @@ def _is_default(name: str, value: Any) -> bool:
 
 
 @dataclass(frozen=True, eq=False)
-class Blade:
+class Blade(ReferenceBeam):
     """A beam (a rotating blade or a tower): section properties at stations, a root.
 
     Properties vary linearly in ``r/L`` between stations (the BModes convention).
@@ -163,7 +163,7 @@ class Blade:
     Examples
     --------
     >>> from rotbeam import TABLE2
-    >>> b = blade_from_beam(TABLE2)
+    >>> b = TABLE2
     >>> b.tip_radius, b.mass
     (0.45, 0.54)
     """
@@ -357,23 +357,11 @@ class Blade:
             )
         )
 
-    @property
-    def hub_inertia_value(self) -> float:
-        """``I_H`` (kg m^2): the given value, or ``M_H R_H^2 / 2``."""
-        if self.hub_inertia is not None:
-            return self.hub_inertia
-        return 0.5 * self.hub_mass * self.hub_radius**2
-
     # Derived quantities (never stored, so they cannot disagree with the inputs).
     @property
     def tip_radius(self) -> float:
         """``R_H + L`` (m), along the blade axis."""
         return self.hub_radius + self.length
-
-    @property
-    def mass(self) -> float:
-        """Blade mass ``int m ds`` (kg), exact for linear variation (trapezoid)."""
-        return float(np.trapezoid(self.mass_per_length, self.span) * self.length)
 
     @property
     def n_stations(self) -> int:
@@ -561,6 +549,34 @@ class Blade:
 
         return blade_toml(self)
 
+    def __eq__(self, other: object) -> bool:
+        """Two blades are equal when they describe the same structure: every input of
+        :meth:`same_as` but the name."""
+        return isinstance(other, Blade) and (
+            other is self or _same(self, other, _NOT_COMPARED + ("name",))
+        )
+
+    def __hash__(self) -> int:
+        """A hash of what :meth:`__eq__` compares (computed once), so equal blades share
+        cached coefficients."""
+        key = self.__dict__.get("_hash")
+        if key is None:
+            parts = []
+            for f in dataclasses.fields(self):
+                if f.name in _NOT_COMPARED + ("name",):
+                    continue
+                value = getattr(self, f.name)
+                if f.name in _OFFSETS and value is None:  # same_as: absent = zero
+                    value = np.zeros_like(self.span)
+                if isinstance(value, np.ndarray):
+                    value = value.tobytes()
+                elif f.name == "support" and value is not None:
+                    value = repr(sorted(value.to_dict().items()))
+                parts.append((f.name, value if _hashable(value) else repr(value)))
+            key = hash(tuple(parts))
+            self.__dict__["_hash"] = key
+        return key
+
     def same_as(self, other: Blade) -> bool:
         """Whether two blades have the same inputs.
 
@@ -575,54 +591,36 @@ class Blade:
             True if every input equals ``other``'s (arrays elementwise; the source and
             the ignored inputs do not count).
         """
-        for f in dataclasses.fields(self):
-            if f.name in ("source", "ignored", "adjustments", "source_format"):
-                continue
-            a, b = getattr(self, f.name), getattr(other, f.name)
-            if f.name in _OFFSETS:
-                a, b = (np.zeros_like(self.span) if x is None else x for x in (a, b))
-            if f.name == "support":
-                if (a is None) != (b is None) or (a is not None and a.to_dict() != b.to_dict()):
-                    return False
-            elif isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
-                if a is None or b is None or not np.array_equal(a, b):
-                    return False
-            elif a != b:
+        return _same(self, other, _NOT_COMPARED)
+
+
+def _hashable(value: Any) -> bool:
+    try:
+        hash(value)
+    except TypeError:
+        return False
+    return True
+
+
+_NOT_COMPARED = ("source", "ignored", "adjustments", "source_format")
+"""Fields that say where a blade came from, not what it is."""
+
+
+def _same(a: Blade, b: Blade, skip: tuple[str, ...]) -> bool:
+    """Whether ``a`` and ``b`` have the same inputs but ``skip`` (arrays elementwise, an
+    absent offset as zero)."""
+    for f in dataclasses.fields(a):
+        if f.name in skip:
+            continue
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if f.name in _OFFSETS:
+            x, y = (np.zeros_like(a.span) if z is None else z for z in (x, y))
+        if f.name == "support":
+            if (x is None) != (y is None) or (x is not None and x.to_dict() != y.to_dict()):
                 return False
-        return True
-
-
-def blade_from_beam(beam: BeamHub, *, name: str = "uniform beam") -> Blade:
-    """The paper's uniform beam on its hub as a :class:`Blade` (no twist, pitch, precone).
-
-    :meth:`Blade.uniform` with the beam's values (hub mass and inertia included; they
-    do not enter the blade's modes at a held rotor speed).
-
-    Parameters
-    ----------
-    beam : BeamHub
-        The uniform beam and hub (SI units).
-    name : str
-        The blade's name.
-
-    Returns
-    -------
-    Blade
-        Two stations (root and tip) with the beam's uniform properties.
-
-    Examples
-    --------
-    >>> from rotbeam import TABLE2
-    >>> blade_from_beam(TABLE2).hub_radius
-    0.05
-    """
-    return Blade.uniform(
-        beam.length,
-        beam.flexural_rigidity,
-        beam.mass_per_length,
-        hub_radius=beam.hub_radius,
-        hub_mass=beam.hub_mass,
-        hub_inertia=beam.hub_inertia,
-        axial_stiffness=beam.axial_stiffness,
-        name=name,
-    )
+        elif isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+            if x is None or y is None or not np.array_equal(x, y):
+                return False
+        elif x != y:
+            return False
+    return True

@@ -12,7 +12,8 @@ from typing import Any
 import click
 
 from .. import _validate
-from ..blade.beam import TABLE2, BeamHub, load_beam
+from ..blade.beam import TABLE2, load_beam
+from ..blade.description import Blade
 from ..errors import InputError
 from ..io import json_text
 from ..limits import MAX_MODE, MAX_SPEED_RATIO
@@ -106,7 +107,7 @@ def out_dir_option(
     )
 
 
-def resolve_beam(beam_file: str | None) -> BeamHub:
+def resolve_beam(beam_file: str | None) -> Blade:
     return TABLE2 if beam_file is None else load_beam(beam_file)
 
 

@@ -483,7 +483,7 @@ def provenance(result, quick: bool, beam_file: str | None, out: Path, start: str
         "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "wall_time_s": result.wall_time,
         "options": {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(opts).items()},
-        "beam": asdict(beam),
+        "beam": beam.beam_record(),
         "csv_sha256": hashlib.sha256(csv).hexdigest(),
     }
 

@@ -14,10 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 
-import numpy as np
-
 from .. import _validate as v
-from ..blade.beam import BeamHub
 from ..blade.description import Blade
 from ..errors import InputError
 from ..modes.basis import ModeShapes, mode_shapes
@@ -36,7 +33,7 @@ class BladeBasis:
     A coefficient source (:class:`rotbeam.models.single.CoefficientSource`) for
     :func:`rotbeam.hub_beam_model` and :func:`rotbeam.models.nmode.multimode_model`:
     ``coefficients(i)`` gives mode ``i``'s betas, ``tensors(n)`` the N-mode tensors,
-    ``scales`` the reference beam whose ``m_b L^2``, ``EI_ref / (m_bar L^4)`` and
+    ``reference_beam`` the reference beam whose ``m_b L^2``, ``EI_ref / (m_bar L^4)`` and
     ``R_H / L`` the betas are made with.
 
     Parameters
@@ -108,20 +105,20 @@ class BladeBasis:
 
     @property
     def reference_stiffness(self) -> float:
-        """``EI_ref`` (N m^2): the span mean of the edgewise stiffness (the paper's
-        bending direction); only the products ``beta^2 beta_5``, ``beta^2 beta_6``
-        are physical."""
-        b = self.blade
-        return float(np.trapezoid(b.edge_stiffness, b.span))
+        """``EI_ref`` (N m^2): the blade's reference-beam stiffness, the span mean of the
+        edgewise stiffness (the paper's bending direction); only the products
+        ``beta^2 beta_5``, ``beta^2 beta_6`` are physical."""
+        return self.blade.flexural_rigidity
 
     @property
-    def scales(self) -> BeamHub:
-        """The reference uniform beam: the blade's ``L``, ``m_b``, ``R_H``; ``EI_ref``."""
+    def reference_beam(self) -> Blade:
+        """The reference uniform beam: the blade's ``L``, ``m_b``, ``R_H``, ``EI_ref`` and the
+        basis' hub inertia (:mod:`rotbeam.blade.uniform`)."""
         b = self.blade
-        return BeamHub(
+        return Blade.uniform(
             length=b.length,
-            flexural_rigidity=self.reference_stiffness,
-            mass_per_length=b.mass / b.length,
+            flexural_rigidity=b.flexural_rigidity,
+            mass_per_length=b.mean_mass_per_length,
             hub_radius=b.hub_radius,
             hub_mass=0.0,
             hub_inertia=self.hub_inertia,
@@ -151,7 +148,7 @@ class BladeBasis:
         beam (where they are the clamped-free ``k_i`` and ``k_i^2 beta``).
         """
         beta1, tensors = self._all
-        scale = self.scales
+        scale = self.reference_beam
         return diagonal(
             beta1 + scale.hub_inertia_value / scale.inertia_scale,
             tensors,
@@ -222,8 +219,7 @@ def blade_basis(
     Examples
     --------
     >>> from rotbeam import TABLE2, mode_coefficients
-    >>> from rotbeam.blade import blade_from_beam
-    >>> b = blade_basis(blade_from_beam(TABLE2), 0.0, n_modes=2)
+    >>> b = blade_basis(TABLE2, 0.0, n_modes=2)
     >>> b.labels, round(b.coefficients("1st edge").beta7, 5)
     (('1st flap', '1st edge'), 0.34742)
     """

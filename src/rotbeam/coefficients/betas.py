@@ -40,12 +40,13 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..limits import MAX_MODE
 from ..modes.basis import cantilever_shapes
 from ..modes.cantilever import cantilever_mode
 from ..quadrature import nodes_for_wavenumber
-from .tensors import modal_tensors, uniform_blade, uniform_rigid_inertia
+from .tensors import modal_tensors, uniform_rigid_inertia
 
 __all__ = ["BETA_NAMES", "MAX_NODES", "Coefficients", "diagonal", "mode_coefficients"]
 
@@ -153,7 +154,7 @@ def diagonal(
     beta1: float,
     tensors: Mapping[str, np.ndarray],
     index: int,
-    scales: BeamHub,
+    scales: Blade,
     *,
     k: float | None = None,
 ) -> Coefficients:
@@ -167,7 +168,7 @@ def diagonal(
         ``"beta2" ... "beta13"`` over the basis (:func:`~.tensors.modal_tensors`).
     index : int
         The mode's position in the basis (0-based).
-    scales : BeamHub
+    scales : Blade
         The reference beam the betas are made dimensionless with (``delta``, ``beta^2``).
     k : float or None
         The mode's wavenumber; default ``(beta5 / beta4)^(1/4)``, whose square times
@@ -197,7 +198,7 @@ def diagonal(
 
 @lru_cache(maxsize=512)
 def mode_coefficients(
-    mode: int = 1, beam: BeamHub = TABLE2, *, nodes: int | None = None
+    mode: int = 1, beam: Blade = TABLE2, *, nodes: int | None = None
 ) -> Coefficients:
     """beta_1 ... beta_13 for mode ``mode`` of ``beam`` (errata E1-E4 applied).
 
@@ -205,7 +206,7 @@ def mode_coefficients(
     ----------
     mode : int
         Mode index, in ``[1, MAX_MODE]`` (:data:`rotbeam.limits.MAX_MODE`).
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
     nodes : int, optional
         Gauss-Legendre nodes per level, at most :data:`MAX_NODES`; the default
@@ -229,6 +230,6 @@ def mode_coefficients(
         else v.integer("nodes", nodes, minimum=2, maximum=MAX_NODES)
     )
     basis = cantilever_shapes([shape.index], "edge", points=n)
-    _, tensors = modal_tensors(uniform_blade(beam), basis, beam.flexural_rigidity)
+    _, tensors = modal_tensors(beam, basis, beam.flexural_rigidity)
     out = diagonal(uniform_rigid_inertia(beam), tensors, 0, beam, k=shape.k)
     return dataclass_replace(out, mode=shape.index)

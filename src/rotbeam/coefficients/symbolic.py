@@ -31,7 +31,8 @@ import numpy as np
 import sympy as sp
 from sympy.physics.mechanics import LagrangesMethod, dynamicsymbols
 
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..modes.cantilever import CantileverMode, cantilever_mode
 from ..quadrature import Rule, gauss_rule, nodes_for_wavenumber
 
@@ -123,12 +124,12 @@ def shortening_series() -> sp.Expr:
     return sp.series(exact, w, 0, 6).removeO()
 
 
-def _spanwise_lagrangian(name: str, beam: BeamHub) -> sp.Expr:
+def _spanwise_lagrangian(name: str, beam: Blade) -> sp.Expr:
     """Integrand over ``zeta`` of L (SI units per unit zeta), in plain symbols."""
     flags = _PHYSICS[name]
     l, rho, EI, R = (
         sp.nsimplify(x)
-        for x in (beam.length, beam.mass_per_length, beam.flexural_rigidity, beam.hub_radius)
+        for x in (beam.length, beam.mean_mass_per_length, beam.flexural_rigidity, beam.hub_radius)
     )
     w = sp.Symbol("v_s")
     us_of = sp.Lambda(w, shortening_series())
@@ -163,7 +164,7 @@ def _truncate(expr: sp.Expr, order: int = 4) -> sp.Expr:
 
 
 @lru_cache(maxsize=32)
-def derive(name: str, mode: int = 1, beam: BeamHub = TABLE2) -> SymbolicModel:
+def derive(name: str, mode: int = 1, beam: Blade = TABLE2) -> SymbolicModel:
     """Derive variant ``name``'s equations of motion for one mode, independently.
 
     Parameters
@@ -171,7 +172,7 @@ def derive(name: str, mode: int = 1, beam: BeamHub = TABLE2) -> SymbolicModel:
     name : {"CM", "PM", "KM", "KPM"}
     mode : int
         Assumed cantilever mode (``phi(1) = 1``).
-    beam : BeamHub
+    beam : Blade
     """
     density = _truncate(_spanwise_lagrangian(name.upper(), beam))
     poly = sp.Poly(density, _thd, _q, _qd)

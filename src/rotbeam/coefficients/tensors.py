@@ -78,8 +78,8 @@ from functools import lru_cache
 import numpy as np
 
 from .. import _validate as v
-from ..blade.beam import TABLE2, BeamHub
-from ..blade.description import Blade, blade_from_beam
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..modes.basis import ModeShapes, cantilever_shapes
 from ..modes.cantilever import cantilever_mode
 from ..modes.fem import gauss_legendre
@@ -93,7 +93,6 @@ __all__ = [
     "modal_tensors",
     "multimode_coefficients",
     "symmetric_part",
-    "uniform_blade",
     "uniform_rigid_inertia",
 ]
 
@@ -518,23 +517,7 @@ class MultiModeCoefficients:
         return self.tensors[name]
 
 
-def uniform_blade(beam: BeamHub | Blade) -> Blade:
-    """The uniform beam as a :class:`Blade` (a blade is returned as is).
-
-    Parameters
-    ----------
-    beam : BeamHub or Blade
-        The uniform beam and hub.
-
-    Returns
-    -------
-    Blade
-        Its description.
-    """
-    return beam if isinstance(beam, Blade) else blade_from_beam(beam)
-
-
-def uniform_rigid_inertia(beam: BeamHub) -> float:
+def uniform_rigid_inertia(beam: Blade) -> float:
     """``beta_1 = 1/3 + delta + delta^2 + I_H/(m_b l^2)`` of the uniform beam (errata E1).
 
     The closed form of :func:`modal_tensors`' ``c^2 <r^2>`` for a uniform beam, plus the
@@ -542,7 +525,7 @@ def uniform_rigid_inertia(beam: BeamHub) -> float:
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
         The uniform beam and hub.
 
     Returns
@@ -556,7 +539,7 @@ def uniform_rigid_inertia(beam: BeamHub) -> float:
 
 @lru_cache(maxsize=32)
 def multimode_coefficients(
-    n_modes: int, beam: BeamHub = TABLE2, *, nodes: int | None = None
+    n_modes: int, beam: Blade = TABLE2, *, nodes: int | None = None
 ) -> MultiModeCoefficients:
     """Tensor coefficients of cantilever modes ``1..n_modes`` of the uniform beam.
 
@@ -569,7 +552,7 @@ def multimode_coefficients(
     ----------
     n_modes : int
         Cantilever modes in the basis, 1..40.
-    beam : BeamHub
+    beam : Blade
         The uniform beam and hub; default the paper's Table 2.
     nodes : int or None
         Gauss-Legendre nodes (outer and inner); default: enough for mode ``n_modes``.
@@ -581,7 +564,7 @@ def multimode_coefficients(
     """
     n_modes = v.integer("n_modes", n_modes, minimum=1, maximum=40)
     basis = cantilever_shapes(range(1, n_modes + 1), "edge", points=nodes)
-    _, tensors = modal_tensors(uniform_blade(beam), basis, beam.flexural_rigidity)
+    _, tensors = modal_tensors(beam, basis, beam.flexural_rigidity)
     k = np.array([cantilever_mode(i).k for i in range(1, n_modes + 1)])
     return MultiModeCoefficients(
         n_modes, k, beam.delta, beam.beta_squared, uniform_rigid_inertia(beam), tensors

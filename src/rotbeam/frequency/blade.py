@@ -191,8 +191,7 @@ def blade_backbone(
     Examples
     --------
     >>> from rotbeam import TABLE2
-    >>> from rotbeam.blade import blade_from_beam
-    >>> bb = blade_backbone(blade_from_beam(TABLE2), "PM", "1st edge", 0.0, [0.0], basis_modes=2)
+    >>> bb = blade_backbone(TABLE2, "PM", "1st edge", 0.0, [0.0], basis_modes=2)
     >>> round(float(bb.frequency_hz[0]), 3)  # 3.51602^2 (75 / (1.35 0.4^4))^0.5 / 2 pi
     26.068
     """

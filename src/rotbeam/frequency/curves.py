@@ -9,7 +9,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..errors import InputError
 from ..models.single import ConstantSpeedEquation, hub_beam_model
 from ..models.variants import variant
@@ -168,7 +169,7 @@ def backbone(
     amplitudes: Sequence[float] | np.ndarray | None = None,
     *,
     methods: Sequence[str] = ("exact", "ttm1", "ttm2", "hb1"),
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
 ) -> Backbone:
     """Frequency versus amplitude (Figs. 10-12) by each of ``methods``.
 
@@ -184,7 +185,7 @@ def backbone(
         Tip amplitudes ``A`` (-); default 61 points on [0, 0.3], the paper's range.
     methods : sequence of str
         Methods of :func:`frequency_ratio`.
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
 
     Returns
@@ -230,7 +231,7 @@ def frequency_vs_speed(
     amplitude: float | Mapping[str, ArrayLike] = 0.0,
     *,
     method: str = "exact",
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
 ) -> SpeedCurves:
     """Nonlinear frequency ratio versus ``Omega`` at a given amplitude per model.
 
@@ -250,7 +251,7 @@ def frequency_vs_speed(
         Tip amplitude ``A`` (-): one for all, or per model one per speed.
     method : str
         ``"exact"`` or one of the approximations ``"ttm1"``, ``"ttm2"``, ``"hb1"``.
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
 
     Returns
@@ -285,7 +286,7 @@ def approximation_errors(
     amplitudes: Sequence[float] | np.ndarray | None = None,
     *,
     methods: Sequence[str] = ("ttm1", "ttm2", "hb1"),
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
 ) -> list[dict]:
     """Max relative error of each approximation against the exact relation.
 
@@ -303,7 +304,7 @@ def approximation_errors(
         Tip amplitudes ``A`` (-); default that of :func:`backbone`.
     methods : sequence of str
         Approximations to assess.
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
 
     Returns

@@ -25,7 +25,8 @@ import scipy.linalg
 from numpy.typing import ArrayLike
 
 from .. import _validate as v
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..errors import InputError
 from ..limits import MAX_SPEED_RATIO
 from .nmode import multimode_model, speed_lambda
@@ -224,7 +225,7 @@ def multimode_linear_frequencies(
     speed_ratios: Sequence[float] | np.ndarray,
     *,
     mode: int = 1,
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
     hub: str = "held",
 ) -> MultiModeLinear:
     r"""Eigenfrequencies of the linearised N-mode system about steady spin.
@@ -245,7 +246,7 @@ def multimode_linear_frequencies(
         ``Omega = theta_dot / omega_{n,mode}`` (-).
     mode : int, keyword-only
         Mode whose nonrotating frequency measures the speed (the CLI's ``--mode``).
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
     hub : {"held", "free"}, keyword-only
         Hub speed held, or hub free (angular momentum conserved).
@@ -273,7 +274,7 @@ def multimode_linear_frequencies(
 
 
 def linear_mode_shape(
-    model: str | Variant, n_modes: int, mode: int, speed_ratio: float, beam: BeamHub = TABLE2
+    model: str | Variant, n_modes: int, mode: int, speed_ratio: float, beam: Blade = TABLE2
 ) -> np.ndarray:
     """Modal coordinates of linear mode ``mode`` about steady spin, tip value 1.
 
@@ -290,7 +291,7 @@ def linear_mode_shape(
         Which linear mode (1-based, ascending frequency).
     speed_ratio : float
         Held hub speed ``Omega = theta_dot / omega_{n,mode}`` (-).
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
 
     Returns

@@ -37,7 +37,8 @@ from typing import Any
 
 import numpy as np
 
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..coefficients.tensors import (
     MultiModeCoefficients,
     map_tensors,
@@ -48,6 +49,7 @@ from ..errors import InputError
 from ..modes.cantilever import cantilever_mode
 from .equations import PolynomialSystem, held_speed_system
 from .scales import Scales
+from .single import rest_basis
 from .variants import Variant, variant
 
 __all__ = ["MultiModeModel", "multimode_model", "speed_lambda"]
@@ -65,13 +67,13 @@ class MultiModeModel:
         The axial-shortening model.
     coefficients : MultiModeCoefficients
         The effective tensors: those the variant drops are zero.
-    beam : BeamHub
+    beam : Blade
         Beam and hub.
     """
 
     variant: Variant
     coefficients: MultiModeCoefficients
-    beam: BeamHub
+    beam: Blade
 
     @property
     def n_modes(self) -> int:
@@ -166,7 +168,7 @@ class MultiModeModel:
 
 
 def multimode_model(
-    model: str | Variant = "PM", n_modes: int = 4, beam: BeamHub | Any = TABLE2
+    model: str | Variant = "PM", n_modes: int = 4, beam: Blade | Any = TABLE2
 ) -> MultiModeModel:
     """The ``n_modes`` model of variant ``model``, Table 1 applied to the tensors.
 
@@ -181,7 +183,7 @@ def multimode_model(
         ``"CM"``, ``"PM"``, ``"KM"`` or ``"KPM"``.
     n_modes : int
         Modes in the basis.
-    beam : BeamHub or CoefficientSource
+    beam : Blade or CoefficientSource
         The uniform beam and hub (default the paper's Table 2), or a coefficient source.
 
     Returns
@@ -196,11 +198,13 @@ def multimode_model(
     -0.09742
     """
     var = variant(model)
-    if isinstance(beam, BeamHub):
+    if isinstance(beam, Blade) and not beam.is_uniform:
+        beam = rest_basis(beam, n_modes)
+    if isinstance(beam, Blade):
         c = multimode_coefficients(n_modes, beam)
     else:
         single = [beam.coefficients(i) for i in range(1, n_modes + 1)]
-        scales = beam.scales
+        scales = beam.reference_beam
         c = MultiModeCoefficients(
             n_modes,
             np.array([x.k for x in single]),

@@ -31,7 +31,8 @@ from typing import Protocol
 import numpy as np
 
 from .._typing import FloatOrArray
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..coefficients.betas import Coefficients, mode_coefficients
 from .scales import Scales
 from .variants import Variant, effective, variant
@@ -42,6 +43,7 @@ __all__ = [
     "HubBeamModel",
     "constant_speed_equation",
     "hub_beam_model",
+    "rest_basis",
 ]
 
 
@@ -60,13 +62,13 @@ class HubBeamModel:
     coefficients : Coefficients
         The *effective* coefficients: the variant's vanishing betas are already zero
         (:func:`effective`).
-    beam : BeamHub
+    beam : Blade
         Beam and hub properties (SI units).
     """
 
     variant: Variant
     coefficients: Coefficients  # effective: the variant's vanishing betas are zero
-    beam: BeamHub
+    beam: Blade
 
     @property
     def scales(self) -> Scales:
@@ -454,12 +456,12 @@ class CoefficientSource(Protocol):
     """Where a model's betas come from when the beam is not the uniform one.
 
     :class:`rotbeam.coefficients.basis.BladeBasis` is one: a blade's own modes,
-    integrals weighted by ``m(x)`` and ``EI(x)``. ``scales`` is the reference uniform
+    integrals weighted by ``m(x)`` and ``EI(x)``. ``reference_beam`` is the reference uniform
     beam whose ``m_b l^2`` and ``beta^2`` the betas are made dimensionless with.
     """
 
     @property
-    def scales(self) -> BeamHub: ...
+    def reference_beam(self) -> Blade: ...
 
     def coefficients(self, mode: int | str = 1) -> Coefficients:
         """beta_1 ... beta_13 of one mode.
@@ -478,7 +480,7 @@ class CoefficientSource(Protocol):
 
 
 def hub_beam_model(
-    model: str | Variant = "PM", mode: int | str = 1, beam: BeamHub | CoefficientSource = TABLE2
+    model: str | Variant = "PM", mode: int | str = 1, beam: Blade | CoefficientSource = TABLE2
 ) -> HubBeamModel:
     """The coupled model of eq. (36) for one variant and one mode.
 
@@ -493,7 +495,7 @@ def hub_beam_model(
     mode : int or str
         Mode index, >= 1 (clamped-free cantilever mode of the uniform beam), or a
         coefficient source's label.
-    beam : BeamHub or CoefficientSource
+    beam : Blade or CoefficientSource
         Beam and hub (default the paper's Table 2), or a coefficient source.
 
     Returns
@@ -508,16 +510,40 @@ def hub_beam_model(
     1.3897
     """
     var = variant(model)
-    if isinstance(beam, BeamHub):
+    if isinstance(beam, Blade) and beam.is_uniform:  # the closed-form cantilever modes
         return HubBeamModel(var, effective(mode_coefficients(mode, beam), var), beam)
-    return HubBeamModel(var, effective(beam.coefficients(mode), var), beam.scales)
+    source = rest_basis(beam, mode) if isinstance(beam, Blade) else beam
+    return HubBeamModel(var, effective(source.coefficients(mode), var), source.reference_beam)
+
+
+def rest_basis(blade: Blade, mode: int | str = 1) -> CoefficientSource:
+    """A non-uniform blade's own modes at rest as its basis (the paper's choice of the
+    nonrotating modes, from the finite elements instead of the closed form).
+
+    Parameters
+    ----------
+    blade : Blade
+        The description.
+    mode : int or str
+        The mode the basis must hold (a number: that many modes at least).
+
+    Returns
+    -------
+    CoefficientSource
+        :func:`rotbeam.blade_basis` at 0 rpm.
+    """
+    from ..coefficients.basis import blade_basis
+    from ..modes.rotating import DEFAULT_MODES
+
+    n = max(DEFAULT_MODES, mode if isinstance(mode, int) else 0)
+    return blade_basis(blade, 0.0, n_modes=n)
 
 
 def constant_speed_equation(
     model: str | Variant = "PM",
     mode: int | str = 1,
     speed_ratio: float = 0.0,
-    beam: BeamHub | CoefficientSource = TABLE2,
+    beam: Blade | CoefficientSource = TABLE2,
 ) -> ConstantSpeedEquation:
     """Eq. (38) for one variant, mode and held hub speed.
 
@@ -531,7 +557,7 @@ def constant_speed_equation(
         Cantilever mode index, >= 1.
     speed_ratio : float
         ``Omega = theta_dot / omega_n`` (-).
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
 
     Returns

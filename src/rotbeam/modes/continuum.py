@@ -35,7 +35,8 @@ from numpy.typing import ArrayLike
 from scipy.linalg import eig
 
 from .. import _validate as v
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from .cantilever import eigenvalue
 
 __all__ = [
@@ -162,7 +163,7 @@ def rotating_cantilever_eigenvalues(
 def continuum_inplane_frequency_ratios(
     mode: int,
     speed_ratio: ArrayLike,
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
     *,
     count: int | None = None,
     points: int | None = None,
@@ -180,7 +181,7 @@ def continuum_inplane_frequency_ratios(
         Mode whose nonrotating frequency scales the hub speed, >= 1.
     speed_ratio : float or array_like
         ``Omega / omega_{n,mode}`` (-).
-    beam : BeamHub
+    beam : Blade
         Beam and hub (only ``delta = R_H / l`` enters).
     count : int, optional
         Frequencies per speed; default ``mode + 3``.
@@ -206,7 +207,7 @@ def continuum_inplane_frequency_ratios(
     return out
 
 
-def continuum_frequency_ratio(mode: int, speed_ratio: float, beam: BeamHub = TABLE2) -> float:
+def continuum_frequency_ratio(mode: int, speed_ratio: float, beam: Blade = TABLE2) -> float:
     """In-plane ``omega_mode / omega_{n,mode}`` at ``Omega = speed_ratio omega_{n,mode}``.
 
     Parameters
@@ -215,7 +216,7 @@ def continuum_frequency_ratio(mode: int, speed_ratio: float, beam: BeamHub = TAB
         Mode index, >= 1.
     speed_ratio : float
         ``Omega / omega_{n,mode}`` (-).
-    beam : BeamHub
+    beam : Blade
         Beam and hub (only ``delta = R_H / l`` enters).
 
     Returns

@@ -527,8 +527,7 @@ def blade_modes(
     Examples
     --------
     >>> from rotbeam import TABLE2
-    >>> from rotbeam.blade import blade_from_beam
-    >>> m = blade_modes(blade_from_beam(TABLE2), 0.0, n_modes=2)
+    >>> m = blade_modes(TABLE2, 0.0, n_modes=2)
     >>> m.labels
     ('1st flap', '1st edge')
     """

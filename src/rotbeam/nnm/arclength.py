@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate
-from ..blade.beam import BeamHub
+from ..blade.description import Blade
 from ..errors import InputError
 from ..models.equations import PolynomialSystem
 from ..response import hbcore
@@ -99,7 +99,7 @@ def nnm_branch(
     options: ContinuationOptions = ARC_OPTIONS,
     stability: bool = True,
     stability_tolerance: float = STABILITY_TOLERANCE,
-    beam: BeamHub | None = None,
+    beam: Blade | None = None,
     system: PolynomialSystem | None = None,
 ) -> NNMResult:
     """NNM ``mode`` from the linear limit until the tip amplitude leaves ``[0, max_amplitude]``.
@@ -125,7 +125,7 @@ def nnm_branch(
         Compute Floquet multipliers (needed for ``stable`` and the branch points).
     stability_tolerance : float
         Unstable when ``max |mu| > 1 + stability_tolerance``.
-    beam : BeamHub, optional
+    beam : Blade, optional
         Beam and hub properties (default: the paper's Table 2).
     system : PolynomialSystem, optional
         Solve this system instead of the model (``model`` etc. then only label it).

@@ -27,7 +27,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..errors import InputError
 from ..models.equations import PolynomialSystem
 from ..models.nmode import multimode_model
@@ -119,7 +120,7 @@ def nnm_system(
     n_modes: int,
     speed_ratio: float,
     *,
-    beam: BeamHub | None = None,
+    beam: Blade | None = None,
     system: PolynomialSystem | None = None,
 ) -> tuple[PolynomialSystem, dict[str, Any]]:
     """The held-speed system an NNM is solved on, and the labels of its result.
@@ -134,7 +135,7 @@ def nnm_system(
         Cantilever modes in the basis.
     speed_ratio : float
         ``Omega = theta_dot / omega_{n,mode}`` (-).
-    beam : BeamHub, optional
+    beam : Blade, optional
         Beam and hub; default the paper's Table 2.
     system : PolynomialSystem, optional
         Solve this system instead of the model.
@@ -210,7 +211,7 @@ def nnm_backbone(
     harmonics: int = DEFAULT_HARMONICS,
     stability: bool = True,
     stability_tolerance: float = STABILITY_TOLERANCE,
-    beam: BeamHub | None = None,
+    beam: Blade | None = None,
     system: PolynomialSystem | None = None,
 ) -> NNMResult:
     """Backbone of NNM ``mode`` of the ``n_modes`` model at held speed, by HB.
@@ -233,7 +234,7 @@ def nnm_backbone(
         Compute Floquet multipliers (needed for ``stable`` and the branch points).
     stability_tolerance : float
         Unstable when ``max |mu| > 1 + stability_tolerance``.
-    beam : BeamHub, optional
+    beam : Blade, optional
         Beam and hub; default the paper's Table 2.
     system : PolynomialSystem, optional
         Solve this system instead of the model (``model`` etc. then only label it).

@@ -2,7 +2,7 @@ r"""Geometrically exact reference of the uniform beam: the exact rod, or Exudyn'
 
 One entry point, :func:`reference_frequency`. With ``engine="rod"`` (the default for a
 held hub) the beam is the paper's uniform beam as a blade
-(:func:`rotbeam.blade.blade_from_beam`) in rotbeam's own geometrically exact rod
+(:meth:`rotbeam.blade.Blade.uniform`) in rotbeam's own geometrically exact rod
 (:mod:`rotbeam.reference.rod`, through :func:`rotbeam.reference.blade.blade_reference_frequency`):
 converged in mesh and time step, with the uncertainty of the frequency and of its
 amplitude shift (:mod:`rotbeam.reference.uniform_rod`). With ``engine="exudyn"`` (and
@@ -36,7 +36,8 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..errors import InputError
 from ..limits import MAX_REFERENCE_MODE, MAX_SPEED_RATIO
 from ..modes.cantilever import cantilever_mode
@@ -253,7 +254,7 @@ class ReferenceResult:
 
 
 def axial_stiffness_ratio(
-    mode: int, speed_ratio: float, options: ReferenceOptions, beam: BeamHub = TABLE2
+    mode: int, speed_ratio: float, options: ReferenceOptions, beam: Blade = TABLE2
 ) -> float:
     """The axial stiffness ratio of a run.
 
@@ -265,7 +266,7 @@ def axial_stiffness_ratio(
         ``Omega = theta_dot / omega_n`` (-).
     options : ReferenceOptions
         Its ``axial_stiffness_ratio`` wins if given, else ``root_strain`` sets it.
-    beam : BeamHub
+    beam : Blade
         Beam and hub.
 
     Returns
@@ -304,9 +305,7 @@ def _failed(mode, speed_ratio, amplitude, lin, options, status, message) -> Refe
     )
 
 
-def _shape_coeffs(
-    mode: int, speed_ratio: float, opts: ReferenceOptions, beam: BeamHub
-) -> np.ndarray:
+def _shape_coeffs(mode: int, speed_ratio: float, opts: ReferenceOptions, beam: Blade) -> np.ndarray:
     if opts.shape == "cantilever" or (speed_ratio == 0.0 and opts.shape != "nnm"):
         return np.eye(max(mode, 1))[mode - 1]
     from ..models.linear import linear_mode_shape
@@ -320,7 +319,7 @@ def reference_frequency(
     amplitude: float = 0.1,
     *,
     options: ReferenceOptions = ReferenceOptions(),
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
 ) -> ReferenceResult:
     """Free-vibration frequency of the geometrically exact beam (module docstring).
 
@@ -335,7 +334,7 @@ def reference_frequency(
         Initial tip deflection / l (-), > 0.
     options : ReferenceOptions
         Discretisation and run options.
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
 
     Returns

@@ -32,7 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..models.variants import VARIANTS
 from ..modes.cantilever import cantilever_mode
 from . import ReferenceOptions
@@ -237,7 +238,7 @@ def _point(args) -> dict:
 
 
 def adjudicate(
-    options: AdjudicationOptions = AdjudicationOptions(), *, beam: BeamHub = TABLE2
+    options: AdjudicationOptions = AdjudicationOptions(), *, beam: Blade = TABLE2
 ) -> Adjudication:
     """Run the whole comparison, grid points in ``options.workers`` processes.
 
@@ -245,7 +246,7 @@ def adjudicate(
     ----------
     options : AdjudicationOptions
         Grid and discretisation.
-    beam : BeamHub
+    beam : Blade
         Beam and hub; default the paper's Table 2.
 
     Returns
@@ -257,9 +258,9 @@ def adjudicate(
 
 
 def run_grid(
-    point: Callable[[tuple[Any, AdjudicationOptions, BeamHub]], dict],
+    point: Callable[[tuple[Any, AdjudicationOptions, Blade]], dict],
     options: AdjudicationOptions,
-    beam: BeamHub,
+    beam: Blade,
 ) -> Adjudication:
     """``point`` (a module-level function, so it pickles) at every grid point, in
     ``options.workers`` processes; the one grid runner of both adjudications."""

@@ -16,7 +16,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .. import _validate as v
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..errors import InputError
 from ..frequency.period import period_integral_frequency
 from ..models.linear import linear_mode_shape, multimode_linear_frequencies
@@ -91,7 +92,7 @@ def multimode_free_vibration(
     samples_per_period: int = 100,
     shape: str = "rotating",
     rtol: float = 1e-8,
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
 ) -> FreeVibration:
     """Release the held-speed N-mode model from rest with tip ``amplitude`` and time it.
 
@@ -120,7 +121,7 @@ def multimode_free_vibration(
         mode they coincide.
     rtol : float, keyword-only
         DOP853 relative tolerance (the frequency changes by < 1e-7 from 1e-8 to 1e-10).
-    beam : BeamHub, keyword-only
+    beam : Blade, keyword-only
         Beam and hub (default Table 2).
 
     Returns
@@ -180,7 +181,7 @@ def single_mode_free_vibration(
     mode: int = 1,
     speed_ratio: float = 1.0,
     amplitude: float = 0.1,
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
 ) -> FreeVibration:
     """The paper's single-mode model (basis ``{phi_mode}``), eq. (38), exactly.
 

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import Polynomial
 
-from ..blade.beam import BeamHub
+from ..blade.description import Blade
 from ..errors import InputError
 from ..modes.cantilever import cantilever_mode
 
@@ -67,7 +67,7 @@ def shape_function(coeffs: np.ndarray):
 
 
 def initial_state(
-    beam: BeamHub,
+    beam: Blade,
     *,
     elements: int,
     amplitude: float,
@@ -82,7 +82,7 @@ def initial_state(
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
     elements : int
         Equal ANCF elements.
     amplitude : float
@@ -98,7 +98,7 @@ def initial_state(
     velocity_coeffs : ndarray, optional
         Modal velocities ``qdot_i`` (1/s) of the hub-frame deflection (default: at rest).
     """
-    l, rho, r_h = beam.length, beam.mass_per_length, beam.hub_radius
+    l, rho, r_h = beam.length, beam.mean_mass_per_length, beam.hub_radius
     psi = shape_function(np.asarray(shape_coeffs, dtype=float))
     strain = _steady_strain(l, rho, r_h, hub_speed, axial_stiffness, prestretch)
     xg, wg = np.polynomial.legendre.leggauss(gauss)
@@ -140,13 +140,13 @@ class NNMStart:
 
 
 def nnm_start(
-    beam: BeamHub, mode: int, speed_ratio: float, amplitude: float, *, n_modes: int = 8
+    beam: Blade, mode: int, speed_ratio: float, amplitude: float, *, n_modes: int = 8
 ) -> NNMStart:
     """The KM ``n_modes`` NNM of ``mode`` at tip amplitude ``amplitude`` (module docstring).
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
     mode : int
     speed_ratio : float
         ``Omega = theta_dot / omega_{n,mode}`` (-).

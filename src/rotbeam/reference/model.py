@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..blade.beam import BeamHub
+from ..blade.description import Blade
 from ..status import SOLVER_FAILED
 from .initial import InitialState
 
@@ -230,7 +230,7 @@ def _restore_stdout(saved: int) -> None:
 
 
 def simulate(
-    beam: BeamHub,
+    beam: Blade,
     state: InitialState,
     *,
     hub_speed: float,
@@ -248,7 +248,7 @@ def simulate(
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
         Length, ``EI``, ``rho``, hub radius/mass/inertia.
     state : InitialState
         Nodal coordinates and velocities at ``t = 0`` (inertial = hub frame).
@@ -286,7 +286,7 @@ def simulate(
 
 
 def _simulate(
-    beam: BeamHub,
+    beam: Blade,
     state: InitialState,
     *,
     hub_speed: float,
@@ -365,7 +365,7 @@ def _simulate(
         mbs.AddObject(
             ObjectANCFCable2D(
                 length=h,
-                massPerLength=beam.mass_per_length,
+                massPerLength=beam.mean_mass_per_length,
                 bendingStiffness=beam.flexural_rigidity,
                 axialStiffness=axial_stiffness,
                 nodeNumbers=[nodes[j], nodes[j + 1]],

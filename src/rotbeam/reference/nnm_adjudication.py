@@ -25,7 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..modes.cantilever import cantilever_mode
 from ..modes.continuum import continuum_inplane_frequency_ratios
 from .adjudicate import Adjudication, AdjudicationOptions, run_grid
@@ -154,7 +155,7 @@ def _point(args) -> dict:
 
 
 def adjudicate_nnm(
-    options: AdjudicationOptions = AdjudicationOptions(), *, beam: BeamHub = TABLE2
+    options: AdjudicationOptions = AdjudicationOptions(), *, beam: Blade = TABLE2
 ) -> Adjudication:
     """The adjudication with NNM-started references and NNM backbones (module docstring).
 
@@ -163,7 +164,7 @@ def adjudicate_nnm(
     options : AdjudicationOptions
         Grid, N of the N-mode models (also the modes of the NNM start), discretisation
         and worker processes.
-    beam : BeamHub
+    beam : Blade
 
     Returns
     -------

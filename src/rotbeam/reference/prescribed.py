@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
-from ..blade.beam import BeamHub
+from ..blade.description import Blade
 from ..errors import InputError
 from ..status import SOLVER_FAILED
 
@@ -137,7 +137,7 @@ class SpinUpReference:
 
 
 def prescribed_spin_up(
-    beam: BeamHub,
+    beam: Blade,
     *,
     final_speed: float,
     ramp_time: float,
@@ -149,7 +149,7 @@ def prescribed_spin_up(
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
         Beam and hub (``axial_stiffness`` used if set).
     final_speed : float
         ``W`` (rad/s), > 0.
@@ -186,7 +186,7 @@ def prescribed_spin_up(
     h = end / steps
     ea = (
         options.axial_stiffness
-        or beam.axial_stiffness
+        or beam.axial_rigidity
         or 1e6 * beam.flexural_rigidity / beam.length**2
     )
     start = time.perf_counter()

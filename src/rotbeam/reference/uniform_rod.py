@@ -1,11 +1,10 @@
 r"""The uniform beam's reference on the exact rod: the paper's units around the blade path.
 
-The paper's beam and hub (:class:`rotbeam.blade.beam.BeamHub`) as a blade
-(:func:`rotbeam.blade.blade_from_beam`: two stations, equal flap and edge stiffness, no
-twist or precone) vibrates in the plane of rotation in mode ``k`` -- the blade's
-``k``-th edgewise mode -- at the held speed ``theta_dot = Omega omega_n``
-(``omega_n = k_mode^2 sqrt(EI / (rho l^4))``) with tip deflection ``A l``; the result is
-the blade reference's (:func:`rotbeam.reference.blade.blade_reference_frequency`:
+The paper's beam and hub, a blade (:meth:`rotbeam.blade.Blade.uniform`: two stations,
+equal flap and edge stiffness, no twist or precone), vibrates in the plane of rotation in
+mode ``k`` (the blade's ``k``-th edgewise mode) at the held speed ``theta_dot = Omega
+omega_n`` (``omega_n = k_mode^2 sqrt(EI / (rho l^4))``) with tip deflection ``A l``; the
+result is the blade reference's (:func:`rotbeam.reference.blade.blade_reference_frequency`:
 converged in mesh and step, with both uncertainties) in the paper's ratios
 ``omega / omega_n``.
 """
@@ -17,8 +16,7 @@ import time
 from dataclasses import asdict
 from typing import Any
 
-from ..blade.beam import BeamHub
-from ..blade.description import blade_from_beam
+from ..blade.description import Blade
 from ..modes.cantilever import cantilever_mode
 from ..modes.continuum import continuum_inplane_frequency_ratios
 from ..modes.rotating import RPM, ordinal
@@ -27,7 +25,7 @@ __all__ = ["rod_reference_frequency"]
 
 
 def rod_reference_frequency(
-    mode: int, speed_ratio: float, amplitude: float, *, options: Any, beam: BeamHub
+    mode: int, speed_ratio: float, amplitude: float, *, options: Any, beam: Blade
 ) -> dict[str, Any]:
     """The fields of :func:`rotbeam.reference.reference_frequency`'s result with
     ``engine="rod"`` (module docstring).
@@ -43,7 +41,7 @@ def rod_reference_frequency(
     options : ReferenceOptions
         ``elements``, ``steps_per_period``, ``periods``, ``richardson`` and
         ``spectral_radius`` are the rod's; ``axial_stiffness_ratio`` sets ``EA``.
-    beam : BeamHub
+    beam : Blade
         Beam and hub.
 
     Returns
@@ -58,7 +56,7 @@ def rod_reference_frequency(
     start = time.perf_counter()
     omega_n = cantilever_mode(mode).k ** 2 * math.sqrt(beam.beta_squared)
     rpm = speed_ratio * omega_n / RPM
-    blade = blade_from_beam(beam)
+    blade = beam
     ea = None
     if options.axial_stiffness_ratio is not None:
         ea = options.axial_stiffness_ratio * beam.flexural_rigidity / beam.length**2

@@ -30,7 +30,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..errors import InputError
 from ..limits import EXCITATION_RANGE
 from ..models.equations import PolynomialSystem, from_equation
@@ -336,7 +337,7 @@ def modal_frequency_response(
     force: float,
     damping: float = 0.0,
     load: str | int = "mode",
-    beam: BeamHub | None = None,
+    beam: Blade | None = None,
     **kwargs: Any,
 ) -> ResponseCurve:
     """Forced response of the N-mode held-speed model (:mod:`rotbeam.models.nmode`).
@@ -360,7 +361,7 @@ def modal_frequency_response(
     load : {"mode", "uniform", "linear", "tip"} or int
         Spanwise load shape projected on the modes
         (:func:`rotbeam.response.polynomial.load_vector`); an integer forces that mode.
-    beam : BeamHub, optional
+    beam : Blade, optional
         Beam and hub; default the paper's Table 2.
     **kwargs
         Passed to :func:`frequency_response` (harmonics, freq_range, options, ...).

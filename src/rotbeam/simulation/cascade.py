@@ -20,7 +20,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import _validate as v
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2
+from ..blade.description import Blade
 from ..errors import InputError
 from ..models.linear import Hub, linear_frequencies, multimode_linear_frequencies
 from ..models.nmode import MultiModeModel, multimode_model
@@ -191,7 +192,7 @@ def cascade(
     mode: int,
     speed_ratios: Sequence[float],
     *,
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
     duration: float = 10.0,
     pulse_duration: float | None = None,
     options: SimulationOptions = SimulationOptions(),
@@ -211,7 +212,7 @@ def cascade(
         Mode index.
     speed_ratios : sequence of float
         Preset speeds ``Omega`` (-), each in (0, 20].
-    beam : BeamHub
+    beam : Blade
         Default the paper's Table 2.
     duration, pulse_duration : float
         Run length and torque pulse (s); see :func:`rotbeam.simulation.spin_up`.

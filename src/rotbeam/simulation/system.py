@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _validate as v
-from ..blade.beam import BeamHub
+from ..blade.description import Blade
 from ..errors import InputError
 from ..models.linear import Hub, linear_frequencies, multimode_linear_frequencies
 from ..models.nmode import MultiModeModel
@@ -56,7 +56,7 @@ class System:
     mode: int
     omega_n: float
     beta1: float
-    beam: BeamHub = field(repr=False)
+    beam: Blade = field(repr=False)
     params: np.ndarray = field(repr=False)
     coupled: int
     prescribed: int

@@ -29,7 +29,7 @@ import hashlib
 import inspect
 import json
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
-from ..blade.beam import TABLE2, BeamHub
+from ..blade.beam import TABLE2, beam_from_mapping
 from ..blade.description import Blade
 from ..errors import InputError
 from ..limits import BEAM_RANGES, MAX_MODE, MAX_SPEED_RATIO
@@ -245,7 +245,7 @@ class SweepSpec:
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
         The base beam and hub (SI units); axes may vary its hub.
     axes : tuple of Axis
         The grid's axes, in canonical order.
@@ -255,7 +255,7 @@ class SweepSpec:
         The blade of the blade quantities (``blade = "file"`` in the TOML), else None.
     """
 
-    beam: BeamHub
+    beam: Blade
     axes: tuple[Axis, ...]
     quantities: tuple[QuantityRequest, ...]
     blade: Blade | None = None
@@ -362,7 +362,7 @@ class SweepSpec:
         names = [quantity] if quantity else [q.name for q in self.quantities]
         return sum(math.prod(self.shape(n)) for n in names)
 
-    def beam_for(self, radius: float | None = None, mass: float | None = None) -> BeamHub:
+    def beam_for(self, radius: float | None = None, mass: float | None = None) -> Blade:
         """The base beam with the hub radius and hub mass replaced.
 
         Parameters
@@ -374,7 +374,7 @@ class SweepSpec:
 
         Returns
         -------
-        BeamHub
+        Blade
             The beam for one grid point.
         """
         changes: dict[str, float] = {}
@@ -386,7 +386,7 @@ class SweepSpec:
             )
         if mass is not None:
             changes["hub_mass"] = float(mass)
-        return replace(self.beam, **changes) if changes else self.beam
+        return Blade.uniform(**{**self.beam.beam_parameters(), **changes}) if changes else self.beam
 
     def blade_for(
         self,
@@ -429,7 +429,7 @@ class SweepSpec:
         """
         out = {
             "format": SPEC_FORMAT,
-            "beam": self.beam.to_dict(),
+            "beam": _beam_dict(self.beam),
             "axes": {a.name: list(a.values) for a in self.axes},
             "quantities": {
                 q.name: {**dict(q.options), "chunk_size": q.chunk_size} for q in self.quantities
@@ -487,7 +487,7 @@ class SweepSpec:
             raise InputError(f"format: only {SPEC_FORMAT} is supported, got {data['format']!r}")
         beam = TABLE2
         if "beam" in data or "hub" in data:
-            beam = BeamHub.from_mapping({k: data[k] for k in ("beam", "hub") if k in data})
+            beam = beam_from_mapping({k: data[k] for k in ("beam", "hub") if k in data})
         requests = _quantities(data.get("quantities"))
         blade = _blade(data, requests, base)
         raw_axes = data.get("axes", {})
@@ -522,7 +522,7 @@ class SweepSpec:
                 QUANTITIES[qname].check_axis(f"axes.{name}", name, values)
             axes.append(Axis(name, values))
         spec = cls(beam, tuple(axes), requests, blade)
-        if radius_name in raw_axes:  # each hub within BeamHub's ranges (names the axis)
+        if radius_name in raw_axes:  # each hub within Blade's ranges (names the axis)
             for i, r in enumerate(spec.axis(radius_name).values):
                 try:
                     spec.beam_for(radius=r)
@@ -628,7 +628,7 @@ def _blade(data: dict[str, Any], requests: tuple[QuantityRequest, ...], base) ->
 
 
 def _default_values(
-    name: str, info: AxisInfo, beam: BeamHub, users: list[str], *, blade: Blade | None = None
+    name: str, info: AxisInfo, beam: Blade, users: list[str], *, blade: Blade | None = None
 ) -> tuple:
     if info.default is None:
         raise InputError(f"axes.{name}: missing (required by {', '.join(users)})")
@@ -675,3 +675,9 @@ def load_spec(path: str | Path) -> SweepSpec:
     """
     data = v.read_toml(path, "sweep spec")
     return SweepSpec.from_mapping(data, base=Path(path).parent)
+
+
+def _beam_dict(beam: Blade) -> dict[str, Any]:
+    """The base beam's scalars as the specification's hash has always read them (the
+    optional ``axial_stiffness`` only when given, ``hub_inertia`` always)."""
+    return beam.beam_parameters()

@@ -14,7 +14,8 @@ import json
 import math
 from dataclasses import asdict, dataclass, replace
 
-from ...blade.beam import TABLE2, BeamHub
+from ...blade.beam import TABLE2
+from ...blade.description import Blade
 
 __all__ = ["PaperConfig"]
 
@@ -25,7 +26,7 @@ class PaperConfig:
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
         Beam and hub (default: the paper's Table 2).
     modes : tuple of int
         Cantilever modes studied one at a time (the paper: 1, 2, 3).
@@ -67,7 +68,7 @@ class PaperConfig:
         Marks the coarse preset.
     """
 
-    beam: BeamHub = TABLE2
+    beam: Blade = TABLE2
     modes: tuple[int, ...] = (1, 2, 3)
     models: tuple[str, ...] = ("CM", "PM", "KM", "KPM")
     nonlinear_models: tuple[str, ...] = ("PM", "KM", "KPM")
@@ -86,14 +87,14 @@ class PaperConfig:
     quick: bool = False
 
     @classmethod
-    def preset(cls, *, quick: bool = False, beam: BeamHub = TABLE2) -> PaperConfig:
+    def preset(cls, *, quick: bool = False, beam: Blade = TABLE2) -> PaperConfig:
         """The full study, or with ``quick`` the coarse one (runs in seconds).
 
         Parameters
         ----------
         quick : bool
             The coarse preset.
-        beam : BeamHub
+        beam : Blade
             Beam and hub.
 
         Returns
@@ -143,7 +144,7 @@ class PaperConfig:
             Field name -> value.
         """
         d = asdict(self)
-        d["beam"] = asdict(self.beam)
+        d["beam"] = self.beam.beam_record()
         return d
 
     def digest(self, version: str) -> str:

@@ -18,7 +18,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ...blade.beam import TABLE2, BeamHub
+from ...blade.beam import TABLE2
+from ...blade.description import Blade
 from ...models.single import constant_speed_equation
 from ...response import (
     BackboneResult,
@@ -87,7 +88,7 @@ def paper_figure(
     freq_range: tuple[float, float] | None = None,
     max_amplitude: float = 0.5,
     backbone_points: int = 60,
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
 ) -> PaperFigure:
     """Compute the curves of Fig. 12 + ``mode`` (forced response and backbones).
 
@@ -111,7 +112,7 @@ def paper_figure(
         Branches and backbones stop at this amplitude (tip deflection / l).
     backbone_points : int
         Amplitudes on each backbone.
-    beam : BeamHub
+    beam : Blade
         Beam-hub data (default the paper's Table 2).
 
     Returns

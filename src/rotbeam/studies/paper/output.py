@@ -16,7 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ... import io
-from ...blade.beam import TABLE2, BeamHub
+from ...blade.beam import TABLE2
+from ...blade.description import Blade
 from ...io import check_output_folder, write_json, write_text
 from .config import PaperConfig
 from .report import render_report
@@ -64,7 +65,7 @@ def run_paper(
     *,
     quick: bool = False,
     force: bool = False,
-    beam: BeamHub = TABLE2,
+    beam: Blade = TABLE2,
     config: PaperConfig | None = None,
     progress: Progress | None = None,
 ) -> PaperRun:
@@ -78,7 +79,7 @@ def run_paper(
         Coarse grids and short simulations (seconds instead of a minute).
     force : bool
         Replace an existing non-empty folder.
-    beam : BeamHub
+    beam : Blade
         Beam and hub (default: the paper's Table 2).
     config : PaperConfig, optional
         Full control over the grids; overrides ``quick`` and ``beam``.

@@ -9,7 +9,6 @@ reduction it shows (held or free hub) and a comparison sentence computed by its 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import asdict
 from pathlib import Path
 
 from ...blade.beam import TABLE2
@@ -111,7 +110,7 @@ def render_report(out: Path, stages: Sequence[StageResult], summary: dict) -> st
         '<a href="summary.json">summary.json</a>).</p>'
     )
     beam = inputs.get("beam", {})
-    if beam == asdict(TABLE2):
+    if beam == TABLE2.beam_record():
         beam_words = "for the paper's beam (Table 2)"
     else:
         beam_words = "for a beam other than the paper's: " + esc(

@@ -11,7 +11,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ...blade.beam import BeamHub
+from ...blade.description import Blade
 from ...coefficients.betas import BETA_NAMES, mode_coefficients
 from ...models.linear import critical_speed_ratio, linear_frequencies
 from ...models.single import hub_beam_model
@@ -63,12 +63,12 @@ def table1() -> Table:
     )
 
 
-def table2(beam: BeamHub) -> Table:
+def table2(beam: Blade) -> Table:
     """Table 2: the beam and hub properties (SI units), with derived scales.
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
         Beam and hub (SI units).
 
     Returns
@@ -79,7 +79,7 @@ def table2(beam: BeamHub) -> Table:
     rows = (
         ("beam length l", beam.length, "m"),
         ("flexural rigidity EI", beam.flexural_rigidity, "N m^2"),
-        ("mass per length rho", beam.mass_per_length, "kg/m"),
+        ("mass per length rho", beam.mean_mass_per_length, "kg/m"),
         ("hub radius R_H", beam.hub_radius, "m"),
         ("hub mass M_H", beam.hub_mass, "kg"),
         ("hub inertia I_H", beam.hub_inertia_value, "kg m^2"),
@@ -89,12 +89,12 @@ def table2(beam: BeamHub) -> Table:
     return Table("table2", "Table 2. Beam and hub properties", ("quantity", "value", "unit"), rows)
 
 
-def coefficient_table(beam: BeamHub, modes: Sequence[int]) -> Table:
+def coefficient_table(beam: Blade, modes: Sequence[int]) -> Table:
     """beta_1 ... beta_13, k_i and omega_n per mode (corrected definitions, errata E1-E4).
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
         Beam and hub (SI units).
     modes : sequence of int
         Cantilever mode indices.
@@ -117,13 +117,13 @@ def coefficient_table(beam: BeamHub, modes: Sequence[int]) -> Table:
 
 
 def linear_table(
-    beam: BeamHub, models: Sequence[str], modes: Sequence[int], speed_ratio: float
+    beam: Blade, models: Sequence[str], modes: Sequence[int], speed_ratio: float
 ) -> Table:
     """Linear frequency ratios at ``speed_ratio``, held and free hub, and critical speeds.
 
     Parameters
     ----------
-    beam : BeamHub
+    beam : Blade
         Beam and hub (SI units).
     models : sequence of str
         Variant names.
